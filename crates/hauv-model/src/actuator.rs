@@ -1,0 +1,62 @@
+//! The ε-actuators: ballast pump and battery drive as rate-limited first-order servos.
+
+use crate::mass::Epsilon;
+use crate::params::VehicleParams;
+use nalgebra::Vector3;
+
+/// Commanded rates of the ε-subsystem: battery speed along $x$ [m/s] and ballast mass rate
+/// [kg/s]. The servos saturate them at the paper's limits.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EpsCommand {
+    /// Commanded $\dot\epsilon_{p,x}$.
+    pub p_rate: f64,
+    /// Commanded $\dot\epsilon_b$.
+    pub b_rate: f64,
+}
+
+/// One axis: $\ddot x = (\mathrm{sat}(u) - \dot x)/\tau_s$, with $\mathrm{sat}$ clamping to
+/// $[\max(-r, -(x - x_{lo})/4\tau_s),\ \min(r, (x_{hi} - x)/4\tau_s)]$.
+///
+/// The position-dependent bound makes the approach to a stop a critically damped
+/// second-order system (gain $1/4\tau_s$): the actuator never leaves $[x_{lo}, x_{hi}]$ and
+/// $|\dot x| \le r$ for all time (a first-order lag of a signal bounded by $r$).
+pub fn servo_axis(x: f64, x_dot: f64, u: f64, rate_max: f64, lo: f64, hi: f64, tau: f64) -> f64 {
+    let k = 1.0 / (4.0 * tau);
+    let upper = rate_max.min(k * (hi - x));
+    let lower = (-rate_max).max(-k * (x - lo));
+    let u_sat = u.max(lower).min(upper);
+    (u_sat - x_dot) / tau
+}
+
+/// $\ddot\epsilon$ of both servos; the battery moves along the surge axis only.
+pub fn servo_acceleration(
+    p: &VehicleParams,
+    eps: &Epsilon<f64>,
+    eps_dot: &Epsilon<f64>,
+    cmd: &EpsCommand,
+) -> Epsilon<f64> {
+    let (x_lo, x_hi) = p.eps_p_x_range();
+    let ax = servo_axis(
+        eps.p.x,
+        eps_dot.p.x,
+        cmd.p_rate,
+        p.eps_p_rate_max,
+        x_lo,
+        x_hi,
+        p.tau_servo_p,
+    );
+    let ab = servo_axis(
+        eps.b,
+        eps_dot.b,
+        cmd.b_rate,
+        p.eps_b_rate_max,
+        0.0,
+        p.eps_b_max,
+        p.tau_servo_b,
+    );
+    // y and z of the battery are fixed: any rate there decays with the drive's time constant.
+    Epsilon::new(
+        Vector3::new(ax, -eps_dot.p.y / p.tau_servo_p, -eps_dot.p.z / p.tau_servo_p),
+        ab,
+    )
+}

@@ -1,0 +1,60 @@
+//! Added mass $M_A$ and its Coriolis–centripetal matrix $C_A(\nu)$ (Section IV, Eq. 6).
+
+use crate::kinematics::skew;
+use crate::scalar::Scalar;
+use nalgebra::{Matrix6, Vector6};
+
+/// Lamb's $k$-factors of a prolate spheroid with semi-axes $a > b$ (Fossen 2021, §8.4.2):
+///
+/// $$ e = \sqrt{1 - (b/a)^2},\quad
+///    \alpha_0 = \tfrac{2(1-e^2)}{e^3}\Big(\tfrac12 \ln\tfrac{1+e}{1-e} - e\Big),\quad
+///    \beta_0 = \tfrac{1}{e^2} - \tfrac{1-e^2}{2e^3}\ln\tfrac{1+e}{1-e} $$
+/// $$ k_1 = \tfrac{\alpha_0}{2-\alpha_0},\quad k_2 = \tfrac{\beta_0}{2-\beta_0},\quad
+///    k' = \tfrac{e^4(\beta_0-\alpha_0)}{(2-e^2)\,(2e^2 - (2-e^2)(\beta_0-\alpha_0))} $$
+///
+/// Returns $(k_1, k_2, k')$: surge, sway/heave and pitch/yaw added-mass coefficients.
+///
+/// # Example
+/// ```
+/// // Fòlaga: 2.0 m long, 0.155 m diameter.
+/// let (k1, k2, kp) = hauv_model::lamb_k_factors(1.0, 0.0775);
+/// assert!((k1 - 0.0138).abs() < 5e-4 && (k2 - 0.973).abs() < 5e-3 && (kp - 0.921).abs() < 5e-3);
+/// ```
+pub fn lamb_k_factors(a: f64, b: f64) -> (f64, f64, f64) {
+    let e = (1.0 - (b / a).powi(2)).sqrt();
+    let log = ((1.0 + e) / (1.0 - e)).ln();
+    let e2 = e * e;
+    let e3 = e2 * e;
+    let alpha0 = 2.0 * (1.0 - e2) / e3 * (0.5 * log - e);
+    let beta0 = 1.0 / e2 - (1.0 - e2) / (2.0 * e3) * log;
+    let k1 = alpha0 / (2.0 - alpha0);
+    let k2 = beta0 / (2.0 - beta0);
+    let d = beta0 - alpha0;
+    let kp = e2 * e2 * d / ((2.0 - e2) * (2.0 * e2 - (2.0 - e2) * d));
+    (k1, k2, kp)
+}
+
+/// The Coriolis–centripetal matrix of a constant, symmetric mass matrix $M$ in the
+/// skew-symmetric parametrisation of Fossen [7] (Thm. 3.2):
+///
+/// $$ C(\nu) = \begin{pmatrix} 0 & -S(M_{11}\nu_1 + M_{12}\nu_2) \\
+///    -S(M_{11}\nu_1 + M_{12}\nu_2) & -S(M_{21}\nu_1 + M_{22}\nu_2) \end{pmatrix} $$
+///
+/// so that $C(\nu)^T = -C(\nu)$ and $C(\nu)\nu = (\omega \wedge p_1,\ \omega\wedge p_2 + v \wedge p_1)$
+/// with $p = M\nu$ the generalised momentum (Kirchhoff's equations).
+pub fn coriolis_from_mass<T: Scalar>(m: &Matrix6<T>, nu: &Vector6<T>) -> Matrix6<T> {
+    let p = m * nu;
+    let s1 = skew(&p.fixed_rows::<3>(0).into_owned());
+    let s2 = skew(&p.fixed_rows::<3>(3).into_owned());
+    let mut out = Matrix6::zeros();
+    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s1));
+    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-s1));
+    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&(-s2));
+    out
+}
+
+/// Added-mass Coriolis–centripetal matrix $C_A(\nu)$ for the added-mass matrix $M_A$
+/// (see [`coriolis_from_mass`]); skew-symmetric, so $\nu^T C_A(\nu)\nu = 0$.
+pub fn coriolis_added_mass<T: Scalar>(m_a: &Matrix6<T>, nu: &Vector6<T>) -> Matrix6<T> {
+    coriolis_from_mass(m_a, nu)
+}

@@ -1,0 +1,7 @@
+//! Hydrodynamics: added mass and damping.
+
+mod added_mass;
+mod damping;
+
+pub use added_mass::{coriolis_added_mass, coriolis_from_mass, lamb_k_factors};
+pub use damping::damping;

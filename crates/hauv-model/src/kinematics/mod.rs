@@ -1,0 +1,7 @@
+//! Kinematics: the cross-product operator and the NED/body frames.
+
+mod rotation;
+mod skew;
+
+pub use rotation::{MIN_COS_PITCH, jacobian, jacobian_inverse, rotation_body_to_ned};
+pub use skew::{skew, skew_as_printed};

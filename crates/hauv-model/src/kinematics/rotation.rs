@@ -1,0 +1,115 @@
+//! Frames: the rotation $R_b^n$ (ZYX Euler angles) and the kinematic map $J(\eta)$ of Eq. 7.
+
+use crate::error::ModelError;
+use crate::scalar::{Scalar, c};
+use nalgebra::{Matrix3, Matrix6, Vector6};
+
+/// Smallest $|\cos\theta|$ accepted by [`jacobian`] and [`jacobian_inverse`].
+///
+/// $J(\eta)$ contains $\tan\theta$ and $1/\cos\theta$; Assumption 3 asks $\det J(\eta) \ne 0$, which
+/// fails at $\theta = \pm 90°$. Below this margin ($|\theta| > 89.94°$) the entries exceed $10^3$ and
+/// a step of an integrator is meaningless, so the functions return
+/// [`ModelError::PitchSingularity`] instead of huge numbers or NaN.
+pub const MIN_COS_PITCH: f64 = 1e-3;
+
+/// Rotation from body to NED, $R_b^n = R_z(\psi) R_y(\theta) R_x(\phi)$, with
+/// $\eta = (x, y, z, \phi, \theta, \psi)$, so that $v^n = R_b^n v^b$ (Section II).
+///
+/// # Example
+/// ```
+/// use hauv_model::rotation_body_to_ned;
+/// use nalgebra::Vector6;
+/// let r = rotation_body_to_ned(&Vector6::new(0.0, 0.0, 0.0, 0.1, -0.2, 2.0));
+/// assert!((r.transpose() * r - nalgebra::Matrix3::identity()).norm() < 1e-15);
+/// ```
+pub fn rotation_body_to_ned<T: Scalar>(eta: &Vector6<T>) -> Matrix3<T> {
+    let (sphi, cphi) = eta[3].sin_cos();
+    let (sth, cth) = eta[4].sin_cos();
+    let (spsi, cpsi) = eta[5].sin_cos();
+    Matrix3::new(
+        cpsi * cth,
+        -spsi * cphi + cpsi * sth * sphi,
+        spsi * sphi + cpsi * cphi * sth,
+        spsi * cth,
+        cpsi * cphi + sphi * sth * spsi,
+        -cpsi * sphi + sth * spsi * cphi,
+        -sth,
+        cth * sphi,
+        cth * cphi,
+    )
+}
+
+fn check_pitch<T: Scalar>(eta: &Vector6<T>) -> Result<T, ModelError> {
+    let cth = eta[4].cos();
+    if cth.abs() < c(MIN_COS_PITCH) || !cth.is_finite() {
+        let theta: f64 = nalgebra::try_convert(eta[4]).unwrap_or(f64::NAN);
+        return Err(ModelError::PitchSingularity { theta });
+    }
+    Ok(cth)
+}
+
+/// Euler-angle rate map $T_\Theta$ with $\dot\Theta = T_\Theta(\Theta)\,\omega^b$.
+fn euler_rate_map<T: Scalar>(eta: &Vector6<T>, cth: T) -> Matrix3<T> {
+    let (sphi, cphi) = eta[3].sin_cos();
+    let tth = eta[4].sin() / cth;
+    let (z, o) = (c::<T>(0.0), c::<T>(1.0));
+    Matrix3::new(
+        o,
+        sphi * tth,
+        cphi * tth,
+        z,
+        cphi,
+        -sphi,
+        z,
+        sphi / cth,
+        cphi / cth,
+    )
+}
+
+/// The kinematic transformation of Eq. 7, $\dot\eta = J(\eta)\,\nu$:
+///
+/// $$ J(\eta) = \begin{pmatrix} R_b^n(\Theta) & 0 \\ 0 & T_\Theta(\Theta) \end{pmatrix},\qquad
+///    T_\Theta = \begin{pmatrix} 1 & s_\phi t_\theta & c_\phi t_\theta \\ 0 & c_\phi & -s_\phi \\
+///    0 & s_\phi / c_\theta & c_\phi / c_\theta \end{pmatrix} $$
+///
+/// as in Fossen [7]. Returns [`ModelError::PitchSingularity`] when $|\cos\theta| <$
+/// [`MIN_COS_PITCH`] (Assumption 3 violated).
+pub fn jacobian<T: Scalar>(eta: &Vector6<T>) -> Result<Matrix6<T>, ModelError> {
+    let cth = check_pitch(eta)?;
+    let mut j = Matrix6::zeros();
+    j.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&rotation_body_to_ned(eta));
+    j.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&euler_rate_map(eta, cth));
+    Ok(j)
+}
+
+/// The closed-form inverse $J^{-1}(\eta) = \mathrm{diag}\big((R_b^n)^T,\ T_\Theta^{-1}\big)$ with
+///
+/// $$ T_\Theta^{-1} = \begin{pmatrix} 1 & 0 & -s_\theta \\ 0 & c_\phi & s_\phi c_\theta \\
+///    0 & -s_\phi & c_\phi c_\theta \end{pmatrix}. $$
+///
+/// $T_\Theta^{-1}$ itself is regular everywhere, but its inverse is not, so the same
+/// [`ModelError::PitchSingularity`] guard applies: near $\theta = \pm 90°$ a velocity computed
+/// through $J^{-1}$ cannot be mapped back.
+pub fn jacobian_inverse<T: Scalar>(eta: &Vector6<T>) -> Result<Matrix6<T>, ModelError> {
+    let cth = check_pitch(eta)?;
+    let (sphi, cphi) = eta[3].sin_cos();
+    let sth = eta[4].sin();
+    let (z, o) = (c::<T>(0.0), c::<T>(1.0));
+    let mut j = Matrix6::zeros();
+    j.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&rotation_body_to_ned(eta).transpose());
+    j.fixed_view_mut::<3, 3>(3, 3).copy_from(&Matrix3::new(
+        o,
+        z,
+        -sth,
+        z,
+        cphi,
+        sphi * cth,
+        z,
+        -sphi,
+        cphi * cth,
+    ));
+    Ok(j)
+}

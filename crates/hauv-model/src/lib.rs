@@ -1,0 +1,65 @@
+//! # hauv-model — reference model of a hybrid AUV
+//!
+//! The vehicle model of Caiti & Calabrò, *Control-oriented modelling of a hybrid AUV*: a 6-DOF
+//! rigid body whose mass and centre of gravity change with a ballast tank ($\epsilon_b$, water
+//! mass) and a moving battery pack ($\epsilon_p$, position), with added mass, damping,
+//! restoring forces, sea current and the neglected dynamics of the paper's simulation:
+//!
+//! $$ M(\epsilon)\dot\nu + C(\nu,\epsilon)\nu + D(\nu)\nu + g(\eta,\epsilon) +
+//!    T(\nu,\epsilon)\dot\epsilon + d = \tau \quad (6), \qquad \dot\eta = J(\eta)\nu \quad (7) $$
+//!
+//! The rigid body comes in two forms ([`ModelForm`]): `AsPrinted` transcribes Eq. 2–5 as the
+//! paper prints them, so they can be checked; `Corrected` is derived from the momentum of the
+//! hull and its moving internal masses ([`rigid_body::corrected`]) and is what simulations use.
+//!
+//! Every model function is generic over the scalar ([`Scalar`]): it runs on `f64` and on
+//! `num_dual` dual numbers, which give exact derivatives ($\dot M$, $\dot J$, $\partial/\partial\epsilon$).
+//!
+//! # Example
+//! ```
+//! use hauv_model::{Plant, PlantInput, PlantState, VehicleParams};
+//! use nalgebra::Vector6;
+//! let params = VehicleParams::folaga();
+//! let plant = Plant::new(params.clone());
+//! let mut x = PlantState::at_rest(&params);
+//! x.nu[0] = 1.0; // 1 m/s surge
+//! let u = PlantInput { tau: Vector6::new(5.0, 0.0, 0.0, 0.0, 0.0, 0.0), ..Default::default() };
+//! let dx = plant.derivative(&x, &u).unwrap();
+//! assert!(dx.eta_dot[0] > 0.99); // moving north
+//! assert!(dx.nu_dot[0] > 0.0);   // 5 N beats the drag at 1 m/s
+//! ```
+#![warn(missing_docs)]
+#![allow(confusable_idents, mixed_script_confusables)]
+
+pub mod actuator;
+pub mod current;
+mod error;
+pub mod hydro;
+pub mod kinematics;
+mod mass;
+mod model;
+mod params;
+pub mod plant;
+mod restoring;
+pub mod rigid_body;
+mod scalar;
+
+pub use actuator::EpsCommand;
+pub use current::SeaCurrent;
+pub use error::{ModelError, ParamError, from_json_file, from_json_str};
+pub use hydro::{coriolis_added_mass, coriolis_from_mass, damping, lamb_k_factors};
+pub use kinematics::{
+    MIN_COS_PITCH, jacobian, jacobian_inverse, rotation_body_to_ned, skew, skew_as_printed,
+};
+pub use mass::{
+    Epsilon, MassDistribution, cog_acceleration, cog_rate, cog_rate_map, mass_distribution,
+    upsilon,
+};
+pub use model::{ModelTerms, model_terms, solve_nu_dot};
+pub use params::{FIELD_NAMES, Provenance, VehicleParams};
+pub use plant::{Plant, PlantDerivative, PlantInput, PlantState, STATE_DIM};
+pub use restoring::restoring_forces;
+pub use rigid_body::{
+    ModelForm, RigidBody, neglected_dynamics, neglected_dynamics_as_printed, rigid_body,
+};
+pub use scalar::{Scalar, c};

@@ -1,0 +1,126 @@
+//! Mass distribution (Sec. III-C): $m(\epsilon)$, $\Upsilon(\epsilon)$, $r_g(\epsilon)$, the
+//! inertia $I_o(\epsilon)$ and the map of Eq. 4.
+
+use crate::kinematics::skew;
+use crate::params::VehicleParams;
+use crate::scalar::{Scalar, c};
+use nalgebra::{Matrix3, Matrix4, Vector3};
+
+/// The internal-mass state $\epsilon = (\epsilon_p^b, \epsilon_b)$, or its rate
+/// $\dot\epsilon$, or its second rate $\ddot\epsilon$.
+///
+/// $\epsilon_p$ is the battery position in the body frame [m], $\epsilon_b$ the water mass in
+/// the ballast tank [kg].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Epsilon<T: Scalar> {
+    /// Battery position $\epsilon_p^b$ (or its rate).
+    pub p: Vector3<T>,
+    /// Ballast water mass $\epsilon_b$ (or its rate).
+    pub b: T,
+}
+
+impl<T: Scalar> Epsilon<T> {
+    /// Builds $\epsilon$ from its parts.
+    pub fn new(p: Vector3<T>, b: T) -> Self {
+        Epsilon { p, b }
+    }
+    /// $\epsilon = 0$.
+    pub fn zero() -> Self {
+        Epsilon {
+            p: Vector3::zeros(),
+            b: c(0.0),
+        }
+    }
+    /// Stacked as the 4-vector $(\epsilon_p, \epsilon_b)$ that $T(\nu,\epsilon)$ multiplies.
+    pub fn stacked(&self) -> nalgebra::Vector4<T> {
+        nalgebra::Vector4::new(self.p.x, self.p.y, self.p.z, self.b)
+    }
+}
+
+/// Mass, first moment, COG and inertia about the COB at one $\epsilon$.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MassDistribution<T: Scalar> {
+    /// $m = m_s + \epsilon_b$.
+    pub m: T,
+    /// First moment $m\,r_g = \Lambda + \Upsilon$, with $\Upsilon = \epsilon_b r_b + m_p\epsilon_p$.
+    pub first_moment: Vector3<T>,
+    /// Centre of gravity $r_g^b = (\Lambda + \Upsilon)/m$.
+    pub r_g: Vector3<T>,
+    /// Inertia about the COB of hull, battery and water:
+    /// $I_o(\epsilon) = I_s - m_p S(\epsilon_p)^2 - \epsilon_b S(r_b)^2$.
+    pub i_o: Matrix3<T>,
+}
+
+/// $\Upsilon = \epsilon_b r_b^b + m_p \epsilon_p^b$, the dynamic part of the first moment.
+pub fn upsilon<T: Scalar>(p: &VehicleParams, eps: &Epsilon<T>) -> Vector3<T> {
+    Vector3::from(p.r_b).map(c::<T>) * eps.b + eps.p * c::<T>(p.m_p)
+}
+
+/// The mass distribution at $\epsilon$ (Sec. III and III-C).
+///
+/// $$ m = m_s + \epsilon_b,\qquad r_g^b = \frac{\Lambda + \Upsilon}{m},\qquad
+///    I_o = I_s - m_p S(\epsilon_p)^2 - \epsilon_b S(r_b)^2 $$
+///
+/// # Example
+/// ```
+/// use hauv_model::{mass_distribution, Epsilon, VehicleParams};
+/// let p = VehicleParams::folaga();
+/// let eps = Epsilon::new(nalgebra::Vector3::from(p.eps_p_mid), p.eps_b_neutral());
+/// let md = mass_distribution(&p, &eps);
+/// assert!((md.m - 31.0).abs() < 1e-12);
+/// assert!((md.r_g - nalgebra::Vector3::new(0.0, 0.0, 0.02)).norm() < 1e-12);
+/// ```
+pub fn mass_distribution<T: Scalar>(p: &VehicleParams, eps: &Epsilon<T>) -> MassDistribution<T> {
+    let m = c::<T>(p.m_s) + eps.b;
+    let first_moment = Vector3::from(p.lambda).map(c::<T>) + upsilon(p, eps);
+    let sp = skew(&eps.p);
+    let sb = skew(&Vector3::from(p.r_b).map(c::<T>));
+    let i_s = Matrix3::from_fn(|r, col| c::<T>(p.i_s[r][col]));
+    let i_o = i_s - sp * sp * c::<T>(p.m_p) - sb * sb * eps.b;
+    MassDistribution {
+        m,
+        first_moment,
+        r_g: first_moment / m,
+        i_o,
+    }
+}
+
+/// The map of Eq. 4 from $(\dot\epsilon_p, \dot\epsilon_b)$ to $(\dot r_g, \dot m)$:
+///
+/// $$ \begin{pmatrix}\dot r_g^b \\ \dot m\end{pmatrix} =
+///    \begin{pmatrix} \frac{m_p}{m} I & \frac{1}{m}(r_b - r_g) \\ 0^T & 1 \end{pmatrix}
+///    \begin{pmatrix}\dot\epsilon_p^b \\ \dot\epsilon_b\end{pmatrix} $$
+///
+/// It is the exact derivative of $r_g = (\Lambda + \Upsilon)/m$ (the test `eq4_is_exact`
+/// checks it against dual numbers).
+pub fn cog_rate_map<T: Scalar>(p: &VehicleParams, eps: &Epsilon<T>) -> Matrix4<T> {
+    let md = mass_distribution(p, eps);
+    let k = c::<T>(p.m_p) / md.m;
+    let d = (Vector3::from(p.r_b).map(c::<T>) - md.r_g) / md.m;
+    let (z, o) = (c::<T>(0.0), c::<T>(1.0));
+    Matrix4::new(k, z, z, d.x, z, k, z, d.y, z, z, k, d.z, z, z, z, o)
+}
+
+/// $(\dot r_g, \dot m)$ from Eq. 4.
+pub fn cog_rate<T: Scalar>(
+    p: &VehicleParams,
+    eps: &Epsilon<T>,
+    eps_dot: &Epsilon<T>,
+) -> (Vector3<T>, T) {
+    let v = cog_rate_map(p, eps) * eps_dot.stacked();
+    (Vector3::new(v.x, v.y, v.z), v.w)
+}
+
+/// $\ddot r_g$, differentiating $m\,r_g = \Lambda + \Upsilon$ twice:
+/// $\ddot r_g = (\ddot\Upsilon - \ddot m\, r_g - 2\dot m\,\dot r_g)/m$.
+pub fn cog_acceleration<T: Scalar>(
+    p: &VehicleParams,
+    eps: &Epsilon<T>,
+    eps_dot: &Epsilon<T>,
+    eps_ddot: &Epsilon<T>,
+) -> Vector3<T> {
+    let md = mass_distribution(p, eps);
+    let (rg_dot, m_dot) = cog_rate(p, eps, eps_dot);
+    let ups_ddot = upsilon(p, eps_ddot);
+    (ups_ddot - md.r_g * eps_ddot.b - rg_dot * (m_dot + m_dot)) / md.m
+}

@@ -1,0 +1,109 @@
+//! The control-oriented model of Eq. 6–7, assembled term by term.
+
+use crate::error::ModelError;
+use crate::hydro::{coriolis_added_mass, damping};
+use crate::kinematics::jacobian;
+use crate::mass::{Epsilon, MassDistribution, mass_distribution};
+use crate::params::VehicleParams;
+use crate::restoring::restoring_forces;
+use crate::rigid_body::{ModelForm, RigidBody, rigid_body};
+use crate::scalar::{Scalar, c};
+use nalgebra::{Cholesky, Matrix6, Vector6};
+
+/// Every term of Eq. 6–7 at one state:
+///
+/// $$ M(\epsilon)\dot\nu + C(\nu,\epsilon)\nu + D(\nu)\nu + g(\eta,\epsilon) +
+///    T(\nu,\epsilon)\dot\epsilon + d = \tau,\qquad \dot\eta = J(\eta)\nu $$
+///
+/// with $M = M_{RB} + M_A$ and $C = C_{RB} + C_A$.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelTerms<T: Scalar> {
+    /// $M_{RB}$, $C_{RB}$, $T$ (Eq. 5).
+    pub rigid: RigidBody<T>,
+    /// Added mass $M_A$.
+    pub m_a: Matrix6<T>,
+    /// Added-mass Coriolis $C_A(\nu)$.
+    pub c_a: Matrix6<T>,
+    /// Damping $D(\nu)$.
+    pub d: Matrix6<T>,
+    /// Restoring forces $g(\eta,\epsilon)$.
+    pub g: Vector6<T>,
+    /// $J(\eta)$ (Eq. 7).
+    pub j: Matrix6<T>,
+    /// Mass, COG and inertia at $\epsilon$.
+    pub mass: MassDistribution<T>,
+}
+
+impl<T: Scalar> ModelTerms<T> {
+    /// $M(\epsilon) = M_{RB}(\epsilon) + M_A$.
+    pub fn mass_matrix(&self) -> Matrix6<T> {
+        self.rigid.m_rb + self.m_a
+    }
+    /// $C(\nu,\epsilon) = C_{RB}(\nu,\epsilon) + C_A(\nu)$.
+    pub fn coriolis(&self) -> Matrix6<T> {
+        self.rigid.c_rb + self.c_a
+    }
+}
+
+/// Evaluates every term of Eq. 6–7 at $(\eta, \nu, \epsilon)$ in the chosen form.
+///
+/// # Example
+/// ```
+/// use hauv_model::{model_terms, Epsilon, ModelForm, VehicleParams};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = VehicleParams::folaga();
+/// let eps = Epsilon::new(Vector3::from(p.eps_p_mid), 0.5);
+/// let eta = Vector6::new(10.0, 5.0, 20.0, 0.0, 0.1, 0.3);
+/// let nu = Vector6::new(1.2, 0.0, 0.05, 0.0, 0.0, 0.01);
+/// let terms = model_terms(&p, ModelForm::Corrected, &eta, &nu, &eps).unwrap();
+/// assert!(terms.mass_matrix().cholesky().is_some());
+/// ```
+pub fn model_terms<T: Scalar>(
+    p: &VehicleParams,
+    form: ModelForm,
+    eta: &Vector6<T>,
+    nu: &Vector6<T>,
+    eps: &Epsilon<T>,
+) -> Result<ModelTerms<T>, ModelError> {
+    let j = jacobian(eta)?;
+    let m_a = Matrix6::from_fn(|r, col| c::<T>(p.m_a[r][col]));
+    Ok(ModelTerms {
+        rigid: rigid_body(p, form, nu, eps),
+        c_a: coriolis_added_mass(&m_a, nu),
+        m_a,
+        d: damping(p, nu),
+        g: restoring_forces(p, eta, eps),
+        j,
+        mass: mass_distribution(p, eps),
+    })
+}
+
+/// Solves Eq. 6 for $\dot\nu$ by a Cholesky factorisation of $M(\epsilon)$ (no inverse is formed):
+///
+/// $$ M(\epsilon)\dot\nu = \tau - C\nu - D\nu - g - T\dot\epsilon - d $$
+pub fn solve_nu_dot<T: Scalar>(
+    terms: &ModelTerms<T>,
+    nu: &Vector6<T>,
+    eps: &Epsilon<T>,
+    eps_dot: &Epsilon<T>,
+    tau: &Vector6<T>,
+    d: &Vector6<T>,
+) -> Result<Vector6<T>, ModelError> {
+    let rhs = tau
+        - terms.coriolis() * nu
+        - terms.d * nu
+        - terms.g
+        - terms.rigid.t * eps_dot.stacked()
+        - d;
+    let chol = Cholesky::new(terms.mass_matrix())
+        .ok_or_else(|| not_positive_definite(eps))?;
+    Ok(chol.solve(&rhs))
+}
+
+pub(crate) fn not_positive_definite<T: Scalar>(eps: &Epsilon<T>) -> ModelError {
+    let f = |x: T| nalgebra::try_convert(x).unwrap_or(f64::NAN);
+    ModelError::MassMatrixNotPositiveDefinite {
+        eps_p: [f(eps.p.x), f(eps.p.y), f(eps.p.z)],
+        eps_b: f(eps.b),
+    }
+}

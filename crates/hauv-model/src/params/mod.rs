@@ -1,0 +1,310 @@
+//! Vehicle parameters with provenance, validation and the built-in Fòlaga set.
+
+use crate::error::{ParamError, from_json_file, from_json_str};
+use crate::kinematics::skew;
+use nalgebra::{Matrix3, Matrix6, Vector3};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+mod validation;
+
+/// Where a parameter value comes from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum Provenance {
+    /// Published, with the source.
+    Published {
+        /// Citation.
+        source: String,
+    },
+    /// Estimated, with the formula and its inputs.
+    Estimated {
+        /// How it was computed.
+        formula: String,
+    },
+}
+
+/// Physical parameters of a hybrid AUV, in SI units, body frame $x$ forward, $y$ starboard,
+/// $z$ down, origin at the centre of buoyancy (Section II).
+///
+/// JSON field names use the paper's symbols where it has one. Build with
+/// [`VehicleParams::folaga`], [`VehicleParams::from_json_str`] or
+/// [`VehicleParams::from_file`]; the latter two validate. A hand-built value should be passed
+/// through [`VehicleParams::validated`].
+///
+/// Mass model (Sec. III-C): the vehicle is a hull (mass $m_s - m_p$, first moment $\Lambda$)
+/// carrying a battery pack (point mass $m_p$ at $\epsilon_p$) and ballast water (point mass
+/// $\epsilon_b$ at $r_b$), so $m = m_s + \epsilon_b$ and $\Upsilon = \epsilon_b r_b + m_p\epsilon_p$.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleParams {
+    /// Water density $\rho$ [kg/m³].
+    pub rho: f64,
+    /// Gravitational acceleration [m/s²].
+    pub g: f64,
+    /// Hull length $L$ [m].
+    pub length: f64,
+    /// Hull diameter $D$ [m].
+    pub diameter: f64,
+    /// Displaced volume $\nabla$ [m³]; buoyancy $B = \rho g \nabla$ acts at the origin (COB).
+    pub volume: f64,
+    /// Static mass $m_s$ (hull and battery pack, tank empty) [kg].
+    pub m_s: f64,
+    /// Static first moment of mass $\Lambda$ about the COB, battery and water excluded [kg·m].
+    #[serde(rename = "Lambda")]
+    pub lambda: [f64; 3],
+    /// Static inertia about the COB, $I_s$ [kg·m²]: hull about $o$ plus the battery's own
+    /// (centroidal, constant) inertia. The battery's and the water's parallel-axis terms are
+    /// added by the model as they move.
+    #[serde(rename = "I_s")]
+    pub i_s: [[f64; 3]; 3],
+    /// Battery-pack mass $m_p$ [kg].
+    pub m_p: f64,
+    /// Battery position at mid-travel, $\epsilon_p$ for zero stroke [m]; only $x$ moves.
+    pub eps_p_mid: [f64; 3],
+    /// Half stroke of the battery along the surge axis [m]: $x_p \in$ mid $\pm$ travel.
+    pub eps_p_travel: f64,
+    /// Position of the ballast tank $r_b$ [m].
+    pub r_b: [f64; 3],
+    /// Ballast tank capacity: $0 \le \epsilon_b \le$ `eps_b_max` [kg of water].
+    pub eps_b_max: f64,
+    /// Maximum ballast mass rate $|\dot\epsilon_b|$ [kg/s].
+    pub eps_b_rate_max: f64,
+    /// Maximum battery speed $|\dot\epsilon_p|$ [m/s].
+    pub eps_p_rate_max: f64,
+    /// Time constant of the ballast pump's rate response [s].
+    pub tau_servo_b: f64,
+    /// Time constant of the battery drive's rate response [s].
+    pub tau_servo_p: f64,
+    /// Added-mass matrix $M_A$ (rows), symmetric positive semidefinite [kg, kg·m, kg·m²].
+    #[serde(rename = "M_A")]
+    pub m_a: [[f64; 6]; 6],
+    /// Linear damping, the diagonal of $D_l$ [N·s/m, N·m·s/rad].
+    #[serde(rename = "D_l")]
+    pub d_l: [f64; 6],
+    /// Quadratic damping coefficients $d_{q,i}$, $D_q = \mathrm{diag}(d_{q,i}|\nu_i|)$.
+    #[serde(rename = "D_q")]
+    pub d_q: [f64; 6],
+    /// Limits of the generalised force $|\tau_i|$ the thrusters can produce [N, N·m]; a zero
+    /// entry means "not actuated" (the Fòlaga has no heave, roll or pitch thruster).
+    pub tau_max: [f64; 6],
+    /// Provenance of every field: published (with source) or estimated (with formula).
+    #[serde(default)]
+    pub provenance: BTreeMap<String, Provenance>,
+}
+
+/// Names of the numeric fields, as spelled in JSON (used to check `provenance` keys).
+pub const FIELD_NAMES: [&str; 22] = [
+    "rho",
+    "g",
+    "length",
+    "diameter",
+    "volume",
+    "m_s",
+    "Lambda",
+    "I_s",
+    "m_p",
+    "eps_p_mid",
+    "eps_p_travel",
+    "r_b",
+    "eps_b_max",
+    "eps_b_rate_max",
+    "eps_p_rate_max",
+    "tau_servo_b",
+    "tau_servo_p",
+    "M_A",
+    "D_l",
+    "D_q",
+    "tau_max",
+    "provenance",
+];
+
+fn published(s: &str) -> Provenance {
+    Provenance::Published { source: s.into() }
+}
+fn estimated(s: &str) -> Provenance {
+    Provenance::Estimated { formula: s.into() }
+}
+
+impl VehicleParams {
+    /// The built-in Fòlaga-class parameter set (see `shared/design/parameters.md`).
+    ///
+    /// Only the actuator rates, the speed range and the diameter are published; every other
+    /// value is estimated, and the formula is stored in [`VehicleParams::provenance`]. Neutral
+    /// buoyancy holds with the tank half full and the battery at mid-travel, where the COG lies
+    /// $0.02$ m straight below the COB.
+    ///
+    /// # Example
+    /// ```
+    /// let p = hauv_model::VehicleParams::folaga();
+    /// assert!(p.validated("built-in").is_ok());
+    /// assert_eq!(p.eps_b_rate_max, 0.020);
+    /// ```
+    pub fn folaga() -> Self {
+        let rho = 1025.0;
+        let g = 9.81;
+        let length = 2.0;
+        let diameter = 0.155;
+        let (a, b) = (length / 2.0, diameter / 2.0);
+        let m_s = 30.5;
+        let eps_b_max = 1.0;
+        let eps_b_neutral = 0.5 * eps_b_max;
+        let m_neutral = m_s + eps_b_neutral;
+        let volume = m_neutral / rho;
+        let m_p = 9.0;
+        let eps_p_mid = [0.0, 0.0, 0.02];
+        let r_b = [0.6, 0.0, 0.0];
+        let bg = 0.02;
+        // Λ such that r_g = (0, 0, BG) at neutral: Λ = m r_g − ε_b r_b − m_p ε_p.
+        let lambda = [
+            -eps_b_neutral * r_b[0] - m_p * eps_p_mid[0],
+            -eps_b_neutral * r_b[1] - m_p * eps_p_mid[1],
+            m_neutral * bg - eps_b_neutral * r_b[2] - m_p * eps_p_mid[2],
+        ];
+        // Whole-vehicle inertia about the COB at neutral (spheroid formulas), minus the moving
+        // masses' parallel-axis terms at neutral, gives the static part I_s.
+        let ix = 0.4 * m_neutral * b * b;
+        let iy = 0.2 * m_neutral * (a * a + b * b);
+        let i_total = Matrix3::from_diagonal(&Vector3::new(ix, iy, iy));
+        let sp: Matrix3<f64> = skew(&Vector3::from(eps_p_mid));
+        let sb: Matrix3<f64> = skew(&Vector3::from(r_b));
+        let i_s_m = i_total + m_p * sp * sp + eps_b_neutral * sb * sb;
+        let mut i_s = [[0.0; 3]; 3];
+        for (r, row) in i_s.iter_mut().enumerate() {
+            for (col, v) in row.iter_mut().enumerate() {
+                *v = i_s_m[(r, col)];
+            }
+        }
+        let (k1, k2, kp) = crate::hydro::lamb_k_factors(a, b);
+        let ma_diag = [
+            m_neutral * k1,
+            m_neutral * k2,
+            m_neutral * k2,
+            0.0,
+            kp * iy,
+            kp * iy,
+        ];
+        let mut m_a = [[0.0; 6]; 6];
+        for i in 0..6 {
+            m_a[i][i] = ma_diag[i];
+        }
+        let area = std::f64::consts::PI * b * b;
+        let x_uu = 0.5 * rho * 0.4 * area;
+        let y_vv = 0.5 * rho * 1.2 * diameter * length;
+        let n_rr = 0.5 * rho * 1.2 * diameter * (a.powi(4) / 2.0);
+        let k_restore = m_neutral * g * bg;
+        let d_l = [
+            (m_neutral + ma_diag[0]) / 20.0,
+            (m_neutral + ma_diag[1]) / 5.0,
+            (m_neutral + ma_diag[2]) / 5.0,
+            2.0 * 0.3 * (k_restore * ix).sqrt(),
+            2.0 * 0.5 * (k_restore * (iy + ma_diag[4])).sqrt(),
+            (iy + ma_diag[5]) / 5.0,
+        ];
+        let d_q = [x_uu, y_vv, y_vv, 0.05, n_rr, n_rr];
+        let mut prov = BTreeMap::new();
+        let mut put = |k: &str, p: Provenance| {
+            prov.insert(k.to_string(), p);
+        };
+        put("rho", estimated("standard sea water, 1025 kg/m³"));
+        put("g", estimated("standard gravity, 9.81 m/s²"));
+        put("length", estimated("Fòlaga III is commonly described as about 2 m long (unconfirmed)"));
+        put("diameter", published("eFòlaga+ simulator code and the Fòlaga papers: 0.155 m"));
+        put("volume", estimated("∇ = (m_s + eps_b_max/2)/ρ: neutral buoyancy with the tank half full"));
+        put("m_s", estimated("≈ 31 kg vehicle, neutrally buoyant at mid-ballast: m_s = 31 − eps_b_max/2"));
+        put("Lambda", estimated("Λ = m r_g − ε_b r_b − m_p ε_p at neutral, r_g = (0, 0, 0.02) m (COG 2 cm below COB: roll passively stable, Assumption 3)"));
+        put("I_s", estimated("spheroid I_x = (2/5) m b², I_y = I_z = (1/5) m (a² + b²), a = L/2, b = D/2 (Fossen 2021 §8.4), minus the battery's and water's parallel-axis terms at neutral"));
+        put("m_p", estimated("battery pack of order 8–10 kg: 9 kg"));
+        put("eps_p_mid", estimated("battery on the centre line, 2 cm below it (contributes to BG)"));
+        put("eps_p_travel", estimated("±0.05 m: a full stroke in 0.1/0.0007 ≈ 143 s, 'about two minutes'"));
+        put("r_b", estimated("tank near the bow, 0.6 m ahead of the COB, on the centre line"));
+        put("eps_b_max", estimated("1 kg of water: a full stroke in 1/0.020 = 50 s, 'about a minute'"));
+        put("eps_b_rate_max", published("Caiti & Calabrò, Sec. II (citing [1]): 0.020 kg/s"));
+        put("eps_p_rate_max", published("Caiti & Calabrò, Sec. II (citing [1]): 0.0007 m/s"));
+        put("tau_servo_b", estimated("pump spin-up of about 2 s"));
+        put("tau_servo_p", estimated("lead-screw drive response of about 1 s"));
+        put("M_A", estimated("prolate spheroid, Lamb's k-factors (Fossen 2021 §8.4.2) for a = L/2, b = D/2, applied to the displaced mass ρ∇: diag(m k₁, m k₂, m k₂, 0, k′ I_y, k′ I_y)"));
+        put("D_l", estimated("surge: (m + X_u̇)/20 s; sway/heave: (m + Y_v̇)/5 s; roll: 2·0.3·√(W·BG·I_x); pitch: 2·0.5·√(W·BG·(I_y + M_q̇)); yaw: (I_z + N_ṙ)/5 s"));
+        put("D_q", estimated("surge ½ρ·0.4·πb²; sway/heave cross-flow ½ρ·1.2·D·L; pitch/yaw strip theory ½ρ·1.2·D·∫|x|³dx = ½ρ·1.2·D·a⁴/2; roll 0.05 (small)"));
+        put("tau_max", estimated("surge 20 N (> surge drag 18.6 N at 2 m/s), sway 8 N and yaw 4 N·m from the lateral pump pair; heave, roll, pitch not actuated by thrusters"));
+        put("provenance", estimated("this table"));
+        VehicleParams {
+            rho,
+            g,
+            length,
+            diameter,
+            volume,
+            m_s,
+            lambda,
+            i_s,
+            m_p,
+            eps_p_mid,
+            eps_p_travel: 0.05,
+            r_b,
+            eps_b_max,
+            eps_b_rate_max: 0.020,
+            eps_p_rate_max: 0.0007,
+            tau_servo_b: 2.0,
+            tau_servo_p: 1.0,
+            m_a,
+            d_l,
+            d_q,
+            tau_max: [20.0, 8.0, 0.0, 0.0, 0.0, 4.0],
+            provenance: prov,
+        }
+    }
+
+    /// Parses and validates a parameter JSON document; `source_name` names it in errors.
+    pub fn from_json_str(text: &str, source_name: &str) -> Result<Self, ParamError> {
+        from_json_str::<Self>(text, source_name)?.validated(source_name)
+    }
+
+    /// Reads, parses and validates a parameter file.
+    pub fn from_file(path: &std::path::Path) -> Result<Self, ParamError> {
+        from_json_file::<Self>(path)?.validated(&path.display().to_string())
+    }
+
+    /// Ballast mass at which weight equals buoyancy, $\epsilon_b = \rho\nabla - m_s$ (may lie
+    /// outside the tank range for a parameter set that cannot be trimmed).
+    pub fn eps_b_neutral(&self) -> f64 {
+        self.rho * self.volume - self.m_s
+    }
+
+    /// Admissible range of the battery's surge coordinate $x_p$.
+    pub fn eps_p_x_range(&self) -> (f64, f64) {
+        (
+            self.eps_p_mid[0] - self.eps_p_travel,
+            self.eps_p_mid[0] + self.eps_p_travel,
+        )
+    }
+
+    /// The static inertia $I_s$ as a matrix.
+    pub fn i_s_matrix(&self) -> Matrix3<f64> {
+        Matrix3::from_fn(|r, c| self.i_s[r][c])
+    }
+
+    /// The added-mass matrix $M_A$ as a matrix.
+    pub fn m_a_matrix(&self) -> Matrix6<f64> {
+        Matrix6::from_fn(|r, c| self.m_a[r][c])
+    }
+
+    /// Checks every validation rule, returning the parameters or the first violated rule with
+    /// the field's name:
+    ///
+    /// - every number is finite;
+    /// - `rho`, `g`, `length`, `diameter`, `volume`, `m_s`, `m_p`, `eps_p_travel`, `eps_b_max`,
+    ///   the rate limits, the servo time constants and `D_l` are strictly positive; `D_q` and
+    ///   `tau_max` are non-negative;
+    /// - the hull has mass (`m_p < m_s`), the battery travel and the tank lie inside the hull, and
+    ///   the tank's water volume is smaller than the displaced volume;
+    /// - `I_s` is symmetric and the hull's centroidal inertia $I_s + S(\Lambda)^2/(m_s - m_p)$ is
+    ///   positive definite, `M_A` is symmetric positive semidefinite. Together these make
+    ///   $M(\epsilon) = M_{RB}(\epsilon) + M_A \succ 0$ for **every** admissible $\epsilon$:
+    ///   $M_{RB}(\epsilon)$ is the hull's (positive definite) mass matrix plus the point-mass
+    ///   matrices of the battery and the water, each positive semidefinite;
+    /// - `provenance` names only existing fields.
+    pub fn validated(self, source_name: &str) -> Result<Self, ParamError> {
+        validation::validate(&self, source_name)?;
+        Ok(self)
+    }
+}

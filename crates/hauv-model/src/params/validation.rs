@@ -1,0 +1,175 @@
+//! The validation rules of [`VehicleParams::validated`].
+
+use super::{FIELD_NAMES, VehicleParams};
+use crate::error::ParamError;
+use crate::kinematics::skew;
+use nalgebra::{Matrix3, Vector3};
+
+struct Check<'a> {
+    source: &'a str,
+}
+
+impl Check<'_> {
+    fn fail(&self, field: impl Into<String>, reason: impl Into<String>) -> ParamError {
+        ParamError::Invalid {
+            source_name: self.source.to_string(),
+            field: field.into(),
+            reason: reason.into(),
+        }
+    }
+    fn finite(&self, field: &str, xs: &[f64]) -> Result<(), ParamError> {
+        for (i, x) in xs.iter().enumerate() {
+            if !x.is_finite() {
+                let name = if xs.len() == 1 {
+                    field.to_string()
+                } else {
+                    format!("{field}[{i}]")
+                };
+                return Err(self.fail(name, format!("expected a finite number, found {x}")));
+            }
+        }
+        Ok(())
+    }
+    fn positive(&self, field: &str, xs: &[f64]) -> Result<(), ParamError> {
+        self.sign(field, xs, true)
+    }
+    fn non_negative(&self, field: &str, xs: &[f64]) -> Result<(), ParamError> {
+        self.sign(field, xs, false)
+    }
+    fn sign(&self, field: &str, xs: &[f64], strict: bool) -> Result<(), ParamError> {
+        self.finite(field, xs)?;
+        for (i, &x) in xs.iter().enumerate() {
+            if (strict && x <= 0.0) || (!strict && x < 0.0) {
+                let name = if xs.len() == 1 {
+                    field.to_string()
+                } else {
+                    format!("{field}[{i}]")
+                };
+                let what = if strict { "> 0" } else { ">= 0" };
+                return Err(self.fail(name, format!("expected a number {what}, found {x}")));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn flat3(m: &[[f64; 3]; 3]) -> Vec<f64> {
+    m.iter().flatten().copied().collect()
+}
+fn flat6(m: &[[f64; 6]; 6]) -> Vec<f64> {
+    m.iter().flatten().copied().collect()
+}
+
+pub(super) fn validate(p: &VehicleParams, source: &str) -> Result<(), ParamError> {
+    let ck = Check { source };
+    for (name, v) in [
+        ("rho", p.rho),
+        ("g", p.g),
+        ("length", p.length),
+        ("diameter", p.diameter),
+        ("volume", p.volume),
+        ("m_s", p.m_s),
+        ("m_p", p.m_p),
+        ("eps_p_travel", p.eps_p_travel),
+        ("eps_b_max", p.eps_b_max),
+        ("eps_b_rate_max", p.eps_b_rate_max),
+        ("eps_p_rate_max", p.eps_p_rate_max),
+        ("tau_servo_b", p.tau_servo_b),
+        ("tau_servo_p", p.tau_servo_p),
+    ] {
+        ck.positive(name, &[v])?;
+    }
+    ck.finite("Lambda", &p.lambda)?;
+    ck.finite("I_s", &flat3(&p.i_s))?;
+    ck.finite("eps_p_mid", &p.eps_p_mid)?;
+    ck.finite("r_b", &p.r_b)?;
+    ck.finite("M_A", &flat6(&p.m_a))?;
+    ck.positive("D_l", &p.d_l)?;
+    ck.non_negative("D_q", &p.d_q)?;
+    ck.non_negative("tau_max", &p.tau_max)?;
+
+    if p.m_p >= p.m_s {
+        return Err(ck.fail(
+            "m_p",
+            format!(
+                "the battery ({} kg) must weigh less than the static mass m_s = {} kg, which includes it",
+                p.m_p, p.m_s
+            ),
+        ));
+    }
+    let (half_l, radius) = (p.length / 2.0, p.diameter / 2.0);
+    let (x_lo, x_hi) = p.eps_p_x_range();
+    if x_lo < -half_l || x_hi > half_l {
+        return Err(ck.fail(
+            "eps_p_travel",
+            format!(
+                "battery travel x_p ∈ [{x_lo}, {x_hi}] m leaves the hull (|x| ≤ L/2 = {half_l} m)"
+            ),
+        ));
+    }
+    if p.eps_p_mid[1].hypot(p.eps_p_mid[2]) >= radius {
+        return Err(ck.fail(
+            "eps_p_mid",
+            format!("battery lies outside the hull radius {radius} m"),
+        ));
+    }
+    if p.r_b[0].abs() > half_l || p.r_b[1].hypot(p.r_b[2]) >= radius {
+        return Err(ck.fail(
+            "r_b",
+            format!("ballast tank lies outside the hull (|x| ≤ {half_l} m, radius < {radius} m)"),
+        ));
+    }
+    if p.eps_b_max / p.rho >= p.volume {
+        return Err(ck.fail(
+            "eps_b_max",
+            format!(
+                "a tank of {} kg of water ({:.4} m³) cannot fit in a hull displacing {} m³",
+                p.eps_b_max,
+                p.eps_b_max / p.rho,
+                p.volume
+            ),
+        ));
+    }
+
+    let i_s = p.i_s_matrix();
+    let sym_tol = 1e-12 * i_s.abs().max().max(1.0); // rounding of a hand-typed symmetric matrix
+    if (i_s - i_s.transpose()).abs().max() > sym_tol {
+        return Err(ck.fail("I_s", "expected a symmetric matrix"));
+    }
+    let m_h = p.m_s - p.m_p;
+    let s_l = skew(&Vector3::from(p.lambda));
+    let centroidal: Matrix3<f64> = i_s + s_l * s_l / m_h;
+    let lmin = centroidal.symmetric_eigenvalues().min();
+    if lmin <= 0.0 {
+        return Err(ck.fail(
+            "I_s",
+            format!(
+                "the hull's inertia about its own centre of mass, I_s + S(Λ)²/(m_s − m_p), is not positive definite (smallest eigenvalue {lmin:.3e}); then M(ε) is not positive definite"
+            ),
+        ));
+    }
+    let m_a = p.m_a_matrix();
+    if (m_a - m_a.transpose()).abs().max() > 1e-12 * m_a.abs().max().max(1.0) {
+        return Err(ck.fail("M_A", "expected a symmetric matrix"));
+    }
+    let amin = m_a.symmetric_eigenvalues().min();
+    // Eigenvalues of a symmetric matrix are computed to ~ eps·‖M_A‖; a zero entry (the roll
+    // added mass of a spheroid) must not be rejected for rounding.
+    if amin < -1e-12 * m_a.abs().max().max(1.0) {
+        return Err(ck.fail(
+            "M_A",
+            format!(
+                "expected a positive semidefinite matrix (smallest eigenvalue {amin:.3e}); then M(ε) may not be positive definite"
+            ),
+        ));
+    }
+    for key in p.provenance.keys() {
+        if !FIELD_NAMES.contains(&key.as_str()) {
+            return Err(ck.fail(
+                format!("provenance.{key}"),
+                format!("no parameter is named `{key}`"),
+            ));
+        }
+    }
+    Ok(())
+}

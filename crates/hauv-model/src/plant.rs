@@ -1,0 +1,215 @@
+//! The complete plant of Sec. V: Eq. 6–7 with $d = F_m - F_c$, ε-servo dynamics and current.
+
+use crate::actuator::{EpsCommand, servo_acceleration};
+use crate::current::{SeaCurrent, current_velocity_body, current_wrench};
+use crate::error::ModelError;
+use crate::hydro::damping;
+use crate::kinematics::jacobian;
+use crate::mass::{Epsilon, mass_distribution};
+use crate::model::not_positive_definite;
+use crate::params::VehicleParams;
+use crate::restoring::restoring_forces;
+use crate::rigid_body::{ModelForm, neglected_dynamics, rigid_body};
+use nalgebra::{Cholesky, Matrix6, SVector, Vector3, Vector6};
+
+/// Length of the flat plant state vector: $\eta$ (6), $\nu$ (6), $\epsilon_p$ (3),
+/// $\epsilon_b$ (1), $\dot\epsilon_p$ (3), $\dot\epsilon_b$ (1).
+pub const STATE_DIM: usize = 20;
+
+/// The plant state $(\eta, \nu, \epsilon, \dot\epsilon)$.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantState {
+    /// Position and Euler angles in NED, $\eta = (x, y, z, \phi, \theta, \psi)$.
+    pub eta: Vector6<f64>,
+    /// Body velocities $\nu = (v_o^b, \omega^b)$.
+    pub nu: Vector6<f64>,
+    /// Internal masses $\epsilon$.
+    pub eps: Epsilon<f64>,
+    /// Their rates $\dot\epsilon$.
+    pub eps_dot: Epsilon<f64>,
+}
+
+impl PlantState {
+    /// Flattens to the layout of [`STATE_DIM`].
+    pub fn to_vector(&self) -> SVector<f64, STATE_DIM> {
+        let mut x = SVector::<f64, STATE_DIM>::zeros();
+        x.fixed_rows_mut::<6>(0).copy_from(&self.eta);
+        x.fixed_rows_mut::<6>(6).copy_from(&self.nu);
+        x.fixed_rows_mut::<3>(12).copy_from(&self.eps.p);
+        x[15] = self.eps.b;
+        x.fixed_rows_mut::<3>(16).copy_from(&self.eps_dot.p);
+        x[19] = self.eps_dot.b;
+        x
+    }
+    /// Inverse of [`PlantState::to_vector`].
+    pub fn from_vector(x: &SVector<f64, STATE_DIM>) -> Self {
+        PlantState {
+            eta: x.fixed_rows::<6>(0).into_owned(),
+            nu: x.fixed_rows::<6>(6).into_owned(),
+            eps: Epsilon::new(x.fixed_rows::<3>(12).into_owned(), x[15]),
+            eps_dot: Epsilon::new(x.fixed_rows::<3>(16).into_owned(), x[19]),
+        }
+    }
+    /// Vehicle at rest at the surface, level, battery at mid-travel, tank at neutral buoyancy.
+    pub fn at_rest(p: &VehicleParams) -> Self {
+        PlantState {
+            eta: Vector6::zeros(),
+            nu: Vector6::zeros(),
+            eps: Epsilon::new(Vector3::from(p.eps_p_mid), p.eps_b_neutral()),
+            eps_dot: Epsilon::zero(),
+        }
+    }
+}
+
+/// Inputs of the plant: generalised force $\tau$ and the ε-servo rate commands.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlantInput {
+    /// $\tau$, applied as a generalised force (ideal actuation, as in the paper).
+    pub tau: Vector6<f64>,
+    /// Rate commands of the ballast pump and the battery drive.
+    pub eps_cmd: EpsCommand,
+}
+
+/// Time derivative of the plant state, with the disturbance that produced it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantDerivative {
+    /// $\dot\eta = J(\eta)\nu$.
+    pub eta_dot: Vector6<f64>,
+    /// $\dot\nu$ from Eq. 6.
+    pub nu_dot: Vector6<f64>,
+    /// $\dot\epsilon$ (the state's rates).
+    pub eps_dot: Epsilon<f64>,
+    /// $\ddot\epsilon$ from the servos.
+    pub eps_ddot: Epsilon<f64>,
+    /// $d$ of Eq. 6 *as the control-oriented model sees it*: everything the plant adds on the
+    /// left-hand side beyond $M\dot\nu + C\nu + D\nu + g + T\dot\epsilon$ evaluated at the
+    /// absolute velocity (the neglected dynamics, minus the current's effect).
+    pub d: Vector6<f64>,
+}
+
+impl PlantDerivative {
+    /// Flattens to the layout of [`STATE_DIM`].
+    pub fn to_vector(&self) -> SVector<f64, STATE_DIM> {
+        PlantState {
+            eta: self.eta_dot,
+            nu: self.nu_dot,
+            eps: self.eps_dot,
+            eps_dot: self.eps_ddot,
+        }
+        .to_vector()
+    }
+}
+
+/// The "complete vehicle dynamics" the paper simulates against (Sec. V).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plant {
+    /// Vehicle parameters (validated).
+    pub params: VehicleParams,
+    /// Rigid-body form; simulations use [`ModelForm::Corrected`].
+    pub form: ModelForm,
+    /// Sea current.
+    pub current: SeaCurrent,
+    /// Include the neglected dynamics $F_m$ (Eq. 19–20) in $d$.
+    pub neglected: bool,
+}
+
+impl Plant {
+    /// The corrected plant with the given parameters, no current, neglected dynamics on.
+    pub fn new(params: VehicleParams) -> Self {
+        Plant {
+            params,
+            form: ModelForm::Corrected,
+            current: SeaCurrent::None,
+            neglected: true,
+        }
+    }
+
+    /// The state derivative at $x$ under input $u$.
+    ///
+    /// $$ M(\epsilon)\dot\nu = \tau - C_{RB}\nu - C_A(\nu_r)\nu_r - D(\nu_r)\nu_r - g(\eta,\epsilon)
+    ///    - T(\nu,\epsilon)\dot\epsilon - F_m(\ddot\epsilon) + F_c $$
+    ///
+    /// with $\nu_r = \nu$ unless the current is [`SeaCurrent::RelativeVelocity`] (then also the
+    /// term $M_A(\omega\wedge v_c^b, 0)$ from $\dot\nu_r$). $M(\epsilon)$ is factorised (Cholesky),
+    /// never inverted. Errors: non-finite state, pitch singularity, $M$ not positive definite.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Plant, PlantInput, PlantState, VehicleParams};
+    /// let p = VehicleParams::folaga();
+    /// let plant = Plant::new(p.clone());
+    /// let dx = plant.derivative(&PlantState::at_rest(&p), &PlantInput::default()).unwrap();
+    /// assert!(dx.nu_dot.norm() < 1e-9); // trimmed and at rest: an equilibrium
+    /// ```
+    pub fn derivative(&self, x: &PlantState, u: &PlantInput) -> Result<PlantDerivative, ModelError> {
+        let p = &self.params;
+        if !x.to_vector().iter().all(|v| v.is_finite()) {
+            return Err(ModelError::NonFinite { what: "plant state" });
+        }
+        if !u.tau.iter().all(|v| v.is_finite())
+            || !u.eps_cmd.p_rate.is_finite()
+            || !u.eps_cmd.b_rate.is_finite()
+        {
+            return Err(ModelError::NonFinite { what: "plant input" });
+        }
+        let j = jacobian(&x.eta)?;
+        let eps_ddot = servo_acceleration(p, &x.eps, &x.eps_dot, &u.eps_cmd);
+        let rb = rigid_body(p, self.form, &x.nu, &x.eps);
+        let m_a = p.m_a_matrix();
+        let md = mass_distribution(p, &x.eps);
+        let v_c = current_velocity_body(&self.current, &x.eta);
+        let nu_r = x.nu - Vector6::new(v_c.x, v_c.y, v_c.z, 0.0, 0.0, 0.0);
+        let w = Vector3::new(x.nu[3], x.nu[4], x.nu[5]);
+        let wc = w.cross(&v_c);
+        let hydro_r = kirchhoff(&m_a, &nu_r)
+            + damping(p, &nu_r) * nu_r
+            + m_a * Vector6::new(wc.x, wc.y, wc.z, 0.0, 0.0, 0.0);
+        let hydro = kirchhoff(&m_a, &x.nu) + damping(p, &x.nu) * x.nu;
+        let f_m = if self.neglected {
+            neglected_dynamics(p, self.form, &x.nu, &x.eps, &x.eps_dot, &eps_ddot)
+        } else {
+            Vector6::zeros()
+        };
+        let f_c = current_wrench(&self.current, &x.eta, &md.r_g);
+        let d = f_m - f_c + (hydro_r - hydro);
+        let m: Matrix6<f64> = rb.m_rb + m_a;
+        let rhs = u.tau
+            - rb.c_rb * x.nu
+            - hydro
+            - restoring_forces(p, &x.eta, &x.eps)
+            - rb.t * x.eps_dot.stacked()
+            - d;
+        let nu_dot = Cholesky::new(m)
+            .ok_or_else(|| not_positive_definite(&x.eps))?
+            .solve(&rhs);
+        Ok(PlantDerivative {
+            eta_dot: j * x.nu,
+            nu_dot,
+            eps_dot: x.eps_dot,
+            eps_ddot,
+            d,
+        })
+    }
+
+    /// [`Plant::derivative`] on the flat state vector, for integrators.
+    pub fn rhs(
+        &self,
+        x: &SVector<f64, STATE_DIM>,
+        u: &PlantInput,
+    ) -> Result<SVector<f64, STATE_DIM>, ModelError> {
+        Ok(self.derivative(&PlantState::from_vector(x), u)?.to_vector())
+    }
+}
+
+/// $C(\nu)\nu$ for a constant mass matrix in Kirchhoff form, without building $C$:
+/// $(\omega\wedge p_1,\ \omega\wedge p_2 + v\wedge p_1)$, $p = M\nu$.
+fn kirchhoff(m: &Matrix6<f64>, nu: &Vector6<f64>) -> Vector6<f64> {
+    let p = m * nu;
+    let v = Vector3::new(nu[0], nu[1], nu[2]);
+    let w = Vector3::new(nu[3], nu[4], nu[5]);
+    let p1 = Vector3::new(p[0], p[1], p[2]);
+    let p2 = Vector3::new(p[3], p[4], p[5]);
+    let f = w.cross(&p1);
+    let mo = w.cross(&p2) + v.cross(&p1);
+    Vector6::new(f.x, f.y, f.z, mo.x, mo.y, mo.z)
+}

@@ -1,0 +1,40 @@
+//! Restoring forces $g(\eta,\epsilon)$: gravity and buoyancy (Eq. 6).
+
+use crate::kinematics::rotation_body_to_ned;
+use crate::mass::{Epsilon, mass_distribution};
+use crate::params::VehicleParams;
+use crate::scalar::{Scalar, c};
+use nalgebra::{Vector3, Vector6};
+
+/// Gravity and buoyancy as they enter the left-hand side of Eq. 6:
+///
+/// $$ g(\eta,\epsilon) = -\begin{pmatrix} (R_b^n)^T (0,0,W-B)^T \\
+///    r_g^b \wedge (R_b^n)^T (0,0,W)^T \end{pmatrix},\qquad W = m(\epsilon)\,g,\ B = \rho g\nabla, $$
+///
+/// with the weight of the *current* mass at the *current* COG and the buoyancy at the body
+/// origin (the COB), so it exerts no moment.
+///
+/// # Example
+/// ```
+/// use hauv_model::{restoring_forces, Epsilon, VehicleParams};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = VehicleParams::folaga();
+/// let eps = Epsilon::new(Vector3::from(p.eps_p_mid), p.eps_b_neutral());
+/// // Neutral buoyancy, COG below COB: no force and no moment at level trim.
+/// assert!(restoring_forces(&p, &Vector6::zeros(), &eps).norm() < 1e-10);
+/// ```
+pub fn restoring_forces<T: Scalar>(
+    p: &VehicleParams,
+    eta: &Vector6<T>,
+    eps: &Epsilon<T>,
+) -> Vector6<T> {
+    let md = mass_distribution(p, eps);
+    let r = rotation_body_to_ned(eta);
+    // (R_b^n)^T e_3: the NED down axis in body coordinates.
+    let down = Vector3::new(r[(2, 0)], r[(2, 1)], r[(2, 2)]);
+    let w = md.m * c::<T>(p.g);
+    let b = c::<T>(p.rho * p.g * p.volume);
+    let f = down * (w - b);
+    let mom = md.r_g.cross(&(down * w));
+    -Vector6::new(f.x, f.y, f.z, mom.x, mom.y, mom.z)
+}

@@ -1,0 +1,128 @@
+//! The physically consistent rigid body (`ModelForm::Corrected`), derived from the momentum
+//! of the hull plus its moving internal masses.
+//!
+//! The system is the hull (mass $m_s - m_p$, first moment $\Lambda$, inertia in $I_s$), the
+//! battery (point mass $m_p$ at $\epsilon_p$, translating in the body) and the ballast water
+//! (point mass $\epsilon_b$ at the fixed tank position $r_b$). Its momentum about the body
+//! origin $o$, in body coordinates, is ([`momentum`])
+//!
+//! $$ l = m v + \omega\wedge c + m_p\dot\epsilon_p,\qquad
+//!    h_o = c \wedge v + I_o(\epsilon)\,\omega + m_p\,\epsilon_p\wedge\dot\epsilon_p,\qquad
+//!    c = m r_g = \Lambda + \Upsilon. $$
+//!
+//! As in Eq. 2, the balance is that of the variable-mass system with the water drawn in from
+//! fluid at rest in NED (Assumption 1): $\dot l + \omega\wedge l = \mathcal F_o$,
+//! $\dot h_o + \omega\wedge h_o + v\wedge l = \mathcal M_o$. Expanding exactly gives
+//!
+//! $$ \tau_{RB} = M_{RB}(\epsilon)\dot\nu + C_{RB}(\nu,\epsilon)\nu + T(\nu,\epsilon)\dot\epsilon
+//!    + F_m, \qquad F_m = \begin{pmatrix} m_p\ddot\epsilon_p \\ \epsilon_p \wedge m_p\ddot\epsilon_p
+//!    \end{pmatrix}, $$
+//!
+//! with no term quadratic in $\dot\epsilon$ (they cancel), so the only neglected dynamics of
+//! the control-oriented model is the battery's acceleration. Differences from the printed form:
+//!
+//! - $M_{RB}$: $I_o = I_s - m_p S^2(\epsilon_p) - \epsilon_b S^2(r_b)$ instead of the printed
+//!   point-mass $-mS^2(r_g)$, which has rank 3 (claim `mass.rank`, `Io.def`);
+//! - $C_{RB}$: the skew-symmetric Kirchhoff form, so $x^T C x = 0$ for every $x$ (claim
+//!   `skew.Mdot2C`); it equals the printed $C_{RB}\nu$ on $\nu$ only when $I_o$ is the printed one;
+//! - $T$: the battery column has the relative-motion Coriolis factor $2m_pS(\omega)$ and lever
+//!   arm $\epsilon_p$, the ballast column the lever arm $r_b$, where the printed form has
+//!   $m_pS(\omega)$ and $r_g$ (claims `eq2.matrix`, `eq3.matrix`, `eq5` against the exact
+//!   derivative of the momentum: the quasi-static gap).
+
+use crate::hydro::coriolis_from_mass;
+use crate::kinematics::skew;
+use crate::mass::{Epsilon, mass_distribution};
+use crate::params::VehicleParams;
+use crate::scalar::{Scalar, c};
+use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
+
+/// $M_{RB}(\epsilon) = \begin{pmatrix} mI & -S(c) \\ S(c) & I_o(\epsilon)\end{pmatrix}$,
+/// $c = m r_g$: symmetric, positive definite for valid parameters.
+pub fn mass_matrix<T: Scalar>(p: &VehicleParams, eps: &Epsilon<T>) -> Matrix6<T> {
+    let md = mass_distribution(p, eps);
+    let s = skew(&md.first_moment);
+    let mut m = Matrix6::zeros();
+    m.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(Matrix3::identity() * md.m));
+    m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s));
+    m.fixed_view_mut::<3, 3>(3, 0).copy_from(&s);
+    m.fixed_view_mut::<3, 3>(3, 3).copy_from(&md.i_o);
+    m
+}
+
+/// $C_{RB}(\nu,\epsilon)$ in the skew-symmetric Kirchhoff form of $M_{RB}(\epsilon)$
+/// (see [`crate::coriolis_from_mass`]).
+pub fn coriolis<T: Scalar>(p: &VehicleParams, nu: &Vector6<T>, eps: &Epsilon<T>) -> Matrix6<T> {
+    coriolis_from_mass(&mass_matrix(p, eps), nu)
+}
+
+/// $T(\nu,\epsilon)$, the exact coefficient of $\dot\epsilon = (\dot\epsilon_p, \dot\epsilon_b)$:
+///
+/// $$ T = \begin{pmatrix} 2m_pS(\omega) & v - S(r_b)\omega \\
+///    2m_pS(\epsilon_p)S(\omega) & S(r_b)v - S^2(r_b)\omega\end{pmatrix} $$
+pub fn actuation<T: Scalar>(
+    p: &VehicleParams,
+    nu: &Vector6<T>,
+    eps: &Epsilon<T>,
+) -> SMatrix<T, 6, 4> {
+    let v = Vector3::new(nu[0], nu[1], nu[2]);
+    let w = Vector3::new(nu[3], nu[4], nu[5]);
+    let sw = skew(&w) * c::<T>(2.0 * p.m_p);
+    let sb = skew(&Vector3::from(p.r_b).map(c::<T>));
+    let mut t = SMatrix::<T, 6, 4>::zeros();
+    t.fixed_view_mut::<3, 3>(0, 0).copy_from(&sw);
+    t.fixed_view_mut::<3, 3>(3, 0)
+        .copy_from(&(skew(&eps.p) * sw));
+    t.fixed_view_mut::<3, 1>(0, 3).copy_from(&(v - sb * w));
+    t.fixed_view_mut::<3, 1>(3, 3)
+        .copy_from(&(sb * v - sb * sb * w));
+    t
+}
+
+/// Linear momentum $l$ and angular momentum $h_o$ about the COB of hull + battery + water, in
+/// body coordinates (the independent reference the tests differentiate):
+///
+/// $$ l = \sum_i m_i (v + \omega\wedge r_i + \dot r_i),\qquad
+///    h_o = \sum_i r_i \wedge m_i(v + \omega\wedge r_i + \dot r_i) + \sum_i I_i\,\omega $$
+///
+/// evaluated body by body (not through $M_{RB}$), with $\dot r_i = \dot\epsilon_p$ for the
+/// battery and $0$ for the hull and the water.
+pub fn momentum<T: Scalar>(
+    p: &VehicleParams,
+    nu: &Vector6<T>,
+    eps: &Epsilon<T>,
+    eps_dot: &Epsilon<T>,
+) -> (Vector3<T>, Vector3<T>) {
+    let v = Vector3::new(nu[0], nu[1], nu[2]);
+    let w = Vector3::new(nu[3], nu[4], nu[5]);
+    let m_h = c::<T>(p.m_s - p.m_p);
+    let lambda = Vector3::from(p.lambda).map(c::<T>);
+    // Hull: its mass m_h with first moment Λ and inertia I_s about o (which also holds the
+    // battery's own centroidal inertia, a constant).
+    let i_s = Matrix3::from_fn(|r, col| c::<T>(p.i_s[r][col]));
+    let l_hull = v * m_h + w.cross(&lambda);
+    let h_hull = lambda.cross(&v) + i_s * w;
+    // Battery: point mass at ε_p moving with ε̇_p.
+    let m_p = c::<T>(p.m_p);
+    let u_p = v + w.cross(&eps.p) + eps_dot.p;
+    // Water: point mass ε_b at the fixed tank position.
+    let r_b = Vector3::from(p.r_b).map(c::<T>);
+    let u_b = v + w.cross(&r_b);
+    let l = l_hull + u_p * m_p + u_b * eps.b;
+    let h = h_hull + eps.p.cross(&u_p) * m_p + r_b.cross(&u_b) * eps.b;
+    (l, h)
+}
+
+/// The battery-acceleration term $F_m = (m_p\ddot\epsilon_p,\ \epsilon_p\wedge m_p\ddot\epsilon_p)$,
+/// the only part of the exact rigid-body force the control-oriented model leaves out. It has
+/// the structure of Eq. 20 with the lever arm $\epsilon_p$ in place of $r_g$.
+pub fn neglected_dynamics<T: Scalar>(
+    p: &VehicleParams,
+    eps: &Epsilon<T>,
+    eps_ddot: &Epsilon<T>,
+) -> Vector6<T> {
+    let f = eps_ddot.p * c::<T>(p.m_p);
+    let mom = eps.p.cross(&f);
+    Vector6::new(f.x, f.y, f.z, mom.x, mom.y, mom.z)
+}

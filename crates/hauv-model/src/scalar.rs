@@ -1,0 +1,21 @@
+//! The scalar the model is generic over.
+//!
+//! Every model function takes `T: Scalar`, so the same code runs on `f64` (simulation) and on
+//! [`num_dual`] dual numbers (exact time derivatives for the controller and the verifier).
+
+use nalgebra::RealField;
+
+/// A real scalar the model can be evaluated on: `f64`, or a `num_dual` dual number.
+///
+/// This is `nalgebra::RealField + Copy`; `num_dual::Dual64` implements both.
+pub trait Scalar: RealField + Copy {}
+
+impl<T: RealField + Copy> Scalar for T {}
+
+/// Lifts an `f64` constant (a parameter, a literal) into the scalar type `T`.
+///
+/// For `f64` this compiles to nothing; for a dual number it gives a constant (zero derivative).
+#[inline(always)]
+pub fn c<T: Scalar>(x: f64) -> T {
+    nalgebra::convert(x)
+}

@@ -1,0 +1,1 @@
+//! hauv-suite: integration tests live in tests/.

@@ -1,0 +1,84 @@
+//! S(·), R_b^n and J(η): structural properties on random inputs.
+
+mod common;
+
+use approx::assert_relative_eq;
+use hauv_model::{ModelError, jacobian, jacobian_inverse, rotation_body_to_ned, skew, skew_as_printed};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+use proptest::prelude::*;
+
+proptest! {
+    #[test]
+    fn skew_is_the_cross_product(x in prop::array::uniform3(-10.0f64..10.0), y in prop::array::uniform3(-10.0f64..10.0)) {
+        let (x, y) = (Vector3::from(x), Vector3::from(y));
+        let s = skew(&x);
+        // S(x)y and x∧y are the same six products: equal up to one rounding per entry.
+        prop_assert!((s * y - x.cross(&y)).norm() <= 4.0 * f64::EPSILON * x.norm() * y.norm());
+        prop_assert!((s + s.transpose()).norm() == 0.0);
+        // and −S(y)x = x∧y, as Section II states
+        prop_assert!((-skew(&y) * x - x.cross(&y)).norm() <= 4.0 * f64::EPSILON * x.norm() * y.norm());
+    }
+
+    #[test]
+    fn rotation_is_orthonormal(eta in common::eta()) {
+        let r = rotation_body_to_ned(&eta);
+        // nine products of unit-size sines and cosines: a few eps
+        prop_assert!((r.transpose() * r - Matrix3::identity()).norm() < 1e-14);
+        prop_assert!((r.determinant() - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn jacobian_inverse_is_the_inverse(eta in common::eta()) {
+        let j = jacobian(&eta).unwrap();
+        let ji = jacobian_inverse(&eta).unwrap();
+        // entries grow like 1/cos θ ≤ 5.8 at |θ| < 80°: eps × that, times a few products
+        let scale = 1.0 / eta[4].cos().abs();
+        prop_assert!((j * ji - Matrix6::identity()).norm() < 20.0 * f64::EPSILON * scale * scale);
+        prop_assert!((ji * j - Matrix6::identity()).norm() < 20.0 * f64::EPSILON * scale * scale);
+    }
+
+    #[test]
+    fn jacobian_maps_body_rates_to_euler_rates(eta in common::eta(), w in prop::array::uniform3(-1.0f64..1.0)) {
+        // Independent check of T_Θ: R(Θ + T_Θ ω h) ≈ R(Θ) exp(S(ω) h), i.e. Ṙ = R S(ω),
+        // by central differences (error O(h²) ≈ 1e-10 with h = 1e-5, plus roundoff eps/h).
+        let h = 1e-5;
+        let nu = Vector6::new(0.0, 0.0, 0.0, w[0], w[1], w[2]);
+        let rate = jacobian(&eta).unwrap() * nu;
+        let r_plus = rotation_body_to_ned(&(eta + rate * h));
+        let r_minus = rotation_body_to_ned(&(eta - rate * h));
+        let r_dot = (r_plus - r_minus) / (2.0 * h);
+        let expected = rotation_body_to_ned(&eta) * skew(&Vector3::from(w));
+        let scale = 1.0 / eta[4].cos().powi(2);
+        prop_assert!((r_dot - expected).norm() < 1e-8 * scale, "{}", (r_dot - expected).norm());
+    }
+}
+
+#[test]
+fn printed_skew_is_not_the_cross_product() {
+    // Section II prints S(x) with x₁ and x₃ swapped; it is skew but gives the wrong product.
+    let (x, y) = (Vector3::new(1.0, 2.0, 3.0), Vector3::new(0.5, -1.0, 2.0));
+    let printed = skew_as_printed(&x);
+    assert_eq!(printed + printed.transpose(), Matrix3::zeros());
+    assert!((printed * y - x.cross(&y)).norm() > 1.0);
+    // but for x₁ = x₃ the two coincide: the garbling is exactly a swap of x₁ and x₃
+    let sym = Vector3::new(2.0, -1.0, 2.0);
+    assert_relative_eq!(skew_as_printed(&sym), skew(&sym));
+}
+
+#[test]
+fn pitch_singularity_is_an_error_not_nan() {
+    for theta in [std::f64::consts::FRAC_PI_2, -std::f64::consts::FRAC_PI_2, 1.5707, f64::NAN] {
+        let eta = Vector6::new(0.0, 0.0, 0.0, 0.1, theta, 0.2);
+        match jacobian(&eta) {
+            Err(ModelError::PitchSingularity { .. }) => {}
+            other => panic!("θ = {theta}: expected PitchSingularity, got {other:?}"),
+        }
+        assert!(matches!(jacobian_inverse(&eta), Err(ModelError::PitchSingularity { .. })));
+    }
+    // 89.9° is still inside the margin (cos 89.9° = 1.7e-3 > 1e-3)
+    let eta = Vector6::new(0.0, 0.0, 0.0, 0.0, 89.9f64.to_radians(), 0.0);
+    let j = jacobian(&eta).unwrap();
+    assert!(j.iter().all(|v| v.is_finite()));
+    let msg = jacobian(&Vector6::new(0.0, 0.0, 0.0, 0.0, 1.5707, 0.0)).unwrap_err().to_string();
+    assert!(msg.contains("Assumption 3") && msg.contains("89.99"), "{msg}");
+}
