@@ -88,3 +88,16 @@ pub fn cubic(scale: f64) -> impl Strategy<Value = Cubic> {
 pub fn tol(scale: f64) -> f64 {
     500.0 * f64::EPSILON * scale.max(1.0)
 }
+
+/// One classical RK4 step of $\dot x = f(x)$ (independent of the simulation crate on purpose).
+pub fn rk4<const N: usize>(
+    f: impl Fn(&nalgebra::SVector<f64, N>) -> nalgebra::SVector<f64, N>,
+    x: &nalgebra::SVector<f64, N>,
+    h: f64,
+) -> nalgebra::SVector<f64, N> {
+    let k1 = f(x);
+    let k2 = f(&(x + k1 * (h / 2.0)));
+    let k3 = f(&(x + k2 * (h / 2.0)));
+    let k4 = f(&(x + k3 * h));
+    x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
+}

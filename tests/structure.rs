@@ -1,0 +1,107 @@
+//! Structural properties of the model on random admissible states and parameters.
+
+mod common;
+
+use common::{cubic, tol};
+use hauv_model::{
+    Epsilon, ModelForm, cog_rate, coriolis_added_mass, damping, mass_distribution, model_terms,
+    rigid_body,
+};
+use nalgebra::{Matrix6, Vector3, Vector6};
+use num_dual::Dual64;
+use proptest::prelude::*;
+
+proptest! {
+    #[test]
+    fn mass_matrix_is_spd_over_the_whole_eps_range(p in common::params(), sx in 0.0f64..=1.0, sb in 0.0f64..=1.0) {
+        let eps = common::eps_in(&p, sx, sb);
+        let m_rb = rigid_body(&p, ModelForm::Corrected, &Vector6::zeros(), &eps).m_rb;
+        let m = m_rb + p.m_a_matrix();
+        prop_assert!((m - m.transpose()).amax() == 0.0, "M(ε) must be exactly symmetric");
+        let lmin = m.symmetric_eigenvalues().min();
+        // smallest eigenvalue: the roll inertia (~0.07 kg m²), far above eps·‖M‖ ≈ 1e-14
+        prop_assert!(lmin > 1e3 * f64::EPSILON * m.amax(), "λ_min = {lmin:e}");
+        // and M_RB alone is a mass matrix too (claim mass.rank, corrected)
+        prop_assert!(m_rb.cholesky().is_some());
+    }
+
+    #[test]
+    fn corners_of_the_eps_box_are_spd(p in common::params()) {
+        for (sx, sb) in [(0.0, 0.0), (0.0, 1.0), (1.0, 0.0), (1.0, 1.0)] {
+            let eps = common::eps_in(&p, sx, sb);
+            let m = rigid_body(&p, ModelForm::Corrected, &Vector6::zeros(), &eps).m_rb + p.m_a_matrix();
+            prop_assert!(m.cholesky().is_some(), "corner ({sx}, {sb})");
+        }
+    }
+
+    #[test]
+    fn coriolis_does_no_work(p in common::params(), nu in common::nu(), x in common::nu(), sx in 0.0f64..1.0, sb in 0.0f64..1.0) {
+        let eps = common::eps_in(&p, sx, sb);
+        let c_rb = rigid_body(&p, ModelForm::Corrected, &nu, &eps).c_rb;
+        let c = c_rb + coriolis_added_mass(&p.m_a_matrix(), &nu);
+        let scale = (c.amax() * nu.amax() * nu.amax()).max(1.0);
+        // νᵀCν = 0 is a cancellation of products of size |C||ν|²: 36 roundings of that
+        prop_assert!((nu.transpose() * c * nu)[0].abs() <= 64.0 * f64::EPSILON * scale);
+        // skew-symmetric: xᵀC(ν)x = 0 for every x, not only x = ν (used in Section IV)
+        let sx2 = (c.amax() * x.amax() * x.amax()).max(1.0);
+        prop_assert!((x.transpose() * c * x)[0].abs() <= 64.0 * f64::EPSILON * sx2);
+        // the printed C_RB also satisfies νᵀCν = 0 (but not xᵀCx = 0)
+        let c_pr = rigid_body(&p, ModelForm::AsPrinted, &nu, &eps).c_rb;
+        let sp = (c_pr.amax() * nu.amax() * nu.amax()).max(1.0);
+        prop_assert!((nu.transpose() * c_pr * nu)[0].abs() <= 64.0 * f64::EPSILON * sp);
+    }
+
+    #[test]
+    fn damping_dissipates(p in common::params(), nu in common::nu()) {
+        prop_assume!(nu.norm() > 1e-3);
+        let d = damping(&p, &nu);
+        let power = (nu.transpose() * d * nu)[0];
+        // lower bound from the smallest linear coefficient alone
+        let dl_min = p.d_l.iter().cloned().fold(f64::INFINITY, f64::min);
+        prop_assert!(power >= dl_min * nu.norm_squared() * (1.0 - 1e-12));
+    }
+
+    #[test]
+    fn eq4_is_the_exact_derivative_of_r_g(p in common::params(), xp in cubic(0.05), eb in cubic(0.5), t in -1.0f64..1.0) {
+        // r_g(ε(t)) along a trajectory, differentiated by dual numbers, against Eq. 4's map.
+        let td = Dual64::new(t, 1.0);
+        let eps_d = Epsilon::new(Vector3::new(xp.at(td), Dual64::from(p.eps_p_mid[1]), Dual64::from(p.eps_p_mid[2])), eb.at(td) + 1.0);
+        let md = mass_distribution(&p, &eps_d);
+        let eps = Epsilon::new(eps_d.p.map(|d| d.re), eps_d.b.re);
+        let eps_dot = Epsilon::new(eps_d.p.map(|d| d.eps), eps_d.b.eps);
+        let (rg_dot, m_dot) = cog_rate(&p, &eps, &eps_dot);
+        prop_assert!((rg_dot - md.r_g.map(|d| d.eps)).amax() <= tol(rg_dot.amax()));
+        prop_assert!((m_dot - md.m.eps).abs() <= tol(m_dot.abs()));
+    }
+
+    #[test]
+    fn model_terms_are_generic_over_dual_numbers(p in common::params(), eta in common::eta(), nu in common::nu(), sx in 0.0f64..1.0, sb in 0.0f64..1.0) {
+        // The same code on Dual64 has the f64 values as its real part: no f64-only shortcut.
+        let eps = common::eps_in(&p, sx, sb);
+        let f = model_terms(&p, ModelForm::Corrected, &eta, &nu, &eps).unwrap();
+        let dual = |x: f64| Dual64::new(x, 0.0);
+        let epsd = Epsilon::new(eps.p.map(dual), dual(eps.b));
+        let d = model_terms(&p, ModelForm::Corrected, &eta.map(dual), &nu.map(dual), &epsd).unwrap();
+        let re = |m: &Matrix6<Dual64>| m.map(|x| x.re);
+        // equal up to the last bit or two: Dual64's operators round differently from f64's
+        // (e.g. fused products), not a different formula
+        prop_assert!((re(&d.mass_matrix()) - f.mass_matrix()).amax() <= 4.0 * f64::EPSILON * f.mass_matrix().amax());
+        prop_assert!((re(&d.coriolis()) - f.coriolis()).amax() <= 8.0 * f64::EPSILON * f.coriolis().amax().max(1.0));
+        prop_assert!((d.g.map(|x| x.re) - f.g).amax() <= 8.0 * f64::EPSILON * f.g.amax().max(1.0));
+    }
+}
+
+#[test]
+fn printed_mass_matrix_has_rank_three() {
+    // ν = (r_g∧ω, ω) is a null vector of the printed M_RB (point-mass inertia).
+    let p = hauv_model::VehicleParams::folaga();
+    let eps = common::eps_in(&p, 0.3, 0.7);
+    let m = rigid_body(&p, ModelForm::AsPrinted, &Vector6::zeros(), &eps).m_rb;
+    let r_g = mass_distribution(&p, &eps).r_g;
+    let w = Vector3::new(0.3, -0.2, 0.7);
+    let v = r_g.cross(&w);
+    let null = Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
+    assert!((m * null).amax() < 1e-13 * m.amax());
+    let sv = m.singular_values();
+    assert_eq!(sv.iter().filter(|s| **s > 1e-10 * m.amax()).count(), 3);
+}
