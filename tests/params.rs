@@ -1,0 +1,139 @@
+//! Parameter files: the built-in set, JSON round trip, and one test per validation rule that
+//! its error names the field.
+
+use hauv_model::{ParamError, Provenance, VehicleParams, FIELD_NAMES};
+
+fn invalid_field(p: VehicleParams) -> String {
+    match p.validated("test.json") {
+        Err(ParamError::Invalid { field, source_name, .. }) => {
+            assert_eq!(source_name, "test.json");
+            field
+        }
+        other => panic!("expected a validation error, got {other:?}"),
+    }
+}
+
+fn with(f: impl FnOnce(&mut VehicleParams)) -> VehicleParams {
+    let mut p = VehicleParams::folaga();
+    f(&mut p);
+    p
+}
+
+#[test]
+fn builtin_set_validates_and_every_field_has_provenance() {
+    let p = VehicleParams::folaga();
+    assert!(p.clone().validated("built-in").is_ok());
+    for name in FIELD_NAMES {
+        assert!(p.provenance.contains_key(name), "no provenance for `{name}`");
+    }
+    // the published values are marked published
+    for name in ["eps_b_rate_max", "eps_p_rate_max", "diameter"] {
+        assert!(matches!(p.provenance[name], Provenance::Published { .. }), "{name}");
+    }
+}
+
+#[test]
+fn json_round_trip_is_exact() {
+    let p = VehicleParams::folaga();
+    let text = serde_json::to_string_pretty(&p).unwrap();
+    assert!(text.contains("\"Lambda\"") && text.contains("\"M_A\"") && text.contains("\"m_s\""));
+    let q = VehicleParams::from_json_str(&text, "rt.json").unwrap();
+    assert_eq!(p, q);
+}
+
+#[test]
+fn non_finite_numbers_are_rejected_with_the_field() {
+    assert_eq!(invalid_field(with(|p| p.rho = f64::NAN)), "rho");
+    assert_eq!(invalid_field(with(|p| p.lambda[2] = f64::INFINITY)), "Lambda[2]");
+    assert_eq!(invalid_field(with(|p| p.m_a[4][4] = f64::NAN)), "M_A[28]");
+    assert_eq!(invalid_field(with(|p| p.r_b[0] = f64::NEG_INFINITY)), "r_b[0]");
+}
+
+#[test]
+fn non_positive_masses_lengths_capacities_are_rejected() {
+    assert_eq!(invalid_field(with(|p| p.m_s = 0.0)), "m_s");
+    assert_eq!(invalid_field(with(|p| p.m_p = -1.0)), "m_p");
+    assert_eq!(invalid_field(with(|p| p.length = 0.0)), "length");
+    assert_eq!(invalid_field(with(|p| p.diameter = -0.1)), "diameter");
+    assert_eq!(invalid_field(with(|p| p.volume = 0.0)), "volume");
+    assert_eq!(invalid_field(with(|p| p.eps_b_max = 0.0)), "eps_b_max");
+    assert_eq!(invalid_field(with(|p| p.eps_p_travel = 0.0)), "eps_p_travel");
+    assert_eq!(invalid_field(with(|p| p.eps_b_rate_max = 0.0)), "eps_b_rate_max");
+    assert_eq!(invalid_field(with(|p| p.tau_servo_p = 0.0)), "tau_servo_p");
+    assert_eq!(invalid_field(with(|p| p.d_l[3] = 0.0)), "D_l[3]");
+    assert_eq!(invalid_field(with(|p| p.d_q[1] = -1.0)), "D_q[1]");
+    assert_eq!(invalid_field(with(|p| p.tau_max[0] = -1.0)), "tau_max[0]");
+}
+
+#[test]
+fn impossible_tank_or_battery_travel_is_rejected() {
+    assert_eq!(invalid_field(with(|p| p.m_p = p.m_s)), "m_p");
+    assert_eq!(invalid_field(with(|p| p.eps_p_travel = 2.0)), "eps_p_travel");
+    assert_eq!(invalid_field(with(|p| p.eps_p_mid[2] = 0.5)), "eps_p_mid");
+    assert_eq!(invalid_field(with(|p| p.r_b[0] = 1.5)), "r_b");
+    assert_eq!(invalid_field(with(|p| p.r_b[1] = 0.1)), "r_b");
+    assert_eq!(invalid_field(with(|p| p.eps_b_max = 40.0)), "eps_b_max");
+}
+
+#[test]
+fn parameters_without_a_positive_definite_mass_matrix_are_rejected() {
+    // hull inertia too small for its own first moment: I_s + S(Λ)²/m_h has a negative eigenvalue
+    assert_eq!(invalid_field(with(|p| p.i_s[0][0] = 1e-4)), "I_s");
+    assert_eq!(invalid_field(with(|p| p.i_s[1][1] = -1.0)), "I_s");
+    assert_eq!(invalid_field(with(|p| p.i_s[0][1] = 0.5)), "I_s"); // not symmetric
+    assert_eq!(invalid_field(with(|p| p.m_a[1][1] = -5.0)), "M_A");
+    assert_eq!(invalid_field(with(|p| p.m_a[0][1] = 1.0)), "M_A"); // not symmetric
+    let msg = with(|p| p.i_s[0][0] = 1e-4).validated("x.json").unwrap_err().to_string();
+    assert!(msg.contains("x.json") && msg.contains("I_s") && msg.contains("positive definite"), "{msg}");
+}
+
+#[test]
+fn unknown_provenance_key_is_rejected() {
+    let p = with(|p| {
+        p.provenance.insert("m_hull".into(), Provenance::Estimated { formula: "?".into() });
+    });
+    assert_eq!(invalid_field(p), "provenance.m_hull");
+}
+
+fn parse_err(text: &str) -> (String, usize, usize, String) {
+    match VehicleParams::from_json_str(text, "bad.json") {
+        Err(ParamError::Parse { field, line, column, message, source_name }) => {
+            assert_eq!(source_name, "bad.json");
+            (field, line, column, message)
+        }
+        other => panic!("expected a parse error, got {other:?}"),
+    }
+}
+
+#[test]
+fn malformed_files_name_the_field_and_position() {
+    let good = serde_json::to_string_pretty(&VehicleParams::folaga()).unwrap();
+    // unknown field
+    let t = good.replacen("\"rho\"", "\"rhoo\"", 1);
+    let (field, line, _, msg) = parse_err(&t);
+    assert!(msg.contains("unknown field `rhoo`"), "{msg}");
+    assert_eq!(line, 2, "{field}");
+    // wrong length
+    let t = good.replacen("\"r_b\": [\n    0.6,", "\"r_b\": [", 1);
+    let (field, _, _, msg) = parse_err(&t);
+    assert_eq!(field, "r_b", "{msg}");
+    assert!(msg.contains("expected an array of length 3"), "{msg}");
+    // wrong type
+    let t = good.replacen("\"m_s\": 30.5", "\"m_s\": \"heavy\"", 1);
+    let (field, line, column, msg) = parse_err(&t);
+    assert_eq!(field, "m_s");
+    assert!(line > 1 && column > 1 && msg.contains("expected f64"), "{line}:{column} {msg}");
+    // missing field
+    let (field, _, _, msg) = parse_err("{\"rho\": 1025.0}");
+    assert!(msg.contains("missing field"), "{field}: {msg}");
+    // trailing garbage and syntax errors still give a position
+    let (_, line, column, _) = parse_err("{\"rho\": 1025.0,,}");
+    assert_eq!((line, column), (1, 16));
+}
+
+#[test]
+fn missing_file_is_an_io_error_with_the_path() {
+    let err = VehicleParams::from_file(std::path::Path::new("/nonexistent/p.json")).unwrap_err();
+    assert!(matches!(err, ParamError::Io { .. }));
+    assert!(err.to_string().contains("/nonexistent/p.json"));
+}
