@@ -3,7 +3,7 @@
 
 mod common;
 
-use hauv_model::{Epsilon, ModelForm, coriolis_added_mass, damping, rigid_body, VehicleParams};
+use hauv_model::{Epsilon, ModelForm, VehicleParams, coriolis_added_mass, damping, rigid_body};
 use nalgebra::{SVector, Vector3, Vector6};
 
 struct Free {
@@ -20,7 +20,11 @@ impl Free {
         let rb = rigid_body(&self.p, ModelForm::Corrected, &nu, &self.eps);
         let m = rb.m_rb + self.p.m_a_matrix();
         let c = rb.c_rb + coriolis_added_mass(&self.p.m_a_matrix(), &nu);
-        let d = if self.damped { damping(&self.p, &nu) } else { nalgebra::Matrix6::zeros() };
+        let d = if self.damped {
+            damping(&self.p, &nu)
+        } else {
+            nalgebra::Matrix6::zeros()
+        };
         let nu_dot = m.cholesky().unwrap().solve(&(-(c + d) * nu));
         let mut out = SVector::<f64, 7>::zeros();
         out.fixed_rows_mut::<6>(0).copy_from(&nu_dot);
@@ -29,7 +33,8 @@ impl Free {
     }
     fn energy(&self, x: &SVector<f64, 7>) -> f64 {
         let nu: Vector6<f64> = x.fixed_rows::<6>(0).into_owned();
-        let m = rigid_body(&self.p, ModelForm::Corrected, &nu, &self.eps).m_rb + self.p.m_a_matrix();
+        let m =
+            rigid_body(&self.p, ModelForm::Corrected, &nu, &self.eps).m_rb + self.p.m_a_matrix();
         0.5 * (nu.transpose() * m * nu)[0]
     }
     fn run(&self, x0: SVector<f64, 7>, t_end: f64, h: f64) -> SVector<f64, 7> {
@@ -69,11 +74,17 @@ fn free_motion_conserves_kinetic_energy() {
     let w0 = Vector3::new(x0[3], x0[4], x0[5]);
     let w1 = Vector3::new(fine[3], fine[4], fine[5]);
     let turn = (w0.dot(&w1) / (w0.norm() * w1.norm())).acos().to_degrees();
-    assert!(turn > 30.0, "the body barely rotated ({turn:.1}°): the test would pass trivially");
+    assert!(
+        turn > 30.0,
+        "the body barely rotated ({turn:.1}°): the test would pass trivially"
+    );
     // RK4 is 4th order: the energy error of a smooth, non-resonant run shrinks ~16× when h
     // halves; with h = 0.01 s (fastest mode ≈ 9 rad/s, h·ω ≈ 0.1) it is below 1e-6.
     assert!(dc < 1e-6, "relative energy drift {dc:e} at h = 0.01 s");
-    assert!(df < dc / 8.0 || df < 1e-12, "drift {dc:e} → {df:e}: not 4th order");
+    assert!(
+        df < dc / 8.0 || df < 1e-12,
+        "drift {dc:e} → {df:e}: not 4th order"
+    );
 }
 
 #[test]
@@ -99,7 +110,14 @@ fn damping_loses_exactly_the_dissipated_work() {
     let x1 = sys.run(x0, 30.0, 0.01);
     let (e1, w) = (sys.energy(&x1), x1[6]);
     // Guard: damping removed a real share of the energy.
-    assert!(e1 < 0.5 * e0, "E went {e0} → {e1}: too little dissipation to test");
+    assert!(
+        e1 < 0.5 * e0,
+        "E went {e0} → {e1}: too little dissipation to test"
+    );
     // E(T) + ∫νᵀDν = E(0), to the same 4th-order integration error as above
-    assert!(((e1 + w) - e0).abs() / e0 < 1e-6, "balance error {:e}", ((e1 + w) - e0).abs() / e0);
+    assert!(
+        ((e1 + w) - e0).abs() / e0 < 1e-6,
+        "balance error {:e}",
+        ((e1 + w) - e0).abs() / e0
+    );
 }

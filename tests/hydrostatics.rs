@@ -30,7 +30,11 @@ fn more_ballast_sinks_and_pitches_nose_down() {
     eps.b += 0.2;
     // force *on* the vehicle is −g (g sits on the left of Eq. 6)
     let f = -restoring_forces(&p, &Vector6::zeros(), &eps);
-    assert!((f[2] - 0.2 * p.g).abs() < 1e-10, "heave force {} (z down)", f[2]);
+    assert!(
+        (f[2] - 0.2 * p.g).abs() < 1e-10,
+        "heave force {} (z down)",
+        f[2]
+    );
     // tank is forward (r_b.x > 0): the moment is nose-down, i.e. negative pitch
     assert!(p.r_b[0] > 0.0 && f[4] < 0.0, "pitch moment {}", f[4]);
     assert!(f[3].abs() < 1e-12 && f[5].abs() < 1e-12);
@@ -53,7 +57,11 @@ fn pitched_vehicle_is_righted_by_the_low_cog() {
     for theta in [0.3f64, -0.3] {
         let eta = Vector6::new(0.0, 0.0, 10.0, 0.0, theta, 0.0);
         let f = -restoring_forces(&p, &eta, &neutral(&p));
-        assert!(f[4] * theta < 0.0, "θ = {theta}: moment {} must oppose it", f[4]);
+        assert!(
+            f[4] * theta < 0.0,
+            "θ = {theta}: moment {} must oppose it",
+            f[4]
+        );
         // magnitude W·BG·sin θ
         let expected = -(p.m_s + p.eps_b_neutral()) * p.g * 0.02 * theta.sin();
         assert!((f[4] - expected).abs() < 1e-10);

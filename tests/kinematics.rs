@@ -3,7 +3,9 @@
 mod common;
 
 use approx::assert_relative_eq;
-use hauv_model::{ModelError, jacobian, jacobian_inverse, rotation_body_to_ned, skew, skew_as_printed};
+use hauv_model::{
+    ModelError, jacobian, jacobian_inverse, rotation_body_to_ned, skew, skew_as_printed,
+};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use proptest::prelude::*;
 
@@ -67,18 +69,38 @@ fn printed_skew_is_not_the_cross_product() {
 
 #[test]
 fn pitch_singularity_is_an_error_not_nan() {
-    for theta in [std::f64::consts::FRAC_PI_2, -std::f64::consts::FRAC_PI_2, 1.5707, f64::NAN] {
+    for theta in [
+        std::f64::consts::FRAC_PI_2,
+        -std::f64::consts::FRAC_PI_2,
+        89.995f64.to_radians(),
+        f64::NAN,
+    ] {
         let eta = Vector6::new(0.0, 0.0, 0.0, 0.1, theta, 0.2);
         match jacobian(&eta) {
             Err(ModelError::PitchSingularity { .. }) => {}
             other => panic!("θ = {theta}: expected PitchSingularity, got {other:?}"),
         }
-        assert!(matches!(jacobian_inverse(&eta), Err(ModelError::PitchSingularity { .. })));
+        assert!(matches!(
+            jacobian_inverse(&eta),
+            Err(ModelError::PitchSingularity { .. })
+        ));
     }
     // 89.9° is still inside the margin (cos 89.9° = 1.7e-3 > 1e-3)
     let eta = Vector6::new(0.0, 0.0, 0.0, 0.0, 89.9f64.to_radians(), 0.0);
     let j = jacobian(&eta).unwrap();
     assert!(j.iter().all(|v| v.is_finite()));
-    let msg = jacobian(&Vector6::new(0.0, 0.0, 0.0, 0.0, 1.5707, 0.0)).unwrap_err().to_string();
-    assert!(msg.contains("Assumption 3") && msg.contains("89.99"), "{msg}");
+    let msg = jacobian(&Vector6::new(
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        89.995f64.to_radians(),
+        0.0,
+    ))
+    .unwrap_err()
+    .to_string();
+    assert!(
+        msg.contains("Assumption 3") && msg.contains("89.99"),
+        "{msg}"
+    );
 }

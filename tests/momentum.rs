@@ -5,7 +5,7 @@ mod common;
 
 use common::{Cubic, cubic, tol};
 use hauv_model::rigid_body::corrected::momentum;
-use hauv_model::{Epsilon, ModelForm, cog_rate, mass_distribution, rigid_body, neglected_dynamics};
+use hauv_model::{Epsilon, ModelForm, cog_rate, mass_distribution, neglected_dynamics, rigid_body};
 use nalgebra::{Vector3, Vector6};
 use num_dual::Dual64;
 use proptest::prelude::*;
@@ -38,7 +38,11 @@ fn force_from_momentum(p: &hauv_model::VehicleParams, tr: &Trajectory, t: f64) -
     let td = Dual64::new(t, 1.0);
     let nu = Vector6::from_fn(|i, _| tr.nu[i].at(td));
     let eps = Epsilon::new(
-        Vector3::new(tr.xp.at(td), Dual64::from(p.eps_p_mid[1]), Dual64::from(p.eps_p_mid[2])),
+        Vector3::new(
+            tr.xp.at(td),
+            Dual64::from(p.eps_p_mid[1]),
+            Dual64::from(p.eps_p_mid[2]),
+        ),
         tr.eb.at(td),
     );
     let eps_dot = Epsilon::new(
@@ -59,11 +63,23 @@ struct Model {
     terms: [Vector6<f64>; 4],
 }
 
-fn model_force(p: &hauv_model::VehicleParams, form: ModelForm, tr: &Trajectory, t: f64, with_fm: bool) -> Model {
+fn model_force(
+    p: &hauv_model::VehicleParams,
+    form: ModelForm,
+    tr: &Trajectory,
+    t: f64,
+    with_fm: bool,
+) -> Model {
     let nu = Vector6::from_fn(|i, _| tr.nu[i].value(t));
     let nu_dot = Vector6::from_fn(|i, _| tr.nu[i].rate().value(t));
-    let eps = Epsilon::new(Vector3::new(tr.xp.value(t), p.eps_p_mid[1], p.eps_p_mid[2]), tr.eb.value(t));
-    let eps_dot = Epsilon::new(Vector3::new(tr.xp.rate().value(t), 0.0, 0.0), tr.eb.rate().value(t));
+    let eps = Epsilon::new(
+        Vector3::new(tr.xp.value(t), p.eps_p_mid[1], p.eps_p_mid[2]),
+        tr.eb.value(t),
+    );
+    let eps_dot = Epsilon::new(
+        Vector3::new(tr.xp.rate().value(t), 0.0, 0.0),
+        tr.eb.rate().value(t),
+    );
     let eps_ddot = Epsilon::new(
         Vector3::new(tr.xp.rate().rate().value(t), 0.0, 0.0),
         tr.eb.rate().rate().value(t),
@@ -74,7 +90,9 @@ fn model_force(p: &hauv_model::VehicleParams, form: ModelForm, tr: &Trajectory, 
     } else {
         Vector6::zeros()
     };
-    Model { terms: [rb.m_rb * nu_dot, rb.c_rb * nu, rb.t * eps_dot.stacked(), fm] }
+    Model {
+        terms: [rb.m_rb * nu_dot, rb.c_rb * nu, rb.t * eps_dot.stacked(), fm],
+    }
 }
 
 impl Model {
@@ -152,5 +170,9 @@ fn printed_rigid_body_misses_the_relative_motion_terms() {
     let corrected = model_force(&p, ModelForm::Corrected, &tr, 0.3, true).total();
     assert!((corrected - exact).amax() < 1e-12);
     // the printed point-mass inertia alone misses the hull's pitch inertia (~6 kg m²) × q̇
-    assert!((printed - exact).amax() > 1e-3, "{:e}", (printed - exact).amax());
+    assert!(
+        (printed - exact).amax() > 1e-3,
+        "{:e}",
+        (printed - exact).amax()
+    );
 }

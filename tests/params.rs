@@ -1,11 +1,13 @@
 //! Parameter files: the built-in set, JSON round trip, and one test per validation rule that
 //! its error names the field.
 
-use hauv_model::{ParamError, Provenance, VehicleParams, FIELD_NAMES};
+use hauv_model::{FIELD_NAMES, ParamError, Provenance, VehicleParams};
 
 fn invalid_field(p: VehicleParams) -> String {
     match p.validated("test.json") {
-        Err(ParamError::Invalid { field, source_name, .. }) => {
+        Err(ParamError::Invalid {
+            field, source_name, ..
+        }) => {
             assert_eq!(source_name, "test.json");
             field
         }
@@ -24,11 +26,17 @@ fn builtin_set_validates_and_every_field_has_provenance() {
     let p = VehicleParams::folaga();
     assert!(p.clone().validated("built-in").is_ok());
     for name in FIELD_NAMES {
-        assert!(p.provenance.contains_key(name), "no provenance for `{name}`");
+        assert!(
+            p.provenance.contains_key(name),
+            "no provenance for `{name}`"
+        );
     }
     // the published values are marked published
     for name in ["eps_b_rate_max", "eps_p_rate_max", "diameter"] {
-        assert!(matches!(p.provenance[name], Provenance::Published { .. }), "{name}");
+        assert!(
+            matches!(p.provenance[name], Provenance::Published { .. }),
+            "{name}"
+        );
     }
 }
 
@@ -44,9 +52,15 @@ fn json_round_trip_is_exact() {
 #[test]
 fn non_finite_numbers_are_rejected_with_the_field() {
     assert_eq!(invalid_field(with(|p| p.rho = f64::NAN)), "rho");
-    assert_eq!(invalid_field(with(|p| p.lambda[2] = f64::INFINITY)), "Lambda[2]");
+    assert_eq!(
+        invalid_field(with(|p| p.lambda[2] = f64::INFINITY)),
+        "Lambda[2]"
+    );
     assert_eq!(invalid_field(with(|p| p.m_a[4][4] = f64::NAN)), "M_A[28]");
-    assert_eq!(invalid_field(with(|p| p.r_b[0] = f64::NEG_INFINITY)), "r_b[0]");
+    assert_eq!(
+        invalid_field(with(|p| p.r_b[0] = f64::NEG_INFINITY)),
+        "r_b[0]"
+    );
 }
 
 #[test]
@@ -57,8 +71,14 @@ fn non_positive_masses_lengths_capacities_are_rejected() {
     assert_eq!(invalid_field(with(|p| p.diameter = -0.1)), "diameter");
     assert_eq!(invalid_field(with(|p| p.volume = 0.0)), "volume");
     assert_eq!(invalid_field(with(|p| p.eps_b_max = 0.0)), "eps_b_max");
-    assert_eq!(invalid_field(with(|p| p.eps_p_travel = 0.0)), "eps_p_travel");
-    assert_eq!(invalid_field(with(|p| p.eps_b_rate_max = 0.0)), "eps_b_rate_max");
+    assert_eq!(
+        invalid_field(with(|p| p.eps_p_travel = 0.0)),
+        "eps_p_travel"
+    );
+    assert_eq!(
+        invalid_field(with(|p| p.eps_b_rate_max = 0.0)),
+        "eps_b_rate_max"
+    );
     assert_eq!(invalid_field(with(|p| p.tau_servo_p = 0.0)), "tau_servo_p");
     assert_eq!(invalid_field(with(|p| p.d_l[3] = 0.0)), "D_l[3]");
     assert_eq!(invalid_field(with(|p| p.d_q[1] = -1.0)), "D_q[1]");
@@ -68,7 +88,10 @@ fn non_positive_masses_lengths_capacities_are_rejected() {
 #[test]
 fn impossible_tank_or_battery_travel_is_rejected() {
     assert_eq!(invalid_field(with(|p| p.m_p = p.m_s)), "m_p");
-    assert_eq!(invalid_field(with(|p| p.eps_p_travel = 2.0)), "eps_p_travel");
+    assert_eq!(
+        invalid_field(with(|p| p.eps_p_travel = 2.0)),
+        "eps_p_travel"
+    );
     assert_eq!(invalid_field(with(|p| p.eps_p_mid[2] = 0.5)), "eps_p_mid");
     assert_eq!(invalid_field(with(|p| p.r_b[0] = 1.5)), "r_b");
     assert_eq!(invalid_field(with(|p| p.r_b[1] = 0.1)), "r_b");
@@ -83,21 +106,38 @@ fn parameters_without_a_positive_definite_mass_matrix_are_rejected() {
     assert_eq!(invalid_field(with(|p| p.i_s[0][1] = 0.5)), "I_s"); // not symmetric
     assert_eq!(invalid_field(with(|p| p.m_a[1][1] = -5.0)), "M_A");
     assert_eq!(invalid_field(with(|p| p.m_a[0][1] = 1.0)), "M_A"); // not symmetric
-    let msg = with(|p| p.i_s[0][0] = 1e-4).validated("x.json").unwrap_err().to_string();
-    assert!(msg.contains("x.json") && msg.contains("I_s") && msg.contains("positive definite"), "{msg}");
+    let msg = with(|p| p.i_s[0][0] = 1e-4)
+        .validated("x.json")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("x.json") && msg.contains("I_s") && msg.contains("positive definite"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn unknown_provenance_key_is_rejected() {
     let p = with(|p| {
-        p.provenance.insert("m_hull".into(), Provenance::Estimated { formula: "?".into() });
+        p.provenance.insert(
+            "m_hull".into(),
+            Provenance::Estimated {
+                formula: "?".into(),
+            },
+        );
     });
     assert_eq!(invalid_field(p), "provenance.m_hull");
 }
 
 fn parse_err(text: &str) -> (String, usize, usize, String) {
     match VehicleParams::from_json_str(text, "bad.json") {
-        Err(ParamError::Parse { field, line, column, message, source_name }) => {
+        Err(ParamError::Parse {
+            field,
+            line,
+            column,
+            message,
+            source_name,
+        }) => {
             assert_eq!(source_name, "bad.json");
             (field, line, column, message)
         }
@@ -122,7 +162,10 @@ fn malformed_files_name_the_field_and_position() {
     let t = good.replacen("\"m_s\": 30.5", "\"m_s\": \"heavy\"", 1);
     let (field, line, column, msg) = parse_err(&t);
     assert_eq!(field, "m_s");
-    assert!(line > 1 && column > 1 && msg.contains("expected f64"), "{line}:{column} {msg}");
+    assert!(
+        line > 1 && column > 1 && msg.contains("expected f64"),
+        "{line}:{column} {msg}"
+    );
     // missing field
     let (field, _, _, msg) = parse_err("{\"rho\": 1025.0}");
     assert!(msg.contains("missing field"), "{field}: {msg}");

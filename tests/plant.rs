@@ -8,7 +8,14 @@ use hauv_model::{
 };
 use nalgebra::Vector6;
 
-fn simulate(plant: &Plant, x0: PlantState, u: PlantInput, t_end: f64, h: f64, mut each: impl FnMut(&PlantState)) -> PlantState {
+fn simulate(
+    plant: &Plant,
+    x0: PlantState,
+    u: PlantInput,
+    t_end: f64,
+    h: f64,
+    mut each: impl FnMut(&PlantState),
+) -> PlantState {
     let mut x = x0.to_vector();
     for _ in 0..(t_end / h).round() as usize {
         x = common::rk4(|y| plant.rhs(y, &u).unwrap(), &x, h);
@@ -23,14 +30,28 @@ fn servos_respect_rate_limits_and_stops() {
     let plant = Plant::new(p.clone());
     for sign in [1.0, -1.0] {
         // command far beyond the limits, long enough to hit the stops (tank: 25 s, battery 72 s)
-        let u = PlantInput { tau: Vector6::zeros(), eps_cmd: EpsCommand { p_rate: sign, b_rate: sign } };
+        let u = PlantInput {
+            tau: Vector6::zeros(),
+            eps_cmd: EpsCommand {
+                p_rate: sign,
+                b_rate: sign,
+            },
+        };
         let (x_lo, x_hi) = p.eps_p_x_range();
         let mut max_rate_p: f64 = 0.0;
         let mut max_rate_b: f64 = 0.0;
         let end = simulate(&plant, PlantState::at_rest(&p), u, 150.0, 0.05, |x| {
             // the state never leaves the admissible box (RK4 rounding ≪ 1e-12)
-            assert!(x.eps.b >= -1e-12 && x.eps.b <= p.eps_b_max + 1e-12, "ε_b = {}", x.eps.b);
-            assert!(x.eps.p.x >= x_lo - 1e-12 && x.eps.p.x <= x_hi + 1e-12, "x_p = {}", x.eps.p.x);
+            assert!(
+                x.eps.b >= -1e-12 && x.eps.b <= p.eps_b_max + 1e-12,
+                "ε_b = {}",
+                x.eps.b
+            );
+            assert!(
+                x.eps.p.x >= x_lo - 1e-12 && x.eps.p.x <= x_hi + 1e-12,
+                "x_p = {}",
+                x.eps.p.x
+            );
             max_rate_p = max_rate_p.max(x.eps_dot.p.x.abs());
             max_rate_b = max_rate_b.max(x.eps_dot.b.abs());
         });
@@ -39,9 +60,21 @@ fn servos_respect_rate_limits_and_stops() {
         // the rates were actually reached (not a trivially slow servo)
         assert!(max_rate_p > 0.95 * p.eps_p_rate_max && max_rate_b > 0.95 * p.eps_b_rate_max);
         // and the stops were reached
-        let (target_p, target_b) = if sign > 0.0 { (x_hi, p.eps_b_max) } else { (x_lo, 0.0) };
-        assert!((end.eps.p.x - target_p).abs() < 1e-3 * p.eps_p_travel, "x_p = {}", end.eps.p.x);
-        assert!((end.eps.b - target_b).abs() < 1e-3 * p.eps_b_max, "ε_b = {}", end.eps.b);
+        let (target_p, target_b) = if sign > 0.0 {
+            (x_hi, p.eps_b_max)
+        } else {
+            (x_lo, 0.0)
+        };
+        assert!(
+            (end.eps.p.x - target_p).abs() < 1e-3 * p.eps_p_travel,
+            "x_p = {}",
+            end.eps.p.x
+        );
+        assert!(
+            (end.eps.b - target_b).abs() < 1e-3 * p.eps_b_max,
+            "ε_b = {}",
+            end.eps.b
+        );
     }
 }
 
@@ -49,26 +82,51 @@ fn servos_respect_rate_limits_and_stops() {
 fn ballast_step_sinks_the_vehicle_and_battery_pitches_it() {
     let p = VehicleParams::folaga();
     let plant = Plant::new(p.clone());
-    let u = PlantInput { tau: Vector6::zeros(), eps_cmd: EpsCommand { p_rate: 0.0007, b_rate: 0.02 } };
+    let u = PlantInput {
+        tau: Vector6::zeros(),
+        eps_cmd: EpsCommand {
+            p_rate: 0.0007,
+            b_rate: 0.02,
+        },
+    };
     let end = simulate(&plant, PlantState::at_rest(&p), u, 20.0, 0.02, |_| {});
-    assert!(end.eta[2] > 0.05, "depth {} must increase (z down)", end.eta[2]);
+    assert!(
+        end.eta[2] > 0.05,
+        "depth {} must increase (z down)",
+        end.eta[2]
+    );
     assert!(end.eta[4] < -0.02, "pitch {} must go nose-down", end.eta[4]);
 }
 
 #[test]
 fn disturbance_is_neglected_dynamics_minus_current() {
     let p = VehicleParams::folaga();
-    let mut plant = Plant::new(p.clone());
-    plant.current = SeaCurrent::Force { f_w: [3.0, -1.0, 0.5], angles_w: [0.0, 0.0, 0.7] };
+    let plant = Plant::new(p.clone()).with_current(SeaCurrent::Force {
+        f_w: [3.0, -1.0, 0.5],
+        angles_w: [0.0, 0.0, 0.7],
+    });
     let mut x = PlantState::at_rest(&p);
     x.eta = Vector6::new(1.0, 2.0, 10.0, 0.05, -0.1, 0.4);
     x.nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.03, -0.04);
     x.eps_dot.p.x = 0.0005;
-    let u = PlantInput { tau: Vector6::zeros(), eps_cmd: EpsCommand { p_rate: -0.0007, b_rate: 0.01 } };
+    let u = PlantInput {
+        tau: Vector6::zeros(),
+        eps_cmd: EpsCommand {
+            p_rate: -0.0007,
+            b_rate: 0.01,
+        },
+    };
     let dx = plant.derivative(&x, &u).unwrap();
-    let f_m = neglected_dynamics(&p, ModelForm::Corrected, &x.nu, &x.eps, &x.eps_dot, &dx.eps_ddot);
+    let f_m = neglected_dynamics(
+        &p,
+        ModelForm::Corrected,
+        &x.nu,
+        &x.eps,
+        &x.eps_dot,
+        &dx.eps_ddot,
+    );
     let r_g = mass_distribution(&p, &x.eps).r_g;
-    let f_c = hauv_model::current::current_wrench(&plant.current, &x.eta, &r_g);
+    let f_c = hauv_model::current::current_wrench(plant.current(), &x.eta, &r_g);
     assert!((dx.d - (f_m - f_c)).amax() < 1e-14);
     // the current force has the magnitude of f_c^w whatever the frames (rotations are isometries)
     assert!((f_c.fixed_rows::<3>(0).norm() - (9.0f64 + 1.0 + 0.25).sqrt()).abs() < 1e-12);
@@ -78,8 +136,9 @@ fn disturbance_is_neglected_dynamics_minus_current() {
 #[test]
 fn relative_velocity_current_carries_the_vehicle_downstream() {
     let p = VehicleParams::folaga();
-    let mut plant = Plant::new(p.clone());
-    plant.current = SeaCurrent::RelativeVelocity { v_n: [0.0, 0.3, 0.0] }; // eastward
+    let plant = Plant::new(p.clone()).with_current(SeaCurrent::RelativeVelocity {
+        v_n: [0.0, 0.3, 0.0],
+    }); // eastward
     let mut x0 = PlantState::at_rest(&p);
     x0.eta[5] = 0.4; // heading not aligned with the current
     let end = simulate(&plant, x0, PlantInput::default(), 120.0, 0.05, |_| {});
@@ -95,12 +154,28 @@ fn numerical_failures_are_errors_with_context() {
     let plant = Plant::new(p.clone());
     let mut x = PlantState::at_rest(&p);
     x.nu[2] = f64::NAN;
-    assert_eq!(plant.derivative(&x, &PlantInput::default()), Err(ModelError::NonFinite { what: "plant state" }));
+    assert_eq!(
+        plant.derivative(&x, &PlantInput::default()),
+        Err(ModelError::NonFinite {
+            what: "plant state"
+        })
+    );
     let mut x = PlantState::at_rest(&p);
     x.eta[4] = std::f64::consts::FRAC_PI_2;
-    assert!(matches!(plant.derivative(&x, &PlantInput::default()), Err(ModelError::PitchSingularity { .. })));
-    let u = PlantInput { tau: Vector6::new(f64::INFINITY, 0.0, 0.0, 0.0, 0.0, 0.0), ..Default::default() };
-    assert_eq!(plant.derivative(&PlantState::at_rest(&p), &u), Err(ModelError::NonFinite { what: "plant input" }));
+    assert!(matches!(
+        plant.derivative(&x, &PlantInput::default()),
+        Err(ModelError::PitchSingularity { .. })
+    ));
+    let u = PlantInput {
+        tau: Vector6::new(f64::INFINITY, 0.0, 0.0, 0.0, 0.0, 0.0),
+        ..Default::default()
+    };
+    assert_eq!(
+        plant.derivative(&PlantState::at_rest(&p), &u),
+        Err(ModelError::NonFinite {
+            what: "plant input"
+        })
+    );
 }
 
 #[test]

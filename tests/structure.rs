@@ -105,3 +105,36 @@ fn printed_mass_matrix_has_rank_three() {
     let sv = m.singular_values();
     assert_eq!(sv.iter().filter(|s| **s > 1e-10 * m.amax()).count(), 3);
 }
+
+proptest! {
+    #[test]
+    fn spd_solve6_agrees_with_nalgebra_cholesky(p in common::params(), sx in 0.0f64..1.0, sb in 0.0f64..1.0, b in prop::array::uniform6(-100.0f64..100.0)) {
+        let eps = common::eps_in(&p, sx, sb);
+        let m = rigid_body(&p, ModelForm::Corrected, &Vector6::zeros(), &eps).m_rb + p.m_a_matrix();
+        let b = Vector6::from(b);
+        let ours = hauv_model::spd_solve6(&m, &b).unwrap();
+        let theirs = m.cholesky().unwrap().solve(&b);
+        // two backward-stable solves differ by ≲ cond(M)·eps·|x|; cond(M) ≈ 1e3 here
+        let cond = { let e = m.symmetric_eigenvalues(); e.max() / e.min() };
+        prop_assert!((ours - theirs).amax() <= 10.0 * cond * f64::EPSILON * theirs.amax().max(1.0));
+        // guard: not the same code path (results need not be bitwise equal, and the residual is small)
+        prop_assert!((m * ours - b).amax() <= 10.0 * cond * f64::EPSILON * b.amax());
+    }
+
+    #[test]
+    fn spd_solve6_rejects_indefinite(k in 0usize..6, v in -10.0f64..0.0) {
+        let mut m = Matrix6::<f64>::identity();
+        m[(k, k)] = v;
+        prop_assert!(hauv_model::spd_solve6(&m, &Vector6::repeat(1.0)).is_none());
+    }
+
+    #[test]
+    fn actuation_force_is_t_times_eps_dot(p in common::params(), nu in common::nu(), sx in 0.0f64..1.0, sb in 0.0f64..1.0, ed in prop::array::uniform2(-0.02f64..0.02)) {
+        let eps = common::eps_in(&p, sx, sb);
+        let eps_dot = Epsilon::new(Vector3::new(ed[0], 0.0, 0.0), ed[1]);
+        let t = hauv_model::rigid_body::corrected::actuation(&p, &nu, &eps);
+        let f = hauv_model::rigid_body::corrected::actuation_force(&p, &nu, &eps, &eps_dot);
+        let full = t * eps_dot.stacked();
+        prop_assert!((f - full).amax() <= tol(full.amax()));
+    }
+}

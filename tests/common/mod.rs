@@ -21,8 +21,8 @@ pub fn params() -> impl Strategy<Value = VehicleParams> {
             p.eps_b_max *= k[3];
             p.r_b[0] *= k[4];
             p.eps_p_travel *= k[5];
-            for i in 0..3 {
-                p.lambda[i] += dl[i];
+            for (i, d) in dl.iter().enumerate() {
+                p.lambda[i] += d;
                 p.i_s[i][i] *= k[6];
             }
             for i in 0..6 {
@@ -56,7 +56,7 @@ pub fn eta() -> impl Strategy<Value = Vector6<f64>> {
         prop::array::uniform3(-100.0f64..100.0),
         -3.0f64..3.0,
         -1.396f64..1.396,
-        -3.14f64..3.14,
+        -std::f64::consts::PI..std::f64::consts::PI,
     )
         .prop_map(|(x, phi, th, psi)| Vector6::new(x[0], x[1], x[2], phi, th, psi))
 }

@@ -1,1 +1,34 @@
-fn main(){}
+//! `hauv`: the command-line front end of the hauv workspace.
+
+mod commands;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Reference model and verification workbench for hybrid AUVs (Caiti & Calabrò).
+#[derive(Parser)]
+#[command(name = "hauv", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print the model's matrices and vectors at one state, as JSON.
+    Model(commands::model::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Model(args) => commands::model::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("hauv: error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}

@@ -56,7 +56,11 @@ pub fn servo_acceleration(
     );
     // y and z of the battery are fixed: any rate there decays with the drive's time constant.
     Epsilon::new(
-        Vector3::new(ax, -eps_dot.p.y / p.tau_servo_p, -eps_dot.p.z / p.tau_servo_p),
+        Vector3::new(
+            ax,
+            -eps_dot.p.y / p.tau_servo_p,
+            -eps_dot.p.z / p.tau_servo_p,
+        ),
         ab,
     )
 }

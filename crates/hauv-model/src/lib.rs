@@ -23,10 +23,10 @@
 //! let plant = Plant::new(params.clone());
 //! let mut x = PlantState::at_rest(&params);
 //! x.nu[0] = 1.0; // 1 m/s surge
-//! let u = PlantInput { tau: Vector6::new(5.0, 0.0, 0.0, 0.0, 0.0, 0.0), ..Default::default() };
+//! let u = PlantInput { tau: Vector6::new(8.0, 0.0, 0.0, 0.0, 0.0, 0.0), ..Default::default() };
 //! let dx = plant.derivative(&x, &u).unwrap();
 //! assert!(dx.eta_dot[0] > 0.99); // moving north
-//! assert!(dx.nu_dot[0] > 0.0);   // 5 N beats the drag at 1 m/s
+//! assert!(dx.nu_dot[0] > 0.0);   // 8 N beats the 5.4 N of drag at 1 m/s
 //! ```
 #![warn(missing_docs)]
 #![allow(confusable_idents, mixed_script_confusables)]
@@ -36,6 +36,7 @@ pub mod current;
 mod error;
 pub mod hydro;
 pub mod kinematics;
+mod linalg;
 mod mass;
 mod model;
 mod params;
@@ -47,18 +48,21 @@ mod scalar;
 pub use actuator::EpsCommand;
 pub use current::SeaCurrent;
 pub use error::{ModelError, ParamError, from_json_file, from_json_str};
-pub use hydro::{coriolis_added_mass, coriolis_from_mass, damping, lamb_k_factors};
-pub use kinematics::{
-    MIN_COS_PITCH, jacobian, jacobian_inverse, rotation_body_to_ned, skew, skew_as_printed,
+pub use hydro::{
+    coriolis_added_mass, coriolis_force, coriolis_from_mass, damping, damping_force, lamb_k_factors,
 };
+pub use kinematics::{
+    MIN_COS_PITCH, jacobian, jacobian_inverse, rotation_and_jacobian, rotation_body_to_ned, skew,
+    skew_as_printed,
+};
+pub use linalg::spd_solve6;
 pub use mass::{
-    Epsilon, MassDistribution, cog_acceleration, cog_rate, cog_rate_map, mass_distribution,
-    upsilon,
+    Epsilon, MassDistribution, cog_acceleration, cog_rate, cog_rate_map, mass_distribution, upsilon,
 };
 pub use model::{ModelTerms, model_terms, solve_nu_dot};
 pub use params::{FIELD_NAMES, Provenance, VehicleParams};
 pub use plant::{Plant, PlantDerivative, PlantInput, PlantState, STATE_DIM};
-pub use restoring::restoring_forces;
+pub use restoring::{restoring_forces, restoring_forces_from};
 pub use rigid_body::{
     ModelForm, RigidBody, neglected_dynamics, neglected_dynamics_as_printed, rigid_body,
 };

@@ -95,8 +95,7 @@ pub fn solve_nu_dot<T: Scalar>(
         - terms.g
         - terms.rigid.t * eps_dot.stacked()
         - d;
-    let chol = Cholesky::new(terms.mass_matrix())
-        .ok_or_else(|| not_positive_definite(eps))?;
+    let chol = Cholesky::new(terms.mass_matrix()).ok_or_else(|| not_positive_definite(eps))?;
     Ok(chol.solve(&rhs))
 }
 

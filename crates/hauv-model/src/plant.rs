@@ -1,16 +1,17 @@
 //! The complete plant of Sec. V: Eq. 6–7 with $d = F_m - F_c$, ε-servo dynamics and current.
 
 use crate::actuator::{EpsCommand, servo_acceleration};
-use crate::current::{SeaCurrent, current_velocity_body, current_wrench};
+use crate::current::{SeaCurrent, wrench_at};
 use crate::error::ModelError;
-use crate::hydro::damping;
-use crate::kinematics::jacobian;
+use crate::hydro::{coriolis_force, damping_force};
+use crate::kinematics::rotation_and_jacobian;
+use crate::linalg::spd_solve6;
 use crate::mass::{Epsilon, mass_distribution};
 use crate::model::not_positive_definite;
 use crate::params::VehicleParams;
-use crate::restoring::restoring_forces;
-use crate::rigid_body::{ModelForm, neglected_dynamics, rigid_body};
-use nalgebra::{Cholesky, Matrix6, SVector, Vector3, Vector6};
+use crate::restoring::restoring_forces_from;
+use crate::rigid_body::{ModelForm, corrected, neglected_dynamics, rigid_body};
+use nalgebra::{Matrix6, SVector, Vector3, Vector6};
 
 /// Length of the flat plant state vector: $\eta$ (6), $\nu$ (6), $\epsilon_p$ (3),
 /// $\epsilon_b$ (1), $\dot\epsilon_p$ (3), $\dot\epsilon_b$ (1).
@@ -101,27 +102,66 @@ impl PlantDerivative {
 }
 
 /// The "complete vehicle dynamics" the paper simulates against (Sec. V).
+///
+/// Built with [`Plant::new`] and the `with_*` methods, which precompute what is constant
+/// ($M_A$, the current in NED) so that [`Plant::derivative`] does no repeated work.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plant {
-    /// Vehicle parameters (validated).
-    pub params: VehicleParams,
-    /// Rigid-body form; simulations use [`ModelForm::Corrected`].
-    pub form: ModelForm,
-    /// Sea current.
-    pub current: SeaCurrent,
-    /// Include the neglected dynamics $F_m$ (Eq. 19–20) in $d$.
-    pub neglected: bool,
+    params: VehicleParams,
+    form: ModelForm,
+    current: SeaCurrent,
+    neglected: bool,
+    m_a: Matrix6<f64>,
+    current_force_ned: Vector3<f64>,
+    current_velocity_ned: Vector3<f64>,
 }
 
 impl Plant {
-    /// The corrected plant with the given parameters, no current, neglected dynamics on.
+    /// The corrected plant with the given (validated) parameters, no current, neglected
+    /// dynamics on.
     pub fn new(params: VehicleParams) -> Self {
         Plant {
+            m_a: params.m_a_matrix(),
             params,
             form: ModelForm::Corrected,
             current: SeaCurrent::None,
             neglected: true,
+            current_force_ned: Vector3::zeros(),
+            current_velocity_ned: Vector3::zeros(),
         }
+    }
+    /// Chooses the rigid-body form (simulations use [`ModelForm::Corrected`]).
+    pub fn with_form(mut self, form: ModelForm) -> Self {
+        self.form = form;
+        self
+    }
+    /// Sets the sea current.
+    pub fn with_current(mut self, current: SeaCurrent) -> Self {
+        self.current_force_ned = current.force_ned();
+        self.current_velocity_ned = current.velocity_ned();
+        self.current = current;
+        self
+    }
+    /// Includes (default) or drops the neglected dynamics $F_m$ (Eq. 19–20).
+    pub fn with_neglected_dynamics(mut self, on: bool) -> Self {
+        self.neglected = on;
+        self
+    }
+    /// The vehicle parameters.
+    pub fn params(&self) -> &VehicleParams {
+        &self.params
+    }
+    /// The rigid-body form.
+    pub fn form(&self) -> ModelForm {
+        self.form
+    }
+    /// The sea current.
+    pub fn current(&self) -> &SeaCurrent {
+        &self.current
+    }
+    /// Whether $F_m$ is included.
+    pub fn neglected_dynamics(&self) -> bool {
+        self.neglected
     }
 
     /// The state derivative at $x$ under input $u$.
@@ -130,7 +170,7 @@ impl Plant {
     ///    - T(\nu,\epsilon)\dot\epsilon - F_m(\ddot\epsilon) + F_c $$
     ///
     /// with $\nu_r = \nu$ unless the current is [`SeaCurrent::RelativeVelocity`] (then also the
-    /// term $M_A(\omega\wedge v_c^b, 0)$ from $\dot\nu_r$). $M(\epsilon)$ is factorised (Cholesky),
+    /// term $M_A(\omega\wedge v_c^b, 0)$ from $\dot\nu_r$). $M(\epsilon)$ is factorised ($LDL^T$),
     /// never inverted. Errors: non-finite state, pitch singularity, $M$ not positive definite.
     ///
     /// # Example
@@ -141,47 +181,73 @@ impl Plant {
     /// let dx = plant.derivative(&PlantState::at_rest(&p), &PlantInput::default()).unwrap();
     /// assert!(dx.nu_dot.norm() < 1e-9); // trimmed and at rest: an equilibrium
     /// ```
-    pub fn derivative(&self, x: &PlantState, u: &PlantInput) -> Result<PlantDerivative, ModelError> {
+    pub fn derivative(
+        &self,
+        x: &PlantState,
+        u: &PlantInput,
+    ) -> Result<PlantDerivative, ModelError> {
         let p = &self.params;
-        if !x.to_vector().iter().all(|v| v.is_finite()) {
-            return Err(ModelError::NonFinite { what: "plant state" });
+        let finite = x
+            .eta
+            .iter()
+            .chain(x.nu.iter())
+            .chain(x.eps.p.iter())
+            .chain(x.eps_dot.p.iter())
+            .all(|v| v.is_finite())
+            && x.eps.b.is_finite()
+            && x.eps_dot.b.is_finite();
+        if !finite {
+            return Err(ModelError::NonFinite {
+                what: "plant state",
+            });
         }
         if !u.tau.iter().all(|v| v.is_finite())
             || !u.eps_cmd.p_rate.is_finite()
             || !u.eps_cmd.b_rate.is_finite()
         {
-            return Err(ModelError::NonFinite { what: "plant input" });
+            return Err(ModelError::NonFinite {
+                what: "plant input",
+            });
         }
-        let j = jacobian(&x.eta)?;
-        let eps_ddot = servo_acceleration(p, &x.eps, &x.eps_dot, &u.eps_cmd);
-        let rb = rigid_body(p, self.form, &x.nu, &x.eps);
-        let m_a = p.m_a_matrix();
+        let (r, j) = rotation_and_jacobian(&x.eta)?;
         let md = mass_distribution(p, &x.eps);
-        let v_c = current_velocity_body(&self.current, &x.eta);
-        let nu_r = x.nu - Vector6::new(v_c.x, v_c.y, v_c.z, 0.0, 0.0, 0.0);
-        let w = Vector3::new(x.nu[3], x.nu[4], x.nu[5]);
-        let wc = w.cross(&v_c);
-        let hydro_r = kirchhoff(&m_a, &nu_r)
-            + damping(p, &nu_r) * nu_r
-            + m_a * Vector6::new(wc.x, wc.y, wc.z, 0.0, 0.0, 0.0);
-        let hydro = kirchhoff(&m_a, &x.nu) + damping(p, &x.nu) * x.nu;
+        let eps_ddot = servo_acceleration(p, &x.eps, &x.eps_dot, &u.eps_cmd);
+        let (m_rb, c_rb_nu, t_eps_dot) = match self.form {
+            ModelForm::Corrected => {
+                let m_rb = corrected::mass_matrix_from(&md);
+                (
+                    m_rb,
+                    coriolis_force(&m_rb, &x.nu),
+                    corrected::actuation_force(p, &x.nu, &x.eps, &x.eps_dot),
+                )
+            }
+            ModelForm::AsPrinted => {
+                let rb = rigid_body(p, self.form, &x.nu, &x.eps);
+                (rb.m_rb, rb.c_rb * x.nu, rb.t * x.eps_dot.stacked())
+            }
+        };
+        let hydro = coriolis_force(&self.m_a, &x.nu) + damping_force(p, &x.nu);
+        let hydro_shift = if let SeaCurrent::RelativeVelocity { .. } = self.current {
+            let v_c = r.transpose() * self.current_velocity_ned;
+            let nu_r = x.nu - Vector6::new(v_c.x, v_c.y, v_c.z, 0.0, 0.0, 0.0);
+            let wc = Vector3::new(x.nu[3], x.nu[4], x.nu[5]).cross(&v_c);
+            coriolis_force(&self.m_a, &nu_r)
+                + damping_force(p, &nu_r)
+                + self.m_a * Vector6::new(wc.x, wc.y, wc.z, 0.0, 0.0, 0.0)
+                - hydro
+        } else {
+            Vector6::zeros()
+        };
         let f_m = if self.neglected {
             neglected_dynamics(p, self.form, &x.nu, &x.eps, &x.eps_dot, &eps_ddot)
         } else {
             Vector6::zeros()
         };
-        let f_c = current_wrench(&self.current, &x.eta, &md.r_g);
-        let d = f_m - f_c + (hydro_r - hydro);
-        let m: Matrix6<f64> = rb.m_rb + m_a;
-        let rhs = u.tau
-            - rb.c_rb * x.nu
-            - hydro
-            - restoring_forces(p, &x.eta, &x.eps)
-            - rb.t * x.eps_dot.stacked()
-            - d;
-        let nu_dot = Cholesky::new(m)
-            .ok_or_else(|| not_positive_definite(&x.eps))?
-            .solve(&rhs);
+        let f_c = wrench_at(&(r.transpose() * self.current_force_ned), &md.r_g);
+        let d = f_m - f_c + hydro_shift;
+        let rhs = u.tau - c_rb_nu - hydro - restoring_forces_from(p, &r, &md) - t_eps_dot - d;
+        let nu_dot =
+            spd_solve6(&(m_rb + self.m_a), &rhs).ok_or_else(|| not_positive_definite(&x.eps))?;
         Ok(PlantDerivative {
             eta_dot: j * x.nu,
             nu_dot,
@@ -199,17 +265,4 @@ impl Plant {
     ) -> Result<SVector<f64, STATE_DIM>, ModelError> {
         Ok(self.derivative(&PlantState::from_vector(x), u)?.to_vector())
     }
-}
-
-/// $C(\nu)\nu$ for a constant mass matrix in Kirchhoff form, without building $C$:
-/// $(\omega\wedge p_1,\ \omega\wedge p_2 + v\wedge p_1)$, $p = M\nu$.
-fn kirchhoff(m: &Matrix6<f64>, nu: &Vector6<f64>) -> Vector6<f64> {
-    let p = m * nu;
-    let v = Vector3::new(nu[0], nu[1], nu[2]);
-    let w = Vector3::new(nu[3], nu[4], nu[5]);
-    let p1 = Vector3::new(p[0], p[1], p[2]);
-    let p2 = Vector3::new(p[3], p[4], p[5]);
-    let f = w.cross(&p1);
-    let mo = w.cross(&p2) + v.cross(&p1);
-    Vector6::new(f.x, f.y, f.z, mo.x, mo.y, mo.z)
 }

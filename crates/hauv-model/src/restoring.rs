@@ -1,10 +1,10 @@
 //! Restoring forces $g(\eta,\epsilon)$: gravity and buoyancy (Eq. 6).
 
 use crate::kinematics::rotation_body_to_ned;
-use crate::mass::{Epsilon, mass_distribution};
+use crate::mass::{Epsilon, MassDistribution, mass_distribution};
 use crate::params::VehicleParams;
 use crate::scalar::{Scalar, c};
-use nalgebra::{Vector3, Vector6};
+use nalgebra::{Matrix3, Vector3, Vector6};
 
 /// Gravity and buoyancy as they enter the left-hand side of Eq. 6:
 ///
@@ -17,7 +17,7 @@ use nalgebra::{Vector3, Vector6};
 /// # Example
 /// ```
 /// use hauv_model::{restoring_forces, Epsilon, VehicleParams};
-/// use nalgebra::{Vector3, Vector6};
+/// use nalgebra::{Matrix3, Vector3, Vector6};
 /// let p = VehicleParams::folaga();
 /// let eps = Epsilon::new(Vector3::from(p.eps_p_mid), p.eps_b_neutral());
 /// // Neutral buoyancy, COG below COB: no force and no moment at level trim.
@@ -28,8 +28,15 @@ pub fn restoring_forces<T: Scalar>(
     eta: &Vector6<T>,
     eps: &Epsilon<T>,
 ) -> Vector6<T> {
-    let md = mass_distribution(p, eps);
-    let r = rotation_body_to_ned(eta);
+    restoring_forces_from(p, &rotation_body_to_ned(eta), &mass_distribution(p, eps))
+}
+
+/// [`restoring_forces`] from a rotation $R_b^n$ and a mass distribution already computed.
+pub fn restoring_forces_from<T: Scalar>(
+    p: &VehicleParams,
+    r: &Matrix3<T>,
+    md: &MassDistribution<T>,
+) -> Vector6<T> {
     // (R_b^n)^T e_3: the NED down axis in body coordinates.
     let down = Vector3::new(r[(2, 0)], r[(2, 1)], r[(2, 2)]);
     let w = md.m * c::<T>(p.g);

@@ -2,7 +2,7 @@
 
 use crate::kinematics::skew;
 use crate::scalar::Scalar;
-use nalgebra::{Matrix6, Vector6};
+use nalgebra::{Matrix6, Vector3, Vector6};
 
 /// Lamb's $k$-factors of a prolate spheroid with semi-axes $a > b$ (Fossen 2021, §8.4.2):
 ///
@@ -57,4 +57,17 @@ pub fn coriolis_from_mass<T: Scalar>(m: &Matrix6<T>, nu: &Vector6<T>) -> Matrix6
 /// (see [`coriolis_from_mass`]); skew-symmetric, so $\nu^T C_A(\nu)\nu = 0$.
 pub fn coriolis_added_mass<T: Scalar>(m_a: &Matrix6<T>, nu: &Vector6<T>) -> Matrix6<T> {
     coriolis_from_mass(m_a, nu)
+}
+
+/// $C(\nu)\nu$ of [`coriolis_from_mass`] without forming the matrix:
+/// $(\omega\wedge p_1,\ \omega\wedge p_2 + v\wedge p_1)$ with $p = M\nu$ (Kirchhoff's equations).
+pub fn coriolis_force<T: Scalar>(m: &Matrix6<T>, nu: &Vector6<T>) -> Vector6<T> {
+    let p = m * nu;
+    let v = Vector3::new(nu[0], nu[1], nu[2]);
+    let w = Vector3::new(nu[3], nu[4], nu[5]);
+    let p1 = Vector3::new(p[0], p[1], p[2]);
+    let p2 = Vector3::new(p[3], p[4], p[5]);
+    let f = w.cross(&p1);
+    let mo = w.cross(&p2) + v.cross(&p1);
+    Vector6::new(f.x, f.y, f.z, mo.x, mo.y, mo.z)
 }

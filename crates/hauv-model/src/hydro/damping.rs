@@ -16,3 +16,8 @@ pub fn damping<T: Scalar>(p: &VehicleParams, nu: &Vector6<T>) -> Matrix6<T> {
     }
     d
 }
+
+/// $D(\nu)\nu$ without forming the matrix: $(d_{l,i} + d_{q,i}|\nu_i|)\,\nu_i$.
+pub fn damping_force<T: Scalar>(p: &VehicleParams, nu: &Vector6<T>) -> Vector6<T> {
+    Vector6::from_fn(|i, _| (c::<T>(p.d_l[i]) + c::<T>(p.d_q[i]) * nu[i].abs()) * nu[i])
+}

@@ -3,5 +3,5 @@
 mod added_mass;
 mod damping;
 
-pub use added_mass::{coriolis_added_mass, coriolis_from_mass, lamb_k_factors};
-pub use damping::damping;
+pub use added_mass::{coriolis_added_mass, coriolis_force, coriolis_from_mass, lamb_k_factors};
+pub use damping::{damping, damping_force};

@@ -48,10 +48,35 @@ fn check_pitch<T: Scalar>(eta: &Vector6<T>) -> Result<T, ModelError> {
     Ok(cth)
 }
 
-/// Euler-angle rate map $T_\Theta$ with $\dot\Theta = T_\Theta(\Theta)\,\omega^b$.
-fn euler_rate_map<T: Scalar>(eta: &Vector6<T>, cth: T) -> Matrix3<T> {
+/// $R_b^n$ and $J(\eta)$ from one evaluation of the six sines and cosines (the plant's hot
+/// path needs both).
+pub fn rotation_and_jacobian<T: Scalar>(
+    eta: &Vector6<T>,
+) -> Result<(Matrix3<T>, Matrix6<T>), ModelError> {
+    let cth = check_pitch(eta)?;
     let (sphi, cphi) = eta[3].sin_cos();
-    let tth = eta[4].sin() / cth;
+    let sth = eta[4].sin();
+    let (spsi, cpsi) = eta[5].sin_cos();
+    let r = Matrix3::new(
+        cpsi * cth,
+        -spsi * cphi + cpsi * sth * sphi,
+        spsi * sphi + cpsi * cphi * sth,
+        spsi * cth,
+        cpsi * cphi + sphi * sth * spsi,
+        -cpsi * sphi + sth * spsi * cphi,
+        -sth,
+        cth * sphi,
+        cth * cphi,
+    );
+    let mut j = Matrix6::zeros();
+    j.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+    j.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&euler_rate_map(sphi, cphi, sth / cth, cth));
+    Ok((r, j))
+}
+
+/// Euler-angle rate map $T_\Theta$ with $\dot\Theta = T_\Theta(\Theta)\,\omega^b$.
+fn euler_rate_map<T: Scalar>(sphi: T, cphi: T, tth: T, cth: T) -> Matrix3<T> {
     let (z, o) = (c::<T>(0.0), c::<T>(1.0));
     Matrix3::new(
         o,
@@ -75,13 +100,7 @@ fn euler_rate_map<T: Scalar>(eta: &Vector6<T>, cth: T) -> Matrix3<T> {
 /// as in Fossen [7]. Returns [`ModelError::PitchSingularity`] when $|\cos\theta| <$
 /// [`MIN_COS_PITCH`] (Assumption 3 violated).
 pub fn jacobian<T: Scalar>(eta: &Vector6<T>) -> Result<Matrix6<T>, ModelError> {
-    let cth = check_pitch(eta)?;
-    let mut j = Matrix6::zeros();
-    j.fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&rotation_body_to_ned(eta));
-    j.fixed_view_mut::<3, 3>(3, 3)
-        .copy_from(&euler_rate_map(eta, cth));
-    Ok(j)
+    Ok(rotation_and_jacobian(eta)?.1)
 }
 
 /// The closed-form inverse $J^{-1}(\eta) = \mathrm{diag}\big((R_b^n)^T,\ T_\Theta^{-1}\big)$ with

@@ -137,7 +137,7 @@ impl VehicleParams {
     /// # Example
     /// ```
     /// let p = hauv_model::VehicleParams::folaga();
-    /// assert!(p.validated("built-in").is_ok());
+    /// assert!(p.clone().validated("built-in").is_ok());
     /// assert_eq!(p.eps_b_rate_max, 0.020);
     /// ```
     pub fn folaga() -> Self {
@@ -208,25 +208,88 @@ impl VehicleParams {
         };
         put("rho", estimated("standard sea water, 1025 kg/m³"));
         put("g", estimated("standard gravity, 9.81 m/s²"));
-        put("length", estimated("Fòlaga III is commonly described as about 2 m long (unconfirmed)"));
-        put("diameter", published("eFòlaga+ simulator code and the Fòlaga papers: 0.155 m"));
-        put("volume", estimated("∇ = (m_s + eps_b_max/2)/ρ: neutral buoyancy with the tank half full"));
-        put("m_s", estimated("≈ 31 kg vehicle, neutrally buoyant at mid-ballast: m_s = 31 − eps_b_max/2"));
-        put("Lambda", estimated("Λ = m r_g − ε_b r_b − m_p ε_p at neutral, r_g = (0, 0, 0.02) m (COG 2 cm below COB: roll passively stable, Assumption 3)"));
-        put("I_s", estimated("spheroid I_x = (2/5) m b², I_y = I_z = (1/5) m (a² + b²), a = L/2, b = D/2 (Fossen 2021 §8.4), minus the battery's and water's parallel-axis terms at neutral"));
+        put(
+            "length",
+            estimated("Fòlaga III is commonly described as about 2 m long (unconfirmed)"),
+        );
+        put(
+            "diameter",
+            published("eFòlaga+ simulator code and the Fòlaga papers: 0.155 m"),
+        );
+        put(
+            "volume",
+            estimated("∇ = (m_s + eps_b_max/2)/ρ: neutral buoyancy with the tank half full"),
+        );
+        put(
+            "m_s",
+            estimated("≈ 31 kg vehicle, neutrally buoyant at mid-ballast: m_s = 31 − eps_b_max/2"),
+        );
+        put(
+            "Lambda",
+            estimated(
+                "Λ = m r_g − ε_b r_b − m_p ε_p at neutral, r_g = (0, 0, 0.02) m (COG 2 cm below COB: roll passively stable, Assumption 3)",
+            ),
+        );
+        put(
+            "I_s",
+            estimated(
+                "spheroid I_x = (2/5) m b², I_y = I_z = (1/5) m (a² + b²), a = L/2, b = D/2 (Fossen 2021 §8.4), minus the battery's and water's parallel-axis terms at neutral",
+            ),
+        );
         put("m_p", estimated("battery pack of order 8–10 kg: 9 kg"));
-        put("eps_p_mid", estimated("battery on the centre line, 2 cm below it (contributes to BG)"));
-        put("eps_p_travel", estimated("±0.05 m: a full stroke in 0.1/0.0007 ≈ 143 s, 'about two minutes'"));
-        put("r_b", estimated("tank near the bow, 0.6 m ahead of the COB, on the centre line"));
-        put("eps_b_max", estimated("1 kg of water: a full stroke in 1/0.020 = 50 s, 'about a minute'"));
-        put("eps_b_rate_max", published("Caiti & Calabrò, Sec. II (citing [1]): 0.020 kg/s"));
-        put("eps_p_rate_max", published("Caiti & Calabrò, Sec. II (citing [1]): 0.0007 m/s"));
+        put(
+            "eps_p_mid",
+            estimated("battery on the centre line, 2 cm below it (contributes to BG)"),
+        );
+        put(
+            "eps_p_travel",
+            estimated("±0.05 m: a full stroke in 0.1/0.0007 ≈ 143 s, 'about two minutes'"),
+        );
+        put(
+            "r_b",
+            estimated("tank near the bow, 0.6 m ahead of the COB, on the centre line"),
+        );
+        put(
+            "eps_b_max",
+            estimated("1 kg of water: a full stroke in 1/0.020 = 50 s, 'about a minute'"),
+        );
+        put(
+            "eps_b_rate_max",
+            published("Caiti & Calabrò, Sec. II (citing [1]): 0.020 kg/s"),
+        );
+        put(
+            "eps_p_rate_max",
+            published("Caiti & Calabrò, Sec. II (citing [1]): 0.0007 m/s"),
+        );
         put("tau_servo_b", estimated("pump spin-up of about 2 s"));
-        put("tau_servo_p", estimated("lead-screw drive response of about 1 s"));
-        put("M_A", estimated("prolate spheroid, Lamb's k-factors (Fossen 2021 §8.4.2) for a = L/2, b = D/2, applied to the displaced mass ρ∇: diag(m k₁, m k₂, m k₂, 0, k′ I_y, k′ I_y)"));
-        put("D_l", estimated("surge: (m + X_u̇)/20 s; sway/heave: (m + Y_v̇)/5 s; roll: 2·0.3·√(W·BG·I_x); pitch: 2·0.5·√(W·BG·(I_y + M_q̇)); yaw: (I_z + N_ṙ)/5 s"));
-        put("D_q", estimated("surge ½ρ·0.4·πb²; sway/heave cross-flow ½ρ·1.2·D·L; pitch/yaw strip theory ½ρ·1.2·D·∫|x|³dx = ½ρ·1.2·D·a⁴/2; roll 0.05 (small)"));
-        put("tau_max", estimated("surge 20 N (> surge drag 18.6 N at 2 m/s), sway 8 N and yaw 4 N·m from the lateral pump pair; heave, roll, pitch not actuated by thrusters"));
+        put(
+            "tau_servo_p",
+            estimated("lead-screw drive response of about 1 s"),
+        );
+        put(
+            "M_A",
+            estimated(
+                "prolate spheroid, Lamb's k-factors (Fossen 2021 §8.4.2) for a = L/2, b = D/2, applied to the displaced mass ρ∇: diag(m k₁, m k₂, m k₂, 0, k′ I_y, k′ I_y)",
+            ),
+        );
+        put(
+            "D_l",
+            estimated(
+                "surge: (m + X_u̇)/20 s; sway/heave: (m + Y_v̇)/5 s; roll: 2·0.3·√(W·BG·I_x); pitch: 2·0.5·√(W·BG·(I_y + M_q̇)); yaw: (I_z + N_ṙ)/5 s",
+            ),
+        );
+        put(
+            "D_q",
+            estimated(
+                "surge ½ρ·0.4·πb²; sway/heave cross-flow ½ρ·1.2·D·L; pitch/yaw strip theory ½ρ·1.2·D·∫|x|³dx = ½ρ·1.2·D·a⁴/2; roll 0.05 (small)",
+            ),
+        );
+        put(
+            "tau_max",
+            estimated(
+                "surge 20 N (> surge drag 18.6 N at 2 m/s), sway 8 N and yaw 4 N·m from the lateral pump pair; heave, roll, pitch not actuated by thrusters",
+            ),
+        );
         put("provenance", estimated("this table"));
         VehicleParams {
             rho,

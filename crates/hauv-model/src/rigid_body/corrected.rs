@@ -14,9 +14,9 @@
 //! fluid at rest in NED (Assumption 1): $\dot l + \omega\wedge l = \mathcal F_o$,
 //! $\dot h_o + \omega\wedge h_o + v\wedge l = \mathcal M_o$. Expanding exactly gives
 //!
-//! $$ \tau_{RB} = M_{RB}(\epsilon)\dot\nu + C_{RB}(\nu,\epsilon)\nu + T(\nu,\epsilon)\dot\epsilon
-//!    + F_m, \qquad F_m = \begin{pmatrix} m_p\ddot\epsilon_p \\ \epsilon_p \wedge m_p\ddot\epsilon_p
-//!    \end{pmatrix}, $$
+//! $$ \tau_{RB} = M_{RB}(\epsilon)\dot\nu + C_{RB}(\nu,\epsilon)\nu +
+//!    T(\nu,\epsilon)\dot\epsilon + F_m, \qquad
+//!    F_m = \begin{pmatrix} m_p\ddot\epsilon_p \\ \epsilon_p \wedge m_p\ddot\epsilon_p \end{pmatrix}, $$
 //!
 //! with no term quadratic in $\dot\epsilon$ (they cancel), so the only neglected dynamics of
 //! the control-oriented model is the battery's acceleration. Differences from the printed form:
@@ -32,7 +32,7 @@
 
 use crate::hydro::coriolis_from_mass;
 use crate::kinematics::skew;
-use crate::mass::{Epsilon, mass_distribution};
+use crate::mass::{Epsilon, MassDistribution, mass_distribution};
 use crate::params::VehicleParams;
 use crate::scalar::{Scalar, c};
 use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
@@ -40,7 +40,11 @@ use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 /// $M_{RB}(\epsilon) = \begin{pmatrix} mI & -S(c) \\ S(c) & I_o(\epsilon)\end{pmatrix}$,
 /// $c = m r_g$: symmetric, positive definite for valid parameters.
 pub fn mass_matrix<T: Scalar>(p: &VehicleParams, eps: &Epsilon<T>) -> Matrix6<T> {
-    let md = mass_distribution(p, eps);
+    mass_matrix_from(&mass_distribution(p, eps))
+}
+
+/// [`mass_matrix`] from a mass distribution already computed.
+pub fn mass_matrix_from<T: Scalar>(md: &MassDistribution<T>) -> Matrix6<T> {
     let s = skew(&md.first_moment);
     let mut m = Matrix6::zeros();
     m.fixed_view_mut::<3, 3>(0, 0)
@@ -78,6 +82,27 @@ pub fn actuation<T: Scalar>(
     t.fixed_view_mut::<3, 1>(3, 3)
         .copy_from(&(sb * v - sb * sb * w));
     t
+}
+
+/// $T(\nu,\epsilon)\dot\epsilon$ of [`actuation`] without forming the matrix:
+///
+/// $$ \begin{pmatrix} \dot\epsilon_b u_b + 2m_p\,\omega\wedge\dot\epsilon_p \\
+///    \dot\epsilon_b\, r_b\wedge u_b + 2m_p\,\epsilon_p\wedge(\omega\wedge\dot\epsilon_p)
+///    \end{pmatrix},\qquad u_b = v + \omega\wedge r_b $$
+pub fn actuation_force<T: Scalar>(
+    p: &VehicleParams,
+    nu: &Vector6<T>,
+    eps: &Epsilon<T>,
+    eps_dot: &Epsilon<T>,
+) -> Vector6<T> {
+    let v = Vector3::new(nu[0], nu[1], nu[2]);
+    let w = Vector3::new(nu[3], nu[4], nu[5]);
+    let r_b = Vector3::from(p.r_b).map(c::<T>);
+    let u_b = v + w.cross(&r_b);
+    let cor = w.cross(&eps_dot.p) * c::<T>(2.0 * p.m_p);
+    let f = u_b * eps_dot.b + cor;
+    let m = r_b.cross(&u_b) * eps_dot.b + eps.p.cross(&cor);
+    Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z)
 }
 
 /// Linear momentum $l$ and angular momentum $h_o$ about the COB of hull + battery + water, in

@@ -51,7 +51,12 @@ pub fn coriolis_as_printed<T: Scalar>(
     let md = mass_distribution(p, eps);
     let s = skew(&md.r_g);
     let sw = skew(&Vector3::new(nu[3], nu[4], nu[5]));
-    blocks(sw * md.m, -(sw * s) * md.m, s * sw * md.m, -(sw * s * s) * md.m)
+    blocks(
+        sw * md.m,
+        -(sw * s) * md.m,
+        s * sw * md.m,
+        -(sw * s * s) * md.m,
+    )
 }
 
 /// $T(\nu,\epsilon)$ as printed: the $(\dot r_g, \dot m)$ blocks of Eq. 2 and 3, composed with
@@ -74,8 +79,7 @@ pub fn actuation_as_printed<T: Scalar>(
     t_rg.fixed_view_mut::<3, 3>(0, 0).copy_from(&(sw * md.m));
     t_rg.fixed_view_mut::<3, 3>(3, 0)
         .copy_from(&(s * sw * md.m));
-    t_rg.fixed_view_mut::<3, 1>(0, 3)
-        .copy_from(&(v - s * w));
+    t_rg.fixed_view_mut::<3, 1>(0, 3).copy_from(&(v - s * w));
     t_rg.fixed_view_mut::<3, 1>(3, 3)
         .copy_from(&(s * v - s * s * w));
     t_rg * cog_rate_map(p, eps)

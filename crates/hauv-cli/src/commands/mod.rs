@@ -1,0 +1,102 @@
+//! One module per subcommand.
+
+pub mod model;
+
+use thiserror::Error;
+
+/// Why a command failed.
+#[derive(Debug, Error)]
+pub enum CliError {
+    /// Bad input file or flag: exit code 2.
+    #[error("{0}")]
+    Input(String),
+    /// Failure writing output: exit code 1.
+    #[error("{0}")]
+    Output(String),
+}
+
+impl CliError {
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            CliError::Input(_) => 2,
+            CliError::Output(_) => 1,
+        }
+    }
+}
+
+impl From<hauv_model::ParamError> for CliError {
+    fn from(e: hauv_model::ParamError) -> Self {
+        CliError::Input(e.to_string())
+    }
+}
+
+/// Parameters from `--params FILE`, or the built-in Fòlaga set.
+pub fn load_params(path: Option<&std::path::Path>) -> Result<hauv_model::VehicleParams, CliError> {
+    Ok(match path {
+        Some(p) => hauv_model::VehicleParams::from_file(p)?,
+        None => hauv_model::VehicleParams::folaga(),
+    })
+}
+
+/// Writes to stdout; a closed pipe (`hauv … | head`) is not an error.
+pub fn print_stdout(text: &str) -> Result<(), CliError> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{text}") {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(CliError::Output(format!("stdout: {e}")))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Pretty JSON with every vector, and every matrix row, on one line.
+pub fn render_json(v: &serde_json::Value) -> String {
+    let mut s = String::new();
+    render(v, 0, &mut s);
+    s
+}
+
+fn is_flat(v: &serde_json::Value) -> bool {
+    match v {
+        serde_json::Value::Array(a) => a.iter().all(|x| !x.is_array() && !x.is_object()),
+        serde_json::Value::Object(_) => false,
+        _ => true,
+    }
+}
+
+fn render(v: &serde_json::Value, depth: usize, s: &mut String) {
+    use serde_json::Value;
+    let pad = |d: usize| "  ".repeat(d);
+    match v {
+        Value::Object(map) if !map.is_empty() => {
+            s.push_str("{\n");
+            for (i, (k, x)) in map.iter().enumerate() {
+                s.push_str(&pad(depth + 1));
+                s.push_str(&Value::String(k.clone()).to_string());
+                s.push_str(": ");
+                render(x, depth + 1, s);
+                s.push_str(if i + 1 < map.len() { ",\n" } else { "\n" });
+            }
+            s.push_str(&pad(depth));
+            s.push('}');
+        }
+        Value::Array(a) if !is_flat(v) => {
+            s.push_str("[\n");
+            for (i, x) in a.iter().enumerate() {
+                s.push_str(&pad(depth + 1));
+                render(x, depth + 1, s);
+                s.push_str(if i + 1 < a.len() { ",\n" } else { "\n" });
+            }
+            s.push_str(&pad(depth));
+            s.push(']');
+        }
+        Value::Array(a) => {
+            let items: Vec<String> = a.iter().map(|x| x.to_string()).collect();
+            s.push('[');
+            s.push_str(&items.join(", "));
+            s.push(']');
+        }
+        other => s.push_str(&other.to_string()),
+    }
+}

@@ -1,0 +1,56 @@
+//! A 6×6 symmetric positive definite solve for the plant's hot path.
+//!
+//! Measured (`cargo bench -p hauv-model --bench plant`): in isolation nalgebra's `Cholesky`
+//! and this routine both take ~57 ns on a 6×6, but inside [`crate::Plant::derivative`] the
+//! generic factorisation costs ~100 ns more (plant ≈ 320 ns with it, ≈ 225 ns with this), which
+//! is the margin of the 300 ns budget. Tested against nalgebra's `Cholesky` in
+//! `tests/structure.rs`. Everywhere else the crate uses nalgebra.
+
+use nalgebra::{Matrix6, Vector6};
+
+/// Solves $Mx = b$ for symmetric positive definite $M$ by the $LDL^T$ factorisation (no square
+/// roots), reading only the lower triangle. Returns `None` if a pivot $D_{jj}$ is not positive
+/// (or not finite), i.e. $M$ is not positive definite.
+#[inline]
+pub fn spd_solve6(m: &Matrix6<f64>, b: &Vector6<f64>) -> Option<Vector6<f64>> {
+    let a = m.as_slice(); // column-major: a[col * 6 + row]
+    let mut l = [[0.0f64; 6]; 6]; // unit lower triangular; the strictly lower part is used
+    let mut d = [0.0f64; 6];
+    let mut inv_d = [0.0f64; 6];
+    for j in 0..6 {
+        let mut dj = a[j * 6 + j];
+        for k in 0..j {
+            dj -= l[j][k] * l[j][k] * d[k];
+        }
+        // NaN fails `is_finite`; zero and negative pivots mean M is not positive definite
+        if !dj.is_finite() || dj <= 0.0 {
+            return None;
+        }
+        d[j] = dj;
+        inv_d[j] = 1.0 / dj;
+        for i in (j + 1)..6 {
+            let mut s = a[j * 6 + i];
+            for k in 0..j {
+                s -= l[i][k] * l[j][k] * d[k];
+            }
+            l[i][j] = s * inv_d[j];
+        }
+    }
+    let mut y = [0.0f64; 6];
+    for i in 0..6 {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[i][k] * y[k];
+        }
+        y[i] = s;
+    }
+    let mut x = [0.0f64; 6];
+    for i in (0..6).rev() {
+        let mut s = y[i] * inv_d[i];
+        for k in (i + 1)..6 {
+            s -= l[k][i] * x[k];
+        }
+        x[i] = s;
+    }
+    Some(Vector6::from(x))
+}
