@@ -17,12 +17,15 @@ struct Cli {
 enum Command {
     /// Print the model's matrices and vectors at one state, as JSON.
     Model(commands::model::Args),
+    /// Check every transcribed equation of the paper: a verdict per claim, as printed and corrected.
+    Verify(commands::verify::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Model(args) => commands::model::run(&args),
+        Command::Verify(args) => commands::verify::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

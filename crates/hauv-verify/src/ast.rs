@@ -1,0 +1,254 @@
+//! Syntax tree of the derivation language.
+
+use crate::error::Pos;
+
+/// Binary operators.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Op {
+    /// `+`
+    Add,
+    /// `-`
+    Sub,
+    /// `*`: matrix product, or scalar times anything.
+    Mul,
+    /// `/`: division by a scalar.
+    Div,
+    /// `^` or `∧`: cross product of 3-vectors.
+    Cross,
+}
+
+/// An expression.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Expr {
+    /// Number literal.
+    Num(f64, Pos),
+    /// Symbol, `let` name, or function parameter.
+    Var(String, Pos),
+    /// Builtin or `let` function call.
+    Call(String, Vec<Expr>, Pos),
+    /// Binary operation.
+    Bin(Op, Box<Expr>, Box<Expr>, Pos),
+    /// Unary minus.
+    Neg(Box<Expr>, Pos),
+    /// Postfix `'`: transpose.
+    Transpose(Box<Expr>, Pos),
+    /// `x[i]` or `M[i, j]`, 1-based as in the paper.
+    Index(Box<Expr>, Vec<Expr>, Pos),
+    /// `[a, b; c, d]`: block matrix, `,` joins horizontally and `;` vertically.
+    Matrix(Vec<Vec<Expr>>, Pos),
+    /// `sum(i = a..b, body)`.
+    Sum {
+        /// Index variable.
+        var: String,
+        /// First index.
+        from: Box<Expr>,
+        /// Last index (inclusive).
+        to: Box<Expr>,
+        /// Summand.
+        body: Box<Expr>,
+        /// Where.
+        pos: Pos,
+    },
+}
+
+impl Expr {
+    /// Position of the expression's first token.
+    pub fn pos(&self) -> &Pos {
+        match self {
+            Expr::Num(_, p)
+            | Expr::Var(_, p)
+            | Expr::Call(_, _, p)
+            | Expr::Bin(_, _, _, p)
+            | Expr::Neg(_, p)
+            | Expr::Transpose(_, p)
+            | Expr::Index(_, _, p)
+            | Expr::Matrix(_, p) => p,
+            Expr::Sum { pos, .. } => pos,
+        }
+    }
+}
+
+/// A comparison.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rel {
+    /// `=`
+    Eq,
+    /// `<=`
+    Le,
+    /// `>=`
+    Ge,
+    /// `<`
+    Lt,
+    /// `>`
+    Gt,
+}
+
+/// `e0 rel e1 rel e2 …`: a single relation or a chain (each link checked on its own).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Relation {
+    /// The expressions.
+    pub terms: Vec<Expr>,
+    /// The comparisons between consecutive terms.
+    pub rels: Vec<Rel>,
+}
+
+/// A change to the sampled symbols for one variant of a claim.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Override {
+    /// `with x const`: the symbol does not vary in time (all its derivatives are zero).
+    Const(String),
+    /// `with ddt(x) = expr`: impose the rate of `x` at the sampled instant.
+    Rate(String, Expr),
+}
+
+/// One relation of a claim with its own overrides: as printed, an alternative reading, or the
+/// corrected form.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variant {
+    /// Reading name (empty for the printed form).
+    pub name: String,
+    /// Overrides for this variant.
+    pub with: Vec<Override>,
+    /// The relation.
+    pub relation: Relation,
+    /// Where.
+    pub pos: Pos,
+}
+
+/// A claim: one displayed equation or stated identity of the paper.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Claim {
+    /// Stable ID, e.g. `eq2.matrix`.
+    pub id: String,
+    /// The paper's label, e.g. `Eq. (2)`.
+    pub equation: String,
+    /// As printed (with the reading chosen for the transcription).
+    pub printed: Variant,
+    /// Alternative readings of the printed text.
+    pub readings: Vec<Variant>,
+    /// The corrected form, where the printed one fails.
+    pub corrected: Option<Variant>,
+    /// One-line reason for the correction.
+    pub because: Option<String>,
+    /// Note on the transcription (reading chosen, …).
+    pub note: Option<String>,
+    /// Conditions on the samples (others are rejected).
+    pub assume: Vec<Relation>,
+    /// Overrides for every variant.
+    pub with: Vec<Override>,
+    /// Claims this step of the argument rests on (`uses eq11, eq15`).
+    pub uses: Vec<String>,
+    /// Where.
+    pub pos: Pos,
+}
+
+/// Where a symbol's samples come from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Domain {
+    /// Every entry uniform in `[a, b]`.
+    Interval(f64, f64),
+    /// Entry `i` uniform in `[lo_i, hi_i]`.
+    Box(Vec<f64>, Vec<f64>),
+    /// A vector uniform in the ball of radius `r`.
+    Ball(f64),
+    /// Symmetric positive definite, eigenvalues uniform in `[a, b]`.
+    Spd(f64, f64),
+    /// Symmetric, entries uniform in `[-r, r]`.
+    Sym(f64),
+    /// Diagonal, entries uniform in `[a, b]`.
+    Diag(f64, f64),
+}
+
+/// `symbol name : shape [varying] [in domain] [rates domain]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Symbol {
+    /// Name.
+    pub name: String,
+    /// Rows.
+    pub rows: usize,
+    /// Columns.
+    pub cols: usize,
+    /// Does it vary in time?
+    pub varying: bool,
+    /// Values at the sampled instant.
+    pub domain: Domain,
+    /// Derivatives at the sampled instant (default: like the values, centred on zero).
+    pub rates: Option<Domain>,
+    /// Where.
+    pub pos: Pos,
+}
+
+/// `let name[(params)] = body`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Let {
+    /// Name.
+    pub name: String,
+    /// Parameters (empty for a plain definition).
+    pub params: Vec<String>,
+    /// Definition.
+    pub body: Expr,
+    /// Where.
+    pub pos: Pos,
+}
+
+/// One parsed derivation file.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct File {
+    /// Symbols.
+    pub symbols: Vec<Symbol>,
+    /// Definitions.
+    pub lets: Vec<Let>,
+    /// Claims.
+    pub claims: Vec<Claim>,
+}
+
+impl Expr {
+    /// The expression as text without positions (a canonical key for grouping).
+    pub fn canon(&self) -> String {
+        match self {
+            Expr::Num(x, _) => format!("{x}"),
+            Expr::Var(n, _) => n.clone(),
+            Expr::Call(f, a, _) => format!(
+                "{f}({})",
+                a.iter().map(|x| x.canon()).collect::<Vec<_>>().join(",")
+            ),
+            Expr::Bin(op, a, b, _) => format!("({}{:?}{})", a.canon(), op, b.canon()),
+            Expr::Neg(a, _) => format!("-({})", a.canon()),
+            Expr::Transpose(a, _) => format!("({})'", a.canon()),
+            Expr::Index(a, i, _) => format!(
+                "{}[{}]",
+                a.canon(),
+                i.iter().map(|x| x.canon()).collect::<Vec<_>>().join(",")
+            ),
+            Expr::Matrix(rows, _) => format!(
+                "[{}]",
+                rows.iter()
+                    .map(|r| r.iter().map(|x| x.canon()).collect::<Vec<_>>().join(","))
+                    .collect::<Vec<_>>()
+                    .join(";")
+            ),
+            Expr::Sum {
+                var,
+                from,
+                to,
+                body,
+                ..
+            } => format!(
+                "sum({var}={}..{},{})",
+                from.canon(),
+                to.canon(),
+                body.canon()
+            ),
+        }
+    }
+}
+
+impl Override {
+    /// Canonical text of the override.
+    pub fn canon(&self) -> String {
+        match self {
+            Override::Const(n) => format!("{n} const"),
+            Override::Rate(n, e) => format!("ddt({n})={}", e.canon()),
+        }
+    }
+}

@@ -1,0 +1,94 @@
+//! Errors of the derivation checker: always with file and line:column.
+
+use thiserror::Error;
+
+/// A position in a derivation file (1-based).
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Pos {
+    /// File name.
+    pub file: String,
+    /// Line.
+    pub line: usize,
+    /// Column.
+    pub col: usize,
+}
+
+impl std::fmt::Display for Pos {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}:{}", self.file, self.line, self.col)
+    }
+}
+
+/// A broken derivation file or an evaluation that cannot proceed.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum VerifyError {
+    /// Syntax error.
+    #[error("{pos}: syntax error: {msg}")]
+    Syntax {
+        /// Where.
+        pos: Pos,
+        /// What was expected.
+        msg: String,
+    },
+    /// Unknown symbol, function or claim.
+    #[error("{pos}: unknown {what} `{name}`")]
+    Unknown {
+        /// Where.
+        pos: Pos,
+        /// symbol, function, …
+        what: &'static str,
+        /// The name.
+        name: String,
+    },
+    /// Shapes do not fit.
+    #[error("{pos}: shape mismatch in {op}: {left} vs {right}")]
+    Shape {
+        /// Where.
+        pos: Pos,
+        /// The operation.
+        op: String,
+        /// Left operand's shape.
+        left: String,
+        /// Right operand's shape.
+        right: String,
+    },
+    /// Any other problem with a definition (duplicate names, bad domain, …).
+    #[error("{pos}: {msg}")]
+    Invalid {
+        /// Where.
+        pos: Pos,
+        /// What is wrong.
+        msg: String,
+    },
+    /// A file or directory could not be read.
+    #[error("{path}: cannot read: {msg}")]
+    Io {
+        /// The path.
+        path: String,
+        /// The OS message.
+        msg: String,
+    },
+}
+
+impl VerifyError {
+    pub(crate) fn syntax(pos: Pos, msg: impl Into<String>) -> Self {
+        VerifyError::Syntax {
+            pos,
+            msg: msg.into(),
+        }
+    }
+    pub(crate) fn invalid(pos: &Pos, msg: impl Into<String>) -> Self {
+        VerifyError::Invalid {
+            pos: pos.clone(),
+            msg: msg.into(),
+        }
+    }
+    pub(crate) fn shape(pos: &Pos, op: &str, l: impl ToString, r: impl ToString) -> Self {
+        VerifyError::Shape {
+            pos: pos.clone(),
+            op: op.into(),
+            left: l.to_string(),
+            right: r.to_string(),
+        }
+    }
+}

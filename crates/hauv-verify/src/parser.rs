@@ -1,0 +1,589 @@
+//! Recursive-descent parser of the derivation language (see the crate docs for the grammar).
+
+use crate::ast::*;
+use crate::error::{Pos, VerifyError};
+use crate::lexer::{Tok, Token, lex};
+
+struct Parser {
+    toks: Vec<Token>,
+    i: usize,
+}
+
+type R<T> = Result<T, VerifyError>;
+
+const ITEM_KEYWORDS: [&str; 3] = ["symbol", "let", "claim"];
+const CLAIM_KEYWORDS: [&str; 7] = [
+    "with",
+    "assume",
+    "reading",
+    "corrected",
+    "because",
+    "note",
+    "uses",
+];
+
+/// Parses one derivation file.
+pub fn parse_file(file: &str, text: &str) -> R<File> {
+    let mut p = Parser {
+        toks: lex(file, text)?,
+        i: 0,
+    };
+    let mut out = File::default();
+    loop {
+        match p.peek().clone() {
+            Tok::Eof => return Ok(out),
+            Tok::Ident(k) if k == "symbol" => out.symbols.push(p.symbol()?),
+            Tok::Ident(k) if k == "let" => out.lets.push(p.let_def()?),
+            Tok::Ident(k) if k == "claim" => out.claims.push(p.claim()?),
+            _ => return Err(p.expected("`symbol`, `let` or `claim`")),
+        }
+    }
+}
+
+/// Parses a standalone expression (for tests and the `--only` helpers).
+pub fn parse_expr(file: &str, text: &str) -> R<Expr> {
+    let mut p = Parser {
+        toks: lex(file, text)?,
+        i: 0,
+    };
+    let e = p.expr()?;
+    if *p.peek() != Tok::Eof {
+        return Err(p.expected("end of expression"));
+    }
+    Ok(e)
+}
+
+impl Parser {
+    fn peek(&self) -> &Tok {
+        &self.toks[self.i].tok
+    }
+    fn pos(&self) -> Pos {
+        self.toks[self.i].pos.clone()
+    }
+    fn bump(&mut self) -> Token {
+        let t = self.toks[self.i].clone();
+        if self.i + 1 < self.toks.len() {
+            self.i += 1;
+        }
+        t
+    }
+    fn describe(t: &Tok) -> String {
+        match t {
+            Tok::Ident(s) => format!("`{s}`"),
+            Tok::Num(x) => format!("number {x}"),
+            Tok::Str(s) => format!("string \"{s}\""),
+            Tok::Sym(s) => format!("`{s}`"),
+            Tok::Eof => "end of file".into(),
+        }
+    }
+    fn expected(&self, what: &str) -> VerifyError {
+        VerifyError::syntax(
+            self.pos(),
+            format!("expected {what}, found {}", Self::describe(self.peek())),
+        )
+    }
+    fn is_sym(&self, s: &str) -> bool {
+        matches!(self.peek(), Tok::Sym(x) if *x == s)
+    }
+    fn is_kw(&self, s: &str) -> bool {
+        matches!(self.peek(), Tok::Ident(x) if x == s)
+    }
+    fn eat_sym(&mut self, s: &str) -> R<()> {
+        if self.is_sym(s) {
+            self.bump();
+            Ok(())
+        } else {
+            Err(self.expected(&format!("`{s}`")))
+        }
+    }
+    fn ident(&mut self) -> R<String> {
+        match self.peek().clone() {
+            Tok::Ident(s) => {
+                self.bump();
+                Ok(s)
+            }
+            _ => Err(self.expected("a name")),
+        }
+    }
+    fn string(&mut self) -> R<String> {
+        match self.peek().clone() {
+            Tok::Str(s) => {
+                self.bump();
+                Ok(s)
+            }
+            _ => Err(self.expected("a quoted string")),
+        }
+    }
+    /// A constant: an expression without symbols, folded now.
+    fn constant(&mut self) -> R<f64> {
+        let pos = self.pos();
+        let e = self.unary()?;
+        crate::eval::constant(&e)
+            .ok_or_else(|| VerifyError::syntax(pos, "expected a constant number"))
+    }
+
+    fn symbol(&mut self) -> R<Symbol> {
+        let pos = self.pos();
+        self.bump(); // symbol
+        let name = self.ident()?;
+        self.eat_sym(":")?;
+        let spos = self.pos();
+        let shape = self.ident()?;
+        let (rows, cols) = parse_shape(&shape, self)?.ok_or_else(|| {
+            VerifyError::syntax(
+                spos,
+                format!("unknown shape `{shape}`: use scalar, vecN, matN or matNxM"),
+            )
+        })?;
+        let mut varying = false;
+        if self.is_kw("varying") {
+            self.bump();
+            varying = true;
+        }
+        let mut domain = Domain::Interval(-1.0, 1.0);
+        if self.is_kw("in") {
+            self.bump();
+            domain = self.domain()?;
+        }
+        let mut rates = None;
+        if self.is_kw("rates") {
+            self.bump();
+            rates = Some(self.domain()?);
+        }
+        Ok(Symbol {
+            name,
+            rows,
+            cols,
+            varying,
+            domain,
+            rates,
+            pos,
+        })
+    }
+
+    fn domain(&mut self) -> R<Domain> {
+        let pos = self.pos();
+        if self.is_sym("[") {
+            self.bump();
+            let a = self.constant()?;
+            self.eat_sym(",")?;
+            let b = self.constant()?;
+            self.eat_sym("]")?;
+            if a.is_nan() || b.is_nan() || a > b {
+                return Err(VerifyError::invalid(
+                    &pos,
+                    format!("empty interval [{a}, {b}]"),
+                ));
+            }
+            return Ok(Domain::Interval(a, b));
+        }
+        let kind = self.ident()?;
+        self.eat_sym("(")?;
+        let d = match kind.as_str() {
+            "box" => {
+                let lo = self.const_list()?;
+                self.eat_sym(",")?;
+                let hi = self.const_list()?;
+                if lo.len() != hi.len()
+                    || lo
+                        .iter()
+                        .zip(&hi)
+                        .any(|(a, b)| a.is_nan() || b.is_nan() || a > b)
+                {
+                    return Err(VerifyError::invalid(
+                        &pos,
+                        "box needs two lists of equal length with lo ≤ hi",
+                    ));
+                }
+                Domain::Box(lo, hi)
+            }
+            "ball" => Domain::Ball(self.constant()?),
+            "sym" => Domain::Sym(self.constant()?),
+            "spd" | "diag" => {
+                let a = self.constant()?;
+                self.eat_sym(",")?;
+                let b = self.constant()?;
+                if a.is_nan() || b.is_nan() || a > b || (kind == "spd" && a <= 0.0) {
+                    return Err(VerifyError::invalid(
+                        &pos,
+                        format!("bad bounds {a}, {b} for {kind}"),
+                    ));
+                }
+                if kind == "spd" {
+                    Domain::Spd(a, b)
+                } else {
+                    Domain::Diag(a, b)
+                }
+            }
+            _ => {
+                return Err(VerifyError::syntax(
+                    pos,
+                    format!("unknown domain `{kind}`: use [a, b], box, ball, spd, sym or diag"),
+                ));
+            }
+        };
+        self.eat_sym(")")?;
+        Ok(d)
+    }
+
+    fn const_list(&mut self) -> R<Vec<f64>> {
+        self.eat_sym("[")?;
+        let mut v = vec![self.constant()?];
+        while self.is_sym(",") {
+            self.bump();
+            v.push(self.constant()?);
+        }
+        self.eat_sym("]")?;
+        Ok(v)
+    }
+
+    fn let_def(&mut self) -> R<Let> {
+        let pos = self.pos();
+        self.bump(); // let
+        let name = self.ident()?;
+        let mut params = Vec::new();
+        if self.is_sym("(") {
+            self.bump();
+            params.push(self.ident()?);
+            while self.is_sym(",") {
+                self.bump();
+                params.push(self.ident()?);
+            }
+            self.eat_sym(")")?;
+        }
+        self.eat_sym("=")?;
+        let body = self.expr()?;
+        Ok(Let {
+            name,
+            params,
+            body,
+            pos,
+        })
+    }
+
+    fn claim_id(&mut self) -> R<String> {
+        let mut id = self.ident()?;
+        while self.is_sym(".") {
+            self.bump();
+            match self.peek().clone() {
+                Tok::Ident(s) => id.push_str(&format!(".{s}")),
+                Tok::Num(x) if x.fract() == 0.0 => id.push_str(&format!(".{}", x as i64)),
+                _ => return Err(self.expected("the rest of a claim ID")),
+            }
+            self.bump();
+        }
+        Ok(id)
+    }
+
+    fn overrides(&mut self) -> R<Vec<Override>> {
+        let mut out = Vec::new();
+        loop {
+            if self.is_kw("ddt") {
+                self.bump();
+                self.eat_sym("(")?;
+                let n = self.ident()?;
+                self.eat_sym(")")?;
+                self.eat_sym("=")?;
+                out.push(Override::Rate(n, self.expr()?));
+            } else {
+                let n = self.ident()?;
+                if !self.is_kw("const") {
+                    return Err(self.expected("`const` (as in `with x const`)"));
+                }
+                self.bump();
+                out.push(Override::Const(n));
+            }
+            if !self.is_sym(",") {
+                return Ok(out);
+            }
+            self.bump();
+        }
+    }
+
+    fn variant(&mut self, name: String) -> R<Variant> {
+        let pos = self.pos();
+        let mut with = Vec::new();
+        if self.is_kw("with") {
+            self.bump();
+            with = self.overrides()?;
+        }
+        self.eat_sym(":")?;
+        let relation = self.relation()?;
+        Ok(Variant {
+            name,
+            with,
+            relation,
+            pos,
+        })
+    }
+
+    fn claim(&mut self) -> R<Claim> {
+        let pos = self.pos();
+        self.bump(); // claim
+        let id = self.claim_id()?;
+        let equation = self.string()?;
+        // `claim ID "…" with x const: rel` — overrides on the claim line apply to every variant
+        let mut with = Vec::new();
+        if self.is_kw("with") {
+            self.bump();
+            with = self.overrides()?;
+        }
+        let ppos = self.pos();
+        self.eat_sym(":")?;
+        let printed = Variant {
+            name: String::new(),
+            with: vec![],
+            relation: self.relation()?,
+            pos: ppos,
+        };
+        let mut c = Claim {
+            id,
+            equation,
+            printed,
+            readings: vec![],
+            corrected: None,
+            because: None,
+            note: None,
+            assume: vec![],
+            with,
+            uses: vec![],
+            pos,
+        };
+        loop {
+            let kw = match self.peek() {
+                Tok::Ident(k) if CLAIM_KEYWORDS.contains(&k.as_str()) => k.clone(),
+                Tok::Ident(k) if ITEM_KEYWORDS.contains(&k.as_str()) => return Ok(c),
+                Tok::Eof => return Ok(c),
+                _ => return Err(self.expected("a claim clause (with, assume, reading, corrected, because, note, uses) or the next item")),
+            };
+            self.bump();
+            match kw.as_str() {
+                "with" => c.with.extend(self.overrides()?),
+                "assume" => c.assume.push(self.relation()?),
+                "reading" => {
+                    let name = self.string()?;
+                    c.readings.push(self.variant(name)?);
+                }
+                "corrected" => {
+                    let v = self.variant("corrected".into())?;
+                    if c.corrected.replace(v).is_some() {
+                        return Err(VerifyError::invalid(
+                            &c.pos,
+                            format!("claim `{}` has two corrected forms", c.id),
+                        ));
+                    }
+                }
+                "because" => c.because = Some(self.string()?),
+                "uses" => {
+                    c.uses.push(self.claim_id()?);
+                    while self.is_sym(",") {
+                        self.bump();
+                        c.uses.push(self.claim_id()?);
+                    }
+                }
+                _ => c.note = Some(self.string()?),
+            }
+        }
+    }
+
+    fn relation(&mut self) -> R<Relation> {
+        let mut terms = vec![self.expr()?];
+        let mut rels = Vec::new();
+        loop {
+            let rel = match self.peek() {
+                Tok::Sym("=") => Rel::Eq,
+                Tok::Sym("<=") => Rel::Le,
+                Tok::Sym(">=") => Rel::Ge,
+                Tok::Sym("<") => Rel::Lt,
+                Tok::Sym(">") => Rel::Gt,
+                _ => break,
+            };
+            self.bump();
+            rels.push(rel);
+            terms.push(self.expr()?);
+        }
+        if rels.is_empty() {
+            return Err(self.expected("a comparison (=, <=, >=, <, >)"));
+        }
+        Ok(Relation { terms, rels })
+    }
+
+    fn expr(&mut self) -> R<Expr> {
+        let mut e = self.term()?;
+        loop {
+            let op = match self.peek() {
+                Tok::Sym("+") => Op::Add,
+                Tok::Sym("-") => Op::Sub,
+                _ => return Ok(e),
+            };
+            let pos = self.pos();
+            self.bump();
+            let r = self.term()?;
+            e = Expr::Bin(op, Box::new(e), Box::new(r), pos);
+        }
+    }
+
+    fn term(&mut self) -> R<Expr> {
+        let mut e = self.cross()?;
+        loop {
+            let op = match self.peek() {
+                Tok::Sym("*") => Op::Mul,
+                Tok::Sym("/") => Op::Div,
+                _ => return Ok(e),
+            };
+            let pos = self.pos();
+            self.bump();
+            let r = self.cross()?;
+            e = Expr::Bin(op, Box::new(e), Box::new(r), pos);
+        }
+    }
+
+    fn cross(&mut self) -> R<Expr> {
+        let l = self.unary()?;
+        if !self.is_sym("^") {
+            return Ok(l);
+        }
+        let pos = self.pos();
+        self.bump();
+        let r = self.unary()?;
+        if self.is_sym("^") {
+            return Err(VerifyError::syntax(
+                self.pos(),
+                "a ∧ b ∧ c is ambiguous (the cross product is not associative): write (a ∧ b) ∧ c or a ∧ (b ∧ c), and record the other as a `reading`",
+            ));
+        }
+        Ok(Expr::Bin(Op::Cross, Box::new(l), Box::new(r), pos))
+    }
+
+    fn unary(&mut self) -> R<Expr> {
+        if self.is_sym("-") {
+            let pos = self.pos();
+            self.bump();
+            return Ok(Expr::Neg(Box::new(self.unary()?), pos));
+        }
+        if self.is_sym("+") {
+            self.bump();
+            return self.unary();
+        }
+        self.postfix()
+    }
+
+    fn postfix(&mut self) -> R<Expr> {
+        let mut e = self.primary()?;
+        loop {
+            if self.is_sym("'") {
+                let pos = self.pos();
+                self.bump();
+                e = Expr::Transpose(Box::new(e), pos);
+            } else if self.is_sym("[") {
+                let pos = self.pos();
+                self.bump();
+                let mut idx = vec![self.expr()?];
+                if self.is_sym(",") {
+                    self.bump();
+                    idx.push(self.expr()?);
+                }
+                self.eat_sym("]")?;
+                e = Expr::Index(Box::new(e), idx, pos);
+            } else {
+                return Ok(e);
+            }
+        }
+    }
+
+    fn primary(&mut self) -> R<Expr> {
+        let pos = self.pos();
+        match self.peek().clone() {
+            Tok::Num(x) => {
+                self.bump();
+                Ok(Expr::Num(x, pos))
+            }
+            Tok::Ident(name) => {
+                if ITEM_KEYWORDS.contains(&name.as_str()) || CLAIM_KEYWORDS.contains(&name.as_str())
+                {
+                    return Err(self.expected("an expression"));
+                }
+                self.bump();
+                if name == "sum" && self.is_sym("(") {
+                    self.bump();
+                    let var = self.ident()?;
+                    self.eat_sym("=")?;
+                    let from = self.expr()?;
+                    self.eat_sym("..")?;
+                    let to = self.expr()?;
+                    self.eat_sym(",")?;
+                    let body = self.expr()?;
+                    self.eat_sym(")")?;
+                    return Ok(Expr::Sum {
+                        var,
+                        from: Box::new(from),
+                        to: Box::new(to),
+                        body: Box::new(body),
+                        pos,
+                    });
+                }
+                if self.is_sym("(") {
+                    self.bump();
+                    let mut args = Vec::new();
+                    if !self.is_sym(")") {
+                        args.push(self.expr()?);
+                        while self.is_sym(",") {
+                            self.bump();
+                            args.push(self.expr()?);
+                        }
+                    }
+                    self.eat_sym(")")?;
+                    return Ok(Expr::Call(name, args, pos));
+                }
+                Ok(Expr::Var(name, pos))
+            }
+            Tok::Sym("(") => {
+                self.bump();
+                let e = self.expr()?;
+                self.eat_sym(")")?;
+                Ok(e)
+            }
+            Tok::Sym("[") => {
+                self.bump();
+                let mut rows = vec![vec![self.expr()?]];
+                loop {
+                    if self.is_sym(",") {
+                        self.bump();
+                        rows.last_mut().unwrap().push(self.expr()?);
+                    } else if self.is_sym(";") {
+                        self.bump();
+                        rows.push(vec![self.expr()?]);
+                    } else {
+                        break;
+                    }
+                }
+                self.eat_sym("]")?;
+                Ok(Expr::Matrix(rows, pos))
+            }
+            _ => Err(self.expected("an expression")),
+        }
+    }
+}
+
+fn parse_shape(s: &str, p: &mut Parser) -> R<Option<(usize, usize)>> {
+    if s == "scalar" {
+        return Ok(Some((1, 1)));
+    }
+    let num = |t: &str| t.parse::<usize>().ok().filter(|n| *n > 0);
+    if let Some(rest) = s.strip_prefix("vec") {
+        if rest.is_empty()
+            && let Tok::Num(x) = *p.peek()
+        {
+            p.bump();
+            return Ok(Some((x as usize, 1)));
+        }
+        return Ok(num(rest).map(|n| (n, 1)));
+    }
+    if let Some(rest) = s.strip_prefix("mat") {
+        if let Some((a, b)) = rest.split_once('x') {
+            return Ok(num(a).zip(num(b)));
+        }
+        return Ok(num(rest).map(|n| (n, n)));
+    }
+    Ok(None)
+}

@@ -1,0 +1,210 @@
+//! The checker checked: known identities hold, perturbed ones fail, broken files are reported
+//! with file, line:column and shapes, and no input makes it panic.
+
+use hauv_verify::{Program, Settings, VerifyError, load_text, run};
+use proptest::prelude::*;
+
+const HEADER: &str = "
+symbol a : vec3 varying in ball(2)
+symbol b : vec3 varying in ball(2)
+symbol c : vec3 varying in [-1, 1]
+symbol s : scalar varying in [0.5, 2]
+symbol A : mat3 varying in spd(0.5, 4)
+symbol B : mat3 varying in sym(2)
+";
+
+/// Shape of an identity's sides, to perturb it with a term of the right shape.
+#[derive(Clone, Copy)]
+enum Kind {
+    Scalar,
+    Vector,
+    Matrix,
+}
+use Kind::*;
+
+/// True identities `(lhs, relation, rhs, shape)`; `K` is a placeholder for a random constant.
+const TRUE: &[(&str, &str, &str, Kind)] = &[
+    ("K * (a ^ b)", "=", "-(K * b) ^ a", Vector),
+    ("a ^ (b ^ c)", "=", "b * dot(a, c) - c * dot(a, b)", Vector),
+    (
+        "a ^ (b ^ c) + b ^ (c ^ a) + c ^ (a ^ b)",
+        "=",
+        "zeros(3, 1)",
+        Vector,
+    ),
+    ("S(a) * S(b) - S(b) * S(a)", "=", "S(a ^ b)", Matrix),
+    (
+        "ddt(K * a' * B * a)",
+        "=",
+        "K * (ddt(a)' * B * a + a' * ddt(B) * a + a' * B * ddt(a))",
+        Scalar,
+    ),
+    ("ddt(inv(A))", "=", "-inv(A) * ddt(A) * inv(A)", Matrix),
+    ("inv(A) * A", "=", "I(3)", Matrix),
+    (
+        "ddt(ddt(s * s))",
+        "=",
+        "2 * ddt(s) * ddt(s) + 2 * s * ddt(ddt(s))",
+        Scalar,
+    ),
+    ("ddt(exp(K * s))", "=", "K * ddt(s) * exp(K * s)", Scalar),
+    ("ddt(sqrt(s))", "=", "ddt(s) / (2 * sqrt(s))", Scalar),
+    (
+        "ddt(ddt(ddt(s * s * s)))",
+        "=",
+        "6 * pow(ddt(s), 3) + 18 * s * ddt(s) * ddt(ddt(s)) + 3 * s * s * ddt(ddt(ddt(s)))",
+        Scalar,
+    ),
+    ("sum(i = 1..3, a[i] * b[i])", "=", "a' * b", Scalar),
+    ("[a, b] * [K; 1]", "=", "K * a + b", Vector),
+    ("norm(a ^ b)", "<=", "norm(a) * norm(b)", Scalar),
+    (
+        "dot(a, b) * dot(a, b)",
+        "<=",
+        "dot(a, a) * dot(b, b)",
+        Scalar,
+    ),
+    ("min_eig(A)", ">", "0", Scalar),
+];
+
+fn identity(i: usize, k: f64) -> (String, String, String, Kind) {
+    let (l, r, rhs, kind) = TRUE[i];
+    let k = format!("({k})");
+    (
+        l.replace('K', &k),
+        r.to_string(),
+        rhs.replace('K', &k),
+        kind,
+    )
+}
+
+fn check(body: &str, samples: usize, seed: u64) -> hauv_verify::ClaimReport {
+    let text = format!("{HEADER}\nclaim t \"test\": {body}\n");
+    let unit = load_text("t.hauv", &text).unwrap_or_else(|e| panic!("{body}: {e}"));
+    let prog = Program { units: vec![unit] };
+    let mut r = run(
+        &prog,
+        &Settings {
+            samples,
+            seed,
+            search_steps: 200,
+        },
+        &[],
+    );
+    r.claims.remove(0)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn known_identities_hold(i in 0..TRUE.len(), k in -5.0f64..5.0, seed in 0u64..1000) {
+        let (l, r, rhs, _) = identity(i, k);
+        let body = format!("{l} {r} {rhs}");
+        let c = check(&body, 60, seed);
+        prop_assert!(c.printed.holds, "{body}: residual {:e} at {:?}", c.printed.residual, c.printed.counterexample);
+    }
+
+    #[test]
+    fn perturbed_identities_fail(i in 0..TRUE.len(), k in -5.0f64..5.0, eps in 1e-5f64..1.0, seed in 0u64..1000) {
+        // Perturb the right-hand side of an equality by a term of relative size eps, or move
+        // the bound of an inequality the wrong way; both must be found and minimised.
+        let (l, r, rhs, kind) = identity(i, k);
+        let perturbed = match (r.as_str(), kind) {
+            ("=", Scalar) => format!("{l} = ({rhs}) * (1 + {eps}) + {eps}"),
+            ("=", Vector) => format!("{l} = {rhs} + {eps} * (a + c + [1; 1; 1])"),
+            ("=", Matrix) => format!("{l} = {rhs} + {eps} * (I(3) + A)"),
+            ("<=", _) => format!("{l} <= {rhs} - {eps} * (1 + norm(a) * norm(b)) - 0.5"),
+            _ => format!("{l} {r} {rhs} + 5"),
+        };
+        let c = check(&perturbed, 300, seed);
+        prop_assert!(!c.printed.holds, "{perturbed} should fail (residual {:e})", c.printed.residual);
+        prop_assert!(c.printed.counterexample.is_some());
+    }
+}
+
+fn load_err(body: &str) -> VerifyError {
+    load_text("bad.hauv", body).expect_err("should not load")
+}
+
+#[test]
+fn shape_mismatch_names_position_and_both_shapes() {
+    let e = load_err("symbol a : vec3\nsymbol M : mat6\nclaim t \"x\": M * a = a\n");
+    let msg = e.to_string();
+    assert!(msg.starts_with("bad.hauv:3:"), "{msg}");
+    assert!(
+        msg.contains("6×6 matrix") && msg.contains("3-vector"),
+        "{msg}"
+    );
+    let e = load_err("symbol a : vec3\nsymbol b : vec6\nclaim t \"x\": a + b = a\n").to_string();
+    assert!(
+        e.contains("bad.hauv:3:16") && e.contains("3-vector vs 6-vector"),
+        "{e}"
+    );
+}
+
+#[test]
+fn syntax_errors_name_line_and_column() {
+    let e = load_err("symbol a : vec3\nclaim t \"x\": a = (a\n").to_string();
+    assert!(e.starts_with("bad.hauv:3:1: syntax error"), "{e}");
+    let e = load_err("symbol a : vec3\nclaim t \"x\": a ^ a ^ a = a\n").to_string();
+    assert!(e.contains("bad.hauv:2:") && e.contains("ambiguous"), "{e}");
+    let e = load_err("symbol a : tensor3\n").to_string();
+    assert!(
+        e.contains("bad.hauv:1:12") && e.contains("unknown shape"),
+        "{e}"
+    );
+    let e = load_err("symbol a : vec3 in ball(1\n").to_string();
+    assert!(
+        e.contains("bad.hauv:2:1") && e.contains("expected `)`"),
+        "{e}"
+    );
+    let e = load_err("claim t \"unterminated: a = a\n").to_string();
+    assert!(
+        e.contains("bad.hauv:1:9") && e.contains("unterminated string"),
+        "{e}"
+    );
+}
+
+#[test]
+fn unknown_names_are_reported() {
+    let e = load_err("symbol a : vec3\nclaim t \"x\": a = bogus\n").to_string();
+    assert!(
+        e.contains("bad.hauv:2:18") && e.contains("unknown symbol `bogus`"),
+        "{e}"
+    );
+    let e = load_err("symbol a : vec3\nclaim t \"x\": a = frob(a)\n").to_string();
+    assert!(e.contains("unknown function `frob`"), "{e}");
+    let e = load_err("symbol a : vec3\nclaim t \"x\" with q const: a = a\n").to_string();
+    assert!(e.contains("unknown symbol in `with` `q`"), "{e}");
+    let e = load_err("symbol a : vec3\nsymbol a : vec3\n").to_string();
+    assert!(
+        e.contains("bad.hauv:2:1") && e.contains("already defined at bad.hauv:1:1"),
+        "{e}"
+    );
+}
+
+#[test]
+fn ddt_deeper_than_the_jet_is_not_silently_wrong() {
+    // jets carry three derivatives: a fourth ddt is NaN, the samples are rejected, no verdict
+    // "holds" can come out of it
+    let c = check("ddt(ddt(ddt(ddt(s)))) = 0", 20, 1);
+    assert!(!c.printed.holds);
+    assert_eq!(c.printed.evaluated, 0);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+    #[test]
+    fn arbitrary_text_never_panics(text in "\\PC{0,200}") {
+        let _ = load_text("fuzz.hauv", &text);
+    }
+
+    #[test]
+    fn near_miss_programs_never_panic(cut in 0usize..400) {
+        let src = format!("{HEADER}\nclaim t \"x\": a ^ (b ^ c) = b * dot(a, c) - c * dot(a, b)\n  corrected: a = a\n");
+        let cut = cut.min(src.len());
+        let cut = (0..=cut).rev().find(|i| src.is_char_boundary(*i)).unwrap();
+        let _ = load_text("fuzz.hauv", &src[..cut]);
+    }
+}
