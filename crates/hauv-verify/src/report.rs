@@ -221,7 +221,11 @@ impl Report {
         let fixed = self
             .claims
             .iter()
-            .filter(|c| !c.printed.holds && c.corrected.as_ref().is_some_and(|v| v.holds))
+            .filter(|c| {
+                !c.printed.holds
+                    && c.holding_reading().is_none()
+                    && c.corrected.as_ref().is_some_and(|v| v.holds)
+            })
             .count();
         out.push_str(&format!(
             "\n{n} claims: {holds} hold as printed, {reading} hold under another reading, {rests} hold on the samples but rest on a failing step, {} fail as printed ({fixed} of those have a corrected form that holds); {} samples each, seed {}\n",
