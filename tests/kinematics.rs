@@ -104,3 +104,17 @@ fn pitch_singularity_is_an_error_not_nan() {
         "{msg}"
     );
 }
+
+proptest! {
+    #[test]
+    fn jacobian_inverse_rate_is_the_exact_derivative(eta in common::eta(), nu in common::nu()) {
+        // η(t) = η₀ + t J(η₀)ν has η̇(0) = J(η₀)ν: the dual part of J⁻¹(η(t)) at t = 0 is d/dt J⁻¹.
+        use num_dual::Dual64;
+        let rate = jacobian(&eta).unwrap() * nu;
+        let eta_d = Vector6::from_fn(|i, _| Dual64::new(eta[i], rate[i]));
+        let exact = jacobian_inverse(&eta_d).unwrap().map(|x| x.eps);
+        let formula = hauv_model::jacobian_inverse_rate(&eta, &nu).unwrap();
+        // entries are products of unit-size trig terms and rates ≤ |J||ν| ≲ 6: a few eps of that
+        prop_assert!((formula - exact).amax() <= 1e-13, "{:e}", (formula - exact).amax());
+    }
+}

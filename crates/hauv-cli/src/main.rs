@@ -15,6 +15,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Fly the water-sampling mission of Sec. V and write run.json, timeseries.csv, Figs. 3–8, report.html.
+    Simulate(commands::simulate::Args),
     /// Print the model's matrices and vectors at one state, as JSON.
     Model(commands::model::Args),
     /// Check every transcribed equation of the paper: a verdict per claim, as printed and corrected.
@@ -24,6 +26,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Simulate(args) => commands::simulate::run(&args),
         Command::Model(args) => commands::model::run(&args),
         Command::Verify(args) => commands::verify::run(&args),
     };

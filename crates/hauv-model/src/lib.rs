@@ -52,8 +52,8 @@ pub use hydro::{
     coriolis_added_mass, coriolis_force, coriolis_from_mass, damping, damping_force, lamb_k_factors,
 };
 pub use kinematics::{
-    MIN_COS_PITCH, jacobian, jacobian_inverse, rotation_and_jacobian, rotation_body_to_ned, skew,
-    skew_as_printed,
+    MIN_COS_PITCH, jacobian, jacobian_inverse, jacobian_inverse_rate, kinematics_with_rates,
+    rotation_and_jacobian, rotation_body_to_ned, skew, skew_as_printed,
 };
 pub use linalg::spd_solve6;
 pub use mass::{

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod model;
+pub mod simulate;
 pub mod verify;
 
 use thiserror::Error;

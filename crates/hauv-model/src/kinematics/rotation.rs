@@ -132,3 +132,74 @@ pub fn jacobian_inverse<T: Scalar>(eta: &Vector6<T>) -> Result<Matrix6<T>, Model
     ));
     Ok(j)
 }
+
+/// The time derivative of $J^{-1}(\eta)$ along $\dot\eta = J(\eta)\nu$:
+///
+/// $$ \tfrac{d}{dt}J^{-1} = \mathrm{diag}\Big(-S(\omega)(R_b^n)^T,\ \tfrac{d}{dt}T_\Theta^{-1}\Big),\quad
+///    \tfrac{d}{dt}T_\Theta^{-1} = \begin{pmatrix} 0 & 0 & -c_\theta\dot\theta \\
+///    0 & -s_\phi\dot\phi & c_\phi c_\theta\dot\phi - s_\phi s_\theta\dot\theta \\
+///    0 & -c_\phi\dot\phi & -s_\phi c_\theta\dot\phi - c_\phi s_\theta\dot\theta \end{pmatrix} $$
+///
+/// with $\dot\Theta = T_\Theta\omega$. Needed by $\dot\alpha$ of the backstepping controller
+/// (Sec. IV); checked against dual numbers in the tests.
+pub fn jacobian_inverse_rate<T: Scalar>(
+    eta: &Vector6<T>,
+    nu: &Vector6<T>,
+) -> Result<Matrix6<T>, ModelError> {
+    Ok(kinematics_with_rates(eta, nu)?.2)
+}
+
+/// $(J, J^{-1}, \frac{d}{dt}J^{-1})$, as returned by [`kinematics_with_rates`].
+pub type KinematicsWithRates<T> = (Matrix6<T>, Matrix6<T>, Matrix6<T>);
+
+/// $J(\eta)$, $J^{-1}(\eta)$ and $\frac{d}{dt}J^{-1}$ from one evaluation of the sines and
+/// cosines (the controller needs all three at every sample).
+pub fn kinematics_with_rates<T: Scalar>(
+    eta: &Vector6<T>,
+    nu: &Vector6<T>,
+) -> Result<KinematicsWithRates<T>, ModelError> {
+    let cth = check_pitch(eta)?;
+    let (sphi, cphi) = eta[3].sin_cos();
+    let sth = eta[4].sin();
+    let (spsi, cpsi) = eta[5].sin_cos();
+    let r = Matrix3::new(
+        cpsi * cth,
+        -spsi * cphi + cpsi * sth * sphi,
+        spsi * sphi + cpsi * cphi * sth,
+        spsi * cth,
+        cpsi * cphi + sphi * sth * spsi,
+        -cpsi * sphi + sth * spsi * cphi,
+        -sth,
+        cth * sphi,
+        cth * cphi,
+    );
+    let t_theta = euler_rate_map(sphi, cphi, sth / cth, cth);
+    let (z, o) = (c::<T>(0.0), c::<T>(1.0));
+    let t_inv = Matrix3::new(o, z, -sth, z, cphi, sphi * cth, z, -sphi, cphi * cth);
+    let w = nalgebra::Vector3::new(nu[3], nu[4], nu[5]);
+    let theta_dot = t_theta * w;
+    let (pd, td) = (theta_dot[0], theta_dot[1]);
+    let t_inv_dot = Matrix3::new(
+        z,
+        z,
+        -cth * td,
+        z,
+        -sphi * pd,
+        cphi * cth * pd - sphi * sth * td,
+        z,
+        -cphi * pd,
+        -sphi * cth * pd - cphi * sth * td,
+    );
+    let rt = r.transpose();
+    let block = |a: &Matrix3<T>, b: &Matrix3<T>| {
+        let mut m = Matrix6::zeros();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(a);
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(b);
+        m
+    };
+    Ok((
+        block(&r, &t_theta),
+        block(&rt, &t_inv),
+        block(&(-crate::kinematics::skew(&w) * rt), &t_inv_dot),
+    ))
+}

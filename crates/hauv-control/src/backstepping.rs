@@ -1,0 +1,375 @@
+//! Adaptive backstepping with Gaussian fuzzy compensation (Sec. IV, Eq. 8–16) and its
+//! Lyapunov bookkeeping.
+
+use crate::eps_loops::{EpsLoopSettings, Pi};
+use crate::fuzzy::FuzzySettings;
+use crate::reference::RefPoint;
+use hauv_model::{
+    EpsCommand, Epsilon, ModelError, ModelForm, ModelTerms, VehicleParams, kinematics_with_rates,
+    model_terms, rigid_body,
+};
+use nalgebra::{Matrix6, Vector3, Vector6};
+use num_dual::Dual64;
+use serde::{Deserialize, Serialize};
+
+/// Settings of the controller.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSettings {
+    /// Diagonal of $K_1 \succ 0$.
+    pub k1: [f64; 6],
+    /// Diagonal of $K_2 \succ 0$.
+    pub k2: [f64; 6],
+    /// Diagonal of the integral gain $\kappa \succ 0$.
+    pub kappa: [f64; 6],
+    /// Sample period of the controller [s] (zero-order hold in between).
+    pub sample_time: f64,
+    /// The fuzzy compensator.
+    pub fuzzy: FuzzySettings,
+    /// ε-subsystem PI loops.
+    pub eps_loops: EpsLoopSettings,
+    /// Model form the controller evaluates Eq. 6 with.
+    #[serde(default)]
+    pub form: ModelForm,
+    /// Add $-\tfrac12\dot M(\epsilon)z_2$ to the law, which the Lyapunov argument needs when
+    /// $\dot\epsilon \ne 0$ (claim `eq11` of `hauv verify`); off is the paper's law.
+    #[serde(default)]
+    pub mdot_compensation: bool,
+}
+
+impl Default for ControllerSettings {
+    fn default() -> Self {
+        ControllerSettings {
+            k1: [0.1, 0.1, 0.1, 0.5, 0.5, 0.2],
+            k2: [20.0, 30.0, 30.0, 0.5, 10.0, 10.0],
+            kappa: [0.01, 0.01, 0.01, 0.01, 0.01, 0.01],
+            sample_time: 0.05,
+            fuzzy: FuzzySettings::default(),
+            eps_loops: EpsLoopSettings::default(),
+            form: ModelForm::Corrected,
+            mdot_compensation: false,
+        }
+    }
+}
+
+impl ControllerSettings {
+    /// $\varrho = \min_i \lambda_i(\mathrm{diag}(K_1, K_2))$, the rate constant of Eq. 16.
+    pub fn rho(&self) -> f64 {
+        self.k1
+            .iter()
+            .chain(&self.k2)
+            .cloned()
+            .fold(f64::INFINITY, f64::min)
+    }
+    /// Checks gains, sample time and rules; the message names the field.
+    pub fn validate(&self) -> Result<(), String> {
+        for (name, v) in [("k1", &self.k1), ("k2", &self.k2), ("kappa", &self.kappa)] {
+            if let Some(i) = v.iter().position(|x| !(x.is_finite() && *x > 0.0)) {
+                return Err(format!(
+                    "{name}[{i}]: expected a positive gain, found {}",
+                    v[i]
+                ));
+            }
+        }
+        if !(self.sample_time.is_finite() && self.sample_time > 0.0) {
+            return Err(format!(
+                "sample_time: expected > 0, found {}",
+                self.sample_time
+            ));
+        }
+        let f = &self.fuzzy;
+        if f.xi.is_empty() || f.xi.len() != f.sigma.len() {
+            return Err(
+                "fuzzy.sigma: expected one width per centre in fuzzy.xi (at least one rule)".into(),
+            );
+        }
+        if let Some(s) = f.sigma.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
+            return Err(format!("fuzzy.sigma: expected positive widths, found {s}"));
+        }
+        if let Some(g) = f.gamma.iter().find(|g| !(g.is_finite() && **g >= 0.0)) {
+            return Err(format!("fuzzy.gamma: expected gains ≥ 0, found {g}"));
+        }
+        if !(f.sigma_mod.is_finite() && f.sigma_mod >= 0.0) {
+            return Err(format!(
+                "fuzzy.sigma_mod: expected ≥ 0, found {}",
+                f.sigma_mod
+            ));
+        }
+        if let Some(b) = f.beta_box.filter(|b| !(b.is_finite() && *b > 0.0)) {
+            return Err(format!("fuzzy.beta_box: expected > 0, found {b}"));
+        }
+        Ok(())
+    }
+}
+
+/// What the controller measures (the paper assumes η, ν, ε, ε̇ are measured).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement {
+    /// $\eta$.
+    pub eta: Vector6<f64>,
+    /// $\nu$.
+    pub nu: Vector6<f64>,
+    /// $\epsilon$.
+    pub eps: Epsilon<f64>,
+    /// $\dot\epsilon$.
+    pub eps_dot: Epsilon<f64>,
+}
+
+/// The controller's output and everything the Lyapunov argument is made of, at one sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControlOutput {
+    /// $\tau$ (applied as a generalised force).
+    pub tau: Vector6<f64>,
+    /// Rate commands of the ε-servos.
+    pub eps_cmd: EpsCommand,
+    /// $\tilde\eta = \eta - \eta_d$ (yaw wrapped to $(-\pi, \pi]$).
+    pub eta_tilde: Vector6<f64>,
+    /// $\dot{\tilde\eta} = J\nu - \dot\eta_d$.
+    pub eta_tilde_dot: Vector6<f64>,
+    /// $z_1 = \tilde\eta + \kappa\int\tilde\eta$.
+    pub z1: Vector6<f64>,
+    /// $z_2 = \nu - \alpha$.
+    pub z2: Vector6<f64>,
+    /// $\alpha$.
+    pub alpha: Vector6<f64>,
+    /// $\dot\alpha$.
+    pub alpha_dot: Vector6<f64>,
+    /// The fuzzy compensation $\mathcal F$.
+    pub fuzzy: Vector6<f64>,
+    /// $V_1 = \tfrac12 z_1^Tz_1$.
+    pub v1: f64,
+    /// $\tfrac12 z_2^T M z_2$ (the $\tilde\beta$ part of Eq. 10 needs the unknown $\beta^*$).
+    pub v2: f64,
+    /// Right-hand side of Eq. 9: $-z_1^TK_1z_1 + z_1^TJz_2$.
+    pub rhs9: f64,
+    /// $z_1^TK_1z_1$.
+    pub z1_k1_z1: f64,
+    /// $z_2^TK_2z_2$.
+    pub z2_k2_z2: f64,
+    /// $z_1^TJ(\eta)z_2$.
+    pub z1_j_z2: f64,
+    /// $\varrho$ of the gains.
+    pub rho: f64,
+    /// Whether the ε-loops saturate (depth, pitch).
+    pub eps_saturated: (bool, bool),
+}
+
+impl ControlOutput {
+    /// Right-hand side of Eq. 12 for a disturbance $d$, without the $\tilde\beta$ term (which
+    /// needs the unknown $\beta^*$): $-z_2^TK_2z_2 + \sum_i z_{2i}(\mathcal F_i - d_i) - z_1^TJz_2$.
+    pub fn rhs12(&self, d: &Vector6<f64>) -> f64 {
+        -self.z2_k2_z2 + self.z2.dot(&(self.fuzzy - d)) - self.z1_j_z2
+    }
+    /// Right-hand side of Eq. 15: $-z_2^TK_2z_2 + \sum_i|z_{2i}|\omega_i - z_1^TJz_2$.
+    pub fn rhs15(&self, omega: &Vector6<f64>) -> f64 {
+        -self.z2_k2_z2 + self.z2.abs().dot(omega) - self.z1_j_z2
+    }
+    /// Right-hand side of Eq. 16: $\|z\|(\varphi - \varrho\|z\|)$ with $\varphi = 6\max_i\omega_i$.
+    pub fn rhs16(&self, omega: &Vector6<f64>) -> f64 {
+        let z = self.z1.norm().hypot(self.z2.norm());
+        z * (6.0 * omega.max() - self.rho * z)
+    }
+}
+
+/// The controller's state: the integral of $\tilde\eta$, the consequents $\beta$, the PI
+/// integrals.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerState {
+    /// $\int_0^t\tilde\eta$.
+    pub integral: Vector6<f64>,
+    /// $\beta_i \in \mathbb R^L$ for each DOF, row-major (6 × L).
+    pub beta: Vec<f64>,
+    /// Depth PI.
+    pub pi_depth: Pi,
+    /// Pitch PI.
+    pub pi_pitch: Pi,
+}
+
+/// The adaptive backstepping controller with its own model parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Controller {
+    /// Settings.
+    pub settings: ControllerSettings,
+    /// The controller's parameter estimates (may differ from the plant's).
+    pub params: VehicleParams,
+    /// State.
+    pub state: ControllerState,
+}
+
+fn wrap(a: f64) -> f64 {
+    let t = std::f64::consts::TAU;
+    let w = (a + std::f64::consts::PI).rem_euclid(t) - std::f64::consts::PI;
+    if w <= -std::f64::consts::PI { w + t } else { w }
+}
+
+impl Controller {
+    /// A controller with zero integrals and $\beta = 0$.
+    pub fn new(settings: ControllerSettings, params: VehicleParams) -> Self {
+        let l = settings.fuzzy.rules();
+        Controller {
+            settings,
+            params,
+            state: ControllerState {
+                integral: Vector6::zeros(),
+                beta: vec![0.0; 6 * l],
+                pi_depth: Pi::default(),
+                pi_pitch: Pi::default(),
+            },
+        }
+    }
+
+    fn errors(&self, r: &RefPoint, m: &Measurement) -> Vector6<f64> {
+        let mut e = m.eta - r.eta;
+        e[5] = wrap(e[5]);
+        e
+    }
+
+    /// The control law of Sec. IV at one sample (no state change):
+    ///
+    /// $$ \tau = M\dot\alpha - Cz_2 + C\nu + D\nu + g + T\dot\epsilon + \mathcal F - K_2z_2 - J^Tz_1 $$
+    ///
+    /// with $\alpha = J^{-1}(\dot\eta_d - K_1z_1 - \kappa\tilde\eta)$ and
+    /// $\dot\alpha = J^{-1}(\ddot\eta_d - K_1\dot z_1 - \kappa\dot{\tilde\eta}) + \dot{(J^{-1})}(\dot\eta_d - K_1z_1 - \kappa\tilde\eta)$
+    /// (the printed α̇ lacks the dot on $J^{-1}$: claim `alpha.dot`), evaluated on the
+    /// controller's own model. With `mdot_compensation`, $-\tfrac12\dot M z_2$ is added.
+    pub fn compute(&self, r: &RefPoint, m: &Measurement) -> Result<ControlOutput, ModelError> {
+        let s = &self.settings;
+        let (k1, k2, kappa) = (
+            Vector6::from(s.k1),
+            Vector6::from(s.k2),
+            Vector6::from(s.kappa),
+        );
+        let terms: ModelTerms<f64> = model_terms(&self.params, s.form, &m.eta, &m.nu, &m.eps)?;
+        let (j, j_inv, j_inv_dot) = kinematics_with_rates(&m.eta, &m.nu)?;
+        let et = self.errors(r, m);
+        let et_dot = j * m.nu - r.eta_dot;
+        let z1 = et + kappa.component_mul(&self.state.integral);
+        let z1_dot = et_dot + kappa.component_mul(&et);
+        let inner = r.eta_dot - k1.component_mul(&z1) - kappa.component_mul(&et);
+        let alpha = j_inv * inner;
+        let alpha_dot = j_inv
+            * (r.eta_ddot - k1.component_mul(&z1_dot) - kappa.component_mul(&et_dot))
+            + j_inv_dot * inner;
+        let z2 = m.nu - alpha;
+        let l = s.fuzzy.rules();
+        let mut q = vec![0.0; l];
+        let fuzzy = Vector6::from_fn(|i, _| {
+            s.fuzzy.q(z2[i], &mut q);
+            q.iter()
+                .zip(&self.state.beta[i * l..(i + 1) * l])
+                .map(|(a, b)| a * b)
+                .sum()
+        });
+        let mm = terms.mass_matrix();
+        let c = terms.coriolis();
+        let mut tau = mm * alpha_dot - c * z2
+            + c * m.nu
+            + terms.d * m.nu
+            + terms.g
+            + terms.rigid.t * m.eps_dot.stacked()
+            + fuzzy
+            - k2.component_mul(&z2)
+            - j.transpose() * z1;
+        if s.mdot_compensation {
+            tau -= 0.5 * self.mass_matrix_rate(m) * z2;
+        }
+        let p = &self.params;
+        let e_depth = r.eta[2] - m.eta[2];
+        let e_pitch = r.eta[4] - m.eta[4];
+        let el = &s.eps_loops;
+        let (b_rate, sat_b) =
+            self.state
+                .pi_depth
+                .output(e_depth, el.kp_depth, el.ki_depth, p.eps_b_rate_max);
+        let (p_rate, sat_p) =
+            self.state
+                .pi_pitch
+                .output(e_pitch, el.kp_pitch, el.ki_pitch, p.eps_p_rate_max);
+        Ok(ControlOutput {
+            tau,
+            // nose up needs the battery aft: the pitch loop's sign is negative
+            eps_cmd: EpsCommand {
+                p_rate: -p_rate,
+                b_rate,
+            },
+            eta_tilde: et,
+            eta_tilde_dot: et_dot,
+            z1,
+            z2,
+            alpha,
+            alpha_dot,
+            fuzzy,
+            v1: 0.5 * z1.dot(&z1),
+            v2: 0.5 * (z2.transpose() * mm * z2)[0],
+            rhs9: -z1.dot(&k1.component_mul(&z1)) + z1.dot(&(j * z2)),
+            z1_k1_z1: z1.dot(&k1.component_mul(&z1)),
+            z2_k2_z2: z2.dot(&k2.component_mul(&z2)),
+            z1_j_z2: z1.dot(&(j * z2)),
+            rho: s.rho(),
+            eps_saturated: (sat_b, sat_p),
+        })
+    }
+
+    /// $\dot M(\epsilon) = \partial M_{RB}/\partial\epsilon\cdot\dot\epsilon$, exactly (dual numbers).
+    pub fn mass_matrix_rate(&self, m: &Measurement) -> Matrix6<f64> {
+        let eps = Epsilon::new(
+            Vector3::from_fn(|i, _| Dual64::new(m.eps.p[i], m.eps_dot.p[i])),
+            Dual64::new(m.eps.b, m.eps_dot.b),
+        );
+        rigid_body(&self.params, self.settings.form, &Vector6::zeros(), &eps)
+            .m_rb
+            .map(|x| x.eps)
+    }
+
+    /// $M\dot\nu + C\nu + D\nu + g + T\dot\epsilon$ on the controller's model: with the plant's
+    /// actual $\dot\nu$, $\tau$ minus this is the disturbance $d$ the controller sees (Eq. 6).
+    pub fn model_force(
+        &self,
+        m: &Measurement,
+        nu_dot: &Vector6<f64>,
+    ) -> Result<Vector6<f64>, ModelError> {
+        let t = model_terms(&self.params, self.settings.form, &m.eta, &m.nu, &m.eps)?;
+        Ok(t.mass_matrix() * nu_dot
+            + t.coriolis() * m.nu
+            + t.d * m.nu
+            + t.g
+            + t.rigid.t * m.eps_dot.stacked())
+    }
+
+    /// Advances the state by one sample period after `out` was applied: the integral of
+    /// $\tilde\eta$, the adaptation law $\dot\beta_i = -\Gamma_i(Q(z_{2i})z_{2i} + \sigma_m\beta_i)$
+    /// (Eq. 14, with the dot the print lost: claim `eq14`), projection if enabled, and the PI
+    /// integrals (forward Euler at the sample rate, as a digital controller does).
+    pub fn advance(&mut self, out: &ControlOutput, r: &RefPoint, m: &Measurement) {
+        let s = &self.settings;
+        let dt = s.sample_time;
+        self.state.integral += out.eta_tilde * dt;
+        let l = s.fuzzy.rules();
+        let mut q = vec![0.0; l];
+        for i in 0..6 {
+            s.fuzzy.q(out.z2[i], &mut q);
+            for (b, qj) in self.state.beta[i * l..(i + 1) * l].iter_mut().zip(&q) {
+                *b -= dt * s.fuzzy.gamma[i] * (qj * out.z2[i] + s.fuzzy.sigma_mod * *b);
+                if let Some(bx) = s.fuzzy.beta_box {
+                    *b = b.clamp(-bx, bx);
+                }
+            }
+        }
+        let p = &self.params;
+        let el = &s.eps_loops;
+        self.state.pi_depth.advance(
+            r.eta[2] - m.eta[2],
+            el.kp_depth,
+            el.ki_depth,
+            p.eps_b_rate_max,
+            dt,
+        );
+        self.state.pi_pitch.advance(
+            r.eta[4] - m.eta[4],
+            el.kp_pitch,
+            el.ki_pitch,
+            p.eps_p_rate_max,
+            dt,
+        );
+    }
+}

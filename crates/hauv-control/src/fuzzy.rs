@@ -1,0 +1,65 @@
+//! The Gaussian fuzzy compensator of Sec. IV: $\mathcal F_i = Q(z_{2i})^T\beta_i$ and its
+//! adaptation law (Eq. 14).
+
+use serde::{Deserialize, Serialize};
+
+/// Settings of the fuzzy system (the same rules for every DOF).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FuzzySettings {
+    /// Rule centres $\xi_j$ ($L$ = their number; the paper's Fig. 6 uses $L = 3$).
+    pub xi: Vec<f64>,
+    /// Rule widths $\sigma_j$ (same length as `xi`, positive).
+    pub sigma: Vec<f64>,
+    /// Adaptation gain $\Gamma$ per DOF; the paper's Eq. 14 has $\Gamma = 1$.
+    pub gamma: [f64; 6],
+    /// σ-modification $\dot\beta_i = -\Gamma(Q z_{2i} + \sigma_m\beta_i)$; 0 (off) is the paper's law.
+    #[serde(default)]
+    pub sigma_mod: f64,
+    /// Projection of every $\beta_{ij}$ onto $[-b, b]$; `None` (off) is the paper's law.
+    #[serde(default)]
+    pub beta_box: Option<f64>,
+}
+
+impl Default for FuzzySettings {
+    fn default() -> Self {
+        FuzzySettings {
+            xi: vec![-0.2, 0.0, 0.2],
+            sigma: vec![0.2, 0.2, 0.2],
+            gamma: [1.0; 6],
+            sigma_mod: 0.0,
+            beta_box: None,
+        }
+    }
+}
+
+impl FuzzySettings {
+    /// Number of rules $L$.
+    pub fn rules(&self) -> usize {
+        self.xi.len()
+    }
+
+    /// The normalised firing strengths
+    /// $Q_j(z) = \mu_j(z)/\sum_k\mu_k(z)$, $\mu_j(z) = \exp[-((z-\xi_j)/\sigma_j)^2]$, written into `q`.
+    ///
+    /// Far from every centre all $\mu_j$ underflow; the rule of the nearest centre (in units of
+    /// its width) then takes the whole weight, which is the limit of $Q$.
+    pub fn q(&self, z: f64, q: &mut [f64]) {
+        let e: Vec<f64> = self
+            .xi
+            .iter()
+            .zip(&self.sigma)
+            .map(|(x, s)| ((z - x) / s).powi(2))
+            .collect();
+        let emin = e.iter().cloned().fold(f64::INFINITY, f64::min);
+        // shift by the smallest exponent: same ratios, no underflow
+        let mut sum = 0.0;
+        for (qj, ej) in q.iter_mut().zip(&e) {
+            *qj = (-(ej - emin)).exp();
+            sum += *qj;
+        }
+        for qj in q.iter_mut() {
+            *qj /= sum;
+        }
+    }
+}

@@ -1,0 +1,19 @@
+//! # hauv-control — the controller of Section IV
+//!
+//! Sigmoid references, adaptive backstepping with integral action and Gaussian fuzzy
+//! compensation (Eq. 8–16), its Lyapunov bookkeeping, and the ε-subsystem PI loops the paper
+//! uses in its simulation (Sec. V). The controller evaluates the control-oriented model
+//! (Eq. 6) with its *own* parameter set.
+#![warn(missing_docs)]
+
+mod backstepping;
+mod eps_loops;
+mod fuzzy;
+mod reference;
+
+pub use backstepping::{
+    ControlOutput, Controller, ControllerSettings, ControllerState, Measurement,
+};
+pub use eps_loops::{EpsLoopSettings, Pi};
+pub use fuzzy::FuzzySettings;
+pub use reference::{RefPoint, Reference, SigmoidLeg, TAIL};

@@ -1,0 +1,79 @@
+//! References, fuzzy rules and PI loops on random inputs.
+
+use hauv_control::{FuzzySettings, Pi, Reference, SigmoidLeg};
+use proptest::prelude::*;
+
+fn leg() -> impl Strategy<Value = (SigmoidLeg, [f64; 6])> {
+    (
+        prop::array::uniform6(-300.0f64..300.0),
+        0.2f64..2.0,
+        0.01f64..0.2,
+    )
+        .prop_map(|(to, v, w)| {
+            let to = [to[0], to[1], to[2] / 10.0, 0.0, 0.0, to[5] / 300.0];
+            (SigmoidLeg::between(&[0.0; 6], &to, 5.0, v, w), to)
+        })
+}
+
+proptest! {
+    #[test]
+    fn reference_derivatives_are_analytic((l, _) in leg(), s in 0.0f64..1.0) {
+        let r = Reference { start: [0.0; 6], legs: vec![l.clone()] };
+        let t = 5.0 + s * (l.t_end() - 5.0);
+        let h = 1e-3;
+        let (p, m, c) = (r.at(t + h), r.at(t - h), r.at(t));
+        // central differences err by h²/6·|f'''|: |σ'''| ≤ ρ³/8 and |σ''''| ≤ ρ⁴/4 times |Δ|,
+        // plus roundoff eps·|η|/h
+        let d1 = (p.eta - m.eta) / (2.0 * h) - c.eta_dot;
+        let d2 = (p.eta_dot - m.eta_dot) / (2.0 * h) - c.eta_ddot;
+        for i in 0..6 {
+            let (rho, amp) = (l.rho[i], l.delta[i].abs());
+            let round = 4.0 * f64::EPSILON * (amp + 1.0) / h;
+            prop_assert!(d1[i].abs() <= h * h / 6.0 * rho.powi(3) / 8.0 * amp * 1.01 + round, "{i}: {}", d1[i]);
+            prop_assert!(d2[i].abs() <= h * h / 6.0 * rho.powi(4) / 4.0 * amp * 1.01 + round * rho, "{i}: {}", d2[i]);
+        }
+    }
+
+    #[test]
+    fn legs_respect_the_speed_bound_and_arrive((l, to) in leg()) {
+        let r = Reference { start: [0.0; 6], legs: vec![l.clone()] };
+        let bound = l.rho[0] * l.delta[..3].iter().map(|d| d * d).sum::<f64>().sqrt() / 4.0;
+        for k in 0..200 {
+            let t = 5.0 + k as f64 * (l.t_end() - 5.0) / 199.0;
+            let speed = r.at(t).eta_dot.fixed_rows::<3>(0).norm();
+            prop_assert!(speed <= bound * (1.0 + 1e-12));
+        }
+        let end = r.at(l.t_end()).eta;
+        for i in 0..6 {
+            // within the sigmoid tail (0.25 %) of the target at t_end
+            prop_assert!((end[i] - to[i]).abs() <= 0.0025 * to[i].abs() + 1e-12);
+        }
+    }
+
+    #[test]
+    fn fuzzy_weights_are_a_partition_of_unity(z in -1e3f64..1e3) {
+        let f = FuzzySettings::default();
+        let mut q = vec![0.0; f.rules()];
+        f.q(z, &mut q);
+        prop_assert!((q.iter().sum::<f64>() - 1.0).abs() < 1e-14);
+        prop_assert!(q.iter().all(|x| *x >= 0.0 && x.is_finite()));
+    }
+
+    #[test]
+    fn pi_output_is_clamped_and_does_not_wind_up(e in -100.0f64..100.0) {
+        let mut pi = Pi::default();
+        for _ in 0..1000 {
+            pi.advance(e, 1.0, 0.1, 0.02, 0.05);
+        }
+        let (u, _) = pi.output(e, 1.0, 0.1, 0.02);
+        prop_assert!(u.abs() <= 0.02);
+        if e.abs() > 0.02 {
+            // saturated by the proportional part from the first step: nothing is integrated
+            prop_assert_eq!(pi.integral, 0.0);
+        } else {
+            // integration stops at most one step after the output reaches the limit
+            let raw = e + 0.1 * pi.integral;
+            prop_assert!(raw.abs() <= 0.02 + 0.1 * e.abs() * 0.05 + 1e-15, "{raw}");
+        }
+    }
+}

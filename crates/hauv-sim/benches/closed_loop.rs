@@ -1,0 +1,49 @@
+//! Benchmarks: one closed-loop RK4 step (plant + controller), target ≤ 1.5 µs; the whole
+//! default mission without writing figures, target ≤ 0.5 s.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use hauv_control::Measurement;
+use hauv_model::{PlantInput, VehicleParams};
+use hauv_sim::{ClosedLoop, Mission, integrators::rk4_step, simulate};
+use std::hint::black_box;
+use std::time::Duration;
+
+fn bench(c: &mut Criterion) {
+    let mission = Mission::sampling();
+    let params = VehicleParams::folaga();
+    // a state in mid-transit
+    let mut cl = ClosedLoop::new(&mission, &params);
+    for _ in 0..10_000 {
+        cl.step().unwrap();
+    }
+    let t = cl.t;
+    let x = cl.state;
+    let r = cl.reference.at(t);
+    let m = Measurement {
+        eta: x.eta,
+        nu: x.nu,
+        eps: x.eps,
+        eps_dot: x.eps_dot,
+    };
+    let h = mission.sim.dt;
+    c.bench_function("closed_loop_rk4_step", |b| {
+        b.iter(|| {
+            let out = cl.controller.compute(black_box(&r), black_box(&m)).unwrap();
+            let u = PlantInput {
+                tau: out.tau,
+                eps_cmd: out.eps_cmd,
+            };
+            let f = |y: &nalgebra::SVector<f64, 20>| cl.plant.rhs(y, &u);
+            rk4_step(&f, &black_box(x.to_vector()), h).unwrap()
+        })
+    });
+    let mut g = c.benchmark_group("mission");
+    g.sample_size(10).measurement_time(Duration::from_secs(10));
+    g.bench_function("default_mission", |b| {
+        b.iter(|| simulate(black_box(&mission), &params, &mut |_| {}))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,267 @@
+//! The closed loop of Sec. V: reference → controller (at its sample time, zero-order hold) →
+//! ideal actuation → complete plant with current and $F_m$ → log.
+
+use crate::integrators::{StepError, Tolerances, dopri, rk4_step};
+use crate::log::{Log, Record};
+use crate::mission::{Integrator, Mission, PhaseWindow};
+use hauv_control::{Controller, Measurement, Reference};
+use hauv_model::{ModelError, Plant, PlantInput, PlantState, STATE_DIM, VehicleParams};
+use nalgebra::SVector;
+use thiserror::Error;
+
+/// Why a run stopped early. The log up to that time is kept in [`Run::log`].
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SimError {
+    /// The model failed (NaN, pitch singularity, M not positive definite).
+    #[error("t = {t:.3} s: {source} (state: {state})")]
+    Model {
+        /// Simulated time.
+        t: f64,
+        /// The state, printed.
+        state: String,
+        /// The model's error.
+        source: ModelError,
+    },
+    /// The state left any plausible range.
+    #[error("t = {t:.3} s: diverged: {what} (state: {state})")]
+    Diverged {
+        /// Simulated time.
+        t: f64,
+        /// Which bound was crossed.
+        what: String,
+        /// The state, printed.
+        state: String,
+    },
+    /// The adaptive integrator could not meet its tolerance.
+    #[error("t = {t:.3} s: the adaptive step fell below its minimum (state: {state})")]
+    StepTooSmall {
+        /// Simulated time.
+        t: f64,
+        /// The state, printed.
+        state: String,
+    },
+}
+
+/// A finished (or failed) run.
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// The log (decimated).
+    pub log: Log,
+    /// The phase windows of the reference.
+    pub phases: Vec<PhaseWindow>,
+    /// The final plant state.
+    pub final_state: PlantState,
+    /// Why it stopped early, if it did.
+    pub failure: Option<SimError>,
+    /// Plant steps taken.
+    pub steps: usize,
+}
+
+fn show(x: &PlantState) -> String {
+    format!(
+        "η = {:?}, ν = {:?}, ε_p = {:?}, ε_b = {}",
+        x.eta.as_slice(),
+        x.nu.as_slice(),
+        x.eps.p.as_slice(),
+        x.eps.b
+    )
+}
+
+/// Everything a closed-loop run needs, built from a mission and the plant's parameters.
+pub struct ClosedLoop {
+    /// The complete plant.
+    pub plant: Plant,
+    /// The controller (with its own parameter estimates).
+    pub controller: Controller,
+    /// The reference.
+    pub reference: Reference,
+    /// The phase windows.
+    pub phases: Vec<PhaseWindow>,
+    /// The mission.
+    pub mission: Mission,
+    /// Current plant state.
+    pub state: PlantState,
+    /// Current time.
+    pub t: f64,
+}
+
+impl ClosedLoop {
+    /// Builds the loop: plant (corrected form) with the mission's current, the controller with
+    /// the mission's parameter errors, the vehicle trimmed and at rest at $\eta_d(0)$.
+    pub fn new(mission: &Mission, params: &VehicleParams) -> Self {
+        let plant = Plant::new(params.clone())
+            .with_current(mission.current)
+            .with_neglected_dynamics(mission.neglected_dynamics);
+        let controller = Controller::new(
+            mission.controller.clone(),
+            mission.controller_estimates(params),
+        );
+        let (reference, phases) = mission.reference();
+        let mut state = PlantState::at_rest(params);
+        // start on the reference: η_d(0) is within 0.25 % of each leg from `start` (TAIL)
+        state.eta = reference.at(0.0).eta;
+        ClosedLoop {
+            plant,
+            controller,
+            reference,
+            phases,
+            mission: mission.clone(),
+            state,
+            t: 0.0,
+        }
+    }
+
+    fn measurement(&self) -> Measurement {
+        Measurement {
+            eta: self.state.eta,
+            nu: self.state.nu,
+            eps: self.state.eps,
+            eps_dot: self.state.eps_dot,
+        }
+    }
+
+    /// One controller sample: compute τ and the ε-commands, integrate the plant over the sample
+    /// period with them held, advance the controller. Returns the record of the sample's start.
+    pub fn step(&mut self) -> Result<Record, SimError> {
+        let t = self.t;
+        let fail = |x: &PlantState, e: ModelError| SimError::Model {
+            t,
+            state: show(x),
+            source: e,
+        };
+        let r = self.reference.at(t);
+        let m = self.measurement();
+        let out = self
+            .controller
+            .compute(&r, &m)
+            .map_err(|e| fail(&self.state, e))?;
+        let u = PlantInput {
+            tau: out.tau,
+            eps_cmd: out.eps_cmd,
+        };
+        let dx = self
+            .plant
+            .derivative(&self.state, &u)
+            .map_err(|e| fail(&self.state, e))?;
+        let d_seen = out.tau
+            - self
+                .controller
+                .model_force(&m, &dx.nu_dot)
+                .map_err(|e| fail(&self.state, e))?;
+        let record = Record::new(
+            t,
+            &r,
+            &self.state,
+            &out,
+            &self.controller.state.beta,
+            &d_seen,
+            &self.plant.params().tau_max,
+        );
+        let ts = self.controller.settings.sample_time;
+        let plant = &self.plant;
+        let f = |x: &SVector<f64, STATE_DIM>| plant.rhs(x, &u);
+        let x0 = self.state.to_vector();
+        let x1 = match self.mission.sim.integrator {
+            Integrator::Rk4 => {
+                let n = (ts / self.mission.sim.dt).round() as usize;
+                let h = ts / n as f64;
+                let mut x = x0;
+                for _ in 0..n {
+                    x = rk4_step(&f, &x, h).map_err(|e| fail(&self.state, e))?;
+                }
+                x
+            }
+            Integrator::Dopri => {
+                let tol = Tolerances {
+                    rtol: self.mission.sim.rtol,
+                    atol: self.mission.sim.atol,
+                };
+                let mut h = ts / 4.0;
+                match dopri(&f, &x0, t, t + ts, tol, &mut h) {
+                    Ok((x, _)) => x,
+                    Err(StepError::Rhs(e)) => return Err(fail(&self.state, e)),
+                    Err(StepError::StepTooSmall { t }) => {
+                        return Err(SimError::StepTooSmall {
+                            t,
+                            state: show(&self.state),
+                        });
+                    }
+                }
+            }
+        };
+        self.controller.advance(&out, &r, &m);
+        let next = PlantState::from_vector(&x1);
+        let diverged = if !x1.iter().all(|v| v.is_finite()) {
+            Some("non-finite state".to_string())
+        } else if next.nu.fixed_rows::<3>(0).norm() > 20.0 {
+            Some(format!(
+                "speed {:.1} m/s > 20 m/s",
+                next.nu.fixed_rows::<3>(0).norm()
+            ))
+        } else if next.nu.fixed_rows::<3>(3).norm() > 20.0 {
+            Some(format!(
+                "angular rate {:.1} rad/s > 20 rad/s",
+                next.nu.fixed_rows::<3>(3).norm()
+            ))
+        } else {
+            None
+        };
+        if let Some(what) = diverged {
+            return Err(SimError::Diverged {
+                t: t + ts,
+                what,
+                state: show(&next),
+            });
+        }
+        self.state = next;
+        self.t = t + ts;
+        Ok(record)
+    }
+}
+
+/// Runs a mission to its end (or to the first failure), logging every `log_every` seconds.
+/// `progress` is called with the fraction done.
+///
+/// # Example
+/// ```no_run
+/// let mission = hauv_sim::Mission::sampling();
+/// let run = hauv_sim::simulate(&mission, &hauv_model::VehicleParams::folaga(), &mut |_| {});
+/// assert!(run.failure.is_none());
+/// ```
+pub fn simulate(mission: &Mission, params: &VehicleParams, progress: &mut dyn FnMut(f64)) -> Run {
+    let mut cl = ClosedLoop::new(mission, params);
+    let ts = mission.controller.sample_time;
+    let t_end = mission.duration();
+    let n = (t_end / ts).ceil() as usize;
+    let every = ((mission.sim.log_every / ts).round() as usize).max(1);
+    let mut log = Log::default();
+    let mut failure = None;
+    let mut last_pct = -1i64;
+    for k in 0..n {
+        match cl.step() {
+            Ok(rec) => {
+                if k % every == 0 {
+                    log.records.push(rec);
+                }
+            }
+            Err(e) => {
+                failure = Some(e);
+                break;
+            }
+        }
+        let pct = (k * 100 / n) as i64;
+        if pct != last_pct {
+            progress(k as f64 / n as f64);
+            last_pct = pct;
+        }
+    }
+    progress(1.0);
+    let steps = ((cl.t / ts).round() as usize) * ((ts / mission.sim.dt).round() as usize);
+    Run {
+        log,
+        phases: cl.phases.clone(),
+        final_state: cl.state,
+        failure,
+        steps,
+    }
+}

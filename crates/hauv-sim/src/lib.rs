@@ -1,0 +1,18 @@
+//! # hauv-sim — the closed-loop laboratory
+//!
+//! Integrators (fixed-step RK4, adaptive Dormand–Prince 5(4)), missions (the water-sampling
+//! operation of Sec. V built in, or JSON), the closed loop with the controller at its own
+//! sample time (zero-order hold) over the complete plant, the time series and its metrics.
+#![warn(missing_docs)]
+#![allow(confusable_idents)]
+
+mod closed_loop;
+pub mod integrators;
+mod log;
+mod metrics;
+mod mission;
+
+pub use closed_loop::{ClosedLoop, Run, SimError, simulate};
+pub use log::{Log, Record};
+pub use metrics::{Metrics, PhaseMetrics, metrics};
+pub use mission::{Integrator, Mission, ParamScale, Phase, PhaseWindow, SimSettings};

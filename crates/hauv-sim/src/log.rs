@@ -1,0 +1,107 @@
+//! The time series of a run.
+
+use hauv_control::{ControlOutput, RefPoint};
+use hauv_model::PlantState;
+use nalgebra::Vector6;
+
+/// One logged sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Record {
+    /// Time [s].
+    pub t: f64,
+    /// $\eta$.
+    pub eta: Vector6<f64>,
+    /// $\eta_d$.
+    pub eta_d: Vector6<f64>,
+    /// $\tilde\eta$.
+    pub eta_tilde: Vector6<f64>,
+    /// $\dot{\tilde\eta}$.
+    pub eta_tilde_dot: Vector6<f64>,
+    /// $\nu$.
+    pub nu: Vector6<f64>,
+    /// Battery position along x [m].
+    pub eps_p: f64,
+    /// Ballast water [kg].
+    pub eps_b: f64,
+    /// Battery speed [m/s].
+    pub eps_p_dot: f64,
+    /// Ballast rate [kg/s].
+    pub eps_b_dot: f64,
+    /// $z_1$.
+    pub z1: Vector6<f64>,
+    /// $z_2$.
+    pub z2: Vector6<f64>,
+    /// $\beta$, row-major 6 × L.
+    pub beta: Vec<f64>,
+    /// $\tau$.
+    pub tau: Vector6<f64>,
+    /// $\mathcal F$.
+    pub fuzzy: Vector6<f64>,
+    /// The disturbance the controller's model sees, $\tau - (\hat M\dot\nu + \hat C\nu + \hat D\nu + \hat g + \hat T\dot\epsilon)$.
+    pub d: Vector6<f64>,
+    /// $V_1$.
+    pub v1: f64,
+    /// $\tfrac12 z_2^T\hat M z_2$.
+    pub v2: f64,
+    /// Right-hand side of Eq. 9.
+    pub rhs9: f64,
+    /// Right-hand side of Eq. 12 without the $\tilde\beta$ term (which needs the unknown $\beta^*$).
+    pub rhs12: f64,
+    /// Right-hand side of Eq. 15 with $\omega_i = |\mathcal F_i - d_i|$.
+    pub rhs15: f64,
+    /// Right-hand side of Eq. 16, $\|z\|(\varphi - \varrho\|z\|)$, $\varphi = 6\max_i\omega_i$.
+    pub rhs16: f64,
+    /// Any thruster-actuated DOF beyond its limit.
+    pub saturated: bool,
+    /// ε-loop saturation (depth, pitch).
+    pub eps_saturated: (bool, bool),
+}
+
+impl Record {
+    /// Builds a record from the controller's output and the plant state.
+    pub fn new(
+        t: f64,
+        r: &RefPoint,
+        x: &PlantState,
+        o: &ControlOutput,
+        beta: &[f64],
+        d: &Vector6<f64>,
+        tau_max: &[f64; 6],
+    ) -> Self {
+        // ω_i: the approximation error the proof assumes bounded, |F_i − d_i| (F in place of F*)
+        let omega = (o.fuzzy - d).abs();
+        Record {
+            t,
+            eta: x.eta,
+            eta_d: r.eta,
+            eta_tilde: o.eta_tilde,
+            eta_tilde_dot: o.eta_tilde_dot,
+            nu: x.nu,
+            eps_p: x.eps.p.x,
+            eps_b: x.eps.b,
+            eps_p_dot: x.eps_dot.p.x,
+            eps_b_dot: x.eps_dot.b,
+            z1: o.z1,
+            z2: o.z2,
+            beta: beta.to_vec(),
+            tau: o.tau,
+            fuzzy: o.fuzzy,
+            d: *d,
+            v1: o.v1,
+            v2: o.v2,
+            rhs9: o.rhs9,
+            rhs12: o.rhs12(d),
+            rhs15: o.rhs15(&omega),
+            rhs16: o.rhs16(&omega),
+            saturated: (0..6).any(|i| tau_max[i] > 0.0 && o.tau[i].abs() > tau_max[i]),
+            eps_saturated: o.eps_saturated,
+        }
+    }
+}
+
+/// The logged time series.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Log {
+    /// Records in time order.
+    pub records: Vec<Record>,
+}

@@ -1,0 +1,110 @@
+//! Summary metrics of a run.
+
+use crate::closed_loop::Run;
+use serde::Serialize;
+
+/// Metrics of one phase.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PhaseMetrics {
+    /// Phase name.
+    pub name: String,
+    /// Window [s].
+    pub start: f64,
+    /// End [s].
+    pub end: f64,
+    /// RMS of the position error $\|\tilde\eta_{1..3}\|$ [m].
+    pub rms_position_error: f64,
+    /// Largest position error [m].
+    pub max_position_error: f64,
+    /// Position error at the end of the phase [m].
+    pub final_position_error: f64,
+    /// Largest $|z_1|$.
+    pub max_z1: f64,
+    /// Largest $|z_2|$.
+    pub max_z2: f64,
+}
+
+/// Metrics of a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Metrics {
+    /// Per phase.
+    pub phases: Vec<PhaseMetrics>,
+    /// Largest $|z_1|$ overall.
+    pub max_z1: f64,
+    /// Largest $|z_2|$ overall.
+    pub max_z2: f64,
+    /// Time any thruster-actuated DOF asked for more than its limit [s] (τ is still applied
+    /// ideally, as in the paper).
+    pub thruster_saturation_time: f64,
+    /// Time the ballast / battery loops were saturated at their rate limits [s].
+    pub ballast_saturation_time: f64,
+    /// Battery loop saturation time [s].
+    pub battery_saturation_time: f64,
+    /// Mechanical energy of the thrusters on the actuated DOFs, $\int \sum_i |\tau_i\nu_i|\,dt$ [J].
+    pub thruster_energy: f64,
+    /// Water pumped, $\int|\dot\epsilon_b|\,dt$ [kg].
+    pub ballast_pumped: f64,
+    /// Battery travel, $\int|\dot\epsilon_p|\,dt$ [m].
+    pub battery_travel: f64,
+    /// Range of ε_b and ε_p over the run.
+    pub eps_b_range: [f64; 2],
+    /// Range of the battery position.
+    pub eps_p_range: [f64; 2],
+    /// Simulated time [s].
+    pub simulated: f64,
+}
+
+/// Computes the metrics from the (decimated) log by the trapezoid/left-point rule.
+pub fn metrics(run: &Run, tau_max: &[f64; 6]) -> Metrics {
+    let recs = &run.log.records;
+    let dt = if recs.len() > 1 {
+        recs[1].t - recs[0].t
+    } else {
+        0.0
+    };
+    let pos = |r: &crate::log::Record| r.eta_tilde.fixed_rows::<3>(0).norm();
+    let phases = run
+        .phases
+        .iter()
+        .map(|w| {
+            let inside: Vec<_> = recs
+                .iter()
+                .filter(|r| r.t >= w.start && r.t <= w.end)
+                .collect();
+            let n = inside.len().max(1) as f64;
+            PhaseMetrics {
+                name: w.name.clone(),
+                start: w.start,
+                end: w.end,
+                rms_position_error: (inside.iter().map(|r| pos(r).powi(2)).sum::<f64>() / n).sqrt(),
+                max_position_error: inside.iter().map(|r| pos(r)).fold(0.0, f64::max),
+                final_position_error: inside.last().map(|r| pos(r)).unwrap_or(f64::NAN),
+                max_z1: inside.iter().map(|r| r.z1.amax()).fold(0.0, f64::max),
+                max_z2: inside.iter().map(|r| r.z2.amax()).fold(0.0, f64::max),
+            }
+        })
+        .collect();
+    let fold = |f: &dyn Fn(&crate::log::Record) -> f64| recs.iter().map(f).fold(0.0, f64::max);
+    let sum = |f: &dyn Fn(&crate::log::Record) -> f64| recs.iter().map(f).sum::<f64>() * dt;
+    let actuated: Vec<usize> = (0..6).filter(|i| tau_max[*i] > 0.0).collect();
+    let range = |f: &dyn Fn(&crate::log::Record) -> f64| {
+        [
+            recs.iter().map(f).fold(f64::INFINITY, f64::min),
+            recs.iter().map(f).fold(f64::NEG_INFINITY, f64::max),
+        ]
+    };
+    Metrics {
+        phases,
+        max_z1: fold(&|r| r.z1.amax()),
+        max_z2: fold(&|r| r.z2.amax()),
+        thruster_saturation_time: sum(&|r| if r.saturated { 1.0 } else { 0.0 }),
+        ballast_saturation_time: sum(&|r| if r.eps_saturated.0 { 1.0 } else { 0.0 }),
+        battery_saturation_time: sum(&|r| if r.eps_saturated.1 { 1.0 } else { 0.0 }),
+        thruster_energy: sum(&|r| actuated.iter().map(|i| (r.tau[*i] * r.nu[*i]).abs()).sum()),
+        ballast_pumped: sum(&|r| r.eps_b_dot.abs()),
+        battery_travel: sum(&|r| r.eps_p_dot.abs()),
+        eps_b_range: range(&|r| r.eps_b),
+        eps_p_range: range(&|r| r.eps_p),
+        simulated: recs.last().map(|r| r.t + dt).unwrap_or(0.0),
+    }
+}
