@@ -244,3 +244,42 @@ fn alpha_dot_is_the_derivative_of_alpha() {
     // guard: α̇ is not trivially small
     assert!(exact.amax() > 1e-3);
 }
+
+#[test]
+fn robust_modifications_bound_beta() {
+    // projection keeps every consequent in its box; σ-modification pulls β towards 0
+    let params = VehicleParams::folaga();
+    let mut m = Mission::sampling();
+    m.controller.fuzzy.beta_box = Some(1.0);
+    let run = simulate(&m, &params, &mut |_| {});
+    assert!(run.failure.is_none());
+    assert!(
+        run.log
+            .records
+            .iter()
+            .all(|r| r.beta.iter().all(|b| b.abs() <= 1.0))
+    );
+    let plain = simulate(&Mission::sampling(), &params, &mut |_| {});
+    let peak = |r: &hauv_sim::Run| {
+        r.log
+            .records
+            .iter()
+            .flat_map(|x| x.beta.iter())
+            .fold(0.0f64, |a, b| a.max(b.abs()))
+    };
+    assert!(
+        peak(&plain) > 1.0,
+        "guard: without projection β leaves the box ({})",
+        peak(&plain)
+    );
+    let mut s = Mission::sampling();
+    s.controller.fuzzy.sigma_mod = 0.05;
+    let run_s = simulate(&s, &params, &mut |_| {});
+    assert!(run_s.failure.is_none());
+    assert!(
+        peak(&run_s) < peak(&plain),
+        "σ-modification must shrink β: {} vs {}",
+        peak(&run_s),
+        peak(&plain)
+    );
+}
