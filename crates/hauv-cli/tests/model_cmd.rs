@@ -1,20 +1,10 @@
 //! `hauv model` end to end: output shape, consistency with the library, and bad input.
 
+mod common;
+use common::hauv;
+
 use serde_json::Value;
 use std::path::PathBuf;
-use std::process::Command;
-
-fn hauv(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_hauv"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
 
 fn example_state() -> String {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

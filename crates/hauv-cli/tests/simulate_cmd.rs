@@ -1,18 +1,7 @@
 //! `hauv simulate` end to end: the files, and no silent clobbering.
 
-use std::process::Command;
-
-fn hauv(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_hauv"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
+mod common;
+use common::hauv;
 
 #[test]
 fn writes_every_output_and_refuses_to_clobber() {

@@ -1,19 +1,9 @@
 //! `hauv verify` end to end.
 
-use serde_json::Value;
-use std::process::Command;
+mod common;
+use common::hauv;
 
-fn hauv(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_hauv"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
+use serde_json::Value;
 
 fn tmpdir(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("hauv-verify-test-{}-{name}", std::process::id()));

@@ -58,6 +58,7 @@ mod parser;
 pub mod program;
 pub mod report;
 pub mod sample;
+mod search;
 pub mod value;
 
 pub use check::{FAIL, Settings, TOL, VariantResult};

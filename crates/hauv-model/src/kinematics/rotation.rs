@@ -26,6 +26,11 @@ pub fn rotation_body_to_ned<T: Scalar>(eta: &Vector6<T>) -> Matrix3<T> {
     let (sphi, cphi) = eta[3].sin_cos();
     let (sth, cth) = eta[4].sin_cos();
     let (spsi, cpsi) = eta[5].sin_cos();
+    rotation_from_trig(sphi, cphi, sth, cth, spsi, cpsi)
+}
+
+/// $R_z(\psi)R_y(\theta)R_x(\phi)$ from the sines and cosines of the three angles.
+fn rotation_from_trig<T: Scalar>(sphi: T, cphi: T, sth: T, cth: T, spsi: T, cpsi: T) -> Matrix3<T> {
     Matrix3::new(
         cpsi * cth,
         -spsi * cphi + cpsi * sth * sphi,
@@ -57,17 +62,7 @@ pub fn rotation_and_jacobian<T: Scalar>(
     let (sphi, cphi) = eta[3].sin_cos();
     let sth = eta[4].sin();
     let (spsi, cpsi) = eta[5].sin_cos();
-    let r = Matrix3::new(
-        cpsi * cth,
-        -spsi * cphi + cpsi * sth * sphi,
-        spsi * sphi + cpsi * cphi * sth,
-        spsi * cth,
-        cpsi * cphi + sphi * sth * spsi,
-        -cpsi * sphi + sth * spsi * cphi,
-        -sth,
-        cth * sphi,
-        cth * cphi,
-    );
+    let r = rotation_from_trig(sphi, cphi, sth, cth, spsi, cpsi);
     let mut j = Matrix6::zeros();
     j.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
     j.fixed_view_mut::<3, 3>(3, 3)
@@ -162,17 +157,7 @@ pub fn kinematics_with_rates<T: Scalar>(
     let (sphi, cphi) = eta[3].sin_cos();
     let sth = eta[4].sin();
     let (spsi, cpsi) = eta[5].sin_cos();
-    let r = Matrix3::new(
-        cpsi * cth,
-        -spsi * cphi + cpsi * sth * sphi,
-        spsi * sphi + cpsi * cphi * sth,
-        spsi * cth,
-        cpsi * cphi + sphi * sth * spsi,
-        -cpsi * sphi + sth * spsi * cphi,
-        -sth,
-        cth * sphi,
-        cth * cphi,
-    );
+    let r = rotation_from_trig(sphi, cphi, sth, cth, spsi, cpsi);
     let t_theta = euler_rate_map(sphi, cphi, sth / cth, cth);
     let (z, o) = (c::<T>(0.0), c::<T>(1.0));
     let t_inv = Matrix3::new(o, z, -sth, z, cphi, sphi * cth, z, -sphi, cphi * cth);
