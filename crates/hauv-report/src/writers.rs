@@ -100,7 +100,7 @@ fn html(run: &Run, metrics: &Metrics, figures: &[(&str, String)], mission: &Miss
         .map(|(n, svg)| format!("<figure><figcaption>{n}</figcaption>{svg}</figure>\n"))
         .collect();
     format!(
-        "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>hauv — {name}</title>\n<style>body{{font-family:sans-serif;max-width:1250px;margin:auto;padding:1em}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:4px 8px;text-align:right}}figure{{margin:1em 0}}figcaption{{color:#555}}</style></head><body>\n<h1>{name}</h1>\n<p>Caiti &amp; Calabrò, Sec. V: the adaptive backstepping controller with fuzzy compensation against the complete vehicle dynamics. Status: {status}; {sim:.0} s simulated.</p>\n<h2>Summary</h2>\n<table><tr><th>phase</th><th>time [s]</th><th>RMS pos. error [m]</th><th>max [m]</th><th>final [m]</th><th>max |z₁|</th><th>max |z₂|</th></tr>\n{rows}</table>\n<p>Thruster demand beyond limits: {sat:.1} s; ballast loop saturated {bs:.1} s, battery loop {ps:.1} s; thruster energy {e:.0} J; water pumped {w:.3} kg; battery travel {bt:.3} m; ε_b ∈ [{b0:.3}, {b1:.3}] kg, ε_p ∈ [{p0:.4}, {p1:.4}] m.</p>\n<h2>Figures</h2>\n{figs}</body></html>\n",
+        "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>hauv — {name}</title>\n<style>body{{font-family:sans-serif;max-width:1250px;margin:auto;padding:1em}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:4px 8px;text-align:right}}figure{{margin:1em 0}}figcaption{{color:#555}}</style></head><body>\n<h1>{name}</h1>\n<p>Caiti &amp; Calabrò, Sec. V: the adaptive backstepping controller with fuzzy compensation against the complete vehicle dynamics. Status: {status}; {sim:.0} s simulated.</p>\n<h2>Summary</h2>\n<table><tr><th>phase</th><th>time [s]</th><th>RMS pos. error [m]</th><th>max [m]</th><th>final [m]</th><th>max |z₁|</th><th>max |z₂|</th></tr>\n{rows}</table>\n<p>Thruster demand beyond limits: {sat:.1} s; ballast loop saturated {bs:.1} s, battery loop {ps:.1} s; thruster energy {e:.0} J; water pumped {w:.3} kg (ideal pump work {be:.0} J); battery travel {bt:.3} m; ε_b ∈ [{b0:.3}, {b1:.3}] kg, ε_p ∈ [{p0:.4}, {p1:.4}] m.</p>\n<h2>Figures</h2>\n{figs}</body></html>\n",
         name = mission.name,
         sim = metrics.simulated,
         sat = metrics.thruster_saturation_time,
@@ -108,6 +108,7 @@ fn html(run: &Run, metrics: &Metrics, figures: &[(&str, String)], mission: &Miss
         ps = metrics.battery_saturation_time,
         e = metrics.thruster_energy,
         w = metrics.ballast_pumped,
+        be = metrics.ballast_energy,
         bt = metrics.battery_travel,
         b0 = metrics.eps_b_range[0],
         b1 = metrics.eps_b_range[1],
@@ -125,7 +126,7 @@ pub fn write_run(
     params: &VehicleParams,
     seed: u64,
 ) -> Result<Vec<String>, ReportError> {
-    let metrics = hauv_sim::metrics(run, &params.tau_max);
+    let metrics = hauv_sim::metrics(run, &params.tau_max, params.g);
     let figures = crate::figures::all_figures(run).map_err(|msg| ReportError::Figure {
         name: "figures".into(),
         msg,

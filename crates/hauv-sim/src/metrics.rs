@@ -44,6 +44,9 @@ pub struct Metrics {
     pub thruster_energy: f64,
     /// Water pumped, $\int|\dot\epsilon_b|\,dt$ [kg].
     pub ballast_pumped: f64,
+    /// Ideal pump work against the ambient pressure, $\int g\,\max(z, 0)\,|\dot\epsilon_b|\,dt$
+    /// [J] ($p\,|Q|$ with $p = \rho g z$, $Q = \dot\epsilon_b/\rho$; losses not modelled).
+    pub ballast_energy: f64,
     /// Battery travel, $\int|\dot\epsilon_p|\,dt$ [m].
     pub battery_travel: f64,
     /// Range of ε_b and ε_p over the run.
@@ -55,7 +58,7 @@ pub struct Metrics {
 }
 
 /// Computes the metrics from the (decimated) log by the trapezoid/left-point rule.
-pub fn metrics(run: &Run, tau_max: &[f64; 6]) -> Metrics {
+pub fn metrics(run: &Run, tau_max: &[f64; 6], g: f64) -> Metrics {
     let recs = &run.log.records;
     let dt = if recs.len() > 1 {
         recs[1].t - recs[0].t
@@ -102,6 +105,7 @@ pub fn metrics(run: &Run, tau_max: &[f64; 6]) -> Metrics {
         battery_saturation_time: sum(&|r| if r.eps_saturated.1 { 1.0 } else { 0.0 }),
         thruster_energy: sum(&|r| actuated.iter().map(|i| (r.tau[*i] * r.nu[*i]).abs()).sum()),
         ballast_pumped: sum(&|r| r.eps_b_dot.abs()),
+        ballast_energy: sum(&|r| g * r.eta[2].max(0.0) * r.eps_b_dot.abs()),
         battery_travel: sum(&|r| r.eps_p_dot.abs()),
         eps_b_range: range(&|r| r.eps_b),
         eps_p_range: range(&|r| r.eps_p),

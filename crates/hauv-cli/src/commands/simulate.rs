@@ -51,7 +51,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     bar.finish_and_clear();
     let written = hauv_report::write_run(&args.out, &run, &mission, &params, args.seed)
         .map_err(|e| CliError::Output(e.to_string()))?;
-    let m = hauv_sim::metrics(&run, &params.tau_max);
+    let m = hauv_sim::metrics(&run, &params.tau_max, params.g);
     let mut text = format!("{}: {:.0} s simulated\n", mission.name, m.simulated);
     for p in &m.phases {
         text.push_str(&format!(
