@@ -22,7 +22,7 @@ pub struct ControllerSettings {
     pub k2: [f64; 6],
     /// Diagonal of the integral gain $\kappa \succ 0$.
     pub kappa: [f64; 6],
-    /// Sample period of the controller [s] (zero-order hold in between).
+    /// Sample period of the controller \[s\] (zero-order hold in between).
     pub sample_time: f64,
     /// The fuzzy compensator.
     pub fuzzy: FuzzySettings,

@@ -7,13 +7,13 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EpsLoopSettings {
-    /// Depth loop: ballast rate per metre of depth error [kg/s/m].
+    /// Depth loop: ballast rate per metre of depth error \[kg/s/m\].
     pub kp_depth: f64,
-    /// Depth loop integral gain [kg/s/(m·s)].
+    /// Depth loop integral gain \[kg/s/(m·s)\].
     pub ki_depth: f64,
-    /// Pitch loop: battery speed per radian of pitch error [m/s/rad].
+    /// Pitch loop: battery speed per radian of pitch error \[m/s/rad\].
     pub kp_pitch: f64,
-    /// Pitch loop integral gain [m/s/(rad·s)].
+    /// Pitch loop integral gain \[m/s/(rad·s)\].
     pub ki_pitch: f64,
 }
 

@@ -8,9 +8,9 @@ use serde::{Deserialize, Serialize};
 /// $\sigma_i(t) = [1 + e^{-\rho_i (t - t_c)}]^{-1}$.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SigmoidLeg {
-    /// Centre time $t_c$ (half-way point) [s].
+    /// Centre time $t_c$ (half-way point) \[s\].
     pub t_mid: f64,
-    /// Steepness $\rho_i$ per DOF [1/s].
+    /// Steepness $\rho_i$ per DOF \[1/s\].
     pub rho: [f64; 6],
     /// Change $\Delta_i$ per DOF (m, rad).
     pub delta: [f64; 6],
@@ -21,7 +21,7 @@ pub const TAIL: f64 = 0.002_472_623_156_634_775;
 
 impl SigmoidLeg {
     /// A leg from `from` to `to` starting at `t_start`, with translation speed bounded by `v_max`
-    /// [m/s] (along the straight line) and angular rates by `w_max` [rad/s].
+    /// \[m/s\] (along the straight line) and angular rates by `w_max` \[rad/s\].
     ///
     /// A sigmoid of amplitude $\Delta$ and steepness $\rho$ has its largest rate $\Delta\rho/4$ at
     /// $t_c$, so $\rho = 4 v_{max}/|\Delta|$; all translations share one $\rho$ (a straight

@@ -4,8 +4,8 @@ use crate::mass::Epsilon;
 use crate::params::VehicleParams;
 use nalgebra::Vector3;
 
-/// Commanded rates of the ε-subsystem: battery speed along $x$ [m/s] and ballast mass rate
-/// [kg/s]. The servos saturate them at the paper's limits.
+/// Commanded rates of the ε-subsystem: battery speed along $x$ \[m/s\] and ballast mass rate
+/// \[kg/s\]. The servos saturate them at the paper's limits.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct EpsCommand {
     /// Commanded $\dot\epsilon_{p,x}$.

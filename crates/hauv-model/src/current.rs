@@ -15,15 +15,15 @@ pub enum SeaCurrent {
     /// Eq. 18: a force given in a current frame $w$, rotated to the body,
     /// $f_c^b = R_n^b R_w^n f_c^w$, applied at the COG (Eq. 20).
     Force {
-        /// $f_c^w$: the force the current exerts on the vehicle, in frame $w$ [N].
+        /// $f_c^w$: the force the current exerts on the vehicle, in frame $w$ \[N\].
         f_w: [f64; 3],
-        /// ZYX Euler angles $(\phi, \theta, \psi)$ of frame $w$ relative to NED [rad].
+        /// ZYX Euler angles $(\phi, \theta, \psi)$ of frame $w$ relative to NED \[rad\].
         angles_w: [f64; 3],
     },
     /// Fossen's relative-velocity model: added mass, added-mass Coriolis and damping act on
     /// $\nu_r = \nu - (R_n^b v_c^n, 0)$, for a current $v_c^n$ constant in NED.
     RelativeVelocity {
-        /// Current velocity in NED [m/s].
+        /// Current velocity in NED \[m/s\].
         v_n: [f64; 3],
     },
 }

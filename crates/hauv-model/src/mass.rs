@@ -9,8 +9,8 @@ use nalgebra::{Matrix3, Matrix4, Vector3};
 /// The internal-mass state $\epsilon = (\epsilon_p^b, \epsilon_b)$, or its rate
 /// $\dot\epsilon$, or its second rate $\ddot\epsilon$.
 ///
-/// $\epsilon_p$ is the battery position in the body frame [m], $\epsilon_b$ the water mass in
-/// the ballast tank [kg].
+/// $\epsilon_p$ is the battery position in the body frame \[m\], $\epsilon_b$ the water mass in
+/// the ballast tank \[kg\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Epsilon<T: Scalar> {
     /// Battery position $\epsilon_p^b$ (or its rate).

@@ -86,7 +86,7 @@ const B4: [f64; 7] = [
 
 /// Integrates $\dot x = f(x)$ from $t_0$ to $t_1$ with Dormand–Prince 5(4) and the standard
 /// error control (error norm = RMS of $|x_5 - x_4| / (atol + rtol\,|x|)$, step factor
-/// $0.9\,err^{-1/5}$ clamped to [0.2, 5]). `h` is the first step to try and returns the last
+/// $0.9\,err^{-1/5}$ clamped to \[0.2, 5\]). `h` is the first step to try and returns the last
 /// accepted one. Returns the state at $t_1$ and the number of accepted steps.
 pub fn dopri<const N: usize, E>(
     f: &impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, E>,

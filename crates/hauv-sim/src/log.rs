@@ -7,7 +7,7 @@ use nalgebra::Vector6;
 /// One logged sample.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Record {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
     /// $\eta$.
     pub eta: Vector6<f64>,
@@ -19,13 +19,13 @@ pub struct Record {
     pub eta_tilde_dot: Vector6<f64>,
     /// $\nu$.
     pub nu: Vector6<f64>,
-    /// Battery position along x [m].
+    /// Battery position along x \[m\].
     pub eps_p: f64,
-    /// Ballast water [kg].
+    /// Ballast water \[kg\].
     pub eps_b: f64,
-    /// Battery speed [m/s].
+    /// Battery speed \[m/s\].
     pub eps_p_dot: f64,
-    /// Ballast rate [kg/s].
+    /// Ballast rate \[kg/s\].
     pub eps_b_dot: f64,
     /// $z_1$.
     pub z1: Vector6<f64>,

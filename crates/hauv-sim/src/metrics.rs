@@ -8,15 +8,15 @@ use serde::Serialize;
 pub struct PhaseMetrics {
     /// Phase name.
     pub name: String,
-    /// Window [s].
+    /// Window \[s\].
     pub start: f64,
-    /// End [s].
+    /// End \[s\].
     pub end: f64,
-    /// RMS of the position error $\|\tilde\eta_{1..3}\|$ [m].
+    /// RMS of the position error $\|\tilde\eta_{1..3}\|$ \[m\].
     pub rms_position_error: f64,
-    /// Largest position error [m].
+    /// Largest position error \[m\].
     pub max_position_error: f64,
-    /// Position error at the end of the phase [m].
+    /// Position error at the end of the phase \[m\].
     pub final_position_error: f64,
     /// Largest $|z_1|$.
     pub max_z1: f64,
@@ -33,27 +33,27 @@ pub struct Metrics {
     pub max_z1: f64,
     /// Largest $|z_2|$ overall.
     pub max_z2: f64,
-    /// Time any thruster-actuated DOF asked for more than its limit [s] (τ is still applied
+    /// Time any thruster-actuated DOF asked for more than its limit \[s\] (τ is still applied
     /// ideally, as in the paper).
     pub thruster_saturation_time: f64,
-    /// Time the ballast / battery loops were saturated at their rate limits [s].
+    /// Time the ballast / battery loops were saturated at their rate limits \[s\].
     pub ballast_saturation_time: f64,
-    /// Battery loop saturation time [s].
+    /// Battery loop saturation time \[s\].
     pub battery_saturation_time: f64,
-    /// Mechanical energy of the thrusters on the actuated DOFs, $\int \sum_i |\tau_i\nu_i|\,dt$ [J].
+    /// Mechanical energy of the thrusters on the actuated DOFs, $\int \sum_i |\tau_i\nu_i|\,dt$ \[J\].
     pub thruster_energy: f64,
-    /// Water pumped, $\int|\dot\epsilon_b|\,dt$ [kg].
+    /// Water pumped, $\int|\dot\epsilon_b|\,dt$ \[kg\].
     pub ballast_pumped: f64,
     /// Ideal pump work against the ambient pressure, $\int g\,\max(z, 0)\,|\dot\epsilon_b|\,dt$
-    /// [J] ($p\,|Q|$ with $p = \rho g z$, $Q = \dot\epsilon_b/\rho$; losses not modelled).
+    /// \[J\] ($p\,|Q|$ with $p = \rho g z$, $Q = \dot\epsilon_b/\rho$; losses not modelled).
     pub ballast_energy: f64,
-    /// Battery travel, $\int|\dot\epsilon_p|\,dt$ [m].
+    /// Battery travel, $\int|\dot\epsilon_p|\,dt$ \[m\].
     pub battery_travel: f64,
     /// Range of ε_b and ε_p over the run.
     pub eps_b_range: [f64; 2],
     /// Range of the battery position.
     pub eps_p_range: [f64; 2],
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub simulated: f64,
 }
 

@@ -14,11 +14,11 @@ pub struct Phase {
     pub name: String,
     /// Target `[x north, y east, z down, ψ]` in m and rad (roll and pitch targets are 0).
     pub to: [f64; 4],
-    /// Speed bound along the path [m/s].
+    /// Speed bound along the path \[m/s\].
     pub v_max: f64,
-    /// Bound on the heading rate [rad/s].
+    /// Bound on the heading rate \[rad/s\].
     pub w_max: f64,
-    /// Time to hold the target after the references have arrived [s].
+    /// Time to hold the target after the references have arrived \[s\].
     pub hold: f64,
     /// Why these numbers.
     #[serde(default)]
@@ -62,7 +62,7 @@ pub enum Integrator {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimSettings {
-    /// Plant step [s] (RK4); must divide the controller's sample time.
+    /// Plant step \[s\] (RK4); must divide the controller's sample time.
     pub dt: f64,
     /// Integrator.
     pub integrator: Integrator,
@@ -70,9 +70,9 @@ pub struct SimSettings {
     pub rtol: f64,
     /// Absolute tolerance.
     pub atol: f64,
-    /// Time between logged samples [s].
+    /// Time between logged samples \[s\].
     pub log_every: f64,
-    /// Simulated time after the last phase [s].
+    /// Simulated time after the last phase \[s\].
     pub tail: f64,
     /// Why.
     #[serde(default)]
@@ -109,11 +109,11 @@ pub struct Mission {
 pub struct PhaseWindow {
     /// Phase name.
     pub name: String,
-    /// Start of the move [s].
+    /// Start of the move \[s\].
     pub start: f64,
-    /// When the references arrive [s].
+    /// When the references arrive \[s\].
     pub arrive: f64,
-    /// End of the hold [s].
+    /// End of the hold \[s\].
     pub end: f64,
 }
 

@@ -11,13 +11,13 @@ use rand::RngExt;
 pub struct GapRow {
     /// Actuator rates as a fraction of the published limits.
     pub fraction: f64,
-    /// Largest $|\dot r_g|$ seen [m/s].
+    /// Largest $|\dot r_g|$ seen \[m/s\].
     pub rg_dot: f64,
-    /// Largest force part of $(T_{printed} - T_{exact})\dot\epsilon$ [N].
+    /// Largest force part of $(T_{printed} - T_{exact})\dot\epsilon$ \[N\].
     pub gap_force: f64,
-    /// Largest moment part [N·m].
+    /// Largest moment part \[N·m\].
     pub gap_moment: f64,
-    /// Largest force part of $T_{exact}\dot\epsilon$ [N].
+    /// Largest force part of $T_{exact}\dot\epsilon$ \[N\].
     pub exact_force: f64,
 }
 

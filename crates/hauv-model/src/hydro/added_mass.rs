@@ -35,7 +35,7 @@ pub fn lamb_k_factors(a: f64, b: f64) -> (f64, f64, f64) {
 }
 
 /// The Coriolis–centripetal matrix of a constant, symmetric mass matrix $M$ in the
-/// skew-symmetric parametrisation of Fossen [7] (Thm. 3.2):
+/// skew-symmetric parametrisation of Fossen \[7\] (Thm. 3.2):
 ///
 /// $$ C(\nu) = \begin{pmatrix} 0 & -S(M_{11}\nu_1 + M_{12}\nu_2) \\
 ///    -S(M_{11}\nu_1 + M_{12}\nu_2) & -S(M_{21}\nu_1 + M_{22}\nu_2) \end{pmatrix} $$

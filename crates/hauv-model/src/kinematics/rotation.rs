@@ -92,7 +92,7 @@ fn euler_rate_map<T: Scalar>(sphi: T, cphi: T, tth: T, cth: T) -> Matrix3<T> {
 ///    T_\Theta = \begin{pmatrix} 1 & s_\phi t_\theta & c_\phi t_\theta \\ 0 & c_\phi & -s_\phi \\
 ///    0 & s_\phi / c_\theta & c_\phi / c_\theta \end{pmatrix} $$
 ///
-/// as in Fossen [7]. Returns [`ModelError::PitchSingularity`] when $|\cos\theta| <$
+/// as in Fossen \[7\]. Returns [`ModelError::PitchSingularity`] when $|\cos\theta| <$
 /// [`MIN_COS_PITCH`] (Assumption 3 violated).
 pub fn jacobian<T: Scalar>(eta: &Vector6<T>) -> Result<Matrix6<T>, ModelError> {
     Ok(rotation_and_jacobian(eta)?.1)

@@ -38,54 +38,54 @@ pub enum Provenance {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VehicleParams {
-    /// Water density $\rho$ [kg/m³].
+    /// Water density $\rho$ \[kg/m³\].
     pub rho: f64,
-    /// Gravitational acceleration [m/s²].
+    /// Gravitational acceleration \[m/s²\].
     pub g: f64,
-    /// Hull length $L$ [m].
+    /// Hull length $L$ \[m\].
     pub length: f64,
-    /// Hull diameter $D$ [m].
+    /// Hull diameter $D$ \[m\].
     pub diameter: f64,
-    /// Displaced volume $\nabla$ [m³]; buoyancy $B = \rho g \nabla$ acts at the origin (COB).
+    /// Displaced volume $\nabla$ \[m³\]; buoyancy $B = \rho g \nabla$ acts at the origin (COB).
     pub volume: f64,
-    /// Static mass $m_s$ (hull and battery pack, tank empty) [kg].
+    /// Static mass $m_s$ (hull and battery pack, tank empty) \[kg\].
     pub m_s: f64,
-    /// Static first moment of mass $\Lambda$ about the COB, battery and water excluded [kg·m].
+    /// Static first moment of mass $\Lambda$ about the COB, battery and water excluded \[kg·m\].
     #[serde(rename = "Lambda")]
     pub lambda: [f64; 3],
-    /// Static inertia about the COB, $I_s$ [kg·m²]: hull about $o$ plus the battery's own
+    /// Static inertia about the COB, $I_s$ \[kg·m²\]: hull about $o$ plus the battery's own
     /// (centroidal, constant) inertia. The battery's and the water's parallel-axis terms are
     /// added by the model as they move.
     #[serde(rename = "I_s")]
     pub i_s: [[f64; 3]; 3],
-    /// Battery-pack mass $m_p$ [kg].
+    /// Battery-pack mass $m_p$ \[kg\].
     pub m_p: f64,
-    /// Battery position at mid-travel, $\epsilon_p$ for zero stroke [m]; only $x$ moves.
+    /// Battery position at mid-travel, $\epsilon_p$ for zero stroke \[m\]; only $x$ moves.
     pub eps_p_mid: [f64; 3],
-    /// Half stroke of the battery along the surge axis [m]: $x_p \in$ mid $\pm$ travel.
+    /// Half stroke of the battery along the surge axis \[m\]: $x_p \in$ mid $\pm$ travel.
     pub eps_p_travel: f64,
-    /// Position of the ballast tank $r_b$ [m].
+    /// Position of the ballast tank $r_b$ \[m\].
     pub r_b: [f64; 3],
-    /// Ballast tank capacity: $0 \le \epsilon_b \le$ `eps_b_max` [kg of water].
+    /// Ballast tank capacity: $0 \le \epsilon_b \le$ `eps_b_max` \[kg of water\].
     pub eps_b_max: f64,
-    /// Maximum ballast mass rate $|\dot\epsilon_b|$ [kg/s].
+    /// Maximum ballast mass rate $|\dot\epsilon_b|$ \[kg/s\].
     pub eps_b_rate_max: f64,
-    /// Maximum battery speed $|\dot\epsilon_p|$ [m/s].
+    /// Maximum battery speed $|\dot\epsilon_p|$ \[m/s\].
     pub eps_p_rate_max: f64,
-    /// Time constant of the ballast pump's rate response [s].
+    /// Time constant of the ballast pump's rate response \[s\].
     pub tau_servo_b: f64,
-    /// Time constant of the battery drive's rate response [s].
+    /// Time constant of the battery drive's rate response \[s\].
     pub tau_servo_p: f64,
-    /// Added-mass matrix $M_A$ (rows), symmetric positive semidefinite [kg, kg·m, kg·m²].
+    /// Added-mass matrix $M_A$ (rows), symmetric positive semidefinite \[kg, kg·m, kg·m²\].
     #[serde(rename = "M_A")]
     pub m_a: [[f64; 6]; 6],
-    /// Linear damping, the diagonal of $D_l$ [N·s/m, N·m·s/rad].
+    /// Linear damping, the diagonal of $D_l$ \[N·s/m, N·m·s/rad\].
     #[serde(rename = "D_l")]
     pub d_l: [f64; 6],
     /// Quadratic damping coefficients $d_{q,i}$, $D_q = \mathrm{diag}(d_{q,i}|\nu_i|)$.
     #[serde(rename = "D_q")]
     pub d_q: [f64; 6],
-    /// Limits of the generalised force $|\tau_i|$ the thrusters can produce [N, N·m]; a zero
+    /// Limits of the generalised force $|\tau_i|$ the thrusters can produce \[N, N·m\]; a zero
     /// entry means "not actuated" (the Fòlaga has no heave, roll or pitch thruster).
     pub tau_max: [f64; 6],
     /// Provenance of every field: published (with source) or estimated (with formula).
