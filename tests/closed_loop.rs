@@ -99,7 +99,7 @@ fn end_state(mut m: Mission, samples: usize) -> Vector6<f64> {
     let mut cl = ClosedLoop::new(&m.clone(), &VehicleParams::folaga());
     m.sim.tail = 0.0;
     for _ in 0..samples {
-        cl.step().unwrap();
+        cl.step(false).unwrap();
     }
     cl.state.eta
 }

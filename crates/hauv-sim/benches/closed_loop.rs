@@ -14,7 +14,7 @@ fn bench(c: &mut Criterion) {
     // a state in mid-transit
     let mut cl = ClosedLoop::new(&mission, &params);
     for _ in 0..10_000 {
-        cl.step().unwrap();
+        cl.step(false).unwrap();
     }
     let t = cl.t;
     let x = cl.state;

@@ -121,8 +121,10 @@ impl ClosedLoop {
     }
 
     /// One controller sample: compute τ and the ε-commands, integrate the plant over the sample
-    /// period with them held, advance the controller. Returns the record of the sample's start.
-    pub fn step(&mut self) -> Result<Record, SimError> {
+    /// period with them held, advance the controller. With `record`, also returns the record of
+    /// the sample's start (it costs a plant derivative and a model evaluation, so it is only
+    /// built for the samples that are logged).
+    pub fn step(&mut self, record: bool) -> Result<Option<Record>, SimError> {
         let t = self.t;
         let fail = |x: &PlantState, e: ModelError| SimError::Model {
             t,
@@ -139,24 +141,28 @@ impl ClosedLoop {
             tau: out.tau,
             eps_cmd: out.eps_cmd,
         };
-        let dx = self
-            .plant
-            .derivative(&self.state, &u)
-            .map_err(|e| fail(&self.state, e))?;
-        let d_seen = out.tau
-            - self
-                .controller
-                .model_force(&m, &dx.nu_dot)
+        let record = if record {
+            let dx = self
+                .plant
+                .derivative(&self.state, &u)
                 .map_err(|e| fail(&self.state, e))?;
-        let record = Record::new(
-            t,
-            &r,
-            &self.state,
-            &out,
-            &self.controller.state.beta,
-            &d_seen,
-            &self.plant.params().tau_max,
-        );
+            let d_seen = out.tau
+                - self
+                    .controller
+                    .model_force(&m, &dx.nu_dot)
+                    .map_err(|e| fail(&self.state, e))?;
+            Some(Record::new(
+                t,
+                &r,
+                &self.state,
+                &out,
+                &self.controller.state.beta,
+                &d_seen,
+                &self.plant.params().tau_max,
+            ))
+        } else {
+            None
+        };
         let ts = self.controller.settings.sample_time;
         let plant = &self.plant;
         let f = |x: &SVector<f64, STATE_DIM>| plant.rhs(x, &u);
@@ -238,12 +244,8 @@ pub fn simulate(mission: &Mission, params: &VehicleParams, progress: &mut dyn Fn
     let mut failure = None;
     let mut last_pct = -1i64;
     for k in 0..n {
-        match cl.step() {
-            Ok(rec) => {
-                if k % every == 0 {
-                    log.records.push(rec);
-                }
-            }
+        match cl.step(k % every == 0) {
+            Ok(rec) => log.records.extend(rec),
             Err(e) => {
                 failure = Some(e);
                 break;

@@ -211,10 +211,8 @@ pub fn call(name: &str, args: &[Value], pos: &Pos) -> R<Value> {
         "S" => {
             let x = first(name, args, pos)?;
             want_shape(name, x, Shape(3, 1), pos)?;
-            let z = Value::zeros(1, 1);
             let (a, b, c) = (x.v[0], x.v[1], x.v[2]);
             let (ma, mb, mc) = (x.mag[0], x.mag[1], x.mag[2]);
-            let _ = z;
             let zero = Jet::from_re(0.0);
             Ok(Value {
                 rows: 3,

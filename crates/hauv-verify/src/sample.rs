@@ -4,7 +4,7 @@
 use crate::ast::{Domain, Symbol};
 use crate::value::{Jet, Value};
 use nalgebra::DMatrix;
-use rand::{Rng, RngExt};
+use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use std::collections::HashMap;
 
@@ -178,7 +178,3 @@ pub fn rng_for(seed: u64, id: &str) -> ChaCha8Rng {
     use rand::SeedableRng;
     ChaCha8Rng::seed_from_u64(claim_seed(seed, id))
 }
-
-/// Silences "unused" for the trait import on some rand versions.
-#[allow(dead_code)]
-fn _uses_rng<T: Rng>(_: T) {}
