@@ -17,8 +17,10 @@ pub fn params() -> impl Strategy<Value = VehicleParams> {
             let mut p = VehicleParams::folaga();
             p.m_s *= k[0];
             p.m_p *= k[1];
-            p.volume *= k[2];
             p.eps_b_max *= k[3];
+            // displaced volume such that neutral trim falls anywhere in the tank (a vehicle
+            // that cannot be trimmed is rejected by validation): fraction (k₂ − 0.7)/0.6
+            p.volume = (p.m_s + (k[2] - 0.7) / 0.6 * p.eps_b_max) / p.rho;
             p.r_b[0] *= k[4];
             p.eps_p_travel *= k[5];
             for (i, d) in dl.iter().enumerate() {

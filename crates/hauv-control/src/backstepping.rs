@@ -1,6 +1,10 @@
 //! Adaptive backstepping with Gaussian fuzzy compensation (Sec. IV, Eq. 8–16) and its
 //! Lyapunov bookkeeping.
 
+use hauv_model::fmt_num;
+
+/// Most fuzzy rules per DOF accepted (the rule base is evaluated every sample; the paper uses 3).
+pub const MAX_RULES: usize = 64;
 use crate::eps_loops::{EpsLoopSettings, Pi};
 use crate::fuzzy::FuzzySettings;
 use crate::reference::RefPoint;
@@ -17,10 +21,13 @@ use serde::{Deserialize, Serialize};
 #[serde(deny_unknown_fields)]
 pub struct ControllerSettings {
     /// Diagonal of $K_1 \succ 0$.
+    #[serde(deserialize_with = "hauv_model::exact::array")]
     pub k1: [f64; 6],
     /// Diagonal of $K_2 \succ 0$.
+    #[serde(deserialize_with = "hauv_model::exact::array")]
     pub k2: [f64; 6],
     /// Diagonal of the integral gain $\kappa \succ 0$.
+    #[serde(deserialize_with = "hauv_model::exact::array")]
     pub kappa: [f64; 6],
     /// Sample period of the controller \[s\] (zero-order hold in between).
     pub sample_time: f64,
@@ -67,36 +74,57 @@ impl ControllerSettings {
             if let Some(i) = v.iter().position(|x| !(x.is_finite() && *x > 0.0)) {
                 return Err(format!(
                     "{name}[{i}]: expected a positive gain, found {}",
-                    v[i]
+                    fmt_num(v[i])
                 ));
             }
         }
         if !(self.sample_time.is_finite() && self.sample_time > 0.0) {
             return Err(format!(
                 "sample_time: expected > 0, found {}",
-                self.sample_time
+                fmt_num(self.sample_time)
             ));
         }
         let f = &self.fuzzy;
+        if f.xi.len() > MAX_RULES {
+            return Err(format!(
+                "fuzzy.xi: at most {MAX_RULES} rules, found {} (the paper uses L = 3)",
+                f.xi.len()
+            ));
+        }
         if f.xi.is_empty() || f.xi.len() != f.sigma.len() {
             return Err(
                 "fuzzy.sigma: expected one width per centre in fuzzy.xi (at least one rule)".into(),
             );
         }
+        if let Some(x) = f.xi.iter().find(|x| !x.is_finite()) {
+            return Err(format!(
+                "fuzzy.xi: expected finite centres, found {}",
+                fmt_num(*x)
+            ));
+        }
         if let Some(s) = f.sigma.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
-            return Err(format!("fuzzy.sigma: expected positive widths, found {s}"));
+            return Err(format!(
+                "fuzzy.sigma: expected positive widths, found {}",
+                fmt_num(*s)
+            ));
         }
         if let Some(g) = f.gamma.iter().find(|g| !(g.is_finite() && **g >= 0.0)) {
-            return Err(format!("fuzzy.gamma: expected gains ≥ 0, found {g}"));
+            return Err(format!(
+                "fuzzy.gamma: expected gains ≥ 0, found {}",
+                fmt_num(*g)
+            ));
         }
         if !(f.sigma_mod.is_finite() && f.sigma_mod >= 0.0) {
             return Err(format!(
                 "fuzzy.sigma_mod: expected ≥ 0, found {}",
-                f.sigma_mod
+                fmt_num(f.sigma_mod)
             ));
         }
         if let Some(b) = f.beta_box.filter(|b| !(b.is_finite() && *b > 0.0)) {
-            return Err(format!("fuzzy.beta_box: expected > 0, found {b}"));
+            return Err(format!(
+                "fuzzy.beta_box: expected > 0, found {}",
+                fmt_num(b)
+            ));
         }
         Ok(())
     }

@@ -12,12 +12,13 @@ pub struct FuzzySettings {
     /// Rule widths $\sigma_j$ (same length as `xi`, positive).
     pub sigma: Vec<f64>,
     /// Adaptation gain $\Gamma$ per DOF; the paper's Eq. 14 has $\Gamma = 1$.
+    #[serde(deserialize_with = "hauv_model::exact::array")]
     pub gamma: [f64; 6],
     /// σ-modification $\dot\beta_i = -\Gamma(Q z_{2i} + \sigma_m\beta_i)$; 0 (off) is the paper's law.
     #[serde(default)]
     pub sigma_mod: f64,
     /// Projection of every $\beta_{ij}$ onto $[-b, b]$; `None` (off) is the paper's law.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub beta_box: Option<f64>,
 }
 

@@ -16,14 +16,17 @@ pub enum SeaCurrent {
     /// $f_c^b = R_n^b R_w^n f_c^w$, applied at the COG (Eq. 20).
     Force {
         /// $f_c^w$: the force the current exerts on the vehicle, in frame $w$ \[N\].
+        #[serde(deserialize_with = "crate::input::exact::array")]
         f_w: [f64; 3],
         /// ZYX Euler angles $(\phi, \theta, \psi)$ of frame $w$ relative to NED \[rad\].
+        #[serde(deserialize_with = "crate::input::exact::array")]
         angles_w: [f64; 3],
     },
     /// Fossen's relative-velocity model: added mass, added-mass Coriolis and damping act on
     /// $\nu_r = \nu - (R_n^b v_c^n, 0)$, for a current $v_c^n$ constant in NED.
     RelativeVelocity {
         /// Current velocity in NED \[m/s\].
+        #[serde(deserialize_with = "crate::input::exact::array")]
         v_n: [f64; 3],
     },
 }

@@ -57,6 +57,16 @@ pub enum ParamError {
         /// serde's description of what was expected.
         message: String,
     },
+    /// The file is larger than [`crate::MAX_INPUT_BYTES`] (or never ends, like `/dev/zero`).
+    #[error(
+        "{source_name}: larger than the input limit of {limit} bytes; not a parameter, state or mission file"
+    )]
+    TooLarge {
+        /// The file.
+        source_name: String,
+        /// The limit in bytes.
+        limit: u64,
+    },
     /// The file could not be read.
     #[error("{source_name}: cannot read: {message}")]
     Io {
@@ -72,56 +82,7 @@ impl ParamError {
     pub fn field(&self) -> Option<&str> {
         match self {
             ParamError::Invalid { field, .. } | ParamError::Parse { field, .. } => Some(field),
-            ParamError::Io { .. } => None,
+            ParamError::Io { .. } | ParamError::TooLarge { .. } => None,
         }
-    }
-}
-
-/// Parses JSON into `D`, reporting the path of the offending field and its line:column.
-///
-/// Shared by every JSON input of the workspace (parameters, states, missions).
-pub fn from_json_str<D: serde::de::DeserializeOwned>(
-    text: &str,
-    source_name: &str,
-) -> Result<D, ParamError> {
-    let mut de = serde_json::Deserializer::from_str(text);
-    let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-        let path = e.path().to_string();
-        let inner = e.into_inner();
-        ParamError::Parse {
-            source_name: source_name.to_string(),
-            field: path,
-            line: inner.line(),
-            column: inner.column(),
-            message: strip_position(&inner.to_string()),
-        }
-    })?;
-    de.end().map_err(|e| ParamError::Parse {
-        source_name: source_name.to_string(),
-        field: ".".into(),
-        line: e.line(),
-        column: e.column(),
-        message: strip_position(&e.to_string()),
-    })?;
-    Ok(value)
-}
-
-/// Reads and parses a JSON file (see [`from_json_str`]).
-pub fn from_json_file<D: serde::de::DeserializeOwned>(
-    path: &std::path::Path,
-) -> Result<D, ParamError> {
-    let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| ParamError::Io {
-        source_name: name.clone(),
-        message: e.to_string(),
-    })?;
-    from_json_str(&text, &name)
-}
-
-/// serde_json appends " at line L column C"; we print the position ourselves.
-fn strip_position(msg: &str) -> String {
-    match msg.rfind(" at line ") {
-        Some(i) => msg[..i].to_string(),
-        None => msg.to_string(),
     }
 }

@@ -32,9 +32,11 @@
 #![allow(confusable_idents, mixed_script_confusables)]
 
 pub mod actuator;
+mod admissible;
 pub mod current;
 mod error;
 pub mod hydro;
+mod input;
 pub mod kinematics;
 mod linalg;
 mod mass;
@@ -46,10 +48,16 @@ pub mod rigid_body;
 mod scalar;
 
 pub use actuator::EpsCommand;
+pub use admissible::{
+    MAX_ANGLE, MAX_ANGULAR_RATE, MAX_DEPTH, MAX_HORIZONTAL, MAX_SPEED, check_state, min_z,
+};
 pub use current::SeaCurrent;
-pub use error::{ModelError, ParamError, from_json_file, from_json_str};
+pub use error::{ModelError, ParamError};
 pub use hydro::{
     coriolis_added_mass, coriolis_force, coriolis_from_mass, damping, damping_force, lamb_k_factors,
+};
+pub use input::{
+    Exact, MAX_INPUT_BYTES, exact, fmt_num, from_json_file, from_json_str, read_text_bounded,
 };
 pub use kinematics::{
     MIN_COS_PITCH, jacobian, jacobian_inverse, jacobian_inverse_rate, kinematics_with_rates,

@@ -43,6 +43,28 @@ impl<T: Scalar> ModelTerms<T> {
     pub fn coriolis(&self) -> Matrix6<T> {
         self.rigid.c_rb + self.c_a
     }
+
+    /// Checks that every term is finite (an extreme state or parameter set can overflow
+    /// $C(\nu)\nu$ or $D(\nu)$ even when each input is finite); the error names the term.
+    pub fn check_finite(&self) -> Result<(), ModelError> {
+        let terms: [(&'static str, &[T]); 9] = [
+            ("M_RB", self.rigid.m_rb.as_slice()),
+            ("C_RB", self.rigid.c_rb.as_slice()),
+            ("T", self.rigid.t.as_slice()),
+            ("M_A", self.m_a.as_slice()),
+            ("C_A", self.c_a.as_slice()),
+            ("D", self.d.as_slice()),
+            ("g", self.g.as_slice()),
+            ("J", self.j.as_slice()),
+            ("r_g", self.mass.r_g.as_slice()),
+        ];
+        for (what, xs) in terms {
+            if !xs.iter().all(|x| x.is_finite()) || !self.mass.m.is_finite() {
+                return Err(ModelError::NonFinite { what });
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Evaluates every term of Eq. 6–7 at $(\eta, \nu, \epsilon)$ in the chosen form.
@@ -81,6 +103,9 @@ pub fn model_terms<T: Scalar>(
 /// Solves Eq. 6 for $\dot\nu$ by a Cholesky factorisation of $M(\epsilon)$ (no inverse is formed):
 ///
 /// $$ M(\epsilon)\dot\nu = \tau - C\nu - D\nu - g - T\dot\epsilon - d $$
+///
+/// A result that is not finite (the forces overflowed) is [`ModelError::NonFinite`], never a
+/// NaN or ∞ returned as a solution.
 pub fn solve_nu_dot<T: Scalar>(
     terms: &ModelTerms<T>,
     nu: &Vector6<T>,
@@ -95,8 +120,19 @@ pub fn solve_nu_dot<T: Scalar>(
         - terms.g
         - terms.rigid.t * eps_dot.stacked()
         - d;
+    if !rhs.iter().all(|x| x.is_finite()) {
+        return Err(ModelError::NonFinite {
+            what: "the forces of Eq. 6 (overflow)",
+        });
+    }
     let chol = Cholesky::new(terms.mass_matrix()).ok_or_else(|| not_positive_definite(eps))?;
-    Ok(chol.solve(&rhs))
+    let nu_dot = chol.solve(&rhs);
+    if !nu_dot.iter().all(|x| x.is_finite()) {
+        return Err(ModelError::NonFinite {
+            what: "ν̇ of Eq. 6 (overflow)",
+        });
+    }
+    Ok(nu_dot)
 }
 
 pub(crate) fn not_positive_definite<T: Scalar>(eps: &Epsilon<T>) -> ModelError {

@@ -248,6 +248,11 @@ impl Plant {
         let rhs = u.tau - c_rb_nu - hydro - restoring_forces_from(p, &r, &md) - t_eps_dot - d;
         let nu_dot =
             spd_solve6(&(m_rb + self.m_a), &rhs).ok_or_else(|| not_positive_definite(&x.eps))?;
+        if !nu_dot.iter().all(|v| v.is_finite()) {
+            return Err(ModelError::NonFinite {
+                what: "ν̇ of the plant (overflow)",
+            });
+        }
         Ok(PlantDerivative {
             eta_dot: j * x.nu,
             nu_dot,

@@ -1,6 +1,7 @@
 //! Vehicle parameters with provenance, validation and the built-in Fòlaga set.
 
-use crate::error::{ParamError, from_json_file, from_json_str};
+use crate::error::ParamError;
+use crate::input::{from_json_file, from_json_str};
 use crate::kinematics::skew;
 use nalgebra::{Matrix3, Matrix6, Vector3};
 use serde::{Deserialize, Serialize};
@@ -52,19 +53,23 @@ pub struct VehicleParams {
     pub m_s: f64,
     /// Static first moment of mass $\Lambda$ about the COB, battery and water excluded \[kg·m\].
     #[serde(rename = "Lambda")]
+    #[serde(deserialize_with = "crate::input::exact::array")]
     pub lambda: [f64; 3],
     /// Static inertia about the COB, $I_s$ \[kg·m²\]: hull about $o$ plus the battery's own
     /// (centroidal, constant) inertia. The battery's and the water's parallel-axis terms are
     /// added by the model as they move.
     #[serde(rename = "I_s")]
+    #[serde(deserialize_with = "crate::input::exact::matrix")]
     pub i_s: [[f64; 3]; 3],
     /// Battery-pack mass $m_p$ \[kg\].
     pub m_p: f64,
     /// Battery position at mid-travel, $\epsilon_p$ for zero stroke \[m\]; only $x$ moves.
+    #[serde(deserialize_with = "crate::input::exact::array")]
     pub eps_p_mid: [f64; 3],
     /// Half stroke of the battery along the surge axis \[m\]: $x_p \in$ mid $\pm$ travel.
     pub eps_p_travel: f64,
     /// Position of the ballast tank $r_b$ \[m\].
+    #[serde(deserialize_with = "crate::input::exact::array")]
     pub r_b: [f64; 3],
     /// Ballast tank capacity: $0 \le \epsilon_b \le$ `eps_b_max` \[kg of water\].
     pub eps_b_max: f64,
@@ -78,15 +83,19 @@ pub struct VehicleParams {
     pub tau_servo_p: f64,
     /// Added-mass matrix $M_A$ (rows), symmetric positive semidefinite \[kg, kg·m, kg·m²\].
     #[serde(rename = "M_A")]
+    #[serde(deserialize_with = "crate::input::exact::matrix")]
     pub m_a: [[f64; 6]; 6],
     /// Linear damping, the diagonal of $D_l$ \[N·s/m, N·m·s/rad\].
     #[serde(rename = "D_l")]
+    #[serde(deserialize_with = "crate::input::exact::array")]
     pub d_l: [f64; 6],
     /// Quadratic damping coefficients $d_{q,i}$, $D_q = \mathrm{diag}(d_{q,i}|\nu_i|)$.
     #[serde(rename = "D_q")]
+    #[serde(deserialize_with = "crate::input::exact::array")]
     pub d_q: [f64; 6],
     /// Limits of the generalised force $|\tau_i|$ the thrusters can produce \[N, N·m\]; a zero
     /// entry means "not actuated" (the Fòlaga has no heave, roll or pitch thruster).
+    #[serde(deserialize_with = "crate::input::exact::array")]
     pub tau_max: [f64; 6],
     /// Provenance of every field: published (with source) or estimated (with formula).
     #[serde(default)]
@@ -359,7 +368,9 @@ impl VehicleParams {
     ///   the rate limits, the servo time constants and `D_l` are strictly positive; `D_q` and
     ///   `tau_max` are non-negative;
     /// - the hull has mass (`m_p < m_s`), the battery travel and the tank lie inside the hull, and
-    ///   the tank's water volume is smaller than the displaced volume;
+    ///   the tank's water volume is smaller than the displaced volume, which fits in the hull's
+    ///   bounding cylinder $\pi (D/2)^2 L$;
+    /// - a neutral trim is reachable: $\epsilon_b = \rho\nabla - m_s \in [0,$ `eps_b_max`$]$;
     /// - `I_s` is symmetric and the hull's centroidal inertia $I_s + S(\Lambda)^2/(m_s - m_p)$ is
     ///   positive definite, `M_A` is symmetric positive semidefinite. Together these make
     ///   $M(\epsilon) = M_{RB}(\epsilon) + M_A \succ 0$ for **every** admissible $\epsilon$:

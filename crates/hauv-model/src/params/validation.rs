@@ -2,6 +2,7 @@
 
 use super::{FIELD_NAMES, VehicleParams};
 use crate::error::ParamError;
+use crate::input::fmt_num;
 use crate::kinematics::skew;
 use nalgebra::{Matrix3, Vector3};
 
@@ -25,7 +26,10 @@ impl Check<'_> {
                 } else {
                     format!("{field}[{i}]")
                 };
-                return Err(self.fail(name, format!("expected a finite number, found {x}")));
+                return Err(self.fail(
+                    name,
+                    format!("expected a finite number, found {}", fmt_num(*x)),
+                ));
             }
         }
         Ok(())
@@ -46,7 +50,10 @@ impl Check<'_> {
                     format!("{field}[{i}]")
                 };
                 let what = if strict { "> 0" } else { ">= 0" };
-                return Err(self.fail(name, format!("expected a number {what}, found {x}")));
+                return Err(self.fail(
+                    name,
+                    format!("expected a number {what}, found {}", fmt_num(x)),
+                ));
             }
         }
         Ok(())
@@ -127,6 +134,31 @@ pub(super) fn validate(p: &VehicleParams, source: &str) -> Result<(), ParamError
                 p.eps_b_max,
                 p.eps_b_max / p.rho,
                 p.volume
+            ),
+        ));
+    }
+
+    let cylinder = std::f64::consts::PI * radius * radius * p.length;
+    if p.volume > cylinder {
+        return Err(ck.fail(
+            "volume",
+            format!(
+                "{} m³ is more than the hull's bounding cylinder π(D/2)²L = {} m³ can displace",
+                fmt_num(p.volume),
+                fmt_num(cylinder)
+            ),
+        ));
+    }
+    let neutral = p.eps_b_neutral();
+    if !(0.0..=p.eps_b_max).contains(&neutral) {
+        return Err(ck.fail(
+            "volume",
+            format!(
+                "no neutral trim is reachable: weight equals buoyancy at ε_b = ρ∇ − m_s = {} kg, outside the tank range [0, {}] kg (ρ∇ = {} kg against m_s = {} kg)",
+                fmt_num(neutral),
+                fmt_num(p.eps_b_max),
+                fmt_num(p.rho * p.volume),
+                fmt_num(p.m_s)
             ),
         ));
     }
