@@ -2,11 +2,13 @@
 //! ideal actuation → complete plant with current and $F_m$ → log.
 
 use crate::integrators::{StepError, Tolerances, dopri, rk4_step};
+use crate::limits::Limits;
 use crate::log::{Log, Record};
 use crate::mission::{Integrator, Mission, PhaseWindow};
 use hauv_control::{Controller, Measurement, Reference};
 use hauv_model::{ModelError, Plant, PlantInput, PlantState, STATE_DIM, VehicleParams};
 use nalgebra::SVector;
+use std::sync::atomic::{AtomicBool, Ordering};
 use thiserror::Error;
 
 /// Why a run stopped early. The log up to that time is kept in [`Run::log`].
@@ -22,8 +24,8 @@ pub enum SimError {
         /// The model's error.
         source: ModelError,
     },
-    /// The state left any plausible range.
-    #[error("t = {t:.3} s: diverged: {what} (state: {state})")]
+    /// The state left any plausible range. `state` is the last finite state, at `t`.
+    #[error("t = {t:.3} s: diverged: {what} (last finite state, at t = {t:.3} s: {state})")]
     Diverged {
         /// Simulated time.
         t: f64,
@@ -32,6 +34,17 @@ pub enum SimError {
         /// The state, printed.
         state: String,
     },
+    /// Stopped from outside (SIGINT/SIGTERM in `hauv simulate`): the run up to `t` is kept.
+    #[error("t = {t:.3} s: interrupted (last state: {state})")]
+    Interrupted {
+        /// Simulated time when the stop was noticed.
+        t: f64,
+        /// The state, printed.
+        state: String,
+    },
+    /// The mission exceeds a resource limit ([`crate::Limits`]); nothing was simulated.
+    #[error("{0}")]
+    LimitExceeded(String),
     /// The adaptive integrator could not meet its tolerance.
     #[error("t = {t:.3} s: the adaptive step fell below its minimum (state: {state})")]
     StepTooSmall {
@@ -55,6 +68,8 @@ pub struct Run {
     pub failure: Option<SimError>,
     /// Plant steps taken.
     pub steps: usize,
+    /// Simulated time reached \[s\] (the end of the last completed controller sample).
+    pub t_end: f64,
 }
 
 fn show(x: &PlantState) -> String {
@@ -214,9 +229,18 @@ impl ClosedLoop {
         };
         if let Some(what) = diverged {
             return Err(SimError::Diverged {
-                t: t + ts,
-                what,
-                state: show(&next),
+                t,
+                what: format!("{what} within the sample [{t:.3}, {:.3}] s", t + ts),
+                state: show(&self.state),
+            });
+        }
+        if let Some(rec) = &record
+            && !rec.is_finite()
+        {
+            return Err(SimError::Diverged {
+                t,
+                what: "a logged quantity (τ, z, V or a Lyapunov rate) is not finite".into(),
+                state: show(&self.state),
             });
         }
         self.state = next;
@@ -235,7 +259,32 @@ impl ClosedLoop {
 /// assert!(run.failure.is_none());
 /// ```
 pub fn simulate(mission: &Mission, params: &VehicleParams, progress: &mut dyn FnMut(f64)) -> Run {
+    let never = AtomicBool::new(false);
+    simulate_with(mission, params, &Limits::default(), &never, progress)
+}
+
+/// [`simulate`] with explicit resource limits and a stop flag: when `stop` becomes true (a
+/// signal handler sets it) the run ends at the next controller sample with
+/// [`SimError::Interrupted`], keeping everything simulated so far. A mission beyond `limits`
+/// is not started: the run comes back empty with [`SimError::LimitExceeded`].
+pub fn simulate_with(
+    mission: &Mission,
+    params: &VehicleParams,
+    limits: &Limits,
+    stop: &AtomicBool,
+    progress: &mut dyn FnMut(f64),
+) -> Run {
     let mut cl = ClosedLoop::new(mission, params);
+    if let Err(e) = limits.check(mission, "mission") {
+        return Run {
+            log: Log::default(),
+            phases: cl.phases.clone(),
+            final_state: cl.state,
+            failure: Some(SimError::LimitExceeded(e.to_string())),
+            steps: 0,
+            t_end: 0.0,
+        };
+    }
     let ts = mission.controller.sample_time;
     let t_end = mission.duration();
     let n = (t_end / ts).ceil() as usize;
@@ -244,6 +293,13 @@ pub fn simulate(mission: &Mission, params: &VehicleParams, progress: &mut dyn Fn
     let mut failure = None;
     let mut last_pct = -1i64;
     for k in 0..n {
+        if stop.load(Ordering::Relaxed) {
+            failure = Some(SimError::Interrupted {
+                t: cl.t,
+                state: show(&cl.state),
+            });
+            break;
+        }
         match cl.step(k % every == 0) {
             Ok(rec) => log.records.extend(rec),
             Err(e) => {
@@ -265,5 +321,6 @@ pub fn simulate(mission: &Mission, params: &VehicleParams, progress: &mut dyn Fn
         final_state: cl.state,
         failure,
         steps,
+        t_end: cl.t,
     }
 }

@@ -8,11 +8,16 @@
 
 mod closed_loop;
 pub mod integrators;
+mod limits;
 mod log;
 mod metrics;
 mod mission;
 
-pub use closed_loop::{ClosedLoop, Run, SimError, simulate};
+pub use closed_loop::{ClosedLoop, Run, SimError, simulate, simulate_with};
+pub use limits::Limits;
 pub use log::{Log, Record};
-pub use metrics::{Metrics, PhaseMetrics, metrics};
-pub use mission::{Integrator, Mission, ParamScale, Phase, PhaseWindow, SimSettings};
+pub use metrics::{Metrics, PhaseMetrics, PhaseNotReached, metrics};
+pub use mission::{
+    Integrator, MAX_CURRENT_FORCE, MAX_CURRENT_SPEED, Mission, PUBLISHED_TOP_SPEED, ParamScale,
+    Phase, PhaseWindow, SimSettings,
+};

@@ -99,6 +99,41 @@ impl Record {
     }
 }
 
+impl Record {
+    /// Whether every number of the record is finite (a record that is not is never logged).
+    pub fn is_finite(&self) -> bool {
+        let vecs = [
+            &self.eta,
+            &self.eta_d,
+            &self.eta_tilde,
+            &self.eta_tilde_dot,
+            &self.nu,
+            &self.z1,
+            &self.z2,
+            &self.tau,
+            &self.fuzzy,
+            &self.d,
+        ];
+        vecs.iter().all(|v| v.iter().all(|x| x.is_finite()))
+            && self.beta.iter().all(|x| x.is_finite())
+            && [
+                self.t,
+                self.eps_p,
+                self.eps_b,
+                self.eps_p_dot,
+                self.eps_b_dot,
+                self.v1,
+                self.v2,
+                self.rhs9,
+                self.rhs12,
+                self.rhs15,
+                self.rhs16,
+            ]
+            .iter()
+            .all(|x| x.is_finite())
+    }
+}
+
 /// The logged time series.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Log {

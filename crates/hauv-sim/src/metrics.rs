@@ -22,13 +22,30 @@ pub struct PhaseMetrics {
     pub max_z1: f64,
     /// Largest $|z_2|$.
     pub max_z2: f64,
+    /// Logged samples inside the window.
+    pub samples: usize,
+    /// Whether the run covered the whole window (false when it stopped inside the phase).
+    pub complete: bool,
+}
+
+/// A phase the run never reached (it stopped earlier): no metrics, only the window.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PhaseNotReached {
+    /// Phase name.
+    pub name: String,
+    /// Window \[s\].
+    pub start: f64,
+    /// End \[s\].
+    pub end: f64,
 }
 
 /// Metrics of a run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
-    /// Per phase.
+    /// Per phase the run reached (at least one logged sample inside its window).
     pub phases: Vec<PhaseMetrics>,
+    /// Phases the run never reached (it stopped early); empty for a complete run.
+    pub phases_not_reached: Vec<PhaseNotReached>,
     /// Largest $|z_1|$ overall.
     pub max_z1: f64,
     /// Largest $|z_2|$ overall.
@@ -49,11 +66,11 @@ pub struct Metrics {
     pub ballast_energy: f64,
     /// Battery travel, $\int|\dot\epsilon_p|\,dt$ \[m\].
     pub battery_travel: f64,
-    /// Range of ε_b and ε_p over the run.
+    /// Range of ε_b over the run (logged samples and the final state).
     pub eps_b_range: [f64; 2],
     /// Range of the battery position.
     pub eps_p_range: [f64; 2],
-    /// Simulated time \[s\].
+    /// Simulated time reached \[s\].
     pub simulated: f64,
 }
 
@@ -66,38 +83,49 @@ pub fn metrics(run: &Run, tau_max: &[f64; 6], g: f64) -> Metrics {
         0.0
     };
     let pos = |r: &crate::log::Record| r.eta_tilde.fixed_rows::<3>(0).norm();
-    let phases = run
-        .phases
-        .iter()
-        .map(|w| {
-            let inside: Vec<_> = recs
-                .iter()
-                .filter(|r| r.t >= w.start && r.t <= w.end)
-                .collect();
-            let n = inside.len().max(1) as f64;
-            PhaseMetrics {
+    let last_t = recs.last().map(|r| r.t);
+    let mut phases = Vec::new();
+    let mut phases_not_reached = Vec::new();
+    for w in &run.phases {
+        let inside: Vec<_> = recs
+            .iter()
+            .filter(|r| r.t >= w.start && r.t <= w.end)
+            .collect();
+        let (Some(last), Some(t_end)) = (inside.last(), last_t) else {
+            phases_not_reached.push(PhaseNotReached {
                 name: w.name.clone(),
                 start: w.start,
                 end: w.end,
-                rms_position_error: (inside.iter().map(|r| pos(r).powi(2)).sum::<f64>() / n).sqrt(),
-                max_position_error: inside.iter().map(|r| pos(r)).fold(0.0, f64::max),
-                final_position_error: inside.last().map(|r| pos(r)).unwrap_or(f64::NAN),
-                max_z1: inside.iter().map(|r| r.z1.amax()).fold(0.0, f64::max),
-                max_z2: inside.iter().map(|r| r.z2.amax()).fold(0.0, f64::max),
-            }
-        })
-        .collect();
+            });
+            continue;
+        };
+        let n = inside.len() as f64;
+        phases.push(PhaseMetrics {
+            name: w.name.clone(),
+            start: w.start,
+            end: w.end,
+            rms_position_error: (inside.iter().map(|r| pos(r).powi(2)).sum::<f64>() / n).sqrt(),
+            max_position_error: inside.iter().map(|r| pos(r)).fold(0.0, f64::max),
+            final_position_error: pos(last),
+            max_z1: inside.iter().map(|r| r.z1.amax()).fold(0.0, f64::max),
+            max_z2: inside.iter().map(|r| r.z2.amax()).fold(0.0, f64::max),
+            samples: inside.len(),
+            complete: run.failure.is_none() || t_end + dt > w.end,
+        });
+    }
     let fold = |f: &dyn Fn(&crate::log::Record) -> f64| recs.iter().map(f).fold(0.0, f64::max);
     let sum = |f: &dyn Fn(&crate::log::Record) -> f64| recs.iter().map(f).sum::<f64>() * dt;
     let actuated: Vec<usize> = (0..6).filter(|i| tau_max[*i] > 0.0).collect();
-    let range = |f: &dyn Fn(&crate::log::Record) -> f64| {
+    // seeded with the final (last finite) state, so that the range is defined for any log
+    let range = |f: &dyn Fn(&crate::log::Record) -> f64, last: f64| {
         [
-            recs.iter().map(f).fold(f64::INFINITY, f64::min),
-            recs.iter().map(f).fold(f64::NEG_INFINITY, f64::max),
+            recs.iter().map(f).fold(last, f64::min),
+            recs.iter().map(f).fold(last, f64::max),
         ]
     };
     Metrics {
         phases,
+        phases_not_reached,
         max_z1: fold(&|r| r.z1.amax()),
         max_z2: fold(&|r| r.z2.amax()),
         thruster_saturation_time: sum(&|r| if r.saturated { 1.0 } else { 0.0 }),
@@ -107,8 +135,8 @@ pub fn metrics(run: &Run, tau_max: &[f64; 6], g: f64) -> Metrics {
         ballast_pumped: sum(&|r| r.eps_b_dot.abs()),
         ballast_energy: sum(&|r| g * r.eta[2].max(0.0) * r.eps_b_dot.abs()),
         battery_travel: sum(&|r| r.eps_p_dot.abs()),
-        eps_b_range: range(&|r| r.eps_b),
-        eps_p_range: range(&|r| r.eps_p),
-        simulated: recs.last().map(|r| r.t + dt).unwrap_or(0.0),
+        eps_b_range: range(&|r| r.eps_b, run.final_state.eps.b),
+        eps_p_range: range(&|r| r.eps_p, run.final_state.eps.p.x),
+        simulated: run.t_end,
     }
 }

@@ -2,7 +2,11 @@
 //! parameter estimates, the simulation settings. Loaded from JSON or built in (Sec. V).
 
 use hauv_control::{ControllerSettings, Reference, SigmoidLeg};
-use hauv_model::{ParamError, SeaCurrent, VehicleParams, from_json_file, from_json_str};
+use hauv_model::fmt_num;
+use hauv_model::{
+    MAX_ANGLE, MAX_ANGULAR_RATE, MAX_DEPTH, MAX_HORIZONTAL, MAX_SPEED, ParamError, SeaCurrent,
+    VehicleParams, from_json_file, from_json_str,
+};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -13,6 +17,7 @@ pub struct Phase {
     /// Name, used in the metrics (e.g. `transit`, `sampling`, `resurface`).
     pub name: String,
     /// Target `[x north, y east, z down, ψ]` in m and rad (roll and pitch targets are 0).
+    #[serde(deserialize_with = "hauv_model::exact::array")]
     pub to: [f64; 4],
     /// Speed bound along the path \[m/s\].
     pub v_max: f64,
@@ -21,7 +26,7 @@ pub struct Phase {
     /// Time to hold the target after the references have arrived \[s\].
     pub hold: f64,
     /// Why these numbers.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub why: Option<String>,
 }
 
@@ -44,7 +49,7 @@ pub struct ParamScale {
     #[serde(rename = "D_q")]
     pub d_q: f64,
     /// Why.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub why: Option<String>,
 }
 
@@ -75,7 +80,7 @@ pub struct SimSettings {
     /// Simulated time after the last phase \[s\].
     pub tail: f64,
     /// Why.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub why: Option<String>,
 }
 
@@ -86,6 +91,7 @@ pub struct Mission {
     /// Name.
     pub name: String,
     /// Initial $\eta$ of the vehicle (at rest, trimmed).
+    #[serde(deserialize_with = "hauv_model::exact::array")]
     pub start: [f64; 6],
     /// Phases in order.
     pub phases: Vec<Phase>,
@@ -125,7 +131,110 @@ fn bad(src: &str, field: &str, why: String) -> ParamError {
     }
 }
 
+/// The strongest current force accepted \[N\]: the cross-flow drag of a 5 m/s current (twice
+/// the fastest ocean currents) on a 2 m × 0.155 m hull, ½ρ·1.2·D·L·v² ≈ 4.8 kN.
+pub const MAX_CURRENT_FORCE: f64 = 5000.0;
+/// The fastest current accepted \[m/s\], twice the fastest ocean currents.
+pub const MAX_CURRENT_SPEED: f64 = 5.0;
+/// Speeds above this draw a warning: the Fòlaga's published top speed \[m/s\] (Sec. II).
+pub const PUBLISHED_TOP_SPEED: f64 = 2.0;
+
+/// A point of the mission `[x, y, z]` (NED) must be in the water and on a flat-Earth scale.
+fn check_point(src: &str, field: &str, p: &[f64]) -> Result<(), ParamError> {
+    if let Some(i) = p.iter().position(|x| !x.is_finite()) {
+        return Err(bad(
+            src,
+            &format!("{field}[{i}]"),
+            format!("expected a finite number, found {}", fmt_num(p[i])),
+        ));
+    }
+    for (i, x) in p.iter().enumerate().take(2) {
+        if x.abs() > MAX_HORIZONTAL {
+            return Err(bad(
+                src,
+                &format!("{field}[{i}]"),
+                format!(
+                    "|{}| m exceeds {MAX_HORIZONTAL:e} m, where a flat NED frame (Assumption 1) no longer holds",
+                    fmt_num(*x)
+                ),
+            ));
+        }
+    }
+    if !(0.0..=MAX_DEPTH).contains(&p[2]) {
+        return Err(bad(
+            src,
+            &format!("{field}[2]"),
+            format!(
+                "z = {} m: the vehicle's points are in the water, 0 ≤ z ≤ {MAX_DEPTH} m (NED, z down; z < 0 is above the surface)",
+                fmt_num(p[2])
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn check_current(src: &str, c: &SeaCurrent) -> Result<(), ParamError> {
+    let (name, v, max, unit) = match c {
+        SeaCurrent::None => return Ok(()),
+        SeaCurrent::Force { f_w, angles_w } => {
+            if let Some(i) = angles_w
+                .iter()
+                .position(|a| !(a.is_finite() && a.abs() <= MAX_ANGLE))
+            {
+                return Err(bad(
+                    src,
+                    &format!("current.angles_w[{i}]"),
+                    format!(
+                        "expected an angle within ±{MAX_ANGLE:.0} rad, found {}",
+                        fmt_num(angles_w[i])
+                    ),
+                ));
+            }
+            (
+                "current.f_w",
+                f_w,
+                MAX_CURRENT_FORCE,
+                "N (the drag of a 5 m/s current)",
+            )
+        }
+        SeaCurrent::RelativeVelocity { v_n } => (
+            "current.v_n",
+            v_n,
+            MAX_CURRENT_SPEED,
+            "m/s (twice the fastest ocean currents)",
+        ),
+    };
+    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if !(norm.is_finite() && norm <= max) {
+        return Err(bad(
+            src,
+            name,
+            format!(
+                "expected a magnitude ≤ {max} {unit}, found {}",
+                fmt_num(norm)
+            ),
+        ));
+    }
+    Ok(())
+}
+
 impl Mission {
+    /// Things that are possible but unlike the vehicle (printed as warnings by `hauv
+    /// simulate`): a phase faster than the published top speed.
+    pub fn warnings(&self) -> Vec<String> {
+        self.phases
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.v_max > PUBLISHED_TOP_SPEED)
+            .map(|(i, p)| {
+                format!(
+                    "phases[{i}].v_max = {} m/s is beyond the Fòlaga's published 1–2 m/s; the thrusters saturate",
+                    p.v_max
+                )
+            })
+            .collect()
+    }
+
     /// The built-in water-sampling mission (Sec. V): transit to a point 361 m away and 30 m
     /// deep at ≤ 1 m/s, hold station for 4 minutes while sampling, resurface vertically.
     pub fn sampling() -> Self {
@@ -147,33 +256,61 @@ impl Mission {
         if self.phases.is_empty() {
             return Err(bad(src, "phases", "expected at least one phase".into()));
         }
+        check_point(src, "start", &[self.start[0], self.start[1], self.start[2]])?;
+        for (k, &a) in self.start[3..].iter().enumerate() {
+            if !(a.is_finite() && a.abs() <= MAX_ANGLE) {
+                return Err(bad(
+                    src,
+                    &format!("start[{}]", k + 3),
+                    format!(
+                        "expected an angle within ±{MAX_ANGLE:.0} rad, found {}",
+                        fmt_num(a)
+                    ),
+                ));
+            }
+        }
         for (i, p) in self.phases.iter().enumerate() {
             let f = |n: &str| format!("phases[{i}].{n}");
-            if !p.to.iter().all(|x| x.is_finite()) {
-                return Err(bad(src, &f("to"), "expected finite numbers".into()));
+            check_point(src, &f("to"), &p.to[..3])?;
+            if !(p.to[3].is_finite() && p.to[3].abs() <= MAX_ANGLE) {
+                return Err(bad(
+                    src,
+                    &f("to[3]"),
+                    format!(
+                        "expected a heading within ±{MAX_ANGLE:.0} rad, found {}",
+                        fmt_num(p.to[3])
+                    ),
+                ));
             }
-            if !(p.v_max.is_finite() && p.v_max > 0.0) {
+            if !(p.v_max.is_finite() && p.v_max > 0.0 && p.v_max <= MAX_SPEED) {
                 return Err(bad(
                     src,
                     &f("v_max"),
-                    format!("expected > 0, found {}", p.v_max),
+                    format!(
+                        "expected 0 < v_max ≤ {MAX_SPEED} m/s (ten times the Fòlaga's top speed), found {}",
+                        fmt_num(p.v_max)
+                    ),
                 ));
             }
-            if !(p.w_max.is_finite() && p.w_max > 0.0) {
+            if !(p.w_max.is_finite() && p.w_max > 0.0 && p.w_max <= MAX_ANGULAR_RATE) {
                 return Err(bad(
                     src,
                     &f("w_max"),
-                    format!("expected > 0, found {}", p.w_max),
+                    format!(
+                        "expected 0 < w_max ≤ {MAX_ANGULAR_RATE} rad/s, found {}",
+                        fmt_num(p.w_max)
+                    ),
                 ));
             }
             if !(p.hold.is_finite() && p.hold >= 0.0) {
                 return Err(bad(
                     src,
                     &f("hold"),
-                    format!("expected ≥ 0, found {}", p.hold),
+                    format!("expected ≥ 0, found {}", fmt_num(p.hold)),
                 ));
             }
         }
+        check_current(src, &self.current)?;
         if self.start[4].cos() < 0.5 {
             return Err(bad(src, "start", "pitch must be within ±60°".into()));
         }
@@ -189,7 +326,7 @@ impl Mission {
                 "sim.dt",
                 format!(
                     "expected 0 < dt ≤ controller.sample_time = {ts}, found {}",
-                    s.dt
+                    fmt_num(s.dt)
                 ),
             ));
         }
@@ -200,7 +337,7 @@ impl Mission {
                 "sim.dt",
                 format!(
                     "expected a divisor of controller.sample_time = {ts}, found {}",
-                    s.dt
+                    fmt_num(s.dt)
                 ),
             ));
         }
@@ -210,14 +347,18 @@ impl Mission {
             ("sim.log_every", s.log_every),
         ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(bad(src, name, format!("expected > 0, found {v}")));
+                return Err(bad(
+                    src,
+                    name,
+                    format!("expected > 0, found {}", fmt_num(v)),
+                ));
             }
         }
         if !(s.tail.is_finite() && s.tail >= 0.0) {
             return Err(bad(
                 src,
                 "sim.tail",
-                format!("expected ≥ 0, found {}", s.tail),
+                format!("expected ≥ 0, found {}", fmt_num(s.tail)),
             ));
         }
         let c = &self.controller_params;
@@ -232,7 +373,7 @@ impl Mission {
                 return Err(bad(
                     src,
                     &format!("controller_params.{name}"),
-                    format!("expected a positive scale, found {v}"),
+                    format!("expected a positive scale, found {}", fmt_num(v)),
                 ));
             }
         }

@@ -1,0 +1,117 @@
+//! Resource limits of a run: simulated time, plant steps and log rows, each checked before the
+//! run starts so that a mission that would run for hours or fill the memory is an error that
+//! names the field responsible, not a process that has to be killed.
+
+use crate::mission::Mission;
+use hauv_model::ParamError;
+use serde::Serialize;
+
+/// The bounds a mission must fit in. [`Limits::default`] is what `hauv simulate` uses unless
+/// overridden with `--max-sim-time`, `--max-steps`, `--max-log-rows`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[non_exhaustive]
+pub struct Limits {
+    /// Longest simulated time \[s\]: 24 h, fifty times the built-in mission.
+    pub max_sim_time: f64,
+    /// Most plant integration steps: 2·10⁷, about 30 s of computing at ≈ 1.5 µs a step.
+    pub max_steps: f64,
+    /// Most logged samples: 2·10⁵ rows, about 150 MB of time series in memory.
+    pub max_log_rows: f64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_sim_time: 86_400.0,
+            max_steps: 2.0e7,
+            max_log_rows: 2.0e5,
+        }
+    }
+}
+
+impl Limits {
+    /// Limits with the given bounds (each must be positive; checked by [`Limits::validated`]).
+    pub fn new(max_sim_time: f64, max_steps: f64, max_log_rows: f64) -> Self {
+        Limits {
+            max_sim_time,
+            max_steps,
+            max_log_rows,
+        }
+    }
+
+    /// Checks that every bound is a positive finite number.
+    pub fn validated(self) -> Result<Self, String> {
+        for (name, v) in [
+            ("--max-sim-time", self.max_sim_time),
+            ("--max-steps", self.max_steps),
+            ("--max-log-rows", self.max_log_rows),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name}: expected a positive number, found {v}"));
+            }
+        }
+        Ok(self)
+    }
+
+    /// Checks a mission against the limits. The error names the field that makes the mission
+    /// too long (the phase whose move or hold dominates, or `sim.dt` / `sim.log_every`).
+    pub fn check(&self, mission: &Mission, src: &str) -> Result<(), ParamError> {
+        let bad = |field: String, reason: String| ParamError::Invalid {
+            source_name: src.to_string(),
+            field,
+            reason,
+        };
+        let (_, windows) = mission.reference();
+        let total = mission.duration();
+        if total.is_nan() || total > self.max_sim_time {
+            // the longest part: a phase's move (to, v_max, w_max) or its hold, or the tail
+            let mut worst = ("sim.tail".to_string(), mission.sim.tail);
+            for (i, w) in windows.iter().enumerate() {
+                if w.arrive - w.start > worst.1 {
+                    worst = (format!("phases[{i}]"), w.arrive - w.start);
+                }
+                if w.end - w.arrive > worst.1 {
+                    worst = (format!("phases[{i}].hold"), w.end - w.arrive);
+                }
+            }
+            let what = if worst.0.ends_with(".hold") || worst.0 == "sim.tail" {
+                format!("{:.4e} s", worst.1)
+            } else {
+                format!(
+                    "a move of {:.4e} s (its distance, turn, v_max and w_max set the sigmoid's length)",
+                    worst.1
+                )
+            };
+            return Err(bad(
+                worst.0,
+                format!(
+                    "the mission lasts {total:.4e} s, more than the limit of {} s ({what}); raise it with --max-sim-time if this is meant",
+                    self.max_sim_time
+                ),
+            ));
+        }
+        let steps = total / mission.sim.dt;
+        if steps > self.max_steps {
+            return Err(bad(
+                "sim.dt".into(),
+                format!(
+                    "{} s over {total:.0} s is {steps:.3e} plant steps, more than the limit of {:e}; raise it with --max-steps if this is meant",
+                    hauv_model::fmt_num(mission.sim.dt),
+                    self.max_steps
+                ),
+            ));
+        }
+        let rows = total / mission.sim.log_every.max(mission.controller.sample_time);
+        if rows > self.max_log_rows {
+            return Err(bad(
+                "sim.log_every".into(),
+                format!(
+                    "{} s over {total:.0} s is {rows:.3e} logged samples, more than the limit of {:e}; raise it with --max-log-rows if this is meant",
+                    hauv_model::fmt_num(mission.sim.log_every),
+                    self.max_log_rows
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
