@@ -1,11 +1,14 @@
 //! # hauv-report — writers for runs
 //!
 //! `run.json` (settings, parameters, versions, seed, metrics), `timeseries.csv`, the paper's
-//! Figs. 3–8 as SVG and one self-contained `report.html`. Every file is written atomically
-//! (temporary file, then rename).
+//! Figs. 3–8 as SVG and one self-contained `report.html`. Every run is written into a staging
+//! directory and renamed into place ([`OutputDir`]); single files through a unique temporary
+//! file and a rename ([`write_file_atomic`]). HTML is built with maud, which escapes.
 #![warn(missing_docs)]
 
 pub mod figures;
+mod output_dir;
 mod writers;
 
-pub use writers::{ReportError, timeseries_csv, write_atomic, write_run};
+pub use output_dir::{OutputDir, cleanup_on_exit, write_file_atomic};
+pub use writers::{ReportError, first_null, fmt_f64, timeseries_csv, write_run};

@@ -1,9 +1,9 @@
 //! run.json, timeseries.csv, report.html.
 
+use crate::output_dir::OutputDir;
 use hauv_model::VehicleParams;
 use hauv_sim::{Metrics, Mission, Run};
 use serde_json::json;
-use std::path::Path;
 use thiserror::Error;
 
 /// A file could not be written.
@@ -17,6 +17,22 @@ pub enum ReportError {
         /// The OS message.
         msg: String,
     },
+    /// The output path is taken (exists without `--force`, or is not a directory).
+    #[error("{path}: {msg}")]
+    Exists {
+        /// The path.
+        path: String,
+        /// Why it cannot be used.
+        msg: String,
+    },
+    /// An output would contain a number that is not finite (a bug: every producer checks).
+    #[error("{file}: `{field}` is not a finite number; the file is not written")]
+    NonFinite {
+        /// The file.
+        file: String,
+        /// The JSON path or CSV column.
+        field: String,
+    },
     /// A figure could not be drawn.
     #[error("figure {name}: {msg}")]
     Figure {
@@ -27,22 +43,50 @@ pub enum ReportError {
     },
 }
 
-/// Writes `text` to `path` atomically: a temporary file in the same directory, then a rename.
-pub fn write_atomic(path: &Path, text: &str) -> Result<(), ReportError> {
-    let io = |e: std::io::Error| ReportError::Io {
-        path: path.display().to_string(),
-        msg: e.to_string(),
-    };
-    let tmp = path.with_file_name(format!(
-        ".{}.tmp",
-        path.file_name().and_then(|n| n.to_str()).unwrap_or("out")
-    ));
-    std::fs::write(&tmp, text).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)
+/// The JSON path (`metrics.phases[2].max_z1`) of the first `null` in `v`. serde_json writes
+/// NaN and ±∞ as `null`, and no output of hauv uses `null` for anything, so a `null` is a number
+/// that is not finite.
+pub fn first_null(v: &serde_json::Value) -> Option<String> {
+    use serde_json::Value;
+    // iterative: a JSON value's depth is bounded here, but there is no need to recurse
+    let mut stack: Vec<(String, &Value)> = vec![(String::new(), v)];
+    while let Some((path, v)) = stack.pop() {
+        match v {
+            Value::Null => return Some(if path.is_empty() { ".".into() } else { path }),
+            Value::Array(a) => {
+                for (i, x) in a.iter().enumerate().rev() {
+                    stack.push((format!("{path}[{i}]"), x));
+                }
+            }
+            Value::Object(m) => {
+                let items: Vec<_> = m.iter().collect();
+                for (k, x) in items.into_iter().rev() {
+                    let p = if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
+                    stack.push((p, x));
+                }
+            }
+            _ => {}
+        }
+    }
+    None
 }
 
-/// The time series as CSV with a header row.
-pub fn timeseries_csv(run: &Run) -> String {
+/// Shortest text that reads back as the same `f64` (`1e-170`, not 174 digits), via `ryu`.
+pub fn fmt_f64(x: f64) -> String {
+    let mut b = ryu::Buffer::new();
+    let s = b.format_finite(x);
+    // ryu writes 1.0 as "1.0" and 1e-7 as "1e-7"; both parse back exactly
+    s.to_string()
+}
+
+/// The time series as CSV with a header row; every number in the shortest round-trip form.
+/// A record with a number that is not finite is an error naming its column (the simulator
+/// never logs one, so this is a guard, not a path).
+pub fn timeseries_csv(run: &Run) -> Result<String, ReportError> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let l = run
         .log
@@ -77,61 +121,106 @@ pub fn timeseries_csv(run: &Run) -> String {
         row.extend(r.tau.iter());
         row.extend([r.v1, r.v2, r.v1 + r.v2, r.rhs9, r.rhs12, r.rhs15, r.rhs16]);
         row.extend(r.d.iter().chain(r.fuzzy.iter()));
-        w.write_record(row.iter().map(|x| format!("{x}")))
+        if let Some(k) = row.iter().position(|x| !x.is_finite()) {
+            return Err(ReportError::NonFinite {
+                file: "timeseries.csv".into(),
+                field: format!("{} at t = {}", header[k], fmt_f64(r.t)),
+            });
+        }
+        w.write_record(row.iter().map(|x| fmt_f64(*x + 0.0)))
             .expect("in-memory");
     }
-    String::from_utf8(w.into_inner().expect("in-memory")).expect("utf-8")
+    Ok(String::from_utf8(w.into_inner().expect("in-memory")).expect("utf-8"))
 }
 
+const STYLE: &str = "body{font-family:sans-serif;max-width:1250px;margin:auto;padding:1em}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px;text-align:right}td:first-child{text-align:left}figure{margin:1em 0}figcaption{color:#555}.fail{color:#b00;font-weight:bold}";
+
+/// `x` with `d` decimals; the caller guarantees finiteness (checked before the page is built).
+fn f(x: f64, d: usize) -> String {
+    format!("{:.*}", d, x + 0.0)
+}
+
+/// report.html: built with maud, which escapes every interpolated string (mission and phase
+/// names come from the user's file); only the SVG figures, which plotters generated and
+/// escaped itself, are inserted as markup.
 fn html(run: &Run, metrics: &Metrics, figures: &[(&str, String)], mission: &Mission) -> String {
-    let mut rows = String::new();
-    for p in &metrics.phases {
-        rows.push_str(&format!(
-            "<tr><td>{}</td><td>{:.0}–{:.0}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{:.4}</td></tr>\n",
-            p.name, p.start, p.end, p.rms_position_error, p.max_position_error, p.final_position_error, p.max_z1, p.max_z2
-        ));
-    }
-    let status = match &run.failure {
-        None => "completed".to_string(),
-        Some(e) => format!("<b style='color:#b00'>stopped: {e}</b>"),
+    use maud::{DOCTYPE, PreEscaped, html};
+    let page = html! {
+        (DOCTYPE)
+        html {
+            head {
+                meta charset="utf-8";
+                title { "hauv — " (mission.name) }
+                style { (PreEscaped(STYLE)) }
+            }
+            body {
+                h1 { (mission.name) }
+                p {
+                    "Caiti & Calabrò, Sec. V: the adaptive backstepping controller with fuzzy compensation against the complete vehicle dynamics. Status: "
+                    @match &run.failure {
+                        None => "completed",
+                        Some(e) => span class="fail" { "stopped: " (e.to_string()) },
+                    }
+                    "; " (f(metrics.simulated, 0)) " s simulated."
+                }
+                h2 { "Summary" }
+                table {
+                    tr { th { "phase" } th { "time [s]" } th { "RMS pos. error [m]" } th { "max [m]" } th { "final [m]" } th { "max |z₁|" } th { "max |z₂|" } th { "samples" } }
+                    @for p in &metrics.phases {
+                        tr {
+                            td { (p.name) @if !p.complete { " (run stopped inside this phase)" } }
+                            td { (f(p.start, 0)) "–" (f(p.end, 0)) }
+                            td { (f(p.rms_position_error, 3)) }
+                            td { (f(p.max_position_error, 3)) }
+                            td { (f(p.final_position_error, 3)) }
+                            td { (f(p.max_z1, 3)) }
+                            td { (f(p.max_z2, 4)) }
+                            td { (p.samples) }
+                        }
+                    }
+                    @for p in &metrics.phases_not_reached {
+                        tr {
+                            td { (p.name) }
+                            td { (f(p.start, 0)) "–" (f(p.end, 0)) }
+                            td colspan="6" { "not reached: the run stopped before this phase" }
+                        }
+                    }
+                }
+                p {
+                    "Thruster demand beyond limits: " (f(metrics.thruster_saturation_time, 1)) " s; ballast loop saturated "
+                    (f(metrics.ballast_saturation_time, 1)) " s, battery loop " (f(metrics.battery_saturation_time, 1))
+                    " s; thruster energy " (f(metrics.thruster_energy, 0)) " J; water pumped " (f(metrics.ballast_pumped, 3))
+                    " kg (ideal pump work " (f(metrics.ballast_energy, 0)) " J); battery travel " (f(metrics.battery_travel, 3))
+                    " m; ε_b ∈ [" (f(metrics.eps_b_range[0], 3)) ", " (f(metrics.eps_b_range[1], 3)) "] kg, ε_p ∈ ["
+                    (f(metrics.eps_p_range[0], 4)) ", " (f(metrics.eps_p_range[1], 4)) "] m."
+                }
+                h2 { "Figures" }
+                @for (n, svg) in figures {
+                    figure { figcaption { (n) } (PreEscaped(svg)) }
+                }
+            }
+        }
     };
-    let figs: String = figures
-        .iter()
-        .map(|(n, svg)| format!("<figure><figcaption>{n}</figcaption>{svg}</figure>\n"))
-        .collect();
-    format!(
-        "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>hauv — {name}</title>\n<style>body{{font-family:sans-serif;max-width:1250px;margin:auto;padding:1em}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:4px 8px;text-align:right}}figure{{margin:1em 0}}figcaption{{color:#555}}</style></head><body>\n<h1>{name}</h1>\n<p>Caiti &amp; Calabrò, Sec. V: the adaptive backstepping controller with fuzzy compensation against the complete vehicle dynamics. Status: {status}; {sim:.0} s simulated.</p>\n<h2>Summary</h2>\n<table><tr><th>phase</th><th>time [s]</th><th>RMS pos. error [m]</th><th>max [m]</th><th>final [m]</th><th>max |z₁|</th><th>max |z₂|</th></tr>\n{rows}</table>\n<p>Thruster demand beyond limits: {sat:.1} s; ballast loop saturated {bs:.1} s, battery loop {ps:.1} s; thruster energy {e:.0} J; water pumped {w:.3} kg (ideal pump work {be:.0} J); battery travel {bt:.3} m; ε_b ∈ [{b0:.3}, {b1:.3}] kg, ε_p ∈ [{p0:.4}, {p1:.4}] m.</p>\n<h2>Figures</h2>\n{figs}</body></html>\n",
-        name = mission.name,
-        sim = metrics.simulated,
-        sat = metrics.thruster_saturation_time,
-        bs = metrics.ballast_saturation_time,
-        ps = metrics.battery_saturation_time,
-        e = metrics.thruster_energy,
-        w = metrics.ballast_pumped,
-        be = metrics.ballast_energy,
-        bt = metrics.battery_travel,
-        b0 = metrics.eps_b_range[0],
-        b1 = metrics.eps_b_range[1],
-        p0 = metrics.eps_p_range[0],
-        p1 = metrics.eps_p_range[1],
-    )
+    page.into_string()
 }
 
-/// Writes run.json, timeseries.csv, the six figures and report.html into `dir` (which must
-/// exist). Returns the file names written.
+/// Writes run.json, timeseries.csv, the six figures and report.html into the staging area of
+/// `out` (commit it to put them in place). Every number is checked finite first: a run that
+/// failed is written with its last finite state and without metrics for phases it never
+/// reached, never with NaN or `null`.
 pub fn write_run(
-    dir: &Path,
+    out: &mut OutputDir,
     run: &Run,
     mission: &Mission,
     params: &VehicleParams,
     seed: u64,
-) -> Result<Vec<String>, ReportError> {
+) -> Result<(), ReportError> {
     let metrics = hauv_sim::metrics(run, &params.tau_max, params.g);
     let figures = crate::figures::all_figures(run).map_err(|msg| ReportError::Figure {
         name: "figures".into(),
         msg,
     })?;
-    let summary = json!({
+    let mut summary = json!({
         "mission": mission,
         "parameters": params,
         "controller_parameters": mission.controller_estimates(params),
@@ -142,22 +231,30 @@ pub fn write_run(
         "phases": run.phases,
         "metrics": metrics,
         "final_state": { "eta": run.final_state.eta.as_slice(), "nu": run.final_state.nu.as_slice(), "eps_p": run.final_state.eps.p.as_slice(), "eps_b": run.final_state.eps.b },
-        "failure": run.failure.as_ref().map(|e| e.to_string()),
+        "status": match &run.failure {
+            None => "completed",
+            Some(hauv_sim::SimError::Interrupted { .. }) => "interrupted",
+            Some(_) => "failed",
+        },
     });
-    let mut written = Vec::new();
-    let mut put = |name: &str, text: &str| -> Result<(), ReportError> {
-        write_atomic(&dir.join(name), text)?;
-        written.push(name.to_string());
-        Ok(())
-    };
-    put(
+    if let Some(e) = &run.failure {
+        summary["failure"] = json!(e.to_string());
+    }
+    if let Some(field) = first_null(&summary) {
+        return Err(ReportError::NonFinite {
+            file: "run.json".into(),
+            field,
+        });
+    }
+    let csv = timeseries_csv(run)?;
+    out.write(
         "run.json",
         &serde_json::to_string_pretty(&summary).expect("serialisable"),
     )?;
-    put("timeseries.csv", &timeseries_csv(run))?;
+    out.write("timeseries.csv", &csv)?;
     for (name, svg) in &figures {
-        put(name, svg)?;
+        out.write(name, svg)?;
     }
-    put("report.html", &html(run, &metrics, &figures, mission))?;
-    Ok(written)
+    out.write("report.html", &html(run, &metrics, &figures, mission))?;
+    Ok(())
 }
