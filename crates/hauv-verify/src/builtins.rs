@@ -3,6 +3,7 @@
 //! term is its exact time derivative).
 
 use crate::error::{Pos, VerifyError};
+use crate::limits::MAX_DIM;
 use crate::value::{Jet, Shape, Value, apply, jabs};
 use hauv_model::{Epsilon, ModelForm, VehicleParams};
 use nalgebra::{DMatrix, Matrix3, Matrix6, SMatrix, Vector3, Vector6};
@@ -200,6 +201,29 @@ pub fn parameter(name: &str, pos: &Pos) -> R<Value> {
     })
 }
 
+/// A matrix dimension argument: a whole number from 1 to [`MAX_DIM`].
+fn dim(name: &str, v: &Value, pos: &Pos) -> R<usize> {
+    let x = v.v[0].re;
+    if !v.is_scalar() || x.fract() != 0.0 || !(1.0..=MAX_DIM as f64).contains(&x) {
+        return Err(VerifyError::invalid(
+            pos,
+            format!("{name}: a dimension must be a whole number from 1 to {MAX_DIM}, found {x}"),
+        ));
+    }
+    Ok(x as usize)
+}
+
+/// Rejects a result larger than [`MAX_DIM`] in either direction.
+pub(crate) fn check_dims(rows: usize, cols: usize, pos: &Pos) -> R<()> {
+    if rows > MAX_DIM || cols > MAX_DIM {
+        return Err(VerifyError::invalid(
+            pos,
+            format!("a {rows} × {cols} matrix exceeds the limit of {MAX_DIM} × {MAX_DIM}"),
+        ));
+    }
+    Ok(())
+}
+
 /// Calls builtin `name`.
 pub fn call(name: &str, args: &[Value], pos: &Pos) -> R<Value> {
     fn first<'v>(name: &str, args: &'v [Value], pos: &Pos) -> R<&'v Value> {
@@ -301,14 +325,14 @@ pub fn call(name: &str, args: &[Value], pos: &Pos) -> R<Value> {
             Ok(out)
         }
         "I" => {
-            let n = first(name, args, pos)?.v[0].re;
-            Ok(Value::identity(n as usize))
+            let n = dim(name, first(name, args, pos)?, pos)?;
+            Ok(Value::identity(n))
         }
         "zeros" => {
             want(name, args, 2, pos)?;
             Ok(Value::zeros(
-                args[0].v[0].re as usize,
-                args[1].v[0].re as usize,
+                dim(name, &args[0], pos)?,
+                dim(name, &args[1], pos)?,
             ))
         }
         "diag" => {
@@ -333,6 +357,7 @@ pub fn call(name: &str, args: &[Value], pos: &Pos) -> R<Value> {
             want(name, args, 2, pos)?;
             let (a, b) = (&args[0], &args[1]);
             let (r, c) = (a.rows + b.rows, a.cols + b.cols);
+            check_dims(r, c, pos)?;
             let mut out = Value::zeros(r, c);
             for (blk, r0, c0) in [(a, 0, 0), (b, a.rows, a.cols)] {
                 for i in 0..blk.rows {

@@ -60,6 +60,12 @@ pub enum VerifyError {
         /// What is wrong.
         msg: String,
     },
+    /// A directory holds no `*.hauv` file.
+    #[error("{path}: no `*.hauv` file: nothing to check")]
+    NothingToCheck {
+        /// The directories.
+        path: String,
+    },
     /// A file or directory could not be read.
     #[error("{path}: cannot read: {msg}")]
     Io {

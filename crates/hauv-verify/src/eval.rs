@@ -4,8 +4,9 @@
 use crate::ast::{Expr, Let, Op};
 use crate::builtins;
 use crate::error::{Pos, VerifyError};
+use crate::limits::{MAX_DIM, MAX_EVAL_DEPTH, MAX_SUM_TERMS, max_work};
 use crate::value::{Jet, Value, jabs};
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::collections::HashMap;
 use std::rc::Rc;
 
@@ -47,6 +48,9 @@ pub struct Env<'a> {
     symbols: HashMap<&'a str, Rc<Value>>,
     lets: &'a HashMap<String, Let>,
     memo: RefCell<HashMap<&'a str, Rc<Value>>>,
+    /// Work done so far (scalar jet operations), against [`crate::limits::max_work`].
+    work: Cell<u64>,
+    budget: u64,
 }
 
 impl<'a> Env<'a> {
@@ -60,7 +64,25 @@ impl<'a> Env<'a> {
             symbols,
             lets,
             memo: RefCell::new(HashMap::new()),
+            work: Cell::new(0),
+            budget: max_work(),
         }
+    }
+
+    /// Charges `n` operations; an error at the budget names the place.
+    fn charge(&self, n: usize, pos: &Pos) -> R<()> {
+        let w = self.work.get().saturating_add(n as u64);
+        self.work.set(w);
+        if w > self.budget {
+            return Err(VerifyError::invalid(
+                pos,
+                format!(
+                    "evaluation exceeds the work limit of {} operations for one sample (raise it with --max-work if this is meant)",
+                    self.budget
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// Evaluates an expression at the top level (no local variables).
@@ -74,19 +96,39 @@ impl<'a> Env<'a> {
     }
 
     fn eval_in(&self, e: &'a Expr, locals: &[Local<'a>], depth: usize) -> R<Rc<Value>> {
-        if depth > 64 {
+        if depth > MAX_EVAL_DEPTH {
             return Err(VerifyError::invalid(
                 e.pos(),
-                "definitions nest deeper than 64 (recursive `let`?)",
+                format!(
+                    "evaluation nests deeper than {MAX_EVAL_DEPTH} levels through `let` definitions (a recursive `let`?)"
+                ),
             ));
         }
-        let ev = |x: &'a Expr| self.eval_in(x, locals, depth);
+        let ev = |x: &'a Expr| self.eval_in(x, locals, depth + 1);
+        let v = self.eval_node(e, locals, depth, &ev)?;
+        self.charge(v.v.len(), e.pos())?;
+        Ok(v)
+    }
+
+    fn eval_node(
+        &self,
+        e: &'a Expr,
+        locals: &[Local<'a>],
+        depth: usize,
+        ev: &dyn Fn(&'a Expr) -> R<Rc<Value>>,
+    ) -> R<Rc<Value>> {
         match e {
             Expr::Num(x, _) => new(Value::scalar(*x)),
             Expr::Var(name, pos) => self.lookup(name, pos, locals, depth),
             Expr::Neg(a, _) => new(ev(a)?.neg()),
             Expr::Transpose(a, _) => new(ev(a)?.transpose()),
-            Expr::Bin(op, a, b, pos) => new(binary(*op, &*ev(a)?, &*ev(b)?, pos)?),
+            Expr::Bin(op, a, b, pos) => {
+                let (a, b) = (ev(a)?, ev(b)?);
+                if *op == Op::Mul && !a.is_scalar() && !b.is_scalar() {
+                    self.charge(a.rows * a.cols * b.cols, pos)?;
+                }
+                new(binary(*op, &a, &b, pos)?)
+            }
             Expr::Index(a, idx, pos) => {
                 let v = ev(a)?;
                 let i: Vec<usize> = idx
@@ -116,7 +158,7 @@ impl<'a> Env<'a> {
             Expr::Matrix(rows, pos) => {
                 let rows: Vec<Vec<Rc<Value>>> = rows
                     .iter()
-                    .map(|r| r.iter().map(&ev).collect::<R<Vec<_>>>())
+                    .map(|r| r.iter().map(ev).collect::<R<Vec<_>>>())
                     .collect::<R<_>>()?;
                 new(block(rows, pos)?)
             }
@@ -131,6 +173,12 @@ impl<'a> Env<'a> {
                     index_of(&*ev(from)?, from.pos())?,
                     index_of(&*ev(to)?, to.pos())?,
                 );
+                if b >= a && b - a >= MAX_SUM_TERMS {
+                    return Err(VerifyError::invalid(
+                        pos,
+                        format!("sum over {a}..{b} has more than {MAX_SUM_TERMS} terms"),
+                    ));
+                }
                 let mut acc: Option<Value> = None;
                 let mut loc = locals.to_vec();
                 loc.push((var.as_str(), Rc::new(Value::scalar(a as f64))));
@@ -162,7 +210,7 @@ impl<'a> Env<'a> {
                         )),
                     };
                 }
-                let vals: Vec<Rc<Value>> = args.iter().map(&ev).collect::<R<_>>()?;
+                let vals: Vec<Rc<Value>> = args.iter().map(ev).collect::<R<_>>()?;
                 if let Some(l) = self.lets.get(name).filter(|l| !l.params.is_empty()) {
                     if l.params.len() != vals.len() {
                         return Err(VerifyError::invalid(
@@ -295,6 +343,12 @@ fn block(rows: Vec<Vec<Rc<Value>>>, pos: &Pos) -> R<Value> {
             ));
         }
         let w: usize = row.iter().map(|b| b.cols).sum();
+        if w > MAX_DIM {
+            return Err(VerifyError::invalid(
+                pos,
+                format!("a block row {w} wide exceeds the limit of {MAX_DIM}"),
+            ));
+        }
         let mut band = Value::zeros(h, w);
         let mut c0 = 0;
         for b in &row {
@@ -318,6 +372,12 @@ fn block(rows: Vec<Vec<Rc<Value>>>, pos: &Pos) -> R<Value> {
         ));
     }
     let h: usize = bands.iter().map(|b| b.rows).sum();
+    if h > MAX_DIM || w > MAX_DIM {
+        return Err(VerifyError::invalid(
+            pos,
+            format!("a {h} × {w} block matrix exceeds the limit of {MAX_DIM} × {MAX_DIM}"),
+        ));
+    }
     let mut v: Vec<Jet> = Vec::with_capacity(h * w);
     let mut mag = Vec::with_capacity(h * w);
     for b in bands {

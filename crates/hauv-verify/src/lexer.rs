@@ -100,6 +100,12 @@ pub fn lex(file: &str, text: &str) -> Result<Vec<Token>, VerifyError> {
             let x: f64 = s
                 .parse()
                 .map_err(|_| VerifyError::syntax(pos.clone(), format!("bad number `{s}`")))?;
+            if !x.is_finite() {
+                return Err(VerifyError::syntax(
+                    pos,
+                    format!("number `{s}` is out of the range of f64"),
+                ));
+            }
             out.push(Token {
                 tok: Tok::Num(x),
                 pos,

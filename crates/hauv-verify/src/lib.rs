@@ -54,6 +54,7 @@ mod error;
 pub mod eval;
 pub mod gap;
 mod lexer;
+pub mod limits;
 mod parser;
 pub mod program;
 pub mod report;

@@ -3,13 +3,35 @@
 use crate::ast::*;
 use crate::error::{Pos, VerifyError};
 use crate::lexer::{Tok, Token, lex};
+use crate::limits::{MAX_DEPTH, MAX_DIM};
 
 struct Parser {
     toks: Vec<Token>,
     i: usize,
+    /// Current recursion depth of the expression parser (bounded by [`MAX_DEPTH`]).
+    nest: usize,
 }
 
 type R<T> = Result<T, VerifyError>;
+/// An expression with the depth of its tree.
+type D = R<(Expr, usize)>;
+
+fn too_deep(pos: Pos) -> VerifyError {
+    VerifyError::syntax(
+        pos,
+        format!(
+            "expression nested deeper than {MAX_DEPTH} levels (parentheses, signs and each term of a chain like a + b + … count one): split it with `let`"
+        ),
+    )
+}
+
+/// A node of depth `d` at `pos`, or the depth error.
+fn node(e: Expr, d: usize, pos: &Pos) -> D {
+    if d > MAX_DEPTH {
+        return Err(too_deep(pos.clone()));
+    }
+    Ok((e, d))
+}
 
 const ITEM_KEYWORDS: [&str; 3] = ["symbol", "let", "claim"];
 const CLAIM_KEYWORDS: [&str; 7] = [
@@ -27,6 +49,7 @@ pub fn parse_file(file: &str, text: &str) -> R<File> {
     let mut p = Parser {
         toks: lex(file, text)?,
         i: 0,
+        nest: 0,
     };
     let mut out = File::default();
     loop {
@@ -45,6 +68,7 @@ pub fn parse_expr(file: &str, text: &str) -> R<Expr> {
     let mut p = Parser {
         toks: lex(file, text)?,
         i: 0,
+        nest: 0,
     };
     let e = p.expr()?;
     if *p.peek() != Tok::Eof {
@@ -117,9 +141,16 @@ impl Parser {
     /// A constant: an expression without symbols, folded now.
     fn constant(&mut self) -> R<f64> {
         let pos = self.pos();
-        let e = self.unary()?;
-        crate::eval::constant(&e)
-            .ok_or_else(|| VerifyError::syntax(pos, "expected a constant number"))
+        let (e, _) = self.unary()?;
+        let x = crate::eval::constant(&e)
+            .ok_or_else(|| VerifyError::syntax(pos.clone(), "expected a constant number"))?;
+        if !x.is_finite() {
+            return Err(VerifyError::invalid(
+                &pos,
+                format!("expected a finite constant, found {x}"),
+            ));
+        }
+        Ok(x)
     }
 
     fn symbol(&mut self) -> R<Symbol> {
@@ -132,7 +163,7 @@ impl Parser {
         let (rows, cols) = parse_shape(&shape, self)?.ok_or_else(|| {
             VerifyError::syntax(
                 spos,
-                format!("unknown shape `{shape}`: use scalar, vecN, matN or matNxM"),
+                format!("unknown shape `{shape}`: use scalar, vecN, matN or matNxM with 1 ≤ N, M ≤ {MAX_DIM}"),
             )
         })?;
         let mut varying = false;
@@ -197,8 +228,20 @@ impl Parser {
                 }
                 Domain::Box(lo, hi)
             }
-            "ball" => Domain::Ball(self.constant()?),
-            "sym" => Domain::Sym(self.constant()?),
+            "ball" | "sym" => {
+                let r = self.constant()?;
+                if r <= 0.0 {
+                    return Err(VerifyError::invalid(
+                        &pos,
+                        format!("{kind}(r) needs a radius r > 0, found {r}"),
+                    ));
+                }
+                if kind == "ball" {
+                    Domain::Ball(r)
+                } else {
+                    Domain::Sym(r)
+                }
+            }
             "spd" | "diag" => {
                 let a = self.constant()?;
                 self.eat_sym(",")?;
@@ -409,94 +452,136 @@ impl Parser {
     }
 
     fn expr(&mut self) -> R<Expr> {
-        let mut e = self.term()?;
+        Ok(self.expr_d()?.0)
+    }
+
+    fn expr_d(&mut self) -> D {
+        self.nest += 1;
+        if self.nest > MAX_DEPTH {
+            return Err(too_deep(self.pos()));
+        }
+        let r = self.sum_chain();
+        self.nest -= 1;
+        r
+    }
+
+    fn sum_chain(&mut self) -> D {
+        let (mut e, mut d) = self.term()?;
         loop {
             let op = match self.peek() {
                 Tok::Sym("+") => Op::Add,
                 Tok::Sym("-") => Op::Sub,
-                _ => return Ok(e),
+                _ => return Ok((e, d)),
             };
             let pos = self.pos();
             self.bump();
-            let r = self.term()?;
-            e = Expr::Bin(op, Box::new(e), Box::new(r), pos);
+            let (r, dr) = self.term()?;
+            (e, d) = node(
+                Expr::Bin(op, Box::new(e), Box::new(r), pos.clone()),
+                1 + d.max(dr),
+                &pos,
+            )?;
         }
     }
 
-    fn term(&mut self) -> R<Expr> {
-        let mut e = self.cross()?;
+    fn term(&mut self) -> D {
+        let (mut e, mut d) = self.cross()?;
         loop {
             let op = match self.peek() {
                 Tok::Sym("*") => Op::Mul,
                 Tok::Sym("/") => Op::Div,
-                _ => return Ok(e),
+                _ => return Ok((e, d)),
             };
             let pos = self.pos();
             self.bump();
-            let r = self.cross()?;
-            e = Expr::Bin(op, Box::new(e), Box::new(r), pos);
+            let (r, dr) = self.cross()?;
+            (e, d) = node(
+                Expr::Bin(op, Box::new(e), Box::new(r), pos.clone()),
+                1 + d.max(dr),
+                &pos,
+            )?;
         }
     }
 
-    fn cross(&mut self) -> R<Expr> {
-        let l = self.unary()?;
+    fn cross(&mut self) -> D {
+        let (l, dl) = self.unary()?;
         if !self.is_sym("^") {
-            return Ok(l);
+            return Ok((l, dl));
         }
         let pos = self.pos();
         self.bump();
-        let r = self.unary()?;
+        let (r, dr) = self.unary()?;
         if self.is_sym("^") {
             return Err(VerifyError::syntax(
                 self.pos(),
                 "a ∧ b ∧ c is ambiguous (the cross product is not associative): write (a ∧ b) ∧ c or a ∧ (b ∧ c), and record the other as a `reading`",
             ));
         }
-        Ok(Expr::Bin(Op::Cross, Box::new(l), Box::new(r), pos))
+        node(
+            Expr::Bin(Op::Cross, Box::new(l), Box::new(r), pos.clone()),
+            1 + dl.max(dr),
+            &pos,
+        )
     }
 
-    fn unary(&mut self) -> R<Expr> {
-        if self.is_sym("-") {
+    fn unary(&mut self) -> D {
+        if self.is_sym("-") || self.is_sym("+") {
             let pos = self.pos();
+            let neg = self.is_sym("-");
             self.bump();
-            return Ok(Expr::Neg(Box::new(self.unary()?), pos));
-        }
-        if self.is_sym("+") {
-            self.bump();
-            return self.unary();
+            self.nest += 1;
+            if self.nest > MAX_DEPTH {
+                return Err(too_deep(pos));
+            }
+            let r = self.unary();
+            self.nest -= 1;
+            let (a, d) = r?;
+            return if neg {
+                node(Expr::Neg(Box::new(a), pos.clone()), d + 1, &pos)
+            } else {
+                Ok((a, d))
+            };
         }
         self.postfix()
     }
 
-    fn postfix(&mut self) -> R<Expr> {
-        let mut e = self.primary()?;
+    fn postfix(&mut self) -> D {
+        let (mut e, mut d) = self.primary()?;
         loop {
             if self.is_sym("'") {
                 let pos = self.pos();
                 self.bump();
-                e = Expr::Transpose(Box::new(e), pos);
+                (e, d) = node(Expr::Transpose(Box::new(e), pos.clone()), d + 1, &pos)?;
             } else if self.is_sym("[") {
                 let pos = self.pos();
                 self.bump();
-                let mut idx = vec![self.expr()?];
+                let (i0, d0) = self.expr_d()?;
+                let mut idx = vec![i0];
+                let mut di = d0;
                 if self.is_sym(",") {
                     self.bump();
-                    idx.push(self.expr()?);
+                    let (i1, d1) = self.expr_d()?;
+                    idx.push(i1);
+                    di = di.max(d1);
                 }
                 self.eat_sym("]")?;
-                e = Expr::Index(Box::new(e), idx, pos);
+                (e, d) = node(
+                    Expr::Index(Box::new(e), idx, pos.clone()),
+                    1 + d.max(di),
+                    &pos,
+                )?;
             } else {
-                return Ok(e);
+                return Ok((e, d));
             }
         }
     }
 
-    fn primary(&mut self) -> R<Expr> {
+    fn primary(&mut self) -> D {
         let pos = self.pos();
         match self.peek().clone() {
             Tok::Num(x) => {
                 self.bump();
-                Ok(Expr::Num(x, pos))
+                Ok((Expr::Num(x, pos), 1))
             }
             Tok::Ident(name) => {
                 if ITEM_KEYWORDS.contains(&name.as_str()) || CLAIM_KEYWORDS.contains(&name.as_str())
@@ -508,57 +593,83 @@ impl Parser {
                     self.bump();
                     let var = self.ident()?;
                     self.eat_sym("=")?;
-                    let from = self.expr()?;
+                    let (from, d0) = self.expr_d()?;
                     self.eat_sym("..")?;
-                    let to = self.expr()?;
+                    let (to, d1) = self.expr_d()?;
                     self.eat_sym(",")?;
-                    let body = self.expr()?;
+                    let (body, d2) = self.expr_d()?;
                     self.eat_sym(")")?;
-                    return Ok(Expr::Sum {
-                        var,
-                        from: Box::new(from),
-                        to: Box::new(to),
-                        body: Box::new(body),
-                        pos,
-                    });
+                    let d = 1 + d0.max(d1).max(d2);
+                    return node(
+                        Expr::Sum {
+                            var,
+                            from: Box::new(from),
+                            to: Box::new(to),
+                            body: Box::new(body),
+                            pos: pos.clone(),
+                        },
+                        d,
+                        &pos,
+                    );
                 }
                 if self.is_sym("(") {
                     self.bump();
                     let mut args = Vec::new();
+                    let mut d = 0;
                     if !self.is_sym(")") {
-                        args.push(self.expr()?);
+                        let (a, da) = self.expr_d()?;
+                        args.push(a);
+                        d = da;
                         while self.is_sym(",") {
                             self.bump();
-                            args.push(self.expr()?);
+                            let (a, da) = self.expr_d()?;
+                            args.push(a);
+                            d = d.max(da);
                         }
                     }
                     self.eat_sym(")")?;
-                    return Ok(Expr::Call(name, args, pos));
+                    return node(Expr::Call(name, args, pos.clone()), d + 1, &pos);
                 }
-                Ok(Expr::Var(name, pos))
+                Ok((Expr::Var(name, pos), 1))
             }
             Tok::Sym("(") => {
                 self.bump();
-                let e = self.expr()?;
+                let e = self.expr_d()?;
                 self.eat_sym(")")?;
                 Ok(e)
             }
             Tok::Sym("[") => {
                 self.bump();
-                let mut rows = vec![vec![self.expr()?]];
+                let (e0, mut d) = self.expr_d()?;
+                let mut rows = vec![vec![e0]];
+                let mut count = 1usize;
                 loop {
-                    if self.is_sym(",") {
+                    let more = if self.is_sym(",") {
                         self.bump();
-                        rows.last_mut().unwrap().push(self.expr()?);
+                        true
                     } else if self.is_sym(";") {
                         self.bump();
-                        rows.push(vec![self.expr()?]);
+                        rows.push(Vec::new());
+                        true
                     } else {
+                        false
+                    };
+                    if !more {
                         break;
                     }
+                    count += 1;
+                    if rows.len() > MAX_DIM || count > MAX_DIM * MAX_DIM {
+                        return Err(VerifyError::invalid(
+                            &pos,
+                            format!("matrix literal larger than {MAX_DIM} × {MAX_DIM}"),
+                        ));
+                    }
+                    let (x, dx) = self.expr_d()?;
+                    rows.last_mut().expect("a row").push(x);
+                    d = d.max(dx);
                 }
                 self.eat_sym("]")?;
-                Ok(Expr::Matrix(rows, pos))
+                node(Expr::Matrix(rows, pos.clone()), d + 1, &pos)
             }
             _ => Err(self.expected("an expression")),
         }
@@ -569,11 +680,23 @@ fn parse_shape(s: &str, p: &mut Parser) -> R<Option<(usize, usize)>> {
     if s == "scalar" {
         return Ok(Some((1, 1)));
     }
-    let num = |t: &str| t.parse::<usize>().ok().filter(|n| *n > 0);
+    let num = |t: &str| {
+        t.parse::<usize>()
+            .ok()
+            .filter(|n| (1..=MAX_DIM).contains(n))
+    };
     if let Some(rest) = s.strip_prefix("vec") {
         if rest.is_empty()
             && let Tok::Num(x) = *p.peek()
         {
+            if !(x.fract() == 0.0 && (1.0..=MAX_DIM as f64).contains(&x)) {
+                return Err(VerifyError::syntax(
+                    p.pos(),
+                    format!(
+                        "a vector length must be a whole number from 1 to {MAX_DIM}, found {x}"
+                    ),
+                ));
+            }
             p.bump();
             return Ok(Some((x as usize, 1)));
         }

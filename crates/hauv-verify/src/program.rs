@@ -64,6 +64,16 @@ pub fn load_text(file: &str, text: &str) -> Result<Unit, VerifyError> {
             ));
         }
     }
+    if claims.is_empty() {
+        return Err(VerifyError::invalid(
+            &Pos {
+                file: file.to_string(),
+                line: 1,
+                col: 1,
+            },
+            "the file has no `claim`: nothing to check",
+        ));
+    }
     let lets: HashMap<String, Let> = lets.into_iter().map(|l| (l.name.clone(), l)).collect();
     let unit = Unit {
         file: file.to_string(),
@@ -139,14 +149,23 @@ pub fn load_dirs(dirs: &[&Path]) -> Result<Program, VerifyError> {
         }
     }
     files.sort();
+    if files.is_empty() {
+        let names: Vec<String> = dirs.iter().map(|d| d.display().to_string()).collect();
+        return Err(VerifyError::NothingToCheck {
+            path: names.join(", "),
+        });
+    }
     let texts: Vec<(String, String)> = files
         .iter()
         .map(|f| {
-            std::fs::read_to_string(f)
+            hauv_model::read_text_bounded(f)
                 .map(|t| (f.display().to_string(), t))
                 .map_err(|e| VerifyError::Io {
                     path: f.display().to_string(),
-                    msg: e.to_string(),
+                    msg: match e {
+                        hauv_model::ParamError::Io { message, .. } => message,
+                        other => other.to_string(),
+                    },
                 })
         })
         .collect::<Result<_, _>>()?;

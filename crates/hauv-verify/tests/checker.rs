@@ -208,3 +208,80 @@ proptest! {
         let _ = load_text("fuzz.hauv", &src[..cut]);
     }
 }
+
+mod hostile {
+    use proptest::prelude::*;
+
+    /// Random deep nesting: parentheses, signs, long chains, calls, blocks.
+    fn deep() -> impl Strategy<Value = String> {
+        (0usize..6, 1usize..6000).prop_map(|(kind, n)| match kind {
+            0 => format!("{}a{}", "(".repeat(n), ")".repeat(n)),
+            1 => format!("{}a", "-".repeat(n)),
+            2 => vec!["a"; n].join(" + "),
+            3 => format!("{}a{}", "abs(".repeat(n), ")".repeat(n)),
+            4 => format!("{}a{}", "[".repeat(n), "]".repeat(n)),
+            _ => vec!["a"; n].join(" * "),
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Deep or huge input never overflows the stack: the file loads, or it is an error
+        /// naming its place.
+        #[test]
+        fn deep_expressions_load_or_fail_cleanly(e in deep()) {
+            let text = format!("symbol a : scalar\nclaim x \"t\": {e} = a\n");
+            match hauv_verify::load_text("deep.hauv", &text) {
+                Ok(_) => prop_assert!(e.len() < 2000),
+                Err(err) => prop_assert!(err.to_string().starts_with("deep.hauv:2:"), "{}", err),
+            }
+        }
+
+        /// Dimension and range arguments outside their bounds are errors, never allocations.
+        #[test]
+        fn sizes_are_bounded(n in -1e12f64..1e12) {
+            let n = n.round();
+            for e in [format!("I({n})"), format!("zeros({n}, 2)"), format!("sum(i = 1..{n}, a)")] {
+                let text = format!("symbol a : scalar\nclaim x \"t\": {e} = {e}\n");
+                let r = hauv_verify::load_text("size.hauv", &text);
+                if !(1.0..=64.0).contains(&n) && !e.starts_with("sum") {
+                    prop_assert!(r.is_err());
+                }
+                if e.starts_with("sum") && n > 10_000.0 {
+                    prop_assert!(r.is_err());
+                }
+            }
+        }
+    }
+}
+
+/// The evaluation-depth bound leaves room for real nesting: a 960-level chain of `let`s is
+/// checked on the worker threads without overflowing their stacks, and a deeper one is an
+/// error naming its place (MAX_EVAL_DEPTH = 1000).
+#[test]
+fn deep_let_chains_evaluate_on_worker_threads_or_fail_cleanly() {
+    let chain = |prev: &str| format!("{prev} + {}", vec!["a"; 190].join(" + "));
+    let program = |n: usize| {
+        let mut t = format!("symbol a : scalar varying\nlet l0 = {}\n", chain("a"));
+        for i in 1..n {
+            t.push_str(&format!("let l{i} = {}\n", chain(&format!("l{}", i - 1))));
+        }
+        t.push_str(&format!(
+            "claim x \"t\": ddt(l{}) = {} * ddt(a)\n",
+            n - 1,
+            191 + 190 * (n - 1)
+        ));
+        t
+    };
+    let unit = hauv_verify::load_text("ok.hauv", &program(5)).unwrap();
+    let prog = hauv_verify::Program { units: vec![unit] };
+    let settings = hauv_verify::Settings {
+        samples: 64,
+        ..Default::default()
+    };
+    let report = hauv_verify::run(&prog, &settings, &[]);
+    assert_eq!(report.claims[0].verdict(), "holds");
+    let err = hauv_verify::load_text("deep.hauv", &program(7)).unwrap_err();
+    assert!(err.to_string().contains("nests deeper than 1000"), "{err}");
+}
