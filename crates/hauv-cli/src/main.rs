@@ -1,17 +1,28 @@
 //! `hauv`: the command-line front end of the hauv workspace.
 
 mod commands;
+mod signals;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 /// Reference model and verification workbench for hybrid AUVs (Caiti & Calabrò).
 #[derive(Parser)]
-#[command(name = "hauv", version, about, long_about = None)]
+#[command(name = "hauv", version, about, long_about = None, after_help = AFTER_HELP)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
 }
+
+const AFTER_HELP: &str = "\
+Exit codes: 0 success; 1 a run or computation failed (numerical failure, a result that is not
+finite; what was computed is still written); 2 bad input (file, field, line:column) or a limit
+exceeded; 3 an output could not be written; 130 interrupted (SIGINT/SIGTERM).
+
+Limits: input files at most 16 MiB; simulate: 24 h simulated, 2e7 plant steps, 2e5 logged
+samples (override with --max-sim-time, --max-steps, --max-log-rows); verify: expressions nest
+at most 200 deep, matrices at most 64 x 64, sums at most 10000 terms, 1e7 operations per claim
+and sample (override with --max-work).";
 
 #[derive(Subcommand)]
 enum Command {
@@ -25,6 +36,7 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    signals::install();
     let result = match cli.command {
         Command::Simulate(args) => commands::simulate::run(&args),
         Command::Model(args) => commands::model::run(&args),

@@ -6,24 +6,38 @@ pub mod verify;
 
 use thiserror::Error;
 
-/// Why a command failed.
+/// Why a command failed. Each kind has its own exit code (README, "Exit codes").
 #[derive(Debug, Error)]
 pub enum CliError {
-    /// Bad input file or flag: exit code 2.
+    /// A run or computation failed (numerical failure, a result that is not finite): exit 1.
+    #[error("{0}")]
+    Failed(String),
+    /// Bad input file or flag, or a limit exceeded: exit code 2.
     #[error("{0}")]
     Input(String),
-    /// Failure writing output: exit code 1.
+    /// An output could not be written (permissions, disk full, a claimed directory): exit 3.
     #[error("{0}")]
     Output(String),
+    /// Stopped by SIGINT or SIGTERM: exit 130.
+    #[error("{0}")]
+    Interrupted(String),
 }
 
 impl CliError {
     pub fn exit_code(&self) -> u8 {
         match self {
+            CliError::Failed(_) => 1,
             CliError::Input(_) => 2,
-            CliError::Output(_) => 1,
+            CliError::Output(_) => 3,
+            CliError::Interrupted(_) => 130,
         }
     }
+}
+
+/// The JSON path of the first `null` in `v` (serde_json writes NaN and ±∞ as `null`, so an
+/// output that contains one carries a number that is not finite).
+pub fn first_null(v: &serde_json::Value) -> Option<String> {
+    hauv_report::first_null(v)
 }
 
 impl From<hauv_model::ParamError> for CliError {

@@ -1,7 +1,9 @@
 //! `hauv model --state STATE.json [--params PARAMS.json] [--form printed|corrected]`
 
 use super::{CliError, load_params};
-use hauv_model::{Epsilon, ModelForm, VehicleParams, model_terms, solve_nu_dot};
+use hauv_model::{
+    Epsilon, ModelError, ModelForm, PlantState, check_state, model_terms, solve_nu_dot,
+};
 use nalgebra::{Dim, Matrix, RawStorage, Vector3, Vector6};
 use serde::Deserialize;
 use serde_json::{Value, json};
@@ -24,13 +26,17 @@ pub struct Args {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct StateFile {
+    #[serde(deserialize_with = "hauv_model::exact::array")]
     eta: [f64; 6],
+    #[serde(deserialize_with = "hauv_model::exact::array")]
     nu: [f64; 6],
+    #[serde(deserialize_with = "hauv_model::exact::array")]
     eps_p: [f64; 3],
     eps_b: f64,
+    #[serde(deserialize_with = "hauv_model::exact::array")]
     eps_p_dot: [f64; 3],
     eps_b_dot: f64,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "hauv_model::exact::option_array")]
     tau: Option<[f64; 6]>,
 }
 
@@ -47,44 +53,36 @@ fn vec_json<R: Dim, S: RawStorage<f64, R>>(v: &Matrix<f64, R, nalgebra::U1, S>) 
     json!(v.iter().map(|x| x + 0.0).collect::<Vec<f64>>()) // + 0.0 prints −0 as 0
 }
 
-fn check_state(s: &StateFile, p: &VehicleParams, file: &str) -> Result<(), CliError> {
-    let (lo, hi) = p.eps_p_x_range();
-    let bad = |field: &str, why: String| CliError::Input(format!("{file}: field `{field}`: {why}"));
-    if !(lo..=hi).contains(&s.eps_p[0]) {
-        return Err(bad(
-            "eps_p",
-            format!(
-                "x_p = {} outside the battery travel [{lo}, {hi}] m",
-                s.eps_p[0]
-            ),
-        ));
-    }
-    if !(0.0..=p.eps_b_max).contains(&s.eps_b) {
-        return Err(bad(
-            "eps_b",
-            format!(
-                "{} kg outside the tank range [0, {}] kg",
-                s.eps_b, p.eps_b_max
-            ),
-        ));
-    }
-    Ok(())
-}
-
 pub fn run(args: &Args) -> Result<(), CliError> {
     let params = load_params(args.params.as_deref())?;
     let file = args.state.display().to_string();
     let s: StateFile = hauv_model::from_json_file(&args.state)?;
-    check_state(&s, &params, &file)?;
-    let eta = Vector6::from(s.eta);
-    let nu = Vector6::from(s.nu);
-    let eps = Epsilon::new(Vector3::from(s.eps_p), s.eps_b);
-    let eps_dot = Epsilon::new(Vector3::from(s.eps_p_dot), s.eps_b_dot);
+    let x = PlantState {
+        eta: Vector6::from(s.eta),
+        nu: Vector6::from(s.nu),
+        eps: Epsilon::new(Vector3::from(s.eps_p), s.eps_b),
+        eps_dot: Epsilon::new(Vector3::from(s.eps_p_dot), s.eps_b_dot),
+    };
+    check_state(&params, &x, &file)?;
     let tau = Vector6::from(s.tau.unwrap_or([0.0; 6]));
-    let terms = model_terms(&params, args.form, &eta, &nu, &eps)
-        .map_err(|e| CliError::Input(format!("{file}: field `eta`: {e}")))?;
-    let nu_dot = solve_nu_dot(&terms, &nu, &eps, &eps_dot, &tau, &Vector6::zeros())
-        .map_err(|e| CliError::Input(format!("{file}: {e}")))?;
+    if let Some(i) = tau.iter().position(|t| !t.is_finite()) {
+        return Err(CliError::Input(format!(
+            "{file}: field `tau[{i}]`: expected a finite number"
+        )));
+    }
+    let (eta, nu, eps, eps_dot) = (x.eta, x.nu, x.eps, x.eps_dot);
+    let failed = |e: ModelError| match e {
+        ModelError::PitchSingularity { .. } => {
+            CliError::Input(format!("{file}: field `eta[4]`: {e}"))
+        }
+        e => CliError::Failed(format!(
+            "{file}: the model cannot be evaluated at this state: {e}; nothing is printed"
+        )),
+    };
+    let terms = model_terms(&params, args.form, &eta, &nu, &eps).map_err(failed)?;
+    terms.check_finite().map_err(failed)?;
+    let nu_dot =
+        solve_nu_dot(&terms, &nu, &eps, &eps_dot, &tau, &Vector6::zeros()).map_err(failed)?;
     let out = json!({
         "form": args.form,
         "m": terms.mass.m,
@@ -103,5 +101,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         "nu_dot_note": "Eq. 6 solved for nu_dot with d = 0 (no current, no neglected dynamics)",
         "params": params,
     });
+    if let Some(path) = super::first_null(&out) {
+        return Err(CliError::Failed(format!(
+            "{file}: `{path}` is not a finite number at this state; nothing is printed"
+        )));
+    }
     super::print_stdout(&super::render_json(&out))
 }

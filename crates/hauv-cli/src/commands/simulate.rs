@@ -1,7 +1,8 @@
-//! `hauv simulate [--mission FILE] [--params FILE] [--out DIR] [--seed N] [--force]`
+//! `hauv simulate [--mission FILE] [--params FILE] [--out DIR] [--seed N] [--force] [limits]`
 
 use super::{CliError, load_params};
-use hauv_sim::Mission;
+use hauv_report::{OutputDir, ReportError};
+use hauv_sim::{Limits, Mission, SimError};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 
@@ -13,31 +14,49 @@ pub struct Args {
     /// Plant parameter file (JSON); default: the built-in Fòlaga set.
     #[arg(long)]
     params: Option<PathBuf>,
-    /// Output directory.
+    /// Output directory: claimed at once, filled atomically when the run ends.
     #[arg(long, default_value = "hauv-run")]
     out: PathBuf,
     /// Seed, recorded in run.json (the built-in mission has no random element).
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Write into an existing output directory, replacing its files.
+    /// Replace an existing output directory (as a whole, atomically).
     #[arg(long)]
     force: bool,
+    /// Longest simulated time accepted [s] (a longer mission is rejected before it starts).
+    #[arg(long, default_value_t = Limits::default().max_sim_time)]
+    max_sim_time: f64,
+    /// Most plant integration steps accepted (simulated time / sim.dt).
+    #[arg(long, default_value_t = Limits::default().max_steps)]
+    max_steps: f64,
+    /// Most logged samples accepted (simulated time / sim.log_every).
+    #[arg(long, default_value_t = Limits::default().max_log_rows)]
+    max_log_rows: f64,
+}
+
+fn report_error(e: ReportError) -> CliError {
+    match e {
+        ReportError::Exists { .. } => CliError::Input(e.to_string()),
+        ReportError::NonFinite { .. } => CliError::Failed(e.to_string()),
+        _ => CliError::Output(e.to_string()),
+    }
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
     let params = load_params(args.params.as_deref())?;
-    let mission = match &args.mission {
-        Some(p) => Mission::from_file(p)?,
-        None => Mission::sampling(),
+    let (mission, src) = match &args.mission {
+        Some(p) => (Mission::from_file(p)?, p.display().to_string()),
+        None => (Mission::sampling(), "built-in mission".to_string()),
     };
-    if args.out.exists() && !args.force {
-        return Err(CliError::Input(format!(
-            "{}: already exists; pass --force to replace its files, or choose another --out",
-            args.out.display()
-        )));
+    let limits = Limits::new(args.max_sim_time, args.max_steps, args.max_log_rows)
+        .validated()
+        .map_err(CliError::Input)?;
+    limits.check(&mission, &src)?;
+    for w in mission.warnings() {
+        eprintln!("hauv: warning: {src}: {w}");
     }
-    std::fs::create_dir_all(&args.out)
-        .map_err(|e| CliError::Output(format!("{}: {e}", args.out.display())))?;
+    // claim the directory before the run, so that a taken --out fails at once
+    let mut out = OutputDir::claim(&args.out, args.force).map_err(report_error)?;
     let bar = ProgressBar::new(1000);
     bar.set_style(
         ProgressStyle::with_template("{msg} [{bar:40}] {percent:>3}% {elapsed_precise}")
@@ -45,19 +64,30 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             .progress_chars("=> "),
     );
     bar.set_message(format!("simulating {:.0} s", mission.duration()));
-    let run = hauv_sim::simulate(&mission, &params, &mut |f| {
-        bar.set_position((f * 1000.0) as u64)
-    });
+    let run = hauv_sim::simulate_with(
+        &mission,
+        &params,
+        &limits,
+        crate::signals::stop_flag(),
+        &mut |f| bar.set_position((f * 1000.0) as u64),
+    );
     bar.finish_and_clear();
-    let written = hauv_report::write_run(&args.out, &run, &mission, &params, args.seed)
-        .map_err(|e| CliError::Output(e.to_string()))?;
+    hauv_report::write_run(&mut out, &run, &mission, &params, args.seed).map_err(report_error)?;
+    let written = out.commit().map_err(report_error)?;
     let m = hauv_sim::metrics(&run, &params.tau_max, params.g);
     let mut text = format!("{}: {:.0} s simulated\n", mission.name, m.simulated);
     for p in &m.phases {
         text.push_str(&format!(
-            "  {:<10} RMS position error {:.3} m, final {:.3} m, max |z2| {:.3}\n",
-            p.name, p.rms_position_error, p.final_position_error, p.max_z2
+            "  {:<10} RMS position error {:.3} m, final {:.3} m, max |z2| {:.3}{}\n",
+            p.name,
+            p.rms_position_error,
+            p.final_position_error,
+            p.max_z2,
+            if p.complete { "" } else { " (stopped inside)" }
         ));
+    }
+    for p in &m.phases_not_reached {
+        text.push_str(&format!("  {:<10} not reached\n", p.name));
     }
     text.push_str(&format!(
         "wrote {} files to {}: {}\n",
@@ -68,7 +98,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     super::print_stdout(text.trim_end())?;
     match run.failure {
         None => Ok(()),
-        Some(e) => Err(CliError::Output(format!(
+        Some(e @ SimError::Interrupted { .. }) => Err(CliError::Interrupted(format!(
+            "{e}; the run up to then is written, marked `interrupted` in run.json"
+        ))),
+        Some(e) => Err(CliError::Failed(format!(
             "the run stopped early (what was simulated is written): {e}"
         ))),
     }

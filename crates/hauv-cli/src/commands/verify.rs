@@ -26,16 +26,54 @@ pub struct Args {
     /// Check only these claims (an ID, or a prefix such as `eq5` for eq5.*).
     #[arg(long, num_args = 1..)]
     only: Vec<String>,
+    /// Work budget of one evaluation (one claim at one sample), in scalar operations.
+    #[arg(long, default_value_t = hauv_verify::limits::DEFAULT_MAX_WORK)]
+    max_work: u64,
 }
 
-fn write(path: &PathBuf, text: &str) -> Result<(), CliError> {
-    let tmp = path.with_extension("tmp~");
-    std::fs::write(&tmp, text)
-        .and_then(|_| std::fs::rename(&tmp, path))
-        .map_err(|e| CliError::Output(format!("{}: {e}", path.display())))
+/// Most samples accepted: 10⁷ (the report uses 10⁴; the checker's time grows linearly).
+const MAX_SAMPLES: usize = 10_000_000;
+
+/// Most hill-climbing steps per start: 10⁶ (the default is 400).
+const MAX_SEARCH_STEPS: usize = 1_000_000;
+
+fn write(path: &std::path::Path, text: &str) -> Result<(), CliError> {
+    hauv_report::write_file_atomic(path, text).map_err(|e| CliError::Output(e.to_string()))
+}
+
+/// Two output flags naming one file would overwrite each other.
+fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
+    match (std::path::absolute(a), std::path::absolute(b)) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => a == b,
+    }
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
+    if let (Some(j), Some(r)) = (&args.json, &args.report)
+        && same_file(j, r)
+    {
+        return Err(CliError::Input(format!(
+            "--json and --report both name {}: they would overwrite each other",
+            j.display()
+        )));
+    }
+    if args.samples > MAX_SAMPLES {
+        return Err(CliError::Input(format!(
+            "--samples: at most {MAX_SAMPLES}, found {}",
+            args.samples
+        )));
+    }
+    if args.search_steps > MAX_SEARCH_STEPS {
+        return Err(CliError::Input(format!(
+            "--search-steps: at most {MAX_SEARCH_STEPS}, found {}",
+            args.search_steps
+        )));
+    }
+    if args.max_work == 0 {
+        return Err(CliError::Input("--max-work: expected at least 1".into()));
+    }
+    hauv_verify::limits::set_max_work(args.max_work);
     let prog = if args.dirs.is_empty() {
         hauv_verify::builtin()
     } else {
@@ -60,6 +98,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         search_steps: args.search_steps,
     };
     let report = hauv_verify::run(&prog, &settings, &args.only);
+    if crate::signals::stopped() {
+        return Err(CliError::Interrupted(
+            "interrupted: no verdict is written".into(),
+        ));
+    }
     if let Some(p) = &args.json {
         write(
             p,
