@@ -301,6 +301,32 @@ fn class5_unbounded_work_is_refused_with_the_field_and_an_override() {
         "1700",
     ]);
     assert_eq!(code, 0, "{err}");
+    // the adaptive integrator's steps count against --max-steps as the run goes
+    let m = mission(&dir, "m.json", |v| {
+        v["sim"]["integrator"] = "dopri".into();
+        v["sim"]["rtol"] = 1e-14.into();
+        v["sim"]["atol"] = 1e-300.into();
+    });
+    let (code, _, err) = hauv(&[
+        "simulate",
+        "--mission",
+        s(&m),
+        "--out",
+        s(&out),
+        "--force",
+        "--max-steps",
+        "5000",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("adaptive integrator needs more than 5000 steps"),
+        "{err}"
+    );
+    let m = mission(&dir, "m.json", |v| v["sim"]["rtol"] = 1e-20.into());
+    rejects(
+        &["simulate", "--mission", s(&m), "--out", s(&dir.join("x"))],
+        "`sim.rtol`",
+    );
     // an endless input file is read only up to the limit
     rejects(
         &["model", "--state", "/dev/zero"],

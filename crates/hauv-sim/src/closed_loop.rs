@@ -98,6 +98,11 @@ pub struct ClosedLoop {
     pub state: PlantState,
     /// Current time.
     pub t: f64,
+    /// Step attempts of the adaptive integrator so far (RK4 steps are counted up front by
+    /// [`Limits::check`]).
+    pub adaptive_steps: usize,
+    /// Most adaptive step attempts allowed over the run ([`Limits::max_steps`]).
+    pub max_adaptive_steps: usize,
 }
 
 impl ClosedLoop {
@@ -123,6 +128,8 @@ impl ClosedLoop {
             mission: mission.clone(),
             state,
             t: 0.0,
+            adaptive_steps: 0,
+            max_adaptive_steps: Limits::default().max_steps as usize,
         }
     }
 
@@ -196,10 +203,20 @@ impl ClosedLoop {
                 let tol = Tolerances {
                     rtol: self.mission.sim.rtol,
                     atol: self.mission.sim.atol,
+                    max_steps: self.max_adaptive_steps.saturating_sub(self.adaptive_steps),
                 };
                 let mut h = ts / 4.0;
                 match dopri(&f, &x0, t, t + ts, tol, &mut h) {
-                    Ok((x, _)) => x,
+                    Ok((x, n)) => {
+                        self.adaptive_steps += n;
+                        x
+                    }
+                    Err(StepError::TooManySteps { t }) => {
+                        return Err(SimError::LimitExceeded(format!(
+                            "t = {t:.3} s: the adaptive integrator needs more than {} steps (--max-steps); loosen sim.rtol / sim.atol",
+                            self.max_adaptive_steps
+                        )));
+                    }
                     Err(StepError::Rhs(e)) => return Err(fail(&self.state, e)),
                     Err(StepError::StepTooSmall { t }) => {
                         return Err(SimError::StepTooSmall {
@@ -275,6 +292,7 @@ pub fn simulate_with(
     progress: &mut dyn FnMut(f64),
 ) -> Run {
     let mut cl = ClosedLoop::new(mission, params);
+    cl.max_adaptive_steps = limits.max_steps.min(usize::MAX as f64) as usize;
     if let Err(e) = limits.check(mission, "mission") {
         return Run {
             log: Log::default(),

@@ -22,6 +22,10 @@ pub struct Tolerances {
     pub rtol: f64,
     /// Absolute tolerance per component.
     pub atol: f64,
+    /// Most step attempts (accepted or rejected) in one call; beyond it the call fails with
+    /// [`StepError::TooManySteps`] (a tolerance that can be met only with absurdly small
+    /// steps would otherwise run without end).
+    pub max_steps: usize,
 }
 
 /// Why an adaptive integration stopped.
@@ -31,6 +35,11 @@ pub enum StepError<E> {
     Rhs(E),
     /// The step fell below `1e-12 · (t1 − t0)` without meeting the tolerance.
     StepTooSmall {
+        /// Where.
+        t: f64,
+    },
+    /// More than [`Tolerances::max_steps`] attempts.
+    TooManySteps {
         /// Where.
         t: f64,
     },
@@ -99,8 +108,13 @@ pub fn dopri<const N: usize, E>(
     let mut x = *x0;
     let mut t = t0;
     let mut steps = 0;
+    let mut attempts = 0usize;
     let h_min = 1e-12 * (t1 - t0).abs().max(1e-300);
     while t < t1 {
+        attempts += 1;
+        if attempts > tol.max_steps {
+            return Err(StepError::TooManySteps { t });
+        }
         let hh = h.min(t1 - t);
         let mut k = [SVector::<f64, N>::zeros(); 7];
         k[0] = f(&x).map_err(StepError::Rhs)?;

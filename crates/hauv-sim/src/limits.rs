@@ -90,8 +90,9 @@ impl Limits {
                 ),
             ));
         }
+        // RK4 takes a known number of steps; the adaptive integrator's are counted as it runs
         let steps = total / mission.sim.dt;
-        if steps > self.max_steps {
+        if mission.sim.integrator == crate::mission::Integrator::Rk4 && steps > self.max_steps {
             return Err(bad(
                 "sim.dt".into(),
                 format!(

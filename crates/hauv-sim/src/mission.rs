@@ -341,6 +341,16 @@ impl Mission {
                 ),
             ));
         }
+        if !(s.rtol >= 1e-14) {
+            return Err(bad(
+                src,
+                "sim.rtol",
+                format!(
+                    "expected ≥ 1e-14 (a relative tolerance below f64's precision cannot be met), found {}",
+                    fmt_num(s.rtol)
+                ),
+            ));
+        }
         for (name, v) in [
             ("sim.rtol", s.rtol),
             ("sim.atol", s.atol),

@@ -101,6 +101,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         Some(e @ SimError::Interrupted { .. }) => Err(CliError::Interrupted(format!(
             "{e}; the run up to then is written, marked `interrupted` in run.json"
         ))),
+        Some(e @ SimError::LimitExceeded(_)) => Err(CliError::Input(format!(
+            "the run reached a resource limit (what was simulated is written): {e}"
+        ))),
         Some(e) => Err(CliError::Failed(format!(
             "the run stopped early (what was simulated is written): {e}"
         ))),
