@@ -341,7 +341,7 @@ impl Mission {
                 ),
             ));
         }
-        if !(s.rtol >= 1e-14) {
+        if s.rtol.is_nan() || s.rtol < 1e-14 {
             return Err(bad(
                 src,
                 "sim.rtol",
