@@ -37,6 +37,7 @@ pub mod current;
 mod error;
 pub mod hydro;
 mod input;
+mod jets;
 pub mod kinematics;
 mod linalg;
 mod mass;
@@ -59,6 +60,7 @@ pub use hydro::{
 pub use input::{
     Exact, MAX_INPUT_BYTES, exact, fmt_num, from_json_file, from_json_str, read_text_bounded,
 };
+pub use jets::{ConfigMatrix, JetPump, N_JETS, configuration_matrix, folaga_jets};
 pub use kinematics::{
     MIN_COS_PITCH, jacobian, jacobian_inverse, jacobian_inverse_rate, kinematics_with_rates,
     rotation_and_jacobian, rotation_body_to_ned, skew, skew_as_printed,

@@ -97,13 +97,22 @@ pub struct VehicleParams {
     /// entry means "not actuated" (the Fòlaga has no heave, roll or pitch thruster).
     #[serde(deserialize_with = "crate::input::exact::array")]
     pub tau_max: [f64; 6],
+    /// The jet pumps (stern, fore lateral, aft lateral): what actually produces thrust in the
+    /// `allocation` actuation mode; see [`crate::folaga_jets`]. A parameter file without
+    /// `jets` gets the Fòlaga's, scaled to its `length`.
+    #[serde(default = "default_jets")]
+    pub jets: [crate::JetPump; crate::N_JETS],
     /// Provenance of every field: published (with source) or estimated (with formula).
     #[serde(default)]
     pub provenance: BTreeMap<String, Provenance>,
 }
 
+fn default_jets() -> [crate::JetPump; crate::N_JETS] {
+    crate::folaga_jets(2.0)
+}
+
 /// Names of the numeric fields, as spelled in JSON (used to check `provenance` keys).
-pub const FIELD_NAMES: [&str; 22] = [
+pub const FIELD_NAMES: [&str; 23] = [
     "rho",
     "g",
     "length",
@@ -125,6 +134,7 @@ pub const FIELD_NAMES: [&str; 22] = [
     "D_l",
     "D_q",
     "tau_max",
+    "jets",
     "provenance",
 ];
 
@@ -299,6 +309,12 @@ impl VehicleParams {
                 "surge 20 N (> surge drag 18.6 N at 2 m/s), sway 8 N and yaw 4 N·m from the lateral pump pair; heave, roll, pitch not actuated by thrusters",
             ),
         );
+        put(
+            "jets",
+            estimated(
+                "the paper's 'jet-pump propulsion along the surge and sway axes': a stern jet at x = −L/2 (−8…20 N, reversible at ~40 % backward, 20 N/s) and lateral jets at x = ±0.7 m (±4 N each, 10 N/s); all on the centre line, so none acts in heave, roll or pitch",
+            ),
+        );
         put("provenance", estimated("this table"));
         VehicleParams {
             rho,
@@ -322,6 +338,7 @@ impl VehicleParams {
             d_l,
             d_q,
             tau_max: [20.0, 8.0, 0.0, 0.0, 0.0, 4.0],
+            jets: crate::folaga_jets(length),
             provenance: prov,
         }
     }

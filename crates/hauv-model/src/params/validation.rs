@@ -195,6 +195,38 @@ pub(super) fn validate(p: &VehicleParams, source: &str) -> Result<(), ParamError
             ),
         ));
     }
+    for (j, jet) in p.jets.iter().enumerate() {
+        let f = |n: &str| format!("jets[{j}].{n}");
+        ck.finite(&f("position"), &jet.position)?;
+        ck.finite(&f("direction"), &jet.direction)?;
+        ck.finite(&f("thrust_min"), &[jet.thrust_min])?;
+        ck.finite(&f("thrust_max"), &[jet.thrust_max])?;
+        ck.positive(&f("slew_rate"), &[jet.slew_rate])?;
+        let n = Vector3::from(jet.direction).norm();
+        if (n - 1.0).abs() > 1e-9 {
+            return Err(ck.fail(
+                f("direction"),
+                format!("expected a unit vector, found one of length {}", fmt_num(n)),
+            ));
+        }
+        if !(jet.thrust_min <= 0.0 && 0.0 <= jet.thrust_max && jet.thrust_min < jet.thrust_max) {
+            return Err(ck.fail(
+                f("thrust_min"),
+                format!(
+                    "expected thrust_min ≤ 0 ≤ thrust_max with thrust_min < thrust_max (zero thrust is always possible), found [{}, {}] N",
+                    fmt_num(jet.thrust_min),
+                    fmt_num(jet.thrust_max)
+                ),
+            ));
+        }
+        let r = jet.position;
+        if r[0].abs() > half_l || r[1].hypot(r[2]) > radius {
+            return Err(ck.fail(
+                f("position"),
+                format!("the jet lies outside the hull (|x| ≤ {half_l} m, radius ≤ {radius} m)"),
+            ));
+        }
+    }
     for key in p.provenance.keys() {
         if !FIELD_NAMES.contains(&key.as_str()) {
             return Err(ck.fail(

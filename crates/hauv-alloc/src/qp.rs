@@ -1,0 +1,408 @@
+//! The allocation QP (see the crate docs for the formulation), solved by clarabel with the
+//! solver reused between samples.
+
+use crate::fallback::clipped_wls;
+use crate::settings::AllocSettings;
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
+};
+use hauv_model::{
+    ConfigMatrix, EpsCommand, Epsilon, N_JETS, VehicleParams, configuration_matrix,
+    restoring_forces,
+};
+use nalgebra::{SMatrix, SVector, Vector6};
+use num_dual::Dual64;
+use thiserror::Error;
+
+/// Decision variables: the jet thrusts and the two ε-rates.
+pub const NV: usize = N_JETS + 2;
+/// Box constraints: an upper and a lower bound per variable.
+const NC: usize = 2 * NV;
+
+/// Why an allocator cannot be built.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum AllocError {
+    /// A setting is out of range.
+    #[error("allocation settings: {0}")]
+    Settings(String),
+    /// clarabel refused the problem data.
+    #[error("clarabel: {0}")]
+    Solver(String),
+}
+
+/// What the allocator needs at a sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AllocInput {
+    /// The controller's demand $\tau_d$.
+    pub tau_d: Vector6<f64>,
+    /// $\eta$ (attitude for $G$).
+    pub eta: Vector6<f64>,
+    /// $\epsilon$ (for $G$ and the tank and travel bounds).
+    pub eps: Epsilon<f64>,
+}
+
+/// How a sample was solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AllocStatus {
+    /// clarabel: `Solved`.
+    Solved,
+    /// clarabel: `AlmostSolved` (reduced accuracy, used, counted).
+    AlmostSolved,
+    /// Clipped weighted least squares, because clarabel returned this status.
+    Fallback(SolverStatus),
+}
+
+impl AllocStatus {
+    /// `Solved` or `AlmostSolved`.
+    pub fn is_solved(&self) -> bool {
+        !matches!(self, AllocStatus::Fallback(_))
+    }
+    /// A fallback sample (flagged in the run summary).
+    pub fn is_flagged(&self) -> bool {
+        matches!(self, AllocStatus::Fallback(_))
+    }
+}
+
+/// The result of one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Allocation {
+    /// Jet thrusts $u$ \[N\].
+    pub thrust: [f64; N_JETS],
+    /// ε-rate commands (battery along $x$, ballast).
+    pub eps_rate: EpsCommand,
+    /// What the jets produce now, $B u$: the only generalised force the plant receives.
+    pub achieved: Vector6<f64>,
+    /// $\tau_d - B u$ per DOF.
+    pub unmet: Vector6<f64>,
+    /// The reference the QP matched, $\tau_{ref}$ (filtered in the slow DOF).
+    pub reference: Vector6<f64>,
+    /// $B u - G H r$: the force the allocation plans, the ε part at the horizon.
+    pub planned: Vector6<f64>,
+    /// Solver outcome.
+    pub status: AllocStatus,
+    /// clarabel iterations.
+    pub iterations: u32,
+}
+
+/// The allocator: problem data, the clarabel solver (built once), the last thrust and the
+/// filter state.
+pub struct Allocator {
+    params: VehicleParams,
+    settings: AllocSettings,
+    ts: f64,
+    b: ConfigMatrix,
+    /// Variable scales: $\bar u_j$, $\bar r_p$, $\bar r_b$.
+    scale: SVector<f64, NV>,
+    solver: DefaultSolver<f64>,
+    u_prev: [f64; N_JETS],
+    tau_filtered: Option<Vector6<f64>>,
+    /// Reused buffers of the data updates (no allocation per sample).
+    buf_p: Vec<f64>,
+    buf_q: Vec<f64>,
+    buf_b: Vec<f64>,
+}
+
+/// The upper triangle of a symmetric NV×NV matrix in clarabel's CSC order (column by column,
+/// rows 0..=col), every entry kept even when zero so that the sparsity pattern never changes.
+fn upper_values(h: &SMatrix<f64, NV, NV>) -> Vec<f64> {
+    let mut v = Vec::with_capacity(NV * (NV + 1) / 2);
+    fill_upper(h, &mut v);
+    v
+}
+
+fn fill_upper(h: &SMatrix<f64, NV, NV>, v: &mut Vec<f64>) {
+    v.clear();
+    for c in 0..NV {
+        for r in 0..=c {
+            v.push(h[(r, c)]);
+        }
+    }
+}
+
+fn upper_csc(h: &SMatrix<f64, NV, NV>) -> CscMatrix<f64> {
+    let mut colptr = vec![0usize];
+    let mut rowval = Vec::new();
+    for c in 0..NV {
+        for r in 0..=c {
+            rowval.push(r);
+        }
+        colptr.push(rowval.len());
+    }
+    CscMatrix::new(NV, NV, colptr, rowval, upper_values(h))
+}
+
+/// Box constraints $[I; -I]\,x + s = [hi; -lo]$, $s \ge 0$.
+fn box_csc() -> CscMatrix<f64> {
+    let mut colptr = vec![0usize];
+    let mut rowval = Vec::new();
+    let mut nzval = Vec::new();
+    for c in 0..NV {
+        rowval.extend([c, NV + c]);
+        nzval.extend([1.0, -1.0]);
+        colptr.push(rowval.len());
+    }
+    CscMatrix::new(NC, NV, colptr, rowval, nzval)
+}
+
+/// The QP of one sample in scaled variables $\tilde x = x / \text{scale}$: Hessian and linear
+/// term of $\tfrac12 \tilde x^T P \tilde x + q^T \tilde x$, and the box bounds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Problem {
+    /// $P$ (symmetric, positive definite).
+    pub p: SMatrix<f64, NV, NV>,
+    /// $q$.
+    pub q: SVector<f64, NV>,
+    /// Lower bounds of $\tilde x$.
+    pub lo: SVector<f64, NV>,
+    /// Upper bounds of $\tilde x$.
+    pub hi: SVector<f64, NV>,
+    /// The map from $\tilde x$ to the planned force, $A = [B \mid -G H]\,\mathrm{diag}(\text{scale})$.
+    pub a: SMatrix<f64, 6, NV>,
+    /// $\tau_{ref}$.
+    pub reference: Vector6<f64>,
+}
+
+impl Problem {
+    /// The objective at a scaled point.
+    pub fn objective(&self, x: &SVector<f64, NV>) -> f64 {
+        0.5 * (x.transpose() * self.p * x)[0] + self.q.dot(x)
+    }
+}
+
+impl Allocator {
+    /// Builds the allocator for a vehicle, with control sample time `ts` \[s\].
+    pub fn new(
+        params: &VehicleParams,
+        settings: AllocSettings,
+        ts: f64,
+    ) -> Result<Self, AllocError> {
+        settings.validate().map_err(AllocError::Settings)?;
+        if !(ts.is_finite() && ts > 0.0) {
+            return Err(AllocError::Settings(format!(
+                "sample time: expected > 0, found {ts}"
+            )));
+        }
+        let b = configuration_matrix(&params.jets);
+        let mut scale = SVector::<f64, NV>::zeros();
+        for (j, jet) in params.jets.iter().enumerate() {
+            scale[j] = jet.thrust_max.abs().max(jet.thrust_min.abs());
+        }
+        scale[N_JETS] = params.eps_p_rate_max;
+        scale[N_JETS + 1] = params.eps_b_rate_max;
+        let p0 = SMatrix::<f64, NV, NV>::identity();
+        let q0 = vec![0.0; NV];
+        let b0 = vec![1.0; NC];
+        let cones = [NonnegativeConeT(NC)];
+        let st = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .presolve_enable(false)
+            .input_sparse_dropzeros(false)
+            .max_iter(settings.max_iter)
+            .time_limit(settings.time_limit)
+            .build()
+            .map_err(|e| AllocError::Solver(format!("{e:?}")))?;
+        let solver = DefaultSolver::new(&upper_csc(&p0), &q0, &box_csc(), &b0, &cones, st)
+            .map_err(|e| AllocError::Solver(format!("{e:?}")))?;
+        Ok(Allocator {
+            params: params.clone(),
+            settings,
+            ts,
+            b,
+            scale,
+            solver,
+            u_prev: [0.0; N_JETS],
+            tau_filtered: None,
+            buf_p: Vec::with_capacity(NV * (NV + 1) / 2),
+            buf_q: vec![0.0; NV],
+            buf_b: vec![0.0; NC],
+        })
+    }
+
+    /// The configuration matrix $B$.
+    pub fn config_matrix(&self) -> &ConfigMatrix {
+        &self.b
+    }
+
+    /// The thrust of the last sample (the slew constraint starts from it).
+    pub fn last_thrust(&self) -> [f64; N_JETS] {
+        self.u_prev
+    }
+
+    /// $G = \partial g(\eta,\epsilon)/\partial(x_p, \epsilon_b)$, exactly (dual numbers).
+    pub fn restoring_gradient(&self, eta: &Vector6<f64>, eps: &Epsilon<f64>) -> SMatrix<f64, 6, 2> {
+        let eta_d = eta.map(Dual64::from);
+        let mut g = SMatrix::<f64, 6, 2>::zeros();
+        for k in 0..2 {
+            let mut e = Epsilon::new(eps.p.map(Dual64::from), Dual64::from(eps.b));
+            if k == 0 {
+                e.p.x.eps = 1.0;
+            } else {
+                e.b.eps = 1.0;
+            }
+            let gk = restoring_forces(&self.params, &eta_d, &e);
+            for i in 0..6 {
+                g[(i, k)] = gk[i].eps;
+            }
+        }
+        g
+    }
+
+    /// The QP of this sample (advances the low-pass filter of the slow demand).
+    pub fn problem(&mut self, input: &AllocInput) -> Problem {
+        let s = &self.settings;
+        let alpha = (self.ts / s.filter_time).min(1.0);
+        let filtered = match self.tau_filtered {
+            None => input.tau_d,
+            Some(f) => f + (input.tau_d - f) * alpha,
+        };
+        self.tau_filtered = Some(filtered);
+        let reference = Vector6::from_fn(|i, _| {
+            if s.slow[i] {
+                filtered[i]
+            } else {
+                input.tau_d[i]
+            }
+        });
+        let g = self.restoring_gradient(&input.eta, &input.eps);
+        let mut a = SMatrix::<f64, 6, NV>::zeros();
+        a.fixed_view_mut::<6, N_JETS>(0, 0).copy_from(&self.b);
+        a.fixed_view_mut::<6, 2>(0, N_JETS)
+            .copy_from(&(-g * s.horizon));
+        for c in 0..NV {
+            let k = self.scale[c];
+            for r in 0..6 {
+                a[(r, c)] *= k;
+            }
+        }
+        let w = SMatrix::<f64, 6, 6>::from_diagonal(&Vector6::from(s.weights));
+        let mut reg = SVector::<f64, NV>::zeros();
+        for j in 0..NV {
+            reg[j] = if j < N_JETS {
+                s.thrust_penalty
+            } else {
+                s.eps_penalty
+            };
+        }
+        let at_w = a.transpose() * w;
+        let p = (at_w * a + SMatrix::<f64, NV, NV>::from_diagonal(&reg)) * 2.0;
+        let q = -(at_w * reference) * 2.0;
+        // bounds
+        let mut lo = SVector::<f64, NV>::zeros();
+        let mut hi = SVector::<f64, NV>::zeros();
+        for (j, jet) in self.params.jets.iter().enumerate() {
+            let slew = jet.slew_rate * self.ts;
+            let l = jet.thrust_min.max(self.u_prev[j] - slew);
+            let h = jet.thrust_max.min(self.u_prev[j] + slew);
+            lo[j] = l / self.scale[j];
+            hi[j] = h.max(l) / self.scale[j];
+        }
+        let (x_lo, x_hi) = self.params.eps_p_x_range();
+        let hz = s.horizon;
+        let bounds = [
+            (x_lo, x_hi, input.eps.p.x, self.params.eps_p_rate_max),
+            (
+                0.0,
+                self.params.eps_b_max,
+                input.eps.b,
+                self.params.eps_b_rate_max,
+            ),
+        ];
+        for (k, (l, h, x, rmax)) in bounds.into_iter().enumerate() {
+            let i = N_JETS + k;
+            let rl = (-rmax).max(((l - x) / hz).min(0.0));
+            let rh = rmax.min(((h - x) / hz).max(0.0));
+            lo[i] = rl / self.scale[i];
+            hi[i] = rh / self.scale[i];
+        }
+        Problem {
+            p,
+            q,
+            lo,
+            hi,
+            a,
+            reference,
+        }
+    }
+
+    /// Solves a problem with the reused clarabel solver: returns the scaled solution, the
+    /// status and the iterations (the fallback's solution when clarabel does not solve it).
+    pub fn solve(&mut self, pr: &Problem) -> (SVector<f64, NV>, AllocStatus, u32) {
+        for i in 0..NV {
+            self.buf_b[i] = pr.hi[i];
+            self.buf_b[NV + i] = -pr.lo[i];
+            self.buf_q[i] = pr.q[i];
+        }
+        fill_upper(&pr.p, &mut self.buf_p);
+        let ok = self.solver.update_P(&self.buf_p).is_ok()
+            && self.solver.update_q(&self.buf_q).is_ok()
+            && self.solver.update_b(&self.buf_b).is_ok();
+        if !ok {
+            return (
+                clipped_wls(pr),
+                AllocStatus::Fallback(SolverStatus::NumericalError),
+                0,
+            );
+        }
+        self.solver.solve();
+        let sol = &self.solver.solution;
+        let x = SVector::<f64, NV>::from_iterator(sol.x.iter().copied());
+        let finite = x.iter().all(|v| v.is_finite());
+        let status = match sol.status {
+            SolverStatus::Solved if finite => AllocStatus::Solved,
+            SolverStatus::AlmostSolved if finite => AllocStatus::AlmostSolved,
+            SolverStatus::Solved | SolverStatus::AlmostSolved => {
+                AllocStatus::Fallback(SolverStatus::NumericalError)
+            }
+            other => AllocStatus::Fallback(other),
+        };
+        let x = if status.is_solved() {
+            // interior-point iterates sit inside the box up to the tolerance: clamp the last ulps
+            x.zip_zip_map(&pr.lo, &pr.hi, |v, l, h| v.clamp(l, h))
+        } else {
+            clipped_wls(pr)
+        };
+        (x, status, sol.iterations)
+    }
+
+    /// The KKT data of the last clarabel solve: duals $z$ and slacks $s$ of the box rows
+    /// (upper bounds first, then lower).
+    pub fn last_duals(&self) -> (Vec<f64>, Vec<f64>) {
+        (
+            self.solver.solution.z.clone(),
+            self.solver.solution.s.clone(),
+        )
+    }
+
+    /// One control sample: build the QP, solve it, and return what the actuators are told.
+    pub fn allocate(&mut self, input: &AllocInput) -> Allocation {
+        let pr = self.problem(input);
+        let (x, status, iterations) = self.solve(&pr);
+        let mut thrust = [0.0; N_JETS];
+        for (j, t) in thrust.iter_mut().enumerate() {
+            *t = x[j] * self.scale[j];
+        }
+        self.u_prev = thrust;
+        let achieved = self.b * SVector::<f64, N_JETS>::from(thrust);
+        Allocation {
+            thrust,
+            eps_rate: EpsCommand {
+                p_rate: x[N_JETS] * self.scale[N_JETS],
+                b_rate: x[N_JETS + 1] * self.scale[N_JETS + 1],
+            },
+            achieved,
+            unmet: input.tau_d - achieved,
+            reference: pr.reference,
+            planned: pr.a * x,
+            status,
+            iterations,
+        }
+    }
+
+    /// Restarts the slew and filter states (e.g. at the start of a run).
+    pub fn reset(&mut self) {
+        self.u_prev = [0.0; N_JETS];
+        self.tau_filtered = None;
+    }
+}

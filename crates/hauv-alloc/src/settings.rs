@@ -1,0 +1,71 @@
+//! Weights, penalties, horizon and solver budget of the allocation.
+
+/// Settings of [`crate::Allocator`]; [`AllocSettings::default`] is what the `allocation`
+/// actuation mode uses, each number with its reason.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AllocSettings {
+    /// Weight per DOF of the force residual, $W = \mathrm{diag}(1/\tau_{s,i}^2)$: each DOF's
+    /// error measured against its typical force (20 N surge, 8 N sway, 5 N heave, 1 N·m roll,
+    /// 1 N·m pitch, 5.6 N·m yaw).
+    pub weights: [f64; 6],
+    /// Which DOF follow the filtered demand $\bar\tau_d$ (the slow ones: heave, roll, pitch).
+    pub slow: [bool; 6],
+    /// Penalty on normalised thrust $\lambda_u$: 10⁻³, small against a unit force error, enough
+    /// to make the Hessian positive definite.
+    pub thrust_penalty: f64,
+    /// Penalty on normalised ε-rate $\lambda_r$: 10⁻², pumping and driving cost energy and wear.
+    pub eps_penalty: f64,
+    /// Horizon $H$ over which an ε-rate closes the force gap \[s\]: 10 s, the time the pump needs
+    /// to change the heave force by 2 N (0.2 kg of water); shorter chases noise at the rate limit.
+    pub horizon: f64,
+    /// Time constant $T_f$ of the low-pass filter on the slow demand \[s\]: 2 s, above the
+    /// controller's velocity loop (≈ 1–2 s) so the ε-actuators see its low-frequency part.
+    pub filter_time: f64,
+    /// Iteration cap of clarabel: 50 (a solve here takes 7–12).
+    pub max_iter: u32,
+    /// Time cap of one solve \[s\]: 5 ms, a tenth of the 50 ms control sample.
+    pub time_limit: f64,
+}
+
+impl Default for AllocSettings {
+    fn default() -> Self {
+        AllocSettings {
+            weights: [1.0 / 400.0, 1.0 / 64.0, 1.0 / 25.0, 1.0, 1.0, 1.0 / 31.36],
+            slow: [false, false, true, true, true, false],
+            thrust_penalty: 1e-3,
+            eps_penalty: 1e-2,
+            horizon: 10.0,
+            filter_time: 2.0,
+            max_iter: 50,
+            time_limit: 5e-3,
+        }
+    }
+}
+
+impl AllocSettings {
+    /// Checks every number; the error names the field.
+    pub fn validate(&self) -> Result<(), String> {
+        if let Some(i) = self
+            .weights
+            .iter()
+            .position(|w| !(w.is_finite() && *w >= 0.0))
+        {
+            return Err(format!("weights[{i}]: expected a finite weight ≥ 0"));
+        }
+        for (name, v) in [
+            ("thrust_penalty", self.thrust_penalty),
+            ("eps_penalty", self.eps_penalty),
+            ("horizon", self.horizon),
+            ("filter_time", self.filter_time),
+            ("time_limit", self.time_limit),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name}: expected a positive number, found {v}"));
+            }
+        }
+        if self.max_iter == 0 || self.max_iter > 1000 {
+            return Err("max_iter: expected 1 … 1000".into());
+        }
+        Ok(())
+    }
+}
