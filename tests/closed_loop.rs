@@ -12,7 +12,7 @@ fn default_mission_reaches_samples_and_resurfaces() {
     let params = VehicleParams::folaga();
     let run = simulate(&mission, &params, &mut |_| {});
     assert!(run.failure.is_none(), "{:?}", run.failure);
-    let m = metrics(&run, &params.tau_max, params.g);
+    let m = metrics(&run, &params);
     let phase = |n: &str| m.phases.iter().find(|p| p.name == n).unwrap();
     // reaches the sampling point: within 0.1 m at the end of the transit (measured ≈ 0.004 m)
     assert!(

@@ -2,18 +2,24 @@
 
 /// Settings of [`crate::Allocator`]; [`AllocSettings::default`] is what the `allocation`
 /// actuation mode uses, each number with its reason.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct AllocSettings {
-    /// Weight per DOF of the force residual, $W = \mathrm{diag}(1/\tau_{s,i}^2)$: each DOF's
-    /// error measured against its typical force (20 N surge, 8 N sway, 5 N heave, 1 N·m roll,
-    /// 1 N·m pitch, 5.6 N·m yaw).
+    /// Weight per DOF of the force residual. Surge, sway and yaw $1/\tau_{s,i}^2$ with the
+    /// jets' reach (20 N, 8 N, 5.6 N·m); heave 1 per N² and pitch 0.1 per (N·m)², so that the
+    /// ballast serves depth and the battery pitch (with pitch weighted like the others the QP
+    /// pitches with the bow tank and the depth loop diverges on `sampling-real`); roll 0:
+    /// nothing can act on it.
     pub weights: [f64; 6],
     /// Which DOF follow the filtered demand $\bar\tau_d$ (the slow ones: heave, roll, pitch).
     pub slow: [bool; 6],
     /// Penalty on normalised thrust $\lambda_u$: 10⁻³, small against a unit force error, enough
     /// to make the Hessian positive definite.
     pub thrust_penalty: f64,
-    /// Penalty on normalised ε-rate $\lambda_r$: 10⁻², pumping and driving cost energy and wear.
+    /// Penalty on normalised ε-rate $\lambda_r$: 1, an ε-rate at its limit costs as much as a
+    /// unit weighted force error. Measured on `sampling-real`: 10⁻² makes the pump chatter
+    /// (17 kg of water pumped, a ±0.3 m depth limit cycle while sampling), 1 pumps 2.4 kg and
+    /// holds the station within 0.011 m RMS, 10 lets the ascent lag (0.9 m RMS).
     pub eps_penalty: f64,
     /// Horizon $H$ over which an ε-rate closes the force gap \[s\]: 10 s, the time the pump needs
     /// to change the heave force by 2 N (0.2 kg of water); shorter chases noise at the rate limit.
@@ -23,21 +29,23 @@ pub struct AllocSettings {
     pub filter_time: f64,
     /// Iteration cap of clarabel: 50 (a solve here takes 7–12).
     pub max_iter: u32,
-    /// Time cap of one solve \[s\]: 5 ms, a tenth of the 50 ms control sample.
+    /// Time cap of one solve \[s\]: 50 ms, one control sample. A safety net only: a solve
+    /// takes ≈ 20 µs, and a cap close to that would make results depend on the machine's load
+    /// (the iteration cap is the deterministic budget).
     pub time_limit: f64,
 }
 
 impl Default for AllocSettings {
     fn default() -> Self {
         AllocSettings {
-            weights: [1.0 / 400.0, 1.0 / 64.0, 1.0 / 25.0, 1.0, 1.0, 1.0 / 31.36],
+            weights: [1.0 / 400.0, 1.0 / 64.0, 1.0, 0.0, 0.1, 1.0 / 31.36],
             slow: [false, false, true, true, true, false],
             thrust_penalty: 1e-3,
-            eps_penalty: 1e-2,
+            eps_penalty: 1.0,
             horizon: 10.0,
             filter_time: 2.0,
             max_iter: 50,
-            time_limit: 5e-3,
+            time_limit: 0.05,
         }
     }
 }

@@ -69,3 +69,38 @@ fn writes_every_output_and_refuses_to_clobber() {
     assert!(err.contains("bad.json") && err.contains("name"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn real_actuators_write_the_allocation_figures_and_the_mode_comparison() {
+    let dir = std::env::temp_dir().join(format!("hauv-sim-real-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_str().unwrap();
+    let (code, out, err) = hauv(&["simulate", "--builtin", "sampling-real", "--out", d]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("wrote 11 files"), "{out}");
+    for f in ["fig9_allocation.svg", "fig10_actuators.svg"] {
+        let svg = std::fs::read_to_string(dir.join(f)).unwrap();
+        assert!(svg.contains("<svg") && svg.len() > 1000, "{f}");
+    }
+    let run: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+    assert_eq!(run["actuation"], "allocation");
+    let modes: Vec<&str> = run["comparison"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["actuation"].as_str().unwrap())
+        .collect();
+    assert_eq!(modes, ["paper", "allocation", "ideal"]);
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(html.contains("Actuation modes on this mission") && html.contains("unmet RMS heave"));
+    let csv = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    for col in ["tau_applied3", "thrust1", "eps_b_cmd", "unmet5", "flagged"] {
+        assert!(header.split(',').any(|h| h == col), "column {col}");
+    }
+    // a mode that does not exist is bad input
+    let (code, _, err) = hauv(&["simulate", "--actuation", "magic", "--out", d]);
+    assert_eq!(code, 2, "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

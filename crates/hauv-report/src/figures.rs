@@ -1,4 +1,5 @@
-//! The paper's Figs. 3–8 as SVG (plotters, no system libraries).
+//! The paper's Figs. 3–8 as SVG (plotters, no system libraries), and in the `allocation`
+//! actuation mode the allocation's demanded vs achieved forces and the actuator commands.
 
 use hauv_sim::{Record, Run};
 use plotters::coord::Shift;
@@ -317,12 +318,70 @@ pub fn all_figures(run: &Run) -> R<Vec<(&'static str, String)>> {
             false,
         )
     })?;
-    Ok(vec![
+    let mut out = vec![
         ("fig3_trajectory.svg", fig3),
         ("fig4_errors.svg", fig4),
         ("fig5_eps.svg", fig5),
         ("fig6_beta.svg", fig6),
         ("fig7_z.svg", fig7),
         ("fig8_tau.svg", fig8),
+    ];
+    if run.actuation == hauv_sim::Actuation::Allocation {
+        out.extend(allocation_figures(run)?);
+    }
+    Ok(out)
+}
+
+const DOF: [&str; 6] = [
+    "surge X [N]",
+    "sway Y [N]",
+    "heave Z [N]",
+    "roll K [N·m]",
+    "pitch M [N·m]",
+    "yaw N [N·m]",
+];
+
+/// `allocation` mode: demanded vs achieved τ per DOF with the unmet part, and the commands
+/// (jet thrusts, ε-rates).
+fn allocation_figures(run: &Run) -> R<Vec<(&'static str, String)>> {
+    let r = &run.log.records;
+    let fig9 = figure((1100, 1000), 3, 2, |a| {
+        for i in 0..6 {
+            let s = vec![
+                series("demanded τ_d", r, 0, |x| x.tau[i]),
+                series("achieved Bu", r, 2, |x| x.tau_applied[i]),
+                Series {
+                    dashed: true,
+                    ..series("unmet τ_d − Bu", r, 1, |x| x.unmet[i])
+                },
+            ];
+            panel(
+                &a[i],
+                &format!("allocation — {}", DOF[i]),
+                "t [s]",
+                DOF[i],
+                &s,
+                false,
+            )?;
+        }
+        Ok(())
+    })?;
+    let fig10 = figure((1100, 700), 2, 1, |a| {
+        let names = ["stern jet", "fore lateral jet", "aft lateral jet"];
+        let u: Vec<Series> = (0..3)
+            .map(|j| series(names[j], r, j, |x| x.thrust[j]))
+            .collect();
+        panel(&a[0], "jet thrusts u", "t [s]", "[N]", &u, false)?;
+        let e = vec![
+            series("battery ε̇_p command [mm/s]", r, 3, |x| {
+                x.eps_cmd[0] * 1e3
+            }),
+            series("ballast ε̇_b command [g/s]", r, 4, |x| x.eps_cmd[1] * 1e3),
+        ];
+        panel(&a[1], "ε-rate commands", "t [s]", "[mm/s, g/s]", &e, false)
+    })?;
+    Ok(vec![
+        ("fig9_allocation.svg", fig9),
+        ("fig10_actuators.svg", fig10),
     ])
 }

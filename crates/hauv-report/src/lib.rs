@@ -11,4 +11,4 @@ mod output_dir;
 mod writers;
 
 pub use output_dir::{OutputDir, cleanup_on_exit, write_file_atomic};
-pub use writers::{ReportError, first_null, fmt_f64, timeseries_csv, write_run};
+pub use writers::{ModeComparison, ReportError, first_null, fmt_f64, timeseries_csv, write_run};

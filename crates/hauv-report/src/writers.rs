@@ -111,6 +111,10 @@ pub fn timeseries_csv(run: &Run) -> Result<String, ReportError> {
     header.extend(["V1", "V2", "V", "rhs9", "rhs12", "rhs15", "rhs16"].map(String::from));
     header.extend(six("d"));
     header.extend(six("F"));
+    header.extend(six("tau_applied"));
+    header.extend(["thrust1", "thrust2", "thrust3", "eps_p_cmd", "eps_b_cmd"].map(String::from));
+    header.extend(six("unmet"));
+    header.push("flagged".into());
     w.write_record(&header).expect("in-memory");
     for r in &run.log.records {
         let mut row: Vec<f64> = vec![r.t];
@@ -121,6 +125,10 @@ pub fn timeseries_csv(run: &Run) -> Result<String, ReportError> {
         row.extend(r.tau.iter());
         row.extend([r.v1, r.v2, r.v1 + r.v2, r.rhs9, r.rhs12, r.rhs15, r.rhs16]);
         row.extend(r.d.iter().chain(r.fuzzy.iter()));
+        row.extend(r.tau_applied.iter());
+        row.extend(r.thrust.iter().chain(&r.eps_cmd));
+        row.extend(r.unmet.iter());
+        row.push(if r.flagged { 1.0 } else { 0.0 });
         if let Some(k) = row.iter().position(|x| !x.is_finite()) {
             return Err(ReportError::NonFinite {
                 file: "timeseries.csv".into(),
@@ -143,7 +151,13 @@ fn f(x: f64, d: usize) -> String {
 /// report.html: built with maud, which escapes every interpolated string (mission and phase
 /// names come from the user's file); only the SVG figures, which plotters generated and
 /// escaped itself, are inserted as markup.
-fn html(run: &Run, metrics: &Metrics, figures: &[(&str, String)], mission: &Mission) -> String {
+fn html(
+    run: &Run,
+    metrics: &Metrics,
+    figures: &[(&str, String)],
+    mission: &Mission,
+    comparison: &[ModeComparison],
+) -> String {
     use maud::{DOCTYPE, PreEscaped, html};
     let page = html! {
         (DOCTYPE)
@@ -192,7 +206,52 @@ fn html(run: &Run, metrics: &Metrics, figures: &[(&str, String)], mission: &Miss
                     " s; thruster energy " (f(metrics.thruster_energy, 0)) " J; water pumped " (f(metrics.ballast_pumped, 3))
                     " kg (ideal pump work " (f(metrics.ballast_energy, 0)) " J); battery travel " (f(metrics.battery_travel, 3))
                     " m; ε_b ∈ [" (f(metrics.eps_b_range[0], 3)) ", " (f(metrics.eps_b_range[1], 3)) "] kg, ε_p ∈ ["
-                    (f(metrics.eps_p_range[0], 4)) ", " (f(metrics.eps_p_range[1], 4)) "] m."
+                    (f(metrics.eps_p_range[0], 4)) ", " (f(metrics.eps_p_range[1], 4)) "] m. Actuation: "
+                    (run.actuation.name())
+                    @if run.actuation == hauv_sim::Actuation::Allocation {
+                        "; allocation samples flagged (fallback): " (metrics.flagged_samples)
+                        ", solved at reduced accuracy: " (metrics.almost_solved_samples)
+                    }
+                    "."
+                }
+                @if !comparison.is_empty() {
+                    h2 { "Actuation modes on this mission" }
+                    p {
+                        "paper: the paper's Sec. V, τ applied ideally in all six DOF and the ε-subsystem moved by PI loops; "
+                        "allocation: the real jets (surge, sway, yaw) and the ballast and battery through the allocation QP, nothing else reaches the plant; "
+                        "ideal: τ in all six DOF, ε frozen. The difference between the first two is what the paper's idealisation hides."
+                    }
+                    table {
+                        tr {
+                            th { "mode" } th { "status" }
+                            @for p in &metrics.phases { th { "RMS pos. " (p.name) " [m]" } }
+                            th { "thruster energy [J]" } th { "jet energy [J]" } th { "ballast pumped [kg]" }
+                            th { "battery travel [m]" } th { "unmet RMS heave [N]" } th { "unmet RMS pitch [N·m]" }
+                            th { "unmet RMS roll [N·m]" } th { "flagged samples" }
+                        }
+                        @for c in comparison {
+                            tr {
+                                td { (c.actuation.name()) }
+                                td { @match &c.failure { None => "completed", Some(e) => span class="fail" title=(e) { "stopped" } } }
+                                @for p in &metrics.phases {
+                                    td {
+                                        @match c.metrics.phases.iter().find(|q| q.name == p.name) {
+                                            Some(q) => (f(q.rms_position_error, 3)),
+                                            None => "not reached",
+                                        }
+                                    }
+                                }
+                                td { (f(c.metrics.thruster_energy, 0)) }
+                                td { (f(c.metrics.jet_energy, 0)) }
+                                td { (f(c.metrics.ballast_pumped, 3)) }
+                                td { (f(c.metrics.battery_travel, 3)) }
+                                td { (f(c.metrics.unmet_rms[2], 2)) }
+                                td { (f(c.metrics.unmet_rms[4], 2)) }
+                                td { (f(c.metrics.unmet_rms[3], 2)) }
+                                td { (c.metrics.flagged_samples) }
+                            }
+                        }
+                    }
                 }
                 h2 { "Figures" }
                 @for (n, svg) in figures {
@@ -202,6 +261,29 @@ fn html(run: &Run, metrics: &Metrics, figures: &[(&str, String)], mission: &Miss
         }
     };
     page.into_string()
+}
+
+/// One actuation mode flown on the same mission, for the comparison table.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ModeComparison {
+    /// The mode.
+    pub actuation: hauv_sim::Actuation,
+    /// Its metrics.
+    pub metrics: Metrics,
+    /// Why it stopped early, if it did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
+}
+
+impl ModeComparison {
+    /// Summarises a run.
+    pub fn of(run: &Run, params: &VehicleParams) -> Self {
+        ModeComparison {
+            actuation: run.actuation,
+            metrics: hauv_sim::metrics(run, params),
+            failure: run.failure.as_ref().map(|e| e.to_string()),
+        }
+    }
 }
 
 /// Writes run.json, timeseries.csv, the six figures and report.html into the staging area of
@@ -214,8 +296,9 @@ pub fn write_run(
     mission: &Mission,
     params: &VehicleParams,
     seed: u64,
+    comparison: &[ModeComparison],
 ) -> Result<(), ReportError> {
-    let metrics = hauv_sim::metrics(run, &params.tau_max, params.g);
+    let metrics = hauv_sim::metrics(run, params);
     let figures = crate::figures::all_figures(run).map_err(|msg| ReportError::Figure {
         name: "figures".into(),
         msg,
@@ -231,6 +314,8 @@ pub fn write_run(
         "phases": run.phases,
         "metrics": metrics,
         "final_state": { "eta": run.final_state.eta.as_slice(), "nu": run.final_state.nu.as_slice(), "eps_p": run.final_state.eps.p.as_slice(), "eps_b": run.final_state.eps.b },
+        "actuation": run.actuation,
+        "comparison": comparison,
         "status": match &run.failure {
             None => "completed",
             Some(hauv_sim::SimError::Interrupted { .. }) => "interrupted",
@@ -255,6 +340,9 @@ pub fn write_run(
     for (name, svg) in &figures {
         out.write(name, svg)?;
     }
-    out.write("report.html", &html(run, &metrics, &figures, mission))?;
+    out.write(
+        "report.html",
+        &html(run, &metrics, &figures, mission, comparison),
+    )?;
     Ok(())
 }

@@ -42,6 +42,10 @@ fn bench(c: &mut Criterion) {
     g.bench_function("default_mission", |b| {
         b.iter(|| simulate(black_box(&mission), &params, &mut |_| {}))
     });
+    let real = hauv_sim::Mission::sampling_real();
+    g.bench_function("real_mission_allocation", |b| {
+        b.iter(|| simulate(black_box(&real), &params, &mut |_| {}))
+    });
     g.finish();
 }
 

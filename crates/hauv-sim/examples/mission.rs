@@ -8,7 +8,7 @@ fn main() {
     let t = std::time::Instant::now();
     let run = hauv_sim::simulate(&mission, &params, &mut |_| {});
     let elapsed = t.elapsed();
-    let m = hauv_sim::metrics(&run, &params.tau_max, params.g);
+    let m = hauv_sim::metrics(&run, &params);
     println!("{}", serde_json::to_string_pretty(&m).unwrap());
     if let Some(e) = &run.failure {
         println!("failed: {e}");

@@ -1,11 +1,14 @@
 //! The closed loop of Sec. V: reference → controller (at its sample time, zero-order hold) →
 //! ideal actuation → complete plant with current and $F_m$ → log.
 
+use crate::actuation::Actuation;
 use crate::integrators::{StepError, Tolerances, dopri, rk4_step};
 use crate::limits::Limits;
 use crate::log::{Log, Record};
 use crate::mission::{Integrator, Mission, PhaseWindow};
+use hauv_alloc::{AllocInput, AllocStatus, Allocator};
 use hauv_control::{Controller, Measurement, Reference};
+use hauv_model::EpsCommand;
 use hauv_model::{ModelError, Plant, PlantInput, PlantState, STATE_DIM, VehicleParams};
 use nalgebra::SVector;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -70,6 +73,12 @@ pub struct Run {
     pub steps: usize,
     /// Simulated time reached \[s\] (the end of the last completed controller sample).
     pub t_end: f64,
+    /// How τ reached the plant.
+    pub actuation: Actuation,
+    /// Allocation samples that fell back to clipped least squares (flagged).
+    pub flagged_samples: usize,
+    /// Allocation samples solved at reduced accuracy.
+    pub almost_solved_samples: usize,
 }
 
 fn show(x: &PlantState) -> String {
@@ -103,11 +112,18 @@ pub struct ClosedLoop {
     pub adaptive_steps: usize,
     /// Most adaptive step attempts allowed over the run ([`Limits::max_steps`]).
     pub max_adaptive_steps: usize,
+    /// The allocator (`allocation` mode only).
+    pub allocator: Option<Allocator>,
+    /// Allocation samples that fell back to clipped least squares (flagged).
+    pub flagged_samples: usize,
+    /// Allocation samples clarabel solved at reduced accuracy (`AlmostSolved`).
+    pub almost_solved_samples: usize,
 }
 
 impl ClosedLoop {
     /// Builds the loop: plant (corrected form) with the mission's current, the controller with
-    /// the mission's parameter errors, the vehicle trimmed and at rest at $\eta_d(0)$.
+    /// the mission's parameter errors, the vehicle trimmed and at rest at $\eta_d(0)$, and the
+    /// allocator when the mission's actuation is `allocation`.
     pub fn new(mission: &Mission, params: &VehicleParams) -> Self {
         let plant = Plant::new(params.clone())
             .with_current(mission.current)
@@ -130,6 +146,12 @@ impl ClosedLoop {
             t: 0.0,
             adaptive_steps: 0,
             max_adaptive_steps: Limits::default().max_steps as usize,
+            allocator: (mission.actuation == Actuation::Allocation).then(|| {
+                Allocator::new(params, mission.allocation, mission.controller.sample_time)
+                    .expect("validated settings and sample time")
+            }),
+            flagged_samples: 0,
+            almost_solved_samples: 0,
         }
     }
 
@@ -159,9 +181,38 @@ impl ClosedLoop {
             .controller
             .compute(&r, &m)
             .map_err(|e| fail(&self.state, e))?;
-        let u = PlantInput {
-            tau: out.tau,
-            eps_cmd: out.eps_cmd,
+        let (u, alloc) = match (&mut self.allocator, self.mission.actuation) {
+            (Some(a), Actuation::Allocation) => {
+                let al = a.allocate(&AllocInput {
+                    tau_d: out.tau,
+                    eta: m.eta,
+                    eps: m.eps,
+                });
+                if al.status.is_flagged() {
+                    self.flagged_samples += 1;
+                } else if al.status == AllocStatus::AlmostSolved {
+                    self.almost_solved_samples += 1;
+                }
+                let u = PlantInput {
+                    tau: al.achieved,
+                    eps_cmd: al.eps_rate,
+                };
+                (u, Some(al))
+            }
+            (_, Actuation::Ideal) => (
+                PlantInput {
+                    tau: out.tau,
+                    eps_cmd: EpsCommand::default(),
+                },
+                None,
+            ),
+            _ => (
+                PlantInput {
+                    tau: out.tau,
+                    eps_cmd: out.eps_cmd,
+                },
+                None,
+            ),
         };
         let record = if record {
             let dx = self
@@ -173,7 +224,7 @@ impl ClosedLoop {
                     .controller
                     .model_force(&m, &dx.nu_dot)
                     .map_err(|e| fail(&self.state, e))?;
-            Some(Record::new(
+            let mut rec = Record::new(
                 t,
                 &r,
                 &self.state,
@@ -181,7 +232,15 @@ impl ClosedLoop {
                 &self.controller.state.beta,
                 &d_seen,
                 &self.plant.params().tau_max,
-            ))
+            );
+            rec.tau_applied = u.tau;
+            rec.eps_cmd = [u.eps_cmd.p_rate, u.eps_cmd.b_rate];
+            if let Some(al) = &alloc {
+                rec.thrust = al.thrust;
+                rec.unmet = al.unmet;
+                rec.flagged = al.status.is_flagged();
+            }
+            Some(rec)
         } else {
             None
         };
@@ -301,6 +360,9 @@ pub fn simulate_with(
             failure: Some(SimError::LimitExceeded(e.to_string())),
             steps: 0,
             t_end: 0.0,
+            actuation: mission.actuation,
+            flagged_samples: 0,
+            almost_solved_samples: 0,
         };
     }
     let ts = mission.controller.sample_time;
@@ -340,5 +402,8 @@ pub fn simulate_with(
         failure,
         steps,
         t_end: cl.t,
+        actuation: mission.actuation,
+        flagged_samples: cl.flagged_samples,
+        almost_solved_samples: cl.almost_solved_samples,
     }
 }

@@ -6,6 +6,7 @@
 #![warn(missing_docs)]
 #![allow(confusable_idents)]
 
+mod actuation;
 mod closed_loop;
 pub mod integrators;
 mod limits;
@@ -13,6 +14,7 @@ mod log;
 mod metrics;
 mod mission;
 
+pub use actuation::Actuation;
 pub use closed_loop::{ClosedLoop, Run, SimError, simulate, simulate_with};
 pub use limits::Limits;
 pub use log::{Log, Record};

@@ -55,6 +55,17 @@ pub struct Record {
     pub saturated: bool,
     /// ε-loop saturation (depth, pitch).
     pub eps_saturated: (bool, bool),
+    /// The generalised force the plant actually received: $\tau_d$ (`paper`, `ideal`) or
+    /// $B u$ (`allocation`).
+    pub tau_applied: Vector6<f64>,
+    /// Jet thrusts (`allocation` only; zero otherwise) \[N\].
+    pub thrust: [f64; 3],
+    /// ε-rate commands sent to the servos (battery, ballast).
+    pub eps_cmd: [f64; 2],
+    /// $\tau_d - B u$ (`allocation` only; zero otherwise).
+    pub unmet: Vector6<f64>,
+    /// The allocation fell back to clipped least squares at this sample.
+    pub flagged: bool,
 }
 
 impl Record {
@@ -95,6 +106,11 @@ impl Record {
             rhs16: o.rhs16(&omega),
             saturated: (0..6).any(|i| tau_max[i] > 0.0 && o.tau[i].abs() > tau_max[i]),
             eps_saturated: o.eps_saturated,
+            tau_applied: o.tau,
+            thrust: [0.0; 3],
+            eps_cmd: [o.eps_cmd.p_rate, o.eps_cmd.b_rate],
+            unmet: Vector6::zeros(),
+            flagged: false,
         }
     }
 }
@@ -113,9 +129,16 @@ impl Record {
             &self.tau,
             &self.fuzzy,
             &self.d,
+            &self.tau_applied,
+            &self.unmet,
         ];
         vecs.iter().all(|v| v.iter().all(|x| x.is_finite()))
             && self.beta.iter().all(|x| x.is_finite())
+            && self
+                .thrust
+                .iter()
+                .chain(&self.eps_cmd)
+                .all(|x| x.is_finite())
             && [
                 self.t,
                 self.eps_p,

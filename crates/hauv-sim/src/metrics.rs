@@ -57,7 +57,8 @@ pub struct Metrics {
     pub ballast_saturation_time: f64,
     /// Battery loop saturation time \[s\].
     pub battery_saturation_time: f64,
-    /// Mechanical energy of the thrusters on the actuated DOFs, $\int \sum_i |\tau_i\nu_i|\,dt$ \[J\].
+    /// Mechanical energy of the thrusters on the actuated DOFs, $\int \sum_i |\tau_i\nu_i|\,dt$
+    /// with the τ the plant received \[J\].
     pub thruster_energy: f64,
     /// Water pumped, $\int|\dot\epsilon_b|\,dt$ \[kg\].
     pub ballast_pumped: f64,
@@ -72,10 +73,26 @@ pub struct Metrics {
     pub eps_p_range: [f64; 2],
     /// Simulated time reached \[s\].
     pub simulated: f64,
+    /// The actuation mode.
+    pub actuation: crate::Actuation,
+    /// RMS over the logged samples of the unmet part of the demand, $\tau_d - Bu$, per DOF
+    /// (zero outside the `allocation` mode) \[N, N·m\].
+    pub unmet_rms: [f64; 6],
+    /// Largest $|\tau_d - Bu|$ per DOF.
+    pub unmet_max: [f64; 6],
+    /// Allocation samples (every control sample, not only logged ones) that fell back to
+    /// clipped least squares.
+    pub flagged_samples: usize,
+    /// Allocation samples clarabel solved at reduced accuracy.
+    pub almost_solved_samples: usize,
+    /// Jet energy $\int \sum_j |u_j|\,|v_j|\,dt$ with $v_j$ the body velocity along jet $j$
+    /// (`allocation` only; the useful mechanical work, pump losses not modelled) \[J\].
+    pub jet_energy: f64,
 }
 
 /// Computes the metrics from the (decimated) log by the trapezoid/left-point rule.
-pub fn metrics(run: &Run, tau_max: &[f64; 6], g: f64) -> Metrics {
+pub fn metrics(run: &Run, params: &hauv_model::VehicleParams) -> Metrics {
+    let (tau_max, g) = (&params.tau_max, params.g);
     let recs = &run.log.records;
     let dt = if recs.len() > 1 {
         recs[1].t - recs[0].t
@@ -131,12 +148,41 @@ pub fn metrics(run: &Run, tau_max: &[f64; 6], g: f64) -> Metrics {
         thruster_saturation_time: sum(&|r| if r.saturated { 1.0 } else { 0.0 }),
         ballast_saturation_time: sum(&|r| if r.eps_saturated.0 { 1.0 } else { 0.0 }),
         battery_saturation_time: sum(&|r| if r.eps_saturated.1 { 1.0 } else { 0.0 }),
-        thruster_energy: sum(&|r| actuated.iter().map(|i| (r.tau[*i] * r.nu[*i]).abs()).sum()),
+        thruster_energy: sum(&|r| {
+            actuated
+                .iter()
+                .map(|i| (r.tau_applied[*i] * r.nu[*i]).abs())
+                .sum()
+        }),
         ballast_pumped: sum(&|r| r.eps_b_dot.abs()),
         ballast_energy: sum(&|r| g * r.eta[2].max(0.0) * r.eps_b_dot.abs()),
         battery_travel: sum(&|r| r.eps_p_dot.abs()),
         eps_b_range: range(&|r| r.eps_b, run.final_state.eps.b),
         eps_p_range: range(&|r| r.eps_p, run.final_state.eps.p.x),
         simulated: run.t_end,
+        actuation: run.actuation,
+        unmet_rms: std::array::from_fn(|i| {
+            let n = recs.len().max(1) as f64;
+            (recs.iter().map(|r| r.unmet[i].powi(2)).sum::<f64>() / n).sqrt()
+        }),
+        unmet_max: std::array::from_fn(|i| {
+            recs.iter().map(|r| r.unmet[i].abs()).fold(0.0, f64::max)
+        }),
+        flagged_samples: run.flagged_samples,
+        almost_solved_samples: run.almost_solved_samples,
+        // each jet's thrust times the speed of its nozzle along its direction, d·(v + ω ∧ r)
+        jet_energy: sum(&|r| {
+            let v = nalgebra::Vector3::new(r.nu[0], r.nu[1], r.nu[2]);
+            let w = nalgebra::Vector3::new(r.nu[3], r.nu[4], r.nu[5]);
+            params
+                .jets
+                .iter()
+                .zip(r.thrust)
+                .map(|(j, u)| {
+                    let vel = v + w.cross(&nalgebra::Vector3::from(j.position));
+                    (u * nalgebra::Vector3::from(j.direction).dot(&vel)).abs()
+                })
+                .sum()
+        }),
     }
 }

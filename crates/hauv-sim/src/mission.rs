@@ -103,6 +103,12 @@ pub struct Mission {
     pub controller: ControllerSettings,
     /// The controller's parameter errors.
     pub controller_params: ParamScale,
+    /// How τ reaches the plant (`paper` when absent; `hauv simulate --actuation` overrides).
+    #[serde(default)]
+    pub actuation: crate::Actuation,
+    /// Settings of the allocation QP (`allocation` mode); the defaults when absent.
+    #[serde(default)]
+    pub allocation: hauv_alloc::AllocSettings,
     /// Simulation settings.
     pub sim: SimSettings,
     /// One-line reasons for the numbers (field → reason).
@@ -245,6 +251,27 @@ impl Mission {
         .expect("the built-in mission parses")
     }
 
+    /// The built-in mission the real actuators can fly (`missions/sampling-real.json`): a
+    /// station 100 m away and 10 m deep reached at 0.4 m/s, four minutes of sampling, a
+    /// vertical ascent at ≤ 0.1 m/s, with `actuation: allocation`. Every number's reason is in
+    /// the file.
+    pub fn sampling_real() -> Self {
+        from_json_str(
+            include_str!("../missions/sampling-real.json"),
+            "built-in mission sampling-real",
+        )
+        .expect("the built-in mission parses")
+    }
+
+    /// A built-in mission by name: `sampling` (Sec. V, the paper's) or `sampling-real`.
+    pub fn builtin(name: &str) -> Option<Self> {
+        match name {
+            "sampling" => Some(Self::sampling()),
+            "sampling-real" => Some(Self::sampling_real()),
+            _ => None,
+        }
+    }
+
     /// Parses and validates a mission file.
     pub fn from_file(path: &std::path::Path) -> Result<Self, ParamError> {
         let m: Mission = from_json_file(path)?;
@@ -311,6 +338,10 @@ impl Mission {
             }
         }
         check_current(src, &self.current)?;
+        self.allocation.validate().map_err(|e| {
+            let (field, why) = e.split_once(": ").unwrap_or(("allocation", &e));
+            bad(src, &format!("allocation.{field}"), why.into())
+        })?;
         if self.start[4].cos() < 0.5 {
             return Err(bad(src, "start", "pitch must be within ±60°".into()));
         }

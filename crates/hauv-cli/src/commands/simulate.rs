@@ -1,16 +1,20 @@
 //! `hauv simulate [--mission FILE] [--params FILE] [--out DIR] [--seed N] [--force] [limits]`
 
 use super::{CliError, load_params};
-use hauv_report::{OutputDir, ReportError};
+use hauv_report::{ModeComparison, OutputDir, ReportError};
 use hauv_sim::{Limits, Mission, SimError};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Mission file (JSON); default: the built-in water-sampling mission.
-    #[arg(long)]
+    /// Mission file (JSON); default: the built-in mission named by --builtin.
+    #[arg(long, conflicts_with = "builtin")]
     mission: Option<PathBuf>,
+    /// Built-in mission: `sampling` (the paper's Sec. V) or `sampling-real` (what the real
+    /// actuators can fly; actuation `allocation`).
+    #[arg(long, default_value = "sampling")]
+    builtin: String,
     /// Plant parameter file (JSON); default: the built-in Fòlaga set.
     #[arg(long)]
     params: Option<PathBuf>,
@@ -20,6 +24,14 @@ pub struct Args {
     /// Seed, recorded in run.json (the built-in mission has no random element).
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// How τ reaches the plant: `paper` (the paper's ideal 6-DOF τ + PI ε-loops), `allocation`
+    /// (the real jets, ballast and battery through the clarabel QP), `ideal` (τ only, ε
+    /// frozen). Default: the mission's own (`paper` for the built-in ones unless they say).
+    #[arg(long)]
+    actuation: Option<hauv_sim::Actuation>,
+    /// Skip flying the mission in the other two actuation modes for report.html's comparison.
+    #[arg(long)]
+    no_compare: bool,
     /// Replace an existing output directory (as a whole, atomically).
     #[arg(long)]
     force: bool,
@@ -42,12 +54,66 @@ fn report_error(e: ReportError) -> CliError {
     }
 }
 
+/// The same mission in every actuation mode (the main run's own included), the other two
+/// flown in parallel threads.
+fn compare(
+    mission: &Mission,
+    params: &hauv_model::VehicleParams,
+    limits: &Limits,
+    main: &hauv_sim::Run,
+) -> Vec<ModeComparison> {
+    let others: Vec<hauv_sim::Run> = std::thread::scope(|s| {
+        let handles: Vec<_> = hauv_sim::Actuation::ALL
+            .into_iter()
+            .filter(|a| *a != mission.actuation)
+            .map(|a| {
+                let mut m = mission.clone();
+                m.actuation = a;
+                s.spawn(move || {
+                    hauv_sim::simulate_with(
+                        &m,
+                        params,
+                        limits,
+                        crate::signals::stop_flag(),
+                        &mut |_| {},
+                    )
+                })
+            })
+            .collect();
+        handles.into_iter().filter_map(|h| h.join().ok()).collect()
+    });
+    hauv_sim::Actuation::ALL
+        .iter()
+        .filter_map(|a| {
+            if *a == main.actuation {
+                Some(ModeComparison::of(main, params))
+            } else {
+                others
+                    .iter()
+                    .find(|r| r.actuation == *a)
+                    .map(|r| ModeComparison::of(r, params))
+            }
+        })
+        .collect()
+}
+
 pub fn run(args: &Args) -> Result<(), CliError> {
     let params = load_params(args.params.as_deref())?;
-    let (mission, src) = match &args.mission {
+    let (mut mission, src) = match &args.mission {
         Some(p) => (Mission::from_file(p)?, p.display().to_string()),
-        None => (Mission::sampling(), "built-in mission".to_string()),
+        None => (
+            Mission::builtin(&args.builtin).ok_or_else(|| {
+                CliError::Input(format!(
+                    "--builtin: expected sampling or sampling-real, found `{}`",
+                    args.builtin
+                ))
+            })?,
+            format!("built-in mission {}", args.builtin),
+        ),
     };
+    if let Some(a) = args.actuation {
+        mission.actuation = a;
+    }
     let limits = Limits::new(args.max_sim_time, args.max_steps, args.max_log_rows)
         .validated()
         .map_err(CliError::Input)?;
@@ -72,9 +138,15 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         &mut |f| bar.set_position((f * 1000.0) as u64),
     );
     bar.finish_and_clear();
-    hauv_report::write_run(&mut out, &run, &mission, &params, args.seed).map_err(report_error)?;
+    let comparison = if args.no_compare || crate::signals::stopped() {
+        Vec::new()
+    } else {
+        compare(&mission, &params, &limits, &run)
+    };
+    hauv_report::write_run(&mut out, &run, &mission, &params, args.seed, &comparison)
+        .map_err(report_error)?;
     let written = out.commit().map_err(report_error)?;
-    let m = hauv_sim::metrics(&run, &params.tau_max, params.g);
+    let m = hauv_sim::metrics(&run, &params);
     let mut text = format!("{}: {:.0} s simulated\n", mission.name, m.simulated);
     for p in &m.phases {
         text.push_str(&format!(
