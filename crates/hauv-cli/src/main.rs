@@ -32,6 +32,8 @@ enum Command {
     Model(commands::model::Args),
     /// Check every transcribed equation of the paper: a verdict per claim, as printed and corrected.
     Verify(commands::verify::Args),
+    /// Monte Carlo campaign: how tight is the ultimate bound φ/ϱ (runs.jsonl, campaign.json, figures, report.html).
+    Campaign(commands::campaign::Args),
 }
 
 fn main() -> ExitCode {
@@ -41,6 +43,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => commands::simulate::run(&args),
         Command::Model(args) => commands::model::run(&args),
         Command::Verify(args) => commands::verify::run(&args),
+        Command::Campaign(args) => commands::campaign::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

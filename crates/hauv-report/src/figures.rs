@@ -56,8 +56,10 @@ fn bounds(all: &[Series]) -> ((f64, f64), (f64, f64)) {
     (pad(xs), pad(ys))
 }
 
-type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
-type R<T> = Result<T, String>;
+/// A drawing area of an SVG figure.
+pub type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+/// A figure result: the SVG or why it could not be drawn.
+pub type R<T> = Result<T, String>;
 
 fn err(e: impl std::fmt::Display) -> String {
     e.to_string()
@@ -117,6 +119,66 @@ pub fn panel(
         .draw()
         .map_err(err)?;
     Ok(())
+}
+
+/// A panel of point clouds (one colour per series) and optional lines (dashed series are
+/// drawn as lines, e.g. y = x).
+pub fn scatter_panel(
+    area: &Area,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    all: &[Series],
+) -> R<()> {
+    let ((x0, x1), (y0, y1)) = bounds(all);
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 17))
+        .margin(8)
+        .x_label_area_size(38)
+        .y_label_area_size(62)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .light_line_style(RGBColor(235, 235, 235))
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(err)?;
+    for s in all {
+        let color = s.color;
+        if s.dashed {
+            chart
+                .draw_series(LineSeries::new(
+                    s.points.iter().cloned(),
+                    color.stroke_width(1),
+                ))
+                .map_err(err)?
+                .label(s.name.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color));
+        } else {
+            chart
+                .draw_series(s.points.iter().map(|p| Circle::new(*p, 2, color.filled())))
+                .map_err(err)?
+                .label(s.name.clone())
+                .legend(move |(x, y)| Circle::new((x + 9, y), 3, color.filled()));
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(160, 160, 160))
+        .label_font(("sans-serif", 13))
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
+
+/// The palette colour `k`.
+pub fn color(k: usize) -> RGBColor {
+    PALETTE[k % PALETTE.len()]
 }
 
 /// Renders a figure of `rows` × `cols` panels into an SVG string.

@@ -6,6 +6,7 @@
 //! file and a rename ([`write_file_atomic`]). HTML is built with maud, which escapes.
 #![warn(missing_docs)]
 
+pub mod campaign;
 pub mod figures;
 mod output_dir;
 mod writers;

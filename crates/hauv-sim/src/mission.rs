@@ -48,6 +48,9 @@ pub struct ParamScale {
     /// Scale of $D_q$.
     #[serde(rename = "D_q")]
     pub d_q: f64,
+    /// Error of the controller's COG estimate \[m\] (0 = exact): $\hat\Lambda = \Lambda + m\,\delta$.
+    #[serde(default, deserialize_with = "hauv_model::exact::array")]
+    pub cog_offset: [f64; 3],
     /// Why.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub why: Option<String>,
@@ -418,6 +421,20 @@ impl Mission {
                 ));
             }
         }
+        if let Some(i) = c
+            .cog_offset
+            .iter()
+            .position(|x| !(x.is_finite() && x.abs() <= 0.05))
+        {
+            return Err(bad(
+                src,
+                &format!("controller_params.cog_offset[{i}]"),
+                format!(
+                    "expected |δ| ≤ 0.05 m (larger than the hull's BG of 0.02 m), found {}",
+                    fmt_num(c.cog_offset[i])
+                ),
+            ));
+        }
         Ok(self)
     }
 
@@ -474,6 +491,10 @@ impl Mission {
         }
         p.d_l = p.d_l.map(|x| x * s.d_l);
         p.d_q = p.d_q.map(|x| x * s.d_q);
+        let m = p.m_s + p.eps_b_neutral();
+        for (l, d) in p.lambda.iter_mut().zip(s.cog_offset) {
+            *l += m * d;
+        }
         p
     }
 }

@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod campaign;
 pub mod model;
 pub mod simulate;
 pub mod verify;

@@ -1,0 +1,163 @@
+//! Running a campaign: the runs of a shard in parallel (rayon), each drawn, simulated,
+//! measured and dropped; and the long station-keeping runs that show parameter drift.
+
+use crate::analyse::{RunResult, analyse};
+use crate::draw::draw_mission;
+use crate::spec::CampaignSpec;
+use hauv_model::VehicleParams;
+use hauv_sim::{Limits, Mission, simulate_with};
+use serde::{Deserialize, Serialize};
+use std::sync::atomic::AtomicBool;
+
+/// Which runs a process does: `index % count == k`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// This shard, 0-based.
+    pub k: u64,
+    /// Number of shards.
+    pub count: u64,
+}
+
+impl Shard {
+    /// The whole campaign.
+    pub const ALL: Shard = Shard { k: 0, count: 1 };
+
+    /// Parses `K/N` (0 ≤ K < N).
+    pub fn parse(s: &str) -> Result<Self, String> {
+        let (k, n) = s
+            .split_once('/')
+            .ok_or_else(|| format!("expected K/N, found `{s}`"))?;
+        let k: u64 = k
+            .trim()
+            .parse()
+            .map_err(|_| format!("K in `{s}` is not a number"))?;
+        let n: u64 = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("N in `{s}` is not a number"))?;
+        if n == 0 || k >= n {
+            return Err(format!("expected 0 ≤ K < N, found {k}/{n}"));
+        }
+        Ok(Shard { k, count: n })
+    }
+
+    /// Whether run `index` belongs to this shard.
+    pub fn owns(&self, index: u64) -> bool {
+        index % self.count == self.k
+    }
+}
+
+/// Draws, simulates and measures run `index`; returns the result and the resolved mission.
+pub fn run_one(
+    spec: &CampaignSpec,
+    seed: u64,
+    index: u64,
+    params: &VehicleParams,
+    stop: &AtomicBool,
+) -> (RunResult, Mission) {
+    let mission = draw_mission(spec, seed, index);
+    let run = simulate_with(&mission, params, &Limits::default(), stop, &mut |_| {});
+    (analyse(index, &run, &mission, params), mission)
+}
+
+/// Runs the given indices on `threads` threads, calling `done` (from one thread at a time) for
+/// every finished run in completion order; a run's time series lives only inside its task.
+pub fn run_indices(
+    spec: &CampaignSpec,
+    seed: u64,
+    indices: &[u64],
+    params: &VehicleParams,
+    threads: usize,
+    stop: &AtomicBool,
+    done: &(dyn Fn(RunResult, Mission) + Sync),
+) -> Result<(), String> {
+    use rayon::prelude::*;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|e| e.to_string())?;
+    pool.install(|| {
+        indices.par_iter().for_each(|&i| {
+            if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                return;
+            }
+            let (r, m) = run_one(spec, seed, i, params, stop);
+            // an interrupted run is not finished: it is not recorded (resume redoes it)
+            if !matches!(&r.failure, Some(f) if f.contains("interrupted")) {
+                done(r, m);
+            }
+        })
+    });
+    Ok(())
+}
+
+/// ‖β‖ over a long station keeping, for one adaptation law.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DriftSeries {
+    /// The law: `paper` (Eq. 14), `sigma-modification`, `projection`.
+    pub law: String,
+    /// (t \[s\], ‖β‖) every 30 s.
+    pub beta_norm: Vec<(f64, f64)>,
+    /// Largest position error over the last hour \[m\].
+    pub max_position_error: f64,
+    /// Why it stopped early, if it did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
+}
+
+/// Station keeping against the built-in 3 N current for `duration` seconds with the paper's
+/// law, with σ-modification (σ = 0.01: a β of 10 decays at 0.1/s without excitation) and with
+/// projection onto |β_ij| ≤ 5 (twice the largest β the default mission reaches).
+pub fn drift_runs(
+    spec: &CampaignSpec,
+    params: &VehicleParams,
+    stop: &AtomicBool,
+) -> Vec<DriftSeries> {
+    let laws: [(&str, f64, Option<f64>); 3] = [
+        ("paper", 0.0, None),
+        ("sigma-modification", 0.01, None),
+        ("projection", 0.0, Some(5.0)),
+    ];
+    let base = {
+        let mut m = Mission::sampling();
+        m.name = "parameter drift: station keeping".into();
+        let to = [m.start[0], m.start[1], 5.0, m.start[5]];
+        m.phases.truncate(1);
+        m.phases[0].name = "station".into();
+        m.phases[0].to = to;
+        m.phases[0].hold = spec.drift_duration;
+        m.phases[0].why = Some("hold a point 5 m deep against the current".into());
+        m.sim.log_every = 5.0;
+        m
+    };
+    std::thread::scope(|s| {
+        let handles: Vec<_> = laws
+            .iter()
+            .map(|(name, sigma, bx)| {
+                let mut m = base.clone();
+                m.controller.fuzzy.sigma_mod = *sigma;
+                m.controller.fuzzy.beta_box = *bx;
+                s.spawn(move || {
+                    let run = simulate_with(&m, params, &Limits::default(), stop, &mut |_| {});
+                    let recs = &run.log.records;
+                    let t_end = recs.last().map(|r| r.t).unwrap_or(0.0);
+                    DriftSeries {
+                        law: name.to_string(),
+                        beta_norm: recs
+                            .iter()
+                            .step_by(6)
+                            .map(|r| (r.t, r.beta.iter().map(|b| b * b).sum::<f64>().sqrt()))
+                            .collect(),
+                        max_position_error: recs
+                            .iter()
+                            .filter(|r| r.t >= t_end - 3600.0)
+                            .map(|r| r.eta_tilde.fixed_rows::<3>(0).norm())
+                            .fold(0.0, f64::max),
+                        failure: run.failure.as_ref().map(|e| e.to_string()),
+                    }
+                })
+            })
+            .collect();
+        handles.into_iter().filter_map(|h| h.join().ok()).collect()
+    })
+}

@@ -1,0 +1,186 @@
+//! The best fuzzy approximation error of a run: $\omega_i^* = \min_\beta \max_t
+//! |Q(z_{2i}(t))^T\beta - d_i(t)|$, a Chebyshev fit solved exactly as a linear program
+//! (clarabel), with the least-squares fit (faer) as a cross-check and an upper bound.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
+};
+use faer::linalg::solvers::SolveLstsq;
+
+/// A fit of one DOF.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fit {
+    /// The minimax error $\omega^*$.
+    pub omega: f64,
+    /// The minimising consequents $\beta^*$.
+    pub beta: Vec<f64>,
+}
+
+/// Rows of $Q$ (one per sample, `l` memberships each) and the targets $d$.
+pub struct Samples<'a> {
+    /// $Q(z_{2i}(t_k))$, row-major `n × l`.
+    pub q: &'a [f64],
+    /// $d_i(t_k)$.
+    pub d: &'a [f64],
+    /// Rules $L$.
+    pub l: usize,
+}
+
+impl Samples<'_> {
+    fn n(&self) -> usize {
+        self.d.len()
+    }
+    /// $\max_k |Q_k^T\beta - d_k|$.
+    pub fn max_error(&self, beta: &[f64]) -> f64 {
+        (0..self.n())
+            .map(|k| {
+                let qb: f64 = (0..self.l).map(|j| self.q[k * self.l + j] * beta[j]).sum();
+                (qb - self.d[k]).abs()
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
+/// Why a fit failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FitError {
+    /// No samples.
+    #[error("no samples to fit")]
+    Empty,
+    /// clarabel did not solve the LP.
+    #[error("the Chebyshev LP was not solved: {0:?}")]
+    Solver(String),
+}
+
+/// The Chebyshev (minimax) fit, exactly, by constraint generation: the LP on a subset of the
+/// samples (the least-squares fit's worst residuals, the extremes of $d$, an even spread),
+/// then the samples the subset's solution violates added, until it violates none. The
+/// subset's optimum never exceeds the full one, so a subset solution that satisfies every
+/// sample is the full LP's optimum; the LP itself is [`chebyshev_lp`].
+pub fn chebyshev(s: &Samples) -> Result<Fit, FitError> {
+    let n = s.n();
+    if n == 0 {
+        return Err(FitError::Empty);
+    }
+    if n <= 256 {
+        return chebyshev_lp(s);
+    }
+    let l = s.l;
+    let ls = least_squares(s)?;
+    let resid = |beta: &[f64]| -> Vec<f64> {
+        (0..n)
+            .map(|k| {
+                let qb: f64 = (0..l).map(|j| s.q[k * l + j] * beta[j]).sum();
+                (qb - s.d[k]).abs()
+            })
+            .collect()
+    };
+    let mut active: Vec<usize> = (0..n).step_by(n.div_ceil(64)).collect();
+    let r0 = resid(&ls.beta);
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|a, b| r0[*b].total_cmp(&r0[*a]));
+    active.extend(order.iter().take(64));
+    let (imin, imax) = (0..n).fold((0, 0), |(lo, hi), k| {
+        (
+            if s.d[k] < s.d[lo] { k } else { lo },
+            if s.d[k] > s.d[hi] { k } else { hi },
+        )
+    });
+    active.extend([imin, imax]);
+    for _ in 0..100 {
+        active.sort_unstable();
+        active.dedup();
+        let q: Vec<f64> = active
+            .iter()
+            .flat_map(|&k| s.q[k * l..(k + 1) * l].iter().copied())
+            .collect();
+        let d: Vec<f64> = active.iter().map(|&k| s.d[k]).collect();
+        let sub = chebyshev_lp(&Samples { q: &q, d: &d, l })?;
+        let r = resid(&sub.beta);
+        let worst = r.iter().copied().fold(0.0, f64::max);
+        // the subset attains `sub.omega`; every sample within it (plus rounding) ⇒ optimal
+        if worst <= sub.omega * (1.0 + 1e-12) + 1e-15 {
+            return Ok(Fit {
+                omega: worst,
+                beta: sub.beta,
+            });
+        }
+        let mut viol: Vec<usize> = (0..n).filter(|k| r[*k] > sub.omega).collect();
+        viol.sort_by(|a, b| r[*b].total_cmp(&r[*a]));
+        active.extend(viol.into_iter().take(32));
+    }
+    chebyshev_lp(s)
+}
+
+/// The Chebyshev (minimax) fit as the LP $\min w$ s.t. $-w \le Q\beta - d \le w$ over every
+/// sample, in clarabel's form $A x + s = b$, $s \ge 0$ with $x = (\beta, w)$.
+pub fn chebyshev_lp(s: &Samples) -> Result<Fit, FitError> {
+    let (n, l) = (s.n(), s.l);
+    if n == 0 {
+        return Err(FitError::Empty);
+    }
+    let mut colptr = vec![0usize];
+    let mut rowval = Vec::with_capacity(2 * n * (l + 1));
+    let mut nzval = Vec::with_capacity(2 * n * (l + 1));
+    for j in 0..l {
+        for k in 0..n {
+            rowval.push(k);
+            nzval.push(s.q[k * l + j]);
+        }
+        for k in 0..n {
+            rowval.push(n + k);
+            nzval.push(-s.q[k * l + j]);
+        }
+        colptr.push(rowval.len());
+    }
+    for k in 0..2 * n {
+        rowval.push(k);
+        nzval.push(-1.0);
+    }
+    colptr.push(rowval.len());
+    let a = CscMatrix::new(2 * n, l + 1, colptr, rowval, nzval);
+    let p = CscMatrix::zeros((l + 1, l + 1));
+    let mut q = vec![0.0; l + 1];
+    q[l] = 1.0;
+    let b: Vec<f64> = s.d.iter().copied().chain(s.d.iter().map(|x| -x)).collect();
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .max_iter(200)
+        .build()
+        .map_err(|e| FitError::Solver(format!("{e:?}")))?;
+    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &[NonnegativeConeT(2 * n)], settings)
+        .map_err(|e| FitError::Solver(format!("{e:?}")))?;
+    solver.solve();
+    match solver.solution.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => {}
+        other => return Err(FitError::Solver(format!("{other:?}"))),
+    }
+    let beta = solver.solution.x[..l].to_vec();
+    // the error the minimiser actually attains (w itself carries the solver's tolerance)
+    Ok(Fit {
+        omega: s.max_error(&beta),
+        beta,
+    })
+}
+
+/// The least-squares fit $\min_\beta \|Q\beta - d\|_2$ by faer's column-pivoted QR (rank
+/// deficient when $z_2$ stays near one rule centre), and its max error — an upper bound of
+/// $\omega^*$.
+pub fn least_squares(s: &Samples) -> Result<Fit, FitError> {
+    let (n, l) = (s.n(), s.l);
+    if n == 0 {
+        return Err(FitError::Empty);
+    }
+    let a = faer::Mat::<f64>::from_fn(n, l, |k, j| s.q[k * l + j]);
+    let rhs = faer::Mat::<f64>::from_fn(n, 1, |k, _| s.d[k]);
+    let x = a.col_piv_qr().solve_lstsq(&rhs);
+    let beta: Vec<f64> = (0..l).map(|j| x[(j, 0)]).collect();
+    if !beta.iter().all(|b| b.is_finite()) {
+        return Err(FitError::Solver("least squares: not finite".into()));
+    }
+    Ok(Fit {
+        omega: s.max_error(&beta),
+        beta,
+    })
+}

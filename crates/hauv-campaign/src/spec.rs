@@ -1,0 +1,188 @@
+//! The campaign spec: what each run randomises, every range with its reason.
+
+use serde::{Deserialize, Serialize};
+
+/// A closed range `[min, max]` with the reason for it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Range {
+    /// Least value.
+    pub min: f64,
+    /// Largest value.
+    pub max: f64,
+    /// Why this range.
+    pub why: String,
+}
+
+impl Range {
+    fn new(min: f64, max: f64, why: &str) -> Self {
+        Range {
+            min,
+            max,
+            why: why.into(),
+        }
+    }
+}
+
+/// What a campaign varies from run to run. [`CampaignSpec::default`] is the built-in spec.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CampaignSpec {
+    /// Number of runs (overridden by `--runs`).
+    pub runs: usize,
+    /// Campaign seed; run `i` draws from ChaCha8 seeded by (seed, i) (overridden by `--seed`).
+    pub seed: u64,
+    /// Fraction of runs flown with the real actuators (`allocation`, on the `sampling-real`
+    /// mission family); the rest use the paper's idealised actuation (`paper`, on `sampling`).
+    pub allocation_fraction: f64,
+    /// Magnitude of the current force of Eq. 18 \[N\].
+    pub current_force: Range,
+    /// Direction of the current force in the horizontal plane (yaw of frame w) \[rad\].
+    pub current_direction: Range,
+    /// Offset of the start position from the mission's, per horizontal axis \[m\].
+    pub start_offset: Range,
+    /// Offset of the station from the mission's, per horizontal axis \[m\].
+    pub station_offset: Range,
+    /// Offset of the station depth from the mission's \[m\].
+    pub depth_offset: Range,
+    /// Controller-to-plant ratio of the static mass $m_s$.
+    pub mass_scale: Range,
+    /// Controller-to-plant ratio of the inertia $I_s$.
+    pub inertia_scale: Range,
+    /// Controller-to-plant ratio of the added mass $M_A$.
+    pub added_mass_scale: Range,
+    /// Controller-to-plant ratio of the linear damping $D_l$.
+    pub linear_damping_scale: Range,
+    /// Controller-to-plant ratio of the quadratic damping $D_q$.
+    pub quadratic_damping_scale: Range,
+    /// Error of the controller's COG estimate, per axis \[m\].
+    pub cog_offset: Range,
+    /// Factor on the velocity-loop gains $K_2$ (1 = the mission's); `None`: gains not varied.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub k2_scale: Option<Range>,
+    /// Simulated length of each parameter-drift run (station keeping) \[s\].
+    pub drift_duration: f64,
+    /// Why the numbers are what they are, in one place.
+    #[serde(default)]
+    pub notes: String,
+}
+
+impl Default for CampaignSpec {
+    fn default() -> Self {
+        CampaignSpec {
+            runs: 200,
+            seed: 1,
+            allocation_fraction: 0.2,
+            current_force: Range::new(0.0, 6.0, "0 to twice the built-in 3 N: the cross-flow drag of currents up to ≈ 0.2 m/s on the hull"),
+            current_direction: Range::new(-std::f64::consts::PI, std::f64::consts::PI, "any direction"),
+            start_offset: Range::new(-2.0, 2.0, "launch position known to a few metres"),
+            station_offset: Range::new(-20.0, 20.0, "stations spread over a 40 m square around the mission's"),
+            depth_offset: Range::new(-3.0, 3.0, "station depth ±3 m (10 m stays ≥ 7 m deep for sampling-real)"),
+            mass_scale: Range::new(0.95, 1.05, "mass known to ±5 % (the built-in mission uses +5 %)"),
+            inertia_scale: Range::new(0.8, 1.2, "inertia from formulas, ±20 %"),
+            added_mass_scale: Range::new(0.7, 1.3, "Lamb's spheroid k-factors for a hull that is not a spheroid, ±30 %"),
+            linear_damping_scale: Range::new(0.6, 1.4, "linear damping from time constants, ±40 %"),
+            quadratic_damping_scale: Range::new(0.7, 1.3, "drag coefficients ±30 %"),
+            cog_offset: Range::new(-0.003, 0.003, "COG estimate ±3 mm per axis (BG is 20 mm)"),
+            k2_scale: None,
+            drift_duration: 7200.0,
+            notes: "built-in spec: the paper's mission family (paper actuation) and the real-actuator family (allocation), with current, geometry and controller model error drawn per run".into(),
+        }
+    }
+}
+
+/// Most runs accepted in one campaign: 10⁶ (a run's summary is ~1 kB in runs.jsonl).
+pub const MAX_RUNS: usize = 1_000_000;
+
+impl CampaignSpec {
+    /// Parses and validates a spec file; errors name the file and the field.
+    pub fn from_file(path: &std::path::Path) -> Result<Self, hauv_model::ParamError> {
+        let s: CampaignSpec = hauv_model::from_json_file(path)?;
+        s.validated(&path.display().to_string())
+    }
+
+    /// Checks every range (finite, min ≤ max, scales positive) and the counts.
+    pub fn validated(self, src: &str) -> Result<Self, hauv_model::ParamError> {
+        let bad = |field: &str, reason: String| hauv_model::ParamError::Invalid {
+            source_name: src.into(),
+            field: field.into(),
+            reason,
+        };
+        if self.runs == 0 || self.runs > MAX_RUNS {
+            return Err(bad(
+                "runs",
+                format!("expected 1 … {MAX_RUNS}, found {}", self.runs),
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.allocation_fraction) {
+            return Err(bad(
+                "allocation_fraction",
+                format!(
+                    "expected 0 … 1, found {}",
+                    hauv_model::fmt_num(self.allocation_fraction)
+                ),
+            ));
+        }
+        if !(self.drift_duration.is_finite()
+            && self.drift_duration > 0.0
+            && self.drift_duration <= 86_400.0)
+        {
+            return Err(bad(
+                "drift_duration",
+                format!(
+                    "expected 0 < s ≤ 86400, found {}",
+                    hauv_model::fmt_num(self.drift_duration)
+                ),
+            ));
+        }
+        let ranges: [(&str, &Range, bool); 11] = [
+            ("current_force", &self.current_force, false),
+            ("current_direction", &self.current_direction, false),
+            ("start_offset", &self.start_offset, false),
+            ("station_offset", &self.station_offset, false),
+            ("depth_offset", &self.depth_offset, false),
+            ("mass_scale", &self.mass_scale, true),
+            ("inertia_scale", &self.inertia_scale, true),
+            ("added_mass_scale", &self.added_mass_scale, true),
+            ("linear_damping_scale", &self.linear_damping_scale, true),
+            (
+                "quadratic_damping_scale",
+                &self.quadratic_damping_scale,
+                true,
+            ),
+            ("cog_offset", &self.cog_offset, false),
+        ];
+        let k2 = self.k2_scale.iter().map(|r| ("k2_scale", r, true));
+        for (name, r, positive) in ranges.into_iter().chain(k2) {
+            if !(r.min.is_finite() && r.max.is_finite()) {
+                return Err(bad(name, "expected finite min and max".into()));
+            }
+            if r.min > r.max {
+                return Err(bad(
+                    name,
+                    format!(
+                        "empty range: min {} > max {}",
+                        hauv_model::fmt_num(r.min),
+                        hauv_model::fmt_num(r.max)
+                    ),
+                ));
+            }
+            if positive && r.min <= 0.0 {
+                return Err(bad(
+                    name,
+                    format!(
+                        "a scale factor must be > 0, found min {}",
+                        hauv_model::fmt_num(r.min)
+                    ),
+                ));
+            }
+        }
+        if self.current_force.min < 0.0 || self.current_force.max > hauv_sim::MAX_CURRENT_FORCE {
+            return Err(bad(
+                "current_force",
+                format!("expected within [0, {}] N", hauv_sim::MAX_CURRENT_FORCE),
+            ));
+        }
+        Ok(self)
+    }
+}

@@ -1,0 +1,125 @@
+//! The Chebyshev fit: the LP's ω* against a brute-force minimisation over a grid of β and
+//! against the least-squares bound; constraint generation against the full LP; the spec's
+//! validation; the draw's determinism.
+
+use hauv_campaign::fit::{Samples, chebyshev, chebyshev_lp, least_squares};
+use hauv_campaign::{CampaignSpec, Range};
+use proptest::prelude::*;
+
+/// Normalised Gaussian memberships of `z` for centres (-0.2, 0, 0.2), width 0.2 (the default).
+fn q_of(z: f64) -> [f64; 3] {
+    let mut q = [0.0; 3];
+    hauv_control::FuzzySettings::default().q(z, &mut q);
+    q
+}
+
+fn samples(zs: &[f64], ds: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    (zs.iter().flat_map(|z| q_of(*z)).collect(), ds.to_vec())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// No β on a grid does better than ω*, the LS fit does no better either, and the β* found
+    /// attains ω* (so ω* is the minimum up to the grid's resolution, and exactly a minimum
+    /// over the grid points).
+    #[test]
+    fn lp_minimax_is_below_every_grid_point_and_the_ls_fit(
+        zd in prop::collection::vec((-0.6f64..0.6, -2.0f64..2.0), 5..40),
+    ) {
+        let (zs, ds): (Vec<f64>, Vec<f64>) = zd.into_iter().unzip();
+        let (q, d) = samples(&zs, &ds);
+        let s = Samples { q: &q, d: &d, l: 3 };
+        let fit = chebyshev(&s).unwrap();
+        let ls = least_squares(&s).unwrap();
+        // the LP's tolerance (1e-8 relative) on a problem of scale |d| ≤ 2
+        let tol = 1e-7;
+        prop_assert!((s.max_error(&fit.beta) - fit.omega).abs() <= tol);
+        prop_assert!(fit.omega <= ls.omega + tol, "ω* {} > LS {}", fit.omega, ls.omega);
+        let mut best_grid = f64::INFINITY;
+        let n = 24;
+        for i in 0..=n {
+            for j in 0..=n {
+                for k in 0..=n {
+                    let b = [-3.0 + 6.0 * i as f64 / n as f64, -3.0 + 6.0 * j as f64 / n as f64, -3.0 + 6.0 * k as f64 / n as f64];
+                    best_grid = best_grid.min(s.max_error(&b));
+                }
+            }
+        }
+        prop_assert!(fit.omega <= best_grid + tol, "grid {best_grid} beats ω* {}", fit.omega);
+        // and it is not trivially small: the grid (spacing 0.25) gets within Lipschitz reach
+        prop_assert!(best_grid - fit.omega <= 0.25 + tol);
+    }
+
+    /// Constraint generation (used above 256 samples) finds the full LP's optimum.
+    #[test]
+    fn constraint_generation_equals_the_full_lp(
+        zd in prop::collection::vec((-0.6f64..0.6, -2.0f64..2.0), 300..900),
+    ) {
+        let (zs, ds): (Vec<f64>, Vec<f64>) = zd.into_iter().unzip();
+        let (q, d) = samples(&zs, &ds);
+        let s = Samples { q: &q, d: &d, l: 3 };
+        let a = chebyshev(&s).unwrap();
+        let b = chebyshev_lp(&s).unwrap();
+        prop_assert!((a.omega - b.omega).abs() <= 1e-6 * (1.0 + b.omega), "{} vs {}", a.omega, b.omega);
+    }
+}
+
+#[test]
+fn bad_specs_are_rejected_naming_the_field() {
+    let check = |f: &dyn Fn(&mut CampaignSpec), field: &str| {
+        let mut s = CampaignSpec::default();
+        f(&mut s);
+        let e = s.validated("spec.json").unwrap_err();
+        assert_eq!(e.field(), Some(field), "{e}");
+    };
+    check(&|s| s.runs = 0, "runs");
+    check(
+        &|s| {
+            s.mass_scale = Range {
+                min: 1.1,
+                max: 0.9,
+                why: String::new(),
+            }
+        },
+        "mass_scale",
+    );
+    check(&|s| s.inertia_scale.min = -0.5, "inertia_scale");
+    check(&|s| s.cog_offset.max = f64::NAN, "cog_offset");
+    check(&|s| s.allocation_fraction = 1.5, "allocation_fraction");
+    check(&|s| s.current_force.max = 1e9, "current_force");
+    check(&|s| s.drift_duration = 0.0, "drift_duration");
+    // and the file path: JSON errors name the field and line:column
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("spec.json");
+    let mut v = serde_json::to_value(CampaignSpec::default()).unwrap();
+    v["added_mass_scale"]["min"] = serde_json::json!("a lot");
+    std::fs::write(&p, v.to_string()).unwrap();
+    let e = CampaignSpec::from_file(&p).unwrap_err().to_string();
+    assert!(
+        e.contains("added_mass_scale.min") && e.contains("spec.json:1:"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_run_is_the_same_mission_whatever_else_is_drawn() {
+    let spec = CampaignSpec::default();
+    let a = hauv_campaign::draw::draw_mission(&spec, 7, 42);
+    let _ = hauv_campaign::draw::draw_mission(&spec, 7, 41);
+    let b = hauv_campaign::draw::draw_mission(&spec, 7, 42);
+    assert_eq!(
+        serde_json::to_string(&a).unwrap(),
+        serde_json::to_string(&b).unwrap()
+    );
+    let c = hauv_campaign::draw::draw_mission(&spec, 8, 42);
+    assert_ne!(
+        serde_json::to_string(&a).unwrap(),
+        serde_json::to_string(&c).unwrap()
+    );
+    // every drawn mission validates
+    for i in 0..200 {
+        let m = hauv_campaign::draw::draw_mission(&spec, 3, i);
+        m.clone().validated("draw").unwrap();
+    }
+}
