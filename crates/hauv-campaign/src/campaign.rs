@@ -105,9 +105,11 @@ pub struct DriftSeries {
     pub failure: Option<String>,
 }
 
-/// Station keeping against the built-in 3 N current for `duration` seconds with the paper's
+/// Station keeping at the start point against the built-in 3 N current for
+/// `spec.drift_duration` seconds with the paper's
 /// law, with σ-modification (σ = 0.01: a β of 10 decays at 0.1/s without excitation) and with
-/// projection onto |β_ij| ≤ 5 (twice the largest β the default mission reaches).
+/// projection onto |β_ij| ≤ 5 (the default mission reaches |β_ij| = 3.36, so the box acts
+/// only on drift beyond normal flight).
 pub fn drift_runs(
     spec: &CampaignSpec,
     params: &VehicleParams,
@@ -121,12 +123,13 @@ pub fn drift_runs(
     let base = {
         let mut m = Mission::sampling();
         m.name = "parameter drift: station keeping".into();
-        let to = [m.start[0], m.start[1], 5.0, m.start[5]];
+        // hold the start point (0.5 m deep): no move, only the current to fight
+        let to = [m.start[0], m.start[1], m.start[2], m.start[5]];
         m.phases.truncate(1);
         m.phases[0].name = "station".into();
         m.phases[0].to = to;
         m.phases[0].hold = spec.drift_duration;
-        m.phases[0].why = Some("hold a point 5 m deep against the current".into());
+        m.phases[0].why = Some("hold the start point against the current".into());
         m.sim.log_every = 5.0;
         m
     };

@@ -42,6 +42,47 @@ impl Samples<'_> {
     }
 }
 
+/// A rule whose membership never reaches this on the samples does not fire on the run: its
+/// consequent would need to exceed 10⁶·max|d| to change $\mathcal F$ by max|d|, so fitting it
+/// is numerically meaningless (least squares puts 10⁴⁹ there) and both fits keep it at 0.
+pub const MIN_FIRING: f64 = 1e-6;
+
+/// The rules that fire on the samples, and the samples restricted to them.
+fn firing(s: &Samples) -> (Vec<usize>, Vec<f64>) {
+    let n = s.n();
+    let cols: Vec<usize> = (0..s.l)
+        .filter(|j| (0..n).any(|k| s.q[k * s.l + j] >= MIN_FIRING))
+        .collect();
+    let q = (0..n)
+        .flat_map(|k| cols.iter().map(move |j| s.q[k * s.l + j]))
+        .collect();
+    (cols, q)
+}
+
+/// Runs `fit` on the firing rules only and puts the consequents back in place (0 elsewhere).
+fn on_firing(
+    s: &Samples,
+    fit: impl Fn(&Samples) -> Result<Fit, FitError>,
+) -> Result<Fit, FitError> {
+    let (cols, q) = firing(s);
+    if cols.len() == s.l {
+        return fit(s);
+    }
+    let sub = fit(&Samples {
+        q: &q,
+        d: s.d,
+        l: cols.len(),
+    })?;
+    let mut beta = vec![0.0; s.l];
+    for (c, b) in cols.iter().zip(sub.beta) {
+        beta[*c] = b;
+    }
+    Ok(Fit {
+        omega: s.max_error(&beta),
+        beta,
+    })
+}
+
 /// Why a fit failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FitError {
@@ -53,21 +94,26 @@ pub enum FitError {
     Solver(String),
 }
 
-/// The Chebyshev (minimax) fit, exactly, by constraint generation: the LP on a subset of the
+/// The Chebyshev (minimax) fit over the firing rules ([`MIN_FIRING`]), exactly, by constraint
+/// generation: the LP on a subset of the
 /// samples (the least-squares fit's worst residuals, the extremes of $d$, an even spread),
 /// then the samples the subset's solution violates added, until it violates none. The
 /// subset's optimum never exceeds the full one, so a subset solution that satisfies every
-/// sample is the full LP's optimum; the LP itself is [`chebyshev_lp`].
+/// sample is the full LP's optimum ([`chebyshev_lp`] solves that LP at once).
 pub fn chebyshev(s: &Samples) -> Result<Fit, FitError> {
+    on_firing(s, chebyshev_firing)
+}
+
+fn chebyshev_firing(s: &Samples) -> Result<Fit, FitError> {
     let n = s.n();
     if n == 0 {
         return Err(FitError::Empty);
     }
     if n <= 256 {
-        return chebyshev_lp(s);
+        return lp(s);
     }
     let l = s.l;
-    let ls = least_squares(s)?;
+    let ls = least_squares_firing(s)?;
     let resid = |beta: &[f64]| -> Vec<f64> {
         (0..n)
             .map(|k| {
@@ -96,7 +142,7 @@ pub fn chebyshev(s: &Samples) -> Result<Fit, FitError> {
             .flat_map(|&k| s.q[k * l..(k + 1) * l].iter().copied())
             .collect();
         let d: Vec<f64> = active.iter().map(|&k| s.d[k]).collect();
-        let sub = chebyshev_lp(&Samples { q: &q, d: &d, l })?;
+        let sub = lp(&Samples { q: &q, d: &d, l })?;
         let r = resid(&sub.beta);
         let worst = r.iter().copied().fold(0.0, f64::max);
         // the subset attains `sub.omega`; every sample within it (plus rounding) ⇒ optimal
@@ -110,12 +156,18 @@ pub fn chebyshev(s: &Samples) -> Result<Fit, FitError> {
         viol.sort_by(|a, b| r[*b].total_cmp(&r[*a]));
         active.extend(viol.into_iter().take(32));
     }
-    chebyshev_lp(s)
+    lp(s)
 }
 
-/// The Chebyshev (minimax) fit as the LP $\min w$ s.t. $-w \le Q\beta - d \le w$ over every
-/// sample, in clarabel's form $A x + s = b$, $s \ge 0$ with $x = (\beta, w)$.
+/// The Chebyshev (minimax) fit as one LP over every sample (no constraint generation), over
+/// the firing rules: the reference [`chebyshev`] is tested against.
 pub fn chebyshev_lp(s: &Samples) -> Result<Fit, FitError> {
+    on_firing(s, lp)
+}
+
+/// The LP $\min w$ s.t. $-w \le Q\beta - d \le w$ over every sample, in clarabel's form
+/// $A x + s = b$, $s \ge 0$ with $x = (\beta, w)$.
+fn lp(s: &Samples) -> Result<Fit, FitError> {
     let (n, l) = (s.n(), s.l);
     if n == 0 {
         return Err(FitError::Empty);
@@ -164,10 +216,14 @@ pub fn chebyshev_lp(s: &Samples) -> Result<Fit, FitError> {
     })
 }
 
-/// The least-squares fit $\min_\beta \|Q\beta - d\|_2$ by faer's column-pivoted QR (rank
-/// deficient when $z_2$ stays near one rule centre), and its max error — an upper bound of
-/// $\omega^*$.
+/// The least-squares fit $\min_\beta \|Q\beta - d\|_2$ over the firing rules ([`MIN_FIRING`]) by
+/// faer's column-pivoted QR (rank deficient when $z_2$ stays near one rule centre), and its
+/// max error — an upper bound of $\omega^*$.
 pub fn least_squares(s: &Samples) -> Result<Fit, FitError> {
+    on_firing(s, least_squares_firing)
+}
+
+fn least_squares_firing(s: &Samples) -> Result<Fit, FitError> {
     let (n, l) = (s.n(), s.l);
     if n == 0 {
         return Err(FitError::Empty);

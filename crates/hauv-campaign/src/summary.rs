@@ -76,9 +76,9 @@ impl Tightness {
 pub struct CampaignSummary {
     /// Runs recorded.
     pub runs: usize,
-    /// Runs that stopped early (their indices).
+    /// Runs that stopped early (diverged: no ultimate bound; their indices).
     pub failed: Vec<u64>,
-    /// Runs with measurements.
+    /// Completed runs with measurements: the population of every bound statistic below.
     pub measured: usize,
     /// Runs per actuation mode.
     pub per_mode: Vec<(String, usize)>,
@@ -94,7 +94,8 @@ pub struct CampaignSummary {
     pub exceeds_level: Vec<u64>,
     /// Runs never inside the printed ball after settling.
     pub never_inside: Vec<u64>,
-    /// Runs with at least one integrated Eq. 16 violation, with the paper's law.
+    /// Runs (failed ones included, up to where they stopped) with at least one integrated
+    /// Eq. 16 violation, with the paper's law.
     pub eq16_violating_paper_law: Vec<u64>,
     /// The same with −½Ṁz₂.
     pub eq16_violating_mdot_law: Vec<u64>,
@@ -125,7 +126,14 @@ pub const DOF: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
 pub fn summarise(runs: &[RunResult], drift: Vec<DriftSeries>) -> CampaignSummary {
     let mut runs: Vec<&RunResult> = runs.iter().collect();
     runs.sort_by_key(|r| r.index);
-    let measured: Vec<&RunResult> = runs.iter().copied().filter(|r| r.stats.is_some()).collect();
+    // the bound's statistics use the runs that completed: a run that diverged has no ultimate
+    // bound at all (it is listed in `failed`); Eq. 16 is checked on every measured run
+    let measured: Vec<&RunResult> = runs
+        .iter()
+        .copied()
+        .filter(|r| r.stats.is_some() && r.failure.is_none())
+        .collect();
+    let with_stats: Vec<&RunResult> = runs.iter().copied().filter(|r| r.stats.is_some()).collect();
     let st = |r: &&RunResult| r.stats.clone().expect("measured");
     let modes = ["paper", "allocation"];
     let per_mode = modes
@@ -173,7 +181,7 @@ pub fn summarise(runs: &[RunResult], drift: Vec<DriftSeries>) -> CampaignSummary
             .collect()
     };
     let law = |mdot: bool| {
-        let group: Vec<&&RunResult> = measured
+        let group: Vec<&&RunResult> = with_stats
             .iter()
             .filter(|r| r.mdot_compensation == mdot)
             .collect();

@@ -20,9 +20,8 @@ fn samples(zs: &[f64], ds: &[f64]) -> (Vec<f64>, Vec<f64>) {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
-    /// No β on a grid does better than ω*, the LS fit does no better either, and the β* found
-    /// attains ω* (so ω* is the minimum up to the grid's resolution, and exactly a minimum
-    /// over the grid points).
+    /// No β on a global grid, on a fine local grid around β*, or from least squares does
+    /// better than ω*, and β* attains ω*.
     #[test]
     fn lp_minimax_is_below_every_grid_point_and_the_ls_fit(
         zd in prop::collection::vec((-0.6f64..0.6, -2.0f64..2.0), 5..40),
@@ -47,8 +46,15 @@ proptest! {
             }
         }
         prop_assert!(fit.omega <= best_grid + tol, "grid {best_grid} beats ω* {}", fit.omega);
-        // and it is not trivially small: the grid (spacing 0.25) gets within Lipschitz reach
-        prop_assert!(best_grid - fit.omega <= 0.25 + tol);
+        // a local grid (spacing 0.01) around β*: β* is a minimum, not just below a coarse grid
+        for i in -3..=3 {
+            for j in -3..=3 {
+                for k in -3..=3 {
+                    let b = [fit.beta[0] + 0.01 * i as f64, fit.beta[1] + 0.01 * j as f64, fit.beta[2] + 0.01 * k as f64];
+                    prop_assert!(s.max_error(&b) >= fit.omega - tol, "local grid beats ω*");
+                }
+            }
+        }
     }
 
     /// Constraint generation (used above 256 samples) finds the full LP's optimum.

@@ -132,6 +132,12 @@ fn same_results_for_any_thread_count_and_sharding_and_merge_equals_unsharded() {
     }
     let j = std::fs::read_to_string(one.join("campaign.json")).unwrap();
     assert!(!j.contains("null") && !j.contains("NaN"));
+    let summary: serde_json::Value = serde_json::from_str(&j).unwrap();
+    assert_eq!(
+        summary["lp_above_ls"],
+        serde_json::json!([]),
+        "the LP's ω* must not exceed least squares"
+    );
     // a corrupt line is reported with its number, and the rest still merges
     let text = std::fs::read_to_string(a.join("runs.jsonl")).unwrap();
     let mut lines: Vec<&str> = text.lines().collect();
@@ -302,11 +308,22 @@ fn the_slurm_array_script_shards_and_merges() {
             .env("HAUV", env!("CARGO_BIN_EXE_hauv"))
             .output()
             .unwrap();
-        assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+        assert!(
+            st.status.success(),
+            "{}",
+            String::from_utf8_lossy(&st.stderr)
+        );
     }
     let shards = dir.join("campaign-shards");
     let merged = dir.join("merged");
-    let (code, _, err) = hauv(&["campaign", "merge", s(&shards.join("shard-0")), s(&shards.join("shard-1")), "--out", s(&merged)]);
+    let (code, _, err) = hauv(&[
+        "campaign",
+        "merge",
+        s(&shards.join("shard-0")),
+        s(&shards.join("shard-1")),
+        "--out",
+        s(&merged),
+    ]);
     assert_eq!(code, 0, "{err}");
     let whole = dir.join("whole");
     let (code, _, err) = hauv(&["campaign", "--runs", "4", "--seed", "9", "--out", s(&whole)]);

@@ -236,6 +236,10 @@ pub fn campaign_html(s: &CampaignSummary, figures: &[(&str, String)], seed: u64)
                 h1 { "How tight is the ultimate bound φ/ϱ of Sec. IV?" }
                 p { (s.runs) " runs (seed " (seed) "), " (s.measured) " with measurements, " (s.failed.len()) " stopped early; per mode: "
                     @for (m, n) in &s.per_mode { (m) " " (n) "; " } }
+                @if !s.failed.is_empty() {
+                    h2 { "Runs that diverged" }
+                    p { (s.failed.len()) " of " (s.runs) " runs (" (f(100.0 * s.failed.len() as f64 / s.runs.max(1) as f64, 1)) " %) stopped early — the state left the plausible range (an angular rate beyond 20 rad/s, or a speed beyond 20 m/s) — so on them the claim of uniform ultimate boundedness fails outright, as simulated: " (list(&s.failed)) ". Each run's failure, with its time and last finite state, is in runs.jsonl; the statistics below are over the " (s.measured) " runs that completed." }
+                }
                 h2 { "Is the paper's bound respected?" }
                 p { "In " (s.measured - s.exceeds_printed.len()) " of " (s.measured) " runs (" (f(100.0 * (s.measured - s.exceeds_printed.len()) as f64 / measured, 1)) " %) the empirical sup‖z(t)‖₂ over the settled part of the phases stays inside φ/ϱ as printed, φ = 6 max ωᵢ* with ωᵢ* the best approximation error the rule base could achieve on that run. Runs where it does not: " (list(&s.exceeds_printed)) ". Runs never inside the printed ball after settling: " (list(&s.never_inside)) ". Runs beyond even the level-set bound: " (list(&s.exceeds_level)) "." }
                 h2 { "How conservative is it?" }
