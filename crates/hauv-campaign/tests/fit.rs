@@ -129,3 +129,22 @@ fn a_run_is_the_same_mission_whatever_else_is_drawn() {
         m.clone().validated("draw").unwrap();
     }
 }
+
+/// A replay file (the resolved mission as JSON) flies the run again bit for bit: the same
+/// measurements as the campaign's own run.
+#[test]
+fn a_replay_file_reproduces_the_run_bit_for_bit() {
+    let spec = CampaignSpec::default();
+    let p = hauv_model::VehicleParams::folaga();
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let (r, m) = hauv_campaign::run_one(&spec, 1, 3, &p, &stop);
+    let text = serde_json::to_string_pretty(&m).unwrap();
+    let back: hauv_sim::Mission = hauv_model::from_json_str(&text, "replay").unwrap();
+    let back = back.validated("replay").unwrap();
+    let run = hauv_sim::simulate(&back, &p, &mut |_| {});
+    let again = hauv_campaign::analyse(3, &run, &back, &p);
+    assert_eq!(
+        serde_json::to_string(&r).unwrap(),
+        serde_json::to_string(&again).unwrap()
+    );
+}

@@ -74,23 +74,7 @@ pub fn panel(
     all: &[Series],
     invert_y: bool,
 ) -> R<()> {
-    let ((x0, x1), (y0, y1)) = bounds(all);
-    let (ya, yb) = if invert_y { (y1, y0) } else { (y0, y1) };
-    let mut chart = ChartBuilder::on(area)
-        .caption(title, ("sans-serif", 17))
-        .margin(8)
-        .x_label_area_size(38)
-        .y_label_area_size(62)
-        .build_cartesian_2d(x0..x1, ya..yb)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .light_line_style(RGBColor(235, 235, 235))
-        .label_style(("sans-serif", 13))
-        .draw()
-        .map_err(err)?;
+    let mut chart = chart(area, title, x_label, y_label, all, invert_y)?;
     for s in all {
         let style = ShapeStyle::from(&s.color).stroke_width(if s.dashed { 1 } else { 2 });
         let color = s.color;
@@ -121,22 +105,29 @@ pub fn panel(
     Ok(())
 }
 
-/// A panel of point clouds (one colour per series) and optional lines (dashed series are
-/// drawn as lines, e.g. y = x).
-pub fn scatter_panel(
-    area: &Area,
+type Chart<'a, 'b> = ChartContext<
+    'a,
+    SVGBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// The axes, caption and grid of a panel sized to its series.
+fn chart<'a, 'b>(
+    area: &'a Area<'b>,
     title: &str,
     x_label: &str,
     y_label: &str,
     all: &[Series],
-) -> R<()> {
+    invert_y: bool,
+) -> R<Chart<'a, 'b>> {
     let ((x0, x1), (y0, y1)) = bounds(all);
+    let (ya, yb) = if invert_y { (y1, y0) } else { (y0, y1) };
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", 17))
         .margin(8)
         .x_label_area_size(38)
         .y_label_area_size(62)
-        .build_cartesian_2d(x0..x1, y0..y1)
+        .build_cartesian_2d(x0..x1, ya..yb)
         .map_err(err)?;
     chart
         .configure_mesh()
@@ -146,6 +137,19 @@ pub fn scatter_panel(
         .label_style(("sans-serif", 13))
         .draw()
         .map_err(err)?;
+    Ok(chart)
+}
+
+/// A panel of point clouds (one colour per series) and optional lines (dashed series are
+/// drawn as lines, e.g. y = x).
+pub fn scatter_panel(
+    area: &Area,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    all: &[Series],
+) -> R<()> {
+    let mut chart = chart(area, title, x_label, y_label, all, false)?;
     for s in all {
         let color = s.color;
         if s.dashed {

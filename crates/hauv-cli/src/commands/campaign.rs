@@ -64,6 +64,18 @@ fn io(p: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
     move |e| CliError::Output(format!("{}: {e}", p.display()))
 }
 
+/// Creates `out` exclusively: of two campaigns into one new directory exactly one proceeds.
+fn claim(out: &Path, hint: &str) -> Result<(), CliError> {
+    match std::fs::create_dir(out) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Err(CliError::Input(format!(
+            "{}: already exists; {hint}",
+            out.display()
+        ))),
+        Err(e) => Err(io(out)(e)),
+    }
+}
+
 fn shard_of(args: &Args) -> Result<Shard, CliError> {
     if let Some(s) = &args.shard {
         return Shard::parse(s).map_err(|e| CliError::Input(format!("--shard: {e}")));
@@ -129,16 +141,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             done = runs;
         }
     } else {
-        match std::fs::create_dir(out) {
-            Ok(()) => {}
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-                return Err(CliError::Input(format!(
-                    "{}: already exists; pass --resume to continue it, or choose another --out",
-                    out.display()
-                )));
-            }
-            Err(e) => return Err(io(out)(e)),
-        }
+        claim(out, "pass --resume to continue it, or choose another --out")?;
         write_file_atomic(
             &out.join("spec.json"),
             &serde_json::to_string_pretty(&resolved).expect("serialisable"),
@@ -312,16 +315,7 @@ fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), CliError> {
         }
     }
     let spec = spec.ok_or_else(|| CliError::Input("merge: no directory".into()))?;
-    match std::fs::create_dir(out) {
-        Ok(()) => {}
-        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-            return Err(CliError::Input(format!(
-                "{}: already exists; choose another --out",
-                out.display()
-            )));
-        }
-        Err(e) => return Err(io(out)(e)),
-    }
+    claim(out, "choose another --out")?;
     let resolved = Resolved {
         spec: spec.clone(),
         shard: Shard::ALL,
