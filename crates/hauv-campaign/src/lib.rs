@@ -12,7 +12,7 @@
 //! (`paper` on the paper's mission, `allocation` on `sampling-real`) and the control law (the
 //! paper's, or with the $-\tfrac12\dot M z_2$ term the corrected proof needs).
 //!
-//! **Measured** ([`analyse`]), over the *settled* part of each phase — from
+//! **Measured** ([`analyse()`]), over the *settled* part of each phase — from
 //! $T_s = 3\max_i 1/K_{1,i}$ after the phase's reference starts to move (a first-order
 //! transient of the slowest position loop is then within 5 %) to the phase's end:
 //!

@@ -35,7 +35,7 @@ pub struct Args {
     /// Replace an existing output directory (as a whole, atomically).
     #[arg(long)]
     force: bool,
-    /// Longest simulated time accepted [s] (a longer mission is rejected before it starts).
+    /// Longest simulated time accepted, in seconds (a longer mission is rejected before it starts).
     #[arg(long, default_value_t = Limits::default().max_sim_time)]
     max_sim_time: f64,
     /// Most plant integration steps accepted (simulated time / sim.dt).

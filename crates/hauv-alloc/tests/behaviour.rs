@@ -1,0 +1,246 @@
+//! Behaviour of the allocation that the KKT and enumeration tests cannot see (they check the
+//! QP against itself): the demand actually met, the slew and ε bounds in physical units, the
+//! low-pass filter, the planned force against an independent recomputation, the fallback,
+//! the settings' validation. Written from cargo-mutants' survivors.
+
+use hauv_alloc::fallback::clipped_wls;
+use hauv_alloc::{AllocInput, AllocSettings, AllocStatus, Allocator, NV};
+use hauv_model::{Epsilon, PlantState, VehicleParams, configuration_matrix};
+use nalgebra::{SVector, Vector3, Vector6};
+
+const TS: f64 = 0.05;
+
+fn input(p: &VehicleParams, tau: [f64; 6], eps_b: f64, x_p: f64) -> AllocInput {
+    let x = PlantState::at_rest(p);
+    AllocInput {
+        tau_d: Vector6::from(tau),
+        eta: Vector6::new(0.0, 0.0, 10.0, 0.0, 0.0, 0.0),
+        eps: Epsilon::new(Vector3::new(x_p, x.eps.p.y, x.eps.p.z), eps_b),
+    }
+}
+
+fn alloc(p: &VehicleParams) -> Allocator {
+    Allocator::new(p, AllocSettings::default(), TS).unwrap()
+}
+
+/// A demand the jets can meet within one slew step is met: surge 0.5 N gives 0.5 N from the
+/// stern jet (the effort penalty 1e-3 on (u/20)² against the weight 1/400 on the error moves
+/// it by 0.4 %), sway and yaw from the lateral pair.
+#[test]
+fn a_reachable_demand_is_met() {
+    let p = VehicleParams::folaga();
+    let mut a = alloc(&p);
+    let b = configuration_matrix(&p.jets);
+    assert_eq!(a.config_matrix(), &b);
+    let r = a.allocate(&input(&p, [0.5, 0.3, 0.0, 0.0, 0.0, 0.1], 0.5, 0.0));
+    assert!(r.status.is_solved() && !r.status.is_flagged());
+    assert!((r.thrust[0] - 0.5).abs() < 0.005, "{:?}", r.thrust);
+    assert!(
+        (r.achieved[1] - 0.3).abs() < 0.003 && (r.achieved[5] - 0.1).abs() < 0.003,
+        "{:?}",
+        r.achieved
+    );
+    assert_eq!(a.last_thrust(), r.thrust);
+    // the planned force is B u − G H r of the returned commands, recomputed here
+    let g = a.restoring_gradient(
+        &input(&p, [0.0; 6], 0.5, 0.0).eta,
+        &input(&p, [0.0; 6], 0.5, 0.0).eps,
+    );
+    let planned = b * Vector3::from(r.thrust)
+        - g * nalgebra::Vector2::new(r.eps_rate.p_rate, r.eps_rate.b_rate)
+            * AllocSettings::default().horizon;
+    assert!(
+        (planned - r.planned).amax() < 1e-9,
+        "{planned} vs {}",
+        r.planned
+    );
+}
+
+/// The thrust moves by at most its slew rate × sample time from the last sample, up and down,
+/// and stops at its range.
+#[test]
+fn thrust_slews_at_its_rate_and_stops_at_its_range() {
+    let p = VehicleParams::folaga();
+    let mut a = alloc(&p);
+    let stern = &p.jets[0];
+    let step = stern.slew_rate * TS;
+    let mut last = 0.0;
+    for k in 0..30 {
+        let r = a.allocate(&input(&p, [1e3, 0.0, 0.0, 0.0, 0.0, 0.0], 0.5, 0.0));
+        let expect = (last + step).min(stern.thrust_max);
+        assert!(
+            (r.thrust[0] - expect).abs() < 1e-6,
+            "sample {k}: {} vs {expect}",
+            r.thrust[0]
+        );
+        last = r.thrust[0];
+    }
+    for k in 0..40 {
+        let r = a.allocate(&input(&p, [-1e3, 0.0, 0.0, 0.0, 0.0, 0.0], 0.5, 0.0));
+        let expect = (last - step).max(stern.thrust_min);
+        assert!(
+            (r.thrust[0] - expect).abs() < 1e-6,
+            "down {k}: {} vs {expect}",
+            r.thrust[0]
+        );
+        last = r.thrust[0];
+    }
+    assert!((last - stern.thrust_min).abs() < 1e-6);
+}
+
+/// The ε-rates reach their limits for a large slow demand, and slow down near the tank's and
+/// the travel's ends so as to reach them at the horizon, not beyond.
+#[test]
+fn eps_rates_respect_rate_tank_and_travel() {
+    let p = VehicleParams::folaga();
+    let h = AllocSettings::default().horizon;
+    // a large downward demand at mid tank: the pump at its limit
+    let r = alloc(&p).allocate(&input(&p, [0.0, 0.0, 50.0, 0.0, 0.0, 0.0], 0.5, 0.0));
+    assert!(
+        (r.eps_rate.b_rate - p.eps_b_rate_max).abs() < 1e-8,
+        "{:?}",
+        r.eps_rate
+    );
+    // the same demand 5 g below full: at most (cap − ε_b)/H
+    let room = 0.005;
+    let r = alloc(&p).allocate(&input(
+        &p,
+        [0.0, 0.0, 50.0, 0.0, 0.0, 0.0],
+        p.eps_b_max - room,
+        0.0,
+    ));
+    assert!(
+        (r.eps_rate.b_rate - room / h).abs() < 1e-8,
+        "{:?}",
+        r.eps_rate
+    );
+    // an upward demand 5 g above empty
+    let r = alloc(&p).allocate(&input(&p, [0.0, 0.0, -50.0, 0.0, 0.0, 0.0], room, 0.0));
+    assert!(
+        (r.eps_rate.b_rate + room / h).abs() < 1e-8,
+        "{:?}",
+        r.eps_rate
+    );
+    // a large bow-up demand: the battery aft at its limit, or slower 1 mm from the end
+    let (lo, _) = p.eps_p_x_range();
+    let r = alloc(&p).allocate(&input(&p, [0.0, 0.0, 0.0, 0.0, 50.0, 0.0], 0.5, 0.0));
+    assert!(
+        (r.eps_rate.p_rate + p.eps_p_rate_max).abs() < 1e-9,
+        "{:?}",
+        r.eps_rate
+    );
+    let r = alloc(&p).allocate(&input(&p, [0.0, 0.0, 0.0, 0.0, 50.0, 0.0], 0.5, lo + 0.001));
+    assert!(
+        (r.eps_rate.p_rate + 0.001 / h).abs() < 1e-9,
+        "{:?}",
+        r.eps_rate
+    );
+}
+
+/// The slow DOF follow a first-order filter of the demand (time constant filter_time), the
+/// fast ones the demand itself.
+#[test]
+fn slow_dofs_follow_the_filtered_demand() {
+    let p = VehicleParams::folaga();
+    let s = AllocSettings::default();
+    let mut a = alloc(&p);
+    a.allocate(&input(&p, [1.0, 0.0, 0.0, 0.0, 0.0, 0.0], 0.5, 0.0));
+    let r = a.allocate(&input(&p, [2.0, 0.0, 3.0, 0.0, 1.0, 0.0], 0.5, 0.0));
+    let alpha = TS / s.filter_time;
+    assert!((r.reference[0] - 2.0).abs() < 1e-12, "surge is fast");
+    assert!(
+        (r.reference[2] - 3.0 * alpha).abs() < 1e-12,
+        "heave: {}",
+        r.reference[2]
+    );
+    assert!(
+        (r.reference[4] - 1.0 * alpha).abs() < 1e-12,
+        "pitch: {}",
+        r.reference[4]
+    );
+    let r = a.allocate(&input(&p, [2.0, 0.0, 3.0, 0.0, 1.0, 0.0], 0.5, 0.0));
+    let second = 3.0 * alpha + (3.0 - 3.0 * alpha) * alpha;
+    assert!((r.reference[2] - second).abs() < 1e-12);
+    a.reset();
+    assert_eq!(a.last_thrust(), [0.0; 3]);
+}
+
+/// The fallback is the unconstrained minimiser −P⁻¹q (solved here by LU, not Cholesky),
+/// clipped to the bounds.
+#[test]
+fn fallback_is_the_clipped_unconstrained_minimiser() {
+    let p = VehicleParams::folaga();
+    let mut a = alloc(&p);
+    for tau in [
+        [0.4, 0.2, 0.5, 0.0, 0.1, 0.05],
+        [30.0, -9.0, 4.0, 0.0, -2.0, 3.0],
+    ] {
+        let pr = a.problem(&input(&p, tau, 0.5, 0.0));
+        let free: SVector<f64, NV> = pr.p.lu().solve(&(-pr.q)).unwrap();
+        let expect = free.zip_zip_map(&pr.lo, &pr.hi, |v, l, h| v.clamp(l, h));
+        let got = clipped_wls(&pr);
+        assert!((got - expect).amax() < 1e-9, "{got} vs {expect}");
+        assert!(got.amax() > 0.0);
+    }
+}
+
+#[test]
+fn status_predicates() {
+    assert!(AllocStatus::Solved.is_solved() && !AllocStatus::Solved.is_flagged());
+    assert!(AllocStatus::AlmostSolved.is_solved() && !AllocStatus::AlmostSolved.is_flagged());
+    let f = AllocStatus::Fallback(clarabel::solver::SolverStatus::MaxIterations);
+    assert!(!f.is_solved() && f.is_flagged());
+}
+
+#[test]
+fn settings_are_validated_naming_the_field() {
+    let bad = |f: &dyn Fn(&mut AllocSettings), field: &str| {
+        let mut s = AllocSettings::default();
+        f(&mut s);
+        let e = s.validate().unwrap_err();
+        assert!(e.starts_with(field), "{e}");
+        assert!(Allocator::new(&VehicleParams::folaga(), s, TS).is_err());
+    };
+    bad(&|s| s.weights[2] = -1.0, "weights[2]");
+    bad(&|s| s.weights[0] = f64::NAN, "weights[0]");
+    bad(&|s| s.weights[5] = f64::INFINITY, "weights[5]");
+    bad(&|s| s.horizon = 0.0, "horizon");
+    bad(&|s| s.filter_time = f64::INFINITY, "filter_time");
+    bad(&|s| s.thrust_penalty = -1e-3, "thrust_penalty");
+    bad(&|s| s.max_iter = 0, "max_iter");
+    bad(&|s| s.max_iter = 1001, "max_iter");
+    let mut ok = AllocSettings {
+        max_iter: 1000,
+        ..Default::default()
+    };
+    ok.weights[3] = 0.0; // a zero weight is allowed: roll, which nothing actuates
+    assert!(ok.validate().is_ok());
+    assert!(Allocator::new(&VehicleParams::folaga(), AllocSettings::default(), 0.0).is_err());
+}
+
+/// The QP's data are the documented objective: P = 2(AᵀWA + diag(λ_u, λ_u, λ_u, λ_r, λ_r)),
+/// q = −2AᵀWτ_ref, with the thrust penalty on the three jets and the ε penalty on the two rates.
+#[test]
+fn qp_data_are_the_documented_objective() {
+    let p = VehicleParams::folaga();
+    let s = AllocSettings::default();
+    let mut a = alloc(&p);
+    let pr = a.problem(&input(&p, [1.0, 0.5, 0.8, 0.1, -0.4, 0.2], 0.6, 0.01));
+    let w = nalgebra::SMatrix::<f64, 6, 6>::from_diagonal(&Vector6::from(s.weights));
+    let lam = SVector::<f64, NV>::from([
+        s.thrust_penalty,
+        s.thrust_penalty,
+        s.thrust_penalty,
+        s.eps_penalty,
+        s.eps_penalty,
+    ]);
+    let p_expect =
+        (pr.a.transpose() * w * pr.a + nalgebra::SMatrix::<f64, NV, NV>::from_diagonal(&lam)) * 2.0;
+    let q_expect = -(pr.a.transpose() * w * pr.reference) * 2.0;
+    assert!(
+        (pr.p - p_expect).amax() <= 1e-12 * p_expect.amax(),
+        "{} vs {p_expect}",
+        pr.p
+    );
+    assert!((pr.q - q_expect).amax() <= 1e-12 * q_expect.amax().max(1.0));
+}
