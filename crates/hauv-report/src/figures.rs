@@ -94,15 +94,19 @@ pub fn panel(
                 });
         }
     }
+    legend(&mut chart, SeriesLabelPosition::UpperRight)
+}
+
+/// The legend box of a panel.
+fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, position: SeriesLabelPosition) -> R<()> {
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(position)
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(160, 160, 160))
         .label_font(("sans-serif", 13))
         .draw()
-        .map_err(err)?;
-    Ok(())
+        .map_err(err)
 }
 
 type Chart<'a, 'b> = ChartContext<
@@ -169,15 +173,7 @@ pub fn scatter_panel(
                 .legend(move |(x, y)| Circle::new((x + 9, y), 3, color.filled()));
         }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(160, 160, 160))
-        .label_font(("sans-serif", 13))
-        .draw()
-        .map_err(err)?;
-    Ok(())
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)
 }
 
 /// The palette colour `k`.
