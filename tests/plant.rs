@@ -187,3 +187,44 @@ fn state_vector_round_trip() {
     x.eps_dot.b = 0.01;
     assert_eq!(PlantState::from_vector(&x.to_vector()), x);
 }
+
+mod generic_acceleration {
+    use super::common;
+    use hauv_model::{EpsCommand, Epsilon, Plant, PlantInput, PlantState, SeaCurrent};
+    use nalgebra::{Vector3, Vector6};
+    use num_dual::Dual64;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+        /// `Plant::acceleration` (generic, nalgebra's Cholesky) is the simulation's ν̇
+        /// (`Plant::derivative`, the hand-written LDLᵀ), and on dual numbers its dual part is
+        /// the directional derivative (against a central difference).
+        #[test]
+        fn acceleration_is_the_plant_on_any_scalar(
+            p in common::params(), eta in common::eta(), nu in common::nu(),
+            sx in 0.0f64..1.0, sb in 0.0f64..1.0, tau in prop::array::uniform6(-50.0f64..50.0),
+            dir in prop::array::uniform6(-1.0f64..1.0), vc in prop::array::uniform3(-0.5f64..0.5),
+        ) {
+            let plant = Plant::new(p.clone()).with_current(SeaCurrent::RelativeVelocity { v_n: vc });
+            let x = PlantState { eta, nu, eps: common::eps_in(&p, sx, sb), eps_dot: Epsilon::new(Vector3::new(3e-4, 0.0, 0.0), -0.01) };
+            let u = PlantInput { tau: Vector6::from(tau), eps_cmd: EpsCommand { p_rate: 5e-4, b_rate: 0.01 } };
+            let dx = plant.derivative(&x, &u).unwrap();
+            let (nu_dot, d) = plant.acceleration(&x.eta, &x.nu, &x.eps, &x.eps_dot, &dx.eps_ddot, &u.tau).unwrap();
+            let scale = nu_dot.amax().max(1.0);
+            prop_assert!((nu_dot - dx.nu_dot).amax() <= 1e-12 * scale);
+            prop_assert!((d - dx.d).amax() <= 1e-12 * d.amax().max(1.0));
+            // dual parts: ν varies along `dir`
+            let dir = Vector6::from(dir);
+            let lift = |v: &Vector6<f64>| v.map(Dual64::from);
+            let liftq = |e: &Epsilon<f64>| Epsilon::new(e.p.map(Dual64::from), Dual64::from(e.b));
+            let nu_d = Vector6::from_fn(|i, _| Dual64::new(nu[i], dir[i]));
+            let (acc, _) = plant.acceleration(&lift(&eta), &nu_d, &liftq(&x.eps), &liftq(&x.eps_dot), &liftq(&dx.eps_ddot), &lift(&u.tau)).unwrap();
+            let h = 1e-6;
+            let f = |s: f64| plant.acceleration(&eta, &(nu + dir * s), &x.eps, &x.eps_dot, &dx.eps_ddot, &u.tau).unwrap().0;
+            let fd = (f(h) - f(-h)) / (2.0 * h);
+            // central difference: O(h²) truncation plus rounding/h ≈ 1e-10 relative
+            prop_assert!((acc.map(|a| a.eps) - fd).amax() <= 1e-6 * fd.amax().max(1.0), "{:e}", (acc.map(|a| a.eps) - fd).amax());
+        }
+    }
+}

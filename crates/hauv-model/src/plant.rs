@@ -11,6 +11,7 @@ use crate::model::not_positive_definite;
 use crate::params::VehicleParams;
 use crate::restoring::restoring_forces_from;
 use crate::rigid_body::{ModelForm, corrected, neglected_dynamics, rigid_body};
+use crate::scalar::{Scalar, c};
 use nalgebra::{Matrix6, SVector, Vector3, Vector6};
 
 /// Length of the flat plant state vector: $\eta$ (6), $\nu$ (6), $\epsilon_p$ (3),
@@ -100,6 +101,9 @@ impl PlantDerivative {
         .to_vector()
     }
 }
+
+/// $(\dot\nu, d, J(\eta))$ of [`Plant::acceleration`]'s body.
+type Accel<T> = (Vector6<T>, Vector6<T>, Matrix6<T>);
 
 /// The "complete vehicle dynamics" the paper simulates against (Sec. V).
 ///
@@ -209,50 +213,10 @@ impl Plant {
                 what: "plant input",
             });
         }
-        let (r, j) = rotation_and_jacobian(&x.eta)?;
-        let md = mass_distribution(p, &x.eps);
         let eps_ddot = servo_acceleration(p, &x.eps, &x.eps_dot, &u.eps_cmd);
-        let (m_rb, c_rb_nu, t_eps_dot) = match self.form {
-            ModelForm::Corrected => {
-                let m_rb = corrected::mass_matrix_from(&md);
-                (
-                    m_rb,
-                    coriolis_force(&m_rb, &x.nu),
-                    corrected::actuation_force(p, &x.nu, &x.eps, &x.eps_dot),
-                )
-            }
-            ModelForm::AsPrinted => {
-                let rb = rigid_body(p, self.form, &x.nu, &x.eps);
-                (rb.m_rb, rb.c_rb * x.nu, rb.t * x.eps_dot.stacked())
-            }
-        };
-        let hydro = coriolis_force(&self.m_a, &x.nu) + damping_force(p, &x.nu);
-        let hydro_shift = if let SeaCurrent::RelativeVelocity { .. } = self.current {
-            let v_c = r.transpose() * self.current_velocity_ned;
-            let nu_r = x.nu - Vector6::new(v_c.x, v_c.y, v_c.z, 0.0, 0.0, 0.0);
-            let wc = Vector3::new(x.nu[3], x.nu[4], x.nu[5]).cross(&v_c);
-            coriolis_force(&self.m_a, &nu_r)
-                + damping_force(p, &nu_r)
-                + self.m_a * Vector6::new(wc.x, wc.y, wc.z, 0.0, 0.0, 0.0)
-                - hydro
-        } else {
-            Vector6::zeros()
-        };
-        let f_m = if self.neglected {
-            neglected_dynamics(p, self.form, &x.nu, &x.eps, &x.eps_dot, &eps_ddot)
-        } else {
-            Vector6::zeros()
-        };
-        let f_c = wrench_at(&(r.transpose() * self.current_force_ned), &md.r_g);
-        let d = f_m - f_c + hydro_shift;
-        let rhs = u.tau - c_rb_nu - hydro - restoring_forces_from(p, &r, &md) - t_eps_dot - d;
-        let nu_dot =
-            spd_solve6(&(m_rb + self.m_a), &rhs).ok_or_else(|| not_positive_definite(&x.eps))?;
-        if !nu_dot.iter().all(|v| v.is_finite()) {
-            return Err(ModelError::NonFinite {
-                what: "ν̇ of the plant (overflow)",
-            });
-        }
+        let (nu_dot, d, j) = self.acceleration_with(
+            &x.eta, &x.nu, &x.eps, &x.eps_dot, &eps_ddot, &u.tau, spd_solve6,
+        )?;
         Ok(PlantDerivative {
             eta_dot: j * x.nu,
             nu_dot,
@@ -260,6 +224,102 @@ impl Plant {
             eps_ddot,
             d,
         })
+    }
+
+    /// $\dot\nu$ and $d$ of [`Plant::derivative`] with the internal-mass acceleration
+    /// $\ddot\epsilon$ given instead of the servo commands, on any [`Scalar`] — `f64`, or a
+    /// dual number for exact derivatives of the plant (the checker's Section IV builtins
+    /// evaluate it on Taylor jets). The same code as the simulation's: [`Plant::derivative`]
+    /// calls it with `f64`.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Epsilon, Plant, PlantState, VehicleParams};
+    /// use nalgebra::Vector6;
+    /// let p = VehicleParams::folaga();
+    /// let x = PlantState::at_rest(&p);
+    /// let (nu_dot, d) = Plant::new(p)
+    ///     .acceleration(&x.eta, &x.nu, &x.eps, &x.eps_dot, &Epsilon::zero(), &Vector6::zeros())
+    ///     .unwrap();
+    /// assert!(nu_dot.norm() < 1e-9 && d.norm() < 1e-12);
+    /// ```
+    #[allow(clippy::too_many_arguments)]
+    pub fn acceleration<T: Scalar>(
+        &self,
+        eta: &Vector6<T>,
+        nu: &Vector6<T>,
+        eps: &Epsilon<T>,
+        eps_dot: &Epsilon<T>,
+        eps_ddot: &Epsilon<T>,
+        tau: &Vector6<T>,
+    ) -> Result<(Vector6<T>, Vector6<T>), ModelError> {
+        let solve = |m: &Matrix6<T>, b: &Vector6<T>| m.cholesky().map(|ch| ch.solve(b));
+        let (nu_dot, d, _) = self.acceleration_with(eta, nu, eps, eps_dot, eps_ddot, tau, solve)?;
+        Ok((nu_dot, d))
+    }
+
+    /// The body of [`Plant::acceleration`], with the 6×6 SPD solve passed in (the `f64` path
+    /// uses [`spd_solve6`]); also returns $J(\eta)$.
+    #[allow(clippy::too_many_arguments)]
+    fn acceleration_with<T: Scalar>(
+        &self,
+        eta: &Vector6<T>,
+        nu: &Vector6<T>,
+        eps: &Epsilon<T>,
+        eps_dot: &Epsilon<T>,
+        eps_ddot: &Epsilon<T>,
+        tau: &Vector6<T>,
+        solve: impl Fn(&Matrix6<T>, &Vector6<T>) -> Option<Vector6<T>>,
+    ) -> Result<Accel<T>, ModelError> {
+        let p = &self.params;
+        let (r, j) = rotation_and_jacobian(eta)?;
+        let md = mass_distribution(p, eps);
+        let m_a = self.m_a.map(c::<T>);
+        let (m_rb, c_rb_nu, t_eps_dot) = match self.form {
+            ModelForm::Corrected => {
+                let m_rb = corrected::mass_matrix_from(&md);
+                (
+                    m_rb,
+                    coriolis_force(&m_rb, nu),
+                    corrected::actuation_force(p, nu, eps, eps_dot),
+                )
+            }
+            ModelForm::AsPrinted => {
+                let rb = rigid_body(p, self.form, nu, eps);
+                (rb.m_rb, rb.c_rb * nu, rb.t * eps_dot.stacked())
+            }
+        };
+        let hydro = coriolis_force(&m_a, nu) + damping_force(p, nu);
+        let hydro_shift = if let SeaCurrent::RelativeVelocity { .. } = self.current {
+            let v_c = r.transpose() * self.current_velocity_ned.map(c::<T>);
+            let zero = c::<T>(0.0);
+            let nu_r = nu - Vector6::new(v_c.x, v_c.y, v_c.z, zero, zero, zero);
+            let wc = Vector3::new(nu[3], nu[4], nu[5]).cross(&v_c);
+            coriolis_force(&m_a, &nu_r)
+                + damping_force(p, &nu_r)
+                + m_a * Vector6::new(wc.x, wc.y, wc.z, zero, zero, zero)
+                - hydro
+        } else {
+            Vector6::zeros()
+        };
+        let f_m = if self.neglected {
+            neglected_dynamics(p, self.form, nu, eps, eps_dot, eps_ddot)
+        } else {
+            Vector6::zeros()
+        };
+        let f_c = wrench_at(
+            &(r.transpose() * self.current_force_ned.map(c::<T>)),
+            &md.r_g,
+        );
+        let d = f_m - f_c + hydro_shift;
+        let rhs = tau - c_rb_nu - hydro - restoring_forces_from(p, &r, &md) - t_eps_dot - d;
+        let nu_dot = solve(&(m_rb + m_a), &rhs).ok_or_else(|| not_positive_definite(eps))?;
+        if !nu_dot.iter().all(|v| v.is_finite()) {
+            return Err(ModelError::NonFinite {
+                what: "ν̇ of the plant (overflow)",
+            });
+        }
+        Ok((nu_dot, d, j))
     }
 
     /// [`Plant::derivative`] on the flat state vector, for integrators.

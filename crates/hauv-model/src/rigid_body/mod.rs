@@ -116,3 +116,66 @@ pub fn neglected_dynamics<T: Scalar>(
         ModelForm::Corrected => corrected::neglected_dynamics(p, eps, eps_ddot),
     }
 }
+
+/// $\dot M_{RB} = \frac{\partial M_{RB}}{\partial\epsilon}\dot\epsilon$ in closed form, for
+/// either form — the term the Lyapunov argument of Sec. IV keeps as
+/// $\tfrac12 z_2^T\dot M z_2$ (claim `eq11` of `hauv verify`).
+///
+/// Corrected: $M_{RB}$ is linear in $(m, c, I_o)$ with $c = m r_g$, so
+/// $\dot M_{RB} = M_{RB}(\dot m, \dot c, \dot I_o)$ with $\dot m = \dot\epsilon_b$,
+/// $\dot c = \Upsilon(\dot\epsilon)$ and
+/// $\dot I_o = -m_p(S(\dot\epsilon_p)S(\epsilon_p) + S(\epsilon_p)S(\dot\epsilon_p)) - \dot\epsilon_b S(r_b)^2$.
+/// As printed: the lower-right block $-S(c)^2/m$ gives
+/// $-(S(\dot c)S(c) + S(c)S(\dot c))/m + \dot m\,S(c)^2/m^2$.
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ModelForm, VehicleParams, rigid_body::mass_matrix_rate};
+/// use nalgebra::Vector3;
+/// let p = VehicleParams::folaga();
+/// let eps = Epsilon::new(Vector3::from(p.eps_p_mid), 0.5);
+/// let still = mass_matrix_rate(&p, ModelForm::Corrected, &eps, &Epsilon::zero());
+/// assert_eq!(still.norm(), 0.0);
+/// let pumping = Epsilon::new(Vector3::zeros(), 0.02);
+/// let m_dot = mass_matrix_rate(&p, ModelForm::Corrected, &eps, &pumping);
+/// assert!((m_dot[(0, 0)] - 0.02).abs() < 1e-15); // ṁ = ε̇_b
+/// ```
+pub fn mass_matrix_rate<T: Scalar>(
+    p: &VehicleParams,
+    form: ModelForm,
+    eps: &Epsilon<T>,
+    eps_dot: &Epsilon<T>,
+) -> Matrix6<T> {
+    use crate::kinematics::skew;
+    use crate::mass::upsilon;
+    use crate::scalar::c;
+    let m_dot = eps_dot.b;
+    let c_dot = upsilon(p, eps_dot);
+    match form {
+        ModelForm::Corrected => {
+            let sp = skew(&eps.p);
+            let spd = skew(&eps_dot.p);
+            let sb = skew(&Vector3::from(p.r_b).map(c::<T>));
+            let i_dot = -(spd * sp + sp * spd) * c::<T>(p.m_p) - sb * sb * m_dot;
+            corrected::mass_matrix_from(&crate::mass::MassDistribution {
+                m: m_dot,
+                first_moment: c_dot,
+                r_g: Vector3::zeros(),
+                i_o: i_dot,
+            })
+        }
+        ModelForm::AsPrinted => {
+            let md = mass_distribution(p, eps);
+            let s = skew(&md.first_moment);
+            let sd = skew(&c_dot);
+            let lower = -(sd * s + s * sd) / md.m + s * s * (m_dot / (md.m * md.m));
+            let mut out = Matrix6::zeros();
+            out.fixed_view_mut::<3, 3>(0, 0)
+                .copy_from(&(nalgebra::Matrix3::identity() * m_dot));
+            out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-sd));
+            out.fixed_view_mut::<3, 3>(3, 0).copy_from(&sd);
+            out.fixed_view_mut::<3, 3>(3, 3).copy_from(&lower);
+            out
+        }
+    }
+}
