@@ -8,12 +8,12 @@ pub const MAX_RULES: usize = 64;
 use crate::eps_loops::{EpsLoopSettings, Pi};
 use crate::fuzzy::FuzzySettings;
 use crate::reference::RefPoint;
+use hauv_model::rigid_body::mass_matrix_rate;
 use hauv_model::{
-    EpsCommand, Epsilon, ModelError, ModelForm, ModelTerms, VehicleParams, kinematics_with_rates,
-    model_terms, rigid_body,
+    EpsCommand, Epsilon, ModelError, ModelForm, ModelTerms, Scalar, VehicleParams, c,
+    kinematics_with_rates, model_terms,
 };
-use nalgebra::{Matrix6, Vector3, Vector6};
-use num_dual::Dual64;
+use nalgebra::{Matrix6, Vector6};
 use serde::{Deserialize, Serialize};
 
 /// Settings of the controller.
@@ -224,10 +224,65 @@ pub struct Controller {
     pub state: ControllerState,
 }
 
-fn wrap(a: f64) -> f64 {
-    let t = std::f64::consts::TAU;
-    let w = (a + std::f64::consts::PI).rem_euclid(t) - std::f64::consts::PI;
-    if w <= -std::f64::consts::PI { w + t } else { w }
+/// Wraps an angle to $(-\pi, \pi]$ by a constant shift of $2\pi k$ (derivatives pass
+/// through; the shift is computed from the value, since dual numbers have no `floor`).
+fn wrap<T: Scalar>(a: T) -> T {
+    use std::f64::consts::{PI, TAU};
+    let x: f64 = nalgebra::try_convert(a).unwrap_or(f64::NAN);
+    let w = (x + PI).rem_euclid(TAU) - PI;
+    let w = if w <= -PI { w + TAU } else { w };
+    if w == x { a } else { a + c::<T>(w - x) }
+}
+
+/// Everything the law of Sec. IV reads, on any [`Scalar`]: the reference, the measurement and
+/// the controller's state. [`Controller::compute`] fills it with `f64`; the checker
+/// (`hauv verify`, `proofs/sec4_closed_loop.hauv`) with Taylor jets, so that the law it checks
+/// is this one.
+#[derive(Debug, Clone, Copy)]
+pub struct LawInput<'a, T: Scalar> {
+    /// $\eta_d$.
+    pub eta_d: Vector6<T>,
+    /// $\dot\eta_d$.
+    pub eta_d_dot: Vector6<T>,
+    /// $\ddot\eta_d$.
+    pub eta_d_ddot: Vector6<T>,
+    /// $\eta$.
+    pub eta: Vector6<T>,
+    /// $\nu$.
+    pub nu: Vector6<T>,
+    /// $\epsilon$.
+    pub eps: Epsilon<T>,
+    /// $\dot\epsilon$.
+    pub eps_dot: Epsilon<T>,
+    /// $\int\tilde\eta$.
+    pub integral: Vector6<T>,
+    /// $\beta$, 6 × L row-major.
+    pub beta: &'a [T],
+}
+
+/// The law's output and intermediate signals, on any [`Scalar`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Law<T: Scalar> {
+    /// $\tau$.
+    pub tau: Vector6<T>,
+    /// $\tilde\eta$ (yaw wrapped).
+    pub eta_tilde: Vector6<T>,
+    /// $\dot{\tilde\eta} = J\nu - \dot\eta_d$.
+    pub eta_tilde_dot: Vector6<T>,
+    /// $z_1$.
+    pub z1: Vector6<T>,
+    /// $z_2$.
+    pub z2: Vector6<T>,
+    /// $\alpha$.
+    pub alpha: Vector6<T>,
+    /// $\dot\alpha$.
+    pub alpha_dot: Vector6<T>,
+    /// $\mathcal F$.
+    pub fuzzy: Vector6<T>,
+    /// $M$ of the controller's model.
+    pub mass: Matrix6<T>,
+    /// $J(\eta)$.
+    pub j: Matrix6<T>,
 }
 
 impl Controller {
@@ -246,13 +301,7 @@ impl Controller {
         }
     }
 
-    fn errors(&self, r: &RefPoint, m: &Measurement) -> Vector6<f64> {
-        let mut e = m.eta - r.eta;
-        e[5] = wrap(e[5]);
-        e
-    }
-
-    /// The control law of Sec. IV at one sample (no state change):
+    /// The control law of Sec. IV, on any [`Scalar`] (no state change):
     ///
     /// $$ \tau = M\dot\alpha - Cz_2 + C\nu + D\nu + g + T\dot\epsilon + \mathcal F - K_2z_2 - J^Tz_1 $$
     ///
@@ -260,47 +309,92 @@ impl Controller {
     /// $\dot\alpha = J^{-1}(\ddot\eta_d - K_1\dot z_1 - \kappa\dot{\tilde\eta}) + \dot{(J^{-1})}(\dot\eta_d - K_1z_1 - \kappa\tilde\eta)$
     /// (the printed α̇ lacks the dot on $J^{-1}$: claim `alpha.dot`), evaluated on the
     /// controller's own model. With `mdot_compensation`, $-\tfrac12\dot M z_2$ is added.
-    pub fn compute(&self, r: &RefPoint, m: &Measurement) -> Result<ControlOutput, ModelError> {
+    pub fn law<T: Scalar>(&self, x: &LawInput<'_, T>) -> Result<Law<T>, ModelError> {
         let s = &self.settings;
-        let (k1, k2, kappa) = (
-            Vector6::from(s.k1),
-            Vector6::from(s.k2),
-            Vector6::from(s.kappa),
-        );
-        let terms: ModelTerms<f64> = model_terms(&self.params, s.form, &m.eta, &m.nu, &m.eps)?;
-        let (j, j_inv, j_inv_dot) = kinematics_with_rates(&m.eta, &m.nu)?;
-        let et = self.errors(r, m);
-        let et_dot = j * m.nu - r.eta_dot;
-        let z1 = et + kappa.component_mul(&self.state.integral);
+        let l = s.fuzzy.rules();
+        if x.beta.len() != 6 * l {
+            return Err(ModelError::NonFinite {
+                what: "β of the law (expected 6 × L entries)",
+            });
+        }
+        let lift = |a: &[f64; 6]| Vector6::from_fn(|i, _| c::<T>(a[i]));
+        let (k1, k2, kappa) = (lift(&s.k1), lift(&s.k2), lift(&s.kappa));
+        let terms: ModelTerms<T> = model_terms(&self.params, s.form, &x.eta, &x.nu, &x.eps)?;
+        let (j, j_inv, j_inv_dot) = kinematics_with_rates(&x.eta, &x.nu)?;
+        let mut et = x.eta - x.eta_d;
+        et[5] = wrap(et[5]);
+        let et_dot = j * x.nu - x.eta_d_dot;
+        let z1 = et + kappa.component_mul(&x.integral);
         let z1_dot = et_dot + kappa.component_mul(&et);
-        let inner = r.eta_dot - k1.component_mul(&z1) - kappa.component_mul(&et);
+        let inner = x.eta_d_dot - k1.component_mul(&z1) - kappa.component_mul(&et);
         let alpha = j_inv * inner;
         let alpha_dot = j_inv
-            * (r.eta_ddot - k1.component_mul(&z1_dot) - kappa.component_mul(&et_dot))
+            * (x.eta_d_ddot - k1.component_mul(&z1_dot) - kappa.component_mul(&et_dot))
             + j_inv_dot * inner;
-        let z2 = m.nu - alpha;
-        let l = s.fuzzy.rules();
-        let mut q = vec![0.0; l];
+        let z2 = x.nu - alpha;
+        let mut q = vec![c::<T>(0.0); l];
         let fuzzy = Vector6::from_fn(|i, _| {
             s.fuzzy.q(z2[i], &mut q);
             q.iter()
-                .zip(&self.state.beta[i * l..(i + 1) * l])
-                .map(|(a, b)| a * b)
-                .sum()
+                .zip(&x.beta[i * l..(i + 1) * l])
+                .fold(c::<T>(0.0), |acc, (a, b)| acc + *a * *b)
         });
         let mm = terms.mass_matrix();
-        let c = terms.coriolis();
-        let mut tau = mm * alpha_dot - c * z2
-            + c * m.nu
-            + terms.d * m.nu
+        let cc = terms.coriolis();
+        let mut tau = mm * alpha_dot - cc * z2
+            + cc * x.nu
+            + terms.d * x.nu
             + terms.g
-            + terms.rigid.t * m.eps_dot.stacked()
+            + terms.rigid.t * x.eps_dot.stacked()
             + fuzzy
             - k2.component_mul(&z2)
             - j.transpose() * z1;
         if s.mdot_compensation {
-            tau -= 0.5 * self.mass_matrix_rate(m) * z2;
+            tau -= mass_matrix_rate(&self.params, s.form, &x.eps, &x.eps_dot) * z2 * c::<T>(0.5);
         }
+        Ok(Law {
+            tau,
+            eta_tilde: et,
+            eta_tilde_dot: et_dot,
+            z1,
+            z2,
+            alpha,
+            alpha_dot,
+            fuzzy,
+            mass: mm,
+            j,
+        })
+    }
+
+    /// The control law of Sec. IV at one sample (no state change): [`Controller::law`] on
+    /// `f64`, plus the ε-loops and the Lyapunov bookkeeping.
+    pub fn compute(&self, r: &RefPoint, m: &Measurement) -> Result<ControlOutput, ModelError> {
+        let s = &self.settings;
+        let k1 = Vector6::from(s.k1);
+        let k2 = Vector6::from(s.k2);
+        let law = self.law(&LawInput {
+            eta_d: r.eta,
+            eta_d_dot: r.eta_dot,
+            eta_d_ddot: r.eta_ddot,
+            eta: m.eta,
+            nu: m.nu,
+            eps: m.eps,
+            eps_dot: m.eps_dot,
+            integral: self.state.integral,
+            beta: &self.state.beta,
+        })?;
+        let Law {
+            tau,
+            eta_tilde: et,
+            eta_tilde_dot: et_dot,
+            z1,
+            z2,
+            alpha,
+            alpha_dot,
+            fuzzy,
+            mass: mm,
+            j,
+        } = law;
         let p = &self.params;
         let e_depth = r.eta[2] - m.eta[2];
         let e_pitch = r.eta[4] - m.eta[4];
@@ -338,15 +432,10 @@ impl Controller {
         })
     }
 
-    /// $\dot M(\epsilon) = \partial M_{RB}/\partial\epsilon\cdot\dot\epsilon$, exactly (dual numbers).
+    /// $\dot M(\epsilon) = \partial M_{RB}/\partial\epsilon\cdot\dot\epsilon$ of the controller's
+    /// model ([`hauv_model::rigid_body::mass_matrix_rate`], closed form).
     pub fn mass_matrix_rate(&self, m: &Measurement) -> Matrix6<f64> {
-        let eps = Epsilon::new(
-            Vector3::from_fn(|i, _| Dual64::new(m.eps.p[i], m.eps_dot.p[i])),
-            Dual64::new(m.eps.b, m.eps_dot.b),
-        );
-        rigid_body(&self.params, self.settings.form, &Vector6::zeros(), &eps)
-            .m_rb
-            .map(|x| x.eps)
+        mass_matrix_rate(&self.params, self.settings.form, &m.eps, &m.eps_dot)
     }
 
     /// $M\dot\nu + C\nu + D\nu + g + T\dot\epsilon$ on the controller's model: with the plant's

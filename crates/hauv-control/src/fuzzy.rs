@@ -1,6 +1,7 @@
 //! The Gaussian fuzzy compensator of Sec. IV: $\mathcal F_i = Q(z_{2i})^T\beta_i$ and its
 //! adaptation law (Eq. 14).
 
+use hauv_model::{Scalar, c};
 use serde::{Deserialize, Serialize};
 
 /// Settings of the fuzzy system (the same rules for every DOF).
@@ -45,18 +46,19 @@ impl FuzzySettings {
     ///
     /// Far from every centre all $\mu_j$ underflow; the rule of the nearest centre (in units of
     /// its width) then takes the whole weight, which is the limit of $Q$.
-    pub fn q(&self, z: f64, q: &mut [f64]) {
-        let e: Vec<f64> = self
-            .xi
-            .iter()
-            .zip(&self.sigma)
-            .map(|(x, s)| ((z - x) / s).powi(2))
-            .collect();
-        let emin = e.iter().cloned().fold(f64::INFINITY, f64::min);
+    pub fn q<T: Scalar>(&self, z: T, q: &mut [T]) {
+        for ((qj, x), s) in q.iter_mut().zip(&self.xi).zip(&self.sigma) {
+            let u = (z - c::<T>(*x)) / c::<T>(*s);
+            *qj = u * u;
+        }
         // shift by the smallest exponent: same ratios, no underflow
-        let mut sum = 0.0;
-        for (qj, ej) in q.iter_mut().zip(&e) {
-            *qj = (-(ej - emin)).exp();
+        let emin = q
+            .iter()
+            .skip(1)
+            .fold(q[0], |m, e| if *e < m { *e } else { m });
+        let mut sum = c::<T>(0.0);
+        for qj in q.iter_mut() {
+            *qj = (-(*qj - emin)).exp();
             sum += *qj;
         }
         for qj in q.iter_mut() {

@@ -12,7 +12,7 @@ mod fuzzy;
 mod reference;
 
 pub use backstepping::{
-    ControlOutput, Controller, ControllerSettings, ControllerState, Measurement,
+    ControlOutput, Controller, ControllerSettings, ControllerState, Law, LawInput, Measurement,
 };
 pub use eps_loops::{EpsLoopSettings, Pi};
 pub use fuzzy::FuzzySettings;
