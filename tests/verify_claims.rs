@@ -5,98 +5,126 @@
 use hauv_verify::{Settings, builtin, run};
 
 /// (claim, verdict as printed, verdict of the corrected form)
-const EXPECTED: &[(&str, &str, Option<&str>)] = &[
-    ("S.cross", "fails", Some("holds")),
-    ("S.anti", "fails", Some("holds")),
-    ("S.skew", "holds", None),
+const EXPECTED: &[(&str, &str, Option<&str>, &str)] = &[
+    ("S.cross", "fails", Some("holds"), "independent"),
+    ("S.anti", "fails", Some("holds"), "independent"),
+    ("S.skew", "holds", None, "generic"),
     (
         "eq1",
         "holds-under-reading-quasi-static (Assumption 2: r_g constant)",
         None,
+        "independent",
     ),
-    ("eq1.dot.body", "holds", None),
-    ("eq1.dot", "holds", None),
-    ("eq2.momentum", "holds", None),
-    ("eq2.vector", "holds", None),
-    ("eq2.matrix", "holds", None),
-    ("eq2.exact", "fails", Some("holds")),
-    ("moment.external", "holds", None),
-    ("hg.def", "holds", None),
-    ("hg.dot", "holds", None),
-    ("hg.inertial", "holds", None),
-    ("moment.expanded", "holds", None),
-    ("moment.rF", "holds", None),
-    ("and.1", "holds", None),
-    ("and.2", "holds", None),
-    ("and.3", "holds", None),
-    ("and.4", "holds", None),
-    ("and.5", "holds", None),
-    ("moment.conclude", "holds", None),
-    ("Io.def", "fails", Some("holds")),
-    ("Io.dot", "holds", None),
-    ("Io.identity", "holds", None),
+    ("eq1.dot.body", "holds", None, "consistency"),
+    ("eq1.dot", "holds", None, "consistency"),
+    ("eq2.momentum", "holds", None, "consistency"),
+    ("eq2.vector", "holds", None, "independent"),
+    ("eq2.matrix", "holds", None, "independent"),
+    ("eq2.exact", "fails", Some("holds"), "independent"),
+    ("moment.external", "holds", None, "generic"),
+    ("hg.def", "holds", None, "by-construction"),
+    ("hg.dot", "holds", None, "consistency"),
+    ("hg.inertial", "holds", None, "consistency"),
+    ("moment.expanded", "holds", None, "independent"),
+    ("moment.rF", "holds", None, "independent"),
+    ("and.1", "holds", None, "generic"),
+    ("and.2", "holds", None, "generic"),
+    ("and.3", "holds", None, "generic"),
+    ("and.4", "holds", None, "generic"),
+    ("and.5", "holds", None, "generic"),
+    ("moment.conclude", "holds", None, "independent"),
+    ("Io.def", "fails", Some("holds"), "independent"),
+    ("Io.dot", "holds", None, "consistency"),
+    ("Io.identity", "holds", None, "generic"),
     (
         "Io.dot.omega",
         "holds-under-reading-r_a = r_g (garbled subscript)",
         None,
+        "consistency",
     ),
-    ("eq3.matrix", "holds", None),
-    ("eq3.exact", "fails", Some("holds")),
-    ("rg.dot", "holds", None),
-    ("mass.def", "holds", None),
-    ("eq4.vector", "holds", None),
-    ("eq4", "holds", None),
-    ("eq5.merge", "holds", None),
-    ("eq5", "fails", Some("holds")),
-    ("eq5.quasistatic", "fails", Some("holds")),
-    ("eq5.fossen", "holds", None),
-    ("eq5.fossen.matrix", "fails", Some("holds")),
-    ("mass.sym", "holds", None),
-    ("mass.rank", "fails", Some("holds")),
-    ("mass.total", "holds", None),
+    ("eq3.matrix", "holds", None, "consistency"),
+    ("eq3.exact", "fails", Some("holds"), "independent"),
+    ("rg.dot", "holds", None, "consistency"),
+    ("mass.def", "holds", None, "consistency"),
+    ("eq4.vector", "holds", None, "independent"),
+    ("eq4", "holds", None, "independent"),
+    ("eq5.merge", "holds", None, "consistency"),
+    ("eq5", "fails", Some("holds"), "independent"),
+    ("eq5.quasistatic", "fails", Some("holds"), "independent"),
+    ("eq5.fossen", "holds", None, "independent"),
+    ("eq5.fossen.matrix", "fails", Some("holds"), "independent"),
+    ("mass.sym", "holds", None, "consistency"),
+    ("mass.rank", "inconclusive", Some("holds"), "independent"),
+    ("mass.rank.null", "holds", None, "independent"),
+    ("mass.total", "holds", None, "independent"),
     (
         "skew.Mdot2C",
         "holds-under-reading-only for x = ν",
         Some("holds"),
+        "independent",
     ),
-    ("skew.Mdot2C.varying", "fails", Some("holds")),
-    ("eq8.z1dot", "holds", None),
-    ("eq8", "holds", None),
+    ("skew.Mdot2C.varying", "fails", Some("holds"), "independent"),
+    ("eq8.z1dot", "holds", None, "consistency"),
+    ("eq8", "holds", None, "consistency"),
     (
         "alpha.dot",
         "holds-under-reading-(J⁻¹)˙, the dot lost in print",
         None,
+        "consistency",
     ),
-    ("eq9", "holds", None),
-    ("eq10", "holds", None),
-    ("eq11", "fails", Some("holds")),
+    ("eq9", "holds", None, "consistency"),
+    ("eq10", "holds", None, "generic"),
+    ("eq11", "fails", Some("holds"), "by-construction"),
     (
         "fuzzy.def",
         "holds-under-reading-x_i = z_2i in the denominator",
         None,
+        "consistency",
     ),
-    ("eq12", "fails", Some("holds")),
-    ("eq13", "holds", None),
+    ("eq12", "fails", Some("holds"), "by-construction"),
+    ("eq13", "holds", None, "consistency"),
     (
         "eq14",
         "holds-under-reading-β̃̇_i = −Q(z_2i)z_2i (the dot lost in print)",
         None,
+        "consistency",
     ),
-    ("eq15", "fails", Some("holds")),
+    ("eq15", "fails", Some("holds"), "by-construction"),
     (
         "eq16.combine",
         "holds-on-samples-but-rests-on-eq11,eq15",
         Some("holds"),
+        "by-construction",
     ),
-    ("eq16.a", "holds", None),
-    ("eq16.a.tight", "holds", None),
-    ("eq16.b", "holds", None),
+    ("eq16.a", "holds", None, "generic"),
+    ("eq16.a.tight", "holds", None, "generic"),
+    ("eq16.b", "holds", None, "generic"),
     (
         "eq16",
         "holds-on-samples-but-rests-on-eq11,eq15",
         Some("holds"),
+        "by-construction",
     ),
-    ("eq17", "holds", None),
+    ("eq17", "holds", None, "generic"),
+    ("cl.fuzzy", "holds", None, "independent"),
+    ("cl.eq9", "holds", None, "independent"),
+    ("cl.eq11", "fails", Some("holds"), "independent"),
+    ("cl.eq12", "fails", Some("holds"), "independent"),
+    (
+        "cl.eq12.nocomp",
+        "holds-under-reading-ε constant",
+        Some("holds"),
+        "independent",
+    ),
+    ("cl.eq12.fast", "fails", Some("holds"), "independent"),
+    ("cl.eq15", "fails", Some("holds"), "independent"),
+    (
+        "cl.eq16",
+        "holds-on-samples-but-rests-on-cl.eq12,cl.eq15",
+        Some("holds"),
+        "independent",
+    ),
+    ("cl.eq16.fast", "holds", Some("holds"), "independent"),
 ];
 
 /// The claim IDs the verification issue asks for, at least.
@@ -164,15 +192,20 @@ fn every_claim_has_its_reviewed_verdict() {
         EXPECTED.len(),
         "claims were added or removed: review and update EXPECTED"
     );
-    for (c, (id, verdict, corrected)) in r.claims.iter().zip(EXPECTED) {
+    for (c, (id, verdict, corrected, evidence)) in r.claims.iter().zip(EXPECTED) {
         assert_eq!(c.id, *id);
         assert_eq!(c.verdict(), *verdict, "{id}: {}", c.full_note());
         assert_eq!(c.corrected_verdict(), *corrected, "{id}");
+        assert_eq!(c.evidence_name(), *evidence, "{id}");
+        // an inconclusive verdict always says why
+        if c.printed.outcome == hauv_verify::Outcome::Inconclusive {
+            assert!(c.printed.reason.is_some(), "{id}");
+        }
         // every failing claim has a counterexample, and a fix: a corrected form or a reading
-        if !c.printed.holds {
+        if c.printed.outcome == hauv_verify::Outcome::Fails {
             assert!(c.printed.counterexample.is_some(), "{id}");
             assert!(
-                c.corrected.as_ref().is_some_and(|v| v.holds) || c.holding_reading().is_some(),
+                c.corrected.as_ref().is_some_and(|v| v.holds()) || c.holding_reading().is_some(),
                 "{id} fails as printed with neither a corrected form nor a reading that holds"
             );
         }

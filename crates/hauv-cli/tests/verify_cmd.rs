@@ -43,15 +43,23 @@ fn table_json_and_report() {
             "id",
             "equation",
             "printed",
-            "residual",
-            "counterexample",
-            "corrected",
-            "reading",
+            "verdict",
+            "evidence",
+            "lint",
             "note",
+            "location",
+            "samples",
+            "rejected",
         ] {
             assert!(c.get(k).is_some(), "field {k} missing in {c}");
         }
-        assert!(c["printed"] == "holds" || c["printed"] == "fails");
+        // an absent value is an absent key, never null
+        assert!(c.as_object().unwrap().values().all(|v| !v.is_null()), "{c}");
+        let printed = c["printed"].as_str().unwrap();
+        assert!(["holds", "fails", "inconclusive"].contains(&printed), "{c}");
+        assert_eq!(printed == "fails", c.get("counterexample").is_some(), "{c}");
+        assert_eq!(printed == "inconclusive", c.get("inconclusive_reason").is_some(), "{c}");
+        assert!(c["residual"].as_f64().is_none_or(f64::is_finite), "{c}");
     }
     let s = arr.iter().find(|c| c["id"] == "S.cross").unwrap();
     assert_eq!(s["printed"], "fails");

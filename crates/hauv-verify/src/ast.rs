@@ -138,6 +138,8 @@ pub struct Claim {
     pub with: Vec<Override>,
     /// Claims this step of the argument rests on (`uses eq11, eq15`).
     pub uses: Vec<String>,
+    /// Declared evidence level and its reason (`evidence independent "…"`).
+    pub evidence: Option<(crate::evidence::Evidence, Option<String>)>,
     /// Where.
     pub pos: Pos,
 }

@@ -18,6 +18,41 @@ pub fn params() -> &'static VehicleParams {
     P.get_or_init(VehicleParams::folaga)
 }
 
+/// The parameters of the *plant* that `nudot_plant` simulates: the Fòlaga, deliberately unlike
+/// the controller's model (which is [`params`]): hull 0.2 kg lighter, COG 5 mm aft and 3 mm low,
+/// inertia +8 %, added mass +15 %, linear damping +30 %, quadratic damping −20 %.
+pub fn plant_params() -> &'static VehicleParams {
+    static P: OnceLock<VehicleParams> = OnceLock::new();
+    P.get_or_init(|| {
+        let mut p = VehicleParams::folaga();
+        p.lambda = [
+            p.lambda[0] - 0.005 * p.m_s,
+            p.lambda[1],
+            p.lambda[2] + 0.003 * p.m_s,
+        ];
+        p.m_s -= 0.2;
+        p.i_s = p.i_s.map(|r| r.map(|x| x * 1.08));
+        p.m_a = p.m_a.map(|r| r.map(|x| x * 1.15));
+        p.d_l = p.d_l.map(|x| x * 1.3);
+        p.d_q = p.d_q.map(|x| x * 0.8);
+        p.validated("the checker's plant parameters")
+            .expect("a valid variation of the Fòlaga")
+    })
+}
+
+/// The plant `nudot_plant` evaluates: [`plant_params`], corrected form, neglected dynamics on,
+/// a current of (0.15, −0.1, 0.05) m/s in NED as a relative velocity.
+pub fn plant() -> &'static hauv_model::Plant {
+    static P: OnceLock<hauv_model::Plant> = OnceLock::new();
+    P.get_or_init(|| {
+        hauv_model::Plant::new(plant_params().clone())
+            .with_current(hauv_model::SeaCurrent::RelativeVelocity {
+                v_n: [0.15, -0.1, 0.05],
+            })
+            .with_neglected_dynamics(true)
+    })
+}
+
 /// Every builtin with its signature, for error messages and documentation.
 pub const BUILTINS: &[(&str, &str)] = &[
     ("S(x)", "cross-product matrix of a 3-vector, S(x)y = x∧y"),
@@ -75,6 +110,18 @@ pub const BUILTINS: &[(&str, &str)] = &[
     (
         "Fm(eps_p, eps_p_ddot)",
         "neglected dynamics, corrected form",
+    ),
+    (
+        "tau_law(form, comp, eta, nu, eps_p, eps_b, epsd_p, epsd_b, zeta, etad, etad_dot, etad_ddot, Beta, K1, K2, kappa)",
+        "τ of hauv-control's law (the code the simulator runs): form 0 = printed model, 1 = corrected; comp 1 adds −½Ṁz₂; diagonal gains, β 6×3, the controller's rules",
+    ),
+    (
+        "fuzzy_Q(s)",
+        "hauv-control's normalised firing strengths Q(s) of its 3 rules (ξ = −0.2, 0, 0.2; σ = 0.2)",
+    ),
+    (
+        "nudot_plant(eta, nu, eps_p, eps_b, epsd_p, epsd_b, epsdd_p, epsdd_b, tau)",
+        "ν̇ of hauv-model's complete plant (corrected, F_m on, current 0.15/−0.1/0.05 m/s NED) with parameters deliberately unlike the controller's (see `plant_params`)",
     ),
     (
         "par(name)",
@@ -526,6 +573,84 @@ pub fn call(name: &str, args: &[Value], pos: &Pos) -> R<Value> {
                 &eps_dot,
             );
             Ok(from_mat(&Vector6::new(l.x, l.y, l.z, h.x, h.y, h.z)))
+        }
+        "tau_law" => {
+            want(name, args, 16, pos)?;
+            let flag = |i: usize, what: &str| -> R<bool> {
+                match args[i].v.first().map(|j| j.re) {
+                    Some(x) if args[i].is_scalar() && (x == 0.0 || x == 1.0) => Ok(x == 1.0),
+                    _ => Err(VerifyError::invalid(
+                        pos,
+                        format!("`tau_law`: argument {} ({what}) must be 0 or 1", i + 1),
+                    )),
+                }
+            };
+            let form = if flag(0, "form: 0 printed, 1 corrected")? {
+                ModelForm::Corrected
+            } else {
+                ModelForm::AsPrinted
+            };
+            let comp = flag(1, "comp: 1 adds −½Ṁz₂")?;
+            for (i, s) in [(2, 6), (3, 6), (8, 6), (9, 6), (10, 6), (11, 6)] {
+                want_shape(name, &args[i], Shape(s, 1), pos)?;
+            }
+            want_shape(name, &args[12], Shape(6, 3), pos)?;
+            let gains = |i: usize| -> R<[f64; 6]> {
+                want_shape(name, &args[i], Shape(6, 6), pos)?;
+                Ok(std::array::from_fn(|k| args[i].at(k, k).re))
+            };
+            let mut settings = hauv_control::ControllerSettings {
+                k1: gains(13)?,
+                k2: gains(14)?,
+                kappa: gains(15)?,
+                form,
+                mdot_compensation: comp,
+                ..Default::default()
+            };
+            settings.fuzzy.gamma = [1.0; 6];
+            settings
+                .validate()
+                .map_err(|e| VerifyError::invalid(pos, format!("`tau_law`: {e}")))?;
+            let ctrl = hauv_control::Controller::new(settings, params().clone());
+            let law = ctrl
+                .law(&hauv_control::LawInput {
+                    eta_d: v6(&args[9]),
+                    eta_d_dot: v6(&args[10]),
+                    eta_d_ddot: v6(&args[11]),
+                    eta: v6(&args[2]),
+                    nu: v6(&args[3]),
+                    eps: eps_of(args, 4, pos, name)?,
+                    eps_dot: eps_of(args, 6, pos, name)?,
+                    integral: v6(&args[8]),
+                    beta: &args[12].v,
+                })
+                .map_err(|e| model_err(pos, e))?;
+            Ok(from_mat(&law.tau))
+        }
+        "fuzzy_Q" => {
+            let s = first(name, args, pos)?;
+            want_shape(name, s, Shape(1, 1), pos)?;
+            let rules = hauv_control::FuzzySettings::default();
+            let mut q = vec![Jet::from_re(0.0); rules.rules()];
+            rules.q(s.v[0], &mut q);
+            Ok(Value::from_jets(q.len(), 1, q))
+        }
+        "nudot_plant" => {
+            want(name, args, 9, pos)?;
+            want_shape(name, &args[0], Shape(6, 1), pos)?;
+            want_shape(name, &args[1], Shape(6, 1), pos)?;
+            want_shape(name, &args[8], Shape(6, 1), pos)?;
+            let (nu_dot, _) = plant()
+                .acceleration(
+                    &v6(&args[0]),
+                    &v6(&args[1]),
+                    &eps_of(args, 2, pos, name)?,
+                    &eps_of(args, 4, pos, name)?,
+                    &eps_of(args, 6, pos, name)?,
+                    &v6(&args[8]),
+                )
+                .map_err(|e| model_err(pos, e))?;
+            Ok(from_mat(&nu_dot))
         }
         "Fm" => {
             want(name, args, 2, pos)?;

@@ -5,11 +5,22 @@
 //! of the terms that produced it ([`crate::value::Value`]). For an equality the score of a
 //! sample is the relative residual $\rho = \max_i |l_i - r_i| / (\mathrm{mag}(l_i) + \mathrm{mag}(r_i))$:
 //! a true identity leaves only rounding, $\rho \lesssim n\,\epsilon_{mach}$ for $n$ roundings.
-//! A sample *passes* if $\rho \le$ [`TOL`] $= 1024\,\epsilon_{mach}$ (room for ~1000 roundings), and
-//! *fails* only if $\rho >$ [`FAIL`] $= 10^{-8}$, far beyond rounding; in between it counts as
-//! passing and the claim's note says so. An inequality $a \le b$ scores
-//! $\delta = (a - b)/(\mathrm{mag}(a) + \mathrm{mag}(b))$ with the same thresholds; a strict one
-//! $a < b$ passes only if $\delta < -$[`TOL`] (a tie within rounding does not establish it).
+//! An inequality $a \le b$ scores $\delta = (a - b)/(\mathrm{mag}(a) + \mathrm{mag}(b))$.
+//!
+//! **One rule for every relation.** A sample *fails* only if its score exceeds [`FAIL`]
+//! $= 10^{-8}$, far beyond rounding. It *passes* if the score is at most [`TOL`]
+//! $= 1024\,\epsilon_{mach}$ (room for ~1000 roundings); in between it is *marginal*, counts
+//! as passing, and the claim's note says how many. For a strict inequality $a < b$ a pass
+//! needs $\delta < -$[`TOL`]: a score in $[-\mathrm{TOL}, \mathrm{FAIL}]$ is a *tie within
+//! rounding* — floating point cannot tell $a < b$ from $a = b$ there — and a claim with ties
+//! and no failure is `inconclusive`, never `fails`.
+//!
+//! **Verdicts.** `fails` if some sample fails (a counterexample, minimised); otherwise
+//! `inconclusive` when the samples cannot support a verdict — a sample whose evaluation errs,
+//! gives NaN or overflows is *rejected* (not a failure), and more than [`MAX_REJECTED`] of them,
+//! fewer than [`MIN_VALID`] valid samples, or any tie make the claim inconclusive, with the
+//! reason — and `holds` otherwise. Samples outside an `assume` are *excluded*: they are not in
+//! the claim's domain and do not count as rejected.
 
 use crate::ast::{Claim, Override, Rel, Relation, Variant};
 use crate::error::VerifyError;
@@ -23,6 +34,33 @@ use crate::value::{Jet, Value};
 pub const TOL: f64 = 1024.0 * f64::EPSILON;
 /// Failure threshold: a residual this far beyond rounding is a real failure.
 pub const FAIL: f64 = 1e-8;
+/// Largest fraction of rejected samples (evaluation error, NaN, overflow) a verdict other than
+/// `fails` tolerates; beyond it the claim is `inconclusive`.
+pub const MAX_REJECTED: f64 = 0.1;
+/// Fewest valid samples for `holds` (or all of them if fewer are asked for).
+pub const MIN_VALID: usize = 50;
+
+/// The verdict of one form of a claim.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    /// Every valid sample passed, enough of them, no tie.
+    Holds,
+    /// A sample failed beyond [`FAIL`].
+    Fails,
+    /// No failure, but the samples cannot support a verdict (see the result's `reason`).
+    Inconclusive,
+}
+
+impl Outcome {
+    /// `holds`, `fails` or `inconclusive`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Outcome::Holds => "holds",
+            Outcome::Fails => "fails",
+            Outcome::Inconclusive => "inconclusive",
+        }
+    }
+}
 
 /// How many samples and how hard to search.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,6 +88,8 @@ impl Default for Settings {
 pub(crate) enum Status {
     Pass,
     Marginal,
+    /// A strict inequality within rounding of equality.
+    Tie,
     Fail,
 }
 
@@ -58,9 +98,12 @@ pub(crate) enum Status {
 pub struct VariantResult {
     /// Reading name ("" for printed, "corrected" for the corrected form).
     pub name: String,
-    /// No sample failed.
-    pub holds: bool,
-    /// Largest score over the samples (relative residual, or δ for inequalities).
+    /// The verdict.
+    pub outcome: Outcome,
+    /// Why it is inconclusive (or, for `fails`/`holds`, `None`).
+    pub reason: Option<String>,
+    /// Largest score over the valid samples (relative residual, or δ for inequalities);
+    /// always finite, `-inf` only when there was no valid sample.
     pub residual: f64,
     /// The failing link of a chain (0-based), if it failed.
     pub link: Option<usize>,
@@ -68,10 +111,23 @@ pub struct VariantResult {
     pub counterexample: Option<String>,
     /// Samples evaluated.
     pub evaluated: usize,
-    /// Samples rejected (assumptions not met, NaN, model singularity).
+    /// Samples rejected: evaluation error, NaN, overflow, model singularity.
     pub rejected: usize,
+    /// The first rejection's reason.
+    pub rejection: Option<String>,
+    /// Samples outside the claim's `assume` (not in its domain; not counted as rejected).
+    pub excluded: usize,
     /// Samples above the rounding estimate but below the failure threshold.
     pub marginal: usize,
+    /// Samples where a strict inequality ties within rounding.
+    pub ties: usize,
+}
+
+impl VariantResult {
+    /// Did it hold?
+    pub fn holds(&self) -> bool {
+        self.outcome == Outcome::Holds
+    }
 }
 
 /// Applies `with` overrides to a sample: `x const` zeroes the derivatives of `x`;
@@ -113,13 +169,30 @@ pub fn apply_overrides<'a>(
     Ok(s)
 }
 
+/// Why a sample could not be scored.
+pub(crate) enum Reject {
+    /// Evaluation error (message) — a model singularity, a shape error at this sample, …
+    Error(String),
+    /// A side evaluated to NaN or ±inf, or the residual overflowed.
+    NonFinite(String),
+}
+
+impl Reject {
+    fn message(self) -> String {
+        match self {
+            Reject::Error(m) | Reject::NonFinite(m) => m,
+        }
+    }
+}
+
 /// Scores a relation at a sample: per link (score, status).
-fn score<'a>(env: &Env<'a>, rel: &'a Relation) -> Result<Vec<(f64, Status)>, VerifyError> {
+fn score<'a>(env: &Env<'a>, rel: &'a Relation) -> Result<Vec<(f64, Status)>, Reject> {
     let vals: Vec<std::rc::Rc<Value>> = rel
         .terms
         .iter()
         .map(|t| env.eval_rc(t))
-        .collect::<Result<_, _>>()?;
+        .collect::<Result<_, _>>()
+        .map_err(|e| Reject::Error(e.to_string()))?;
     let mut out = Vec::with_capacity(rel.rels.len());
     for (k, r) in rel.rels.iter().enumerate() {
         let (a, b) = (&vals[k], &vals[k + 1]);
@@ -134,39 +207,45 @@ fn score<'a>(env: &Env<'a>, rel: &'a Relation) -> Result<Vec<(f64, Status)>, Ver
         let mut worst = f64::NEG_INFINITY;
         for i in 0..n {
             let ((x, mx), (y, my)) = (get(a, i), get(b, i));
+            if !(x.is_finite() && y.is_finite() && mx.is_finite() && my.is_finite()) {
+                let side = if x.is_finite() && mx.is_finite() {
+                    k + 1
+                } else {
+                    k
+                };
+                return Err(Reject::NonFinite(format!(
+                    "term {} of the relation is {} (entry {})",
+                    side + 1,
+                    if get(&vals[side], i).0.is_nan() || get(&vals[side], i).1.is_nan() {
+                        "NaN"
+                    } else {
+                        "infinite (overflow)"
+                    },
+                    i + 1
+                )));
+            }
             let scale = (mx + my).max(f64::MIN_POSITIVE);
             let s = match r {
                 Rel::Eq => (x - y).abs() / scale,
                 Rel::Le | Rel::Lt => (x - y) / scale,
                 Rel::Ge | Rel::Gt => (y - x) / scale,
             };
-            worst = if s.is_nan() || worst.is_nan() {
-                f64::NAN
-            } else {
-                worst.max(s)
-            };
-        }
-        let status = if worst.is_nan() {
-            Status::Fail
-        } else {
-            match r {
-                Rel::Lt | Rel::Gt => {
-                    if worst < -TOL {
-                        Status::Pass
-                    } else {
-                        Status::Fail
-                    }
-                }
-                _ => {
-                    if worst <= TOL {
-                        Status::Pass
-                    } else if worst > FAIL {
-                        Status::Fail
-                    } else {
-                        Status::Marginal
-                    }
-                }
+            if !s.is_finite() {
+                return Err(Reject::NonFinite(
+                    "the residual overflowed (sides of opposite sign near the largest float)"
+                        .into(),
+                ));
             }
+            worst = worst.max(s);
+        }
+        let status = if worst > FAIL {
+            Status::Fail
+        } else if matches!(r, Rel::Lt | Rel::Gt) && worst >= -TOL {
+            Status::Tie
+        } else if worst <= TOL {
+            Status::Pass
+        } else {
+            Status::Marginal
         };
         out.push((worst, status));
     }
@@ -175,14 +254,17 @@ fn score<'a>(env: &Env<'a>, rel: &'a Relation) -> Result<Vec<(f64, Status)>, Ver
 
 /// Outcome of evaluating a variant at one sample.
 pub(crate) enum Eval {
-    Rejected,
+    /// Could not be evaluated (reason).
+    Rejected(String),
+    /// Outside the claim's `assume`.
+    Excluded,
     Scored(Vec<(f64, Status)>),
 }
 
 pub(crate) fn evaluate(unit: &Unit, claim: &Claim, var: &Variant, base: &Sample) -> Eval {
     let sample = match apply_overrides(unit, base, claim.with.iter().chain(&var.with)) {
         Ok(s) => s,
-        Err(_) => return Eval::Rejected,
+        Err(e) => return Eval::Rejected(format!("in a `with` rate: {e}")),
     };
     let env = Env::new(&sample, &unit.lets);
     evaluate_env(&env, claim, var)
@@ -193,17 +275,14 @@ pub(crate) fn evaluate(unit: &Unit, claim: &Claim, var: &Variant, base: &Sample)
 fn evaluate_env<'a>(env: &Env<'a>, claim: &'a Claim, var: &'a Variant) -> Eval {
     for a in &claim.assume {
         match score(env, a) {
-            Ok(links)
-                if links
-                    .iter()
-                    .all(|(s, st)| *st == Status::Pass && !s.is_nan()) => {}
-            _ => return Eval::Rejected,
+            Ok(links) if links.iter().all(|(_, st)| *st == Status::Pass) => {}
+            Ok(_) => return Eval::Excluded,
+            Err(r) => return Eval::Rejected(format!("in an `assume`: {}", r.message())),
         }
     }
     match score(env, &var.relation) {
-        Ok(links) if links.iter().any(|(s, _)| s.is_nan()) => Eval::Rejected,
         Ok(links) => Eval::Scored(links),
-        Err(_) => Eval::Rejected,
+        Err(r) => Eval::Rejected(r.message()),
     }
 }
 
@@ -231,13 +310,17 @@ impl Acc {
         Acc {
             res: VariantResult {
                 name: name.to_string(),
-                holds: true,
+                outcome: Outcome::Holds,
+                reason: None,
                 residual: f64::NEG_INFINITY,
                 link: None,
                 counterexample: None,
                 evaluated: 0,
                 rejected: 0,
+                rejection: None,
+                excluded: 0,
                 marginal: 0,
+                ties: 0,
             },
             best: Vec::new(),
             fail: None,
@@ -245,13 +328,20 @@ impl Acc {
     }
     fn record(&mut self, e: Eval, s: &Sample, is_ineq: bool) {
         match e {
-            Eval::Rejected => self.res.rejected += 1,
+            Eval::Rejected(why) => {
+                self.res.rejected += 1;
+                self.res.rejection.get_or_insert(why);
+            }
+            Eval::Excluded => self.res.excluded += 1,
             Eval::Scored(links) => {
                 self.res.evaluated += 1;
                 let obj = objective(&links);
                 self.res.residual = self.res.residual.max(obj);
                 if links.iter().any(|(_, st)| *st == Status::Marginal) {
                     self.res.marginal += 1;
+                }
+                if links.iter().any(|(_, st)| *st == Status::Tie) {
+                    self.res.ties += 1;
                 }
                 if let Some(k) = failing(&links) {
                     if self.fail.is_none() {
@@ -271,7 +361,12 @@ impl Acc {
         self.res.residual = self.res.residual.max(o.res.residual);
         self.res.evaluated += o.res.evaluated;
         self.res.rejected += o.res.rejected;
+        self.res.excluded += o.res.excluded;
         self.res.marginal += o.res.marginal;
+        self.res.ties += o.res.ties;
+        if self.res.rejection.is_none() {
+            self.res.rejection = o.res.rejection;
+        }
         if self.fail.is_none() {
             self.fail = o.fail;
         }
@@ -336,9 +431,18 @@ pub fn check_unit(unit: &Unit, claims: &[&Claim], set: &Settings) -> Vec<Vec<Var
                 for (_, members) in &groups {
                     let (_, c0, v0) = jobs[members[0]];
                     let sample = apply_overrides(unit, &base, c0.with.iter().chain(&v0.with));
-                    let Ok(sample) = sample else {
-                        members.iter().for_each(|j| accs[*j].res.rejected += 1);
-                        continue;
+                    let sample = match sample {
+                        Ok(s) => s,
+                        Err(e) => {
+                            for j in members {
+                                accs[*j].record(
+                                    Eval::Rejected(format!("in a `with` rate: {e}")),
+                                    &base,
+                                    false,
+                                );
+                            }
+                            continue;
+                        }
                     };
                     let env = Env::new(&sample, &unit.lets);
                     for &j in members {
@@ -389,7 +493,7 @@ fn finish(unit: &Unit, claim: &Claim, var: &Variant, acc: Acc, set: &Settings) -
         }
     }
     if let Some((k, s)) = fail {
-        res.holds = false;
+        res.outcome = Outcome::Fails;
         res.link = Some(k);
         let small = minimise(unit, claim, var, s);
         if let Eval::Scored(links) = evaluate(unit, claim, var, &small) {
@@ -404,9 +508,50 @@ fn finish(unit: &Unit, claim: &Claim, var: &Variant, acc: Acc, set: &Settings) -
         let used = crate::program::symbols_used(unit, &exprs);
         res.counterexample = Some(describe(unit, &small, &used));
     }
-    if res.evaluated == 0 {
-        res.holds = false;
-        res.counterexample = Some("no sample satisfied the assumptions".into());
+    if res.outcome != Outcome::Fails {
+        res.reason = inconclusive_reason(&res, set.samples);
+        if res.reason.is_some() {
+            res.outcome = Outcome::Inconclusive;
+        }
     }
     res
+}
+
+/// Why a result without a failing sample cannot be called `holds` (see the module docs).
+fn inconclusive_reason(r: &VariantResult, asked: usize) -> Option<String> {
+    let why = |r: &VariantResult| {
+        r.rejection
+            .as_deref()
+            .map(|m| format!(" (first: {m})"))
+            .unwrap_or_default()
+    };
+    let tried = r.evaluated + r.rejected;
+    let min_valid = MIN_VALID.min(asked.max(1));
+    if r.evaluated == 0 && r.rejected == 0 {
+        Some(format!(
+            "no sample satisfied the assumptions ({} excluded)",
+            r.excluded
+        ))
+    } else if r.evaluated == 0 {
+        Some(format!("every sample was rejected{}", why(r)))
+    } else if r.rejected as f64 > MAX_REJECTED * tried as f64 {
+        Some(format!(
+            "{} of {tried} samples rejected, more than {:.0} %{}",
+            r.rejected,
+            MAX_REJECTED * 100.0,
+            why(r)
+        ))
+    } else if r.evaluated < min_valid {
+        Some(format!(
+            "only {} valid sample(s), fewer than {min_valid} ({} excluded by the assumptions, {} rejected)",
+            r.evaluated, r.excluded, r.rejected
+        ))
+    } else if r.ties > 0 {
+        Some(format!(
+            "{} sample(s) tie within rounding: a strict inequality cannot be decided in floating point there",
+            r.ties
+        ))
+    } else {
+        None
+    }
 }

@@ -25,7 +25,10 @@
 //! times), and the builtins listed in [`builtins::BUILTINS`], which include the vehicle model of
 //! `hauv-model`. Relations: `=`, `<=`, `>=`, `<`, `>`; a chain `a = b = c` checks each link.
 //! Claim clauses: `with x const` (x does not vary), `with ddt(x) = e` (impose a rate),
-//! `assume rel`, `reading "…": rel`, `corrected: rel`, `because "…"`, `note "…"`.
+//! `assume rel`, `reading "…": rel`, `corrected: rel`, `because "…"`, `note "…"`,
+//! `uses id, …` (the steps the argument rests on), `evidence LEVEL "why"` (what the verdict
+//! rests on: `independent`, `consistency`, `generic`, `by-construction`; see [`evidence`]).
+//! Verdicts are `holds`, `fails` and `inconclusive` ([`check`] has the one rule).
 //!
 //! Sampling: each time-varying symbol gets a value in its domain and random first to third
 //! derivatives, i.e. a random smooth trajectory through that value; `ddt` is evaluated by
@@ -52,6 +55,7 @@ pub mod builtins;
 pub mod check;
 mod error;
 pub mod eval;
+pub mod evidence;
 pub mod gap;
 mod lexer;
 pub mod limits;
@@ -62,7 +66,7 @@ pub mod sample;
 mod search;
 pub mod value;
 
-pub use check::{FAIL, Settings, TOL, VariantResult};
+pub use check::{FAIL, MAX_REJECTED, MIN_VALID, Outcome, Settings, TOL, VariantResult};
 pub use error::{Pos, VerifyError};
 pub use parser::{parse_expr, parse_file};
 pub use program::{BUILTIN_FILES, Program, Unit, builtin, load_dirs, load_text, load_texts};

@@ -34,8 +34,9 @@ fn node(e: Expr, d: usize, pos: &Pos) -> D {
 }
 
 const ITEM_KEYWORDS: [&str; 3] = ["symbol", "let", "claim"];
-const CLAIM_KEYWORDS: [&str; 7] = [
+const CLAIM_KEYWORDS: [&str; 8] = [
     "with",
+    "evidence",
     "assume",
     "reading",
     "corrected",
@@ -390,6 +391,7 @@ impl Parser {
             assume: vec![],
             with,
             uses: vec![],
+            evidence: None,
             pos,
         };
         loop {
@@ -397,7 +399,7 @@ impl Parser {
                 Tok::Ident(k) if CLAIM_KEYWORDS.contains(&k.as_str()) => k.clone(),
                 Tok::Ident(k) if ITEM_KEYWORDS.contains(&k.as_str()) => return Ok(c),
                 Tok::Eof => return Ok(c),
-                _ => return Err(self.expected("a claim clause (with, assume, reading, corrected, because, note, uses) or the next item")),
+                _ => return Err(self.expected("a claim clause (with, assume, reading, corrected, because, note, uses, evidence) or the next item")),
             };
             self.bump();
             match kw.as_str() {
@@ -417,6 +419,35 @@ impl Parser {
                     }
                 }
                 "because" => c.because = Some(self.string()?),
+                "evidence" => {
+                    let epos = self.pos();
+                    let mut word = self.ident()?;
+                    // `by-construction` lexes as `by`, `-`, `construction`
+                    if word == "by" && self.is_sym("-") {
+                        self.bump();
+                        word = format!("by-{}", self.ident()?);
+                    }
+                    let level = crate::evidence::Evidence::parse(&word).ok_or_else(|| {
+                        VerifyError::invalid(
+                            &epos,
+                            format!(
+                                "evidence level `{word}`: expected one of {}",
+                                crate::evidence::Evidence::NAMES.join(", ")
+                            ),
+                        )
+                    })?;
+                    let reason = if matches!(self.peek(), Tok::Str(_)) {
+                        Some(self.string()?)
+                    } else {
+                        None
+                    };
+                    if c.evidence.replace((level, reason)).is_some() {
+                        return Err(VerifyError::invalid(
+                            &epos,
+                            format!("claim `{}` declares its evidence twice", c.id),
+                        ));
+                    }
+                }
                 "uses" => {
                     c.uses.push(self.claim_id()?);
                     while self.is_sym(",") {

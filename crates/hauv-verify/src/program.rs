@@ -287,6 +287,10 @@ pub const BUILTIN_FILES: &[(&str, &str)] = &[
         "proofs/sec4_lyapunov.hauv",
         include_str!("../../../proofs/sec4_lyapunov.hauv"),
     ),
+    (
+        "proofs/sec4_closed_loop.hauv",
+        include_str!("../../../proofs/sec4_closed_loop.hauv"),
+    ),
 ];
 
 /// Loads named texts (in the given order), rejecting duplicate claim IDs.

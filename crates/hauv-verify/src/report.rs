@@ -1,6 +1,7 @@
 //! The verification report: per-claim verdicts, as a table, JSON and an errata section.
 
-use crate::check::{Settings, VariantResult, check_unit};
+use crate::check::{Outcome, Settings, VariantResult, check_unit};
+use crate::evidence::{Evidence, effective, lint};
 use crate::gap::{GapRow, quasi_static_gap};
 use crate::program::Program;
 use rayon::prelude::*;
@@ -27,38 +28,53 @@ pub struct ClaimReport {
     pub note: Option<String>,
     /// Claims this one rests on that fail as printed (computed after all claims are checked).
     pub rests_on_failing: Vec<String>,
+    /// The evidence level the transcription declares, with its reason.
+    pub declared: Option<(Evidence, Option<String>)>,
+    /// The lint's findings (forms whose sides are identical after expanding `let`s).
+    pub lint: Vec<String>,
 }
 
 impl ClaimReport {
     /// The first alternative reading that holds, if the printed form fails.
     pub fn holding_reading(&self) -> Option<&VariantResult> {
-        if self.printed.holds {
-            None
+        if self.printed.outcome == Outcome::Fails {
+            self.readings.iter().find(|r| r.holds())
         } else {
-            self.readings.iter().find(|r| r.holds)
+            None
         }
     }
-    /// `holds`, `fails`, or `holds-under-reading-<name>`; a claim that holds on every sample
-    /// but rests on a step that fails reads `holds-on-samples-but-rests-on-<ids>`.
+    /// Does the printed form fail under every reading (an erratum)?
+    pub fn fails(&self) -> bool {
+        self.printed.outcome == Outcome::Fails && self.holding_reading().is_none()
+    }
+    /// `holds`, `fails`, `inconclusive`, or `holds-under-reading-<name>`; a claim that holds on
+    /// every sample but rests on a step that fails reads `holds-on-samples-but-rests-on-<ids>`.
     pub fn verdict(&self) -> String {
-        if self.printed.holds && !self.rests_on_failing.is_empty() {
-            format!(
+        match self.printed.outcome {
+            Outcome::Holds if !self.rests_on_failing.is_empty() => format!(
                 "holds-on-samples-but-rests-on-{}",
                 self.rests_on_failing.join(",")
-            )
-        } else if self.printed.holds {
-            "holds".into()
-        } else if let Some(r) = self.holding_reading() {
-            format!("holds-under-reading-{}", r.name)
-        } else {
-            "fails".into()
+            ),
+            Outcome::Holds => "holds".into(),
+            Outcome::Inconclusive => "inconclusive".into(),
+            Outcome::Fails => match self.holding_reading() {
+                Some(r) => format!("holds-under-reading-{}", r.name),
+                None => "fails".into(),
+            },
         }
     }
     /// The corrected form's verdict, if there is one.
     pub fn corrected_verdict(&self) -> Option<&'static str> {
-        self.corrected
-            .as_ref()
-            .map(|c| if c.holds { "holds" } else { "fails" })
+        self.corrected.as_ref().map(|c| c.outcome.name())
+    }
+    /// The evidence level the verdict rests on: the declared one, or `by-construction` when
+    /// the lint finds identical sides (see [`crate::evidence`]).
+    pub fn evidence(&self) -> Option<Evidence> {
+        effective(self.declared.as_ref().map(|d| d.0), &self.lint)
+    }
+    /// The evidence level's name, `undeclared` if there is none.
+    pub fn evidence_name(&self) -> &'static str {
+        self.evidence().map_or("undeclared", Evidence::name)
     }
     /// Note for the report: readings checked, the reason for the correction, marginal samples.
     pub fn full_note(&self) -> String {
@@ -67,11 +83,25 @@ impl ClaimReport {
             parts.push(n.clone());
         }
         for r in &self.readings {
-            parts.push(format!(
-                "reading '{}': {}",
-                r.name,
-                if r.holds { "holds" } else { "fails" }
-            ));
+            parts.push(format!("reading '{}': {}", r.name, r.outcome.name()));
+        }
+        for v in std::iter::once(&self.printed)
+            .chain(&self.readings)
+            .chain(&self.corrected)
+        {
+            if let Some(why) = &v.reason {
+                parts.push(format!(
+                    "{} form inconclusive: {why}",
+                    if v.name.is_empty() {
+                        "printed"
+                    } else {
+                        &v.name
+                    }
+                ));
+            }
+        }
+        for l in &self.lint {
+            parts.push(format!("lint: {l} (by construction)"));
         }
         if let Some(b) = &self.because {
             parts.push(format!("correction: {b}"));
@@ -141,6 +171,8 @@ pub fn run(prog: &Program, settings: &Settings, only: &[String]) -> Report {
                         because: c.because.clone(),
                         note: c.note.clone(),
                         rests_on_failing: c.uses.clone(),
+                        declared: c.evidence.clone(),
+                        lint: lint(unit, c),
                     }
                 })
                 .collect()
@@ -150,7 +182,7 @@ pub fn run(prog: &Program, settings: &Settings, only: &[String]) -> Report {
     // keep, of the claims each one uses, those that fail as printed under every reading
     let failing: Vec<String> = claims
         .iter()
-        .filter(|c| !c.printed.holds && c.holding_reading().is_none())
+        .filter(|c| c.fails())
         .map(|c| c.id.clone())
         .collect();
     for c in &mut claims {
@@ -163,11 +195,22 @@ pub fn run(prog: &Program, settings: &Settings, only: &[String]) -> Report {
     }
 }
 
+/// A residual for the table: `-` when no sample was valid (residuals are finite otherwise:
+/// a non-finite score rejects its sample).
 fn sci(x: f64) -> String {
-    if x == f64::NEG_INFINITY {
-        "-".into()
-    } else {
+    if x.is_finite() {
         format!("{x:.1e}")
+    } else {
+        "-".into()
+    }
+}
+
+/// A residual for JSON: the number, or `None` when there is none (no valid sample).
+fn residual_json(v: &VariantResult) -> Json {
+    if v.residual.is_finite() {
+        json!(v.residual)
+    } else {
+        Json::Null
     }
 }
 
@@ -183,57 +226,77 @@ impl Report {
     /// The table `hauv verify` prints.
     pub fn table(&self) -> String {
         let mut out = format!(
-            "{:<20} {:<16} {:<34} {:>9}  {:<9}  {}\n",
+            "{:<20} {:<16} {:<34} {:>9} {:>5}  {:<15}  {:<12}  {}\n",
             "claim",
             "equation",
             "as printed",
             "residual",
+            "rej.",
+            "evidence",
             "corrected",
             "counterexample (printed form)"
         );
         for c in &self.claims {
             out.push_str(&format!(
-                "{:<20} {:<16} {:<34} {:>9}  {:<9}  {}\n",
+                "{:<20} {:<16} {:<34} {:>9} {:>5}  {:<15}  {:<12}  {}\n",
                 c.id,
                 shorten(&c.equation, 16),
                 shorten(&c.verdict(), 34),
                 sci(c.printed.residual),
+                c.printed.rejected,
+                c.evidence_name(),
                 c.corrected_verdict().unwrap_or("-"),
-                shorten(c.printed.counterexample.as_deref().unwrap_or(""), 60)
+                shorten(
+                    c.printed
+                        .counterexample
+                        .as_deref()
+                        .or(c.printed.reason.as_deref())
+                        .unwrap_or(""),
+                    60
+                )
             ));
         }
-        let n = self.claims.len();
-        let holds = self
-            .claims
-            .iter()
-            .filter(|c| c.printed.holds && c.rests_on_failing.is_empty())
-            .count();
-        let rests = self
-            .claims
-            .iter()
-            .filter(|c| c.printed.holds && !c.rests_on_failing.is_empty())
-            .count();
-        let reading = self
-            .claims
-            .iter()
-            .filter(|c| c.holding_reading().is_some())
-            .count();
-        let fixed = self
-            .claims
-            .iter()
-            .filter(|c| {
-                !c.printed.holds
-                    && c.holding_reading().is_none()
-                    && c.corrected.as_ref().is_some_and(|v| v.holds)
-            })
-            .count();
-        out.push_str(&format!(
-            "\n{n} claims: {holds} hold as printed, {reading} hold under another reading, {rests} hold on the samples but rest on a failing step, {} fail as printed ({fixed} of those have a corrected form that holds); {} samples each, seed {}\n",
-            n - holds - reading - rests,
-            self.settings.samples,
-            self.settings.seed
-        ));
+        out.push('\n');
+        out.push_str(&self.summary());
         out
+    }
+
+    /// Counts of verdicts and of what is established by independent evidence.
+    pub fn summary(&self) -> String {
+        let n = self.claims.len();
+        let count = |f: &dyn Fn(&ClaimReport) -> bool| self.claims.iter().filter(|c| f(c)).count();
+        let holds = count(&|c| c.verdict() == "holds");
+        let rests = count(&|c| c.printed.holds() && !c.rests_on_failing.is_empty());
+        let reading = count(&|c| c.holding_reading().is_some());
+        let fails = count(&|c| c.fails());
+        let inconclusive = count(&|c| c.printed.outcome == Outcome::Inconclusive);
+        let fixed = count(&|c| c.fails() && c.corrected.as_ref().is_some_and(|v| v.holds()));
+        let indep = |f: &dyn Fn(&ClaimReport) -> bool| {
+            count(&|c| f(c) && c.evidence() == Some(Evidence::Independent))
+        };
+        let by_level: Vec<String> = Evidence::NAMES
+            .iter()
+            .map(|name| {
+                format!(
+                    "{} {name}",
+                    count(&|c| c.evidence().map(Evidence::name) == Some(*name))
+                )
+            })
+            .chain(std::iter::once(format!(
+                "{} undeclared",
+                count(&|c| c.evidence().is_none())
+            )))
+            .collect();
+        let lints = count(&|c| !c.lint.is_empty());
+        format!(
+            "{n} claims: {holds} hold as printed, {reading} hold under another reading, {rests} hold on the samples but rest on a failing step, {fails} fail as printed ({fixed} of those have a corrected form that holds), {inconclusive} inconclusive; {} samples each, seed {}\n\
+             evidence: {}; established by independent evidence: {} that hold, {} that fail; {lints} claim(s) flagged by the lint (sides identical after expanding lets)\n",
+            self.settings.samples,
+            self.settings.seed,
+            by_level.join(", "),
+            indep(&|c| c.verdict() == "holds"),
+            indep(&|c| c.fails()),
+        )
     }
 
     /// The JSON array of `--json`.
@@ -242,22 +305,36 @@ impl Report {
             self.claims
                 .iter()
                 .map(|c| {
-                    json!({
+                    let mut o = json!({
                         "id": c.id,
                         "equation": c.equation,
-                        "printed": if c.printed.holds { "holds" } else { "fails" },
+                        "printed": c.printed.outcome.name(),
                         "verdict": c.verdict(),
-                        "residual": if c.printed.residual.is_finite() { json!(c.printed.residual) } else { Json::Null },
+                        "evidence": c.evidence_name(),
+                        "declared_evidence": c.declared.as_ref().map(|d| d.0.name()),
+                        "evidence_reason": c.declared.as_ref().and_then(|d| d.1.clone()),
+                        "lint": c.lint,
+                        "residual": residual_json(&c.printed),
                         "counterexample": c.printed.counterexample,
                         "failing_link": c.printed.link,
+                        "inconclusive_reason": c.printed.reason,
                         "corrected": c.corrected_verdict(),
-                        "corrected_residual": c.corrected.as_ref().map(|v| v.residual).filter(|r| r.is_finite()),
+                        "corrected_residual": c.corrected.as_ref().map(residual_json),
+                        "corrected_reason": c.corrected.as_ref().and_then(|v| v.reason.clone()),
                         "reading": c.holding_reading().map(|r| r.name.clone()).or_else(|| c.note.clone()),
                         "note": c.full_note(),
                         "location": c.location,
                         "samples": c.printed.evaluated,
                         "rejected": c.printed.rejected,
-                    })
+                        "rejection": c.printed.rejection,
+                        "excluded": c.printed.excluded,
+                        "ties": c.printed.ties,
+                    });
+                    // no `null`s: an absent value is an absent key
+                    if let Json::Object(m) = &mut o {
+                        m.retain(|_, v| !v.is_null());
+                    }
+                    o
                 })
                 .collect(),
         )
@@ -271,10 +348,24 @@ impl Report {
         for c in self
             .claims
             .iter()
-            .filter(|c| !c.printed.holds || !c.rests_on_failing.is_empty())
+            .filter(|c| !c.printed.holds() || !c.rests_on_failing.is_empty())
         {
             out.push_str(&format!("### `{}` — {}\n\n", c.id, c.equation));
-            if c.printed.holds {
+            out.push_str(&format!(
+                "- Evidence: **{}**{}.\n",
+                c.evidence_name(),
+                c.declared
+                    .as_ref()
+                    .and_then(|d| d.1.as_ref())
+                    .map(|r| format!(" — {r}"))
+                    .unwrap_or_default()
+            ));
+            if c.printed.outcome == Outcome::Inconclusive {
+                out.push_str(&format!(
+                    "- As printed: **inconclusive** — {}.\n",
+                    c.printed.reason.as_deref().unwrap_or("?")
+                ));
+            } else if c.printed.holds() {
                 out.push_str(&format!(
                     "- As printed: no sample violates it, but its argument uses {}, which fails as printed: not established.\n",
                     c.rests_on_failing.join(", ")
@@ -296,7 +387,7 @@ impl Report {
             match (&c.corrected, &c.because) {
                 (Some(v), b) => out.push_str(&format!(
                     "- Corrected form: **{}**{}.\n",
-                    if v.holds { "holds" } else { "fails" },
+                    v.outcome.name(),
                     b.as_ref().map(|b| format!(" — {b}")).unwrap_or_default()
                 )),
                 (None, _) if c.holding_reading().is_none() => {
@@ -314,7 +405,7 @@ impl Report {
         let mut out = String::from(
             "# Verification report — Caiti & Calabrò, *Control-oriented modelling of a hybrid AUV*\n\n",
         );
-        out.push_str("Generated by `hauv verify`. Each claim is evaluated at random points with exact time derivatives (Taylor jets); `residual` is the largest relative residual |lhs − rhs| / (magnitude of the terms), or for an inequality the largest (lhs − rhs) / magnitude. A claim holds when every sample is within 1024 ε of rounding.\n\n```\n");
+        out.push_str("Generated by `hauv verify`. Each claim is evaluated at random points with exact time derivatives (Taylor jets); `residual` is the largest relative residual |lhs − rhs| / (magnitude of the terms), or for an inequality the largest (lhs − rhs) / magnitude. A sample fails only beyond 1e-8; at most 1024 ε it passes, in between it is marginal and counts as passing; a strict inequality within [−1024 ε, 1e-8] is a tie. A claim **fails** if a sample fails; it is **inconclusive** if no sample fails but more than 10 % of the samples were rejected (evaluation error, NaN, overflow), fewer than 50 were valid, or a strict inequality tied; otherwise it **holds**. `rej.` counts rejected samples (those outside an `assume` are excluded, not rejected). `evidence` says what a verdict rests on: *independent* (two different computations agree), *consistency* (a step against its own definition or a rule the jet arithmetic executes), *generic* (true for any model of that shape), *by-construction* (cannot fail; also forced when the lint finds both sides identical after expanding the lets).\n\n```\n");
         out.push_str(&self.table());
         out.push_str("```\n\n");
         out.push_str(&self.errata());

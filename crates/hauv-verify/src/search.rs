@@ -23,7 +23,7 @@ pub(crate) fn climb(
     let mut cur = start;
     let mut cur_obj = match evaluate(unit, claim, var, &cur) {
         Eval::Scored(l) => objective(&l),
-        Eval::Rejected => return None,
+        Eval::Rejected(_) | Eval::Excluded => return None,
     };
     let mut step = 0.5;
     let mut misses = 0;

@@ -102,7 +102,7 @@ proptest! {
         let (l, r, rhs, _) = identity(i, k);
         let body = format!("{l} {r} {rhs}");
         let c = check(&body, 60, seed);
-        prop_assert!(c.printed.holds, "{body}: residual {:e} at {:?}", c.printed.residual, c.printed.counterexample);
+        prop_assert!(c.printed.holds(), "{body}: residual {:e} at {:?}", c.printed.residual, c.printed.counterexample);
     }
 
     #[test]
@@ -118,7 +118,7 @@ proptest! {
             _ => format!("{l} {r} {rhs} + 5"),
         };
         let c = check(&perturbed, 300, seed);
-        prop_assert!(!c.printed.holds, "{perturbed} should fail (residual {:e})", c.printed.residual);
+        prop_assert!(!c.printed.holds(), "{perturbed} should fail (residual {:e})", c.printed.residual);
         prop_assert!(c.printed.counterexample.is_some());
     }
 }
@@ -189,7 +189,7 @@ fn ddt_deeper_than_the_jet_is_not_silently_wrong() {
     // jets carry three derivatives: a fourth ddt is NaN, the samples are rejected, no verdict
     // "holds" can come out of it
     let c = check("ddt(ddt(ddt(ddt(s)))) = 0", 20, 1);
-    assert!(!c.printed.holds);
+    assert_eq!(c.printed.outcome, hauv_verify::Outcome::Inconclusive);
     assert_eq!(c.printed.evaluated, 0);
 }
 

@@ -1,0 +1,202 @@
+//! Honest verdicts: what cannot be evaluated is `inconclusive` (with the reason), never
+//! `fails` or `holds`; a strict inequality that ties within rounding is undecided; residuals
+//! are never infinite; the evidence lint catches tautologies.
+
+use hauv_verify::evidence::Evidence;
+use hauv_verify::{FAIL, MAX_REJECTED, Outcome, Program, Settings, load_text, run};
+
+fn report(text: &str, samples: usize) -> hauv_verify::Report {
+    let unit = load_text("t.hauv", text).unwrap_or_else(|e| panic!("{e}"));
+    run(
+        &Program { units: vec![unit] },
+        &Settings {
+            samples,
+            seed: 3,
+            search_steps: 100,
+        },
+        &[],
+    )
+}
+
+fn one(header: &str, claim: &str) -> hauv_verify::ClaimReport {
+    report(&format!("{header}\nclaim t \"test\": {claim}\n"), 400)
+        .claims
+        .remove(0)
+}
+
+const A: &str = "symbol a : scalar varying in [1, 2]";
+
+#[test]
+fn nan_everywhere_is_inconclusive_not_fails() {
+    for claim in [
+        "sqrt(-a) = 0",
+        "(a - a) / (a - a) = 1",
+        "ddt(ddt(ddt(ddt(a)))) = 0",
+    ] {
+        let c = one(A, claim);
+        assert_eq!(c.printed.outcome, Outcome::Inconclusive, "{claim}");
+        assert_eq!(c.verdict(), "inconclusive", "{claim}");
+        let why = c.printed.reason.as_deref().unwrap();
+        assert!(why.contains("every sample was rejected"), "{claim}: {why}");
+        assert!(why.contains("NaN"), "{claim}: {why}");
+        assert_eq!(c.printed.evaluated, 0);
+        assert_eq!(c.printed.rejected, 400);
+        assert!(c.printed.counterexample.is_none(), "{claim}");
+    }
+}
+
+#[test]
+fn overflow_is_rejected_and_the_residual_stays_finite() {
+    let c = one(A, "a * 1e300 * 1e300 = a");
+    assert_eq!(c.printed.outcome, Outcome::Inconclusive);
+    assert!(c.printed.reason.as_deref().unwrap().contains("overflow"));
+    // no residual at all rather than an infinite one, and no null in JSON
+    let r = report(&format!("{A}\nclaim t \"x\": a * 1e300 * 1e300 = a\n"), 100);
+    let j = r.json();
+    assert!(!j.to_string().contains("null"), "{j}");
+    assert!(j[0].get("residual").is_none(), "{j}");
+    assert!(r.table().contains("inconclusive"));
+}
+
+#[test]
+fn a_stated_fraction_of_rejections_makes_it_inconclusive() {
+    // sqrt of a negative number for half of the samples: a true identity where it is defined,
+    // but too much is rejected to call it established
+    let c = one(
+        "symbol a : scalar varying in [-1, 1]",
+        "sqrt(a) * sqrt(a) = a",
+    );
+    assert_eq!(c.printed.outcome, Outcome::Inconclusive);
+    let frac = c.printed.rejected as f64 / (c.printed.rejected + c.printed.evaluated) as f64;
+    assert!(frac > MAX_REJECTED, "{frac}");
+    assert!(
+        c.printed
+            .reason
+            .as_deref()
+            .unwrap()
+            .contains("more than 10 %"),
+        "{:?}",
+        c.printed.reason
+    );
+    // a few rejections (≈ 0.5 %) are reported but do not change the verdict
+    let c = one(
+        "symbol a : scalar varying in [-0.01, 2]",
+        "sqrt(a) * sqrt(a) = a",
+    );
+    assert_eq!(c.printed.outcome, Outcome::Holds, "{:?}", c.printed.reason);
+    assert!(c.printed.rejected > 0);
+    assert!(c.full_note().is_empty() || !c.full_note().contains("inconclusive"));
+    // a real failure wins over rejections: the counterexample is definitive
+    let c = one(
+        "symbol a : scalar varying in [-1, 1]",
+        "sqrt(a) * sqrt(a) = 2 * a",
+    );
+    assert_eq!(c.printed.outcome, Outcome::Fails);
+    assert!(c.printed.counterexample.is_some());
+}
+
+#[test]
+fn assumptions_exclude_samples_without_rejecting_them() {
+    let c = one(
+        "symbol a : scalar varying in [-1, 1]",
+        "sqrt(a) * sqrt(a) = a\n  assume a > 0",
+    );
+    assert_eq!(c.printed.outcome, Outcome::Holds, "{:?}", c.printed.reason);
+    assert_eq!(c.printed.rejected, 0);
+    assert!(c.printed.excluded > 100, "{}", c.printed.excluded);
+    // an assumption nothing satisfies: inconclusive, and it says so
+    let c = one(A, "a = 2 * a\n  assume a > 5");
+    assert_eq!(c.printed.outcome, Outcome::Inconclusive);
+    assert!(
+        c.printed
+            .reason
+            .as_deref()
+            .unwrap()
+            .contains("no sample satisfied the assumptions")
+    );
+}
+
+#[test]
+fn one_rule_for_strict_inequalities() {
+    // a tie within rounding cannot establish `<`, and cannot refute it either
+    let c = one(A, "a - a < 0");
+    assert_eq!(c.printed.outcome, Outcome::Inconclusive);
+    assert!(c.printed.ties >= 400, "{} ties", c.printed.ties); // every random sample ties
+    assert!(
+        c.printed
+            .reason
+            .as_deref()
+            .unwrap()
+            .contains("tie within rounding")
+    );
+    // beyond the failure threshold it fails, as any relation does
+    let c = one(A, "a < 0");
+    assert_eq!(c.printed.outcome, Outcome::Fails);
+    assert!(c.printed.residual > FAIL);
+    // clearly true: holds
+    assert_eq!(one(A, "0 < a").printed.outcome, Outcome::Holds);
+    // the non-strict form of the tie holds
+    assert_eq!(one(A, "a - a <= 0").printed.outcome, Outcome::Holds);
+}
+
+#[test]
+fn the_lint_flags_a_tautology_and_overrides_the_declared_level() {
+    let text = "
+symbol a : vec3 varying in ball(1)
+symbol b : vec3 varying in ball(1)
+let c = a ^ b
+let f(x, y) = x ^ y
+claim taut \"same after expansion\": c = f(a, b)
+  evidence independent \"claimed, but the sides are one expression\"
+claim real \"two computations\": a ^ b = S(a) * b
+  evidence independent
+claim swapped \"not the same expression\": c = -f(b, a)
+  evidence consistency
+";
+    let r = report(text, 200);
+    let taut = &r.claims[0];
+    assert_eq!(taut.declared.as_ref().unwrap().0, Evidence::Independent);
+    assert_eq!(taut.evidence(), Some(Evidence::ByConstruction));
+    assert_eq!(taut.lint.len(), 1, "{:?}", taut.lint);
+    assert!(taut.full_note().contains("lint"));
+    assert_eq!(r.claims[1].evidence(), Some(Evidence::Independent));
+    assert!(r.claims[1].lint.is_empty());
+    assert_eq!(r.claims[2].evidence(), Some(Evidence::Consistency));
+    assert!(r.claims[2].lint.is_empty());
+    let table = r.table();
+    assert!(table.contains("by-construction") && table.contains("1 claim(s) flagged"));
+    let json = r.json();
+    assert_eq!(json[0]["evidence"], "by-construction");
+    assert_eq!(json[0]["declared_evidence"], "independent");
+}
+
+#[test]
+fn evidence_levels_parse_and_bad_ones_are_reported() {
+    for (word, level) in [
+        ("independent", Evidence::Independent),
+        ("consistency", Evidence::Consistency),
+        ("generic", Evidence::Generic),
+        ("by-construction", Evidence::ByConstruction),
+    ] {
+        let text = format!("{A}\nclaim t \"x\": a = a\n  evidence {word}\n");
+        let u = load_text("t.hauv", &text).unwrap();
+        assert_eq!(u.claims[0].evidence.as_ref().unwrap().0, level);
+    }
+    let e = load_text(
+        "t.hauv",
+        &format!("{A}\nclaim t \"x\": a = a\n  evidence strong\n"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.starts_with("t.hauv:3:") && e.contains("expected one of"),
+        "{e}"
+    );
+    let e = load_text(
+        "t.hauv",
+        &format!("{A}\nclaim t \"x\": a = a\n  evidence generic\n  evidence generic\n"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("twice"), "{e}");
+}
