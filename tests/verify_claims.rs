@@ -241,3 +241,44 @@ fn same_seed_same_report_for_any_thread_count() {
     let other = report(150, 8);
     assert_ne!(one.json(), other.json());
 }
+
+#[test]
+fn section_iv_needs_the_compensation_exactly_when_eps_moves() {
+    // the real closed loop (hauv-control's law, hauv-model's plant): with the skew C but no
+    // −½Ṁz₂ Eq. 12 fails while ε moves (at real and at 25× rates) and holds when ε is still;
+    // the corrected law holds in both
+    let prog = builtin().unwrap();
+    let r = run(
+        &prog,
+        &Settings {
+            samples: 400,
+            seed: 5,
+            ..Default::default()
+        },
+        &["cl".to_string()],
+    );
+    let get = |id: &str| r.claims.iter().find(|c| c.id == id).unwrap();
+    let nocomp = get("cl.eq12.nocomp");
+    assert_eq!(nocomp.printed.outcome, hauv_verify::Outcome::Fails);
+    assert!(
+        nocomp.readings[0].holds(),
+        "ε constant: {:?}",
+        nocomp.readings[0]
+    );
+    assert!(nocomp.corrected.as_ref().unwrap().holds());
+    let fast = get("cl.eq12.fast");
+    assert_eq!(fast.printed.outcome, hauv_verify::Outcome::Fails);
+    assert!(
+        fast.printed.residual > nocomp.printed.residual,
+        "the gap grows with ε̇"
+    );
+    assert!(fast.corrected.as_ref().unwrap().holds());
+    // the paper's law on the printed model fails even with ε still (its C is not skew)
+    let paper = get("cl.eq12");
+    assert_eq!(paper.printed.outcome, hauv_verify::Outcome::Fails);
+    assert!(!paper.readings[0].holds());
+    for c in &r.claims {
+        assert_eq!(c.evidence_name(), "independent", "{}", c.id);
+        assert_eq!(c.printed.rejected, 0, "{}", c.id);
+    }
+}

@@ -40,16 +40,8 @@ fn table_json_and_report() {
     assert!(arr.len() >= 5);
     for c in arr {
         for k in [
-            "id",
-            "equation",
-            "printed",
-            "verdict",
-            "evidence",
-            "lint",
-            "note",
-            "location",
-            "samples",
-            "rejected",
+            "id", "equation", "printed", "verdict", "evidence", "lint", "note", "location",
+            "samples", "rejected",
         ] {
             assert!(c.get(k).is_some(), "field {k} missing in {c}");
         }
@@ -58,7 +50,11 @@ fn table_json_and_report() {
         let printed = c["printed"].as_str().unwrap();
         assert!(["holds", "fails", "inconclusive"].contains(&printed), "{c}");
         assert_eq!(printed == "fails", c.get("counterexample").is_some(), "{c}");
-        assert_eq!(printed == "inconclusive", c.get("inconclusive_reason").is_some(), "{c}");
+        assert_eq!(
+            printed == "inconclusive",
+            c.get("inconclusive_reason").is_some(),
+            "{c}"
+        );
         assert!(c["residual"].as_f64().is_none_or(f64::is_finite), "{c}");
     }
     let s = arr.iter().find(|c| c["id"] == "S.cross").unwrap();

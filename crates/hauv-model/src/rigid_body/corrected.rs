@@ -113,6 +113,13 @@ pub fn actuation_force<T: Scalar>(
 ///
 /// evaluated body by body (not through $M_{RB}$), with $\dot r_i = \dot\epsilon_p$ for the
 /// battery and $0$ for the hull and the water.
+///
+/// **Modelling assumption shared with the model:** ballast water is exchanged with fluid at
+/// rest (its mass enters the momentum, no momentum flux), so the corrected $T\dot\epsilon$
+/// carries $\dot\epsilon_b u_b$, $u_b = v + \omega\wedge r_b$. Under the other common convention
+/// (water exchanged at the tank's velocity) the generalised force is smaller by
+/// $\dot\epsilon_b(u_b, r_b\wedge u_b)$ — at most ≈ 0.04 N for the Fòlaga (0.020 kg/s, 2 m/s);
+/// `tests/general_body.rs` checks the energy balance of this convention and measures the gap.
 pub fn momentum<T: Scalar>(
     p: &VehicleParams,
     nu: &Vector6<T>,
