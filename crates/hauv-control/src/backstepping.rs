@@ -383,18 +383,7 @@ impl Controller {
             integral: self.state.integral,
             beta: &self.state.beta,
         })?;
-        let Law {
-            tau,
-            eta_tilde: et,
-            eta_tilde_dot: et_dot,
-            z1,
-            z2,
-            alpha,
-            alpha_dot,
-            fuzzy,
-            mass: mm,
-            j,
-        } = law;
+        let (z1, z2, j) = (law.z1, law.z2, law.j);
         let p = &self.params;
         let e_depth = r.eta[2] - m.eta[2];
         let e_pitch = r.eta[4] - m.eta[4];
@@ -408,21 +397,21 @@ impl Controller {
                 .pi_pitch
                 .output(e_pitch, el.kp_pitch, el.ki_pitch, p.eps_p_rate_max);
         Ok(ControlOutput {
-            tau,
+            tau: law.tau,
             // nose up needs the battery aft: the pitch loop's sign is negative
             eps_cmd: EpsCommand {
                 p_rate: -p_rate,
                 b_rate,
             },
-            eta_tilde: et,
-            eta_tilde_dot: et_dot,
+            eta_tilde: law.eta_tilde,
+            eta_tilde_dot: law.eta_tilde_dot,
             z1,
             z2,
-            alpha,
-            alpha_dot,
-            fuzzy,
+            alpha: law.alpha,
+            alpha_dot: law.alpha_dot,
+            fuzzy: law.fuzzy,
             v1: 0.5 * z1.dot(&z1),
-            v2: 0.5 * (z2.transpose() * mm * z2)[0],
+            v2: 0.5 * (z2.transpose() * law.mass * z2)[0],
             rhs9: -z1.dot(&k1.component_mul(&z1)) + z1.dot(&(j * z2)),
             z1_k1_z1: z1.dot(&k1.component_mul(&z1)),
             z2_k2_z2: z2.dot(&k2.component_mul(&z2)),
