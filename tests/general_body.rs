@@ -174,6 +174,8 @@ proptest! {
         let (tau, scale) = model_tau(&p, &m, t);
         let power = nu.dot(&tau) + f_int.dot(&re3(&epsd_d.p)) - 0.5 * epsd_d.b.re * u_b.norm_squared();
         let err = (ke.eps - power).abs();
+        // a power is a force term (≤ scale) times a velocity (≤ |ν|): rounding of a few dozen
+        // such products, hence tol(scale·|ν|) with a factor 10 for the ~10 summed products
         prop_assert!(err <= tol(scale * nu.amax().max(1.0) * 10.0), "dKE/dt {:e} vs power {:e}", ke.eps, power);
         // and the energy really sees T: without T ε̇ the balance fails
         let rb = rigid_body(&p, ModelForm::Corrected, &nu, &Epsilon::new(re3(&eps_d.p), eps_d.b.re));

@@ -212,6 +212,7 @@ mod generic_acceleration {
             let dx = plant.derivative(&x, &u).unwrap();
             let (nu_dot, d) = plant.acceleration(&x.eta, &x.nu, &x.eps, &x.eps_dot, &dx.eps_ddot, &u.tau).unwrap();
             let scale = nu_dot.amax().max(1.0);
+            // the same system solved by LDLᵀ and by Cholesky: rounding × cond(M) ≲ 10² × 1e-14
             prop_assert!((nu_dot - dx.nu_dot).amax() <= 1e-12 * scale);
             prop_assert!((d - dx.d).amax() <= 1e-12 * d.amax().max(1.0));
             // dual parts: ν varies along `dir`

@@ -85,7 +85,7 @@ fn a_stated_fraction_of_rejections_makes_it_inconclusive() {
     );
     assert_eq!(c.printed.outcome, Outcome::Holds, "{:?}", c.printed.reason);
     assert!(c.printed.rejected > 0);
-    assert!(c.full_note().is_empty() || !c.full_note().contains("inconclusive"));
+    assert_eq!(c.printed.reason, None);
     // a real failure wins over rejections: the counterexample is definitive
     let c = one(
         "symbol a : scalar varying in [-1, 1]",
