@@ -282,3 +282,72 @@ fn section_iv_needs_the_compensation_exactly_when_eps_moves() {
         assert_eq!(c.printed.rejected, 0, "{}", c.id);
     }
 }
+
+#[test]
+fn float_and_exact_verdicts_agree_over_the_whole_transcription() {
+    // every `certified` form holds on the float samples, and every form the float samples
+    // refute is `refuted-exactly` wherever it qualifies for exact mode
+    let r = report(1000, 1);
+    for c in &r.claims {
+        assert!(
+            c.disagreements().is_empty(),
+            "{}: {:?}",
+            c.id,
+            c.disagreements()
+        );
+        for (f, x) in c.forms() {
+            if x.verdict == hauv_verify::exact::ExactVerdict::Certified {
+                assert_eq!(
+                    f.outcome,
+                    hauv_verify::Outcome::Holds,
+                    "{} {}",
+                    c.id,
+                    f.name
+                );
+                // the bound the summary promises: at most 2^-100 per form
+                assert!(x.log2_error.is_none_or(|l| l <= -100.0), "{}", c.id);
+            }
+        }
+    }
+    // every equality of Sections II–III (derivations/) has an exact verdict: rational identities
+    // are certified or refuted, none is left not-rational, not-applicable or undecided
+    for c in r
+        .claims
+        .iter()
+        .filter(|c| c.location.starts_with("derivations/"))
+    {
+        for (f, x) in c.forms() {
+            if x.verdict == hauv_verify::exact::ExactVerdict::NotApplicable {
+                assert!(
+                    x.reason
+                        .as_deref()
+                        .is_some_and(|s| s.contains("inequality")),
+                    "{} {}: {:?}",
+                    c.id,
+                    f.name,
+                    x.reason
+                );
+            } else {
+                assert!(
+                    matches!(
+                        x.verdict,
+                        hauv_verify::exact::ExactVerdict::Certified
+                            | hauv_verify::exact::ExactVerdict::RefutedExactly
+                    ),
+                    "{} {}: {} ({:?})",
+                    c.id,
+                    f.name,
+                    x.verdict.name(),
+                    x.reason
+                );
+            }
+        }
+    }
+    let certified = r
+        .claims
+        .iter()
+        .filter(|c| c.exact_printed().verdict == hauv_verify::exact::ExactVerdict::Certified)
+        .count();
+    // the reviewed count (VERIFICATION.md): a change that loses certificates is noticed
+    assert_eq!(certified, 29, "{}", r.summary());
+}

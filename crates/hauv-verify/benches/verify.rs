@@ -1,4 +1,5 @@
-//! Benchmark: every claim with 10 000 samples each (target < 10 s in release mode).
+//! Benchmarks: every claim with 10 000 float samples each (target < 10 s in release mode), and
+//! every exact verdict of the whole transcription (target ≤ 2 s).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::time::Duration;
@@ -18,6 +19,12 @@ fn bench(c: &mut Criterion) {
                 &[],
             )
         })
+    });
+    g.finish();
+    let mut g = c.benchmark_group("exact");
+    g.sample_size(10).measurement_time(Duration::from_secs(20));
+    g.bench_function("all_exact_verdicts", |b| {
+        b.iter(|| hauv_verify::exact::check_program(&prog, 1))
     });
     g.finish();
 }

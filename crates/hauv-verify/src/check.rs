@@ -25,6 +25,7 @@
 use crate::ast::{Claim, Override, Rel, Relation, Variant};
 use crate::error::VerifyError;
 use crate::eval::Env;
+use crate::matrix::Mat;
 use crate::program::Unit;
 use crate::sample::{Sample, draw_sample, rng_for};
 use crate::search::{climb, describe, minimise};
@@ -186,7 +187,7 @@ impl Reject {
 }
 
 /// Scores a relation at a sample: per link (score, status).
-fn score<'a>(env: &Env<'a>, rel: &'a Relation) -> Result<Vec<(f64, Status)>, Reject> {
+fn score<'a>(env: &Env<'a, Value>, rel: &'a Relation) -> Result<Vec<(f64, Status)>, Reject> {
     let vals: Vec<std::rc::Rc<Value>> = rel
         .terms
         .iter()
@@ -272,7 +273,7 @@ pub(crate) fn evaluate(unit: &Unit, claim: &Claim, var: &Variant, base: &Sample)
 
 /// Evaluates a variant in an environment already built (shared by every variant with the
 /// same overrides at one sample).
-fn evaluate_env<'a>(env: &Env<'a>, claim: &'a Claim, var: &'a Variant) -> Eval {
+fn evaluate_env<'a>(env: &Env<'a, Value>, claim: &'a Claim, var: &'a Variant) -> Eval {
     for a in &claim.assume {
         match score(env, a) {
             Ok(links) if links.iter().all(|(_, st)| *st == Status::Pass) => {}

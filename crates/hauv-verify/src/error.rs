@@ -60,6 +60,20 @@ pub enum VerifyError {
         /// What is wrong.
         msg: String,
     },
+    /// Exact mode reached an operation that is not rational (the claim does not qualify).
+    #[error("{pos}: not rational: {op}")]
+    NotRational {
+        /// Where.
+        pos: Pos,
+        /// The operation.
+        op: String,
+    },
+    /// Exact mode divided by zero at this field point (the point is redrawn).
+    #[error("{pos}: division by zero in GF(p) at this point")]
+    FieldZero {
+        /// Where.
+        pos: Pos,
+    },
     /// A directory holds no `*.hauv` file.
     #[error("{path}: no `*.hauv` file: nothing to check")]
     NothingToCheck {

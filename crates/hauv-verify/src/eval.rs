@@ -5,7 +5,7 @@ use crate::ast::{Expr, Let, Op};
 use crate::builtins;
 use crate::error::{Pos, VerifyError};
 use crate::limits::{MAX_DIM, MAX_EVAL_DEPTH, MAX_SUM_TERMS, max_work};
-use crate::value::{Jet, Value, jabs};
+use crate::matrix::{Entry, Mat};
 use std::cell::{Cell, RefCell};
 use std::collections::HashMap;
 use std::rc::Rc;
@@ -41,21 +41,22 @@ pub fn constant(e: &Expr) -> Option<f64> {
 }
 
 /// A local binding (function parameter or sum index).
-type Local<'e> = (&'e str, Rc<Value>);
+type Local<'e, M> = (&'e str, Rc<M>);
 
-/// Everything an expression can refer to: sampled symbols and `let` definitions.
-pub struct Env<'a> {
-    symbols: HashMap<&'a str, Rc<Value>>,
+/// Everything an expression can refer to: sampled symbols and `let` definitions. `M` is the
+/// kind of value: [`crate::value::Value`] (floats) or [`crate::exact::FMat`] (exact mode).
+pub struct Env<'a, M: Mat> {
+    symbols: HashMap<&'a str, Rc<M>>,
     lets: &'a HashMap<String, Let>,
-    memo: RefCell<HashMap<&'a str, Rc<Value>>>,
+    memo: RefCell<HashMap<&'a str, Rc<M>>>,
     /// Work done so far (scalar jet operations), against [`crate::limits::max_work`].
     work: Cell<u64>,
     budget: u64,
 }
 
-impl<'a> Env<'a> {
+impl<'a, M: Mat> Env<'a, M> {
     /// An environment over one sample (symbol name → jets).
-    pub fn new(symbols: &'a HashMap<String, Value>, lets: &'a HashMap<String, Let>) -> Self {
+    pub fn new(symbols: &'a HashMap<String, M>, lets: &'a HashMap<String, Let>) -> Self {
         let symbols = symbols
             .iter()
             .map(|(k, v)| (k.as_str(), Rc::new(v.clone())))
@@ -86,16 +87,16 @@ impl<'a> Env<'a> {
     }
 
     /// Evaluates an expression at the top level (no local variables).
-    pub fn eval(&self, e: &'a Expr) -> R<Value> {
+    pub fn eval(&self, e: &'a Expr) -> R<M> {
         Ok(Rc::unwrap_or_clone(self.eval_in(e, &[], 0)?))
     }
 
     /// Evaluates, sharing the result (no copy of a symbol's or a definition's value).
-    pub fn eval_rc(&self, e: &'a Expr) -> R<Rc<Value>> {
+    pub fn eval_rc(&self, e: &'a Expr) -> R<Rc<M>> {
         self.eval_in(e, &[], 0)
     }
 
-    fn eval_in(&self, e: &'a Expr, locals: &[Local<'a>], depth: usize) -> R<Rc<Value>> {
+    fn eval_in(&self, e: &'a Expr, locals: &[Local<'a, M>], depth: usize) -> R<Rc<M>> {
         if depth > MAX_EVAL_DEPTH {
             return Err(VerifyError::invalid(
                 e.pos(),
@@ -106,28 +107,29 @@ impl<'a> Env<'a> {
         }
         let ev = |x: &'a Expr| self.eval_in(x, locals, depth + 1);
         let v = self.eval_node(e, locals, depth, &ev)?;
-        self.charge(v.v.len(), e.pos())?;
+        M::status(e.pos())?;
+        self.charge(v.rows() * v.cols(), e.pos())?;
         Ok(v)
     }
 
     fn eval_node(
         &self,
         e: &'a Expr,
-        locals: &[Local<'a>],
+        locals: &[Local<'a, M>],
         depth: usize,
-        ev: &dyn Fn(&'a Expr) -> R<Rc<Value>>,
-    ) -> R<Rc<Value>> {
+        ev: &dyn Fn(&'a Expr) -> R<Rc<M>>,
+    ) -> R<Rc<M>> {
         match e {
-            Expr::Num(x, _) => new(Value::scalar(*x)),
+            Expr::Num(x, _) => new(M::scalar(*x)),
             Expr::Var(name, pos) => self.lookup(name, pos, locals, depth),
             Expr::Neg(a, _) => new(ev(a)?.neg()),
             Expr::Transpose(a, _) => new(ev(a)?.transpose()),
             Expr::Bin(op, a, b, pos) => {
                 let (a, b) = (ev(a)?, ev(b)?);
                 if *op == Op::Mul && !a.is_scalar() && !b.is_scalar() {
-                    self.charge(a.rows * a.cols * b.cols, pos)?;
+                    self.charge(a.rows() * a.cols() * b.cols(), pos)?;
                 }
-                new(binary(*op, &a, &b, pos)?)
+                new(binary(*op, &*a, &*b, pos)?)
             }
             Expr::Index(a, idx, pos) => {
                 let v = ev(a)?;
@@ -135,9 +137,9 @@ impl<'a> Env<'a> {
                     .iter()
                     .map(|x| index_of(&*ev(x)?, x.pos()))
                     .collect::<R<_>>()?;
-                let (r, c) = match (i.as_slice(), v.cols) {
+                let (r, c) = match (i.as_slice(), v.cols()) {
                     ([i], 1) => (*i, 1),
-                    ([i], _) if v.rows == 1 => (1, *i),
+                    ([i], _) if v.rows() == 1 => (1, *i),
                     ([i, j], _) => (*i, *j),
                     _ => {
                         return Err(VerifyError::invalid(
@@ -146,17 +148,17 @@ impl<'a> Env<'a> {
                         ));
                     }
                 };
-                if r > v.rows || c > v.cols {
+                if r > v.rows() || c > v.cols() {
                     return Err(VerifyError::invalid(
                         pos,
                         format!("index ({r}, {c}) outside a {}", v.shape()),
                     ));
                 }
-                let k = (r - 1) * v.cols + (c - 1);
-                new(Value::scalar_jet(v.v[k], v.mag[k]))
+                let k = (r - 1) * v.cols() + (c - 1);
+                new(M::from_fn(1, 1, |_| v.get(k)))
             }
             Expr::Matrix(rows, pos) => {
-                let rows: Vec<Vec<Rc<Value>>> = rows
+                let rows: Vec<Vec<Rc<M>>> = rows
                     .iter()
                     .map(|r| r.iter().map(ev).collect::<R<Vec<_>>>())
                     .collect::<R<_>>()?;
@@ -179,12 +181,11 @@ impl<'a> Env<'a> {
                         format!("sum over {a}..{b} has more than {MAX_SUM_TERMS} terms"),
                     ));
                 }
-                let mut acc: Option<Value> = None;
+                let mut acc: Option<M> = None;
                 let mut loc = locals.to_vec();
-                loc.push((var.as_str(), Rc::new(Value::scalar(a as f64))));
+                loc.push((var.as_str(), Rc::new(M::scalar(a as f64))));
                 for i in a..=b {
-                    *loc.last_mut().expect("pushed") =
-                        (var.as_str(), Rc::new(Value::scalar(i as f64)));
+                    *loc.last_mut().expect("pushed") = (var.as_str(), Rc::new(M::scalar(i as f64)));
                     let term = self.eval_in(body, &loc, depth + 1)?;
                     acc = Some(match acc {
                         None => Rc::unwrap_or_clone(term),
@@ -210,7 +211,7 @@ impl<'a> Env<'a> {
                         )),
                     };
                 }
-                let vals: Vec<Rc<Value>> = args.iter().map(ev).collect::<R<_>>()?;
+                let vals: Vec<Rc<M>> = args.iter().map(ev).collect::<R<_>>()?;
                 if let Some(l) = self.lets.get(name).filter(|l| !l.params.is_empty()) {
                     if l.params.len() != vals.len() {
                         return Err(VerifyError::invalid(
@@ -222,17 +223,25 @@ impl<'a> Env<'a> {
                             ),
                         ));
                     }
-                    let loc: Vec<Local<'a>> =
+                    let loc: Vec<Local<'a, M>> =
                         l.params.iter().map(|p| p.as_str()).zip(vals).collect();
                     return self.eval_in(&l.body, &loc, depth + 1);
                 }
-                let vals: Vec<Value> = vals.into_iter().map(Rc::unwrap_or_clone).collect();
-                new(builtins::call(name, &vals, pos)?)
+                let vals: Vec<M> = vals.into_iter().map(Rc::unwrap_or_clone).collect();
+                // an exact-mode stop (not rational, division by zero) explains a model error
+                // it caused, so it is reported first
+                match builtins::call(name, &vals, pos) {
+                    Ok(v) => new(v),
+                    Err(e) => {
+                        M::status(pos)?;
+                        Err(e)
+                    }
+                }
             }
         }
     }
 
-    fn lookup(&self, name: &'a str, pos: &Pos, locals: &[Local<'a>], depth: usize) -> R<Rc<Value>> {
+    fn lookup(&self, name: &'a str, pos: &Pos, locals: &[Local<'a, M>], depth: usize) -> R<Rc<M>> {
         if let Some((_, v)) = locals.iter().rev().find(|(n, _)| *n == name) {
             return Ok(v.clone());
         }
@@ -254,7 +263,7 @@ impl<'a> Env<'a> {
             return Ok(v);
         }
         if name == "pi" {
-            return Ok(Rc::new(Value::scalar(std::f64::consts::PI)));
+            return Ok(Rc::new(M::from_fn(1, 1, |_| M::E::pi())));
         }
         Err(VerifyError::Unknown {
             pos: pos.clone(),
@@ -264,12 +273,12 @@ impl<'a> Env<'a> {
     }
 }
 
-fn new(v: Value) -> R<Rc<Value>> {
+fn new<M>(v: M) -> R<Rc<M>> {
     Ok(Rc::new(v))
 }
 
-fn index_of(v: &Value, pos: &Pos) -> R<usize> {
-    let x = v.v.first().map(|j| j.re).unwrap_or(f64::NAN);
+fn index_of<M: Mat>(v: &M, pos: &Pos) -> R<usize> {
+    let x = v.get(0).as_f64().unwrap_or(f64::NAN);
     if !v.is_scalar() || x.fract() != 0.0 || x < 1.0 {
         return Err(VerifyError::invalid(
             pos,
@@ -280,7 +289,7 @@ fn index_of(v: &Value, pos: &Pos) -> R<usize> {
 }
 
 /// Applies a binary operator, checking shapes.
-pub fn binary(op: Op, a: &Value, b: &Value, pos: &Pos) -> R<Value> {
+pub fn binary<M: Mat>(op: Op, a: &M, b: &M, pos: &Pos) -> R<M> {
     match op {
         Op::Add | Op::Sub => {
             if a.shape() != b.shape() {
@@ -291,10 +300,10 @@ pub fn binary(op: Op, a: &Value, b: &Value, pos: &Pos) -> R<Value> {
         }
         Op::Mul => {
             if a.is_scalar() {
-                Ok(b.scale(a.v[0], a.mag[0]))
+                Ok(b.scale(a.get(0)))
             } else if b.is_scalar() {
-                Ok(a.scale(b.v[0], b.mag[0]))
-            } else if a.cols == b.rows {
+                Ok(a.scale(b.get(0)))
+            } else if a.cols() == b.rows() {
                 Ok(a.matmul(b))
             } else {
                 Err(VerifyError::shape(pos, "*", a.shape(), b.shape()))
@@ -309,11 +318,8 @@ pub fn binary(op: Op, a: &Value, b: &Value, pos: &Pos) -> R<Value> {
                     b.shape(),
                 ));
             }
-            let (s, ms) = (b.v[0], b.mag[0]);
-            Ok(a.map(|x, mx| {
-                let q = x / s;
-                (q, mx / jabs(s) + jabs(q) * ms / jabs(s))
-            }))
+            let s = b.get(0);
+            Ok(a.map(|x| x.div(s)))
         }
         Op::Cross => {
             if a.shape() != crate::value::Shape(3, 1) || b.shape() != crate::value::Shape(3, 1) {
@@ -330,11 +336,11 @@ pub fn binary(op: Op, a: &Value, b: &Value, pos: &Pos) -> R<Value> {
 }
 
 /// Assembles a block matrix from rows of blocks.
-fn block(rows: Vec<Vec<Rc<Value>>>, pos: &Pos) -> R<Value> {
-    let mut bands = Vec::new();
+fn block<M: Mat>(rows: Vec<Vec<Rc<M>>>, pos: &Pos) -> R<M> {
+    let mut bands: Vec<M> = Vec::new();
     for row in rows {
-        let h = row[0].rows;
-        if let Some(bad) = row.iter().find(|b| b.rows != h) {
+        let h = row[0].rows();
+        if let Some(bad) = row.iter().find(|b| b.rows() != h) {
             return Err(VerifyError::shape(
                 pos,
                 "[ , ] (blocks side by side need equal rows)",
@@ -342,28 +348,26 @@ fn block(rows: Vec<Vec<Rc<Value>>>, pos: &Pos) -> R<Value> {
                 bad.shape(),
             ));
         }
-        let w: usize = row.iter().map(|b| b.cols).sum();
+        let w: usize = row.iter().map(|b| b.cols()).sum();
         if w > MAX_DIM {
             return Err(VerifyError::invalid(
                 pos,
                 format!("a block row {w} wide exceeds the limit of {MAX_DIM}"),
             ));
         }
-        let mut band = Value::zeros(h, w);
-        let mut c0 = 0;
-        for b in &row {
-            for r in 0..h {
-                for c in 0..b.cols {
-                    band.v[r * w + c0 + c] = b.v[r * b.cols + c];
-                    band.mag[r * w + c0 + c] = b.mag[r * b.cols + c];
-                }
-            }
-            c0 += b.cols;
-        }
-        bands.push(band);
+        // column c of the band: which block, and its column there
+        let owner: Vec<(usize, usize)> = row
+            .iter()
+            .enumerate()
+            .flat_map(|(k, b)| (0..b.cols()).map(move |c| (k, c)))
+            .collect();
+        bands.push(M::from_fn(h, w, |i| {
+            let (k, c) = owner[i % w];
+            row[k].at(i / w, c)
+        }));
     }
-    let w = bands[0].cols;
-    if let Some(bad) = bands.iter().find(|b| b.cols != w) {
+    let w = bands[0].cols();
+    if let Some(bad) = bands.iter().find(|b| b.cols() != w) {
         return Err(VerifyError::shape(
             pos,
             "[ ; ] (stacked blocks need equal columns)",
@@ -371,23 +375,20 @@ fn block(rows: Vec<Vec<Rc<Value>>>, pos: &Pos) -> R<Value> {
             bad.shape(),
         ));
     }
-    let h: usize = bands.iter().map(|b| b.rows).sum();
+    let h: usize = bands.iter().map(|b| b.rows()).sum();
     if h > MAX_DIM || w > MAX_DIM {
         return Err(VerifyError::invalid(
             pos,
             format!("a {h} × {w} block matrix exceeds the limit of {MAX_DIM} × {MAX_DIM}"),
         ));
     }
-    let mut v: Vec<Jet> = Vec::with_capacity(h * w);
-    let mut mag = Vec::with_capacity(h * w);
-    for b in bands {
-        v.extend(b.v);
-        mag.extend(b.mag);
-    }
-    Ok(Value {
-        rows: h,
-        cols: w,
-        v,
-        mag,
-    })
+    let owner: Vec<(usize, usize)> = bands
+        .iter()
+        .enumerate()
+        .flat_map(|(k, b)| (0..b.rows()).map(move |r| (k, r)))
+        .collect();
+    Ok(M::from_fn(h, w, |i| {
+        let (k, r) = owner[i / w];
+        bands[k].at(r, i % w)
+    }))
 }

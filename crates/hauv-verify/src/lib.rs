@@ -30,6 +30,12 @@
 //! rests on: `independent`, `consistency`, `generic`, `by-construction`; see [`evidence`]).
 //! Verdicts are `holds`, `fails` and `inconclusive` ([`check`] has the one rule).
 //!
+//! **Exact mode** ([`exact`]): every claim is also evaluated in the prime field
+//! $\mathrm{GF}(2^{61}-1)$ — derivatives as exact Taylor series, angles as exact points of the
+//! unit circle, the model's own generic code on field elements — and a rational identity is
+//! `certified` with a Schwartz–Zippel error bound, or `refuted-exactly`. [`html::html`] renders
+//! the report as one self-contained page with the equations in MathML ([`mathml`]).
+//!
 //! Sampling: each time-varying symbol gets a value in its domain and random first to third
 //! derivatives, i.e. a random smooth trajectory through that value; `ddt` is evaluated by
 //! propagating these Taylor jets (`num_dual::Dual3_64`). The tolerance is described in
@@ -56,9 +62,13 @@ pub mod check;
 mod error;
 pub mod eval;
 pub mod evidence;
+pub mod exact;
 pub mod gap;
+pub mod html;
 mod lexer;
 pub mod limits;
+pub mod mathml;
+pub mod matrix;
 mod parser;
 pub mod program;
 pub mod report;

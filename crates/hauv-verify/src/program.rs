@@ -4,6 +4,7 @@
 use crate::ast::{Claim, File, Let, Override, Symbol};
 use crate::error::{Pos, VerifyError};
 use crate::eval::Env;
+use crate::matrix::Mat;
 use crate::parser::parse_file;
 use crate::sample::{draw_sample, rng_for};
 use std::collections::HashMap;

@@ -2,6 +2,7 @@
 
 use crate::check::{Outcome, Settings, VariantResult, check_unit};
 use crate::evidence::{Evidence, effective, lint};
+use crate::exact::{ExactResult, ExactVerdict};
 use crate::gap::{GapRow, quasi_static_gap};
 use crate::program::Program;
 use rayon::prelude::*;
@@ -32,6 +33,8 @@ pub struct ClaimReport {
     pub declared: Option<(Evidence, Option<String>)>,
     /// The lint's findings (forms whose sides are identical after expanding `let`s).
     pub lint: Vec<String>,
+    /// Exact-mode results, one per form in the order printed, readings, corrected.
+    pub exact: Vec<ExactResult>,
 }
 
 impl ClaimReport {
@@ -66,6 +69,47 @@ impl ClaimReport {
     /// The corrected form's verdict, if there is one.
     pub fn corrected_verdict(&self) -> Option<&'static str> {
         self.corrected.as_ref().map(|c| c.outcome.name())
+    }
+    /// The exact result of the printed form.
+    pub fn exact_printed(&self) -> &ExactResult {
+        &self.exact[0]
+    }
+    /// The exact result of the corrected form, if there is one.
+    pub fn exact_corrected(&self) -> Option<&ExactResult> {
+        self.corrected.as_ref().and(self.exact.last())
+    }
+    /// The forms with their float and exact results (printed, readings, corrected).
+    pub fn forms(&self) -> impl Iterator<Item = (&VariantResult, &ExactResult)> {
+        std::iter::once(&self.printed)
+            .chain(&self.readings)
+            .chain(&self.corrected)
+            .zip(&self.exact)
+    }
+    /// Where the float and exact verdicts disagree: a `certified` form that does not hold on
+    /// the float samples, a form that holds on them but is `refuted-exactly`, or one that fails
+    /// on them but is not `refuted-exactly` although it qualifies. Empty when they agree.
+    pub fn disagreements(&self) -> Vec<String> {
+        self.forms()
+            .filter_map(|(f, x)| {
+                let name = if f.name.is_empty() { "printed" } else { &f.name };
+                match (f.outcome, x.verdict) {
+                    (o, ExactVerdict::Certified) if o != Outcome::Holds => Some(format!(
+                        "{name}: certified exactly but {} on the float samples",
+                        o.name()
+                    )),
+                    (Outcome::Holds, ExactVerdict::RefutedExactly) => Some(format!(
+                        "{name}: holds on the float samples but is refuted exactly (a difference below the float path's resolution)"
+                    )),
+                    (Outcome::Fails, v) if v.qualifies() && v != ExactVerdict::RefutedExactly => {
+                        Some(format!(
+                            "{name}: fails on the float samples but is {} exactly",
+                            v.name()
+                        ))
+                    }
+                    _ => None,
+                }
+            })
+            .collect()
     }
     /// The evidence level the verdict rests on: the declared one, or `by-construction` when
     /// the lint finds identical sides (see [`crate::evidence`]).
@@ -159,6 +203,10 @@ pub fn run(prog: &Program, settings: &Settings, only: &[String]) -> Report {
                 .iter()
                 .zip(results)
                 .map(|(c, mut r)| {
+                    let exact = crate::check::variants(c)
+                        .into_iter()
+                        .map(|v| crate::exact::check_claim(unit, c, v, settings.seed))
+                        .collect();
                     let corrected = if c.corrected.is_some() { r.pop() } else { None };
                     let printed = r.remove(0);
                     ClaimReport {
@@ -173,6 +221,7 @@ pub fn run(prog: &Program, settings: &Settings, only: &[String]) -> Report {
                         rests_on_failing: c.uses.clone(),
                         declared: c.evidence.clone(),
                         lint: lint(unit, c),
+                        exact,
                     }
                 })
                 .collect()
@@ -214,6 +263,24 @@ fn residual_json(v: &VariantResult) -> Json {
     }
 }
 
+/// An exact result for JSON (absent values are absent keys).
+fn exact_json(x: &ExactResult) -> Json {
+    let mut o = json!({
+        "verdict": x.verdict.name(),
+        "reason": x.reason,
+        "points": x.points,
+        "redrawn": x.redrawn,
+        "degree_bound": x.degree,
+        "log2_error_bound": x.log2_error,
+        "error_bound": x.bound_text(),
+        "ignored_assumptions": x.ignored_assumptions,
+    });
+    if let Json::Object(m) = &mut o {
+        m.retain(|_, v| !v.is_null());
+    }
+    o
+}
+
 fn shorten(s: &str, n: usize) -> String {
     if s.chars().count() <= n {
         s.to_string()
@@ -226,25 +293,29 @@ impl Report {
     /// The table `hauv verify` prints.
     pub fn table(&self) -> String {
         let mut out = format!(
-            "{:<20} {:<16} {:<34} {:>9} {:>5}  {:<15}  {:<12}  {}\n",
+            "{:<20} {:<16} {:<34} {:>9} {:>5}  {:<15}  {:<16} {:>8}  {:<12}  {}\n",
             "claim",
             "equation",
             "as printed",
             "residual",
             "rej.",
             "evidence",
+            "exact (printed)",
+            "bound",
             "corrected",
             "counterexample (printed form)"
         );
         for c in &self.claims {
             out.push_str(&format!(
-                "{:<20} {:<16} {:<34} {:>9} {:>5}  {:<15}  {:<12}  {}\n",
+                "{:<20} {:<16} {:<34} {:>9} {:>5}  {:<15}  {:<16} {:>8}  {:<12}  {}\n",
                 c.id,
                 shorten(&c.equation, 16),
                 shorten(&c.verdict(), 34),
                 sci(c.printed.residual),
                 c.printed.rejected,
                 c.evidence_name(),
+                c.exact_printed().verdict.name(),
+                c.exact_printed().bound_text(),
                 c.corrected_verdict().unwrap_or("-"),
                 shorten(
                     c.printed
@@ -288,14 +359,44 @@ impl Report {
             )))
             .collect();
         let lints = count(&|c| !c.lint.is_empty());
+        let exact = |v: ExactVerdict| count(&|c| c.exact_printed().verdict == v);
+        let worst = self
+            .claims
+            .iter()
+            .flat_map(|c| c.exact.iter())
+            .filter(|x| x.verdict == ExactVerdict::Certified)
+            .filter_map(|x| x.log2_error)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let certified_forms = self
+            .claims
+            .iter()
+            .flat_map(|c| c.exact.iter())
+            .filter(|x| x.verdict == ExactVerdict::Certified)
+            .count();
+        let overall = if certified_forms == 0 || worst == f64::NEG_INFINITY {
+            "0".to_string()
+        } else {
+            // union bound over the certified forms
+            format!(
+                "≤ 2^{}",
+                (worst + (certified_forms as f64).log2()).ceil() as i64
+            )
+        };
+        let disagree = count(&|c| !c.disagreements().is_empty());
         format!(
             "{n} claims: {holds} hold as printed, {reading} hold under another reading, {rests} hold on the samples but rest on a failing step, {fails} fail as printed ({fixed} of those have a corrected form that holds), {inconclusive} inconclusive; {} samples each, seed {}\n\
-             evidence: {}; established by independent evidence: {} that hold, {} that fail; {lints} claim(s) flagged by the lint (sides identical after expanding lets)\n",
+             evidence: {}; established by independent evidence: {} that hold, {} that fail; {lints} claim(s) flagged by the lint (sides identical after expanding lets)\n\
+             exact (GF(2^61-1), printed forms): {} certified, {} refuted exactly, {} not rational, {} not applicable, {} undecided; all {certified_forms} certified forms together wrongly certified with probability {overall}; float and exact verdicts disagree on {disagree} claim(s)\n",
             self.settings.samples,
             self.settings.seed,
             by_level.join(", "),
             indep(&|c| c.verdict() == "holds"),
             indep(&|c| c.fails()),
+            exact(ExactVerdict::Certified),
+            exact(ExactVerdict::RefutedExactly),
+            exact(ExactVerdict::NotRational),
+            exact(ExactVerdict::NotApplicable),
+            exact(ExactVerdict::Undecided),
         )
     }
 
@@ -329,6 +430,8 @@ impl Report {
                         "rejection": c.printed.rejection,
                         "excluded": c.printed.excluded,
                         "ties": c.printed.ties,
+                        "exact": exact_json(c.exact_printed()),
+                        "exact_corrected": c.exact_corrected().map(exact_json),
                     });
                     // no `null`s: an absent value is an absent key
                     if let Json::Object(m) = &mut o {
@@ -381,13 +484,28 @@ impl Report {
                     c.printed.counterexample.as_deref().unwrap_or("?")
                 ));
             }
+            let x = c.exact_printed();
+            if x.verdict.qualifies() {
+                out.push_str(&format!(
+                    "- Exact (GF(2⁶¹−1)): **{}**{}.\n",
+                    x.verdict.name(),
+                    x.reason
+                        .as_ref()
+                        .map(|r| format!(" — {r}"))
+                        .unwrap_or_default()
+                ));
+            }
             if let Some(r) = c.holding_reading() {
                 out.push_str(&format!("- Holds under the reading *{}*.\n", r.name));
             }
             match (&c.corrected, &c.because) {
                 (Some(v), b) => out.push_str(&format!(
-                    "- Corrected form: **{}**{}.\n",
+                    "- Corrected form: **{}**{}{}.\n",
                     v.outcome.name(),
+                    c.exact_corrected()
+                        .filter(|x| x.verdict == ExactVerdict::Certified)
+                        .map(|x| format!(", certified exactly (error bound {})", x.bound_text()))
+                        .unwrap_or_default(),
                     b.as_ref().map(|b| format!(" — {b}")).unwrap_or_default()
                 )),
                 (None, _) if c.holding_reading().is_none() => {
@@ -405,7 +523,7 @@ impl Report {
         let mut out = String::from(
             "# Verification report — Caiti & Calabrò, *Control-oriented modelling of a hybrid AUV*\n\n",
         );
-        out.push_str("Generated by `hauv verify`. Each claim is evaluated at random points with exact time derivatives (Taylor jets); `residual` is the largest relative residual |lhs − rhs| / (magnitude of the terms), or for an inequality the largest (lhs − rhs) / magnitude. A sample fails only beyond 1e-8; at most 1024 ε it passes, in between it is marginal and counts as passing; a strict inequality within [−1024 ε, 1e-8] is a tie. A claim **fails** if a sample fails; it is **inconclusive** if no sample fails but more than 10 % of the samples were rejected (evaluation error, NaN, overflow), fewer than 50 were valid, or a strict inequality tied; otherwise it **holds**. `rej.` counts rejected samples (those outside an `assume` are excluded, not rejected). `evidence` says what a verdict rests on: *independent* (two different computations agree), *consistency* (a step against its own definition or a rule the jet arithmetic executes), *generic* (true for any model of that shape), *by-construction* (cannot fail; also forced when the lint finds both sides identical after expanding the lets).\n\n```\n");
+        out.push_str("Generated by `hauv verify`. Each claim is evaluated at random points with exact time derivatives (Taylor jets); `residual` is the largest relative residual |lhs − rhs| / (magnitude of the terms), or for an inequality the largest (lhs − rhs) / magnitude. A sample fails only beyond 1e-8; at most 1024 ε it passes, in between it is marginal and counts as passing; a strict inequality within [−1024 ε, 1e-8] is a tie. A claim **fails** if a sample fails; it is **inconclusive** if no sample fails but more than 10 % of the samples were rejected (evaluation error, NaN, overflow), fewer than 50 were valid, or a strict inequality tied; otherwise it **holds**. `rej.` counts rejected samples (those outside an `assume` are excluded, not rejected). `evidence` says what a verdict rests on: *independent* (two different computations agree), *consistency* (a step against its own definition or a rule the jet arithmetic executes), *generic* (true for any model of that shape), *by-construction* (cannot fail; also forced when the lint finds both sides identical after expanding the lets). `exact` is the verdict of exact mode: the claim evaluated in the prime field GF(2⁶¹−1) with exact Taylor series for the derivatives and exact points of the unit circle for the angles; *certified* when it holds at every field point tried, with the Schwartz–Zippel bound on the probability that a false identity passes them all (`bound`, from a degree bound the checker computes), *refuted-exactly* when a point violates it, *not-rational* when the evaluation uses an operation with no meaning in the field (a square root, exp, abs, a comparison, the sine of a value that is not a sampled angle, …), *not-applicable* for inequalities and equality assumptions. Domains do not apply in the field: a rational identity that holds on an open set holds everywhere; symmetric, diagonal and fixed entries are kept.\n\n```\n");
         out.push_str(&self.table());
         out.push_str("```\n\n");
         out.push_str(&self.errata());

@@ -2,7 +2,10 @@
 //! (value and three time derivatives, `num_dual::Dual3_64`), each with a magnitude jet that
 //! bounds the size of the terms that produced it (for the rounding tolerance).
 
-use num_dual::Dual3_64;
+use crate::error::{Pos, VerifyError};
+use crate::matrix::{Entry, Mat};
+use nalgebra::DMatrix;
+use num_dual::{Dual3_64, DualNum};
 
 /// One entry: the value at $t_0$ and its first three time derivatives.
 pub type Jet = Dual3_64;
@@ -50,18 +53,10 @@ pub fn jdot(j: Jet) -> Jet {
 }
 
 impl Value {
-    /// Shape.
-    pub fn shape(&self) -> Shape {
-        Shape(self.rows, self.cols)
-    }
     /// A value from entries; magnitudes are the entries' absolute values.
     pub fn from_jets(rows: usize, cols: usize, v: Vec<Jet>) -> Self {
         let mag = v.iter().map(|j| jabs(*j)).collect();
         Value { rows, cols, v, mag }
-    }
-    /// A constant scalar.
-    pub fn scalar(x: f64) -> Self {
-        Value::from_jets(1, 1, vec![Jet::from_re(x)])
     }
     /// A jet scalar with its magnitude.
     pub fn scalar_jet(v: Jet, mag: Jet) -> Self {
@@ -71,119 +66,6 @@ impl Value {
             v: vec![v],
             mag: vec![mag],
         }
-    }
-    /// Zero matrix.
-    pub fn zeros(rows: usize, cols: usize) -> Self {
-        Value::from_jets(rows, cols, vec![Jet::from_re(0.0); rows * cols])
-    }
-    /// Identity.
-    pub fn identity(n: usize) -> Self {
-        let mut z = Value::zeros(n, n);
-        for i in 0..n {
-            z.v[i * n + i] = Jet::from_re(1.0);
-            z.mag[i * n + i] = Jet::from_re(1.0);
-        }
-        z
-    }
-    /// Is it 1×1?
-    pub fn is_scalar(&self) -> bool {
-        self.rows == 1 && self.cols == 1
-    }
-    /// Entry (r, c).
-    pub fn at(&self, r: usize, c: usize) -> Jet {
-        self.v[r * self.cols + c]
-    }
-    /// Applies `f` to value and magnitude entrywise.
-    pub fn map(&self, f: impl Fn(Jet, Jet) -> (Jet, Jet)) -> Value {
-        let (v, mag) = self.v.iter().zip(&self.mag).map(|(a, m)| f(*a, *m)).unzip();
-        Value {
-            rows: self.rows,
-            cols: self.cols,
-            v,
-            mag,
-        }
-    }
-    /// Entrywise combination of two same-shape values.
-    pub fn zip(&self, o: &Value, f: impl Fn(Jet, Jet, Jet, Jet) -> (Jet, Jet)) -> Value {
-        let (v, mag) = (0..self.v.len())
-            .map(|i| f(self.v[i], self.mag[i], o.v[i], o.mag[i]))
-            .unzip();
-        Value {
-            rows: self.rows,
-            cols: self.cols,
-            v,
-            mag,
-        }
-    }
-    /// Sum (shapes must agree; checked by the caller).
-    pub fn add(&self, o: &Value) -> Value {
-        self.zip(o, |a, ma, b, mb| (a + b, ma + mb))
-    }
-    /// Difference.
-    pub fn sub(&self, o: &Value) -> Value {
-        self.zip(o, |a, ma, b, mb| (a - b, ma + mb))
-    }
-    /// Negation.
-    pub fn neg(&self) -> Value {
-        self.map(|a, m| (-a, m))
-    }
-    /// Scalar times matrix.
-    pub fn scale(&self, s: Jet, ms: Jet) -> Value {
-        self.map(|a, m| (a * s, m * ms))
-    }
-    /// Matrix product (inner dimensions checked by the caller).
-    pub fn matmul(&self, o: &Value) -> Value {
-        let (n, k, p) = (self.rows, self.cols, o.cols);
-        let mut v = vec![Jet::from_re(0.0); n * p];
-        let mut mag = vec![Jet::from_re(0.0); n * p];
-        for i in 0..n {
-            for j in 0..p {
-                let mut s = Jet::from_re(0.0);
-                let mut m = Jet::from_re(0.0);
-                for l in 0..k {
-                    s += self.v[i * k + l] * o.v[l * p + j];
-                    m += self.mag[i * k + l] * o.mag[l * p + j];
-                }
-                v[i * p + j] = s;
-                mag[i * p + j] = m;
-            }
-        }
-        Value {
-            rows: n,
-            cols: p,
-            v,
-            mag,
-        }
-    }
-    /// Transpose.
-    pub fn transpose(&self) -> Value {
-        let mut out = Value::zeros(self.cols, self.rows);
-        for r in 0..self.rows {
-            for c in 0..self.cols {
-                out.v[c * self.rows + r] = self.v[r * self.cols + c];
-                out.mag[c * self.rows + r] = self.mag[r * self.cols + c];
-            }
-        }
-        out
-    }
-    /// Cross product of two 3-vectors.
-    pub fn cross(&self, o: &Value) -> Value {
-        let (a, b, ma, mb) = (&self.v, &o.v, &self.mag, &o.mag);
-        let idx = [(1, 2), (2, 0), (0, 1)];
-        let (v, mag) = idx
-            .iter()
-            .map(|&(j, k)| (a[j] * b[k] - a[k] * b[j], ma[j] * mb[k] + ma[k] * mb[j]))
-            .unzip();
-        Value {
-            rows: 3,
-            cols: 1,
-            v,
-            mag,
-        }
-    }
-    /// Time derivative of every entry (value and magnitude jets shifted).
-    pub fn ddt(&self) -> Value {
-        self.map(|a, m| (jdot(a), jdot(m)))
     }
     /// Largest |entry| of the value part at $t_0$ (NaN if any entry is NaN).
     pub fn max_abs(&self) -> f64 {
@@ -206,4 +88,101 @@ impl Value {
 pub fn apply(x: Jet, mx: Jet, f: impl Fn(Jet) -> Jet, df: impl Fn(Jet) -> Jet) -> (Jet, Jet) {
     let y = f(x);
     (y, jabs(y) + jabs(df(x)) * mx)
+}
+
+/// The float entry: a jet and its magnitude jet.
+impl Entry for (Jet, Jet) {
+    type T = Jet;
+    fn lift(t: Jet) -> Self {
+        (t, jabs(t))
+    }
+    fn lower(self) -> Jet {
+        self.0
+    }
+    fn constant(x: f64) -> Self {
+        Self::lift(Jet::from_re(x))
+    }
+    fn pi() -> Self {
+        Self::constant(std::f64::consts::PI)
+    }
+    fn add(self, o: Self) -> Self {
+        (self.0 + o.0, self.1 + o.1)
+    }
+    fn sub(self, o: Self) -> Self {
+        (self.0 - o.0, self.1 + o.1)
+    }
+    fn mul(self, o: Self) -> Self {
+        (self.0 * o.0, self.1 * o.1)
+    }
+    fn div(self, (s, ms): Self) -> Self {
+        let q = self.0 / s;
+        (q, self.1 / jabs(s) + jabs(q) * ms / jabs(s))
+    }
+    fn neg(self) -> Self {
+        (-self.0, self.1)
+    }
+    fn ddt(self) -> Self {
+        (jdot(self.0), jdot(self.1))
+    }
+    fn apply(self, f: impl Fn(Jet) -> Jet, df: impl Fn(Jet) -> Jet) -> Self {
+        apply(self.0, self.1, f, df)
+    }
+    fn abs(self) -> Self {
+        (if self.0.re < 0.0 { -self.0 } else { self.0 }, self.1)
+    }
+    fn powf(self, n: f64) -> Self {
+        apply(self.0, self.1, |x| x.powf(n), |x| x.powf(n - 1.0) * n)
+    }
+    fn sqrt_norm(self) -> Self {
+        (self.0.sqrt(), self.1.sqrt())
+    }
+    fn as_f64(self) -> Option<f64> {
+        Some(self.0.re)
+    }
+}
+
+impl Mat for Value {
+    type E = (Jet, Jet);
+    fn rows(&self) -> usize {
+        self.rows
+    }
+    fn cols(&self) -> usize {
+        self.cols
+    }
+    fn get(&self, i: usize) -> (Jet, Jet) {
+        (self.v[i], self.mag[i])
+    }
+    fn from_fn(rows: usize, cols: usize, f: impl FnMut(usize) -> (Jet, Jet)) -> Self {
+        let (v, mag) = (0..rows * cols).map(f).unzip();
+        Value { rows, cols, v, mag }
+    }
+    /// LU inverse of the jets; magnitude $|A^{-1}|\,\mathrm{mag}(A)\,|A^{-1}| + |A^{-1}|$.
+    fn inverse(&self, pos: &Pos) -> Result<Self, VerifyError> {
+        let inv = DMatrix::from_row_slice(self.rows, self.cols, &self.v)
+            .try_inverse()
+            .ok_or_else(|| VerifyError::invalid(pos, "inv of a singular matrix"))?;
+        let n = self.rows;
+        let out = Value::from_fn(n, n, |i| Entry::lift(inv[(i / n, i % n)]));
+        let abs_inv = out.map(|(x, _)| (jabs(x), jabs(x)));
+        let ma = Value {
+            rows: n,
+            cols: n,
+            v: self.mag.clone(),
+            mag: self.mag.clone(),
+        };
+        let prod = abs_inv.matmul(&ma).matmul(&abs_inv);
+        Ok(Value {
+            mag: prod.v.iter().zip(&out.mag).map(|(p, s)| *p + *s).collect(),
+            ..out
+        })
+    }
+    fn as_float(&self) -> Option<&Value> {
+        Some(self)
+    }
+    fn from_float(v: Value) -> Option<Self> {
+        Some(v)
+    }
+    fn status(_: &Pos) -> Result<(), VerifyError> {
+        Ok(())
+    }
 }

@@ -1,4 +1,4 @@
-//! `hauv verify [--samples N] [--seed S] [--json FILE] [--report FILE] [--dir DIR]… [--only ID…]`
+//! `hauv verify [--samples N] [--seed S] [--json FILE] [--report FILE] [--html FILE] [--dir DIR]… [--only ID…]`
 
 use super::{CliError, print_stdout};
 use std::path::PathBuf;
@@ -20,6 +20,9 @@ pub struct Args {
     /// Write the Markdown verification report (table, errata, quasi-static gap) to FILE.
     #[arg(long)]
     report: Option<PathBuf>,
+    /// Write the HTML report (one self-contained page, the equations as MathML) to FILE.
+    #[arg(long)]
+    html: Option<PathBuf>,
     /// Read `*.hauv` transcriptions from these directories instead of the built-in ones.
     #[arg(long = "dir")]
     dirs: Vec<PathBuf>,
@@ -50,13 +53,22 @@ fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
-    if let (Some(j), Some(r)) = (&args.json, &args.report)
-        && same_file(j, r)
-    {
-        return Err(CliError::Input(format!(
-            "--json and --report both name {}: they would overwrite each other",
-            j.display()
-        )));
+    let outputs = [
+        ("--json", &args.json),
+        ("--report", &args.report),
+        ("--html", &args.html),
+    ];
+    for (i, (fa, a)) in outputs.iter().enumerate() {
+        for (fb, b) in &outputs[i + 1..] {
+            if let (Some(a), Some(b)) = (a, b)
+                && same_file(a, b)
+            {
+                return Err(CliError::Input(format!(
+                    "{fa} and {fb} both name {}: they would overwrite each other",
+                    a.display()
+                )));
+            }
+        }
     }
     if args.samples > MAX_SAMPLES {
         return Err(CliError::Input(format!(
@@ -112,6 +124,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     if let Some(p) = &args.report {
         write(p, &report.markdown())?;
+    }
+    if let Some(p) = &args.html {
+        write(p, &hauv_verify::html::html(&report, &prog))?;
     }
     print_stdout(&report.table())
 }

@@ -46,7 +46,11 @@ fn rotation_from_trig<T: Scalar>(sphi: T, cphi: T, sth: T, cth: T, spsi: T, cpsi
 
 fn check_pitch<T: Scalar>(eta: &Vector6<T>) -> Result<T, ModelError> {
     let cth = eta[4].cos();
-    if cth.abs() < c(MIN_COS_PITCH) || !cth.is_finite() {
+    // The margin is a floating-point concern: a scalar without a real value (hauv-verify's
+    // exact mode, over a finite field) has none to check, and a zero cos θ shows there as a
+    // division by zero.
+    let near_zero = nalgebra::try_convert::<T, f64>(cth).is_some_and(|x| x.abs() < MIN_COS_PITCH);
+    if near_zero || !cth.is_finite() {
         let theta: f64 = nalgebra::try_convert(eta[4]).unwrap_or(f64::NAN);
         return Err(ModelError::PitchSingularity { theta });
     }

@@ -1,0 +1,313 @@
+//! Exact verdicts: a claim's variant evaluated at independent random points of
+//! $\mathrm{GF}(p)$ (see the [module docs](super) for what qualifies and what the bound means).
+
+use super::FMat;
+use super::fjet;
+use super::sample::{FSample, draw_point};
+use super::series::Series;
+use crate::ast::{Claim, Override, Rel, Variant};
+use crate::error::VerifyError;
+use crate::eval::Env;
+use crate::matrix::Mat;
+use crate::program::Unit;
+use crate::sample::rng_for;
+use std::collections::HashMap;
+
+/// Fewest points for `certified`.
+pub const MIN_POINTS: usize = 2;
+/// Most points tried before giving up on reaching [`TARGET_LOG2`].
+pub const MAX_POINTS: usize = 32;
+/// The error bound `certified` must reach: at most $2^{-100}$ per claim form.
+pub const TARGET_LOG2: f64 = -100.0;
+/// Most redraws (a denominator vanished at the point) per claim form.
+pub const MAX_REDRAWS: usize = 100;
+
+/// The exact verdict of one form of a claim.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExactVerdict {
+    /// The identity holds at every field point tried; error bound in the result.
+    Certified,
+    /// A field point violates it.
+    RefutedExactly,
+    /// Its evaluation uses an operation that is not rational (named in the reason).
+    NotRational,
+    /// It is not an identity the field can test: an inequality, an equality `assume`, or an
+    /// evaluation error in the field (reason given).
+    NotApplicable,
+    /// Rational, but no verdict: the degree bound reaches $p$, or denominators vanished at
+    /// too many points.
+    Undecided,
+}
+
+impl ExactVerdict {
+    /// `certified`, `refuted-exactly`, `not-rational`, `not-applicable`, `undecided`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ExactVerdict::Certified => "certified",
+            ExactVerdict::RefutedExactly => "refuted-exactly",
+            ExactVerdict::NotRational => "not-rational",
+            ExactVerdict::NotApplicable => "not-applicable",
+            ExactVerdict::Undecided => "undecided",
+        }
+    }
+    /// Did the claim qualify for exact mode (a rational identity)?
+    pub fn qualifies(self) -> bool {
+        matches!(
+            self,
+            ExactVerdict::Certified | ExactVerdict::RefutedExactly | ExactVerdict::Undecided
+        )
+    }
+}
+
+/// The exact result of one form of a claim.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExactResult {
+    /// The verdict.
+    pub verdict: ExactVerdict,
+    /// Why it does not qualify, or where it is refuted.
+    pub reason: Option<String>,
+    /// Field points at which the claim was evaluated.
+    pub points: usize,
+    /// Points redrawn because a denominator vanished there.
+    pub redrawn: usize,
+    /// Degree bound of the difference's numerator (largest over the links and entries).
+    pub degree: u64,
+    /// Degree bound of the redrawn denominators.
+    pub divisor_degree: u64,
+    /// For `certified`: $\log_2$ of the bound on the probability that a false identity passes
+    /// every point; `None` when the difference is a constant (the bound is 0).
+    pub log2_error: Option<f64>,
+    /// `assume` clauses ignored in the field (inequalities: see the module docs).
+    pub ignored_assumptions: usize,
+}
+
+impl ExactResult {
+    fn stop(verdict: ExactVerdict, reason: String) -> ExactResult {
+        ExactResult {
+            verdict,
+            reason: Some(reason),
+            points: 0,
+            redrawn: 0,
+            degree: 0,
+            divisor_degree: 0,
+            log2_error: None,
+            ignored_assumptions: 0,
+        }
+    }
+    /// The error bound as text: `≤ 2^-123`, `0` (constant difference) or `-`.
+    pub fn bound_text(&self) -> String {
+        match (self.verdict, self.log2_error) {
+            (ExactVerdict::Certified, Some(l)) => format!("≤ 2^{}", l.floor() as i64),
+            (ExactVerdict::Certified, None) => "0".into(),
+            _ => "-".into(),
+        }
+    }
+}
+
+/// The symbols' values at a point.
+fn values(s: &FSample) -> HashMap<String, FMat> {
+    s.iter().map(|(k, d)| (k.clone(), d.value())).collect()
+}
+
+/// Applies `with` overrides in the field, like the float path: `x const` zeroes the
+/// derivatives, `ddt(x) = e` sets the first derivative to the value of `e`.
+fn apply_overrides<'a>(
+    unit: &'a Unit,
+    s: &mut FSample,
+    overrides: impl Iterator<Item = &'a Override> + Clone,
+) -> Result<(), VerifyError> {
+    for o in overrides.clone() {
+        if let Override::Const(n) = o
+            && let Some(d) = s.get_mut(n)
+        {
+            for ser in &mut d.series {
+                let mut c = [crate::exact::Fp::ZERO; 4];
+                c[0] = ser.c[0];
+                *ser = Series::sampled(c);
+            }
+        }
+    }
+    for o in overrides {
+        if let Override::Rate(n, e) = o {
+            let vals = values(s);
+            let v = Env::new(&vals, &unit.lets).eval(e)?;
+            let d = s.get_mut(n).expect("checked at load");
+            if d.rows != v.rows || d.cols != v.cols {
+                return Err(VerifyError::shape(
+                    e.pos(),
+                    &format!("with ddt({n}) ="),
+                    crate::value::Shape(d.rows, d.cols),
+                    v.shape(),
+                ));
+            }
+            for (ser, x) in d.series.iter_mut().zip(&v.e) {
+                ser.c[1] = x.value();
+                // x0 + (N/D)τ + …: numerator max(n_x + d, n + 1), denominator d
+                ser.num = (ser.num.saturating_add(x.s.den)).max(x.s.num.saturating_add(1));
+                ser.den = ser.den.saturating_add(x.s.den);
+            }
+            FMat::status(e.pos())?;
+        }
+    }
+    Ok(())
+}
+
+/// What one point gave.
+enum Point {
+    /// Holds at the point, with the difference's degree bound.
+    Holds(u64),
+    /// Violated: which link and entry.
+    Violated(usize, usize),
+}
+
+fn evaluate_point(
+    unit: &Unit,
+    claim: &Claim,
+    var: &Variant,
+    s: &mut FSample,
+) -> Result<Point, VerifyError> {
+    fjet::reset();
+    apply_overrides(unit, s, claim.with.iter().chain(&var.with))?;
+    let vals = values(s);
+    let env = Env::new(&vals, &unit.lets);
+    let terms: Vec<std::rc::Rc<FMat>> = var
+        .relation
+        .terms
+        .iter()
+        .map(|t| env.eval_rc(t))
+        .collect::<Result<_, _>>()?;
+    let mut degree = 0;
+    for k in 0..var.relation.rels.len() {
+        let (a, b) = (&terms[k], &terms[k + 1]);
+        let (na, nb) = (a.e.len(), b.e.len());
+        if na != nb && na != 1 && nb != 1 {
+            return Err(VerifyError::shape(&var.pos, "=", a.shape(), b.shape()));
+        }
+        for i in 0..na.max(nb) {
+            let d = a.e[if na == 1 { 0 } else { i }].minus(b.e[if nb == 1 { 0 } else { i }]);
+            let zero = d.value().is_zero();
+            FMat::status(&var.pos)?;
+            if !zero {
+                return Ok(Point::Violated(k, i));
+            }
+            degree = degree.max(d.s.num);
+        }
+    }
+    Ok(Point::Holds(degree))
+}
+
+/// The exact verdict of a claim's form `var` (printed, a reading, or corrected).
+pub fn check_claim(unit: &Unit, claim: &Claim, var: &Variant, seed: u64) -> ExactResult {
+    if var.relation.rels.iter().any(|r| *r != Rel::Eq) {
+        return ExactResult::stop(
+            ExactVerdict::NotApplicable,
+            "an inequality: GF(p) has no order".into(),
+        );
+    }
+    if claim.assume.iter().any(|a| a.rels.contains(&Rel::Eq)) {
+        return ExactResult::stop(
+            ExactVerdict::NotApplicable,
+            "an equality `assume` restricts the claim to a subvariety the field sampler cannot draw from".into(),
+        );
+    }
+    let mut rng = rng_for(seed, &format!("exact/{}/{}", claim.id, var.name));
+    let mut res = ExactResult {
+        ignored_assumptions: claim.assume.len(),
+        ..ExactResult::stop(ExactVerdict::Certified, String::new())
+    };
+    res.reason = None;
+    let p_bits = (crate::exact::P as f64).log2();
+    while res.points < MAX_POINTS {
+        let mut s = draw_point(&mut rng, &unit.symbols);
+        let outcome = evaluate_point(unit, claim, var, &mut s);
+        res.divisor_degree = res.divisor_degree.max(fjet::status().divisor_degree);
+        match outcome {
+            Ok(Point::Holds(d)) => {
+                res.points += 1;
+                res.degree = res.degree.max(d);
+            }
+            Ok(Point::Violated(link, entry)) => {
+                res.points += 1;
+                res.verdict = ExactVerdict::RefutedExactly;
+                res.reason = Some(format!(
+                    "violated at field point {} (entry {} of link {})",
+                    res.points,
+                    entry + 1,
+                    link + 1
+                ));
+                return res;
+            }
+            Err(VerifyError::FieldZero { pos }) => {
+                res.redrawn += 1;
+                if res.redrawn > MAX_REDRAWS {
+                    res.verdict = ExactVerdict::Undecided;
+                    res.reason = Some(format!(
+                        "a denominator vanished at {} points (last at {pos})",
+                        res.redrawn
+                    ));
+                    return res;
+                }
+                continue;
+            }
+            Err(VerifyError::NotRational { pos, op }) => {
+                return ExactResult::stop(ExactVerdict::NotRational, format!("{op} at {pos}"));
+            }
+            Err(e) => {
+                return ExactResult::stop(
+                    ExactVerdict::NotApplicable,
+                    format!("cannot be evaluated in the field: {e}"),
+                );
+            }
+        }
+        if res.degree == 0 {
+            res.log2_error = None;
+            if res.points >= MIN_POINTS {
+                return res;
+            }
+            continue;
+        }
+        // one point: d / (p − D); k points: its k-th power
+        let room = (crate::exact::P as f64 - res.divisor_degree as f64).max(1.0);
+        let per_point = (res.degree as f64).log2() - room.log2();
+        if per_point >= 0.0 {
+            res.verdict = ExactVerdict::Undecided;
+            res.reason = Some(format!(
+                "the degree bound {} is not below p ≈ 2^{p_bits:.0}",
+                res.degree
+            ));
+            return res;
+        }
+        let total = per_point * res.points as f64;
+        res.log2_error = Some(total);
+        if res.points >= MIN_POINTS && total <= TARGET_LOG2 {
+            return res;
+        }
+    }
+    res.verdict = ExactVerdict::Undecided;
+    res.reason = Some(format!(
+        "{MAX_POINTS} points reach only 2^{:.0}",
+        res.log2_error.unwrap_or(0.0)
+    ));
+    res
+}
+
+/// Exact results of every form of every claim of a program (in load order), in parallel over
+/// claims; the results do not depend on the thread count (each form has its own generator).
+pub fn check_program(prog: &crate::program::Program, seed: u64) -> Vec<(String, Vec<ExactResult>)> {
+    use rayon::prelude::*;
+    let claims: Vec<(&Unit, &Claim)> = prog
+        .units
+        .iter()
+        .flat_map(|u| u.claims.iter().map(move |c| (u, c)))
+        .collect();
+    claims
+        .par_iter()
+        .map(|(u, c)| {
+            let r = crate::check::variants(c)
+                .into_iter()
+                .map(|v| check_claim(u, c, v, seed))
+                .collect();
+            (c.id.clone(), r)
+        })
+        .collect()
+}

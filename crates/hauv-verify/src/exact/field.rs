@@ -1,0 +1,157 @@
+//! The prime field $\mathrm{GF}(p)$, $p = 2^{61} - 1$ (a Mersenne prime): machine arithmetic,
+//! no bignums. Every `f64` is a dyadic rational $m\,2^e$ and maps exactly into the field
+//! ($2^{61} \equiv 1$, so $2^e = 2^{e \bmod 61}$).
+
+/// The modulus $p = 2^{61} - 1$. $p \equiv 3 \pmod 4$, so $-1$ is not a square and
+/// $1 + t^2 \ne 0$ for every $t$: the rational parametrisation of the circle never divides by
+/// zero.
+pub const P: u64 = (1 << 61) - 1;
+
+/// An element of $\mathrm{GF}(p)$, kept reduced in $[0, p)$.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct Fp(u64);
+
+impl Fp {
+    /// Zero.
+    pub const ZERO: Fp = Fp(0);
+    /// One.
+    pub const ONE: Fp = Fp(1);
+
+    /// The residue of `x`.
+    pub fn new(x: u64) -> Fp {
+        Fp(reduce(x as u128))
+    }
+    /// The representative in $[0, p)$.
+    pub fn raw(self) -> u64 {
+        self.0
+    }
+    /// Is it zero?
+    pub fn is_zero(self) -> bool {
+        self.0 == 0
+    }
+    /// $2^e$ for any integer exponent.
+    pub fn pow2(e: i64) -> Fp {
+        Fp(1 << e.rem_euclid(61))
+    }
+    /// The exact image of a finite `f64` ($m\,2^e$ with integer $m$); `None` for NaN or ±inf.
+    pub fn from_f64(x: f64) -> Option<Fp> {
+        if !x.is_finite() {
+            return None;
+        }
+        if x == 0.0 {
+            return Some(Fp::ZERO);
+        }
+        let bits = x.to_bits();
+        let exp = ((bits >> 52) & 0x7ff) as i64;
+        let frac = bits & ((1 << 52) - 1);
+        // normal: (2^52 + frac) 2^(exp − 1075); subnormal: frac 2^(−1074)
+        let (m, e) = if exp == 0 {
+            (frac, -1074)
+        } else {
+            (frac | (1 << 52), exp - 1075)
+        };
+        let v = Fp::new(m) * Fp::pow2(e);
+        Some(if x < 0.0 { -v } else { v })
+    }
+    /// $x^n$ by squaring.
+    pub fn pow(self, mut n: u64) -> Fp {
+        let (mut base, mut acc) = (self, Fp::ONE);
+        while n > 0 {
+            if n & 1 == 1 {
+                acc = acc * base;
+            }
+            base = base * base;
+            n >>= 1;
+        }
+        acc
+    }
+    /// The inverse ($x^{p-2}$, Fermat), `None` for zero.
+    pub fn inv(self) -> Option<Fp> {
+        (!self.is_zero()).then(|| self.pow(P - 2))
+    }
+}
+
+fn reduce(x: u128) -> u64 {
+    // x = hi·2^61 + lo ≡ hi + lo (mod p); twice brings any product of two residues below 2p
+    let fold = |x: u128| (x & P as u128) + (x >> 61);
+    let y = fold(fold(x)) as u64;
+    if y >= P { y - P } else { y }
+}
+
+impl std::ops::Add for Fp {
+    type Output = Fp;
+    fn add(self, o: Fp) -> Fp {
+        let s = self.0 + o.0;
+        Fp(if s >= P { s - P } else { s })
+    }
+}
+impl std::ops::Sub for Fp {
+    type Output = Fp;
+    fn sub(self, o: Fp) -> Fp {
+        Fp(if self.0 >= o.0 {
+            self.0 - o.0
+        } else {
+            self.0 + P - o.0
+        })
+    }
+}
+impl std::ops::Mul for Fp {
+    type Output = Fp;
+    fn mul(self, o: Fp) -> Fp {
+        Fp(reduce(self.0 as u128 * o.0 as u128))
+    }
+}
+impl std::ops::Neg for Fp {
+    type Output = Fp;
+    fn neg(self) -> Fp {
+        Fp(if self.0 == 0 { 0 } else { P - self.0 })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn arithmetic_matches_u128_reference() {
+        let xs = [
+            0u64,
+            1,
+            2,
+            P - 1,
+            P - 2,
+            1 << 60,
+            123_456_789_012_345,
+            P / 3,
+        ];
+        for &a in &xs {
+            for &b in &xs {
+                let (fa, fb) = (Fp::new(a), Fp::new(b));
+                let r = |x: u128| (x % P as u128) as u64;
+                assert_eq!((fa * fb).raw(), r(a as u128 * b as u128));
+                assert_eq!((fa + fb).raw(), r(a as u128 + b as u128));
+                assert_eq!((fa - fb).raw(), r(a as u128 + P as u128 - b as u128));
+            }
+            if a % P != 0 {
+                assert_eq!(Fp::new(a) * Fp::new(a).inv().unwrap(), Fp::ONE);
+            }
+        }
+        assert_eq!(Fp::ZERO.inv(), None);
+    }
+
+    #[test]
+    fn floats_map_to_their_exact_dyadic_value() {
+        // 0.375 = 3/8; 1e-300 and 1e300 are dyadic too; 0.1 is 3602879701896397 / 2^55
+        let eighth = Fp::new(8).inv().unwrap();
+        assert_eq!(Fp::from_f64(0.375), Some(Fp::new(3) * eighth));
+        assert_eq!(Fp::from_f64(-2.0), Some(-Fp::new(2)));
+        let tenth = Fp::new(3_602_879_701_896_397) * Fp::pow2(-55);
+        assert_eq!(Fp::from_f64(0.1), Some(tenth));
+        for x in [1e-300, 1e300, 5e-324, -7.25] {
+            let y = Fp::from_f64(x).unwrap();
+            let z = Fp::from_f64(x * 2.0).unwrap();
+            assert_eq!(y + y, z, "{x}");
+        }
+        assert_eq!(Fp::from_f64(f64::NAN), None);
+    }
+}

@@ -1,0 +1,185 @@
+//! Exact mode: claims evaluated in the prime field $\mathrm{GF}(p)$, $p = 2^{61}-1$, with
+//! exact Taylor series for `ddt`, and a verdict with a proof-grade error bound.
+//!
+//! A claim *qualifies* when its relation is an equality (or a chain of them) and every
+//! operation its evaluation performs is rational: field arithmetic, transposes, blocks, `∧`,
+//! `S(·)`, inverses, and `sin`/`cos` of sampled angles, whose values are the rational points
+//! $\big((1-t^2)/(1+t^2),\ 2t/(1+t^2)\big)$ of the unit circle. This is decided by running the
+//! evaluation — the model's own generic code included — and noting the first operation that
+//! is not rational ([`fjet`]); there is no list of claims kept by hand.
+//!
+//! **Verdicts** ([`ExactVerdict`]): `certified` when the identity holds at $k$ independent
+//! uniform points of the field; by the Schwartz–Zippel lemma a false identity whose
+//! difference has numerator degree at most $d$ (the bound [`series`] computes) passes one
+//! point with probability at most $d/(p - D)$ ($D$ bounds the degree of the denominators
+//! whose zeros are redrawn), so $k$ is chosen to make $(d/(p-D))^k \le 2^{-100}$.
+//! `refuted-exactly` when some point violates it. A point where a denominator vanishes is
+//! redrawn.
+//!
+//! **Domains.** Inequality domains (`in ball(…)`, `[a, b]`, `assume a < b`) do not apply in
+//! the field: a rational identity that holds on an open set of the reals holds everywhere
+//! (its numerator polynomial vanishes on an open set), so the field may ignore them. What
+//! the sampler does keep is *structure* that is not open: symmetric and diagonal matrices,
+//! entries fixed by a degenerate interval. A claim with an equality `assume` does not
+//! qualify. The bound is over the random points for this fixed prime; a false identity whose
+//! every integer coefficient is a multiple of $p$ would pass, which the dyadic constants of a
+//! transcription make implausible but not impossible.
+
+pub mod check;
+pub mod field;
+pub mod fjet;
+mod real_field;
+pub mod sample;
+pub mod series;
+
+pub use check::{ExactResult, ExactVerdict, check_claim, check_program};
+pub use field::{Fp, P};
+pub use fjet::FJet;
+
+use crate::error::{Pos, VerifyError};
+use crate::matrix::{Entry, Mat};
+use crate::value::Value;
+
+/// The error that stops an exact evaluation at a non-rational operation.
+pub fn not_rational_error(pos: &Pos, op: &str) -> VerifyError {
+    VerifyError::NotRational {
+        pos: pos.clone(),
+        op: op.to_string(),
+    }
+}
+
+impl Entry for FJet {
+    type T = FJet;
+    fn lift(t: FJet) -> Self {
+        t
+    }
+    fn lower(self) -> FJet {
+        self
+    }
+    fn constant(x: f64) -> Self {
+        FJet::constant(x)
+    }
+    fn pi() -> Self {
+        fjet::not_rational("π")
+    }
+    fn add(self, o: Self) -> Self {
+        FJet::plus(self, o)
+    }
+    fn sub(self, o: Self) -> Self {
+        FJet::minus(self, o)
+    }
+    fn mul(self, o: Self) -> Self {
+        FJet::times(self, o)
+    }
+    fn div(self, o: Self) -> Self {
+        FJet::over(self, o)
+    }
+    fn neg(self) -> Self {
+        FJet::negated(self)
+    }
+    fn ddt(self) -> Self {
+        FJet::ddt(self)
+    }
+    fn apply(self, f: impl Fn(FJet) -> FJet, _df: impl Fn(FJet) -> FJet) -> Self {
+        f(self)
+    }
+    fn abs(self) -> Self {
+        fjet::not_rational("abs")
+    }
+    fn powf(self, n: f64) -> Self {
+        nalgebra::ComplexField::powf(self, FJet::constant(n))
+    }
+    fn sqrt_norm(self) -> Self {
+        fjet::not_rational("norm (a square root)")
+    }
+    fn as_f64(self) -> Option<f64> {
+        self.konst
+    }
+}
+
+/// A matrix of exact scalars, row-major.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FMat {
+    /// Rows.
+    pub rows: usize,
+    /// Columns.
+    pub cols: usize,
+    /// Entries.
+    pub e: Vec<FJet>,
+}
+
+impl Mat for FMat {
+    type E = FJet;
+    fn rows(&self) -> usize {
+        self.rows
+    }
+    fn cols(&self) -> usize {
+        self.cols
+    }
+    fn get(&self, i: usize) -> FJet {
+        self.e[i]
+    }
+    fn from_fn(rows: usize, cols: usize, f: impl FnMut(usize) -> FJet) -> Self {
+        FMat {
+            rows,
+            cols,
+            e: (0..rows * cols).map(f).collect(),
+        }
+    }
+    /// Gauss–Jordan elimination in the field, pivoting on the first nonzero entry; a matrix
+    /// singular at this point counts as a division by zero (the point is redrawn).
+    fn inverse(&self, _pos: &Pos) -> Result<Self, VerifyError> {
+        let n = self.rows;
+        let mut a = self.clone();
+        let mut inv = FMat::identity(n);
+        for col in 0..n {
+            let Some(piv) = (col..n).find(|&r| !a.at(r, col).value().is_zero()) else {
+                // singular here: make the evaluator redraw the point
+                let _ = FJet::constant(1.0).over(FJet::zero());
+                return Ok(inv);
+            };
+            for m in [&mut a, &mut inv] {
+                for c in 0..n {
+                    m.e.swap(piv * n + c, col * n + c);
+                }
+            }
+            let p = a.at(col, col);
+            for m in [&mut a, &mut inv] {
+                for c in 0..n {
+                    m.e[col * n + c] = m.e[col * n + c].over(p);
+                }
+            }
+            for r in (0..n).filter(|&r| r != col) {
+                let f = a.at(r, col);
+                for m in [&mut a, &mut inv] {
+                    for c in 0..n {
+                        m.e[r * n + c] = m.e[r * n + c].minus(f.times(m.e[col * n + c]));
+                    }
+                }
+            }
+        }
+        Ok(inv)
+    }
+    fn as_float(&self) -> Option<&Value> {
+        None
+    }
+    fn from_float(_: Value) -> Option<Self> {
+        None
+    }
+    fn status(pos: &Pos) -> Result<(), VerifyError> {
+        let st = fjet::status();
+        if let Some(op) = st.not_rational {
+            return Err(not_rational_error(pos, op));
+        }
+        if st.div_zero {
+            return Err(VerifyError::FieldZero { pos: pos.clone() });
+        }
+        if st.truncated {
+            return Err(VerifyError::invalid(
+                pos,
+                "a derivative beyond the third: `ddt` nested more than three times",
+            ));
+        }
+        Ok(())
+    }
+}

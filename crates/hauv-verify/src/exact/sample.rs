@@ -1,0 +1,160 @@
+//! Random points of the field for the declared symbols: independent uniform entries, except
+//! the structure a domain imposes that is not an open condition (symmetry, a diagonal, an
+//! entry fixed by a degenerate interval), and zero derivatives for symbols that do not vary.
+
+use super::FMat;
+use super::field::{Fp, P};
+use super::fjet::FJet;
+use super::series::{ORDER, Series};
+use crate::ast::{Domain, Symbol};
+use crate::sample::rate_domain;
+use rand::RngExt;
+use rand_chacha::ChaCha8Rng;
+use std::collections::HashMap;
+
+/// A uniform element of the field (rejection sampling on 61 bits: no bias).
+pub fn uniform(rng: &mut ChaCha8Rng) -> Fp {
+    loop {
+        let x = rng.random::<u64>() >> 3;
+        if x < P {
+            return Fp::new(x);
+        }
+    }
+}
+
+/// One symbol at one point: each entry's normalised Taylor coefficients and circle parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Drawn {
+    /// Rows.
+    pub rows: usize,
+    /// Columns.
+    pub cols: usize,
+    /// Per entry, the series (coefficients and degree bound).
+    pub series: Vec<Series>,
+    /// Per entry, the circle parameter of its trigonometry (`None` for a value fixed to a
+    /// nonzero constant, whose sine is not rational; 0 for a value fixed to 0).
+    pub t: Vec<Option<Fp>>,
+}
+
+impl Drawn {
+    /// The value the evaluator sees (trigonometry from the current series).
+    pub fn value(&self) -> FMat {
+        FMat {
+            rows: self.rows,
+            cols: self.cols,
+            e: self
+                .series
+                .iter()
+                .zip(&self.t)
+                .map(|(s, t)| FJet::from_series(*s, *t))
+                .collect(),
+        }
+    }
+}
+
+/// A point: every symbol drawn.
+pub type FSample = HashMap<String, Drawn>;
+
+/// Which entries of a `rows × cols` matrix in `d` are free, fixed (to a constant), or copies
+/// (of the mirrored entry): the structure the field keeps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Slot {
+    Free,
+    Fixed(f64),
+    Mirror(usize),
+}
+
+fn slots(d: &Domain, rows: usize, cols: usize) -> Vec<Slot> {
+    let n = rows * cols;
+    let fixed_if = |a: f64, b: f64| if a == b { Slot::Fixed(a) } else { Slot::Free };
+    match d {
+        Domain::Interval(a, b) => vec![fixed_if(*a, *b); n],
+        Domain::Box(lo, hi) => (0..n)
+            .map(|i| fixed_if(lo[i % lo.len()], hi[i % hi.len()]))
+            .collect(),
+        Domain::Ball(r) => vec![
+            if *r == 0.0 {
+                Slot::Fixed(0.0)
+            } else {
+                Slot::Free
+            };
+            n
+        ],
+        Domain::Spd(..) | Domain::Sym(..) => (0..n)
+            .map(|i| {
+                let (r, c) = (i / cols, i % cols);
+                if r > c {
+                    Slot::Mirror(c * cols + r)
+                } else {
+                    Slot::Free
+                }
+            })
+            .collect(),
+        Domain::Diag(a, b) => (0..n)
+            .map(|i| {
+                if i / cols == i % cols {
+                    fixed_if(*a, *b)
+                } else {
+                    Slot::Fixed(0.0)
+                }
+            })
+            .collect(),
+    }
+}
+
+/// Entries drawn from a domain, with their circle parameters.
+fn draw_entries(
+    rng: &mut ChaCha8Rng,
+    d: &Domain,
+    rows: usize,
+    cols: usize,
+) -> Vec<(Fp, Option<Fp>)> {
+    let s = slots(d, rows, cols);
+    let mut out: Vec<(Fp, Option<Fp>)> = Vec::with_capacity(s.len());
+    for slot in s {
+        let e = match slot {
+            Slot::Free => (uniform(rng), Some(uniform(rng))),
+            Slot::Fixed(x) => (
+                Fp::from_f64(x).unwrap_or(Fp::ZERO),
+                (x == 0.0).then_some(Fp::ZERO),
+            ),
+            Slot::Mirror(j) => out[j],
+        };
+        out.push(e);
+    }
+    out
+}
+
+/// Draws every symbol at one point.
+pub fn draw_point(rng: &mut ChaCha8Rng, symbols: &[Symbol]) -> FSample {
+    let mut out = HashMap::with_capacity(symbols.len());
+    for s in symbols {
+        let x = draw_entries(rng, &s.domain, s.rows, s.cols);
+        let mut coeffs = vec![[Fp::ZERO; ORDER]; x.len()];
+        for (c, v) in coeffs.iter_mut().zip(&x) {
+            c[0] = v.0;
+        }
+        if s.varying {
+            let rd = rate_domain(s);
+            for k in 1..ORDER {
+                for (c, v) in coeffs
+                    .iter_mut()
+                    .zip(draw_entries(rng, &rd, s.rows, s.cols))
+                {
+                    c[k] = v.0;
+                }
+            }
+        }
+        let t = x.iter().map(|v| v.1).collect();
+        out.insert(
+            s.name.clone(),
+            Drawn {
+                rows: s.rows,
+                cols: s.cols,
+                series: coeffs.into_iter().map(Series::sampled).collect(),
+                t,
+            },
+        );
+    }
+    out
+}

@@ -1,0 +1,197 @@
+//! Truncated Taylor series over $\mathrm{GF}(p)$ with a degree bound: the exact counterpart of
+//! the float path's jets.
+//!
+//! A value $f(\tau) = \sum_{k<4} a_k \tau^k$ holds the normalised coefficients
+//! $a_k = f^{(k)}(t_0)/k!$ of a function of time along the sampled trajectory. Its entries
+//! are rational functions of the sampled field variables (each symbol entry's value and its
+//! three derivatives, each angle's circle parameter). Viewing the whole series as one rational
+//! function $N/D$ of those variables **and** $\tau$, [`Series::num`] and [`Series::den`] bound
+//! $\deg N$ and $\deg D$ (total degree; a sampled entry $x_0 + x_1\tau + x_2\tau^2 + x_3\tau^3$
+//! has degree 4). Sums give $(\max(n_1 + d_2, n_2 + d_1), d_1 + d_2)$, products
+//! $(n_1 + n_2, d_1 + d_2)$, quotients $(n_1 + d_2, d_1 + n_2)$, and the time derivative
+//! $(N'D - ND')/D^2$ gives $(n + d, 2d)$. The value at $t_0$ (coefficient 0, the one a claim
+//! compares) is that function at $\tau = 0$, whose numerator has degree at most `num`: the
+//! bound the Schwartz–Zippel lemma needs.
+
+use super::field::Fp;
+
+/// Number of coefficients: value and three derivatives, like the float path.
+pub const ORDER: usize = 4;
+
+/// A truncated series with its degree bound.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Series {
+    /// Normalised Taylor coefficients $a_k = f^{(k)}/k!$.
+    pub c: [Fp; ORDER],
+    /// How many leading coefficients are exact (each `ddt` loses the last one).
+    pub known: u8,
+    /// Degree bound of the numerator.
+    pub num: u64,
+    /// Degree bound of the denominator.
+    pub den: u64,
+}
+
+impl Series {
+    /// A constant.
+    pub fn constant(x: Fp) -> Series {
+        Series {
+            c: [x, Fp::ZERO, Fp::ZERO, Fp::ZERO],
+            known: ORDER as u8,
+            num: 0,
+            den: 0,
+        }
+    }
+    /// A sampled entry: value and normalised derivative coefficients, all independent
+    /// variables (degree 1 when the entry does not vary, else 4 with $\tau$).
+    pub fn sampled(c: [Fp; ORDER]) -> Series {
+        let varying = c[1..].iter().any(|x| !x.is_zero());
+        Series {
+            c,
+            known: ORDER as u8,
+            num: if varying { 4 } else { 1 },
+            den: 0,
+        }
+    }
+    /// Is it known to be a constant (degree 0)?
+    pub fn is_constant(&self) -> bool {
+        self.num == 0 && self.den == 0
+    }
+    /// The value at $t_0$, if it is still known.
+    pub fn value(&self) -> Option<Fp> {
+        (self.known > 0).then_some(self.c[0])
+    }
+    fn degrees_sum(&self, o: &Series) -> (u64, u64) {
+        (
+            self.num
+                .saturating_add(o.den)
+                .max(o.num.saturating_add(self.den)),
+            self.den.saturating_add(o.den),
+        )
+    }
+    /// Sum.
+    pub fn add(&self, o: &Series) -> Series {
+        let (num, den) = self.degrees_sum(o);
+        Series {
+            c: std::array::from_fn(|k| self.c[k] + o.c[k]),
+            known: self.known.min(o.known),
+            num,
+            den,
+        }
+    }
+    /// Difference.
+    pub fn sub(&self, o: &Series) -> Series {
+        self.add(&o.neg())
+    }
+    /// Negation.
+    pub fn neg(&self) -> Series {
+        Series {
+            c: self.c.map(|x| -x),
+            ..*self
+        }
+    }
+    /// Product (Cauchy product, truncated).
+    pub fn mul(&self, o: &Series) -> Series {
+        Series {
+            c: std::array::from_fn(|k| (0..=k).fold(Fp::ZERO, |s, i| s + self.c[i] * o.c[k - i])),
+            known: self.known.min(o.known),
+            num: self.num.saturating_add(o.num),
+            den: self.den.saturating_add(o.den),
+        }
+    }
+    /// Quotient; `None` when the divisor's value is zero (the sample must be redrawn).
+    pub fn div(&self, o: &Series) -> Option<Series> {
+        let inv0 = o.c[0].inv()?;
+        let mut q = [Fp::ZERO; ORDER];
+        for k in 0..ORDER {
+            let s = (1..=k).fold(self.c[k], |s, i| s - o.c[i] * q[k - i]);
+            q[k] = s * inv0;
+        }
+        Some(Series {
+            c: q,
+            known: self.known.min(o.known),
+            num: self.num.saturating_add(o.den),
+            den: self.den.saturating_add(o.num),
+        })
+    }
+    /// Time derivative: $a'_k = (k+1)\,a_{k+1}$; the last coefficient is lost.
+    pub fn ddt(&self) -> Series {
+        let mut c = [Fp::ZERO; ORDER];
+        for (k, x) in c.iter_mut().take(ORDER - 1).enumerate() {
+            *x = Fp::new(k as u64 + 1) * self.c[k + 1];
+        }
+        Series {
+            c,
+            known: self.known.saturating_sub(1),
+            num: self.num.saturating_add(self.den),
+            den: self.den.saturating_mul(2),
+        }
+    }
+    /// Cosine and sine of a sampled angle whose value is the point
+    /// $\big((1-t^2)/(1+t^2),\ 2t/(1+t^2)\big)$ of the unit circle and whose derivatives are
+    /// this series' coefficients 1–3: with $\delta = \theta - \theta_0$,
+    /// $\cos\theta = c_0(1 - \delta^2/2) - s_0(\delta - \delta^3/6)$ and
+    /// $\sin\theta = s_0(1 - \delta^2/2) + c_0(\delta - \delta^3/6)$ to order 3, which is
+    /// what the recurrences $s' = c\,\theta'$, $c' = -s\,\theta'$ give.
+    pub fn trig(&self, t: Fp) -> (Series, Series) {
+        let t2 = t * t;
+        let inv = (Fp::ONE + t2).inv().expect("1 + t² ≠ 0 when p ≡ 3 (mod 4)");
+        let circle = |x: Fp| Series {
+            num: 2,
+            den: 2,
+            ..Series::constant(x * inv)
+        };
+        let (c0, s0) = (circle(Fp::ONE - t2), circle(Fp::new(2) * t));
+        let mut d = *self;
+        d.c[0] = Fp::ZERO;
+        let half = Series::constant(Fp::new(2).inv().expect("2 ≠ 0"));
+        let sixth = Series::constant(Fp::new(6).inv().expect("6 ≠ 0"));
+        let d2 = d.mul(&d);
+        let cd = Series::constant(Fp::ONE).sub(&d2.mul(&half));
+        let sd = d.sub(&d2.mul(&d).mul(&sixth));
+        (c0.mul(&cd).sub(&s0.mul(&sd)), s0.mul(&cd).add(&c0.mul(&sd)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn s(c: [u64; 4]) -> Series {
+        Series::sampled(c.map(Fp::new))
+    }
+
+    #[test]
+    fn product_rule_and_quotient_invert_each_other() {
+        let (a, b) = (s([3, 5, 7, 11]), s([2, 13, 17, 19]));
+        // (ab)' = a'b + ab' on the coefficients that stay known
+        let lhs = a.mul(&b).ddt();
+        let rhs = a.ddt().mul(&b).add(&a.mul(&b.ddt()));
+        assert_eq!(lhs.c[..3], rhs.c[..3]);
+        assert_eq!(lhs.known, 3);
+        let q = a.mul(&b).div(&b).unwrap();
+        assert_eq!(q.c, a.c);
+        assert!(a.div(&s([0, 1, 0, 0])).is_none());
+    }
+
+    #[test]
+    fn trig_satisfies_the_circle_and_the_recurrences() {
+        let th = s([0, 3, 5, 7]);
+        let (c, sn) = th.trig(Fp::new(12345));
+        let one = c.mul(&c).add(&sn.mul(&sn));
+        assert_eq!(one.c, Series::constant(Fp::ONE).c);
+        // s' = c θ', c' = −s θ' on the known coefficients
+        let (sd, cd) = (sn.ddt(), c.ddt());
+        assert_eq!(sd.c[..3], c.mul(&th.ddt()).c[..3]);
+        assert_eq!(cd.c[..3], sn.neg().mul(&th.ddt()).c[..3]);
+    }
+
+    #[test]
+    fn degrees_follow_the_rules() {
+        let (a, b) = (s([1, 1, 1, 1]), s([2, 0, 0, 0]));
+        assert_eq!((a.num, b.num), (4, 1));
+        let q = a.div(&b).unwrap();
+        assert_eq!((q.num, q.den), (4, 1));
+        assert_eq!((q.add(&a).num, q.add(&a).den), (5, 1));
+        assert_eq!((q.ddt().num, q.ddt().den), (5, 2));
+    }
+}

@@ -1,0 +1,190 @@
+//! The HTML report of `hauv verify --html`: one self-contained page (no script, no network),
+//! each claim's forms rendered as MathML from the parsed expressions, with the float and
+//! exact verdicts, the evidence level, the minimised counterexample and the errata.
+
+use crate::ast::Claim;
+use crate::check::Outcome;
+use crate::exact::ExactVerdict;
+use crate::mathml::relation;
+use crate::program::Program;
+use crate::report::{ClaimReport, Report};
+use maud::{DOCTYPE, Markup, PreEscaped, html};
+
+const STYLE: &str = "
+body { font-family: system-ui, sans-serif; max-width: 72rem; margin: 2rem auto; padding: 0 1rem; color: #222; line-height: 1.45; }
+h1 { font-size: 1.6rem; } h2 { border-bottom: 1px solid #ccc; padding-bottom: .2rem; margin-top: 2.5rem; }
+section.claim { border: 1px solid #ddd; border-radius: 6px; padding: .6rem 1rem; margin: 1rem 0; }
+section.claim h3 { margin: .2rem 0 .4rem; font-size: 1.1rem; } .eq { color: #555; font-weight: normal; }
+.form h4 { margin: .4rem 0 0; font-size: .85rem; color: #555; text-transform: uppercase; letter-spacing: .04em; }
+math[display=block] { margin: .3rem 0 .6rem 1rem; font-size: 1.15rem; overflow-x: auto; overflow-y: hidden; }
+pre { white-space: pre-wrap; font-size: .85rem; }
+table { border-collapse: collapse; font-size: .9rem; } td, th { border: 1px solid #ddd; padding: .2rem .5rem; text-align: left; }
+.holds, .certified { color: #116611; font-weight: 600; } .fails, .refuted-exactly { color: #aa1111; font-weight: 600; }
+.inconclusive, .undecided { color: #996600; font-weight: 600; } .not-rational, .not-applicable { color: #666; }
+dl { display: grid; grid-template-columns: max-content auto; gap: .15rem .8rem; font-size: .9rem; } dt { color: #555; }
+ul.counts li { margin: .1rem 0; } code { font-size: .9em; }
+";
+
+fn form_name(name: &str) -> String {
+    if name.is_empty() {
+        "as printed".into()
+    } else if name == "corrected" {
+        "corrected".into()
+    } else {
+        format!("reading “{name}”")
+    }
+}
+
+fn residual(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:.1e}")
+    } else {
+        "-".into()
+    }
+}
+
+/// One claim's section.
+fn claim_section(c: &ClaimReport, ast: Option<&Claim>) -> Markup {
+    let forms = ast.map(crate::check::variants).unwrap_or_default();
+    html! {
+        section.claim id={ "claim-" (c.id) } data-verdict=(c.verdict()) data-exact=(c.exact_printed().verdict.name()) {
+            h3 { code { (c.id) } " " span.eq { "— " (c.equation) } }
+            @for v in &forms {
+                div.form {
+                    h4 { (form_name(&v.name)) }
+                    (relation(&v.relation))
+                }
+            }
+            table.verdicts {
+                tr { th { "form" } th { "on float samples" } th { "residual" } th { "rejected" } th { "exact (GF(2⁶¹−1))" } th { "error bound" } th { "points" } }
+                @for (f, x) in c.forms() {
+                    tr {
+                        td { (form_name(&f.name)) }
+                        td { span class=(f.outcome.name()) { (f.outcome.name()) } }
+                        td { (residual(f.residual)) }
+                        td { (f.rejected) }
+                        td { span class=(x.verdict.name()) { (x.verdict.name()) } }
+                        td { (x.bound_text()) }
+                        td { (x.points) }
+                    }
+                }
+            }
+            dl {
+                dt { "verdict" } dd { span class=(c.printed.outcome.name()) { (c.verdict()) } }
+                dt { "evidence" } dd {
+                    (c.evidence_name())
+                    @if let Some(r) = c.declared.as_ref().and_then(|d| d.1.as_ref()) { " — " (r) }
+                }
+                @if let Some(ce) = &c.printed.counterexample {
+                    dt { "counterexample (printed form)" } dd { code { (ce) } }
+                }
+                @for (f, x) in c.forms() {
+                    @if let Some(r) = &x.reason {
+                        dt { "exact, " (form_name(&f.name)) } dd { (r) }
+                    }
+                }
+                @let note = c.full_note();
+                @if !note.is_empty() { dt { "note" } dd { (note) } }
+                @let disagree = c.disagreements();
+                @if !disagree.is_empty() { dt { "float vs exact" } dd { (disagree.join("; ")) } }
+                dt { "transcribed at" } dd { code { (c.location) } }
+            }
+        }
+    }
+}
+
+/// The errata list: each claim that fails as printed, with its fix.
+fn errata(report: &Report, prog: &Program) -> Markup {
+    let ast = |id: &str| prog.claims().find(|(_, c)| c.id == id).map(|(_, c)| c);
+    html! {
+        section #errata {
+            h2 { "Errata" }
+            p { "What fails as printed under every reading, and the form that holds." }
+            ol {
+                @for c in report.claims.iter().filter(|c| c.fails()) {
+                    li.erratum {
+                        a href={ "#claim-" (c.id) } { code { (c.id) } } " — " (c.equation) ": "
+                        span.fails { "fails" }
+                        " (residual " (residual(c.printed.residual)) ", exact: " (c.exact_printed().verdict.name()) ")"
+                        @if let Some(b) = &c.because { ". Fix: " (b) }
+                        @if let (Some(v), Some(cl)) = (&c.corrected, ast(&c.id)) {
+                            @if let Some(cv) = &cl.corrected {
+                                " Corrected form (" span class=(v.outcome.name()) { (v.outcome.name()) }
+                                @if let Some(x) = c.exact_corrected() { ", exact: " (x.verdict.name()) }
+                                "):"
+                                (relation(&cv.relation))
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The page.
+pub fn html(report: &Report, prog: &Program) -> String {
+    let count = |f: &dyn Fn(&ClaimReport) -> bool| report.claims.iter().filter(|c| f(c)).count();
+    let certified = count(&|c| c.exact_printed().verdict == ExactVerdict::Certified);
+    let refuted = count(&|c| c.exact_printed().verdict == ExactVerdict::RefutedExactly);
+    let holds = count(&|c| c.printed.outcome == Outcome::Holds);
+    let fails = count(&|c| c.fails());
+    let reading = count(&|c| c.holding_reading().is_some());
+    let inconclusive = count(&|c| c.printed.outcome == Outcome::Inconclusive);
+    let ast = |id: &str| prog.claims().find(|(_, c)| c.id == id).map(|(_, c)| c);
+    let page = html! {
+        (DOCTYPE)
+        html lang="en" {
+            head {
+                meta charset="utf-8";
+                meta name="viewport" content="width=device-width, initial-scale=1";
+                title { "hauv — verification report" }
+                style { (PreEscaped(STYLE)) }
+            }
+            body {
+                header {
+                    h1 { "Verification report — Caiti & Calabrò, " em { "Control-oriented modelling of a hybrid AUV" } }
+                    p { "Generated by " code { "hauv verify" } ": " (report.settings.samples) " float samples per claim, seed " (report.settings.seed) "." }
+                }
+                section #summary {
+                    h2 { "Summary" }
+                    ul.counts {
+                        li #count-claims { (report.claims.len()) " claims" }
+                        li #count-certified { span.certified { (certified) } " certified exactly (printed form)" }
+                        li #count-refuted { span.refuted-exactly { (refuted) } " refuted exactly" }
+                        li #count-holds { span.holds { (holds) } " hold on the float samples" }
+                        li #count-reading { (reading) " hold under another reading of the printed text" }
+                        li #count-fails { span.fails { (fails) } " fail as printed" }
+                        li #count-inconclusive { span.inconclusive { (inconclusive) } " inconclusive" }
+                    }
+                    pre { (report.summary()) }
+                    h3 { "How to read it" }
+                    p {
+                        "Each claim is evaluated at random points with exact time derivatives (Taylor jets). "
+                        strong { "On float samples" } ": a sample fails beyond a relative residual of 1e-8; a claim "
+                        em { "fails" } " if one does, is " em { "inconclusive" } " when too many samples were rejected, too few were valid, or a strict inequality tied within rounding, and "
+                        em { "holds" } " otherwise. "
+                        strong { "Exact" } ": the claim is evaluated in the prime field GF(2⁶¹−1), derivatives included; an identity that holds at every field point tried is "
+                        em { "certified" } " with the Schwartz–Zippel bound on the chance that a false one passes; "
+                        em { "refuted-exactly" } " when a point violates it; " em { "not-rational" } " when it uses an operation with no meaning in the field (named); "
+                        em { "not-applicable" } " for inequalities. Domains (balls, intervals, assumptions) do not apply in the field: a rational identity that holds on an open set holds everywhere."
+                    }
+                    p {
+                        strong { "Evidence" } ": " em { "independent" } " — two different computations agree; "
+                        em { "consistency" } " — a step against its own definition or a rule the jet arithmetic executes; "
+                        em { "generic" } " — true for any model of that shape; "
+                        em { "by-construction" } " — cannot fail (also forced when both sides are identical after expanding the definitions)."
+                    }
+                }
+                (errata(report, prog))
+                main #claims {
+                    h2 { "Claims" }
+                    @for c in &report.claims {
+                        (claim_section(c, ast(&c.id)))
+                    }
+                }
+            }
+        }
+    };
+    page.into_string()
+}
