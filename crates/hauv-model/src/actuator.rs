@@ -2,6 +2,7 @@
 
 use crate::mass::Epsilon;
 use crate::params::VehicleParams;
+use crate::scalar::{Scalar, c};
 use nalgebra::Vector3;
 
 /// Commanded rates of the ε-subsystem: battery speed along $x$ \[m/s\] and ballast mass rate
@@ -20,12 +21,12 @@ pub struct EpsCommand {
 /// The position-dependent bound makes the approach to a stop a critically damped
 /// second-order system (gain $1/4\tau_s$): the actuator never leaves $[x_{lo}, x_{hi}]$ and
 /// $|\dot x| \le r$ for all time (a first-order lag of a signal bounded by $r$).
-pub fn servo_axis(x: f64, x_dot: f64, u: f64, rate_max: f64, lo: f64, hi: f64, tau: f64) -> f64 {
-    let k = 1.0 / (4.0 * tau);
-    let upper = rate_max.min(k * (hi - x));
-    let lower = (-rate_max).max(-k * (x - lo));
+pub fn servo_axis<T: Scalar>(x: T, x_dot: T, u: T, rate_max: f64, lo: f64, hi: f64, tau: f64) -> T {
+    let k = c::<T>(1.0 / (4.0 * tau));
+    let upper = c::<T>(rate_max).min(k * (c::<T>(hi) - x));
+    let lower = c::<T>(-rate_max).max(-k * (x - c::<T>(lo)));
     let u_sat = u.max(lower).min(upper);
-    (u_sat - x_dot) / tau
+    (u_sat - x_dot) / c::<T>(tau)
 }
 
 /// $\ddot\epsilon$ of both servos; the battery moves along the surge axis only.
@@ -35,11 +36,24 @@ pub fn servo_acceleration(
     eps_dot: &Epsilon<f64>,
     cmd: &EpsCommand,
 ) -> Epsilon<f64> {
+    servo_acceleration_of(p, eps, eps_dot, cmd.p_rate, cmd.b_rate)
+}
+
+/// [`servo_acceleration`] on any scalar, with the commanded rates as scalars (exact
+/// derivatives of the servo law for linearisation: the slope of the active branch of each
+/// saturation).
+pub fn servo_acceleration_of<T: Scalar>(
+    p: &VehicleParams,
+    eps: &Epsilon<T>,
+    eps_dot: &Epsilon<T>,
+    p_rate: T,
+    b_rate: T,
+) -> Epsilon<T> {
     let (x_lo, x_hi) = p.eps_p_x_range();
     let ax = servo_axis(
         eps.p.x,
         eps_dot.p.x,
-        cmd.p_rate,
+        p_rate,
         p.eps_p_rate_max,
         x_lo,
         x_hi,
@@ -48,7 +62,7 @@ pub fn servo_acceleration(
     let ab = servo_axis(
         eps.b,
         eps_dot.b,
-        cmd.b_rate,
+        b_rate,
         p.eps_b_rate_max,
         0.0,
         p.eps_b_max,
@@ -58,8 +72,8 @@ pub fn servo_acceleration(
     Epsilon::new(
         Vector3::new(
             ax,
-            -eps_dot.p.y / p.tau_servo_p,
-            -eps_dot.p.z / p.tau_servo_p,
+            -eps_dot.p.y / c::<T>(p.tau_servo_p),
+            -eps_dot.p.z / c::<T>(p.tau_servo_p),
         ),
         ab,
     )

@@ -40,8 +40,10 @@ mod input;
 mod jets;
 pub mod kinematics;
 mod linalg;
+mod linearize;
 mod mass;
 mod model;
+mod modes;
 mod params;
 pub mod plant;
 mod restoring;
@@ -66,10 +68,12 @@ pub use kinematics::{
     rotation_and_jacobian, rotation_body_to_ned, skew, skew_as_printed,
 };
 pub use linalg::spd_solve6;
+pub use linearize::{Actuation, Linearization, STATE_NAMES, linearize, state_derivative_with};
 pub use mass::{
     Epsilon, MassDistribution, cog_acceleration, cog_rate, cog_rate_map, mass_distribution, upsilon,
 };
 pub use model::{ModelTerms, model_terms, solve_nu_dot};
+pub use modes::{Mode, Modes, modes};
 pub use params::{FIELD_NAMES, Provenance, VehicleParams};
 pub use plant::{Plant, PlantDerivative, PlantInput, PlantState, STATE_DIM};
 pub use restoring::{restoring_forces, restoring_forces_from};

@@ -260,6 +260,36 @@ impl Plant {
 
     /// The body of [`Plant::acceleration`], with the 6×6 SPD solve passed in (the `f64` path
     /// uses [`spd_solve6`]); also returns $J(\eta)$.
+    /// The whole state derivative $\dot x = f(x, u)$ on any scalar, in the flat layout of
+    /// [`STATE_DIM`], with $u = (\tau, \dot\epsilon_{p,x}^{cmd}, \dot\epsilon_b^{cmd})$: what
+    /// [`Plant::derivative`] computes, in a form dual numbers differentiate (linearisation,
+    /// trim, sensitivities). The linear solve is nalgebra's Cholesky.
+    pub fn state_derivative<T: Scalar>(
+        &self,
+        x: &SVector<T, STATE_DIM>,
+        tau: &Vector6<T>,
+        p_rate: T,
+        b_rate: T,
+    ) -> Result<SVector<T, STATE_DIM>, ModelError> {
+        let eta: Vector6<T> = x.fixed_rows::<6>(0).into_owned();
+        let nu: Vector6<T> = x.fixed_rows::<6>(6).into_owned();
+        let eps = Epsilon::new(x.fixed_rows::<3>(12).into_owned(), x[15]);
+        let eps_dot = Epsilon::new(x.fixed_rows::<3>(16).into_owned(), x[19]);
+        let eps_ddot =
+            crate::actuator::servo_acceleration_of(&self.params, &eps, &eps_dot, p_rate, b_rate);
+        let solve = |m: &Matrix6<T>, b: &Vector6<T>| m.cholesky().map(|ch| ch.solve(b));
+        let (nu_dot, _, j) =
+            self.acceleration_with(&eta, &nu, &eps, &eps_dot, &eps_ddot, tau, solve)?;
+        let mut dx = SVector::<T, STATE_DIM>::zeros();
+        dx.fixed_rows_mut::<6>(0).copy_from(&(j * nu));
+        dx.fixed_rows_mut::<6>(6).copy_from(&nu_dot);
+        dx.fixed_rows_mut::<3>(12).copy_from(&eps_dot.p);
+        dx[15] = eps_dot.b;
+        dx.fixed_rows_mut::<3>(16).copy_from(&eps_ddot.p);
+        dx[19] = eps_ddot.b;
+        Ok(dx)
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn acceleration_with<T: Scalar>(
         &self,

@@ -1,0 +1,130 @@
+//! Modes of a linearisation: eigenvalues and eigenvectors of $A$ (faer's non-symmetric
+//! eigensolver), each with its natural frequency and damping ratio (a complex pair) or time
+//! constant (a real eigenvalue), its dominant state component, and whether the inputs reach it
+//! (the Popov–Belevitch–Hautus test, rank $[\lambda I - A,\ B] = n$).
+
+use crate::linearize::{Linearization, STATE_NAMES};
+use crate::plant::STATE_DIM;
+use faer::c64;
+
+/// One mode: a distinct eigenvalue (for a complex pair, the one with positive imaginary
+/// part) with its multiplicity.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct Mode {
+    /// Real part of $\lambda$ \[1/s\].
+    pub re: f64,
+    /// Imaginary part (≥ 0) \[rad/s\].
+    pub im: f64,
+    /// How many eigenvalues coincide here (within the tolerance).
+    pub multiplicity: usize,
+    /// Natural frequency $|\lambda|$ \[rad/s\] (complex pairs).
+    pub natural_frequency: Option<f64>,
+    /// Damping ratio $-\mathrm{Re}\,\lambda / |\lambda|$ (complex pairs).
+    pub damping_ratio: Option<f64>,
+    /// Time constant $-1/\lambda$ \[s\] (real, negative eigenvalues).
+    pub time_constant: Option<f64>,
+    /// The state components with the largest share of each eigenvector (for a repeated
+    /// eigenvalue the eigenvectors are one basis of the eigenspace among many).
+    pub dominant: Vec<&'static str>,
+    /// How many of the `multiplicity` modes no input reaches: $n - \mathrm{rank}[\lambda I - A,\ B]$
+    /// (Popov–Belevitch–Hautus).
+    pub uncontrollable: usize,
+}
+
+/// All modes and the controllability of $(A, B)$.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct Modes {
+    /// Distinct modes, slowest first (by $|\lambda|$).
+    pub modes: Vec<Mode>,
+    /// Dimension of the controllable subspace: $n - \sum_\lambda (n - \mathrm{rank}[\lambda I - A,\ B])$.
+    pub controllable_rank: usize,
+}
+
+/// Relative tolerance for "zero" and "equal" eigenvalues and singular values: 1e-7 of the
+/// matrix scale, far above the ~1e-13 rounding of the eigensolver on these 20 × 20 matrices
+/// and far below the slowest physical rate (the surge decay, 5e-2 /s).
+const REL_TOL: f64 = 1e-7;
+
+fn faer_mat(a: &nalgebra::DMatrix<f64>) -> faer::Mat<f64> {
+    faer::Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)])
+}
+
+/// Eigenvalues, modes and controllability of a linearisation.
+///
+/// # Example
+/// ```
+/// use hauv_model::{Actuation, Plant, PlantState, VehicleParams, linearize, modes};
+/// let p = VehicleParams::folaga();
+/// let lin = linearize(&Plant::new(p.clone()), &PlantState::at_rest(&p), &[0.0; 5], Actuation::Real).unwrap();
+/// let m = modes(&lin).unwrap();
+/// // the pitch pendulum: a damped oscillation in θ
+/// assert!(m.modes.iter().any(|x| x.natural_frequency.is_some() && x.dominant.contains(&"theta")));
+/// ```
+pub fn modes(lin: &Linearization) -> Result<Modes, faer::linalg::evd::EvdError> {
+    let a = nalgebra::DMatrix::from_fn(STATE_DIM, STATE_DIM, |i, j| lin.a[(i, j)]);
+    let scale = a.abs().max().max(1.0);
+    let tol = REL_TOL * scale;
+    let evd = faer_mat(&a).eigen()?;
+    let (s, u) = (evd.S(), evd.U());
+    let mut modes: Vec<Mode> = Vec::new();
+    let mut deficiency = 0;
+    for k in 0..STATE_DIM {
+        let l: c64 = s[k];
+        if l.im < -tol {
+            continue; // the conjugate of a pair, listed with its partner
+        }
+        let col: Vec<f64> = (0..STATE_DIM)
+            .map(|i| {
+                let z = u[(i, k)];
+                (z.re * z.re + z.im * z.im).sqrt()
+            })
+            .collect();
+        let dom = (0..STATE_DIM)
+            .max_by(|&i, &j| col[i].total_cmp(&col[j]))
+            .unwrap_or(0);
+        if let Some(m) = modes
+            .iter_mut()
+            .find(|m| (m.re - l.re).abs() <= tol && (m.im - l.im.max(0.0)).abs() <= tol)
+        {
+            m.multiplicity += 1;
+            if !m.dominant.contains(&STATE_NAMES[dom]) {
+                m.dominant.push(STATE_NAMES[dom]);
+            }
+            continue;
+        }
+        // PBH once per distinct eigenvalue
+        let pbh = faer::Mat::<c64>::from_fn(STATE_DIM, STATE_DIM + lin.b.ncols(), |i, j| {
+            if j < STATE_DIM {
+                let aij = c64::new(-a[(i, j)], 0.0);
+                if i == j { aij + l } else { aij }
+            } else {
+                c64::new(lin.b[(i, j - STATE_DIM)], 0.0)
+            }
+        });
+        let sv = pbh.singular_values().unwrap_or_default();
+        let top = sv.first().copied().unwrap_or(0.0).max(scale);
+        let rank = sv.iter().filter(|x| **x > REL_TOL * top).count();
+        let d = STATE_DIM - rank;
+        // a complex pair's deficiency counts for both members
+        deficiency += if l.im > tol { 2 * d } else { d };
+        let complex = l.im > tol;
+        let mag = (l.re * l.re + l.im * l.im).sqrt();
+        modes.push(Mode {
+            re: l.re,
+            im: l.im.max(0.0),
+            multiplicity: 1,
+            natural_frequency: complex.then_some(mag),
+            damping_ratio: complex.then(|| -l.re / mag),
+            time_constant: (!complex && l.re < -tol).then(|| -1.0 / l.re),
+            dominant: vec![STATE_NAMES[dom]],
+            uncontrollable: d,
+        });
+    }
+    modes.sort_by(|x, y| (x.re * x.re + x.im * x.im).total_cmp(&(y.re * y.re + y.im * y.im)));
+    Ok(Modes {
+        modes,
+        controllable_rank: STATE_DIM.saturating_sub(deficiency),
+    })
+}

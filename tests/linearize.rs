@@ -1,0 +1,180 @@
+//! Linearisation and modes of the complete plant against closed forms and finite differences.
+
+use hauv_model::{
+    Actuation, ModelForm, Plant, PlantInput, PlantState, SeaCurrent, VehicleParams, linearize,
+    mass_distribution, modes, rigid_body,
+};
+use nalgebra::Vector6;
+
+fn folaga() -> (VehicleParams, Plant) {
+    let p = VehicleParams::folaga();
+    (p.clone(), Plant::new(p))
+}
+
+#[test]
+fn a_and_b_match_central_differences_of_the_f64_plant() {
+    // a moving, pitched, rolled state in a current, servos away from their stops: the dual
+    // Jacobian (Cholesky path) against central differences of Plant::derivative (LDLᵀ path)
+    let p = VehicleParams::folaga();
+    let plant = Plant::new(p.clone()).with_current(SeaCurrent::RelativeVelocity {
+        v_n: [0.2, -0.1, 0.0],
+    });
+    let mut x = PlantState::at_rest(&p);
+    x.eta = Vector6::new(3.0, -2.0, 10.0, 0.1, -0.2, 0.7);
+    x.nu = Vector6::new(0.9, 0.05, -0.04, 0.02, -0.03, 0.05);
+    x.eps.p.x += 0.01;
+    x.eps.b += 0.05;
+    x.eps_dot.p.x = 1e-4;
+    x.eps_dot.b = 2e-3;
+    let u = [6.0, 0.5, -0.3, 1e-4, 1e-3];
+    let lin = linearize(&plant, &x, &u, Actuation::Real).unwrap();
+    let f = |x: &PlantState, u: &[f64]| {
+        let b = hauv_model::configuration_matrix(&p.jets);
+        let tau = b * nalgebra::Vector3::new(u[0], u[1], u[2]);
+        let input = PlantInput {
+            tau,
+            eps_cmd: hauv_model::EpsCommand {
+                p_rate: u[3],
+                b_rate: u[4],
+            },
+        };
+        plant.derivative(x, &input).unwrap().to_vector()
+    };
+    assert!((lin.f0 - f(&x, &u)).norm() <= 1e-12 * (1.0 + lin.f0.norm()));
+    let x0 = x.to_vector();
+    for j in 0..20 {
+        // step 1e-6 of the component's scale: truncation h² f''' ~ 1e-12, rounding ε|f|/h ~ 1e-10
+        let h = 1e-6 * (1.0 + x0[j].abs());
+        let (mut xp, mut xm) = (x0, x0);
+        xp[j] += h;
+        xm[j] -= h;
+        let fd = (f(&PlantState::from_vector(&xp), &u) - f(&PlantState::from_vector(&xm), &u))
+            / (2.0 * h);
+        for i in 0..20 {
+            let tol = 1e-6 * (1.0 + lin.a[(i, j)].abs());
+            assert!(
+                (lin.a[(i, j)] - fd[i]).abs() <= tol,
+                "A[{i},{j}] = {} vs {}",
+                lin.a[(i, j)],
+                fd[i]
+            );
+        }
+    }
+    for k in 0..5 {
+        let h = 1e-6 * (1.0 + u[k].abs());
+        let (mut up, mut um) = (u, u);
+        up[k] += h;
+        um[k] -= h;
+        let fd = (f(&x, &up) - f(&x, &um)) / (2.0 * h);
+        for i in 0..20 {
+            let tol = 1e-6 * (1.0 + lin.b[(i, k)].abs());
+            assert!((lin.b[(i, k)] - fd[i]).abs() <= tol, "B[{i},{k}]");
+        }
+    }
+}
+
+/// The plant with damping scaled by `k` (to make the pendulum modes nearly undamped).
+fn lightly_damped(k: f64) -> (VehicleParams, Plant) {
+    let mut p = VehicleParams::folaga();
+    p.d_l = p.d_l.map(|d| d * k);
+    p.d_q = p.d_q.map(|d| d * k);
+    let p = p.validated("test").unwrap();
+    (p.clone(), Plant::new(p))
+}
+
+#[test]
+fn pendulum_frequencies_at_rest_match_the_closed_form() {
+    // roll with sway and pitch with surge are coupled through m z_g; undamped, the pair has
+    // ω² = m g BG (m + M_A,lin) / ((m + M_A,lin)(I + M_A,rot) − (m z_g)²), which for z_g → 0
+    // is √(m g BG / (I + M_A)). With damping ×1e-4 the eigenvalue's modulus is within 1e-5 of ω.
+    let (p, plant) = lightly_damped(1e-4);
+    let x = PlantState::at_rest(&p);
+    let md = mass_distribution(&p, &x.eps);
+    let (m, zg) = (md.m, md.r_g.z);
+    let m_rb = rigid_body(&p, ModelForm::Corrected, &Vector6::zeros(), &x.eps).m_rb;
+    let m_a = p.m_a_matrix();
+    let k = m * p.g * zg; // BG = z_g: the COB is the body origin
+    let omega = |lin_dof: usize, rot_dof: usize| {
+        let ml = m + m_a[(lin_dof, lin_dof)];
+        let ir = m_rb[(rot_dof, rot_dof)] + m_a[(rot_dof, rot_dof)];
+        (k * ml / (ml * ir - (m * zg).powi(2))).sqrt()
+    };
+    let lin = linearize(&plant, &x, &[0.0; 5], Actuation::Real).unwrap();
+    let ms = modes(&lin).unwrap();
+    for (name, w) in [("roll", omega(1, 3)), ("pitch", omega(0, 4))] {
+        let found = ms
+            .modes
+            .iter()
+            .filter_map(|md| md.natural_frequency)
+            .map(|f| (f - w).abs() / w)
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            found < 1e-5,
+            "{name}: closed form {w} rad/s, nearest mode off by {found:e}"
+        );
+    }
+    // the Fòlaga's own damping: the pitch mode is at 0.71 rad/s, ζ ≈ 0.5 (README)
+    let (p, plant) = folaga();
+    let lin = linearize(&plant, &PlantState::at_rest(&p), &[0.0; 5], Actuation::Real).unwrap();
+    let pitch = modes(&lin)
+        .unwrap()
+        .modes
+        .into_iter()
+        .find(|md| md.natural_frequency.is_some_and(|w| w < 2.0))
+        .unwrap();
+    assert!(
+        (pitch.natural_frequency.unwrap() - 0.713).abs() < 0.005,
+        "{pitch:?}"
+    );
+    assert!(
+        (pitch.damping_ratio.unwrap() - 0.50).abs() < 0.01,
+        "{pitch:?}"
+    );
+}
+
+#[test]
+fn heave_has_no_stiffness_and_surge_decays_with_mass_over_damping() {
+    let (p, plant) = folaga();
+    let x = PlantState::at_rest(&p);
+    let lin = linearize(&plant, &x, &[0.0; 5], Actuation::Real).unwrap();
+    // nothing depends on depth: the column of z is exactly zero (a zero eigenvalue, e_z)
+    assert!(lin.a.column(2).iter().all(|v| *v == 0.0));
+    let ms = modes(&lin).unwrap();
+    let zero = &ms.modes[0];
+    assert!(
+        zero.re.abs() < 1e-12 && zero.dominant.contains(&"z"),
+        "{zero:?}"
+    );
+    // surge: a real eigenvalue −D_l,u / (m + X_u̇) (quadratic drag vanishes at rest; the
+    // coupling with the much faster pitch mode shifts it by < 1e-4 relative)
+    let md = mass_distribution(&p, &x.eps);
+    let tau_surge = (md.m + p.m_a[0][0]) / p.d_l[0];
+    let found = ms
+        .modes
+        .iter()
+        .filter_map(|m| m.time_constant)
+        .map(|t| (t - tau_surge).abs() / tau_surge)
+        .fold(f64::INFINITY, f64::min);
+    assert!(found < 1e-4, "surge decay {tau_surge} s, nearest {found:e}");
+}
+
+#[test]
+fn controllability_with_the_real_and_the_ideal_actuators() {
+    // the battery's y and z (and their rates) have no actuator: 4 of the 20 states are
+    // unreachable with either input set; everything else is reachable, roll included (through
+    // the sway jets and the m z_g coupling)
+    let (p, plant) = folaga();
+    let x = PlantState::at_rest(&p);
+    for (act, u) in [
+        (Actuation::Real, vec![0.0; 5]),
+        (Actuation::Ideal, vec![0.0; 8]),
+    ] {
+        let lin = linearize(&plant, &x, &u, act).unwrap();
+        assert_eq!(lin.b.ncols(), act.inputs());
+        let ms = modes(&lin).unwrap();
+        assert_eq!(ms.controllable_rank, 16, "{act:?}: {:?}", ms.modes);
+    }
+    // a wrong input length is an error, not a panic
+    assert!(linearize(&plant, &x, &[0.0; 4], Actuation::Real).is_err());
+    assert!(linearize(&plant, &x, &[f64::NAN; 5], Actuation::Real).is_err());
+}
