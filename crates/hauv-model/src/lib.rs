@@ -49,6 +49,7 @@ pub mod plant;
 mod restoring;
 pub mod rigid_body;
 mod scalar;
+mod trim;
 
 pub use actuator::EpsCommand;
 pub use admissible::{
@@ -81,3 +82,4 @@ pub use rigid_body::{
     ModelForm, RigidBody, neglected_dynamics, neglected_dynamics_as_printed, rigid_body,
 };
 pub use scalar::{Scalar, c};
+pub use trim::{LimitUse, Trim, TrimError, TrimSpec, trim};

@@ -1,0 +1,478 @@
+//! Trim: the internal masses, thrusts and attitude that make a steady motion an equilibrium of
+//! the complete plant.
+//!
+//! A steady motion ([`TrimSpec`]) fixes the speed along the path $U$ (or leaves it free, for
+//! a glide), the flight-path angle $\gamma$ (positive climbing), the heading $\psi$, a turn
+//! rate $\dot\psi$ and the depth. The unknowns are $z = (\phi, \theta, u, v, w, \epsilon_b,
+//! \epsilon_{p,x}[, U], \text{inputs})$ — the inputs being the jet thrusts (real actuation),
+//! $\tau$ (ideal), or none (thrusters off); the body rates are those of the turn,
+//! $\omega = T_\Theta^{-1}(0, 0, \dot\psi)$, and $\dot\epsilon = 0$. The equations are
+//! $\dot\nu = 0$ (Eq. 6) and the velocity: along-heading horizontal speed $U\cos\gamma$ and
+//! $\dot z = -U\sin\gamma$ (sideslip is free).
+//!
+//! Newton's method with the exact Jacobian (multi-component dual numbers through
+//! [`Plant::state_derivative`]) and a backtracking line search; each step is the
+//! minimum-norm least-squares solution of the scaled linear system by faer's SVD, which
+//! reveals the rank: when there are more unknowns than independent equations (the trim is not
+//! unique) Newton moves least from the initial guess — level, neutral ballast, battery at
+//! mid-travel, no thrust — so the reported trim is the one nearest to it.
+
+use crate::error::ModelError;
+use crate::jets::N_JETS;
+use crate::linearize::{Actuation, state_derivative_with};
+use crate::mass::Epsilon;
+use crate::plant::{Plant, PlantState, STATE_DIM};
+use crate::scalar::{Scalar, c};
+use nalgebra::{Const, SVector, Vector3, Vector6};
+use num_dual::{Derivative, DualSVec64};
+
+/// A steady motion to trim for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct TrimSpec {
+    /// Speed along the path \[m/s\]; `None` leaves it to the trim (a glide).
+    pub speed: Option<f64>,
+    /// Flight-path angle $\gamma$ \[rad\], positive climbing.
+    pub flight_path: f64,
+    /// Heading $\psi$ \[rad\].
+    pub heading: f64,
+    /// Turn rate $\dot\psi$ \[rad/s\].
+    pub turn_rate: f64,
+    /// Depth \[m\] (NED z).
+    pub depth: f64,
+    /// Are the thrusters available? `false`: a glide on ballast and battery alone.
+    pub thrusters: bool,
+}
+
+impl TrimSpec {
+    /// Straight and level at `speed` m/s, 10 m deep, heading north, thrusters on.
+    pub fn level(speed: f64) -> Self {
+        TrimSpec {
+            speed: Some(speed),
+            flight_path: 0.0,
+            heading: 0.0,
+            turn_rate: 0.0,
+            depth: 10.0,
+            thrusters: true,
+        }
+    }
+    /// A glide on ballast and battery at flight-path angle `gamma` (negative: descending),
+    /// speed free, thrusters off.
+    pub fn glide(gamma: f64) -> Self {
+        TrimSpec {
+            speed: None,
+            flight_path: gamma,
+            thrusters: false,
+            ..TrimSpec::level(0.0)
+        }
+    }
+    /// With a turn rate.
+    pub fn with_turn_rate(mut self, r: f64) -> Self {
+        self.turn_rate = r;
+        self
+    }
+    /// At another depth.
+    pub fn with_depth(mut self, z: f64) -> Self {
+        self.depth = z;
+        self
+    }
+}
+
+/// Why no trim was found.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum TrimError {
+    /// The model failed at an iterate (singular pitch, non-finite value, …).
+    #[error("trim: {0}")]
+    Model(#[from] ModelError),
+    /// A specification value is not finite or out of range.
+    #[error("trim: {0}")]
+    Spec(String),
+    /// A glide converged to the trivial solution, speed 0: no steady glide at this angle.
+    #[error(
+        "no glide at this flight-path angle: the only equilibrium found has speed {speed:.1e} m/s (the hull has no wings: its glide comes from its drag anisotropy, which limits how shallow it can be)"
+    )]
+    NoGlide {
+        /// The speed of the trivial solution.
+        speed: f64,
+    },
+    /// Newton stalled: the equations have no solution near the initial guess (least
+    /// residual reached given).
+    #[error(
+        "no trim: Newton stalled after {iterations} iterations with residual {residual:.3e} (the steady motion is not an equilibrium of the model near level flight)"
+    )]
+    NoTrim {
+        /// Iterations done.
+        iterations: usize,
+        /// Largest equation residual at the best iterate.
+        residual: f64,
+    },
+}
+
+/// An actuator limit at the trim.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct LimitUse {
+    /// Which actuator (`eps_b`, `eps_p_x`, `thrust_stern`, `tau_X`, …).
+    pub name: &'static str,
+    /// The trim value.
+    pub value: f64,
+    /// Lower limit.
+    pub lo: f64,
+    /// Upper limit.
+    pub hi: f64,
+    /// By how much the value exceeds the range (0 inside it).
+    pub excess: f64,
+}
+
+/// A solved trim.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct Trim {
+    /// The specification.
+    pub spec: TrimSpec,
+    /// The inputs' meaning.
+    pub actuation: Actuation,
+    /// The equilibrium state.
+    pub state: PlantState,
+    /// The inputs, in [`Actuation::input_names`] order (ε commands 0).
+    pub input: Vec<f64>,
+    /// Speed along the path \[m/s\] (given, or found for a glide).
+    pub speed: f64,
+    /// Largest equation residual (accelerations in m/s², rad/s²; speeds in m/s).
+    pub residual: f64,
+    /// Newton iterations.
+    pub iterations: usize,
+    /// Number of unknowns and the rank of the Jacobian at the trim: fewer equations than
+    /// unknowns (or a rank below them) means the trim is not unique and this is the one
+    /// nearest the initial guess.
+    pub unknowns: usize,
+    /// Rank of the Jacobian at the trim.
+    pub rank: usize,
+    /// Every actuator with its range.
+    pub limits: Vec<LimitUse>,
+}
+
+impl Trim {
+    /// Is every actuator within its range?
+    pub fn reachable(&self) -> bool {
+        self.limits.iter().all(|l| l.excess == 0.0)
+    }
+    /// The limits exceeded, with the excess.
+    pub fn binding(&self) -> Vec<&LimitUse> {
+        self.limits.iter().filter(|l| l.excess > 0.0).collect()
+    }
+}
+
+/// Convergence: largest residual 1e-10 (m/s², m/s), ~1e5 ε above the rounding of ν̇ at
+/// these magnitudes.
+const TOL: f64 = 1e-10;
+/// Slowest speed accepted as a glide \[m/s\]: 1 mm/s, far below any real glide (≈ 0.2 m/s)
+/// and far above the 1e-10 of the trivial solution's residual.
+const MIN_GLIDE_SPEED: f64 = 1e-3;
+/// Most Newton iterations.
+const MAX_ITER: usize = 60;
+
+struct Layout {
+    speed_free: bool,
+    inputs: usize,
+}
+
+impl Layout {
+    fn n(&self) -> usize {
+        7 + self.speed_free as usize + self.inputs
+    }
+}
+
+/// The state, inputs and speed of an unknown vector.
+fn unpack<T: Scalar>(
+    plant: &Plant,
+    spec: &TrimSpec,
+    lay: &Layout,
+    actuation: Actuation,
+    z: &[T],
+) -> Result<(SVector<T, STATE_DIM>, Vec<T>, T), ModelError> {
+    let p = plant.params();
+    let eta = Vector6::new(c(0.0), c(0.0), c(spec.depth), z[0], z[1], c(spec.heading));
+    let tinv = crate::kinematics::jacobian_inverse(&eta)?;
+    let omega = tinv.fixed_view::<3, 3>(3, 3) * Vector3::new(c(0.0), c(0.0), c(spec.turn_rate));
+    let nu = Vector6::new(z[2], z[3], z[4], omega.x, omega.y, omega.z);
+    let eps = Epsilon::new(
+        Vector3::new(z[6], c(p.eps_p_mid[1]), c(p.eps_p_mid[2])),
+        z[5],
+    );
+    let mut x = SVector::<T, STATE_DIM>::zeros();
+    x.fixed_rows_mut::<6>(0).copy_from(&eta);
+    x.fixed_rows_mut::<6>(6).copy_from(&nu);
+    x.fixed_rows_mut::<3>(12).copy_from(&eps.p);
+    x[15] = eps.b;
+    let speed = if lay.speed_free {
+        z[7]
+    } else {
+        c(spec.speed.unwrap_or(0.0))
+    };
+    let first = 7 + lay.speed_free as usize;
+    let mut u: Vec<T> = vec![c(0.0); actuation.inputs()];
+    u[..lay.inputs].copy_from_slice(&z[first..first + lay.inputs]);
+    Ok((x, u, speed))
+}
+
+/// The 8 trim equations at `z`.
+fn residual<T: Scalar>(
+    plant: &Plant,
+    spec: &TrimSpec,
+    lay: &Layout,
+    actuation: Actuation,
+    z: &[T],
+) -> Result<[T; 8], ModelError> {
+    let (x, u, speed) = unpack(plant, spec, lay, actuation, z)?;
+    let f = state_derivative_with(plant, actuation, &x, &u)?;
+    let (s, co) = (c::<T>(spec.heading.sin()), c::<T>(spec.heading.cos()));
+    let (sg, cg) = (
+        c::<T>(spec.flight_path.sin()),
+        c::<T>(spec.flight_path.cos()),
+    );
+    Ok([
+        f[6],
+        f[7],
+        f[8],
+        f[9],
+        f[10],
+        f[11],
+        f[0] * co + f[1] * s - speed * cg,
+        f[2] + speed * sg,
+    ])
+}
+
+fn jacobian<const N: usize>(
+    plant: &Plant,
+    spec: &TrimSpec,
+    lay: &Layout,
+    actuation: Actuation,
+    z: &[f64],
+) -> Result<([f64; 8], faer::Mat<f64>), ModelError> {
+    let zd: Vec<DualSVec64<N>> = z
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            DualSVec64::<N>::new(
+                *v,
+                Derivative::derivative_generic(Const::<N>, Const::<1>, i),
+            )
+        })
+        .collect();
+    let r = residual(plant, spec, lay, actuation, &zd)?;
+    let mut j = faer::Mat::<f64>::zeros(8, N);
+    for (i, ri) in r.iter().enumerate() {
+        let g = ri.eps.clone().unwrap_generic(Const::<N>, Const::<1>);
+        for k in 0..N {
+            j[(i, k)] = g[k];
+        }
+    }
+    Ok((r.map(|v| v.re), j))
+}
+
+fn jacobian_any(
+    plant: &Plant,
+    spec: &TrimSpec,
+    lay: &Layout,
+    actuation: Actuation,
+    z: &[f64],
+) -> Result<([f64; 8], faer::Mat<f64>), ModelError> {
+    match z.len() {
+        7 => jacobian::<7>(plant, spec, lay, actuation, z),
+        8 => jacobian::<8>(plant, spec, lay, actuation, z),
+        10 => jacobian::<10>(plant, spec, lay, actuation, z),
+        11 => jacobian::<11>(plant, spec, lay, actuation, z),
+        13 => jacobian::<13>(plant, spec, lay, actuation, z),
+        _ => jacobian::<14>(plant, spec, lay, actuation, z),
+    }
+}
+
+fn max_abs(r: &[f64]) -> f64 {
+    r.iter().fold(
+        0.0,
+        |m, v| if v.is_nan() { f64::NAN } else { m.max(v.abs()) },
+    )
+}
+
+/// Minimum-norm least-squares step $\Delta = -J^+ r$ in scaled unknowns, and the rank of $J$.
+fn step(j: &faer::Mat<f64>, r: &[f64; 8], scale: &[f64]) -> Option<(Vec<f64>, usize)> {
+    let n = j.ncols();
+    let js = faer::Mat::<f64>::from_fn(8, n, |i, k| j[(i, k)] * scale[k]);
+    let svd = js.thin_svd().ok()?;
+    let (u, s, v) = (svd.U(), svd.S().column_vector(), svd.V());
+    let smax = (0..s.nrows()).map(|i| s[i]).fold(0.0, f64::max);
+    // rank threshold: 1e-10 of the largest singular value (the equations are accurate to
+    // ~1e-15 relative; what is below this is a direction the equations do not see)
+    let rank = (0..s.nrows()).filter(|&i| s[i] > 1e-10 * smax).count();
+    let mut dz = vec![0.0; n];
+    for k in 0..rank {
+        let coef = -(0..8).map(|i| u[(i, k)] * r[i]).sum::<f64>() / s[k];
+        for (q, d) in dz.iter_mut().enumerate() {
+            *d += coef * v[(q, k)] * scale[q];
+        }
+    }
+    Some((dz, rank))
+}
+
+/// Solves for the trim of `spec` with the given actuation.
+///
+/// # Example
+/// ```
+/// use hauv_model::{Actuation, Plant, TrimSpec, VehicleParams, trim};
+/// let plant = Plant::new(VehicleParams::folaga());
+/// let t = trim(&plant, &TrimSpec::level(1.0), Actuation::Real).unwrap();
+/// assert!(t.residual < 1e-9 && t.reachable());
+/// assert!((t.state.nu[0] - 1.0).abs() < 1e-9); // 1 m/s surge
+/// assert!(t.input[0] > 0.0);                  // the stern jet pushes against the drag
+/// ```
+pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: Actuation) -> Result<Trim, TrimError> {
+    let p = plant.params();
+    let vals = [
+        spec.flight_path,
+        spec.heading,
+        spec.turn_rate,
+        spec.depth,
+        spec.speed.unwrap_or(0.0),
+    ];
+    if !vals.iter().all(|v| v.is_finite()) {
+        return Err(TrimError::Spec("every value must be finite".into()));
+    }
+    if spec.flight_path.abs() >= std::f64::consts::FRAC_PI_2 {
+        return Err(TrimError::Spec(format!(
+            "flight-path angle {:.1}° must be within ±90°",
+            spec.flight_path.to_degrees()
+        )));
+    }
+    if spec
+        .speed
+        .is_some_and(|u| !(0.0..=crate::MAX_SPEED).contains(&u))
+    {
+        return Err(TrimError::Spec(format!(
+            "speed must be in [0, {}] m/s",
+            crate::MAX_SPEED
+        )));
+    }
+    let inputs = if spec.thrusters {
+        match actuation {
+            Actuation::Ideal => 6,
+            Actuation::Real => N_JETS,
+        }
+    } else {
+        0
+    };
+    let lay = Layout {
+        speed_free: spec.speed.is_none(),
+        inputs,
+    };
+    let (x_lo, x_hi) = p.eps_p_x_range();
+    // initial guess: level, neutral ballast, battery mid-travel, no thrust; a glide starts
+    // at the path angle with 0.3 m/s
+    let mut z = vec![0.0; lay.n()];
+    z[5] = p.eps_b_neutral();
+    z[6] = p.eps_p_mid[0];
+    if lay.speed_free {
+        z[7] = 0.3;
+        z[1] = spec.flight_path;
+        z[2] = 0.3;
+        z[5] = p.eps_b_neutral() + 0.1 * p.eps_b_max * (-spec.flight_path.signum());
+    } else {
+        z[2] = spec.speed.unwrap_or(0.0) * spec.flight_path.cos();
+        z[1] = spec.flight_path;
+    }
+    let thrust_scale = |k: usize| match actuation {
+        Actuation::Real => p.jets[k].thrust_max.abs().max(1.0),
+        Actuation::Ideal => p.tau_max[k].max(1.0),
+    };
+    let mut scale = vec![
+        1.0,
+        1.0,
+        1.0,
+        1.0,
+        1.0,
+        p.eps_b_max,
+        p.eps_p_travel.max(1e-3),
+    ];
+    if lay.speed_free {
+        scale.push(1.0);
+    }
+    scale.extend((0..inputs).map(thrust_scale));
+    let (mut r, mut j) = jacobian_any(plant, spec, &lay, actuation, &z)?;
+    let mut res = max_abs(&r);
+    let mut iterations = 0;
+    let mut rank = 0;
+    while iterations < MAX_ITER && !(res <= TOL) {
+        iterations += 1;
+        let Some((dz, rk)) = step(&j, &r, &scale) else {
+            break;
+        };
+        rank = rk;
+        // backtracking on the residual; a failed model evaluation halves the step too
+        let mut t = 1.0;
+        let mut accepted = false;
+        while t > 1e-4 {
+            let cand: Vec<f64> = z.iter().zip(&dz).map(|(a, d)| a + t * d).collect();
+            if let Ok((rc, jc)) = jacobian_any(plant, spec, &lay, actuation, &cand) {
+                let rn = max_abs(&rc);
+                if rn < res || rn <= TOL {
+                    (z, r, j, res, accepted) = (cand, rc, jc, rn, true);
+                    break;
+                }
+            }
+            t *= 0.5;
+        }
+        if !accepted {
+            break;
+        }
+    }
+    if !(res <= TOL) {
+        return Err(TrimError::NoTrim {
+            iterations,
+            residual: res,
+        });
+    }
+    if let Some((_, rk)) = step(&j, &r, &scale) {
+        rank = rk;
+    }
+    let (x, u, speed) = unpack(plant, spec, &lay, actuation, &z)?;
+    // a glide's speed is free, and U = 0 satisfies every velocity equation: that is no glide
+    if lay.speed_free && speed < MIN_GLIDE_SPEED {
+        return Err(TrimError::NoGlide { speed });
+    }
+    let state = PlantState::from_vector(&x);
+    let mut limits = vec![
+        limit("eps_b", state.eps.b, 0.0, p.eps_b_max),
+        limit("eps_p_x", state.eps.p.x, x_lo, x_hi),
+    ];
+    let names = actuation.input_names();
+    for (k, name) in names.iter().take(inputs).enumerate() {
+        let (lo, hi) = match actuation {
+            Actuation::Real => (p.jets[k].thrust_min, p.jets[k].thrust_max),
+            Actuation::Ideal => (-p.tau_max[k], p.tau_max[k]),
+        };
+        limits.push(limit(name, u[k], lo, hi));
+    }
+    Ok(Trim {
+        spec: *spec,
+        actuation,
+        state,
+        input: u,
+        speed,
+        residual: res,
+        iterations,
+        unknowns: lay.n(),
+        rank,
+        limits,
+    })
+}
+
+fn limit(name: &'static str, value: f64, lo: f64, hi: f64) -> LimitUse {
+    LimitUse {
+        name,
+        value,
+        lo,
+        hi,
+        excess: (lo - value).max(value - hi).max(0.0),
+    }
+}
