@@ -112,14 +112,14 @@ proptest! {
 fn servo_law_is_a_first_order_lag_with_its_time_constant() {
     // inside the limits: ẍ = (u − ẋ)/τ_s exactly
     for tau in [0.3, 2.5] {
-        let a = servo_axis(0.0, 0.1, 0.4, 1.0, -10.0, 10.0, tau);
+        let a: f64 = servo_axis(0.0, 0.1, 0.4, 1.0, -10.0, 10.0, tau);
         assert!((a - (0.4 - 0.1) / tau).abs() < 1e-15, "{a}");
     }
     // the command saturates at the rate limit
-    let a = servo_axis(0.0, 0.0, 5.0, 1.0, -10.0, 10.0, 0.5);
+    let a: f64 = servo_axis(0.0, 0.0, 5.0, 1.0, -10.0, 10.0, 0.5);
     assert!((a - 1.0 / 0.5).abs() < 1e-15);
     // near a stop the bound is (hi − x)/4τ_s
-    let a = servo_axis(0.9, 0.0, 1.0, 1.0, -1.0, 1.0, 0.5);
+    let a: f64 = servo_axis(0.9, 0.0, 1.0, 1.0, -1.0, 1.0, 0.5);
     assert!((a - (0.1 / 2.0) / 0.5).abs() < 1e-15, "{a}");
     // the battery's y/z rates decay with the drive's time constant
     let mut p = VehicleParams::folaga();

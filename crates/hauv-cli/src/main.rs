@@ -30,6 +30,10 @@ enum Command {
     Simulate(commands::simulate::Args),
     /// Print the model's matrices and vectors at one state, as JSON.
     Model(commands::model::Args),
+    /// Trim: the ballast, battery, thrusts and attitude of a steady motion (hover, level flight, turn, glide).
+    Trim(commands::trim::Args),
+    /// Linearise at a trim: A, B, the modes (frequency, damping, time constant) and controllability.
+    Linearize(commands::linearize::Args),
     /// Check every transcribed equation of the paper: a verdict per claim, as printed and corrected.
     Verify(commands::verify::Args),
     /// Monte Carlo campaign: how tight is the ultimate bound φ/ϱ (runs.jsonl, campaign.json, figures, report.html).
@@ -43,6 +47,8 @@ fn main() -> ExitCode {
         Command::Simulate(args) => commands::simulate::run(&args),
         Command::Model(args) => commands::model::run(&args),
         Command::Verify(args) => commands::verify::run(&args),
+        Command::Trim(args) => commands::trim::run(&args),
+        Command::Linearize(args) => commands::linearize::run(&args),
         Command::Campaign(args) => commands::campaign::run(&args),
     };
     match result {

@@ -140,7 +140,7 @@ fn jacobians<const N: usize>(
     let mut a = SMatrix::<f64, STATE_DIM, STATE_DIM>::zeros();
     let mut b = DMatrix::<f64>::zeros(STATE_DIM, m);
     for (i, fi) in f.iter().enumerate() {
-        let g = fi.eps.clone().unwrap_generic(Const::<N>, Const::<1>);
+        let g = fi.eps.unwrap_generic(Const::<N>, Const::<1>);
         for j in 0..STATE_DIM {
             a[(i, j)] = g[j];
         }

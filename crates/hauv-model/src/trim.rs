@@ -264,7 +264,7 @@ fn jacobian<const N: usize>(
     let r = residual(plant, spec, lay, actuation, &zd)?;
     let mut j = faer::Mat::<f64>::zeros(8, N);
     for (i, ri) in r.iter().enumerate() {
-        let g = ri.eps.clone().unwrap_generic(Const::<N>, Const::<1>);
+        let g = ri.eps.unwrap_generic(Const::<N>, Const::<1>);
         for k in 0..N {
             j[(i, k)] = g[k];
         }
@@ -402,7 +402,9 @@ pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: Actuation) -> Result<Trim
     let mut res = max_abs(&r);
     let mut iterations = 0;
     let mut rank = 0;
-    while iterations < MAX_ITER && !(res <= TOL) {
+    // NaN is never converged
+    let converged = |r: f64| r <= TOL;
+    while iterations < MAX_ITER && !converged(res) {
         iterations += 1;
         let Some((dz, rk)) = step(&j, &r, &scale) else {
             break;
@@ -426,7 +428,7 @@ pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: Actuation) -> Result<Trim
             break;
         }
     }
-    if !(res <= TOL) {
+    if !converged(res) {
         return Err(TrimError::NoTrim {
             iterations,
             residual: res,

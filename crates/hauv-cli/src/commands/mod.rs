@@ -1,8 +1,10 @@
 //! One module per subcommand.
 
 pub mod campaign;
+pub mod linearize;
 pub mod model;
 pub mod simulate;
+pub mod trim;
 pub mod verify;
 
 use thiserror::Error;

@@ -1,0 +1,191 @@
+//! `hauv trim [--speed U | --glide] [--flight-path-deg G] [--heading-deg H] [--turn-rate-deg R]
+//! [--depth Z] [--thrusters-off] [--actuation real|ideal] [--params FILE] [--json FILE]`
+
+use super::{CliError, load_params, print_stdout};
+use hauv_model::{Actuation, Plant, Trim, TrimError, TrimSpec};
+use serde_json::{Value, json};
+use std::path::PathBuf;
+
+/// Which inputs the vehicle has.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum ActuationArg {
+    /// The three jet pumps (and ballast and battery).
+    Real,
+    /// The paper's idealised 6-DOF τ (and ballast and battery).
+    Ideal,
+}
+
+impl From<ActuationArg> for Actuation {
+    fn from(a: ActuationArg) -> Self {
+        match a {
+            ActuationArg::Real => Actuation::Real,
+            ActuationArg::Ideal => Actuation::Ideal,
+        }
+    }
+}
+
+/// The steady motion (shared by `trim` and `linearize`).
+#[derive(clap::Args, Clone)]
+pub struct SpecArgs {
+    /// Speed along the path [m/s] (default 0: hover).
+    #[arg(long, conflicts_with = "glide")]
+    speed: Option<f64>,
+    /// A glide: thrusters off, speed left to the trim (give --flight-path-deg, negative).
+    #[arg(long)]
+    glide: bool,
+    /// Flight-path angle [deg], positive climbing.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    flight_path_deg: f64,
+    /// Heading [deg].
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    heading_deg: f64,
+    /// Turn rate [deg/s].
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    turn_rate_deg: f64,
+    /// Depth [m].
+    #[arg(long, default_value_t = 10.0)]
+    depth: f64,
+    /// Thrusters off (a trim on ballast and battery alone).
+    #[arg(long)]
+    thrusters_off: bool,
+    /// Actuators: the real jets or the paper's ideal τ.
+    #[arg(long, value_enum, default_value = "real")]
+    actuation: ActuationArg,
+    /// Parameter file (JSON); default: the built-in Fòlaga set.
+    #[arg(long)]
+    params: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    spec: SpecArgs,
+    /// Write the trim as JSON to FILE.
+    #[arg(long)]
+    json: Option<PathBuf>,
+}
+
+impl SpecArgs {
+    fn spec(&self) -> TrimSpec {
+        let base = if self.glide {
+            TrimSpec::glide(self.flight_path_deg.to_radians())
+        } else {
+            let mut s = TrimSpec::level(self.speed.unwrap_or(0.0));
+            s.flight_path = self.flight_path_deg.to_radians();
+            s.thrusters = !self.thrusters_off;
+            s
+        };
+        let mut s = base
+            .with_turn_rate(self.turn_rate_deg.to_radians())
+            .with_depth(self.depth);
+        s.heading = self.heading_deg.to_radians();
+        s
+    }
+    /// The plant and the solved trim.
+    pub fn solve(&self) -> Result<(Plant, Trim), CliError> {
+        if !(0.0..=hauv_model::MAX_DEPTH).contains(&self.depth) {
+            return Err(CliError::Input(format!(
+                "--depth: expected 0 to {} m, found {}",
+                hauv_model::MAX_DEPTH,
+                self.depth
+            )));
+        }
+        let plant = Plant::new(load_params(self.params.as_deref())?);
+        let t =
+            hauv_model::trim(&plant, &self.spec(), self.actuation.into()).map_err(|e| match e {
+                TrimError::Spec(_) => CliError::Input(e.to_string()),
+                e => CliError::Failed(e.to_string()),
+            })?;
+        Ok((plant, t))
+    }
+}
+
+/// The trim as JSON.
+pub fn trim_json(t: &Trim) -> Value {
+    let s = &t.state;
+    json!({
+        "actuation": t.actuation.name(),
+        "speed": t.speed,
+        "flight_path_deg": t.spec.flight_path.to_degrees(),
+        "turn_rate_deg": t.spec.turn_rate.to_degrees(),
+        "depth": t.spec.depth,
+        "thrusters": t.spec.thrusters,
+        "eta": s.eta.as_slice(),
+        "nu": s.nu.as_slice(),
+        "eps_p": s.eps.p.as_slice(),
+        "eps_b": s.eps.b,
+        "inputs": t.actuation.input_names().iter().zip(&t.input)
+            .map(|(n, v)| json!({"name": n, "value": v})).collect::<Vec<_>>(),
+        "limits": t.limits.iter().map(|l| json!({
+            "name": l.name, "value": l.value, "lo": l.lo, "hi": l.hi, "excess": l.excess,
+        })).collect::<Vec<_>>(),
+        "reachable": t.reachable(),
+        "residual": t.residual,
+        "iterations": t.iterations,
+        "unknowns": t.unknowns,
+        "rank": t.rank,
+        "unique": t.rank == t.unknowns,
+    })
+}
+
+/// The trim as a table.
+pub fn trim_table(t: &Trim) -> String {
+    let s = &t.state;
+    let mut out = format!(
+        "trim ({} actuation): U = {:.3} m/s, γ = {:.1}°, ψ̇ = {:.2}°/s, depth {} m; Newton {} iterations, residual {:.1e}; rank {} of {} unknowns{}\n",
+        t.actuation.name(),
+        t.speed,
+        t.spec.flight_path.to_degrees(),
+        t.spec.turn_rate.to_degrees(),
+        t.spec.depth,
+        t.iterations,
+        t.residual,
+        t.rank,
+        t.unknowns,
+        if t.rank < t.unknowns {
+            " (not unique: the trim nearest level, neutral, centred, no thrust)"
+        } else {
+            ""
+        }
+    );
+    out.push_str(&format!(
+        "  attitude   φ = {:.3}°, θ = {:.3}°\n  velocity   u = {:.4}, v = {:.4}, w = {:.4} m/s; p, q, r = {:.4}, {:.4}, {:.4} rad/s\n",
+        s.eta[3].to_degrees(),
+        s.eta[4].to_degrees(),
+        s.nu[0], s.nu[1], s.nu[2], s.nu[3], s.nu[4], s.nu[5]
+    ));
+    out.push_str(&format!(
+        "{:<16} {:>10} {:>10} {:>10}  {}\n",
+        "actuator", "value", "min", "max", "status"
+    ));
+    for l in &t.limits {
+        out.push_str(&format!(
+            "{:<16} {:>10.4} {:>10.4} {:>10.4}  {}\n",
+            l.name,
+            l.value + 0.0,
+            l.lo,
+            l.hi,
+            if l.excess > 0.0 {
+                format!("BINDS: beyond the limit by {:.4}", l.excess)
+            } else {
+                "ok".into()
+            }
+        ));
+    }
+    out.push_str(if t.reachable() {
+        "reachable within the actuator limits\n"
+    } else {
+        "NOT reachable within the actuator limits\n"
+    });
+    out
+}
+
+pub fn run(args: &Args) -> Result<(), CliError> {
+    let (_, t) = args.spec.solve()?;
+    if let Some(p) = &args.json {
+        let text = serde_json::to_string_pretty(&trim_json(&t))
+            .map_err(|e| CliError::Output(e.to_string()))?;
+        hauv_report::write_file_atomic(p, &text).map_err(|e| CliError::Output(e.to_string()))?;
+    }
+    print_stdout(&trim_table(&t))
+}
