@@ -180,3 +180,79 @@ fn missing_file_is_an_io_error_with_the_path() {
     assert!(matches!(err, ParamError::Io { .. }));
     assert!(err.to_string().contains("/nonexistent/p.json"));
 }
+
+#[test]
+fn every_geometric_bound_sits_where_the_hull_ends() {
+    // boundaries exactly: |x| ≤ L/2 is inside, the bounding cylinder's volume is allowed, and
+    // one end leaving the hull is enough to reject (each found by cargo-mutants)
+    let p0 = VehicleParams::folaga();
+    let half = p0.length / 2.0;
+    let t = 0.25; // a travel exact in binary, so mid ± travel lands exactly on ±L/2
+    assert_eq!(
+        invalid_field(with(|p| {
+            p.eps_p_travel = t;
+            p.eps_p_mid[0] = half - t / 2.0;
+        })),
+        "eps_p_travel"
+    );
+    assert_eq!(
+        invalid_field(with(|p| {
+            p.eps_p_travel = t;
+            p.eps_p_mid[0] = -half + t / 2.0;
+        })),
+        "eps_p_travel"
+    );
+    for mid in [half - t, -half + t] {
+        let p = with(|p| {
+            p.eps_p_travel = t;
+            p.eps_p_mid[0] = mid;
+        });
+        let (lo, hi) = p.eps_p_x_range();
+        assert!(
+            lo == -half || hi == half,
+            "the test must hit the bound exactly"
+        );
+        p.validated("t")
+            .expect("a battery reaching exactly L/2 is inside");
+    }
+    with(|p| p.r_b[0] = half)
+        .validated("t")
+        .expect("a tank exactly at L/2 is inside");
+    with(|p| p.r_b[0] = -half)
+        .validated("t")
+        .expect("a tank exactly at −L/2 is inside");
+    // the displacement may reach, not exceed, the bounding cylinder π(D/2)²L
+    let cyl = |p: &VehicleParams| {
+        std::f64::consts::PI * (p.diameter / 2.0) * (p.diameter / 2.0) * p.length
+    };
+    let tight = with(|p| p.diameter = 2.0 * (p.volume / (std::f64::consts::PI * p.length)).sqrt());
+    let at = with(|p| {
+        p.diameter = tight.diameter;
+        p.volume = cyl(&tight);
+    });
+    at.validated("t")
+        .expect("a displacement equal to the cylinder's is allowed");
+    let over = with(|p| p.diameter = tight.diameter * 0.999);
+    assert!(over.volume > cyl(&over));
+    assert_eq!(invalid_field(over), "volume");
+}
+
+#[test]
+fn inertia_entries_are_checked_and_symmetry_allows_rounding_only() {
+    assert_eq!(invalid_field(with(|p| p.i_s[1][2] = f64::NAN)), "I_s[5]");
+    assert_eq!(
+        invalid_field(with(|p| p.i_s[0][0] = f64::INFINITY)),
+        "I_s[0]"
+    );
+    // a hand-typed symmetric matrix may differ by rounding: 1e-12 of its largest entry
+    let scale = VehicleParams::folaga()
+        .i_s
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(scale > 1.0, "the test needs a scale that differs from 1");
+    with(|p| p.i_s[0][2] += 0.5e-12 * scale)
+        .validated("t")
+        .expect("asymmetry within rounding of the largest entry is accepted");
+    assert_eq!(invalid_field(with(|p| p.i_s[0][2] += 2e-12 * scale)), "I_s");
+}
