@@ -270,27 +270,27 @@ pub fn symbols_used(unit: &Unit, exprs: &[&crate::ast::Expr]) -> Vec<String> {
 pub const BUILTIN_FILES: &[(&str, &str)] = &[
     (
         "derivations/sec2_notation.hauv",
-        include_str!("../../../derivations/sec2_notation.hauv"),
+        include_str!("../derivations/sec2_notation.hauv"),
     ),
     (
         "derivations/sec3a_linear.hauv",
-        include_str!("../../../derivations/sec3a_linear.hauv"),
+        include_str!("../derivations/sec3a_linear.hauv"),
     ),
     (
         "derivations/sec3b_angular.hauv",
-        include_str!("../../../derivations/sec3b_angular.hauv"),
+        include_str!("../derivations/sec3b_angular.hauv"),
     ),
     (
         "derivations/sec3c_actuation.hauv",
-        include_str!("../../../derivations/sec3c_actuation.hauv"),
+        include_str!("../derivations/sec3c_actuation.hauv"),
     ),
     (
         "proofs/sec4_lyapunov.hauv",
-        include_str!("../../../proofs/sec4_lyapunov.hauv"),
+        include_str!("../proofs/sec4_lyapunov.hauv"),
     ),
     (
         "proofs/sec4_closed_loop.hauv",
-        include_str!("../../../proofs/sec4_closed_loop.hauv"),
+        include_str!("../proofs/sec4_closed_loop.hauv"),
     ),
 ];
 
