@@ -255,4 +255,25 @@ fn inertia_entries_are_checked_and_symmetry_allows_rounding_only() {
         .validated("t")
         .expect("asymmetry within rounding of the largest entry is accepted");
     assert_eq!(invalid_field(with(|p| p.i_s[0][2] += 2e-12 * scale)), "I_s");
+    // exactly at the tolerance is still accepted (the entry is 0, so the asymmetry is exact)
+    assert_eq!(VehicleParams::folaga().i_s[0][2], 0.0);
+    with(|p| p.i_s[0][2] = 1e-12 * scale)
+        .validated("t")
+        .expect("asymmetry equal to the tolerance is accepted");
+}
+
+#[test]
+fn the_centroidal_inertia_uses_the_hull_mass_without_the_battery() {
+    // I_s + S(Λ)²/(m_s − m_p) must be positive definite. Choose I_xx between the thresholds
+    // that m_s − m_p and m_s + m_p (or m_s alone) would give: only the hull's own mass rejects it
+    let p0 = VehicleParams::folaga();
+    let l = p0.lambda[1].powi(2) + p0.lambda[2].powi(2); // −S(Λ)²[0][0]
+    assert!(l > 0.0, "the test needs a first moment off the x axis");
+    let (lo, hi) = (l / (p0.m_s + p0.m_p), l / (p0.m_s - p0.m_p));
+    let between = 0.5 * (l / p0.m_s + hi);
+    assert!(lo < between && between < hi);
+    assert_eq!(invalid_field(with(|p| p.i_s[0][0] = between)), "I_s");
+    with(|p| p.i_s[0][0] = 1.01 * hi)
+        .validated("t")
+        .expect("just above the hull's own threshold is accepted");
 }

@@ -324,7 +324,7 @@ fn step(j: &faer::Mat<f64>, r: &[f64; 8], scale: &[f64]) -> Option<(Vec<f64>, us
 /// let plant = Plant::new(VehicleParams::folaga());
 /// let t = trim(&plant, &TrimSpec::level(1.0), Actuation::Real).unwrap();
 /// assert!(t.residual < 1e-9 && t.reachable());
-/// assert!((t.state.nu[0] - 1.0).abs() < 1e-9); // 1 m/s surge
+/// assert!((t.state.nu[0] - 1.0).abs() < 1e-6); // ≈ 1 m/s surge (level within 0.01°)
 /// assert!(t.input[0] > 0.0);                  // the stern jet pushes against the drag
 /// ```
 pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: Actuation) -> Result<Trim, TrimError> {
