@@ -277,3 +277,14 @@ fn the_centroidal_inertia_uses_the_hull_mass_without_the_battery() {
         .validated("t")
         .expect("just above the hull's own threshold is accepted");
 }
+
+#[test]
+fn added_mass_symmetry_allows_rounding_up_to_the_tolerance() {
+    let p0 = VehicleParams::folaga();
+    let scale = p0.m_a.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(scale > 1.0 && p0.m_a[0][1] == 0.0 && p0.m_a[1][0] == 0.0);
+    with(|p| p.m_a[0][1] = 1e-12 * scale)
+        .validated("t")
+        .expect("asymmetry equal to the tolerance is accepted");
+    assert_eq!(invalid_field(with(|p| p.m_a[0][1] = 3e-12 * scale)), "M_A");
+}
