@@ -119,28 +119,41 @@ pub fn state_derivative_with<T: crate::Scalar>(
     plant.state_derivative(x, &tau, u[m - 2], u[m - 1])
 }
 
+/// `values` as dual numbers seeded with the unit directions $e_0, e_1, …$ of $\mathbb{R}^N$.
+pub(crate) fn seeded<const N: usize>(values: &[f64]) -> Vec<DualSVec64<N>> {
+    values
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            DualSVec64::<N>::new(
+                *v,
+                Derivative::derivative_generic(Const::<N>, Const::<1>, i),
+            )
+        })
+        .collect()
+}
+
+/// The gradient carried by a dual number.
+pub(crate) fn gradient<const N: usize>(d: &DualSVec64<N>) -> SVector<f64, N> {
+    d.eps.unwrap_generic(Const::<N>, Const::<1>)
+}
+
 fn jacobians<const N: usize>(
     plant: &Plant,
     actuation: Actuation,
     x0: &SVector<f64, STATE_DIM>,
     u0: &[f64],
 ) -> Result<Linearization, ModelError> {
-    type D<const N: usize> = DualSVec64<N>;
-    let seed = |v: f64, i: usize| {
-        D::<N>::new(v, Derivative::derivative_generic(Const::<N>, Const::<1>, i))
-    };
-    let x = SVector::<D<N>, STATE_DIM>::from_fn(|i, _| seed(x0[i], i));
-    let u: Vec<D<N>> = u0
-        .iter()
-        .enumerate()
-        .map(|(k, v)| seed(*v, STATE_DIM + k))
-        .collect();
-    let f = state_derivative_with(plant, actuation, &x, &u)?;
+    let all: Vec<f64> = x0.iter().chain(u0).copied().collect();
+    let d = seeded::<N>(&all);
+    let x = SVector::<DualSVec64<N>, STATE_DIM>::from_fn(|i, _| d[i]);
+    let u = &d[STATE_DIM..];
+    let f = state_derivative_with(plant, actuation, &x, u)?;
     let m = u0.len();
     let mut a = SMatrix::<f64, STATE_DIM, STATE_DIM>::zeros();
     let mut b = DMatrix::<f64>::zeros(STATE_DIM, m);
     for (i, fi) in f.iter().enumerate() {
-        let g = fi.eps.unwrap_generic(Const::<N>, Const::<1>);
+        let g = gradient(fi);
         for j in 0..STATE_DIM {
             a[(i, j)] = g[j];
         }

@@ -23,8 +23,7 @@ use crate::linearize::{Actuation, state_derivative_with};
 use crate::mass::Epsilon;
 use crate::plant::{Plant, PlantState, STATE_DIM};
 use crate::scalar::{Scalar, c};
-use nalgebra::{Const, SVector, Vector3, Vector6};
-use num_dual::{Derivative, DualSVec64};
+use nalgebra::{SVector, Vector3, Vector6};
 
 /// A steady motion to trim for.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -184,108 +183,90 @@ impl Layout {
     }
 }
 
-/// The state, inputs and speed of an unknown vector.
-fn unpack<T: Scalar>(
-    plant: &Plant,
-    spec: &TrimSpec,
-    lay: &Layout,
+/// One trim problem: the plant, the motion, the unknowns' layout and the inputs' meaning.
+struct Problem<'a> {
+    plant: &'a Plant,
+    spec: &'a TrimSpec,
+    lay: Layout,
     actuation: Actuation,
-    z: &[T],
-) -> Result<(SVector<T, STATE_DIM>, Vec<T>, T), ModelError> {
-    let p = plant.params();
-    let eta = Vector6::new(c(0.0), c(0.0), c(spec.depth), z[0], z[1], c(spec.heading));
-    let tinv = crate::kinematics::jacobian_inverse(&eta)?;
-    let omega = tinv.fixed_view::<3, 3>(3, 3) * Vector3::new(c(0.0), c(0.0), c(spec.turn_rate));
-    let nu = Vector6::new(z[2], z[3], z[4], omega.x, omega.y, omega.z);
-    let eps = Epsilon::new(
-        Vector3::new(z[6], c(p.eps_p_mid[1]), c(p.eps_p_mid[2])),
-        z[5],
-    );
-    let mut x = SVector::<T, STATE_DIM>::zeros();
-    x.fixed_rows_mut::<6>(0).copy_from(&eta);
-    x.fixed_rows_mut::<6>(6).copy_from(&nu);
-    x.fixed_rows_mut::<3>(12).copy_from(&eps.p);
-    x[15] = eps.b;
-    let speed = if lay.speed_free {
-        z[7]
-    } else {
-        c(spec.speed.unwrap_or(0.0))
-    };
-    let first = 7 + lay.speed_free as usize;
-    let mut u: Vec<T> = vec![c(0.0); actuation.inputs()];
-    u[..lay.inputs].copy_from_slice(&z[first..first + lay.inputs]);
-    Ok((x, u, speed))
 }
 
-/// The 8 trim equations at `z`.
-fn residual<T: Scalar>(
-    plant: &Plant,
-    spec: &TrimSpec,
-    lay: &Layout,
-    actuation: Actuation,
-    z: &[T],
-) -> Result<[T; 8], ModelError> {
-    let (x, u, speed) = unpack(plant, spec, lay, actuation, z)?;
-    let f = state_derivative_with(plant, actuation, &x, &u)?;
-    let (s, co) = (c::<T>(spec.heading.sin()), c::<T>(spec.heading.cos()));
-    let (sg, cg) = (
-        c::<T>(spec.flight_path.sin()),
-        c::<T>(spec.flight_path.cos()),
-    );
-    Ok([
-        f[6],
-        f[7],
-        f[8],
-        f[9],
-        f[10],
-        f[11],
-        f[0] * co + f[1] * s - speed * cg,
-        f[2] + speed * sg,
-    ])
-}
-
-fn jacobian<const N: usize>(
-    plant: &Plant,
-    spec: &TrimSpec,
-    lay: &Layout,
-    actuation: Actuation,
-    z: &[f64],
-) -> Result<([f64; 8], faer::Mat<f64>), ModelError> {
-    let zd: Vec<DualSVec64<N>> = z
-        .iter()
-        .enumerate()
-        .map(|(i, v)| {
-            DualSVec64::<N>::new(
-                *v,
-                Derivative::derivative_generic(Const::<N>, Const::<1>, i),
-            )
-        })
-        .collect();
-    let r = residual(plant, spec, lay, actuation, &zd)?;
-    let mut j = faer::Mat::<f64>::zeros(8, N);
-    for (i, ri) in r.iter().enumerate() {
-        let g = ri.eps.unwrap_generic(Const::<N>, Const::<1>);
-        for k in 0..N {
-            j[(i, k)] = g[k];
-        }
+impl Problem<'_> {
+    /// The state, inputs and speed of an unknown vector.
+    fn unpack<T: Scalar>(&self, z: &[T]) -> Result<(SVector<T, STATE_DIM>, Vec<T>, T), ModelError> {
+        let (spec, lay, actuation) = (self.spec, &self.lay, self.actuation);
+        let p = self.plant.params();
+        let eta = Vector6::new(c(0.0), c(0.0), c(spec.depth), z[0], z[1], c(spec.heading));
+        let tinv = crate::kinematics::jacobian_inverse(&eta)?;
+        let omega = tinv.fixed_view::<3, 3>(3, 3) * Vector3::new(c(0.0), c(0.0), c(spec.turn_rate));
+        let nu = Vector6::new(z[2], z[3], z[4], omega.x, omega.y, omega.z);
+        let eps = Epsilon::new(
+            Vector3::new(z[6], c(p.eps_p_mid[1]), c(p.eps_p_mid[2])),
+            z[5],
+        );
+        let mut x = SVector::<T, STATE_DIM>::zeros();
+        x.fixed_rows_mut::<6>(0).copy_from(&eta);
+        x.fixed_rows_mut::<6>(6).copy_from(&nu);
+        x.fixed_rows_mut::<3>(12).copy_from(&eps.p);
+        x[15] = eps.b;
+        let speed = if lay.speed_free {
+            z[7]
+        } else {
+            c(spec.speed.unwrap_or(0.0))
+        };
+        let first = 7 + lay.speed_free as usize;
+        let mut u: Vec<T> = vec![c(0.0); actuation.inputs()];
+        u[..lay.inputs].copy_from_slice(&z[first..first + lay.inputs]);
+        Ok((x, u, speed))
     }
-    Ok((r.map(|v| v.re), j))
-}
 
-fn jacobian_any(
-    plant: &Plant,
-    spec: &TrimSpec,
-    lay: &Layout,
-    actuation: Actuation,
-    z: &[f64],
-) -> Result<([f64; 8], faer::Mat<f64>), ModelError> {
-    match z.len() {
-        7 => jacobian::<7>(plant, spec, lay, actuation, z),
-        8 => jacobian::<8>(plant, spec, lay, actuation, z),
-        10 => jacobian::<10>(plant, spec, lay, actuation, z),
-        11 => jacobian::<11>(plant, spec, lay, actuation, z),
-        13 => jacobian::<13>(plant, spec, lay, actuation, z),
-        _ => jacobian::<14>(plant, spec, lay, actuation, z),
+    /// The 8 trim equations at `z`.
+    fn residual<T: Scalar>(&self, z: &[T]) -> Result<[T; 8], ModelError> {
+        let spec = self.spec;
+        let (x, u, speed) = self.unpack(z)?;
+        let f = state_derivative_with(self.plant, self.actuation, &x, &u)?;
+        let (s, co) = (c::<T>(spec.heading.sin()), c::<T>(spec.heading.cos()));
+        let (sg, cg) = (
+            c::<T>(spec.flight_path.sin()),
+            c::<T>(spec.flight_path.cos()),
+        );
+        Ok([
+            f[6],
+            f[7],
+            f[8],
+            f[9],
+            f[10],
+            f[11],
+            f[0] * co + f[1] * s - speed * cg,
+            f[2] + speed * sg,
+        ])
+    }
+
+    /// The equations and their exact Jacobian (N unknowns, one dual evaluation).
+    fn jacobian<const N: usize>(
+        &self,
+        z: &[f64],
+    ) -> Result<([f64; 8], faer::Mat<f64>), ModelError> {
+        let r = self.residual(&crate::linearize::seeded::<N>(z))?;
+        let mut j = faer::Mat::<f64>::zeros(8, N);
+        for (i, ri) in r.iter().enumerate() {
+            let g = crate::linearize::gradient(ri);
+            for k in 0..N {
+                j[(i, k)] = g[k];
+            }
+        }
+        Ok((r.map(|v| v.re), j))
+    }
+
+    fn jacobian_any(&self, z: &[f64]) -> Result<([f64; 8], faer::Mat<f64>), ModelError> {
+        match z.len() {
+            7 => self.jacobian::<7>(z),
+            8 => self.jacobian::<8>(z),
+            10 => self.jacobian::<10>(z),
+            11 => self.jacobian::<11>(z),
+            13 => self.jacobian::<13>(z),
+            _ => self.jacobian::<14>(z),
+        }
     }
 }
 
@@ -366,13 +347,21 @@ pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: Actuation) -> Result<Trim
         speed_free: spec.speed.is_none(),
         inputs,
     };
+    let n = lay.n();
+    let speed_free = lay.speed_free;
+    let prob = Problem {
+        plant,
+        spec,
+        lay,
+        actuation,
+    };
     let (x_lo, x_hi) = p.eps_p_x_range();
     // initial guess: level, neutral ballast, battery mid-travel, no thrust; a glide starts
     // at the path angle with 0.3 m/s
-    let mut z = vec![0.0; lay.n()];
+    let mut z = vec![0.0; n];
     z[5] = p.eps_b_neutral();
     z[6] = p.eps_p_mid[0];
-    if lay.speed_free {
+    if speed_free {
         z[7] = 0.3;
         z[1] = spec.flight_path;
         z[2] = 0.3;
@@ -394,11 +383,11 @@ pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: Actuation) -> Result<Trim
         p.eps_b_max,
         p.eps_p_travel.max(1e-3),
     ];
-    if lay.speed_free {
+    if speed_free {
         scale.push(1.0);
     }
     scale.extend((0..inputs).map(thrust_scale));
-    let (mut r, mut j) = jacobian_any(plant, spec, &lay, actuation, &z)?;
+    let (mut r, mut j) = prob.jacobian_any(&z)?;
     let mut res = max_abs(&r);
     let mut iterations = 0;
     let mut rank = 0;
@@ -415,7 +404,7 @@ pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: Actuation) -> Result<Trim
         let mut accepted = false;
         while t > 1e-4 {
             let cand: Vec<f64> = z.iter().zip(&dz).map(|(a, d)| a + t * d).collect();
-            if let Ok((rc, jc)) = jacobian_any(plant, spec, &lay, actuation, &cand) {
+            if let Ok((rc, jc)) = prob.jacobian_any(&cand) {
                 let rn = max_abs(&rc);
                 if rn < res || rn <= TOL {
                     (z, r, j, res, accepted) = (cand, rc, jc, rn, true);
@@ -437,9 +426,9 @@ pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: Actuation) -> Result<Trim
     if let Some((_, rk)) = step(&j, &r, &scale) {
         rank = rk;
     }
-    let (x, u, speed) = unpack(plant, spec, &lay, actuation, &z)?;
+    let (x, u, speed) = prob.unpack(&z)?;
     // a glide's speed is free, and U = 0 satisfies every velocity equation: that is no glide
-    if lay.speed_free && speed < MIN_GLIDE_SPEED {
+    if speed_free && speed < MIN_GLIDE_SPEED {
         return Err(TrimError::NoGlide { speed });
     }
     let state = PlantState::from_vector(&x);
@@ -463,7 +452,7 @@ pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: Actuation) -> Result<Trim
         speed,
         residual: res,
         iterations,
-        unknowns: lay.n(),
+        unknowns: n,
         rank,
         limits,
     })
