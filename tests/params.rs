@@ -288,3 +288,16 @@ fn added_mass_symmetry_allows_rounding_up_to_the_tolerance() {
         .expect("asymmetry equal to the tolerance is accepted");
     assert_eq!(invalid_field(with(|p| p.m_a[0][1] = 3e-12 * scale)), "M_A");
 }
+
+#[test]
+fn added_mass_may_be_semidefinite_within_rounding_only() {
+    // a zero entry (the spheroid's roll added mass) computed as a tiny negative number is
+    // accepted up to 1e-12 of the largest entry, and rejected beyond
+    let p0 = VehicleParams::folaga();
+    let scale = p0.m_a.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(scale > 1.0 && p0.m_a[3][3] == 0.0, "roll added mass is zero in the built-in set");
+    with(|p| p.m_a[3][3] = -0.5e-12 * scale)
+        .validated("t")
+        .expect("a rounding-sized negative eigenvalue is accepted");
+    assert_eq!(invalid_field(with(|p| p.m_a[3][3] = -3e-12 * scale)), "M_A");
+}
