@@ -295,9 +295,86 @@ fn added_mass_may_be_semidefinite_within_rounding_only() {
     // accepted up to 1e-12 of the largest entry, and rejected beyond
     let p0 = VehicleParams::folaga();
     let scale = p0.m_a.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
-    assert!(scale > 1.0 && p0.m_a[3][3] == 0.0, "roll added mass is zero in the built-in set");
+    assert!(
+        scale > 1.0 && p0.m_a[3][3] == 0.0,
+        "roll added mass is zero in the built-in set"
+    );
     with(|p| p.m_a[3][3] = -0.5e-12 * scale)
         .validated("t")
         .expect("a rounding-sized negative eigenvalue is accepted");
     assert_eq!(invalid_field(with(|p| p.m_a[3][3] = -3e-12 * scale)), "M_A");
+}
+
+#[test]
+fn each_jet_is_checked_at_its_boundaries() {
+    let p0 = VehicleParams::folaga();
+    let (half, radius) = (p0.length / 2.0, p0.diameter / 2.0);
+    // non-finite fields and a slew rate that is not positive name the jet and the field
+    assert_eq!(
+        invalid_field(with(|p| p.jets[1].position[2] = f64::NAN)),
+        "jets[1].position[2]"
+    );
+    assert_eq!(
+        invalid_field(with(|p| p.jets[0].direction[0] = f64::INFINITY)),
+        "jets[0].direction[0]"
+    );
+    assert_eq!(
+        invalid_field(with(|p| p.jets[2].thrust_min = f64::NAN)),
+        "jets[2].thrust_min"
+    );
+    assert_eq!(
+        invalid_field(with(|p| p.jets[2].thrust_max = f64::NAN)),
+        "jets[2].thrust_max"
+    );
+    assert_eq!(
+        invalid_field(with(|p| p.jets[0].slew_rate = 0.0)),
+        "jets[0].slew_rate"
+    );
+    // the direction is a unit vector to 1e-9
+    let d = p0.jets[0].direction;
+    let stretch = |k: f64| with(move |p| p.jets[0].direction = d.map(|x| x * k));
+    stretch(1.0 + 0.5e-9)
+        .validated("t")
+        .expect("unit to rounding");
+    assert_eq!(invalid_field(stretch(1.0 + 2e-9)), "jets[0].direction");
+    assert_eq!(invalid_field(stretch(1.0 - 2e-9)), "jets[0].direction");
+    // thrust range: min ≤ 0 ≤ max, min < max; one-way pumps (min = 0 or max = 0) are allowed
+    let range = |lo: f64, hi: f64| {
+        with(move |p| {
+            p.jets[1].thrust_min = lo;
+            p.jets[1].thrust_max = hi;
+        })
+    };
+    range(0.0, 4.0)
+        .validated("t")
+        .expect("a pump that pushes one way");
+    range(-4.0, 0.0)
+        .validated("t")
+        .expect("a pump that pulls one way");
+    for (lo, hi) in [(0.0, 0.0), (0.5, 4.0), (-4.0, -0.5), (3.0, -3.0)] {
+        assert_eq!(
+            invalid_field(range(lo, hi)),
+            "jets[1].thrust_min",
+            "[{lo}, {hi}]"
+        );
+    }
+    // position: |x| ≤ L/2 and radius ≤ D/2, both inclusive; either alone is enough to reject
+    let at = |r: [f64; 3]| with(move |p| p.jets[2].position = r);
+    at([half, 0.0, 0.0])
+        .validated("t")
+        .expect("a nozzle exactly at the stern");
+    at([-half, 0.0, 0.0])
+        .validated("t")
+        .expect("a nozzle exactly at the bow");
+    at([0.0, radius, 0.0])
+        .validated("t")
+        .expect("a nozzle exactly on the hull radius");
+    assert_eq!(
+        invalid_field(at([half * 1.001, 0.0, 0.0])),
+        "jets[2].position"
+    );
+    assert_eq!(
+        invalid_field(at([0.0, 0.0, radius * 1.001])),
+        "jets[2].position"
+    );
 }
