@@ -74,7 +74,7 @@ pub use mass::{
     Epsilon, MassDistribution, cog_acceleration, cog_rate, cog_rate_map, mass_distribution, upsilon,
 };
 pub use model::{ModelTerms, model_terms, solve_nu_dot};
-pub use modes::{Mode, Modes, modes};
+pub use modes::{Mode, Modes, ModesError, modes};
 pub use params::{FIELD_NAMES, Provenance, VehicleParams};
 pub use plant::{Plant, PlantDerivative, PlantInput, PlantState, STATE_DIM};
 pub use restoring::{restoring_forces, restoring_forces_from};

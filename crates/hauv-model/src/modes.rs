@@ -42,6 +42,15 @@ pub struct Modes {
     pub controllable_rank: usize,
 }
 
+/// Why no modes could be computed.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ModesError {
+    /// faer's eigensolver did not converge.
+    #[error("the eigensolver did not converge on A")]
+    NoConvergence,
+}
+
 /// Relative tolerance for "zero" and "equal" eigenvalues and singular values: 1e-7 of the
 /// matrix scale, far above the ~1e-13 rounding of the eigensolver on these 20 × 20 matrices
 /// and far below the slowest physical rate (the surge decay, 5e-2 /s).
@@ -62,11 +71,13 @@ fn faer_mat(a: &nalgebra::DMatrix<f64>) -> faer::Mat<f64> {
 /// // the pitch pendulum: a damped oscillation in θ
 /// assert!(m.modes.iter().any(|x| x.natural_frequency.is_some() && x.dominant.contains(&"theta")));
 /// ```
-pub fn modes(lin: &Linearization) -> Result<Modes, faer::linalg::evd::EvdError> {
+pub fn modes(lin: &Linearization) -> Result<Modes, ModesError> {
     let a = nalgebra::DMatrix::from_fn(STATE_DIM, STATE_DIM, |i, j| lin.a[(i, j)]);
     let scale = a.abs().max().max(1.0);
     let tol = REL_TOL * scale;
-    let evd = faer_mat(&a).eigen()?;
+    let evd = faer_mat(&a)
+        .eigen()
+        .map_err(|_| ModesError::NoConvergence)?;
     let (s, u) = (evd.S(), evd.U());
     let mut modes: Vec<Mode> = Vec::new();
     let mut deficiency = 0;

@@ -50,7 +50,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let (plant, t) = args.spec.solve()?;
     let lin = linearize(&plant, &t.state, &t.input, t.actuation)
         .map_err(|e| CliError::Failed(format!("linearisation failed: {e}")))?;
-    let m = modes(&lin).map_err(|e| CliError::Failed(format!("eigensolver: {e:?}")))?;
+    let m = modes(&lin).map_err(|e| CliError::Failed(e.to_string()))?;
     if let Some(p) = &args.json {
         let rows = |r: usize, c: usize, f: &dyn Fn(usize, usize) -> f64| -> Vec<Vec<f64>> {
             (0..r)
