@@ -51,10 +51,11 @@ pub enum ModesError {
     NoConvergence,
 }
 
-/// Relative tolerance for "zero" and "equal" eigenvalues and singular values: 1e-7 of the
-/// matrix scale, far above the ~1e-13 rounding of the eigensolver on these 20 × 20 matrices
-/// and far below the slowest physical rate (the surge decay, 5e-2 /s).
-const REL_TOL: f64 = 1e-7;
+/// Relative tolerance for "zero" and "equal" eigenvalues and singular values: 1e-9 of the
+/// matrix scale, far above the ~1e-15 rounding of the eigensolver on these 20 × 20 matrices
+/// (whose repeated eigenvalues — integrators, servo lags — are not defective) and below the
+/// closest distinct physical pair (sway and heave decay at rest, 8e-6 apart).
+const REL_TOL: f64 = 1e-9;
 
 fn faer_mat(a: &nalgebra::DMatrix<f64>) -> faer::Mat<f64> {
     faer::Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)])
@@ -138,4 +139,45 @@ pub fn modes(lin: &Linearization) -> Result<Modes, ModesError> {
         modes,
         controllable_rank: STATE_DIM.saturating_sub(deficiency),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linearize::Actuation;
+
+    /// A diagonal A with one entry of magnitude 100 (the scale) and a pair `gap` apart.
+    fn diagonal(gap: f64) -> Linearization {
+        let mut a = nalgebra::SMatrix::<f64, STATE_DIM, STATE_DIM>::zeros();
+        for i in 0..STATE_DIM {
+            a[(i, i)] = -1.0 - i as f64;
+        }
+        a[(0, 0)] = -100.0;
+        a[(1, 1)] = -2.0;
+        a[(2, 2)] = -2.0 - gap;
+        Linearization {
+            f0: nalgebra::SVector::zeros(),
+            a,
+            b: nalgebra::DMatrix::from_fn(STATE_DIM, 1, |i, _| if i == 1 { 1.0 } else { 0.0 }),
+            actuation: Actuation::Real,
+        }
+    }
+
+    #[test]
+    fn eigenvalues_merge_within_the_tolerance_of_the_scale_only() {
+        // tolerance 1e-9 × 100 = 1e-7: a gap of 5e-8 is one eigenvalue of multiplicity 2, a gap
+        // of 5e-7 two; the tolerance scales with ‖A‖ (not its inverse, not an offset)
+        let m = modes(&diagonal(5e-8)).unwrap();
+        assert_eq!(m.modes.len(), STATE_DIM - 1);
+        let pair = m.modes.iter().find(|x| (x.re + 2.0).abs() < 1e-6).unwrap();
+        assert_eq!(pair.multiplicity, 2);
+        assert_eq!(modes(&diagonal(5e-7)).unwrap().modes.len(), STATE_DIM);
+        // one input reaches state 1 only: of the merged pair at −2, one mode is unreachable,
+        // and every other eigenvalue too
+        assert_eq!(pair.uncontrollable, 1);
+        assert_eq!(m.controllable_rank, 1);
+        let t = m.modes.iter().find(|x| (x.re + 4.0).abs() < 1e-9).unwrap();
+        assert_eq!(t.time_constant, Some(0.25));
+        assert_eq!(t.natural_frequency, None);
+    }
 }
