@@ -16,6 +16,18 @@ symbol f  : vec3 in box([0, 0, 0], [1, 1, 0])
 symbol eta : vec6 varying in box([-5, -5, -5, -0.5, -0.5, -3], [5, 5, 5, 0.5, 0.5, 3])
 ";
 
+/// Every claim of `bodies` gets `verdict`; certified ones reach the 2^-100 bound on ≥ 2 points.
+fn assert_all(bodies: &[&str], verdict: ExactVerdict) {
+    for body in bodies {
+        let (v, why, res) = exact(body);
+        assert_eq!(v, verdict, "{body}: {why:?}");
+        if v == ExactVerdict::Certified {
+            assert!(res.log2_error.is_none_or(|l| l <= -100.0), "{body}");
+            assert!(res.points >= 2, "{body}");
+        }
+    }
+}
+
 fn exact(
     body: &str,
 ) -> (
@@ -33,49 +45,46 @@ fn exact(
 
 #[test]
 fn identities_are_certified_and_perturbations_refuted() {
-    for ok in [
-        "ddt(x ^ y) = ddt(x) ^ y + x ^ ddt(y)",
-        "ddt(ddt(a * a * a)) = 6 * a * ddt(a) * ddt(a) + 3 * a * a * ddt(ddt(a))",
-        "S(x) * S(x) = x * x' - (x' * x) * I(3)",
-        "ddt(1 / a) = -ddt(a) / (a * a)",
-        "inv(B) * B = I(3)",
-        "x ^ (y ^ x) = (x' * x) * y - (x' * y) * x",
-    ] {
-        let (v, why, res) = exact(ok);
-        assert_eq!(v, ExactVerdict::Certified, "{ok}: {why:?}");
-        assert!(res.log2_error.is_none_or(|l| l <= -100.0), "{ok}");
-        assert!(res.points >= 2, "{ok}");
-    }
-    for wrong in [
-        "ddt(x ^ y) = ddt(x) ^ y",
-        "S(x) * y = y ^ x",
-        "ddt(ddt(a * a)) = 2 * ddt(a) * ddt(a)",
-        // a perturbation far below the float path's failure threshold (1e-8)
-        "(1 + 1e-12) * (x ^ y) = x ^ y",
-    ] {
-        let (v, why, _) = exact(wrong);
-        assert_eq!(v, ExactVerdict::RefutedExactly, "{wrong}: {why:?}");
-    }
+    assert_all(
+        &[
+            "ddt(x ^ y) = ddt(x) ^ y + x ^ ddt(y)",
+            "ddt(ddt(a * a * a)) = 6 * a * ddt(a) * ddt(a) + 3 * a * a * ddt(ddt(a))",
+            "S(x) * S(x) = x * x' - (x' * x) * I(3)",
+            "ddt(1 / a) = -ddt(a) / (a * a)",
+            "inv(B) * B = I(3)",
+            "x ^ (y ^ x) = (x' * x) * y - (x' * y) * x",
+        ],
+        ExactVerdict::Certified,
+    );
+    assert_all(
+        &[
+            "ddt(x ^ y) = ddt(x) ^ y",
+            "S(x) * y = y ^ x",
+            "ddt(ddt(a * a)) = 2 * ddt(a) * ddt(a)",
+            // a perturbation far below the float path's failure threshold (1e-8)
+            "(1 + 1e-12) * (x ^ y) = x ^ y",
+        ],
+        ExactVerdict::RefutedExactly,
+    );
 }
 
 #[test]
 fn angles_are_exact_points_of_the_circle() {
-    for ok in [
-        "sin(th[1]) * sin(th[1]) + cos(th[1]) * cos(th[1]) = 1",
-        "ddt(sin(th[2])) = cos(th[2]) * ddt(th[2])",
-        "ddt(ddt(cos(th[2]))) = -cos(th[2]) * ddt(th[2]) * ddt(th[2]) - sin(th[2]) * ddt(ddt(th[2]))",
-        "sin(th[1] + th[2]) = sin(th[1]) * cos(th[2]) + cos(th[1]) * sin(th[2])",
-        "sin(2 * th[3]) = 2 * sin(th[3]) * cos(th[3])",
-        "Rzyx(th)' * Rzyx(th) = I(3)",
-        // hauv-model's own J(η) and J⁻¹(η), their product and its time derivative
-        "J(eta) * Jinv(eta) = I(6)",
-        "ddt(J(eta)) * Jinv(eta) + J(eta) * ddt(Jinv(eta)) = zeros(6, 6)",
-    ] {
-        let (v, why, _) = exact(ok);
-        assert_eq!(v, ExactVerdict::Certified, "{ok}: {why:?}");
-    }
-    let (v, _, _) = exact("sin(th[1]) = th[1]");
-    assert_eq!(v, ExactVerdict::RefutedExactly);
+    assert_all(
+        &[
+            "sin(th[1]) * sin(th[1]) + cos(th[1]) * cos(th[1]) = 1",
+            "ddt(sin(th[2])) = cos(th[2]) * ddt(th[2])",
+            "ddt(ddt(cos(th[2]))) = -cos(th[2]) * ddt(th[2]) * ddt(th[2]) - sin(th[2]) * ddt(ddt(th[2]))",
+            "sin(th[1] + th[2]) = sin(th[1]) * cos(th[2]) + cos(th[1]) * sin(th[2])",
+            "sin(2 * th[3]) = 2 * sin(th[3]) * cos(th[3])",
+            "Rzyx(th)' * Rzyx(th) = I(3)",
+            // hauv-model's own J(η) and J⁻¹(η), their product and its time derivative
+            "J(eta) * Jinv(eta) = I(6)",
+            "ddt(J(eta)) * Jinv(eta) + J(eta) * ddt(Jinv(eta)) = zeros(6, 6)",
+        ],
+        ExactVerdict::Certified,
+    );
+    assert_all(&["sin(th[1]) = th[1]"], ExactVerdict::RefutedExactly);
 }
 
 #[test]
