@@ -172,6 +172,11 @@ mod tests {
         let pair = m.modes.iter().find(|x| (x.re + 2.0).abs() < 1e-6).unwrap();
         assert_eq!(pair.multiplicity, 2);
         assert_eq!(modes(&diagonal(5e-7)).unwrap().modes.len(), STATE_DIM);
+        // slowest first: |λ| never decreases along the list (−2, −4 … −20, then −100)
+        let mags: Vec<f64> = m.modes.iter().map(|x| x.re.hypot(x.im)).collect();
+        assert!(mags.windows(2).all(|w| w[0] <= w[1]), "{mags:?}");
+        assert_eq!(mags.first(), Some(&2.0));
+        assert_eq!(mags.last(), Some(&100.0));
         // one input reaches state 1 only: of the merged pair at −2, one mode is unreachable,
         // and every other eigenvalue too
         assert_eq!(pair.uncontrollable, 1);
