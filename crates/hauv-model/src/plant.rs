@@ -102,6 +102,11 @@ impl PlantDerivative {
     }
 }
 
+/// The SPD solve of the generic paths (nalgebra's Cholesky, which dual numbers differentiate).
+fn cholesky_solve<T: Scalar>(m: &Matrix6<T>, b: &Vector6<T>) -> Option<Vector6<T>> {
+    m.cholesky().map(|ch| ch.solve(b))
+}
+
 /// $(\dot\nu, d, J(\eta))$ of [`Plant::acceleration`]'s body.
 type Accel<T> = (Vector6<T>, Vector6<T>, Matrix6<T>);
 
@@ -253,13 +258,11 @@ impl Plant {
         eps_ddot: &Epsilon<T>,
         tau: &Vector6<T>,
     ) -> Result<(Vector6<T>, Vector6<T>), ModelError> {
-        let solve = |m: &Matrix6<T>, b: &Vector6<T>| m.cholesky().map(|ch| ch.solve(b));
-        let (nu_dot, d, _) = self.acceleration_with(eta, nu, eps, eps_dot, eps_ddot, tau, solve)?;
+        let (nu_dot, d, _) =
+            self.acceleration_with(eta, nu, eps, eps_dot, eps_ddot, tau, cholesky_solve)?;
         Ok((nu_dot, d))
     }
 
-    /// The body of [`Plant::acceleration`], with the 6×6 SPD solve passed in (the `f64` path
-    /// uses [`spd_solve6`]); also returns $J(\eta)$.
     /// The whole state derivative $\dot x = f(x, u)$ on any scalar, in the flat layout of
     /// [`STATE_DIM`], with $u = (\tau, \dot\epsilon_{p,x}^{cmd}, \dot\epsilon_b^{cmd})$: what
     /// [`Plant::derivative`] computes, in a form dual numbers differentiate (linearisation,
@@ -277,9 +280,8 @@ impl Plant {
         let eps_dot = Epsilon::new(x.fixed_rows::<3>(16).into_owned(), x[19]);
         let eps_ddot =
             crate::actuator::servo_acceleration_of(&self.params, &eps, &eps_dot, p_rate, b_rate);
-        let solve = |m: &Matrix6<T>, b: &Vector6<T>| m.cholesky().map(|ch| ch.solve(b));
         let (nu_dot, _, j) =
-            self.acceleration_with(&eta, &nu, &eps, &eps_dot, &eps_ddot, tau, solve)?;
+            self.acceleration_with(&eta, &nu, &eps, &eps_dot, &eps_ddot, tau, cholesky_solve)?;
         let mut dx = SVector::<T, STATE_DIM>::zeros();
         dx.fixed_rows_mut::<6>(0).copy_from(&(j * nu));
         dx.fixed_rows_mut::<6>(6).copy_from(&nu_dot);
@@ -290,6 +292,8 @@ impl Plant {
         Ok(dx)
     }
 
+    /// The body of [`Plant::acceleration`], with the 6×6 SPD solve passed in (the `f64` path
+    /// uses [`spd_solve6`]); also returns $J(\eta)$.
     #[allow(clippy::too_many_arguments)]
     fn acceleration_with<T: Scalar>(
         &self,
