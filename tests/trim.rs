@@ -127,6 +127,14 @@ fn ideal_actuation_and_bad_specifications() {
         Err(TrimError::Spec(_))
     ));
     assert!(matches!(
+        trim(
+            &p,
+            &TrimSpec::level(1.0).with_turn_rate(1e306),
+            Actuation::Real
+        ),
+        Err(TrimError::Spec(_))
+    ));
+    assert!(matches!(
         trim(&p, &TrimSpec::level(-1.0), Actuation::Real),
         Err(TrimError::Spec(_))
     ));

@@ -326,6 +326,12 @@ pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: Actuation) -> Result<Trim
             spec.flight_path.to_degrees()
         )));
     }
+    if spec.turn_rate.abs() > crate::MAX_ANGULAR_RATE {
+        return Err(TrimError::Spec(format!(
+            "turn rate must be within ±{} rad/s",
+            crate::MAX_ANGULAR_RATE
+        )));
+    }
     if spec
         .speed
         .is_some_and(|u| !(0.0..=crate::MAX_SPEED).contains(&u))
