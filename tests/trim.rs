@@ -134,6 +134,12 @@ fn ideal_actuation_and_bad_specifications() {
         ),
         Err(TrimError::Spec(_))
     ));
+    // exactly at the admissible rate the specification is accepted (Newton may still fail)
+    let at_bound = TrimSpec::level(1.0).with_turn_rate(hauv_model::MAX_ANGULAR_RATE);
+    assert!(!matches!(
+        trim(&p, &at_bound, Actuation::Real),
+        Err(TrimError::Spec(_))
+    ));
     assert!(matches!(
         trim(&p, &TrimSpec::level(-1.0), Actuation::Real),
         Err(TrimError::Spec(_))
