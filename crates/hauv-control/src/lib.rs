@@ -12,7 +12,8 @@ mod fuzzy;
 mod reference;
 
 pub use backstepping::{
-    ControlOutput, Controller, ControllerSettings, ControllerState, Law, LawInput, Measurement,
+    ControlOutput, Controller, ControllerSettings, ControllerState, Law, LawInput, MAX_RULES,
+    Measurement,
 };
 pub use eps_loops::{EpsLoopSettings, Pi};
 pub use fuzzy::FuzzySettings;
