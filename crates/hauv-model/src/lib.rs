@@ -36,6 +36,7 @@ mod admissible;
 pub mod current;
 mod error;
 pub mod hydro;
+pub mod identify;
 mod input;
 mod jets;
 pub mod kinematics;
@@ -49,6 +50,7 @@ pub mod plant;
 mod restoring;
 pub mod rigid_body;
 mod scalar;
+pub mod sensitivity;
 mod trim;
 
 pub use actuator::EpsCommand;
@@ -75,7 +77,7 @@ pub use mass::{
 };
 pub use model::{ModelTerms, model_terms, solve_nu_dot};
 pub use modes::{Mode, Modes, ModesError, modes};
-pub use params::{FIELD_NAMES, Provenance, VehicleParams};
+pub use params::{FIELD_NAMES, LiftedParams, Parameter, PhysicalParams, Provenance, VehicleParams};
 pub use plant::{Plant, PlantDerivative, PlantInput, PlantState, STATE_DIM};
 pub use restoring::{restoring_forces, restoring_forces_from};
 pub use rigid_body::{

@@ -2,7 +2,7 @@
 //! inertia $I_o(\epsilon)$ and the map of Eq. 4.
 
 use crate::kinematics::skew;
-use crate::params::VehicleParams;
+use crate::params::PhysicalParams;
 use crate::scalar::{Scalar, c};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 
@@ -52,8 +52,8 @@ pub struct MassDistribution<T: Scalar> {
 }
 
 /// $\Upsilon = \epsilon_b r_b^b + m_p \epsilon_p^b$, the dynamic part of the first moment.
-pub fn upsilon<T: Scalar>(p: &VehicleParams, eps: &Epsilon<T>) -> Vector3<T> {
-    Vector3::from(p.r_b).map(c::<T>) * eps.b + eps.p * c::<T>(p.m_p)
+pub fn upsilon<T: Scalar>(p: &impl PhysicalParams<T>, eps: &Epsilon<T>) -> Vector3<T> {
+    p.r_b() * eps.b + eps.p * p.m_p()
 }
 
 /// The mass distribution at $\epsilon$ (Sec. III and III-C).
@@ -70,13 +70,16 @@ pub fn upsilon<T: Scalar>(p: &VehicleParams, eps: &Epsilon<T>) -> Vector3<T> {
 /// assert!((md.m - 31.0).abs() < 1e-12);
 /// assert!((md.r_g - nalgebra::Vector3::new(0.0, 0.0, 0.02)).norm() < 1e-12);
 /// ```
-pub fn mass_distribution<T: Scalar>(p: &VehicleParams, eps: &Epsilon<T>) -> MassDistribution<T> {
-    let m = c::<T>(p.m_s) + eps.b;
-    let first_moment = Vector3::from(p.lambda).map(c::<T>) + upsilon(p, eps);
+pub fn mass_distribution<T: Scalar>(
+    p: &impl PhysicalParams<T>,
+    eps: &Epsilon<T>,
+) -> MassDistribution<T> {
+    let m = p.m_s() + eps.b;
+    let first_moment = p.lambda() + upsilon(p, eps);
     let sp = skew(&eps.p);
-    let sb = skew(&Vector3::from(p.r_b).map(c::<T>));
-    let i_s = Matrix3::from_fn(|r, col| c::<T>(p.i_s[r][col]));
-    let i_o = i_s - sp * sp * c::<T>(p.m_p) - sb * sb * eps.b;
+    let sb = skew(&p.r_b());
+    let i_s = p.i_s();
+    let i_o = i_s - sp * sp * p.m_p() - sb * sb * eps.b;
     MassDistribution {
         m,
         first_moment,
@@ -93,17 +96,17 @@ pub fn mass_distribution<T: Scalar>(p: &VehicleParams, eps: &Epsilon<T>) -> Mass
 ///
 /// It is the exact derivative of $r_g = (\Lambda + \Upsilon)/m$ (the test `eq4_is_exact`
 /// checks it against dual numbers).
-pub fn cog_rate_map<T: Scalar>(p: &VehicleParams, eps: &Epsilon<T>) -> Matrix4<T> {
+pub fn cog_rate_map<T: Scalar>(p: &impl PhysicalParams<T>, eps: &Epsilon<T>) -> Matrix4<T> {
     let md = mass_distribution(p, eps);
-    let k = c::<T>(p.m_p) / md.m;
-    let d = (Vector3::from(p.r_b).map(c::<T>) - md.r_g) / md.m;
+    let k = p.m_p() / md.m;
+    let d = (p.r_b() - md.r_g) / md.m;
     let (z, o) = (c::<T>(0.0), c::<T>(1.0));
     Matrix4::new(k, z, z, d.x, z, k, z, d.y, z, z, k, d.z, z, z, z, o)
 }
 
 /// $(\dot r_g, \dot m)$ from Eq. 4.
 pub fn cog_rate<T: Scalar>(
-    p: &VehicleParams,
+    p: &impl PhysicalParams<T>,
     eps: &Epsilon<T>,
     eps_dot: &Epsilon<T>,
 ) -> (Vector3<T>, T) {
@@ -114,7 +117,7 @@ pub fn cog_rate<T: Scalar>(
 /// $\ddot r_g$, differentiating $m\,r_g = \Lambda + \Upsilon$ twice:
 /// $\ddot r_g = (\ddot\Upsilon - \ddot m\, r_g - 2\dot m\,\dot r_g)/m$.
 pub fn cog_acceleration<T: Scalar>(
-    p: &VehicleParams,
+    p: &impl PhysicalParams<T>,
     eps: &Epsilon<T>,
     eps_dot: &Epsilon<T>,
     eps_ddot: &Epsilon<T>,

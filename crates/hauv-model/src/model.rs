@@ -4,10 +4,10 @@ use crate::error::ModelError;
 use crate::hydro::{coriolis_added_mass, damping};
 use crate::kinematics::jacobian;
 use crate::mass::{Epsilon, MassDistribution, mass_distribution};
-use crate::params::VehicleParams;
+use crate::params::PhysicalParams;
 use crate::restoring::restoring_forces;
 use crate::rigid_body::{ModelForm, RigidBody, rigid_body};
-use crate::scalar::{Scalar, c};
+use crate::scalar::Scalar;
 use nalgebra::{Cholesky, Matrix6, Vector6};
 
 /// Every term of Eq. 6–7 at one state:
@@ -81,14 +81,14 @@ impl<T: Scalar> ModelTerms<T> {
 /// assert!(terms.mass_matrix().cholesky().is_some());
 /// ```
 pub fn model_terms<T: Scalar>(
-    p: &VehicleParams,
+    p: &impl PhysicalParams<T>,
     form: ModelForm,
     eta: &Vector6<T>,
     nu: &Vector6<T>,
     eps: &Epsilon<T>,
 ) -> Result<ModelTerms<T>, ModelError> {
     let j = jacobian(eta)?;
-    let m_a = Matrix6::from_fn(|r, col| c::<T>(p.m_a[r][col]));
+    let m_a = p.m_a();
     Ok(ModelTerms {
         rigid: rigid_body(p, form, nu, eps),
         c_a: coriolis_added_mass(&m_a, nu),

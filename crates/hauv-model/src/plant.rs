@@ -8,7 +8,7 @@ use crate::kinematics::rotation_and_jacobian;
 use crate::linalg::spd_solve6;
 use crate::mass::{Epsilon, mass_distribution};
 use crate::model::not_positive_definite;
-use crate::params::VehicleParams;
+use crate::params::{PhysicalParams, VehicleParams};
 use crate::restoring::restoring_forces_from;
 use crate::rigid_body::{ModelForm, corrected, neglected_dynamics, rigid_body};
 use crate::scalar::{Scalar, c};
@@ -120,7 +120,6 @@ pub struct Plant {
     form: ModelForm,
     current: SeaCurrent,
     neglected: bool,
-    m_a: Matrix6<f64>,
     current_force_ned: Vector3<f64>,
     current_velocity_ned: Vector3<f64>,
 }
@@ -130,7 +129,6 @@ impl Plant {
     /// dynamics on.
     pub fn new(params: VehicleParams) -> Self {
         Plant {
-            m_a: params.m_a_matrix(),
             params,
             form: ModelForm::Corrected,
             current: SeaCurrent::None,
@@ -143,6 +141,14 @@ impl Plant {
     pub fn with_form(mut self, form: ModelForm) -> Self {
         self.form = form;
         self
+    }
+    /// The same plant (form, current, neglected dynamics) with other parameters — a fit's
+    /// next iterate, a perturbed vehicle. Pass them through [`VehicleParams::validated`] first.
+    pub fn with_params(&self, params: VehicleParams) -> Self {
+        Plant {
+            params,
+            ..self.clone()
+        }
     }
     /// Sets the sea current.
     pub fn with_current(mut self, current: SeaCurrent) -> Self {
@@ -220,7 +226,14 @@ impl Plant {
         }
         let eps_ddot = servo_acceleration(p, &x.eps, &x.eps_dot, &u.eps_cmd);
         let (nu_dot, d, j) = self.acceleration_with(
-            &x.eta, &x.nu, &x.eps, &x.eps_dot, &eps_ddot, &u.tau, spd_solve6,
+            &self.params,
+            &x.eta,
+            &x.nu,
+            &x.eps,
+            &x.eps_dot,
+            &eps_ddot,
+            &u.tau,
+            spd_solve6,
         )?;
         Ok(PlantDerivative {
             eta_dot: j * x.nu,
@@ -258,8 +271,16 @@ impl Plant {
         eps_ddot: &Epsilon<T>,
         tau: &Vector6<T>,
     ) -> Result<(Vector6<T>, Vector6<T>), ModelError> {
-        let (nu_dot, d, _) =
-            self.acceleration_with(eta, nu, eps, eps_dot, eps_ddot, tau, cholesky_solve)?;
+        let (nu_dot, d, _) = self.acceleration_with(
+            &self.params,
+            eta,
+            nu,
+            eps,
+            eps_dot,
+            eps_ddot,
+            tau,
+            cholesky_solve,
+        )?;
         Ok((nu_dot, d))
     }
 
@@ -274,14 +295,58 @@ impl Plant {
         p_rate: T,
         b_rate: T,
     ) -> Result<SVector<T, STATE_DIM>, ModelError> {
+        self.state_derivative_with_params(&self.params, x, tau, p_rate, b_rate)
+    }
+
+    /// [`Plant::state_derivative`] with the physical parameters given on the scalar `T`
+    /// instead of the plant's own: a [`crate::LiftedParams`] seeded with derivative directions
+    /// gives $\partial\dot x/\partial\theta$ exactly ([`crate::sensitivity`]). The servo
+    /// limits, the current and the form are the plant's.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{LiftedParams, Parameter, Plant, PlantState, VehicleParams};
+    /// use nalgebra::{SVector, Vector6};
+    /// use num_dual::Dual64;
+    /// let p = VehicleParams::folaga();
+    /// let plant = Plant::new(p.clone());
+    /// let mut x = PlantState::at_rest(&p);
+    /// x.nu[0] = 1.0;
+    /// let mut theta = LiftedParams::<Dual64>::lift(&p);
+    /// theta.seed(Parameter::DL(0), Dual64::new(p.d_l[0], 1.0));
+    /// let xd = x.to_vector().map(Dual64::from_re);
+    /// let zero = Dual64::from_re(0.0);
+    /// let dx = plant
+    ///     .state_derivative_with_params(&theta, &xd, &Vector6::from_element(zero), zero, zero)
+    ///     .unwrap();
+    /// // ∂u̇/∂D_l[0] = −u/(m + X_u̇) at 1 m/s
+    /// let m = p.m_s + p.eps_b_neutral() + p.m_a[0][0];
+    /// assert!((dx[6].eps + 1.0 / m).abs() < 1e-12);
+    /// ```
+    pub fn state_derivative_with_params<T: Scalar>(
+        &self,
+        params: &impl PhysicalParams<T>,
+        x: &SVector<T, STATE_DIM>,
+        tau: &Vector6<T>,
+        p_rate: T,
+        b_rate: T,
+    ) -> Result<SVector<T, STATE_DIM>, ModelError> {
         let eta: Vector6<T> = x.fixed_rows::<6>(0).into_owned();
         let nu: Vector6<T> = x.fixed_rows::<6>(6).into_owned();
         let eps = Epsilon::new(x.fixed_rows::<3>(12).into_owned(), x[15]);
         let eps_dot = Epsilon::new(x.fixed_rows::<3>(16).into_owned(), x[19]);
         let eps_ddot =
             crate::actuator::servo_acceleration_of(&self.params, &eps, &eps_dot, p_rate, b_rate);
-        let (nu_dot, _, j) =
-            self.acceleration_with(&eta, &nu, &eps, &eps_dot, &eps_ddot, tau, cholesky_solve)?;
+        let (nu_dot, _, j) = self.acceleration_with(
+            params,
+            &eta,
+            &nu,
+            &eps,
+            &eps_dot,
+            &eps_ddot,
+            tau,
+            cholesky_solve,
+        )?;
         let mut dx = SVector::<T, STATE_DIM>::zeros();
         dx.fixed_rows_mut::<6>(0).copy_from(&(j * nu));
         dx.fixed_rows_mut::<6>(6).copy_from(&nu_dot);
@@ -297,6 +362,7 @@ impl Plant {
     #[allow(clippy::too_many_arguments)]
     fn acceleration_with<T: Scalar>(
         &self,
+        p: &impl PhysicalParams<T>,
         eta: &Vector6<T>,
         nu: &Vector6<T>,
         eps: &Epsilon<T>,
@@ -305,10 +371,9 @@ impl Plant {
         tau: &Vector6<T>,
         solve: impl Fn(&Matrix6<T>, &Vector6<T>) -> Option<Vector6<T>>,
     ) -> Result<Accel<T>, ModelError> {
-        let p = &self.params;
         let (r, j) = rotation_and_jacobian(eta)?;
         let md = mass_distribution(p, eps);
-        let m_a = self.m_a.map(c::<T>);
+        let m_a = p.m_a();
         let (m_rb, c_rb_nu, t_eps_dot) = match self.form {
             ModelForm::Corrected => {
                 let m_rb = corrected::mass_matrix_from(&md);

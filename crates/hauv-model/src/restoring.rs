@@ -2,8 +2,8 @@
 
 use crate::kinematics::rotation_body_to_ned;
 use crate::mass::{Epsilon, MassDistribution, mass_distribution};
-use crate::params::VehicleParams;
-use crate::scalar::{Scalar, c};
+use crate::params::PhysicalParams;
+use crate::scalar::Scalar;
 use nalgebra::{Matrix3, Vector3, Vector6};
 
 /// Gravity and buoyancy as they enter the left-hand side of Eq. 6:
@@ -24,7 +24,7 @@ use nalgebra::{Matrix3, Vector3, Vector6};
 /// assert!(restoring_forces(&p, &Vector6::zeros(), &eps).norm() < 1e-10);
 /// ```
 pub fn restoring_forces<T: Scalar>(
-    p: &VehicleParams,
+    p: &impl PhysicalParams<T>,
     eta: &Vector6<T>,
     eps: &Epsilon<T>,
 ) -> Vector6<T> {
@@ -33,14 +33,14 @@ pub fn restoring_forces<T: Scalar>(
 
 /// [`restoring_forces`] from a rotation $R_b^n$ and a mass distribution already computed.
 pub fn restoring_forces_from<T: Scalar>(
-    p: &VehicleParams,
+    p: &impl PhysicalParams<T>,
     r: &Matrix3<T>,
     md: &MassDistribution<T>,
 ) -> Vector6<T> {
     // (R_b^n)^T e_3: the NED down axis in body coordinates.
     let down = Vector3::new(r[(2, 0)], r[(2, 1)], r[(2, 2)]);
-    let w = md.m * c::<T>(p.g);
-    let b = c::<T>(p.rho * p.g * p.volume);
+    let w = md.m * p.g();
+    let b = p.buoyancy();
     let f = down * (w - b);
     let mom = md.r_g.cross(&(down * w));
     -Vector6::new(f.x, f.y, f.z, mom.x, mom.y, mom.z)

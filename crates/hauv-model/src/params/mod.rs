@@ -7,7 +7,10 @@ use nalgebra::{Matrix3, Matrix6, Vector3};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
+mod physical;
 mod validation;
+
+pub use physical::{LiftedParams, Parameter, PhysicalParams};
 
 /// Where a parameter value comes from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

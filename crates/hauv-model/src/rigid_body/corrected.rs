@@ -33,13 +33,13 @@
 use crate::hydro::coriolis_from_mass;
 use crate::kinematics::skew;
 use crate::mass::{Epsilon, MassDistribution, mass_distribution};
-use crate::params::VehicleParams;
+use crate::params::PhysicalParams;
 use crate::scalar::{Scalar, c};
 use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 
 /// $M_{RB}(\epsilon) = \begin{pmatrix} mI & -S(c) \\ S(c) & I_o(\epsilon)\end{pmatrix}$,
 /// $c = m r_g$: symmetric, positive definite for valid parameters.
-pub fn mass_matrix<T: Scalar>(p: &VehicleParams, eps: &Epsilon<T>) -> Matrix6<T> {
+pub fn mass_matrix<T: Scalar>(p: &impl PhysicalParams<T>, eps: &Epsilon<T>) -> Matrix6<T> {
     mass_matrix_from(&mass_distribution(p, eps))
 }
 
@@ -57,7 +57,11 @@ pub fn mass_matrix_from<T: Scalar>(md: &MassDistribution<T>) -> Matrix6<T> {
 
 /// $C_{RB}(\nu,\epsilon)$ in the skew-symmetric Kirchhoff form of $M_{RB}(\epsilon)$
 /// (see [`crate::coriolis_from_mass`]).
-pub fn coriolis<T: Scalar>(p: &VehicleParams, nu: &Vector6<T>, eps: &Epsilon<T>) -> Matrix6<T> {
+pub fn coriolis<T: Scalar>(
+    p: &impl PhysicalParams<T>,
+    nu: &Vector6<T>,
+    eps: &Epsilon<T>,
+) -> Matrix6<T> {
     coriolis_from_mass(&mass_matrix(p, eps), nu)
 }
 
@@ -66,14 +70,14 @@ pub fn coriolis<T: Scalar>(p: &VehicleParams, nu: &Vector6<T>, eps: &Epsilon<T>)
 /// $$ T = \begin{pmatrix} 2m_pS(\omega) & v - S(r_b)\omega \\
 ///    2m_pS(\epsilon_p)S(\omega) & S(r_b)v - S^2(r_b)\omega\end{pmatrix} $$
 pub fn actuation<T: Scalar>(
-    p: &VehicleParams,
+    p: &impl PhysicalParams<T>,
     nu: &Vector6<T>,
     eps: &Epsilon<T>,
 ) -> SMatrix<T, 6, 4> {
     let v = Vector3::new(nu[0], nu[1], nu[2]);
     let w = Vector3::new(nu[3], nu[4], nu[5]);
-    let sw = skew(&w) * c::<T>(2.0 * p.m_p);
-    let sb = skew(&Vector3::from(p.r_b).map(c::<T>));
+    let sw = skew(&w) * (p.m_p() * c::<T>(2.0));
+    let sb = skew(&p.r_b());
     let mut t = SMatrix::<T, 6, 4>::zeros();
     t.fixed_view_mut::<3, 3>(0, 0).copy_from(&sw);
     t.fixed_view_mut::<3, 3>(3, 0)
@@ -90,16 +94,16 @@ pub fn actuation<T: Scalar>(
 ///    \dot\epsilon_b\, r_b\wedge u_b + 2m_p\,\epsilon_p\wedge(\omega\wedge\dot\epsilon_p)
 ///    \end{pmatrix},\qquad u_b = v + \omega\wedge r_b $$
 pub fn actuation_force<T: Scalar>(
-    p: &VehicleParams,
+    p: &impl PhysicalParams<T>,
     nu: &Vector6<T>,
     eps: &Epsilon<T>,
     eps_dot: &Epsilon<T>,
 ) -> Vector6<T> {
     let v = Vector3::new(nu[0], nu[1], nu[2]);
     let w = Vector3::new(nu[3], nu[4], nu[5]);
-    let r_b = Vector3::from(p.r_b).map(c::<T>);
+    let r_b = p.r_b();
     let u_b = v + w.cross(&r_b);
-    let cor = w.cross(&eps_dot.p) * c::<T>(2.0 * p.m_p);
+    let cor = w.cross(&eps_dot.p) * (p.m_p() * c::<T>(2.0));
     let f = u_b * eps_dot.b + cor;
     let m = r_b.cross(&u_b) * eps_dot.b + eps.p.cross(&cor);
     Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z)
@@ -121,25 +125,25 @@ pub fn actuation_force<T: Scalar>(
 /// $\dot\epsilon_b(u_b, r_b\wedge u_b)$ — at most ≈ 0.04 N for the Fòlaga (0.020 kg/s, 2 m/s);
 /// `tests/general_body.rs` checks the energy balance of this convention and measures the gap.
 pub fn momentum<T: Scalar>(
-    p: &VehicleParams,
+    p: &impl PhysicalParams<T>,
     nu: &Vector6<T>,
     eps: &Epsilon<T>,
     eps_dot: &Epsilon<T>,
 ) -> (Vector3<T>, Vector3<T>) {
     let v = Vector3::new(nu[0], nu[1], nu[2]);
     let w = Vector3::new(nu[3], nu[4], nu[5]);
-    let m_h = c::<T>(p.m_s - p.m_p);
-    let lambda = Vector3::from(p.lambda).map(c::<T>);
+    let m_h = p.m_s() - p.m_p();
+    let lambda = p.lambda();
     // Hull: its mass m_h with first moment Λ and inertia I_s about o (which also holds the
     // battery's own centroidal inertia, a constant).
-    let i_s = Matrix3::from_fn(|r, col| c::<T>(p.i_s[r][col]));
+    let i_s = p.i_s();
     let l_hull = v * m_h + w.cross(&lambda);
     let h_hull = lambda.cross(&v) + i_s * w;
     // Battery: point mass at ε_p moving with ε̇_p.
-    let m_p = c::<T>(p.m_p);
+    let m_p = p.m_p();
     let u_p = v + w.cross(&eps.p) + eps_dot.p;
     // Water: point mass ε_b at the fixed tank position.
-    let r_b = Vector3::from(p.r_b).map(c::<T>);
+    let r_b = p.r_b();
     let u_b = v + w.cross(&r_b);
     let l = l_hull + u_p * m_p + u_b * eps.b;
     let h = h_hull + eps.p.cross(&u_p) * m_p + r_b.cross(&u_b) * eps.b;
@@ -150,11 +154,11 @@ pub fn momentum<T: Scalar>(
 /// the only part of the exact rigid-body force the control-oriented model leaves out. It has
 /// the structure of Eq. 20 with the lever arm $\epsilon_p$ in place of $r_g$.
 pub fn neglected_dynamics<T: Scalar>(
-    p: &VehicleParams,
+    p: &impl PhysicalParams<T>,
     eps: &Epsilon<T>,
     eps_ddot: &Epsilon<T>,
 ) -> Vector6<T> {
-    let f = eps_ddot.p * c::<T>(p.m_p);
+    let f = eps_ddot.p * p.m_p();
     let mom = eps.p.cross(&f);
     Vector6::new(f.x, f.y, f.z, mom.x, mom.y, mom.z)
 }

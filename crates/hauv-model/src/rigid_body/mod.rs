@@ -4,7 +4,7 @@ pub mod corrected;
 pub mod printed;
 
 use crate::mass::{Epsilon, cog_acceleration, cog_rate, mass_distribution};
-use crate::params::VehicleParams;
+use crate::params::PhysicalParams;
 use crate::scalar::Scalar;
 use nalgebra::{Matrix6, SMatrix, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
@@ -59,7 +59,7 @@ pub struct RigidBody<T: Scalar> {
 /// assert!((rb.c_rb + rb.c_rb.transpose()).norm() < 1e-12);
 /// ```
 pub fn rigid_body<T: Scalar>(
-    p: &VehicleParams,
+    p: &impl PhysicalParams<T>,
     form: ModelForm,
     nu: &Vector6<T>,
     eps: &Epsilon<T>,
@@ -85,7 +85,7 @@ pub fn rigid_body<T: Scalar>(
 ///
 /// $\dot r_g$, $\dot m$ come from Eq. 4 and $\ddot r_g$ from differentiating it again.
 pub fn neglected_dynamics_as_printed<T: Scalar>(
-    p: &VehicleParams,
+    p: &impl PhysicalParams<T>,
     nu: &Vector6<T>,
     eps: &Epsilon<T>,
     eps_dot: &Epsilon<T>,
@@ -104,7 +104,7 @@ pub fn neglected_dynamics_as_printed<T: Scalar>(
 /// ([`neglected_dynamics_as_printed`]) or the exact battery-acceleration term
 /// ([`corrected::neglected_dynamics`]).
 pub fn neglected_dynamics<T: Scalar>(
-    p: &VehicleParams,
+    p: &impl PhysicalParams<T>,
     form: ModelForm,
     nu: &Vector6<T>,
     eps: &Epsilon<T>,
@@ -141,22 +141,21 @@ pub fn neglected_dynamics<T: Scalar>(
 /// assert!((m_dot[(0, 0)] - 0.02).abs() < 1e-15); // ṁ = ε̇_b
 /// ```
 pub fn mass_matrix_rate<T: Scalar>(
-    p: &VehicleParams,
+    p: &impl PhysicalParams<T>,
     form: ModelForm,
     eps: &Epsilon<T>,
     eps_dot: &Epsilon<T>,
 ) -> Matrix6<T> {
     use crate::kinematics::skew;
     use crate::mass::upsilon;
-    use crate::scalar::c;
     let m_dot = eps_dot.b;
     let c_dot = upsilon(p, eps_dot);
     match form {
         ModelForm::Corrected => {
             let sp = skew(&eps.p);
             let spd = skew(&eps_dot.p);
-            let sb = skew(&Vector3::from(p.r_b).map(c::<T>));
-            let i_dot = -(spd * sp + sp * spd) * c::<T>(p.m_p) - sb * sb * m_dot;
+            let sb = skew(&p.r_b());
+            let i_dot = -(spd * sp + sp * spd) * p.m_p() - sb * sb * m_dot;
             corrected::mass_matrix_from(&crate::mass::MassDistribution {
                 m: m_dot,
                 first_moment: c_dot,

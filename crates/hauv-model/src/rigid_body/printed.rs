@@ -6,7 +6,7 @@
 
 use crate::kinematics::skew;
 use crate::mass::{Epsilon, cog_rate_map, mass_distribution};
-use crate::params::VehicleParams;
+use crate::params::PhysicalParams;
 use crate::scalar::Scalar;
 use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 
@@ -26,7 +26,10 @@ fn blocks<T: Scalar>(a: Matrix3<T>, b: Matrix3<T>, c: Matrix3<T>, d: Matrix3<T>)
 /// i.e. with the printed $I_o = -mS(r_g)S(r_g)$: the inertia of a point mass at $r_g$. This
 /// matrix has rank 3 ($\nu^T M_{RB}\nu = m|v + \omega\wedge r_g|^2$ vanishes for
 /// $v = r_g \wedge\omega$), so it is **not** a mass matrix (claim `mass.rank`).
-pub fn mass_matrix_as_printed<T: Scalar>(p: &VehicleParams, eps: &Epsilon<T>) -> Matrix6<T> {
+pub fn mass_matrix_as_printed<T: Scalar>(
+    p: &impl PhysicalParams<T>,
+    eps: &Epsilon<T>,
+) -> Matrix6<T> {
     let md = mass_distribution(p, eps);
     let s = skew(&md.r_g);
     blocks(
@@ -44,7 +47,7 @@ pub fn mass_matrix_as_printed<T: Scalar>(p: &VehicleParams, eps: &Epsilon<T>) ->
 ///
 /// Not skew-symmetric, although $\nu^T C_{RB}\nu = 0$ still holds.
 pub fn coriolis_as_printed<T: Scalar>(
-    p: &VehicleParams,
+    p: &impl PhysicalParams<T>,
     nu: &Vector6<T>,
     eps: &Epsilon<T>,
 ) -> Matrix6<T> {
@@ -66,7 +69,7 @@ pub fn coriolis_as_printed<T: Scalar>(
 ///    mS(r_g)S(\omega) & S(r_g)v_o - S^2(r_g)\omega \end{pmatrix}
 ///    \begin{pmatrix} \frac{m_p}{m}I & \frac{1}{m}(r_b - r_g) \\ 0^T & 1\end{pmatrix} $$
 pub fn actuation_as_printed<T: Scalar>(
-    p: &VehicleParams,
+    p: &impl PhysicalParams<T>,
     nu: &Vector6<T>,
     eps: &Epsilon<T>,
 ) -> SMatrix<T, 6, 4> {

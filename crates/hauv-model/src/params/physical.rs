@@ -1,0 +1,287 @@
+//! The physical parameters the dynamics read, on any scalar: what makes exact parameter
+//! sensitivities possible.
+//!
+//! Every model function that needs a mass, an inertia, a damping coefficient… takes
+//! `p: &impl PhysicalParams<T>`. [`VehicleParams`] implements it for every [`Scalar`] by lifting
+//! its `f64` values (zero derivative, no cost for `f64`); [`LiftedParams`] carries its own values
+//! in `T`, so a dual number seeded in, say, $X_{\dot u}$ gives $\partial\dot\nu/\partial X_{\dot u}$
+//! through the *same* model code ([`crate::sensitivity`]).
+
+use crate::params::VehicleParams;
+use crate::scalar::{Scalar, c};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+use std::fmt;
+
+/// The physical parameters of Eq. 1–7 as the dynamics read them, on the scalar `T`.
+///
+/// Servo limits, travel ranges and the jets stay `f64` on [`VehicleParams`]: they enter as
+/// bounds, not as smooth functions of the state.
+pub trait PhysicalParams<T: Scalar> {
+    /// Static mass $m_s$ (hull and battery pack, tank empty) \[kg\].
+    fn m_s(&self) -> T;
+    /// Battery-pack mass $m_p$ \[kg\].
+    fn m_p(&self) -> T;
+    /// Static first moment $\Lambda$ about the COB \[kg·m\].
+    fn lambda(&self) -> Vector3<T>;
+    /// Static inertia $I_s$ about the COB \[kg·m²\].
+    fn i_s(&self) -> Matrix3<T>;
+    /// Ballast tank position $r_b$ \[m\].
+    fn r_b(&self) -> Vector3<T>;
+    /// Gravitational acceleration $g$ \[m/s²\].
+    fn g(&self) -> T;
+    /// Buoyancy $B = \rho g\nabla$ \[N\].
+    fn buoyancy(&self) -> T;
+    /// Added-mass matrix $M_A$.
+    fn m_a(&self) -> Matrix6<T>;
+    /// Linear damping, the diagonal of $D_l$.
+    fn d_l(&self) -> Vector6<T>;
+    /// Quadratic damping coefficients $d_{q,i}$.
+    fn d_q(&self) -> Vector6<T>;
+}
+
+impl<T: Scalar> PhysicalParams<T> for VehicleParams {
+    #[inline]
+    fn m_s(&self) -> T {
+        c(self.m_s)
+    }
+    #[inline]
+    fn m_p(&self) -> T {
+        c(self.m_p)
+    }
+    #[inline]
+    fn lambda(&self) -> Vector3<T> {
+        Vector3::from(self.lambda).map(c::<T>)
+    }
+    #[inline]
+    fn i_s(&self) -> Matrix3<T> {
+        Matrix3::from_fn(|r, col| c::<T>(self.i_s[r][col]))
+    }
+    #[inline]
+    fn r_b(&self) -> Vector3<T> {
+        Vector3::from(self.r_b).map(c::<T>)
+    }
+    #[inline]
+    fn g(&self) -> T {
+        c(self.g)
+    }
+    #[inline]
+    fn buoyancy(&self) -> T {
+        c(self.rho * self.g * self.volume)
+    }
+    #[inline]
+    fn m_a(&self) -> Matrix6<T> {
+        Matrix6::from_fn(|r, col| c::<T>(self.m_a[r][col]))
+    }
+    #[inline]
+    fn d_l(&self) -> Vector6<T> {
+        Vector6::from(self.d_l).map(c::<T>)
+    }
+    #[inline]
+    fn d_q(&self) -> Vector6<T> {
+        Vector6::from(self.d_q).map(c::<T>)
+    }
+}
+
+/// One scalar physical parameter, by the name its JSON field has (an entry of a vector or a
+/// matrix by its indices; a symmetric matrix entry moves both $(i,j)$ and $(j,i)$).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[non_exhaustive]
+pub enum Parameter {
+    /// $m_s$.
+    MS,
+    /// $m_p$.
+    MP,
+    /// $\Lambda_i$.
+    Lambda(usize),
+    /// $I_{s,ij} = I_{s,ji}$.
+    IS(usize, usize),
+    /// $r_{b,i}$.
+    RB(usize),
+    /// $\nabla$ (through $B = \rho g\nabla$).
+    Volume,
+    /// $M_{A,ij} = M_{A,ji}$.
+    MA(usize, usize),
+    /// $D_{l,i}$.
+    DL(usize),
+    /// $d_{q,i}$.
+    DQ(usize),
+}
+
+impl Parameter {
+    /// Whether the indices are in range (vectors of 3 or 6, matrices 3×3 or 6×6).
+    pub fn is_valid(&self) -> bool {
+        match *self {
+            Parameter::Lambda(i) | Parameter::RB(i) => i < 3,
+            Parameter::IS(i, j) => i < 3 && j < 3,
+            Parameter::MA(i, j) => i < 6 && j < 6,
+            Parameter::DL(i) | Parameter::DQ(i) => i < 6,
+            Parameter::MS | Parameter::MP | Parameter::Volume => true,
+        }
+    }
+
+    /// The parameter's value in `p`.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Parameter, VehicleParams};
+    /// let p = VehicleParams::folaga();
+    /// assert_eq!(Parameter::DL(0).value(&p), p.d_l[0]);
+    /// assert_eq!(Parameter::MA(5, 5).to_string(), "M_A[5][5]");
+    /// ```
+    pub fn value(&self, p: &VehicleParams) -> f64 {
+        match *self {
+            Parameter::MS => p.m_s,
+            Parameter::MP => p.m_p,
+            Parameter::Lambda(i) => p.lambda[i],
+            Parameter::IS(i, j) => p.i_s[i][j],
+            Parameter::RB(i) => p.r_b[i],
+            Parameter::Volume => p.volume,
+            Parameter::MA(i, j) => p.m_a[i][j],
+            Parameter::DL(i) => p.d_l[i],
+            Parameter::DQ(i) => p.d_q[i],
+        }
+    }
+
+    /// Writes `v` into `p` (both entries of a symmetric pair). `p` is not re-validated: pass it
+    /// through [`VehicleParams::validated`] before building a plant from it.
+    pub fn set(&self, p: &mut VehicleParams, v: f64) {
+        match *self {
+            Parameter::MS => p.m_s = v,
+            Parameter::MP => p.m_p = v,
+            Parameter::Lambda(i) => p.lambda[i] = v,
+            Parameter::IS(i, j) => {
+                p.i_s[i][j] = v;
+                p.i_s[j][i] = v;
+            }
+            Parameter::RB(i) => p.r_b[i] = v,
+            Parameter::Volume => p.volume = v,
+            Parameter::MA(i, j) => {
+                p.m_a[i][j] = v;
+                p.m_a[j][i] = v;
+            }
+            Parameter::DL(i) => p.d_l[i] = v,
+            Parameter::DQ(i) => p.d_q[i] = v,
+        }
+    }
+}
+
+impl fmt::Display for Parameter {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Parameter::MS => write!(f, "m_s"),
+            Parameter::MP => write!(f, "m_p"),
+            Parameter::Lambda(i) => write!(f, "Lambda[{i}]"),
+            Parameter::IS(i, j) => write!(f, "I_s[{i}][{j}]"),
+            Parameter::RB(i) => write!(f, "r_b[{i}]"),
+            Parameter::Volume => write!(f, "volume"),
+            Parameter::MA(i, j) => write!(f, "M_A[{i}][{j}]"),
+            Parameter::DL(i) => write!(f, "D_l[{i}]"),
+            Parameter::DQ(i) => write!(f, "D_q[{i}]"),
+        }
+    }
+}
+
+/// The physical parameters of a [`VehicleParams`] carried in the scalar `T`, so that each can
+/// be seeded with a derivative direction.
+///
+/// # Example
+/// ```
+/// use hauv_model::{LiftedParams, Parameter, PhysicalParams, VehicleParams};
+/// use num_dual::Dual64;
+/// let p = VehicleParams::folaga();
+/// let mut lp = LiftedParams::<Dual64>::lift(&p);
+/// lp.seed(Parameter::DL(0), Dual64::new(p.d_l[0], 1.0));
+/// assert_eq!(lp.d_l()[0].eps, 1.0); // ∂D_l[0]/∂D_l[0]
+/// assert_eq!(lp.d_l()[1].eps, 0.0);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct LiftedParams<T: Scalar> {
+    m_s: T,
+    m_p: T,
+    lambda: Vector3<T>,
+    i_s: Matrix3<T>,
+    r_b: Vector3<T>,
+    g: T,
+    rho_g: T,
+    volume: T,
+    m_a: Matrix6<T>,
+    d_l: Vector6<T>,
+    d_q: Vector6<T>,
+}
+
+impl<T: Scalar> LiftedParams<T> {
+    /// The values of `p`, as constants of `T`.
+    pub fn lift(p: &VehicleParams) -> Self {
+        LiftedParams {
+            m_s: p.m_s(),
+            m_p: PhysicalParams::<T>::m_p(p),
+            lambda: p.lambda(),
+            i_s: p.i_s(),
+            r_b: p.r_b(),
+            g: c(p.g),
+            rho_g: c(p.rho * p.g),
+            volume: c(p.volume),
+            m_a: p.m_a(),
+            d_l: p.d_l(),
+            d_q: p.d_q(),
+        }
+    }
+
+    /// Replaces one parameter by `v` (both entries of a symmetric pair). An out-of-range
+    /// index is ignored; check with [`Parameter::is_valid`].
+    pub fn seed(&mut self, which: Parameter, v: T) {
+        if !which.is_valid() {
+            return;
+        }
+        match which {
+            Parameter::MS => self.m_s = v,
+            Parameter::MP => self.m_p = v,
+            Parameter::Lambda(i) => self.lambda[i] = v,
+            Parameter::IS(i, j) => {
+                self.i_s[(i, j)] = v;
+                self.i_s[(j, i)] = v;
+            }
+            Parameter::RB(i) => self.r_b[i] = v,
+            Parameter::Volume => self.volume = v,
+            Parameter::MA(i, j) => {
+                self.m_a[(i, j)] = v;
+                self.m_a[(j, i)] = v;
+            }
+            Parameter::DL(i) => self.d_l[i] = v,
+            Parameter::DQ(i) => self.d_q[i] = v,
+        }
+    }
+}
+
+impl<T: Scalar> PhysicalParams<T> for LiftedParams<T> {
+    fn m_s(&self) -> T {
+        self.m_s
+    }
+    fn m_p(&self) -> T {
+        self.m_p
+    }
+    fn lambda(&self) -> Vector3<T> {
+        self.lambda
+    }
+    fn i_s(&self) -> Matrix3<T> {
+        self.i_s
+    }
+    fn r_b(&self) -> Vector3<T> {
+        self.r_b
+    }
+    fn g(&self) -> T {
+        self.g
+    }
+    fn buoyancy(&self) -> T {
+        self.rho_g * self.volume
+    }
+    fn m_a(&self) -> Matrix6<T> {
+        self.m_a
+    }
+    fn d_l(&self) -> Vector6<T> {
+        self.d_l
+    }
+    fn d_q(&self) -> Vector6<T> {
+        self.d_q
+    }
+}

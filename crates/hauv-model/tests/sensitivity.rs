@@ -1,0 +1,351 @@
+//! Parameter sensitivities by dual numbers against central differences of the f64 plant
+//! with perturbed parameters (a second, independent computation), at a state that exercises
+//! every term: moving in all six DOF, pitched and rolled, the internal masses in motion, the
+//! servos commanded, the neglected dynamics on.
+
+use hauv_model::sensitivity::{self, SensitivityError};
+use hauv_model::{
+    EpsCommand, Epsilon, Parameter, Plant, PlantInput, PlantState, STATE_DIM, VehicleParams,
+};
+use nalgebra::{SVector, Vector3, Vector6};
+
+fn all_parameters() -> Vec<Parameter> {
+    let mut v = vec![Parameter::MS, Parameter::MP, Parameter::Volume];
+    for i in 0..3 {
+        v.push(Parameter::Lambda(i));
+        v.push(Parameter::RB(i));
+        for j in i..3 {
+            v.push(Parameter::IS(i, j));
+        }
+    }
+    for i in 0..6 {
+        v.push(Parameter::DL(i));
+        v.push(Parameter::DQ(i));
+        for j in i..6 {
+            v.push(Parameter::MA(i, j));
+        }
+    }
+    v
+}
+
+fn state(p: &VehicleParams) -> (PlantState, PlantInput) {
+    let x = PlantState {
+        eta: Vector6::new(3.0, -1.0, 12.0, 0.15, -0.25, 1.1),
+        nu: Vector6::new(0.9, -0.12, 0.08, 0.07, -0.05, 0.11),
+        eps: Epsilon::new(
+            Vector3::new(p.eps_p_mid[0] + 0.015, 0.0, p.eps_p_mid[2]),
+            0.62,
+        ),
+        eps_dot: Epsilon::new(Vector3::new(0.002, 0.0, 0.0), -0.01),
+    };
+    let u = PlantInput {
+        tau: Vector6::new(6.0, 1.5, 0.0, 0.0, 0.0, -0.8),
+        eps_cmd: EpsCommand {
+            p_rate: -0.003,
+            b_rate: 0.015,
+        },
+    };
+    (x, u)
+}
+
+fn derivative(p: &VehicleParams, x: &PlantState, u: &PlantInput) -> SVector<f64, STATE_DIM> {
+    Plant::new(p.clone()).rhs(&x.to_vector(), u).unwrap()
+}
+
+#[test]
+fn state_derivative_sensitivities_match_central_differences_for_every_parameter() {
+    let p = VehicleParams::folaga();
+    let (x, u) = state(&p);
+    let params = all_parameters();
+    assert!(params.len() > 2 * sensitivity::CHUNK, "several chunks");
+    let s = sensitivity::state_derivative(&Plant::new(p.clone()), &x, &u, &params).unwrap();
+    let f0 = derivative(&p, &x, &u);
+    for (k, q) in params.iter().enumerate() {
+        let v = q.value(&p);
+        // a step relative to the parameter (absolute for the zero entries of M_A, I_s, Λ, r_b)
+        let h = 1e-5 * v.abs().max(1e-2);
+        let (mut pp, mut pm) = (p.clone(), p.clone());
+        q.set(&mut pp, v + h);
+        q.set(&mut pm, v - h);
+        let fd = (derivative(&pp, &x, &u) - derivative(&pm, &x, &u)) / (2.0 * h);
+        for r in 0..STATE_DIM {
+            // central difference: O(h²) truncation (h ≤ 1e-5·|θ|) plus rounding eps·|ẋ|/h
+            let tol = 1e-6 * (s[(r, k)].abs() + fd[r].abs()) + 1e-9 * (1.0 + f0[r].abs()) / h;
+            assert!(
+                (s[(r, k)] - fd[r]).abs() <= tol,
+                "∂ẋ[{r}]/∂{q}: dual {} vs central difference {}",
+                s[(r, k)],
+                fd[r]
+            );
+        }
+    }
+    // the state's kinematic rows do not depend on any physical parameter
+    for r in (0..6).chain(12..16) {
+        assert!(s.row(r).iter().all(|v| *v == 0.0), "row {r}");
+    }
+    // and the sensitivity is not trivially zero where the physics says it is not
+    let dl0 = params.iter().position(|q| *q == Parameter::DL(0)).unwrap();
+    assert!(
+        s[(6, dl0)] < 0.0,
+        "more surge damping, less surge acceleration"
+    );
+}
+
+#[test]
+fn chunks_give_the_same_columns_as_single_calls() {
+    let p = VehicleParams::folaga();
+    let (x, u) = state(&p);
+    let plant = Plant::new(p);
+    let params = all_parameters();
+    let all = sensitivity::state_derivative(&plant, &x, &u, &params).unwrap();
+    for k in [0, 7, 8, 9, 15, 16, params.len() - 1] {
+        let one = sensitivity::state_derivative(&plant, &x, &u, &params[k..k + 1]).unwrap();
+        assert_eq!(one.column(0), all.column(k), "{}", params[k]);
+    }
+}
+
+#[test]
+fn trajectory_sensitivities_match_central_differences_of_the_trajectory() {
+    let p = VehicleParams::folaga();
+    let (x0, u) = state(&p);
+    let inputs = vec![u; 200];
+    let dt = 0.05;
+    let params = [
+        Parameter::MA(0, 0),
+        Parameter::DL(5),
+        Parameter::DQ(1),
+        Parameter::MS,
+        Parameter::Lambda(2),
+        Parameter::IS(1, 1),
+        Parameter::RB(0),
+        Parameter::Volume,
+        Parameter::MA(1, 5),
+    ];
+    let plant = Plant::new(p.clone());
+    let tr = sensitivity::trajectory(&plant, &x0, &inputs, dt, &params).unwrap();
+    assert_eq!(tr.states.len(), 201);
+    assert!(tr.sensitivities[0].iter().all(|v| *v == 0.0));
+    for (k, q) in params.iter().enumerate() {
+        let v = q.value(&p);
+        let h = 1e-5 * v.abs().max(1e-2);
+        let run = |val: f64| {
+            let mut pq = p.clone();
+            q.set(&mut pq, val);
+            sensitivity::trajectory(&plant.with_params(pq), &x0, &inputs, dt, &params[..1])
+                .unwrap()
+                .states
+        };
+        let (sp, sm) = (run(v + h), run(v - h));
+        for step in [1, 50, 200] {
+            for r in 0..STATE_DIM {
+                let fd = (sp[step][r] - sm[step][r]) / (2.0 * h);
+                let ad = tr.sensitivities[step][(r, k)];
+                // O(h²) truncation plus rounding eps·|x|/h of the trajectory's values
+                let tol =
+                    1e-6 * (ad.abs() + fd.abs()) + 1e-9 * (1.0 + tr.states[step][r].abs()) / h;
+                assert!(
+                    (ad - fd).abs() <= tol,
+                    "∂x[{r}]({step})/∂{q}: dual {ad} vs central difference {fd}"
+                );
+            }
+        }
+    }
+    // the states are the plain f64 simulation's: the dual part does not perturb the real part
+    let plain = sensitivity::trajectory(&plant, &x0, &inputs, dt, &params[..1]).unwrap();
+    assert_eq!(plain.states, tr.states);
+}
+
+#[test]
+fn bad_requests_are_errors_not_panics() {
+    let p = VehicleParams::folaga();
+    let (x, u) = state(&p);
+    let plant = Plant::new(p);
+    let sd = |q: &[Parameter]| sensitivity::state_derivative(&plant, &x, &u, q);
+    assert!(matches!(sd(&[]), Err(SensitivityError::Bounds(_))));
+    assert_eq!(
+        sd(&[Parameter::MA(6, 0)]),
+        Err(SensitivityError::Parameter(Parameter::MA(6, 0)))
+    );
+    assert!(matches!(
+        sd(&[Parameter::Lambda(3)]),
+        Err(SensitivityError::Parameter(_))
+    ));
+    assert!(matches!(
+        sd(&[Parameter::IS(0, 3)]),
+        Err(SensitivityError::Parameter(_))
+    ));
+    assert!(matches!(
+        sd(&[Parameter::DQ(6)]),
+        Err(SensitivityError::Parameter(_))
+    ));
+    let many = vec![Parameter::MS; sensitivity::MAX_PARAMETERS + 1];
+    assert!(matches!(sd(&many), Err(SensitivityError::Bounds(_))));
+    assert!(sd(&many[1..]).is_ok(), "exactly the bound is accepted");
+    let tr = |dt: f64| sensitivity::trajectory(&plant, &x, &[u], dt, &[Parameter::MS]);
+    for dt in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+        assert!(
+            matches!(tr(dt), Err(SensitivityError::Bounds(_))),
+            "dt {dt}"
+        );
+    }
+    // a state the model rejects: the error names the step and time
+    let mut bad = x;
+    bad.eta[4] = std::f64::consts::FRAC_PI_2;
+    let e = sensitivity::trajectory(&plant, &bad, &[u; 3], 0.1, &[Parameter::MS]).unwrap_err();
+    assert!(matches!(e, SensitivityError::Model { step: 0, .. }), "{e}");
+}
+
+#[test]
+fn parameter_names_and_values_round_trip() {
+    let mut p = VehicleParams::folaga();
+    for q in all_parameters() {
+        let v = q.value(&p);
+        q.set(&mut p, v + 1.0);
+        assert_eq!(q.value(&p), v + 1.0, "{q}");
+        if let Parameter::MA(i, j) = q {
+            assert_eq!(p.m_a[i][j], p.m_a[j][i]);
+        }
+        if let Parameter::IS(i, j) = q {
+            assert_eq!(p.i_s[i][j], p.i_s[j][i]);
+        }
+    }
+    let names: Vec<String> = [
+        Parameter::MS,
+        Parameter::MP,
+        Parameter::Lambda(2),
+        Parameter::IS(0, 1),
+        Parameter::RB(0),
+        Parameter::Volume,
+        Parameter::MA(1, 5),
+        Parameter::DL(3),
+        Parameter::DQ(4),
+    ]
+    .iter()
+    .map(|q| q.to_string())
+    .collect();
+    assert_eq!(
+        names,
+        [
+            "m_s",
+            "m_p",
+            "Lambda[2]",
+            "I_s[0][1]",
+            "r_b[0]",
+            "volume",
+            "M_A[1][5]",
+            "D_l[3]",
+            "D_q[4]"
+        ]
+    );
+}
+
+mod identify {
+    use super::*;
+    use hauv_model::identify::{Experiment, FitOptions, IdentifyError, MAX_ITERATIONS, fit};
+
+    fn experiment() -> (Plant, Experiment) {
+        let p = VehicleParams::folaga();
+        let plant = Plant::new(p.clone());
+        let mut push = PlantInput::default();
+        push.tau[0] = 6.0;
+        let inputs = vec![push; 50];
+        let x0 = PlantState::at_rest(&p);
+        let tr = sensitivity::trajectory(&plant, &x0, &inputs, 0.2, &[Parameter::DL(0)]).unwrap();
+        let nu_measured = tr.states[1..]
+            .iter()
+            .map(|x| x.fixed_rows::<6>(6).into_owned())
+            .collect();
+        let exp = Experiment {
+            x0,
+            inputs,
+            dt: 0.2,
+            nu_measured,
+            nu_sigma: Vector6::from_element(0.01),
+        };
+        (plant, exp)
+    }
+
+    #[test]
+    fn noise_free_data_are_fitted_exactly_from_a_distant_start() {
+        let (plant, exp) = experiment();
+        let truth = plant.params().clone();
+        let mut start = truth.clone();
+        start.d_l[0] *= 2.0;
+        start.d_q[0] *= 0.5;
+        let q = [Parameter::DL(0), Parameter::DQ(0)];
+        let f = fit(&plant.with_params(start), &exp, &q, &FitOptions::default()).unwrap();
+        // noise-free data from the same discretisation: the optimum is the truth, to the
+        // Gauss–Newton tolerance (1e-9 relative step) times the conditioning
+        assert!(
+            (f.estimate[0] - truth.d_l[0]).abs() < 1e-6 * truth.d_l[0],
+            "{:?}",
+            f.estimate
+        );
+        assert!(
+            (f.estimate[1] - truth.d_q[0]).abs() < 1e-6 * truth.d_q[0],
+            "{:?}",
+            f.estimate
+        );
+        assert!(f.residual_scale < 1e-4, "{}", f.residual_scale);
+        assert_eq!(f.vehicle.d_l[0], f.estimate[0]);
+        assert!(f.iterations >= 2);
+        // a 2×2 correlation matrix with unit diagonal
+        assert!((f.correlation[0] - 1.0).abs() < 1e-12 && (f.correlation[3] - 1.0).abs() < 1e-12);
+        assert!(f.correlation[1].abs() < 1.0 && f.correlation[1] == f.correlation[2]);
+    }
+
+    #[test]
+    fn a_parameter_the_data_cannot_see_is_reported_not_guessed() {
+        let (plant, exp) = experiment();
+        let q = [Parameter::DL(0), Parameter::DL(0)];
+        assert_eq!(
+            fit(&plant, &exp, &q, &FitOptions::default()),
+            Err(IdentifyError::NotIdentifiable { rank: 1, n: 2 })
+        );
+    }
+
+    #[test]
+    fn malformed_experiments_and_options_are_errors() {
+        let (plant, exp) = experiment();
+        let q = [Parameter::DL(0)];
+        let o = FitOptions::default();
+        let mut e = exp.clone();
+        e.nu_measured.pop();
+        assert!(matches!(
+            fit(&plant, &e, &q, &o),
+            Err(IdentifyError::Experiment(_))
+        ));
+        let mut e = exp.clone();
+        e.nu_sigma[3] = 0.0;
+        assert!(matches!(
+            fit(&plant, &e, &q, &o),
+            Err(IdentifyError::Experiment(_))
+        ));
+        let mut e = exp.clone();
+        e.nu_measured[7][2] = f64::NAN;
+        assert!(matches!(
+            fit(&plant, &e, &q, &o),
+            Err(IdentifyError::Experiment(_))
+        ));
+        for (it, tol) in [
+            (0, 1e-9),
+            (MAX_ITERATIONS + 1, 1e-9),
+            (10, 0.0),
+            (10, f64::NAN),
+        ] {
+            let mut o = FitOptions::default();
+            o.max_iterations = it;
+            o.tolerance = tol;
+            assert!(
+                matches!(fit(&plant, &exp, &q, &o), Err(IdentifyError::Options(_))),
+                "{it} {tol}"
+            );
+        }
+        let mut o = FitOptions::default();
+        o.max_iterations = MAX_ITERATIONS;
+        assert!(
+            fit(&plant, &exp, &q, &o).is_ok(),
+            "the bound itself is accepted"
+        );
+    }
+}
