@@ -45,8 +45,9 @@ impl SigmoidLeg {
             }
         });
         let rho_min = rho.iter().cloned().fold(f64::INFINITY, f64::min);
-        let rho = rho.map(|r| if r.is_finite() { r } else { rho_min.max(1e-6) });
+        // a leg on which nothing moves gets a unit steepness (finite: it is serialised)
         let rho_min = if rho_min.is_finite() { rho_min } else { 1.0 };
+        let rho = rho.map(|r| if r.is_finite() { r } else { rho_min.max(1e-6) });
         SigmoidLeg {
             t_mid: t_start + 6.0 / rho_min,
             rho,

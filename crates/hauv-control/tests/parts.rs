@@ -77,3 +77,77 @@ proptest! {
         }
     }
 }
+
+/// `SigmoidLeg::between` by hand: Δ = to − from; one steepness 4v/|Δ_xyz| for the
+/// translations (a straight path at peak speed v), 4w/|Δ_i| for each rotating DOF, the
+/// slowest for a DOF that does not move; centred 6/ρ_min after the start and over 6/ρ_min
+/// after the centre.
+#[test]
+fn leg_steepness_and_timing_follow_the_speed_bounds() {
+    let from = [10.0, -5.0, 2.0, 0.1, 0.0, 1.0];
+    let to = [13.0, -1.0, 2.0, -0.3, 0.0, 1.6];
+    let (v, w) = (0.5, 0.1);
+    let l = SigmoidLeg::between(&from, &to, 7.0, v, w);
+    let want = [3.0, 4.0, 0.0, -0.4, 0.0, 0.6];
+    for i in 0..6 {
+        assert!(
+            (l.delta[i] - want[i]).abs() < 1e-15,
+            "Δ{i} = {}",
+            l.delta[i]
+        );
+    }
+    let rho_pos = 4.0 * v / 5.0; // |Δ_xyz| = 5
+    let (rho_roll, rho_yaw) = (4.0 * w / 0.4, 4.0 * w / 0.6);
+    let rho_min = rho_pos.min(rho_roll).min(rho_yaw);
+    assert_eq!(rho_min, rho_pos);
+    let want = [rho_pos, rho_pos, rho_pos, rho_roll, rho_min, rho_yaw];
+    for i in 0..6 {
+        assert!((l.rho[i] - want[i]).abs() < 1e-15, "ρ{i} = {}", l.rho[i]);
+    }
+    assert!(
+        (l.t_mid - (7.0 + 6.0 / rho_min)).abs() < 1e-12,
+        "{}",
+        l.t_mid
+    );
+    assert!((l.t_end() - (l.t_mid + 6.0 / rho_min)).abs() < 1e-12);
+    // a pure rotation: the translations take the slowest rotation's steepness
+    let l = SigmoidLeg::between(&from, &[10.0, -5.0, 2.0, 0.1, 0.0, 2.0], 0.0, v, w);
+    assert_eq!(l.rho, [0.4; 6]);
+    assert!((l.t_mid - 15.0).abs() < 1e-12 && (l.t_end() - 30.0).abs() < 1e-12);
+    // nothing moves: a finite, unit steepness
+    let l = SigmoidLeg::between(&from, &from, 2.0, v, w);
+    assert_eq!(l.rho, [1.0; 6]);
+    assert_eq!((l.t_mid, l.t_end()), (8.0, 14.0));
+}
+
+#[test]
+fn a_reference_ends_with_its_last_leg() {
+    let a = SigmoidLeg::between(&[0.0; 6], &[10.0, 0.0, 0.0, 0.0, 0.0, 0.0], 0.0, 1.0, 0.1);
+    let b = SigmoidLeg::between(
+        &[10.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        &[10.0, 0.0, 5.0, 0.0, 0.0, 0.0],
+        a.t_end(),
+        0.5,
+        0.1,
+    );
+    assert!(b.t_end() > a.t_end() && a.t_end() > 1.0);
+    let r = Reference {
+        start: [0.0; 6],
+        legs: vec![a.clone(), b.clone()],
+    };
+    assert_eq!(r.t_end(), b.t_end());
+    // legs need not be given in time order for the end: the latest counts
+    let r = Reference {
+        start: [0.0; 6],
+        legs: vec![b.clone(), a],
+    };
+    assert_eq!(r.t_end(), b.t_end());
+    assert_eq!(
+        Reference {
+            start: [0.0; 6],
+            legs: vec![]
+        }
+        .t_end(),
+        0.0
+    );
+}
