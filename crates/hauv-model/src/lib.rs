@@ -14,6 +14,10 @@
 //!
 //! Every model function is generic over the scalar ([`Scalar`]): it runs on `f64` and on
 //! `num_dual` dual numbers, which give exact derivatives ($\dot M$, $\dot J$, $\partial/\partial\epsilon$).
+//! The physical parameters are read through [`PhysicalParams`], so they can be dual numbers
+//! too: [`sensitivity`] gives $\partial\dot x/\partial\theta$ and the forward sensitivities of a
+//! trajectory, and [`identify`] fits parameters to measured motion (Gauss–Newton, standard
+//! errors).
 //!
 //! # Example
 //! ```

@@ -144,6 +144,16 @@ impl Plant {
     }
     /// The same plant (form, current, neglected dynamics) with other parameters — a fit's
     /// next iterate, a perturbed vehicle. Pass them through [`VehicleParams::validated`] first.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Plant, VehicleParams};
+    /// let plant = Plant::new(VehicleParams::folaga()).with_neglected_dynamics(false);
+    /// let mut draggier = plant.params().clone();
+    /// draggier.d_q[0] *= 1.5;
+    /// let other = plant.with_params(draggier.validated("example").unwrap());
+    /// assert!(!other.neglected_dynamics() && other.params().d_q[0] > plant.params().d_q[0]);
+    /// ```
     pub fn with_params(&self, params: VehicleParams) -> Self {
         Plant {
             params,
@@ -319,9 +329,11 @@ impl Plant {
     /// let dx = plant
     ///     .state_derivative_with_params(&theta, &xd, &Vector6::from_element(zero), zero, zero)
     ///     .unwrap();
-    /// // ∂u̇/∂D_l[0] = −u/(m + X_u̇) at 1 m/s
-    /// let m = p.m_s + p.eps_b_neutral() + p.m_a[0][0];
-    /// assert!((dx[6].eps + 1.0 / m).abs() < 1e-12);
+    /// // ∂ν̇/∂D_l[0] = −M⁻¹e₀·u: at u = 1 m/s, u̇ changes by −(M⁻¹)₀₀ per unit of D_l[0]
+    /// let t = hauv_model::model_terms(&p, hauv_model::ModelForm::Corrected, &x.eta, &x.nu, &x.eps)
+    ///     .unwrap();
+    /// let m_inv = t.mass_matrix().try_inverse().unwrap();
+    /// assert!((dx[6].eps + m_inv[(0, 0)]).abs() < 1e-12);
     /// ```
     pub fn state_derivative_with_params<T: Scalar>(
         &self,

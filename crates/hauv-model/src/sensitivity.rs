@@ -97,9 +97,12 @@ fn inputs_of(u: &PlantInput) -> (Vector6<D>, D, D) {
 /// x.nu[0] = 1.0; // 1 m/s surge
 /// let s = sensitivity::state_derivative(&plant, &x, &PlantInput::default(),
 ///                                       &[Parameter::DL(0), Parameter::DQ(0)]).unwrap();
-/// // u̇ = −(D_l + d_q|u|)u/(m + X_u̇): both derivatives are −u·|u|ᵏ/(m + X_u̇)
-/// let m = p.m_s + p.eps_b_neutral() + p.m_a[0][0];
-/// assert!((s[(6, 0)] + 1.0 / m).abs() < 1e-12 && (s[(6, 1)] + 1.0 / m).abs() < 1e-12);
+/// // the surge drag (D_l + d_q|u|)u: ∂ν̇/∂D_l = −M⁻¹e₀·u and ∂ν̇/∂d_q = −M⁻¹e₀·u|u|,
+/// // equal at u = 1 m/s, and less surge acceleration with more of either
+/// for r in 6..12 {
+///     assert!((s[(r, 0)] - s[(r, 1)]).abs() < 1e-15);
+/// }
+/// assert!(s[(6, 0)] < 0.0);
 /// ```
 pub fn state_derivative(
     plant: &Plant,

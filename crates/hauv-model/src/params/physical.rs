@@ -109,6 +109,12 @@ pub enum Parameter {
 
 impl Parameter {
     /// Whether the indices are in range (vectors of 3 or 6, matrices 3×3 or 6×6).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::Parameter;
+    /// assert!(Parameter::MA(5, 0).is_valid() && !Parameter::Lambda(3).is_valid());
+    /// ```
     pub fn is_valid(&self) -> bool {
         match *self {
             Parameter::Lambda(i) | Parameter::RB(i) => i < 3,
@@ -144,6 +150,14 @@ impl Parameter {
 
     /// Writes `v` into `p` (both entries of a symmetric pair). `p` is not re-validated: pass it
     /// through [`VehicleParams::validated`] before building a plant from it.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Parameter, VehicleParams};
+    /// let mut p = VehicleParams::folaga();
+    /// Parameter::MA(1, 5).set(&mut p, 0.3);
+    /// assert_eq!((p.m_a[1][5], p.m_a[5][1]), (0.3, 0.3)); // M_A stays symmetric
+    /// ```
     pub fn set(&self, p: &mut VehicleParams, v: f64) {
         match *self {
             Parameter::MS => p.m_s = v,
