@@ -89,20 +89,16 @@ fn leg_steepness_and_timing_follow_the_speed_bounds() {
     let (v, w) = (0.5, 0.1);
     let l = SigmoidLeg::between(&from, &to, 7.0, v, w);
     let want = [3.0, 4.0, 0.0, -0.4, 0.0, 0.6];
-    for i in 0..6 {
-        assert!(
-            (l.delta[i] - want[i]).abs() < 1e-15,
-            "Δ{i} = {}",
-            l.delta[i]
-        );
+    for (i, (d, w)) in l.delta.iter().zip(want).enumerate() {
+        assert!((d - w).abs() < 1e-15, "Δ{i} = {d}");
     }
     let rho_pos = 4.0 * v / 5.0; // |Δ_xyz| = 5
     let (rho_roll, rho_yaw) = (4.0 * w / 0.4, 4.0 * w / 0.6);
     let rho_min = rho_pos.min(rho_roll).min(rho_yaw);
     assert_eq!(rho_min, rho_pos);
     let want = [rho_pos, rho_pos, rho_pos, rho_roll, rho_min, rho_yaw];
-    for i in 0..6 {
-        assert!((l.rho[i] - want[i]).abs() < 1e-15, "ρ{i} = {}", l.rho[i]);
+    for (i, (r, w)) in l.rho.iter().zip(want).enumerate() {
+        assert!((r - w).abs() < 1e-15, "ρ{i} = {r}");
     }
     assert!(
         (l.t_mid - (7.0 + 6.0 / rho_min)).abs() < 1e-12,
