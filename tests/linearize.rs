@@ -178,3 +178,37 @@ fn controllability_with_the_real_and_the_ideal_actuators() {
     assert!(linearize(&plant, &x, &[0.0; 4], Actuation::Real).is_err());
     assert!(linearize(&plant, &x, &[f64::NAN; 5], Actuation::Real).is_err());
 }
+
+#[test]
+fn inputs_of_the_wrong_size_or_not_finite_are_named_errors() {
+    use hauv_model::{ModelError, state_derivative_with};
+    let (p, plant) = folaga();
+    let x = PlantState::at_rest(&p);
+    for (act, n) in [(Actuation::Real, 5), (Actuation::Ideal, 8)] {
+        for bad in [n - 1, n + 1] {
+            assert_eq!(
+                linearize(&plant, &x, &vec![0.0; bad], act),
+                Err(ModelError::Shape {
+                    what: "linearisation input",
+                    expected: n,
+                    found: bad
+                })
+            );
+            assert_eq!(
+                state_derivative_with(&plant, act, &x.to_vector(), &vec![0.0; bad]),
+                Err(ModelError::Shape {
+                    what: "input vector of the actuation",
+                    expected: n,
+                    found: bad
+                })
+            );
+        }
+        let mut u = vec![0.0; n];
+        u[n - 1] = f64::NAN;
+        assert!(matches!(
+            linearize(&plant, &x, &u, act),
+            Err(ModelError::NonFinite { .. })
+        ));
+        assert!(linearize(&plant, &x, &vec![0.0; n], act).is_ok());
+    }
+}

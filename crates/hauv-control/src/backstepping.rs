@@ -313,8 +313,10 @@ impl Controller {
         let s = &self.settings;
         let l = s.fuzzy.rules();
         if x.beta.len() != 6 * l {
-            return Err(ModelError::NonFinite {
-                what: "β of the law (expected 6 × L entries)",
+            return Err(ModelError::Shape {
+                what: "β of the law (6 × L)",
+                expected: 6 * l,
+                found: x.beta.len(),
             });
         }
         let lift = |a: &[f64; 6]| Vector6::from_fn(|i, _| c::<T>(a[i]));

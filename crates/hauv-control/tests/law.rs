@@ -377,12 +377,17 @@ fn a_beta_of_the_wrong_size_is_an_error() {
         integral: [0.0; 6],
         beta: vec![0.0; 17],
     };
-    assert!(ctl.law(&input(&c)).is_err());
+    let shape = |found| hauv_model::ModelError::Shape {
+        what: "β of the law (6 × L)",
+        expected: 18,
+        found,
+    };
+    assert_eq!(ctl.law(&input(&c)), Err(shape(17)));
     let c = Case {
         beta: vec![0.0; 19],
         ..c
     };
-    assert!(ctl.law(&input(&c)).is_err());
+    assert_eq!(ctl.law(&input(&c)), Err(shape(19)));
 }
 
 fn output_with(z2: Vector6<f64>, eta_tilde: Vector6<f64>) -> ControlOutput {

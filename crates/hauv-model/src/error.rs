@@ -2,8 +2,9 @@
 
 use thiserror::Error;
 
-/// A numerical failure while evaluating the model.
+/// A numerical failure while evaluating the model, or an argument of the wrong size.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum ModelError {
     /// $|\cos\theta|$ below [`crate::MIN_COS_PITCH`]: $J(\eta)$ is singular (Assumption 3).
     #[error(
@@ -28,10 +29,21 @@ pub enum ModelError {
         /// Which quantity was not finite.
         what: &'static str,
     },
+    /// A slice argument has the wrong number of entries.
+    #[error("{what}: expected {expected} entries, found {found}")]
+    Shape {
+        /// Which argument.
+        what: &'static str,
+        /// The length it must have.
+        expected: usize,
+        /// The length it has.
+        found: usize,
+    },
 }
 
 /// An invalid parameter set or parameter file.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum ParamError {
     /// A field violates a validation rule.
     #[error("{source_name}: field `{field}`: {reason}")]

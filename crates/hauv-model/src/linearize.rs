@@ -111,8 +111,10 @@ pub fn state_derivative_with<T: crate::Scalar>(
 ) -> Result<SVector<T, STATE_DIM>, ModelError> {
     let m = actuation.inputs();
     if u.len() != m {
-        return Err(ModelError::NonFinite {
-            what: "input vector of the wrong length for the actuation",
+        return Err(ModelError::Shape {
+            what: "input vector of the actuation",
+            expected: m,
+            found: u.len(),
         });
     }
     let tau = tau_of(plant, actuation, u);
@@ -195,9 +197,16 @@ pub fn linearize(
     u: &[f64],
     actuation: Actuation,
 ) -> Result<Linearization, ModelError> {
-    if u.len() != actuation.inputs() || !u.iter().all(|v| v.is_finite()) {
+    if u.len() != actuation.inputs() {
+        return Err(ModelError::Shape {
+            what: "linearisation input",
+            expected: actuation.inputs(),
+            found: u.len(),
+        });
+    }
+    if !u.iter().all(|v| v.is_finite()) {
         return Err(ModelError::NonFinite {
-            what: "linearisation input (wrong length or not finite)",
+            what: "linearisation input",
         });
     }
     let x0 = x.to_vector();
