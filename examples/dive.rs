@@ -8,7 +8,7 @@ use nalgebra::Vector6;
 
 fn rk4(
     plant: &Plant,
-    x: &hauv_model::plant::PlantState,
+    x: &hauv_model::PlantState,
     u: &PlantInput,
     h: f64,
 ) -> Result<PlantState, hauv_model::ModelError> {

@@ -15,8 +15,8 @@
 mod common;
 
 use common::{Cubic, cubic, tol};
-use hauv_model::rigid_body::corrected::{momentum, neglected_dynamics};
-use hauv_model::rigid_body::mass_matrix_rate;
+use hauv_model::corrected::{momentum, neglected_dynamics};
+use hauv_model::mass_matrix_rate;
 use hauv_model::{
     Epsilon, ModelForm, VehicleParams, coriolis_added_mass, coriolis_force, rigid_body,
 };

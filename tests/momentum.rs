@@ -4,7 +4,7 @@
 mod common;
 
 use common::{Cubic, cubic, tol};
-use hauv_model::rigid_body::corrected::momentum;
+use hauv_model::corrected::momentum;
 use hauv_model::{Epsilon, ModelForm, cog_rate, mass_distribution, neglected_dynamics, rigid_body};
 use nalgebra::{Vector3, Vector6};
 use num_dual::Dual64;

@@ -126,7 +126,7 @@ fn disturbance_is_neglected_dynamics_minus_current() {
         &dx.eps_ddot,
     );
     let r_g = mass_distribution(&p, &x.eps).r_g;
-    let f_c = hauv_model::current::current_wrench(plant.current(), &x.eta, &r_g);
+    let f_c = hauv_model::current_wrench(plant.current(), &x.eta, &r_g);
     assert!((dx.d - (f_m - f_c)).amax() < 1e-14);
     // the current force has the magnitude of f_c^w whatever the frames (rotations are isometries)
     assert!((f_c.fixed_rows::<3>(0).norm() - (9.0f64 + 1.0 + 0.25).sqrt()).abs() < 1e-12);

@@ -5,12 +5,12 @@
 
 mod common;
 
-use hauv_model::actuator::{servo_acceleration, servo_axis};
 use hauv_model::{
     EpsCommand, Epsilon, ModelError, ModelForm, Plant, PlantInput, PlantState, SeaCurrent,
     VehicleParams, coriolis_added_mass, damping, mass_distribution, neglected_dynamics,
     restoring_forces, rigid_body, rotation_body_to_ned,
 };
+use hauv_model::{servo_acceleration, servo_axis};
 use nalgebra::{Vector3, Vector6};
 use proptest::prelude::*;
 

@@ -132,8 +132,8 @@ proptest! {
     fn actuation_force_is_t_times_eps_dot(p in common::params(), nu in common::nu(), sx in 0.0f64..1.0, sb in 0.0f64..1.0, ed in prop::array::uniform2(-0.02f64..0.02)) {
         let eps = common::eps_in(&p, sx, sb);
         let eps_dot = Epsilon::new(Vector3::new(ed[0], 0.0, 0.0), ed[1]);
-        let t = hauv_model::rigid_body::corrected::actuation(&p, &nu, &eps);
-        let f = hauv_model::rigid_body::corrected::actuation_force(&p, &nu, &eps, &eps_dot);
+        let t = hauv_model::corrected::actuation(&p, &nu, &eps);
+        let f = hauv_model::corrected::actuation_force(&p, &nu, &eps, &eps_dot);
         let full = t * eps_dot.stacked();
         prop_assert!((f - full).amax() <= tol(full.amax()));
     }

@@ -8,7 +8,7 @@ pub const MAX_RULES: usize = 64;
 use crate::eps_loops::{EpsLoopSettings, Pi};
 use crate::fuzzy::FuzzySettings;
 use crate::reference::RefPoint;
-use hauv_model::rigid_body::mass_matrix_rate;
+use hauv_model::mass_matrix_rate;
 use hauv_model::{
     EpsCommand, Epsilon, ModelError, ModelForm, ModelTerms, Scalar, VehicleParams, c,
     kinematics_with_rates, model_terms,
@@ -424,7 +424,7 @@ impl Controller {
     }
 
     /// $\dot M(\epsilon) = \partial M_{RB}/\partial\epsilon\cdot\dot\epsilon$ of the controller's
-    /// model ([`hauv_model::rigid_body::mass_matrix_rate`], closed form).
+    /// model ([`hauv_model::mass_matrix_rate`], closed form).
     pub fn mass_matrix_rate(&self, m: &Measurement) -> Matrix6<f64> {
         mass_matrix_rate(&self.params, self.settings.form, &m.eps, &m.eps_dot)
     }

@@ -47,7 +47,7 @@ criterion_group!(benches, bench);
 fn parts(c: &mut Criterion) {
     let (plant, x, _) = typical();
     let p = plant.params().clone();
-    let m = hauv_model::rigid_body::corrected::mass_matrix(&p, &x.eps) + p.m_a_matrix();
+    let m = hauv_model::corrected::mass_matrix(&p, &x.eps) + p.m_a_matrix();
     let rhs = Vector6::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0);
     c.bench_function("part_cholesky_solve", |b| {
         b.iter(|| {
@@ -67,11 +67,7 @@ fn parts(c: &mut Criterion) {
     });
     c.bench_function("part_actuation", |b| {
         b.iter(|| {
-            hauv_model::rigid_body::corrected::actuation(
-                black_box(&p),
-                black_box(&x.nu),
-                black_box(&x.eps),
-            )
+            hauv_model::corrected::actuation(black_box(&p), black_box(&x.nu), black_box(&x.eps))
         })
     });
 }

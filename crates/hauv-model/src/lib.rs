@@ -10,7 +10,7 @@
 //!
 //! The rigid body comes in two forms ([`ModelForm`]): `AsPrinted` transcribes Eq. 2–5 as the
 //! paper prints them, so they can be checked; `Corrected` is derived from the momentum of the
-//! hull and its moving internal masses ([`rigid_body::corrected`]) and is what simulations use.
+//! hull and its moving internal masses ([`corrected`]) and is what simulations use.
 //!
 //! Every model function is generic over the scalar ([`Scalar`]): it runs on `f64` and on
 //! `num_dual` dual numbers, which give exact derivatives ($\dot M$, $\dot J$, $\partial/\partial\epsilon$).
@@ -35,33 +35,35 @@
 #![warn(missing_docs)]
 #![allow(confusable_idents, mixed_script_confusables)]
 
-pub mod actuator;
+mod actuator;
 mod admissible;
-pub mod current;
+mod current;
 mod error;
-pub mod hydro;
+mod hydro;
 pub mod identify;
 mod input;
 mod jets;
-pub mod kinematics;
+mod kinematics;
 mod linalg;
 mod linearize;
 mod mass;
 mod model;
 mod modes;
 mod params;
-pub mod plant;
+mod plant;
 mod restoring;
-pub mod rigid_body;
+mod rigid_body;
 mod scalar;
 pub mod sensitivity;
 mod trim;
 
-pub use actuator::EpsCommand;
+pub use actuator::{EpsCommand, servo_acceleration, servo_acceleration_of, servo_axis};
 pub use admissible::{
     MAX_ANGLE, MAX_ANGULAR_RATE, MAX_DEPTH, MAX_HORIZONTAL, MAX_SPEED, check_state, min_z,
 };
-pub use current::SeaCurrent;
+pub use current::{
+    SeaCurrent, current_force_body, current_velocity_body, current_wrench, wrench_at,
+};
 pub use error::{ModelError, ParamError};
 pub use hydro::{
     coriolis_added_mass, coriolis_force, coriolis_from_mass, damping, damping_force, lamb_k_factors,
@@ -71,8 +73,8 @@ pub use input::{
 };
 pub use jets::{ConfigMatrix, JetPump, N_JETS, configuration_matrix, folaga_jets};
 pub use kinematics::{
-    MIN_COS_PITCH, jacobian, jacobian_inverse, jacobian_inverse_rate, kinematics_with_rates,
-    rotation_and_jacobian, rotation_body_to_ned, skew, skew_as_printed,
+    KinematicsWithRates, MIN_COS_PITCH, jacobian, jacobian_inverse, jacobian_inverse_rate,
+    kinematics_with_rates, rotation_and_jacobian, rotation_body_to_ned, skew, skew_as_printed,
 };
 pub use linalg::spd_solve6;
 pub use linearize::{Actuation, Linearization, STATE_NAMES, linearize, state_derivative_with};
@@ -85,7 +87,8 @@ pub use params::{FIELD_NAMES, LiftedParams, Parameter, PhysicalParams, Provenanc
 pub use plant::{Plant, PlantDerivative, PlantInput, PlantState, STATE_DIM};
 pub use restoring::{restoring_forces, restoring_forces_from};
 pub use rigid_body::{
-    ModelForm, RigidBody, neglected_dynamics, neglected_dynamics_as_printed, rigid_body,
+    ModelForm, RigidBody, corrected, mass_matrix_rate, neglected_dynamics,
+    neglected_dynamics_as_printed, printed, rigid_body,
 };
 pub use scalar::{Scalar, c};
 pub use trim::{LimitUse, Trim, TrimError, TrimSpec, trim};

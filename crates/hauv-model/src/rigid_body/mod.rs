@@ -130,7 +130,7 @@ pub fn neglected_dynamics<T: Scalar>(
 ///
 /// # Example
 /// ```
-/// use hauv_model::{Epsilon, ModelForm, VehicleParams, rigid_body::mass_matrix_rate};
+/// use hauv_model::{Epsilon, ModelForm, VehicleParams, mass_matrix_rate};
 /// use nalgebra::Vector3;
 /// let p = VehicleParams::folaga();
 /// let eps = Epsilon::new(Vector3::from(p.eps_p_mid), 0.5);

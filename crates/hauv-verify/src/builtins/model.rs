@@ -109,12 +109,7 @@ pub(super) fn call<M: Mat>(name: &str, args: &[M], pos: &Pos) -> R<M> {
             want_shape(name, &args[0], Shape(6, 1), pos)?;
             let eps = eps_of(args, 1, pos, name)?;
             let eps_dot = eps_of(args, 3, pos, name)?;
-            let (l, h) = hauv_model::rigid_body::corrected::momentum(
-                params(),
-                &v6(&args[0]),
-                &eps,
-                &eps_dot,
-            );
+            let (l, h) = hauv_model::corrected::momentum(params(), &v6(&args[0]), &eps, &eps_dot);
             Ok(M::from_model(&Vector6::new(l.x, l.y, l.z, h.x, h.y, h.z)))
         }
         "tau_law" => tau_law(args, pos),
@@ -150,9 +145,11 @@ pub(super) fn call<M: Mat>(name: &str, args: &[M], pos: &Pos) -> R<M> {
             let z: T<M> = nalgebra::convert(0.0);
             let eps = Epsilon::new(v3(&args[0]), z);
             let acc = Epsilon::new(v3(&args[1]), z);
-            Ok(M::from_model(
-                &hauv_model::rigid_body::corrected::neglected_dynamics(params(), &eps, &acc),
-            ))
+            Ok(M::from_model(&hauv_model::corrected::neglected_dynamics(
+                params(),
+                &eps,
+                &acc,
+            )))
         }
         _ => Err(VerifyError::Unknown {
             pos: pos.clone(),
