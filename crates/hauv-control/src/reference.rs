@@ -26,7 +26,8 @@ impl SigmoidLeg {
     /// A sigmoid of amplitude $\Delta$ and steepness $\rho$ has its largest rate $\Delta\rho/4$ at
     /// $t_c$, so $\rho = 4 v_{max}/|\Delta|$; all translations share one $\rho$ (a straight
     /// path). The leg is centred $6/\rho_{min}$ after `t_start`, where every $\sigma_i$ is still
-    /// below [`TAIL`] ≈ 0.25 %.
+    /// below [`TAIL`] ≈ 0.25 %. A leg on which nothing moves has unit steepness and is centred
+    /// at `t_start`: it ends 6 s later.
     pub fn between(from: &[f64; 6], to: &[f64; 6], t_start: f64, v_max: f64, w_max: f64) -> Self {
         let delta: [f64; 6] = std::array::from_fn(|i| to[i] - from[i]);
         let dist = (delta[0].powi(2) + delta[1].powi(2) + delta[2].powi(2)).sqrt();
@@ -45,8 +46,15 @@ impl SigmoidLeg {
             }
         });
         let rho_min = rho.iter().cloned().fold(f64::INFINITY, f64::min);
-        // a leg on which nothing moves gets a unit steepness (finite: it is serialised)
-        let rho_min = if rho_min.is_finite() { rho_min } else { 1.0 };
+        if !rho_min.is_finite() {
+            // nothing moves: a unit steepness (finite, it is serialised), centred at the
+            // start, so the leg lasts the 6/ρ tail of a unit sigmoid, 6 s
+            return SigmoidLeg {
+                t_mid: t_start,
+                rho: [1.0; 6],
+                delta,
+            };
+        }
         let rho = rho.map(|r| if r.is_finite() { r } else { rho_min.max(1e-6) });
         SigmoidLeg {
             t_mid: t_start + 6.0 / rho_min,

@@ -110,10 +110,11 @@ fn leg_steepness_and_timing_follow_the_speed_bounds() {
     let l = SigmoidLeg::between(&from, &[10.0, -5.0, 2.0, 0.1, 0.0, 2.0], 0.0, v, w);
     assert_eq!(l.rho, [0.4; 6]);
     assert!((l.t_mid - 15.0).abs() < 1e-12 && (l.t_end() - 30.0).abs() < 1e-12);
-    // nothing moves: a finite, unit steepness
+    // nothing moves: a finite, unit steepness, centred at the start (a 6 s leg, as a
+    // mission's hold-in-place phase has always lasted)
     let l = SigmoidLeg::between(&from, &from, 2.0, v, w);
     assert_eq!(l.rho, [1.0; 6]);
-    assert_eq!((l.t_mid, l.t_end()), (8.0, 14.0));
+    assert_eq!((l.t_mid, l.t_end()), (2.0, 8.0));
 }
 
 #[test]
