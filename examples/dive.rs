@@ -24,7 +24,7 @@ fn rk4(
 
 fn main() -> Result<(), hauv_model::ModelError> {
     let params = VehicleParams::folaga();
-    let plant = Plant::new(params.clone());
+    let plant = Plant::new(params.clone().validated("test").unwrap());
     let mut x = PlantState::at_rest(&params);
     let u = PlantInput {
         tau: Vector6::zeros(),

@@ -62,7 +62,7 @@ fn normal(rng: &mut ChaCha8Rng) -> f64 {
 /// Simulates the experiment with the true parameters, adds noise (seed `seed`) and fits.
 pub fn run(seed: u64) -> Result<Outcome, Box<dyn std::error::Error>> {
     let truth_p = VehicleParams::folaga();
-    let plant = Plant::new(truth_p.clone());
+    let plant = Plant::new(truth_p.clone().validated("truth")?);
     let (dt, steps) = (0.1, 1200);
     let mut x0 = PlantState::at_rest(&truth_p);
     x0.eta[2] = 10.0;

@@ -3,10 +3,10 @@
 //!
 //! Run with `cargo run --release --example trim_and_modes`.
 
-use hauv_model::{Actuation, Plant, TrimSpec, VehicleParams, linearize, modes, trim};
+use hauv_model::{Actuation, Plant, TrimSpec, linearize, modes, trim};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let plant = Plant::new(VehicleParams::folaga());
+    let plant = Plant::new(hauv_model::ValidParams::folaga());
     let cases = [
         ("hover", TrimSpec::level(0.0)),
         ("level 0.5 m/s", TrimSpec::level(0.5)),

@@ -2,14 +2,14 @@
 //! step is converged, failures stop cleanly, α̇ is the derivative of α.
 
 use hauv_control::{Controller, ControllerSettings, Measurement, Reference, SigmoidLeg};
-use hauv_model::{Epsilon, VehicleParams};
+use hauv_model::{Epsilon, ValidParams};
 use hauv_sim::{ClosedLoop, Integrator, Mission, metrics, simulate};
 use nalgebra::{Vector3, Vector6};
 
 #[test]
 fn default_mission_reaches_samples_and_resurfaces() {
     let mission = Mission::sampling();
-    let params = VehicleParams::folaga();
+    let params = ValidParams::folaga();
     let run = simulate(&mission, &params, &mut |_| {});
     assert!(run.failure.is_none(), "{:?}", run.failure);
     let m = metrics(&run, &params);
@@ -69,7 +69,7 @@ fn beta_adapts_in_transit_and_settles_while_sampling() {
     // Fig. 6: the consequents move during the transit, and the adaptation "terminates" while
     // sampling: their change over the sampling phase is a small fraction of the transit's.
     let mission = Mission::sampling();
-    let run = simulate(&mission, &VehicleParams::folaga(), &mut |_| {});
+    let run = simulate(&mission, &ValidParams::folaga(), &mut |_| {});
     let at = |t: f64| {
         &run.log
             .records
@@ -96,7 +96,7 @@ fn beta_adapts_in_transit_and_settles_while_sampling() {
 }
 
 fn end_state(mut m: Mission, samples: usize) -> Vector6<f64> {
-    let mut cl = ClosedLoop::new(&m.clone(), &VehicleParams::folaga());
+    let mut cl = ClosedLoop::new(&m.clone(), &ValidParams::folaga());
     m.sim.tail = 0.0;
     for _ in 0..samples {
         cl.step(false).unwrap();
@@ -139,7 +139,7 @@ fn divergence_stops_with_time_and_state_and_keeps_the_log() {
     let mut m = Mission::sampling();
     // a velocity gain far beyond what a 20 Hz zero-order hold can take on the roll axis
     m.controller.k2[3] = 50.0;
-    let run = simulate(&m, &VehicleParams::folaga(), &mut |_| {});
+    let run = simulate(&m, &ValidParams::folaga(), &mut |_| {});
     let e = run.failure.expect("must fail");
     let msg = e.to_string();
     assert!(msg.starts_with("t = ") && msg.contains("η = "), "{msg}");
@@ -192,8 +192,8 @@ fn bad_mission_files_name_the_field() {
 fn alpha_dot_is_the_derivative_of_alpha() {
     // Along η(t) = η₀ + a t + b t², ν(t) = J⁻¹(η)η̇ (so Eq. 7 holds), with the integral state
     // advanced exactly, α̇ from the controller matches central differences of α.
-    let params = VehicleParams::folaga();
-    let c0 = Controller::new(ControllerSettings::default(), params.clone());
+    let params = ValidParams::folaga();
+    let c0 = Controller::new(ControllerSettings::default(), (*params).clone());
     let leg = SigmoidLeg::between(
         &[0.0; 6],
         &[50.0, 20.0, 10.0, 0.0, 0.0, 0.3],
@@ -248,7 +248,7 @@ fn alpha_dot_is_the_derivative_of_alpha() {
 #[test]
 fn robust_modifications_bound_beta() {
     // projection keeps every consequent in its box; σ-modification pulls β towards 0
-    let params = VehicleParams::folaga();
+    let params = ValidParams::folaga();
     let mut m = Mission::sampling();
     m.controller.fuzzy.beta_box = Some(1.0);
     let run = simulate(&m, &params, &mut |_| {});

@@ -26,7 +26,7 @@ use proptest::prelude::*;
 
 /// The Fòlaga with products of inertia, the tank off-axis and coupled added mass; kept where
 /// it validates.
-fn general_params() -> impl Strategy<Value = VehicleParams> {
+fn general_params() -> impl Strategy<Value = hauv_model::ValidParams> {
     (
         prop::array::uniform3(-0.3f64..0.3),
         prop::array::uniform2(-0.03f64..0.03),

@@ -17,7 +17,7 @@ fn neutral_buoyancy_at_the_designed_ballast_level() {
     // W and B are ~304 N: their difference cancels to a few eps × 304 N
     assert!(g.amax() < 1e-12 * p.rho * p.g * p.volume, "{g}");
     // the trimmed, resting vehicle is an equilibrium of the complete plant
-    let dx = Plant::new(p.clone())
+    let dx = Plant::new(p.clone().validated("test").unwrap())
         .derivative(&PlantState::at_rest(&p), &PlantInput::default())
         .unwrap();
     assert!(dx.nu_dot.amax() < 1e-12, "{}", dx.nu_dot);

@@ -8,7 +8,7 @@ use nalgebra::Vector6;
 
 fn folaga() -> (VehicleParams, Plant) {
     let p = VehicleParams::folaga();
-    (p.clone(), Plant::new(p))
+    (p.clone(), Plant::new(p.validated("test").unwrap()))
 }
 
 #[test]
@@ -16,9 +16,11 @@ fn a_and_b_match_central_differences_of_the_f64_plant() {
     // a moving, pitched, rolled state in a current, servos away from their stops: the dual
     // Jacobian (Cholesky path) against central differences of Plant::derivative (LDLᵀ path)
     let p = VehicleParams::folaga();
-    let plant = Plant::new(p.clone()).with_current(SeaCurrent::RelativeVelocity {
-        v_n: [0.2, -0.1, 0.0],
-    });
+    let plant = Plant::new(p.clone().validated("test").unwrap()).with_current(
+        SeaCurrent::RelativeVelocity {
+            v_n: [0.2, -0.1, 0.0],
+        },
+    );
     let mut x = PlantState::at_rest(&p);
     x.eta = Vector6::new(3.0, -2.0, 10.0, 0.1, -0.2, 0.7);
     x.nu = Vector6::new(0.9, 0.05, -0.04, 0.02, -0.03, 0.05);
@@ -78,8 +80,7 @@ fn lightly_damped(k: f64) -> (VehicleParams, Plant) {
     let mut p = VehicleParams::folaga();
     p.d_l = p.d_l.map(|d| d * k);
     p.d_q = p.d_q.map(|d| d * k);
-    let p = p.validated("test").unwrap();
-    (p.clone(), Plant::new(p))
+    (p.clone(), Plant::new(p.validated("test").unwrap()))
 }
 
 #[test]

@@ -46,7 +46,7 @@ fn json_round_trip_is_exact() {
     let text = serde_json::to_string_pretty(&p).unwrap();
     assert!(text.contains("\"Lambda\"") && text.contains("\"M_A\"") && text.contains("\"m_s\""));
     let q = VehicleParams::from_json_str(&text, "rt.json").unwrap();
-    assert_eq!(p, q);
+    assert_eq!(p, q.into_inner());
 }
 
 #[test]

@@ -26,7 +26,7 @@ fn simulate(
 
 #[test]
 fn servos_respect_rate_limits_and_stops() {
-    let p = VehicleParams::folaga();
+    let p = hauv_model::ValidParams::folaga();
     let plant = Plant::new(p.clone());
     for sign in [1.0, -1.0] {
         // command far beyond the limits, long enough to hit the stops (tank: 25 s, battery 72 s)
@@ -80,7 +80,7 @@ fn servos_respect_rate_limits_and_stops() {
 
 #[test]
 fn ballast_step_sinks_the_vehicle_and_battery_pitches_it() {
-    let p = VehicleParams::folaga();
+    let p = hauv_model::ValidParams::folaga();
     let plant = Plant::new(p.clone());
     let u = PlantInput {
         tau: Vector6::zeros(),
@@ -100,7 +100,7 @@ fn ballast_step_sinks_the_vehicle_and_battery_pitches_it() {
 
 #[test]
 fn disturbance_is_neglected_dynamics_minus_current() {
-    let p = VehicleParams::folaga();
+    let p = hauv_model::ValidParams::folaga();
     let plant = Plant::new(p.clone()).with_current(SeaCurrent::Force {
         f_w: [3.0, -1.0, 0.5],
         angles_w: [0.0, 0.0, 0.7],
@@ -135,7 +135,7 @@ fn disturbance_is_neglected_dynamics_minus_current() {
 
 #[test]
 fn relative_velocity_current_carries_the_vehicle_downstream() {
-    let p = VehicleParams::folaga();
+    let p = hauv_model::ValidParams::folaga();
     let plant = Plant::new(p.clone()).with_current(SeaCurrent::RelativeVelocity {
         v_n: [0.0, 0.3, 0.0],
     }); // eastward
@@ -150,7 +150,7 @@ fn relative_velocity_current_carries_the_vehicle_downstream() {
 
 #[test]
 fn numerical_failures_are_errors_with_context() {
-    let p = VehicleParams::folaga();
+    let p = hauv_model::ValidParams::folaga();
     let plant = Plant::new(p.clone());
     let mut x = PlantState::at_rest(&p);
     x.nu[2] = f64::NAN;

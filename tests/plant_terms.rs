@@ -133,7 +133,7 @@ fn servo_law_is_a_first_order_lag_with_its_time_constant() {
 
 #[test]
 fn builders_are_what_they_set_and_bad_inputs_are_named() {
-    let p = VehicleParams::folaga();
+    let p = hauv_model::ValidParams::folaga();
     let plant = Plant::new(p.clone());
     assert_eq!(plant.form(), ModelForm::Corrected);
     assert!(plant.neglected_dynamics());

@@ -1,14 +1,14 @@
 //! The real vehicle: the built-in `sampling-real` mission flown with the jets, ballast and
 //! battery through the allocation QP, and what the paper's idealisation hides.
 
-use hauv_model::VehicleParams;
+use hauv_model::ValidParams;
 use hauv_sim::{Actuation, Mission, metrics, simulate};
 
 #[test]
 fn real_mission_with_allocation_reaches_holds_and_resurfaces() {
     let mission = Mission::sampling_real();
     assert_eq!(mission.actuation, Actuation::Allocation);
-    let params = VehicleParams::folaga();
+    let params = ValidParams::folaga();
     let run = simulate(&mission, &params, &mut |_| {});
     assert!(run.failure.is_none(), "{:?}", run.failure);
     let m = metrics(&run, &params);
@@ -75,7 +75,7 @@ fn real_mission_with_allocation_reaches_holds_and_resurfaces() {
 /// change that hides it is noticed.
 #[test]
 fn the_papers_mission_needs_the_idealised_actuators() {
-    let params = VehicleParams::folaga();
+    let params = ValidParams::folaga();
     let mut mission = Mission::sampling();
     let rms = |mission: &Mission| {
         let run = simulate(mission, &params, &mut |_| {});
@@ -98,7 +98,7 @@ fn the_papers_mission_needs_the_idealised_actuators() {
 
 #[test]
 fn ideal_mode_freezes_eps() {
-    let params = VehicleParams::folaga();
+    let params = ValidParams::folaga();
     let mut mission = Mission::sampling_real();
     mission.actuation = Actuation::Ideal;
     let run = simulate(&mission, &params, &mut |_| {});

@@ -3,13 +3,13 @@
 //! state and inputs has ν̇ = 0, and the kinematics give the asked velocity.
 
 use hauv_model::{
-    Actuation, EpsCommand, Plant, PlantInput, Trim, TrimError, TrimSpec, VehicleParams,
-    configuration_matrix, damping_force, trim,
+    Actuation, EpsCommand, Plant, PlantInput, Trim, TrimError, TrimSpec, configuration_matrix,
+    damping_force, trim,
 };
 use nalgebra::{Vector3, Vector6};
 
 fn plant() -> Plant {
-    Plant::new(VehicleParams::folaga())
+    Plant::new(hauv_model::ValidParams::folaga())
 }
 
 /// ν̇ and η̇ of the f64 plant at the trim.

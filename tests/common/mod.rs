@@ -8,7 +8,7 @@ use proptest::prelude::*;
 
 /// The Fòlaga set with masses, lengths and tank/battery data perturbed by up to ±30 %, kept
 /// only where it validates: the properties must hold for every valid vehicle, not one.
-pub fn params() -> impl Strategy<Value = VehicleParams> {
+pub fn params() -> impl Strategy<Value = hauv_model::ValidParams> {
     (
         prop::array::uniform8(0.7f64..1.3),
         prop::array::uniform3(-0.02f64..0.02),

@@ -4,7 +4,7 @@
 use crate::analyse::{RunResult, analyse};
 use crate::draw::draw_mission;
 use crate::spec::CampaignSpec;
-use hauv_model::VehicleParams;
+use hauv_model::ValidParams;
 use hauv_sim::{Limits, Mission, simulate_with};
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::AtomicBool;
@@ -52,7 +52,7 @@ pub fn run_one(
     spec: &CampaignSpec,
     seed: u64,
     index: u64,
-    params: &VehicleParams,
+    params: &ValidParams,
     stop: &AtomicBool,
 ) -> (RunResult, Mission) {
     let mission = draw_mission(spec, seed, index);
@@ -66,7 +66,7 @@ pub fn run_indices(
     spec: &CampaignSpec,
     seed: u64,
     indices: &[u64],
-    params: &VehicleParams,
+    params: &ValidParams,
     threads: usize,
     stop: &AtomicBool,
     done: &(dyn Fn(RunResult, Mission) + Sync),
@@ -112,7 +112,7 @@ pub struct DriftSeries {
 /// only on drift beyond normal flight).
 pub fn drift_runs(
     spec: &CampaignSpec,
-    params: &VehicleParams,
+    params: &ValidParams,
     stop: &AtomicBool,
 ) -> Vec<DriftSeries> {
     let laws: [(&str, f64, Option<f64>); 3] = [

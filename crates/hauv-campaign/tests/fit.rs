@@ -135,7 +135,7 @@ fn a_run_is_the_same_mission_whatever_else_is_drawn() {
 #[test]
 fn a_replay_file_reproduces_the_run_bit_for_bit() {
     let spec = CampaignSpec::default();
-    let p = hauv_model::VehicleParams::folaga();
+    let p = hauv_model::ValidParams::folaga();
     let stop = std::sync::atomic::AtomicBool::new(false);
     let (r, m) = hauv_campaign::run_one(&spec, 1, 3, &p, &stop);
     let text = serde_json::to_string_pretty(&m).unwrap();

@@ -196,7 +196,7 @@ proptest! {
         let ctl = Controller::new(s.clone(), p.clone());
         let x = input(&c);
         let law = ctl.law(&x).unwrap();
-        let plant = Plant::new(p.clone()).with_neglected_dynamics(false);
+        let plant = Plant::new(p.clone().validated("test").unwrap()).with_neglected_dynamics(false);
         let (nu_dot, d) = plant
             .acceleration(&x.eta, &x.nu, &x.eps, &x.eps_dot, &Epsilon::zero(), &law.tau)
             .unwrap();
@@ -307,7 +307,7 @@ fn model_force_inverts_the_plant() {
     let eps = Epsilon::new(Vector3::new(0.01, 0.0, 0.0), -0.1);
     let eps_dot = Epsilon::new(Vector3::new(0.003, 0.0, 0.0), 0.02);
     let tau = vec6([5.0, -1.0, 2.0, 0.1, -0.4, 0.3]);
-    let plant = Plant::new(p).with_neglected_dynamics(false);
+    let plant = Plant::new(p.validated("test").unwrap()).with_neglected_dynamics(false);
     let (nu_dot, _) = plant
         .acceleration(&eta, &nu, &eps, &eps_dot, &Epsilon::zero(), &tau)
         .unwrap();

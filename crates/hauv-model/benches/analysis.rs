@@ -2,11 +2,11 @@
 //! (level flight at 1 m/s from the default guess; target ≤ 100 µs).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use hauv_model::{Actuation, Plant, TrimSpec, VehicleParams, linearize, trim};
+use hauv_model::{Actuation, Plant, TrimSpec, linearize, trim};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
-    let plant = Plant::new(VehicleParams::folaga());
+    let plant = Plant::new(hauv_model::ValidParams::folaga());
     let t = trim(&plant, &TrimSpec::level(1.0), Actuation::Real).unwrap();
     c.bench_function("linearize_real", |b| {
         b.iter(|| {

@@ -7,7 +7,7 @@ use std::hint::black_box;
 
 fn typical() -> (Plant, PlantState, PlantInput) {
     let p = VehicleParams::folaga();
-    let plant = Plant::new(p.clone()).with_current(SeaCurrent::Force {
+    let plant = Plant::new(p.clone().validated("test").unwrap()).with_current(SeaCurrent::Force {
         f_w: [2.0, 0.5, 0.0],
         angles_w: [0.0, 0.0, 0.8],
     });

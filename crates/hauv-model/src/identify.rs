@@ -8,7 +8,7 @@
 //! square roots of the diagonal of $\hat s^2 (J^TJ)^{-1}$ at the optimum, $J$ the weighted
 //! Jacobian and $\hat s^2 = \mathrm{RSS}/(N - n_\theta)$ (so a misjudged $\sigma$ scales out).
 
-use crate::params::{Parameter, VehicleParams};
+use crate::params::{Parameter, ValidParams};
 use crate::plant::{Plant, PlantInput, PlantState};
 use crate::sensitivity::{self, SensitivityError};
 use nalgebra::Vector6;
@@ -68,8 +68,8 @@ pub struct Fit {
     pub condition: f64,
     /// Iterations taken.
     pub iterations: usize,
-    /// The vehicle parameters with the estimates written in.
-    pub vehicle: VehicleParams,
+    /// The vehicle parameters with the estimates written in (validated).
+    pub vehicle: ValidParams,
 }
 
 /// Why a fit failed.
@@ -213,7 +213,7 @@ fn cost(r: &[f64]) -> f64 {
 /// ```
 /// use hauv_model::identify::{Experiment, FitOptions, fit};
 /// use hauv_model::{Parameter, Plant, PlantInput, PlantState, VehicleParams, sensitivity};
-/// let truth = VehicleParams::folaga();
+/// let truth = hauv_model::ValidParams::folaga();
 /// let plant = Plant::new(truth.clone());
 /// let mut push = PlantInput::default();
 /// push.tau[0] = 6.0;
@@ -224,8 +224,9 @@ fn cost(r: &[f64]) -> f64 {
 /// let exp = Experiment { x0, inputs, dt: 0.2, nu_measured,
 ///                        nu_sigma: nalgebra::Vector6::from_element(0.01) };
 /// // start 30 % off in the surge damping
-/// let mut start = truth.clone();
+/// let mut start = truth.clone().into_inner();
 /// start.d_l[0] *= 1.3;
+/// let start = start.validated("start").unwrap();
 /// let fit = fit(&plant.with_params(start), &exp, &[Parameter::DL(0)], &FitOptions::default())
 ///     .unwrap();
 /// assert!((fit.estimate[0] - truth.d_l[0]).abs() < 1e-6 * truth.d_l[0]);
@@ -263,7 +264,7 @@ pub fn fit(
                 .zip(&s.step)
                 .map(|(t, d)| t + lambda * d)
                 .collect();
-            let mut v = vehicle.clone();
+            let mut v = vehicle.clone().into_inner();
             for (q, t) in params.iter().zip(&trial) {
                 q.set(&mut v, *t);
             }
@@ -303,7 +304,7 @@ pub fn fit(
 fn finish(
     params: &[Parameter],
     estimate: Vec<f64>,
-    vehicle: VehicleParams,
+    vehicle: ValidParams,
     r: &[f64],
     j: &faer::Mat<f64>,
     iterations: usize,

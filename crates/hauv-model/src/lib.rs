@@ -23,7 +23,7 @@
 //! ```
 //! use hauv_model::{Plant, PlantInput, PlantState, VehicleParams};
 //! use nalgebra::Vector6;
-//! let params = VehicleParams::folaga();
+//! let params = hauv_model::ValidParams::folaga();
 //! let plant = Plant::new(params.clone());
 //! let mut x = PlantState::at_rest(&params);
 //! x.nu[0] = 1.0; // 1 m/s surge
@@ -83,7 +83,9 @@ pub use mass::{
 };
 pub use model::{ModelTerms, model_terms, solve_nu_dot};
 pub use modes::{Mode, Modes, ModesError, modes};
-pub use params::{FIELD_NAMES, LiftedParams, Parameter, PhysicalParams, Provenance, VehicleParams};
+pub use params::{
+    FIELD_NAMES, LiftedParams, Parameter, PhysicalParams, Provenance, ValidParams, VehicleParams,
+};
 pub use plant::{Plant, PlantDerivative, PlantInput, PlantState, STATE_DIM};
 pub use restoring::{restoring_forces, restoring_forces_from};
 pub use rigid_body::{

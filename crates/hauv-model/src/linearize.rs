@@ -183,7 +183,7 @@ fn jacobians<const N: usize>(
 /// # Example
 /// ```
 /// use hauv_model::{Actuation, Plant, PlantState, VehicleParams, linearize};
-/// let p = VehicleParams::folaga();
+/// let p = hauv_model::ValidParams::folaga();
 /// let plant = Plant::new(p.clone());
 /// let x = PlantState::at_rest(&p);
 /// let lin = linearize(&plant, &x, &[0.0; 5], Actuation::Real).unwrap();

@@ -66,7 +66,7 @@ fn faer_mat(a: &nalgebra::DMatrix<f64>) -> faer::Mat<f64> {
 /// # Example
 /// ```
 /// use hauv_model::{Actuation, Plant, PlantState, VehicleParams, linearize, modes};
-/// let p = VehicleParams::folaga();
+/// let p = hauv_model::ValidParams::folaga();
 /// let lin = linearize(&Plant::new(p.clone()), &PlantState::at_rest(&p), &[0.0; 5], Actuation::Real).unwrap();
 /// let m = modes(&lin).unwrap();
 /// // the pitch pendulum: a damped oscillation in θ

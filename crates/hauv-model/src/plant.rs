@@ -8,7 +8,7 @@ use crate::kinematics::rotation_and_jacobian;
 use crate::linalg::spd_solve6;
 use crate::mass::{Epsilon, mass_distribution};
 use crate::model::not_positive_definite;
-use crate::params::{PhysicalParams, VehicleParams};
+use crate::params::{PhysicalParams, ValidParams, VehicleParams};
 use crate::restoring::restoring_forces_from;
 use crate::rigid_body::{ModelForm, corrected, neglected_dynamics, rigid_body};
 use crate::scalar::{Scalar, c};
@@ -116,7 +116,7 @@ type Accel<T> = (Vector6<T>, Vector6<T>, Matrix6<T>);
 /// ($M_A$, the current in NED) so that [`Plant::derivative`] does no repeated work.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plant {
-    params: VehicleParams,
+    params: ValidParams,
     form: ModelForm,
     current: SeaCurrent,
     neglected: bool,
@@ -127,7 +127,7 @@ pub struct Plant {
 impl Plant {
     /// The corrected plant with the given (validated) parameters, no current, neglected
     /// dynamics on.
-    pub fn new(params: VehicleParams) -> Self {
+    pub fn new(params: ValidParams) -> Self {
         Plant {
             params,
             form: ModelForm::Corrected,
@@ -148,13 +148,13 @@ impl Plant {
     /// # Example
     /// ```
     /// use hauv_model::{Plant, VehicleParams};
-    /// let plant = Plant::new(VehicleParams::folaga()).with_neglected_dynamics(false);
-    /// let mut draggier = plant.params().clone();
+    /// let plant = Plant::new(hauv_model::ValidParams::folaga()).with_neglected_dynamics(false);
+    /// let mut draggier = plant.params().clone().into_inner();
     /// draggier.d_q[0] *= 1.5;
     /// let other = plant.with_params(draggier.validated("example").unwrap());
     /// assert!(!other.neglected_dynamics() && other.params().d_q[0] > plant.params().d_q[0]);
     /// ```
-    pub fn with_params(&self, params: VehicleParams) -> Self {
+    pub fn with_params(&self, params: ValidParams) -> Self {
         Plant {
             params,
             ..self.clone()
@@ -173,7 +173,7 @@ impl Plant {
         self
     }
     /// The vehicle parameters.
-    pub fn params(&self) -> &VehicleParams {
+    pub fn params(&self) -> &ValidParams {
         &self.params
     }
     /// The rigid-body form.
@@ -201,7 +201,7 @@ impl Plant {
     /// # Example
     /// ```
     /// use hauv_model::{Plant, PlantInput, PlantState, VehicleParams};
-    /// let p = VehicleParams::folaga();
+    /// let p = hauv_model::ValidParams::folaga();
     /// let plant = Plant::new(p.clone());
     /// let dx = plant.derivative(&PlantState::at_rest(&p), &PlantInput::default()).unwrap();
     /// assert!(dx.nu_dot.norm() < 1e-9); // trimmed and at rest: an equilibrium
@@ -264,7 +264,7 @@ impl Plant {
     /// ```
     /// use hauv_model::{Epsilon, Plant, PlantState, VehicleParams};
     /// use nalgebra::Vector6;
-    /// let p = VehicleParams::folaga();
+    /// let p = hauv_model::ValidParams::folaga();
     /// let x = PlantState::at_rest(&p);
     /// let (nu_dot, d) = Plant::new(p)
     ///     .acceleration(&x.eta, &x.nu, &x.eps, &x.eps_dot, &Epsilon::zero(), &Vector6::zeros())
@@ -318,7 +318,7 @@ impl Plant {
     /// use hauv_model::{LiftedParams, Parameter, Plant, PlantState, VehicleParams};
     /// use nalgebra::{SVector, Vector6};
     /// use num_dual::Dual64;
-    /// let p = VehicleParams::folaga();
+    /// let p = hauv_model::ValidParams::folaga();
     /// let plant = Plant::new(p.clone());
     /// let mut x = PlantState::at_rest(&p);
     /// x.nu[0] = 1.0;

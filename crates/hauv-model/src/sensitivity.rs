@@ -91,7 +91,7 @@ fn inputs_of(u: &PlantInput) -> (Vector6<D>, D, D) {
 /// # Example
 /// ```
 /// use hauv_model::{Parameter, Plant, PlantInput, PlantState, VehicleParams, sensitivity};
-/// let p = VehicleParams::folaga();
+/// let p = hauv_model::ValidParams::folaga();
 /// let plant = Plant::new(p.clone());
 /// let mut x = PlantState::at_rest(&p);
 /// x.nu[0] = 1.0; // 1 m/s surge
@@ -153,7 +153,7 @@ pub struct TrajectorySensitivity {
 /// # Example
 /// ```
 /// use hauv_model::{Parameter, Plant, PlantInput, PlantState, VehicleParams, sensitivity};
-/// let p = VehicleParams::folaga();
+/// let p = hauv_model::ValidParams::folaga();
 /// let plant = Plant::new(p.clone());
 /// let mut push = PlantInput::default();
 /// push.tau[0] = 5.0;

@@ -302,7 +302,7 @@ fn step(j: &faer::Mat<f64>, r: &[f64; 8], scale: &[f64]) -> Option<(Vec<f64>, us
 /// # Example
 /// ```
 /// use hauv_model::{Actuation, Plant, TrimSpec, VehicleParams, trim};
-/// let plant = Plant::new(VehicleParams::folaga());
+/// let plant = Plant::new(hauv_model::ValidParams::folaga());
 /// let t = trim(&plant, &TrimSpec::level(1.0), Actuation::Real).unwrap();
 /// assert!(t.residual < 1e-9 && t.reachable());
 /// assert!((t.state.nu[0] - 1.0).abs() < 1e-6); // ≈ 1 m/s surge (level within 0.01°)

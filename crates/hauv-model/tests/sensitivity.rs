@@ -49,16 +49,27 @@ fn state(p: &VehicleParams) -> (PlantState, PlantInput) {
 }
 
 fn derivative(p: &VehicleParams, x: &PlantState, u: &PlantInput) -> SVector<f64, STATE_DIM> {
-    Plant::new(p.clone()).rhs(&x.to_vector(), u).unwrap()
+    Plant::new(p.clone().validated("test").unwrap())
+        .rhs(&x.to_vector(), u)
+        .unwrap()
 }
 
 #[test]
 fn state_derivative_sensitivities_match_central_differences_for_every_parameter() {
-    let p = VehicleParams::folaga();
+    // the Fòlaga with a small roll added mass: its M_A has a zero row there, and any
+    // off-diagonal step out of it would leave the admissible (positive semidefinite) set
+    let mut p = VehicleParams::folaga();
+    p.m_a[3][3] = 0.05;
     let (x, u) = state(&p);
     let params = all_parameters();
     assert!(params.len() > 2 * sensitivity::CHUNK, "several chunks");
-    let s = sensitivity::state_derivative(&Plant::new(p.clone()), &x, &u, &params).unwrap();
+    let s = sensitivity::state_derivative(
+        &Plant::new(p.clone().validated("test").unwrap()),
+        &x,
+        &u,
+        &params,
+    )
+    .unwrap();
     let f0 = derivative(&p, &x, &u);
     for (k, q) in params.iter().enumerate() {
         let v = q.value(&p);
@@ -68,6 +79,7 @@ fn state_derivative_sensitivities_match_central_differences_for_every_parameter(
         q.set(&mut pp, v + h);
         q.set(&mut pm, v - h);
         let fd = (derivative(&pp, &x, &u) - derivative(&pm, &x, &u)) / (2.0 * h);
+        // (derivative() validates both perturbed sets: the steps stay physical)
         for r in 0..STATE_DIM {
             // central difference: O(h²) truncation (h ≤ 1e-5·|θ|) plus rounding eps·|ẋ|/h
             let tol = 1e-6 * (s[(r, k)].abs() + fd[r].abs()) + 1e-9 * (1.0 + f0[r].abs()) / h;
@@ -95,7 +107,7 @@ fn state_derivative_sensitivities_match_central_differences_for_every_parameter(
 fn chunks_give_the_same_columns_as_single_calls() {
     let p = VehicleParams::folaga();
     let (x, u) = state(&p);
-    let plant = Plant::new(p);
+    let plant = Plant::new(p.validated("test").unwrap());
     let params = all_parameters();
     let all = sensitivity::state_derivative(&plant, &x, &u, &params).unwrap();
     for k in [0, 7, 8, 9, 15, 16, params.len() - 1] {
@@ -121,7 +133,7 @@ fn trajectory_sensitivities_match_central_differences_of_the_trajectory() {
         Parameter::Volume,
         Parameter::MA(1, 5),
     ];
-    let plant = Plant::new(p.clone());
+    let plant = Plant::new(p.clone().validated("test").unwrap());
     let tr = sensitivity::trajectory(&plant, &x0, &inputs, dt, &params).unwrap();
     assert_eq!(tr.states.len(), 201);
     assert!(tr.sensitivities[0].iter().all(|v| *v == 0.0));
@@ -131,9 +143,15 @@ fn trajectory_sensitivities_match_central_differences_of_the_trajectory() {
         let run = |val: f64| {
             let mut pq = p.clone();
             q.set(&mut pq, val);
-            sensitivity::trajectory(&plant.with_params(pq), &x0, &inputs, dt, &params[..1])
-                .unwrap()
-                .states
+            sensitivity::trajectory(
+                &plant.with_params(pq.validated("test").unwrap()),
+                &x0,
+                &inputs,
+                dt,
+                &params[..1],
+            )
+            .unwrap()
+            .states
         };
         let (sp, sm) = (run(v + h), run(v - h));
         for step in [1, 50, 200] {
@@ -159,7 +177,7 @@ fn trajectory_sensitivities_match_central_differences_of_the_trajectory() {
 fn bad_requests_are_errors_not_panics() {
     let p = VehicleParams::folaga();
     let (x, u) = state(&p);
-    let plant = Plant::new(p);
+    let plant = Plant::new(p.validated("test").unwrap());
     let sd = |q: &[Parameter]| sensitivity::state_derivative(&plant, &x, &u, q);
     assert!(matches!(sd(&[]), Err(SensitivityError::Bounds(_))));
     assert_eq!(
@@ -245,7 +263,7 @@ mod identify {
 
     fn experiment() -> (Plant, Experiment) {
         let p = VehicleParams::folaga();
-        let plant = Plant::new(p.clone());
+        let plant = Plant::new(p.clone().validated("test").unwrap());
         let mut push = PlantInput::default();
         push.tau[0] = 6.0;
         let inputs = vec![push; 50];
@@ -269,11 +287,17 @@ mod identify {
     fn noise_free_data_are_fitted_exactly_from_a_distant_start() {
         let (plant, exp) = experiment();
         let truth = plant.params().clone();
-        let mut start = truth.clone();
+        let mut start = truth.clone().into_inner();
         start.d_l[0] *= 2.0;
         start.d_q[0] *= 0.5;
         let q = [Parameter::DL(0), Parameter::DQ(0)];
-        let f = fit(&plant.with_params(start), &exp, &q, &FitOptions::default()).unwrap();
+        let f = fit(
+            &plant.with_params(start.validated("test").unwrap()),
+            &exp,
+            &q,
+            &FitOptions::default(),
+        )
+        .unwrap();
         // noise-free data from the same discretisation: the optimum is the truth, to the
         // Gauss–Newton tolerance (1e-9 relative step) times the conditioning
         assert!(

@@ -3,14 +3,14 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hauv_control::Measurement;
-use hauv_model::{PlantInput, VehicleParams};
+use hauv_model::{PlantInput, ValidParams};
 use hauv_sim::{ClosedLoop, Mission, integrators::rk4_step, simulate};
 use std::hint::black_box;
 use std::time::Duration;
 
 fn bench(c: &mut Criterion) {
     let mission = Mission::sampling();
-    let params = VehicleParams::folaga();
+    let params = ValidParams::folaga();
     // a state in mid-transit
     let mut cl = ClosedLoop::new(&mission, &params);
     for _ in 0..10_000 {

@@ -4,7 +4,7 @@
 
 fn main() {
     let mission = hauv_sim::Mission::sampling();
-    let params = hauv_model::VehicleParams::folaga();
+    let params = hauv_model::ValidParams::folaga();
     let t = std::time::Instant::now();
     let run = hauv_sim::simulate(&mission, &params, &mut |_| {});
     let elapsed = t.elapsed();

@@ -9,7 +9,7 @@ use crate::mission::{Integrator, Mission, PhaseWindow};
 use hauv_alloc::{AllocInput, AllocStatus, Allocator};
 use hauv_control::{Controller, Measurement, Reference};
 use hauv_model::EpsCommand;
-use hauv_model::{ModelError, Plant, PlantInput, PlantState, STATE_DIM, VehicleParams};
+use hauv_model::{ModelError, Plant, PlantInput, PlantState, STATE_DIM, ValidParams};
 use nalgebra::SVector;
 use std::sync::atomic::{AtomicBool, Ordering};
 use thiserror::Error;
@@ -124,7 +124,7 @@ impl ClosedLoop {
     /// Builds the loop: plant (corrected form) with the mission's current, the controller with
     /// the mission's parameter errors, the vehicle trimmed and at rest at $\eta_d(0)$, and the
     /// allocator when the mission's actuation is `allocation`.
-    pub fn new(mission: &Mission, params: &VehicleParams) -> Self {
+    pub fn new(mission: &Mission, params: &ValidParams) -> Self {
         let plant = Plant::new(params.clone())
             .with_current(mission.current)
             .with_neglected_dynamics(mission.neglected_dynamics);
@@ -331,10 +331,10 @@ impl ClosedLoop {
 /// # Example
 /// ```no_run
 /// let mission = hauv_sim::Mission::sampling();
-/// let run = hauv_sim::simulate(&mission, &hauv_model::VehicleParams::folaga(), &mut |_| {});
+/// let run = hauv_sim::simulate(&mission, &hauv_model::ValidParams::folaga(), &mut |_| {});
 /// assert!(run.failure.is_none());
 /// ```
-pub fn simulate(mission: &Mission, params: &VehicleParams, progress: &mut dyn FnMut(f64)) -> Run {
+pub fn simulate(mission: &Mission, params: &ValidParams, progress: &mut dyn FnMut(f64)) -> Run {
     let never = AtomicBool::new(false);
     simulate_with(mission, params, &Limits::default(), &never, progress)
 }
@@ -345,7 +345,7 @@ pub fn simulate(mission: &Mission, params: &VehicleParams, progress: &mut dyn Fn
 /// is not started: the run comes back empty with [`SimError::LimitExceeded`].
 pub fn simulate_with(
     mission: &Mission,
-    params: &VehicleParams,
+    params: &ValidParams,
     limits: &Limits,
     stop: &AtomicBool,
     progress: &mut dyn FnMut(f64),

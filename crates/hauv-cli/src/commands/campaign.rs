@@ -163,7 +163,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     );
     bar.set_message(format!("campaign (shard {}/{})", shard.k, shard.count));
     bar.set_position(total - todo.len() as u64);
-    let params = hauv_model::VehicleParams::folaga();
+    let params = hauv_model::ValidParams::folaga();
     let stop = crate::signals::stop_flag();
     hauv_campaign::run_indices(
         &spec,

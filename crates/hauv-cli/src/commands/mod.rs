@@ -50,10 +50,10 @@ impl From<hauv_model::ParamError> for CliError {
 }
 
 /// Parameters from `--params FILE`, or the built-in Fòlaga set.
-pub fn load_params(path: Option<&std::path::Path>) -> Result<hauv_model::VehicleParams, CliError> {
+pub fn load_params(path: Option<&std::path::Path>) -> Result<hauv_model::ValidParams, CliError> {
     Ok(match path {
         Some(p) => hauv_model::VehicleParams::from_file(p)?,
-        None => hauv_model::VehicleParams::folaga(),
+        None => hauv_model::ValidParams::folaga(),
     })
 }
 

@@ -58,7 +58,7 @@ fn report_error(e: ReportError) -> CliError {
 /// flown in parallel threads.
 fn compare(
     mission: &Mission,
-    params: &hauv_model::VehicleParams,
+    params: &hauv_model::ValidParams,
     limits: &Limits,
     main: &hauv_sim::Run,
 ) -> Vec<ModeComparison> {

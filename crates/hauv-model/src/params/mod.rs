@@ -347,12 +347,12 @@ impl VehicleParams {
     }
 
     /// Parses and validates a parameter JSON document; `source_name` names it in errors.
-    pub fn from_json_str(text: &str, source_name: &str) -> Result<Self, ParamError> {
+    pub fn from_json_str(text: &str, source_name: &str) -> Result<ValidParams, ParamError> {
         from_json_str::<Self>(text, source_name)?.validated(source_name)
     }
 
     /// Reads, parses and validates a parameter file.
-    pub fn from_file(path: &std::path::Path) -> Result<Self, ParamError> {
+    pub fn from_file(path: &std::path::Path) -> Result<ValidParams, ParamError> {
         from_json_file::<Self>(path)?.validated(&path.display().to_string())
     }
 
@@ -397,8 +397,53 @@ impl VehicleParams {
     ///   $M_{RB}(\epsilon)$ is the hull's (positive definite) mass matrix plus the point-mass
     ///   matrices of the battery and the water, each positive semidefinite;
     /// - `provenance` names only existing fields.
-    pub fn validated(self, source_name: &str) -> Result<Self, ParamError> {
+    pub fn validated(self, source_name: &str) -> Result<ValidParams, ParamError> {
         validation::validate(&self, source_name)?;
-        Ok(self)
+        Ok(ValidParams(self))
+    }
+}
+
+/// Parameters that passed every rule of [`VehicleParams::validated`] — the only thing a
+/// [`crate::Plant`] is built from, so a plant never runs on a negative mass or an indefinite
+/// $M_A$. Read the values through `Deref` (`p.m_s`); to change one, take the
+/// [`VehicleParams`] out ([`ValidParams::into_inner`]), edit it and validate again.
+///
+/// # Example
+/// ```
+/// use hauv_model::{ValidParams, VehicleParams};
+/// let p = ValidParams::folaga();
+/// assert_eq!(p.m_p, 9.0);
+/// let mut edited = p.into_inner();
+/// edited.m_p = -1.0;
+/// assert!(edited.validated("edited").is_err());
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(transparent)]
+pub struct ValidParams(VehicleParams);
+
+impl ValidParams {
+    /// The built-in Fòlaga set ([`VehicleParams::folaga`]), validated (a test checks that it
+    /// passes; a failure here would be a bug in the built-in values, hence the panic).
+    pub fn folaga() -> Self {
+        VehicleParams::folaga()
+            .validated("built-in")
+            .expect("the built-in Fòlaga parameters pass validation")
+    }
+    /// The parameters, to edit (and validate again).
+    pub fn into_inner(self) -> VehicleParams {
+        self.0
+    }
+}
+
+impl std::ops::Deref for ValidParams {
+    type Target = VehicleParams;
+    fn deref(&self) -> &VehicleParams {
+        &self.0
+    }
+}
+
+impl AsRef<VehicleParams> for ValidParams {
+    fn as_ref(&self) -> &VehicleParams {
+        &self.0
     }
 }

@@ -7,7 +7,7 @@
 //! in `T`, so a dual number seeded in, say, $X_{\dot u}$ gives $\partial\dot\nu/\partial X_{\dot u}$
 //! through the *same* model code ([`crate::sensitivity`]).
 
-use crate::params::VehicleParams;
+use crate::params::{ValidParams, VehicleParams};
 use crate::scalar::{Scalar, c};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use std::fmt;
@@ -79,6 +79,40 @@ impl<T: Scalar> PhysicalParams<T> for VehicleParams {
     #[inline]
     fn d_q(&self) -> Vector6<T> {
         Vector6::from(self.d_q).map(c::<T>)
+    }
+}
+
+/// Validated parameters read exactly as the [`VehicleParams`] they hold.
+impl<T: Scalar> PhysicalParams<T> for ValidParams {
+    fn m_s(&self) -> T {
+        PhysicalParams::<T>::m_s(&**self)
+    }
+    fn m_p(&self) -> T {
+        PhysicalParams::<T>::m_p(&**self)
+    }
+    fn lambda(&self) -> Vector3<T> {
+        PhysicalParams::<T>::lambda(&**self)
+    }
+    fn i_s(&self) -> Matrix3<T> {
+        PhysicalParams::<T>::i_s(&**self)
+    }
+    fn r_b(&self) -> Vector3<T> {
+        PhysicalParams::<T>::r_b(&**self)
+    }
+    fn g(&self) -> T {
+        PhysicalParams::<T>::g(&**self)
+    }
+    fn buoyancy(&self) -> T {
+        PhysicalParams::<T>::buoyancy(&**self)
+    }
+    fn m_a(&self) -> Matrix6<T> {
+        PhysicalParams::<T>::m_a(&**self)
+    }
+    fn d_l(&self) -> Vector6<T> {
+        PhysicalParams::<T>::d_l(&**self)
+    }
+    fn d_q(&self) -> Vector6<T> {
+        PhysicalParams::<T>::d_q(&**self)
     }
 }
 

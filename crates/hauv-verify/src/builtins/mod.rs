@@ -25,8 +25,8 @@ pub fn params() -> &'static VehicleParams {
 /// The parameters of the *plant* that `nudot_plant` simulates: the Fòlaga, deliberately unlike
 /// the controller's model (which is [`params`]): hull 0.2 kg lighter, COG 5 mm aft and 3 mm low,
 /// inertia +8 %, added mass +15 %, linear damping +30 %, quadratic damping −20 %.
-pub fn plant_params() -> &'static VehicleParams {
-    static P: OnceLock<VehicleParams> = OnceLock::new();
+pub fn plant_params() -> &'static hauv_model::ValidParams {
+    static P: OnceLock<hauv_model::ValidParams> = OnceLock::new();
     P.get_or_init(|| {
         let mut p = VehicleParams::folaga();
         p.lambda = [
