@@ -21,6 +21,17 @@ pub struct EpsCommand {
 /// The position-dependent bound makes the approach to a stop a critically damped
 /// second-order system (gain $1/4\tau_s$): the actuator never leaves $[x_{lo}, x_{hi}]$ and
 /// $|\dot x| \le r$ for all time (a first-order lag of a signal bounded by $r$).
+///
+/// # Example
+/// ```
+/// use hauv_model::servo_axis;
+/// // at rest mid-stroke, a command inside the rate limit: ẍ = u/τ
+/// assert_eq!(servo_axis(0.0, 0.0, 0.01, 0.02, -1.0, 1.0, 2.0), 0.005);
+/// // a command beyond the limit is clamped to it
+/// assert_eq!(servo_axis(0.0, 0.0, 0.5, 0.02, -1.0, 1.0, 2.0), 0.01);
+/// // at the upper stop nothing pushes further out: the rate is driven back to zero
+/// assert_eq!(servo_axis(1.0, 0.0, 0.02, 0.02, -1.0, 1.0, 2.0), 0.0);
+/// ```
 pub fn servo_axis<T: Scalar>(x: T, x_dot: T, u: T, rate_max: f64, lo: f64, hi: f64, tau: f64) -> T {
     let k = c::<T>(1.0 / (4.0 * tau));
     let upper = c::<T>(rate_max).min(k * (c::<T>(hi) - x));
@@ -30,6 +41,16 @@ pub fn servo_axis<T: Scalar>(x: T, x_dot: T, u: T, rate_max: f64, lo: f64, hi: f
 }
 
 /// $\ddot\epsilon$ of both servos; the battery moves along the surge axis only.
+///
+/// # Example
+/// ```
+/// use hauv_model::{EpsCommand, Epsilon, PlantState, ValidParams, servo_acceleration};
+/// let p = ValidParams::folaga();
+/// let x = PlantState::at_rest(&p);
+/// let cmd = EpsCommand { p_rate: 0.0, b_rate: 0.01 }; // pump water in at 10 g/s
+/// let acc = servo_acceleration(&p, &x.eps, &Epsilon::zero(), &cmd);
+/// assert!((acc.b - 0.01 / p.tau_servo_b).abs() < 1e-15 && acc.p.x == 0.0);
+/// ```
 pub fn servo_acceleration(
     p: &VehicleParams,
     eps: &Epsilon<f64>,
@@ -42,6 +63,16 @@ pub fn servo_acceleration(
 /// [`servo_acceleration`] on any scalar, with the commanded rates as scalars (exact
 /// derivatives of the servo law for linearisation: the slope of the active branch of each
 /// saturation).
+///
+/// # Example
+/// ```
+/// use hauv_model::{EpsCommand, Epsilon, PlantState, ValidParams, servo_acceleration, servo_acceleration_of};
+/// let p = ValidParams::folaga();
+/// let x = PlantState::at_rest(&p);
+/// let f = servo_acceleration(&p, &x.eps, &x.eps_dot, &EpsCommand { p_rate: 3e-4, b_rate: -0.005 });
+/// let g = servo_acceleration_of(&p, &x.eps, &x.eps_dot, 3e-4, -0.005);
+/// assert_eq!(f, g); // the same law, on f64
+/// ```
 pub fn servo_acceleration_of<T: Scalar>(
     p: &VehicleParams,
     eps: &Epsilon<T>,

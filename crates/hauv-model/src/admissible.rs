@@ -26,6 +26,12 @@ pub const MAX_ANGLE: f64 = 2000.0 * std::f64::consts::PI;
 /// The highest admissible position of the centre of buoyancy, $z \ge -D/2$: the model is of a
 /// submerged hull (buoyancy $\rho g\nabla$ of the whole volume), so the COB can be at most one
 /// hull radius above the water line.
+///
+/// # Example
+/// ```
+/// let p = hauv_model::ValidParams::folaga();
+/// assert_eq!(hauv_model::min_z(&p), -0.0775); // the COB at most a hull radius above the surface
+/// ```
 pub fn min_z(p: &VehicleParams) -> f64 {
     -p.diameter / 2.0
 }

@@ -91,6 +91,13 @@ pub enum ParamError {
 
 impl ParamError {
     /// The field the error is about, if any.
+    ///
+    /// # Example
+    /// ```
+    /// let mut p = hauv_model::VehicleParams::folaga();
+    /// p.m_p = -1.0;
+    /// assert_eq!(p.validated("mine").unwrap_err().field(), Some("m_p"));
+    /// ```
     pub fn field(&self) -> Option<&str> {
         match self {
             ParamError::Invalid { field, .. } | ParamError::Parse { field, .. } => Some(field),

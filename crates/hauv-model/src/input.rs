@@ -13,6 +13,15 @@ pub const MAX_INPUT_BYTES: u64 = 16 << 20;
 ///
 /// Shared by every JSON input of the workspace (parameters, states, missions). A leading UTF-8
 /// byte-order mark is skipped; an empty document is reported as such.
+///
+/// # Example
+/// ```
+/// use hauv_model::{ParamError, from_json_str};
+/// let v: [f64; 2] = from_json_str("[1.5, 2]", "inline").unwrap();
+/// assert_eq!(v, [1.5, 2.0]);
+/// let e = from_json_str::<[f64; 2]>("[1.5,\n \"x\"]", "inline").unwrap_err();
+/// assert!(matches!(e, ParamError::Parse { line: 2, .. }), "{e}"); // the place, named
+/// ```
 pub fn from_json_str<D: serde::de::DeserializeOwned>(
     text: &str,
     source_name: &str,
@@ -50,6 +59,12 @@ pub fn from_json_str<D: serde::de::DeserializeOwned>(
 }
 
 /// Reads at most [`MAX_INPUT_BYTES`] of a UTF-8 text file.
+///
+/// # Example
+/// ```
+/// let e = hauv_model::read_text_bounded(std::path::Path::new("/no/such/file")).unwrap_err();
+/// assert!(e.to_string().starts_with("/no/such/file"));
+/// ```
 pub fn read_text_bounded(path: &std::path::Path) -> Result<String, ParamError> {
     let name = path.display().to_string();
     let io = |e: std::io::Error| ParamError::Io {
@@ -74,6 +89,12 @@ pub fn read_text_bounded(path: &std::path::Path) -> Result<String, ParamError> {
 }
 
 /// Reads and parses a JSON file (see [`from_json_str`]), at most [`MAX_INPUT_BYTES`].
+///
+/// # Example
+/// ```
+/// let e = hauv_model::from_json_file::<Vec<f64>>(std::path::Path::new("/no/such.json"));
+/// assert!(e.is_err());
+/// ```
 pub fn from_json_file<D: serde::de::DeserializeOwned>(
     path: &std::path::Path,
 ) -> Result<D, ParamError> {
@@ -134,11 +155,34 @@ pub mod exact {
     use serde::{Deserialize, Deserializer};
 
     /// An `[f64; N]` of exactly `N` numbers.
+    ///
+    /// # Example
+    /// ```
+    /// #[derive(serde::Deserialize)]
+    /// struct S {
+    ///     #[serde(deserialize_with = "hauv_model::exact::array")]
+    ///     v: [f64; 3],
+    /// }
+    /// let s: S = serde_json::from_str(r#"{"v": [1, 2, 3]}"#).unwrap();
+    /// assert_eq!(s.v, [1.0, 2.0, 3.0]);
+    /// assert!(serde_json::from_str::<S>(r#"{"v": [1, 2]}"#).is_err()); // exactly three
+    /// ```
     pub fn array<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<[f64; N], D::Error> {
         Ok(Exact::<f64, N>::deserialize(d)?.0)
     }
 
     /// An optional `[f64; N]` (use with `#[serde(default)]`).
+    ///
+    /// # Example
+    /// ```
+    /// #[derive(serde::Deserialize)]
+    /// struct S {
+    ///     #[serde(default, deserialize_with = "hauv_model::exact::option_array")]
+    ///     v: Option<[f64; 2]>,
+    /// }
+    /// assert_eq!(serde_json::from_str::<S>("{}").unwrap().v, None);
+    /// assert_eq!(serde_json::from_str::<S>(r#"{"v": [1, 2]}"#).unwrap().v, Some([1.0, 2.0]));
+    /// ```
     pub fn option_array<'de, D: Deserializer<'de>, const N: usize>(
         d: D,
     ) -> Result<Option<[f64; N]>, D::Error> {
@@ -146,6 +190,18 @@ pub mod exact {
     }
 
     /// An `[[f64; C]; R]` matrix given as `R` rows of exactly `C` numbers.
+    ///
+    /// # Example
+    /// ```
+    /// #[derive(serde::Deserialize)]
+    /// struct S {
+    ///     #[serde(deserialize_with = "hauv_model::exact::matrix")]
+    ///     m: [[f64; 2]; 2],
+    /// }
+    /// let s: S = serde_json::from_str(r#"{"m": [[1, 0], [0, 1]]}"#).unwrap();
+    /// assert_eq!(s.m, [[1.0, 0.0], [0.0, 1.0]]);
+    /// assert!(serde_json::from_str::<S>(r#"{"m": [[1, 0], [0]]}"#).is_err());
+    /// ```
     pub fn matrix<'de, D: Deserializer<'de>, const R: usize, const C: usize>(
         d: D,
     ) -> Result<[[f64; C]; R], D::Error> {
@@ -155,6 +211,14 @@ pub mod exact {
 
 /// A number for a message: plain for ordinary magnitudes, scientific beyond them (`1e308`,
 /// not 309 digits), always the shortest text that reads back as the same `f64`.
+///
+/// # Example
+/// ```
+/// use hauv_model::fmt_num;
+/// assert_eq!(fmt_num(0.25), "0.25");
+/// assert_eq!(fmt_num(1e308), "1e308");
+/// assert_eq!(fmt_num(-0.0), "0");
+/// ```
 pub fn fmt_num(x: f64) -> String {
     let a = x.abs();
     if x == 0.0 || !x.is_finite() || (1e-4..1e7).contains(&a) {

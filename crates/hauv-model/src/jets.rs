@@ -38,6 +38,15 @@ pub struct JetPump {
 
 impl JetPump {
     /// The column of $B$: $(d,\ r \wedge d)$, force and moment about the COB of unit thrust.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::folaga_jets;
+    /// let [stern, fore, _aft] = folaga_jets(2.0);
+    /// assert_eq!(stern.column().as_slice(), &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]); // on the axis: no moment
+    /// let c = fore.column(); // sideways at x = +0.7 m: sway and a yaw moment 0.7 N·m per N
+    /// assert!((c[1] - 1.0).abs() < 1e-15 && (c[5] - 0.7).abs() < 1e-15);
+    /// ```
     pub fn column(&self) -> nalgebra::Vector6<f64> {
         let d = Vector3::from(self.direction);
         let m = Vector3::from(self.position).cross(&d);
@@ -55,6 +64,14 @@ impl JetPump {
 ///   yaw in opposition.
 /// - slew rate 20 N/s for the stern jet and 10 N/s for the lateral ones: about 1 s and 0.4 s
 ///   from rest to full thrust (small brushless pumps).
+///
+/// # Example
+/// ```
+/// use hauv_model::folaga_jets;
+/// let jets = folaga_jets(2.0);
+/// assert_eq!(jets.each_ref().map(|j| j.name.as_str()), ["stern", "fore", "aft"]);
+/// assert_eq!((jets[0].thrust_min, jets[0].thrust_max), (-8.0, 20.0));
+/// ```
 pub fn folaga_jets(length: f64) -> [JetPump; N_JETS] {
     let lateral = |name: &str, x: f64| JetPump {
         name: name.into(),

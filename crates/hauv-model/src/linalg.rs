@@ -11,6 +11,17 @@ use nalgebra::{Matrix6, Vector6};
 /// Solves $Mx = b$ for symmetric positive definite $M$ by the $LDL^T$ factorisation (no square
 /// roots), reading only the lower triangle. Returns `None` if a pivot $D_{jj}$ is not positive
 /// (or not finite), i.e. $M$ is not positive definite.
+///
+/// # Example
+/// ```
+/// use hauv_model::{ValidParams, spd_solve6};
+/// use nalgebra::Vector6;
+/// let m = ValidParams::folaga().m_a_matrix() + nalgebra::Matrix6::identity() * 31.0;
+/// let b = Vector6::new(1.0, 2.0, 3.0, 0.1, 0.2, 0.3);
+/// let x = spd_solve6(&m, &b).unwrap();
+/// assert!((m * x - b).norm() < 1e-12);
+/// assert!(spd_solve6(&-m, &b).is_none()); // not positive definite
+/// ```
 #[inline]
 pub fn spd_solve6(m: &Matrix6<f64>, b: &Vector6<f64>) -> Option<Vector6<f64>> {
     let a = m.as_slice(); // column-major: a[col * 6 + row]

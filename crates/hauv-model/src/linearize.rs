@@ -25,6 +25,12 @@ pub enum Actuation {
 
 impl Actuation {
     /// Number of inputs.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::Actuation;
+    /// assert_eq!((Actuation::Ideal.inputs(), Actuation::Real.inputs()), (8, 5));
+    /// ```
     pub fn inputs(self) -> usize {
         match self {
             Actuation::Ideal => 8,
@@ -32,6 +38,13 @@ impl Actuation {
         }
     }
     /// Input names, in order.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::Actuation;
+    /// assert_eq!(Actuation::Real.input_names()[0], "thrust_stern");
+    /// assert_eq!(Actuation::Ideal.input_names().len(), Actuation::Ideal.inputs());
+    /// ```
     pub fn input_names(self) -> Vec<&'static str> {
         let tail = ["eps_p_rate_cmd", "eps_b_rate_cmd"];
         match self {
@@ -46,6 +59,11 @@ impl Actuation {
         }
     }
     /// `ideal` or `real`.
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(hauv_model::Actuation::default().name(), "real");
+    /// ```
     pub fn name(self) -> &'static str {
         match self {
             Actuation::Ideal => "ideal",
@@ -103,6 +121,18 @@ fn tau_of<T: crate::Scalar>(plant: &Plant, actuation: Actuation, u: &[T]) -> Vec
 }
 
 /// $f(x, u)$ for an input vector of the actuation's layout.
+///
+/// # Example
+/// ```
+/// use hauv_model::{Actuation, Plant, PlantState, ValidParams, state_derivative_with};
+/// let p = ValidParams::folaga();
+/// let plant = Plant::new(p.clone());
+/// let x = PlantState::at_rest(&p).to_vector();
+/// // 10 N from the stern jet: surge acceleration, and the same as τ = (10, 0, …) ideally
+/// let real = state_derivative_with(&plant, Actuation::Real, &x, &[10.0, 0.0, 0.0, 0.0, 0.0]).unwrap();
+/// let ideal = state_derivative_with(&plant, Actuation::Ideal, &x, &[10.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]).unwrap();
+/// assert!(real[6] > 0.0 && (real - ideal).norm() < 1e-12);
+/// ```
 pub fn state_derivative_with<T: crate::Scalar>(
     plant: &Plant,
     actuation: Actuation,

@@ -21,10 +21,24 @@ pub struct Epsilon<T: Scalar> {
 
 impl<T: Scalar> Epsilon<T> {
     /// Builds $\epsilon$ from its parts.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::Epsilon;
+    /// use nalgebra::Vector3;
+    /// let e = Epsilon::new(Vector3::new(0.01, 0.0, 0.02), 0.5);
+    /// assert_eq!(e.stacked(), nalgebra::Vector4::new(0.01, 0.0, 0.02, 0.5));
+    /// ```
     pub fn new(p: Vector3<T>, b: T) -> Self {
         Epsilon { p, b }
     }
     /// $\epsilon = 0$.
+    ///
+    /// # Example
+    /// ```
+    /// let z = hauv_model::Epsilon::<f64>::zero();
+    /// assert_eq!((z.p.norm(), z.b), (0.0, 0.0));
+    /// ```
     pub fn zero() -> Self {
         Epsilon {
             p: Vector3::zeros(),
@@ -32,6 +46,13 @@ impl<T: Scalar> Epsilon<T> {
         }
     }
     /// Stacked as the 4-vector $(\epsilon_p, \epsilon_b)$ that $T(\nu,\epsilon)$ multiplies.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::Epsilon;
+    /// let e = Epsilon::new(nalgebra::Vector3::new(1.0, 2.0, 3.0), 4.0);
+    /// assert_eq!(e.stacked().as_slice(), &[1.0, 2.0, 3.0, 4.0]);
+    /// ```
     pub fn stacked(&self) -> nalgebra::Vector4<T> {
         nalgebra::Vector4::new(self.p.x, self.p.y, self.p.z, self.b)
     }
@@ -52,6 +73,16 @@ pub struct MassDistribution<T: Scalar> {
 }
 
 /// $\Upsilon = \epsilon_b r_b^b + m_p \epsilon_p^b$, the dynamic part of the first moment.
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams, upsilon};
+/// use nalgebra::Vector3;
+/// let p = ValidParams::folaga();
+/// // 1 kg of water in the tank at r_b, the battery at the origin
+/// let u = upsilon(&*p, &Epsilon::new(Vector3::zeros(), 1.0));
+/// assert_eq!(u, Vector3::from(p.r_b));
+/// ```
 pub fn upsilon<T: Scalar>(p: &impl PhysicalParams<T>, eps: &Epsilon<T>) -> Vector3<T> {
     p.r_b() * eps.b + eps.p * p.m_p()
 }
@@ -96,6 +127,20 @@ pub fn mass_distribution<T: Scalar>(
 ///
 /// It is the exact derivative of $r_g = (\Lambda + \Upsilon)/m$ (the test `eq4_is_exact`
 /// checks it against dual numbers).
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams, cog_rate_map, mass_distribution};
+/// use nalgebra::Vector3;
+/// use num_dual::Dual64;
+/// // Eq. 4 is the exact derivative of r_g(ε(t)): compare with dual numbers
+/// let p = ValidParams::folaga();
+/// let (e, e_dot) = (Epsilon::new(Vector3::new(0.01, 0.0, 0.02), 0.4), [0.003, 0.0, 0.0, 0.02]);
+/// let ed = Epsilon::new(Vector3::from_fn(|i, _| Dual64::new(e.p[i], e_dot[i])), Dual64::new(e.b, e_dot[3]));
+/// let exact = mass_distribution(&*p, &ed).r_g.map(|x| x.eps);
+/// let rate = cog_rate_map(&*p, &e) * nalgebra::Vector4::from(e_dot);
+/// assert!((rate.fixed_rows::<3>(0) - exact).norm() < 1e-15 && rate[3] == 0.02);
+/// ```
 pub fn cog_rate_map<T: Scalar>(p: &impl PhysicalParams<T>, eps: &Epsilon<T>) -> Matrix4<T> {
     let md = mass_distribution(p, eps);
     let k = p.m_p() / md.m;
@@ -105,6 +150,17 @@ pub fn cog_rate_map<T: Scalar>(p: &impl PhysicalParams<T>, eps: &Epsilon<T>) -> 
 }
 
 /// $(\dot r_g, \dot m)$ from Eq. 4.
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams, cog_rate};
+/// use nalgebra::Vector3;
+/// let p = ValidParams::folaga();
+/// let e = Epsilon::new(Vector3::from(p.eps_p_mid), p.eps_b_neutral());
+/// // the battery forward at 1 mm/s moves the COG forward by m_p/m of that
+/// let (rg_dot, m_dot) = cog_rate(&*p, &e, &Epsilon::new(Vector3::new(1e-3, 0.0, 0.0), 0.0));
+/// assert!((rg_dot.x - 1e-3 * p.m_p / 31.0).abs() < 1e-15 && m_dot == 0.0);
+/// ```
 pub fn cog_rate<T: Scalar>(
     p: &impl PhysicalParams<T>,
     eps: &Epsilon<T>,
@@ -116,6 +172,18 @@ pub fn cog_rate<T: Scalar>(
 
 /// $\ddot r_g$, differentiating $m\,r_g = \Lambda + \Upsilon$ twice:
 /// $\ddot r_g = (\ddot\Upsilon - \ddot m\, r_g - 2\dot m\,\dot r_g)/m$.
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams, cog_acceleration};
+/// use nalgebra::Vector3;
+/// let p = ValidParams::folaga();
+/// let e = Epsilon::new(Vector3::from(p.eps_p_mid), p.eps_b_neutral());
+/// let zero = Epsilon::zero();
+/// // battery accelerating forward, nothing else moving: r̈_g = (m_p/m) ε̈_p
+/// let a = cog_acceleration(&*p, &e, &zero, &Epsilon::new(Vector3::new(1e-4, 0.0, 0.0), 0.0));
+/// assert!((a.x - 1e-4 * p.m_p / 31.0).abs() < 1e-17);
+/// ```
 pub fn cog_acceleration<T: Scalar>(
     p: &impl PhysicalParams<T>,
     eps: &Epsilon<T>,

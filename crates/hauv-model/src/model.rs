@@ -36,16 +36,50 @@ pub struct ModelTerms<T: Scalar> {
 
 impl<T: Scalar> ModelTerms<T> {
     /// $M(\epsilon) = M_{RB}(\epsilon) + M_A$.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Epsilon, ModelForm, ValidParams, model_terms};
+    /// use nalgebra::{Vector3, Vector6};
+    /// let p = ValidParams::folaga();
+    /// let (eta, nu) = (Vector6::new(0.0, 0.0, 5.0, 0.1, -0.1, 0.5), Vector6::new(1.0, 0.1, 0.0, 0.0, 0.05, 0.1));
+    /// let eps = Epsilon::new(Vector3::from(p.eps_p_mid), 0.5);
+    /// let t = model_terms(&*p, ModelForm::Corrected, &eta, &nu, &eps).unwrap();
+    /// assert_eq!(t.mass_matrix(), t.rigid.m_rb + t.m_a);
+    /// ```
     pub fn mass_matrix(&self) -> Matrix6<T> {
         self.rigid.m_rb + self.m_a
     }
     /// $C(\nu,\epsilon) = C_{RB}(\nu,\epsilon) + C_A(\nu)$.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Epsilon, ModelForm, ValidParams, model_terms};
+    /// use nalgebra::{Vector3, Vector6};
+    /// let p = ValidParams::folaga();
+    /// let (eta, nu) = (Vector6::new(0.0, 0.0, 5.0, 0.1, -0.1, 0.5), Vector6::new(1.0, 0.1, 0.0, 0.0, 0.05, 0.1));
+    /// let eps = Epsilon::new(Vector3::from(p.eps_p_mid), 0.5);
+    /// let t = model_terms(&*p, ModelForm::Corrected, &eta, &nu, &eps).unwrap();
+    /// let c = t.coriolis();
+    /// assert!((c + c.transpose()).norm() < 1e-13); // both parts skew-symmetric in the corrected form
+    /// ```
     pub fn coriolis(&self) -> Matrix6<T> {
         self.rigid.c_rb + self.c_a
     }
 
     /// Checks that every term is finite (an extreme state or parameter set can overflow
     /// $C(\nu)\nu$ or $D(\nu)$ even when each input is finite); the error names the term.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Epsilon, ModelForm, ValidParams, model_terms};
+    /// use nalgebra::{Vector3, Vector6};
+    /// let p = ValidParams::folaga();
+    /// let (eta, nu) = (Vector6::new(0.0, 0.0, 5.0, 0.1, -0.1, 0.5), Vector6::new(1.0, 0.1, 0.0, 0.0, 0.05, 0.1));
+    /// let eps = Epsilon::new(Vector3::from(p.eps_p_mid), 0.5);
+    /// let t = model_terms(&*p, ModelForm::Corrected, &eta, &nu, &eps).unwrap();
+    /// assert!(t.check_finite().is_ok());
+    /// ```
     pub fn check_finite(&self) -> Result<(), ModelError> {
         let terms: [(&'static str, &[T]); 9] = [
             ("M_RB", self.rigid.m_rb.as_slice()),
@@ -106,6 +140,22 @@ pub fn model_terms<T: Scalar>(
 ///
 /// A result that is not finite (the forces overflowed) is [`ModelError::NonFinite`], never a
 /// NaN or ∞ returned as a solution.
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ModelForm, ValidParams, model_terms};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = ValidParams::folaga();
+/// let (eta, nu) = (Vector6::new(0.0, 0.0, 5.0, 0.1, -0.1, 0.5), Vector6::new(1.0, 0.1, 0.0, 0.0, 0.05, 0.1));
+/// let eps = Epsilon::new(Vector3::from(p.eps_p_mid), 0.5);
+/// let t = model_terms(&*p, ModelForm::Corrected, &eta, &nu, &eps).unwrap();
+/// use hauv_model::solve_nu_dot;
+/// let tau = Vector6::new(5.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+/// let nu_dot = solve_nu_dot(&t, &nu, &eps, &Epsilon::zero(), &tau, &Vector6::zeros()).unwrap();
+/// // it satisfies Eq. 6
+/// let lhs = t.mass_matrix() * nu_dot + t.coriolis() * nu + t.d * nu + t.g;
+/// assert!((lhs - tau).norm() < 1e-12);
+/// ```
 pub fn solve_nu_dot<T: Scalar>(
     terms: &ModelTerms<T>,
     nu: &Vector6<T>,

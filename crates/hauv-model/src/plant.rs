@@ -33,6 +33,16 @@ pub struct PlantState {
 
 impl PlantState {
     /// Flattens to the layout of [`STATE_DIM`].
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{PlantState, ValidParams};
+    /// let mut x = PlantState::at_rest(&ValidParams::folaga());
+    /// x.nu[0] = 1.2;
+    /// let v = x.to_vector(); // η, ν, ε_p, ε_b, ε̇_p, ε̇_b
+    /// assert_eq!((v.len(), v[6]), (20, 1.2));
+    /// assert_eq!(PlantState::from_vector(&v), x);
+    /// ```
     pub fn to_vector(&self) -> SVector<f64, STATE_DIM> {
         let mut x = SVector::<f64, STATE_DIM>::zeros();
         x.fixed_rows_mut::<6>(0).copy_from(&self.eta);
@@ -44,6 +54,16 @@ impl PlantState {
         x
     }
     /// Inverse of [`PlantState::to_vector`].
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{PlantState, STATE_DIM};
+    /// let mut v = nalgebra::SVector::<f64, STATE_DIM>::zeros();
+    /// v[2] = 10.0; // depth
+    /// v[15] = 0.5; // ε_b
+    /// let x = PlantState::from_vector(&v);
+    /// assert_eq!((x.eta[2], x.eps.b), (10.0, 0.5));
+    /// ```
     pub fn from_vector(x: &SVector<f64, STATE_DIM>) -> Self {
         PlantState {
             eta: x.fixed_rows::<6>(0).into_owned(),
@@ -53,6 +73,15 @@ impl PlantState {
         }
     }
     /// Vehicle at rest at the surface, level, battery at mid-travel, tank at neutral buoyancy.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{PlantState, ValidParams};
+    /// let p = ValidParams::folaga();
+    /// let x = PlantState::at_rest(&p);
+    /// // neutral: tank at the neutral fill, battery at mid-travel, nothing moving
+    /// assert_eq!((x.eps.b, x.eps.p.x, x.nu.norm()), (p.eps_b_neutral(), p.eps_p_mid[0], 0.0));
+    /// ```
     pub fn at_rest(p: &VehicleParams) -> Self {
         PlantState {
             eta: Vector6::zeros(),
@@ -91,6 +120,16 @@ pub struct PlantDerivative {
 
 impl PlantDerivative {
     /// Flattens to the layout of [`STATE_DIM`].
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Plant, PlantInput, PlantState, ValidParams};
+    /// let p = ValidParams::folaga();
+    /// let plant = Plant::new(p.clone());
+    /// let x = PlantState::at_rest(&p);
+    /// let dx = plant.derivative(&x, &PlantInput::default()).unwrap();
+    /// assert_eq!(dx.to_vector(), plant.rhs(&x.to_vector(), &PlantInput::default()).unwrap());
+    /// ```
     pub fn to_vector(&self) -> SVector<f64, STATE_DIM> {
         PlantState {
             eta: self.eta_dot,
@@ -127,6 +166,15 @@ pub struct Plant {
 impl Plant {
     /// The corrected plant with the given (validated) parameters, no current, neglected
     /// dynamics on.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{ModelForm, Plant, SeaCurrent, ValidParams};
+    /// let plant = Plant::new(ValidParams::folaga());
+    /// assert_eq!(plant.form(), ModelForm::Corrected);
+    /// assert_eq!(*plant.current(), SeaCurrent::None);
+    /// assert!(plant.neglected_dynamics());
+    /// ```
     pub fn new(params: ValidParams) -> Self {
         Plant {
             params,
@@ -138,6 +186,13 @@ impl Plant {
         }
     }
     /// Chooses the rigid-body form (simulations use [`ModelForm::Corrected`]).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{ModelForm, Plant, ValidParams};
+    /// let printed = Plant::new(ValidParams::folaga()).with_form(ModelForm::AsPrinted);
+    /// assert_eq!(printed.form(), ModelForm::AsPrinted);
+    /// ```
     pub fn with_form(mut self, form: ModelForm) -> Self {
         self.form = form;
         self
@@ -161,6 +216,16 @@ impl Plant {
         }
     }
     /// Sets the sea current.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Plant, PlantInput, PlantState, SeaCurrent, ValidParams};
+    /// let p = ValidParams::folaga();
+    /// let c = SeaCurrent::Force { f_w: [1.0, 0.0, 0.0], angles_w: [0.0; 3] }; // 1 N towards north
+    /// let plant = Plant::new(p.clone()).with_current(c);
+    /// let dx = plant.derivative(&PlantState::at_rest(&p), &PlantInput::default()).unwrap();
+    /// assert!(dx.nu_dot[0] > 0.0); // pushed forward from rest
+    /// ```
     pub fn with_current(mut self, current: SeaCurrent) -> Self {
         self.current_force_ned = current.force_ned();
         self.current_velocity_ned = current.velocity_ned();
@@ -168,23 +233,61 @@ impl Plant {
         self
     }
     /// Includes (default) or drops the neglected dynamics $F_m$ (Eq. 19–20).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{EpsCommand, Plant, PlantInput, PlantState, ValidParams};
+    /// let p = ValidParams::folaga();
+    /// let x = PlantState::at_rest(&p);
+    /// let u = PlantInput { eps_cmd: EpsCommand { p_rate: 5e-4, b_rate: 0.0 }, ..Default::default() };
+    /// // the battery starting to move: F_m = m_p ε̈_p is the disturbance, or nothing without it
+    /// let with = Plant::new(p.clone()).derivative(&x, &u).unwrap();
+    /// let without = Plant::new(p).with_neglected_dynamics(false).derivative(&x, &u).unwrap();
+    /// assert!(with.d[0] > 0.0 && without.d.norm() == 0.0);
+    /// ```
     pub fn with_neglected_dynamics(mut self, on: bool) -> Self {
         self.neglected = on;
         self
     }
     /// The vehicle parameters.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Plant, ValidParams};
+    /// let plant = Plant::new(ValidParams::folaga());
+    /// assert_eq!(plant.params().m_p, 9.0);
+    /// ```
     pub fn params(&self) -> &ValidParams {
         &self.params
     }
     /// The rigid-body form.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{ModelForm, Plant, ValidParams};
+    /// assert_eq!(Plant::new(ValidParams::folaga()).form(), ModelForm::Corrected);
+    /// ```
     pub fn form(&self) -> ModelForm {
         self.form
     }
     /// The sea current.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Plant, SeaCurrent, ValidParams};
+    /// let c = SeaCurrent::RelativeVelocity { v_n: [0.1, 0.0, 0.0] };
+    /// assert_eq!(*Plant::new(ValidParams::folaga()).with_current(c).current(), c);
+    /// ```
     pub fn current(&self) -> &SeaCurrent {
         &self.current
     }
     /// Whether $F_m$ is included.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Plant, ValidParams};
+    /// assert!(!Plant::new(ValidParams::folaga()).with_neglected_dynamics(false).neglected_dynamics());
+    /// ```
     pub fn neglected_dynamics(&self) -> bool {
         self.neglected
     }
@@ -298,6 +401,18 @@ impl Plant {
     /// [`STATE_DIM`], with $u = (\tau, \dot\epsilon_{p,x}^{cmd}, \dot\epsilon_b^{cmd})$: what
     /// [`Plant::derivative`] computes, in a form dual numbers differentiate (linearisation,
     /// trim, sensitivities). The linear solve is nalgebra's Cholesky.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Plant, PlantInput, PlantState, ValidParams};
+    /// use nalgebra::Vector6;
+    /// let p = ValidParams::folaga();
+    /// let plant = Plant::new(p.clone());
+    /// let mut x = PlantState::at_rest(&p);
+    /// x.nu[0] = 1.0;
+    /// let f = plant.state_derivative(&x.to_vector(), &Vector6::zeros(), 0.0, 0.0).unwrap();
+    /// assert!((f - plant.rhs(&x.to_vector(), &PlantInput::default()).unwrap()).amax() < 1e-12);
+    /// ```
     pub fn state_derivative<T: Scalar>(
         &self,
         x: &SVector<T, STATE_DIM>,
@@ -434,6 +549,15 @@ impl Plant {
     }
 
     /// [`Plant::derivative`] on the flat state vector, for integrators.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Plant, PlantInput, PlantState, ValidParams};
+    /// let p = ValidParams::folaga();
+    /// let plant = Plant::new(p.clone());
+    /// let x = PlantState::at_rest(&p).to_vector();
+    /// assert!(plant.rhs(&x, &PlantInput::default()).unwrap().norm() < 1e-9); // rest is an equilibrium
+    /// ```
     pub fn rhs(
         &self,
         x: &SVector<f64, STATE_DIM>,

@@ -32,6 +32,19 @@ pub fn restoring_forces<T: Scalar>(
 }
 
 /// [`restoring_forces`] from a rotation $R_b^n$ and a mass distribution already computed.
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = ValidParams::folaga();
+/// let eps = Epsilon::new(Vector3::new(0.01, 0.0, 0.02), 0.6);
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// use hauv_model::{mass_distribution, restoring_forces, restoring_forces_from, rotation_body_to_ned};
+/// let eta = Vector6::new(0.0, 0.0, 5.0, 0.1, -0.2, 1.0);
+/// let g = restoring_forces_from(&*p, &rotation_body_to_ned(&eta), &mass_distribution(&*p, &eps));
+/// assert_eq!(g, restoring_forces(&*p, &eta, &eps));
+/// ```
 pub fn restoring_forces_from<T: Scalar>(
     p: &impl PhysicalParams<T>,
     r: &Matrix3<T>,

@@ -15,6 +15,14 @@ impl<T: RealField + Copy> Scalar for T {}
 /// Lifts an `f64` constant (a parameter, a literal) into the scalar type `T`.
 ///
 /// For `f64` this compiles to nothing; for a dual number it gives a constant (zero derivative).
+///
+/// # Example
+/// ```
+/// use num_dual::Dual64;
+/// let k: Dual64 = hauv_model::c(2.5);
+/// assert_eq!((k.re, k.eps), (2.5, 0.0)); // a constant: zero derivative
+/// assert_eq!(hauv_model::c::<f64>(2.5), 2.5);
+/// ```
 #[inline(always)]
 pub fn c<T: Scalar>(x: f64) -> T {
     nalgebra::convert(x)

@@ -45,6 +45,13 @@ pub struct TrimSpec {
 
 impl TrimSpec {
     /// Straight and level at `speed` m/s, 10 m deep, heading north, thrusters on.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::TrimSpec;
+    /// let s = TrimSpec::level(1.0);
+    /// assert_eq!((s.speed, s.flight_path, s.thrusters), (Some(1.0), 0.0, true));
+    /// ```
     pub fn level(speed: f64) -> Self {
         TrimSpec {
             speed: Some(speed),
@@ -57,6 +64,13 @@ impl TrimSpec {
     }
     /// A glide on ballast and battery at flight-path angle `gamma` (negative: descending),
     /// speed free, thrusters off.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::TrimSpec;
+    /// let s = TrimSpec::glide(-45f64.to_radians());
+    /// assert!(s.speed.is_none() && !s.thrusters); // the speed is what the glide finds
+    /// ```
     pub fn glide(gamma: f64) -> Self {
         TrimSpec {
             speed: None,
@@ -66,11 +80,25 @@ impl TrimSpec {
         }
     }
     /// With a turn rate.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Actuation, Plant, TrimSpec, ValidParams, trim};
+    /// let plant = Plant::new(ValidParams::folaga());
+    /// let t = trim(&plant, &TrimSpec::level(1.0).with_turn_rate(0.05), Actuation::Real).unwrap();
+    /// assert!((t.state.nu[5] - 0.05).abs() < 1e-6 && t.residual < 1e-9);
+    /// ```
     pub fn with_turn_rate(mut self, r: f64) -> Self {
         self.turn_rate = r;
         self
     }
     /// At another depth.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::TrimSpec;
+    /// assert_eq!(TrimSpec::level(0.5).with_depth(30.0).depth, 30.0);
+    /// ```
     pub fn with_depth(mut self, z: f64) -> Self {
         self.depth = z;
         self
@@ -154,10 +182,27 @@ pub struct Trim {
 
 impl Trim {
     /// Is every actuator within its range?
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Actuation, Plant, TrimSpec, ValidParams, trim};
+    /// let plant = Plant::new(ValidParams::folaga());
+    /// assert!(trim(&plant, &TrimSpec::level(1.0), Actuation::Real).unwrap().reachable());
+    /// ```
     pub fn reachable(&self) -> bool {
         self.limits.iter().all(|l| l.excess == 0.0)
     }
     /// The limits exceeded, with the excess.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Actuation, Plant, TrimSpec, ValidParams, trim};
+    /// let plant = Plant::new(ValidParams::folaga());
+    /// // a 60° glide needs the battery further forward than it travels
+    /// let t = trim(&plant, &TrimSpec::glide(-60f64.to_radians()), Actuation::Real).unwrap();
+    /// assert!(!t.reachable());
+    /// assert!(t.binding().iter().any(|l| l.name == "eps_p_x" && l.excess > 0.0));
+    /// ```
     pub fn binding(&self) -> Vec<&LimitUse> {
         self.limits.iter().filter(|l| l.excess > 0.0).collect()
     }

@@ -42,6 +42,17 @@ pub fn lamb_k_factors(a: f64, b: f64) -> (f64, f64, f64) {
 ///
 /// so that $C(\nu)^T = -C(\nu)$ and $C(\nu)\nu = (\omega \wedge p_1,\ \omega\wedge p_2 + v \wedge p_1)$
 /// with $p = M\nu$ the generalised momentum (Kirchhoff's equations).
+///
+/// # Example
+/// ```
+/// use hauv_model::{ValidParams, coriolis_from_mass};
+/// use nalgebra::Vector6;
+/// let m = ValidParams::folaga().m_a_matrix();
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// let c = coriolis_from_mass(&m, &nu);
+/// assert!((c + c.transpose()).norm() < 1e-15); // skew-symmetric: C does no work
+/// assert!(nu.dot(&(c * nu)).abs() < 1e-14);
+/// ```
 pub fn coriolis_from_mass<T: Scalar>(m: &Matrix6<T>, nu: &Vector6<T>) -> Matrix6<T> {
     let p = m * nu;
     let s1 = skew(&p.fixed_rows::<3>(0).into_owned());
@@ -55,12 +66,35 @@ pub fn coriolis_from_mass<T: Scalar>(m: &Matrix6<T>, nu: &Vector6<T>) -> Matrix6
 
 /// Added-mass Coriolis–centripetal matrix $C_A(\nu)$ for the added-mass matrix $M_A$
 /// (see [`coriolis_from_mass`]); skew-symmetric, so $\nu^T C_A(\nu)\nu = 0$.
+///
+/// # Example
+/// ```
+/// use hauv_model::{ValidParams, coriolis_added_mass, coriolis_from_mass};
+/// use nalgebra::Vector6;
+/// let m_a = ValidParams::folaga().m_a_matrix();
+/// let nu = Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.1);
+/// assert_eq!(coriolis_added_mass(&m_a, &nu), coriolis_from_mass(&m_a, &nu));
+/// ```
 pub fn coriolis_added_mass<T: Scalar>(m_a: &Matrix6<T>, nu: &Vector6<T>) -> Matrix6<T> {
     coriolis_from_mass(m_a, nu)
 }
 
 /// $C(\nu)\nu$ of [`coriolis_from_mass`] without forming the matrix:
 /// $(\omega\wedge p_1,\ \omega\wedge p_2 + v\wedge p_1)$ with $p = M\nu$ (Kirchhoff's equations).
+///
+/// # Example
+/// ```
+/// use hauv_model::{ValidParams, coriolis_force, coriolis_from_mass};
+/// use nalgebra::Vector6;
+/// let m_a = ValidParams::folaga().m_a_matrix();
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// let fast = coriolis_force(&m_a, &nu);
+/// assert!((fast - coriolis_from_mass(&m_a, &nu) * nu).norm() < 1e-14);
+/// // the Munk moment: surging at u with sway v, the left side of Eq. 6 carries (Y_v̇ − X_u̇)uv
+/// // in yaw — a slender hull (Y_v̇ > X_u̇) is turned further into the sideslip
+/// let munk = coriolis_force(&m_a, &Vector6::new(1.0, 0.1, 0.0, 0.0, 0.0, 0.0));
+/// assert!((munk[5] - (m_a[(1, 1)] - m_a[(0, 0)]) * 0.1).abs() < 1e-14);
+/// ```
 pub fn coriolis_force<T: Scalar>(m: &Matrix6<T>, nu: &Vector6<T>) -> Vector6<T> {
     let p = m * nu;
     let v = Vector3::new(nu[0], nu[1], nu[2]);

@@ -9,6 +9,18 @@ use nalgebra::{Matrix6, Vector6};
 /// With $D_l \succ 0$ (diagonal, validated strictly positive) and $d_{q,i} \ge 0$,
 /// $\nu^T D(\nu)\nu = \sum_i (d_{l,i} + d_{q,i}|\nu_i|)\nu_i^2 > 0$ for $\nu \ne 0$: damping only
 /// dissipates.
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = ValidParams::folaga();
+/// let eps = Epsilon::new(Vector3::new(0.01, 0.0, 0.02), 0.6);
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// let d = hauv_model::damping(&*p, &nu);
+/// assert!(nu.dot(&(d * nu)) > 0.0); // dissipates
+/// assert_eq!(d[(0, 0)], p.d_l[0] + p.d_q[0] * 1.0);
+/// ```
 pub fn damping<T: Scalar>(p: &impl PhysicalParams<T>, nu: &Vector6<T>) -> Matrix6<T> {
     let (dl, dq) = (p.d_l(), p.d_q());
     let mut d = Matrix6::zeros();
@@ -19,6 +31,16 @@ pub fn damping<T: Scalar>(p: &impl PhysicalParams<T>, nu: &Vector6<T>) -> Matrix
 }
 
 /// $D(\nu)\nu$ without forming the matrix: $(d_{l,i} + d_{q,i}|\nu_i|)\,\nu_i$.
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = ValidParams::folaga();
+/// let eps = Epsilon::new(Vector3::new(0.01, 0.0, 0.02), 0.6);
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// assert!((hauv_model::damping_force(&*p, &nu) - hauv_model::damping(&*p, &nu) * nu).norm() < 1e-15);
+/// ```
 pub fn damping_force<T: Scalar>(p: &impl PhysicalParams<T>, nu: &Vector6<T>) -> Vector6<T> {
     let (dl, dq) = (p.d_l(), p.d_q());
     Vector6::from_fn(|i, _| (dl[i] + dq[i] * nu[i].abs()) * nu[i])

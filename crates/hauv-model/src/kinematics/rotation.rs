@@ -59,6 +59,16 @@ fn check_pitch<T: Scalar>(eta: &Vector6<T>) -> Result<T, ModelError> {
 
 /// $R_b^n$ and $J(\eta)$ from one evaluation of the six sines and cosines (the plant's hot
 /// path needs both).
+///
+/// # Example
+/// ```
+/// use hauv_model::{jacobian, rotation_and_jacobian, rotation_body_to_ned};
+/// use nalgebra::Vector6;
+/// let eta = Vector6::new(0.0, 0.0, 5.0, 0.1, -0.2, 1.0);
+/// let (r, j) = rotation_and_jacobian(&eta).unwrap();
+/// assert_eq!(r, rotation_body_to_ned(&eta));
+/// assert_eq!(j, jacobian(&eta).unwrap());
+/// ```
 pub fn rotation_and_jacobian<T: Scalar>(
     eta: &Vector6<T>,
 ) -> Result<(Matrix3<T>, Matrix6<T>), ModelError> {
@@ -98,6 +108,19 @@ fn euler_rate_map<T: Scalar>(sphi: T, cphi: T, tth: T, cth: T) -> Matrix3<T> {
 ///
 /// as in Fossen \[7\]. Returns [`ModelError::PitchSingularity`] when $|\cos\theta| <$
 /// [`MIN_COS_PITCH`] (Assumption 3 violated).
+///
+/// # Example
+/// ```
+/// use hauv_model::{ModelError, jacobian};
+/// use nalgebra::Vector6;
+/// // heading east at 1 m/s surge: the position moves east
+/// let eta = Vector6::new(0.0, 0.0, 5.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2);
+/// let eta_dot = jacobian(&eta).unwrap() * Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+/// assert!(eta_dot[0].abs() < 1e-15 && (eta_dot[1] - 1.0).abs() < 1e-15);
+/// // straight down is the Euler singularity: an error, not NaN
+/// let down = Vector6::new(0.0, 0.0, 5.0, 0.0, std::f64::consts::FRAC_PI_2, 0.0);
+/// assert!(matches!(jacobian(&down), Err(ModelError::PitchSingularity { .. })));
+/// ```
 pub fn jacobian<T: Scalar>(eta: &Vector6<T>) -> Result<Matrix6<T>, ModelError> {
     Ok(rotation_and_jacobian(eta)?.1)
 }
@@ -110,6 +133,15 @@ pub fn jacobian<T: Scalar>(eta: &Vector6<T>) -> Result<Matrix6<T>, ModelError> {
 /// $T_\Theta^{-1}$ itself is regular everywhere, but its inverse is not, so the same
 /// [`ModelError::PitchSingularity`] guard applies: near $\theta = \pm 90°$ a velocity computed
 /// through $J^{-1}$ cannot be mapped back.
+///
+/// # Example
+/// ```
+/// use hauv_model::{jacobian, jacobian_inverse};
+/// use nalgebra::{Matrix6, Vector6};
+/// let eta = Vector6::new(1.0, 2.0, 5.0, 0.3, -0.4, 2.0);
+/// let j = jacobian(&eta).unwrap();
+/// assert!((jacobian_inverse(&eta).unwrap() * j - Matrix6::identity()).norm() < 1e-14);
+/// ```
 pub fn jacobian_inverse<T: Scalar>(eta: &Vector6<T>) -> Result<Matrix6<T>, ModelError> {
     let cth = check_pitch(eta)?;
     let (sphi, cphi) = eta[3].sin_cos();
@@ -141,6 +173,19 @@ pub fn jacobian_inverse<T: Scalar>(eta: &Vector6<T>) -> Result<Matrix6<T>, Model
 ///
 /// with $\dot\Theta = T_\Theta\omega$. Needed by $\dot\alpha$ of the backstepping controller
 /// (Sec. IV); checked against dual numbers in the tests.
+///
+/// # Example
+/// ```
+/// use hauv_model::{jacobian, jacobian_inverse, jacobian_inverse_rate};
+/// use nalgebra::Vector6;
+/// use num_dual::Dual64;
+/// // against the exact derivative of J⁻¹(η(t)) along η̇ = Jν, by dual numbers
+/// let (eta, nu) = (Vector6::new(0.0, 0.0, 5.0, 0.3, -0.4, 2.0), Vector6::new(1.0, 0.1, 0.0, 0.05, -0.1, 0.2));
+/// let eta_dot = jacobian(&eta).unwrap() * nu;
+/// let eta_d = Vector6::from_fn(|i, _| Dual64::new(eta[i], eta_dot[i]));
+/// let exact = jacobian_inverse(&eta_d).unwrap().map(|x| x.eps);
+/// assert!((jacobian_inverse_rate(&eta, &nu).unwrap() - exact).norm() < 1e-14);
+/// ```
 pub fn jacobian_inverse_rate<T: Scalar>(
     eta: &Vector6<T>,
     nu: &Vector6<T>,
@@ -153,6 +198,17 @@ pub type KinematicsWithRates<T> = (Matrix6<T>, Matrix6<T>, Matrix6<T>);
 
 /// $J(\eta)$, $J^{-1}(\eta)$ and $\frac{d}{dt}J^{-1}$ from one evaluation of the sines and
 /// cosines (the controller needs all three at every sample).
+///
+/// # Example
+/// ```
+/// use hauv_model::{jacobian, jacobian_inverse, jacobian_inverse_rate, kinematics_with_rates};
+/// use nalgebra::Vector6;
+/// let (eta, nu) = (Vector6::new(0.0, 0.0, 5.0, 0.3, -0.4, 2.0), Vector6::new(1.0, 0.0, 0.0, 0.0, 0.1, 0.0));
+/// let (j, j_inv, j_inv_dot) = kinematics_with_rates(&eta, &nu).unwrap();
+/// assert_eq!(j, jacobian(&eta).unwrap());
+/// assert!((j_inv - jacobian_inverse(&eta).unwrap()).norm() < 1e-15);
+/// assert!((j_inv_dot - jacobian_inverse_rate(&eta, &nu).unwrap()).norm() < 1e-15);
+/// ```
 pub fn kinematics_with_rates<T: Scalar>(
     eta: &Vector6<T>,
     nu: &Vector6<T>,

@@ -31,6 +31,17 @@ pub fn skew<T: Scalar>(x: &Vector3<T>) -> Matrix3<T> {
 /// It is skew-symmetric but is **not** the cross-product matrix ($x_1$ and $x_3$ are swapped), so
 /// $S(x)y \ne x \wedge y$ in general. Kept only so that the verifier can check it (claim `S.cross`);
 /// the model uses [`skew`].
+///
+/// # Example
+/// ```
+/// use hauv_model::{skew, skew_as_printed};
+/// use nalgebra::Vector3;
+/// let (x, y) = (Vector3::new(1.0, 2.0, 3.0), Vector3::new(-1.0, 0.5, 2.0));
+/// assert_eq!(skew(&x) * y, x.cross(&y));
+/// assert_ne!(skew_as_printed(&x) * y, x.cross(&y)); // the printed matrix is not the cross product
+/// let s = skew_as_printed(&x);
+/// assert_eq!(s, -s.transpose()); // though it is skew-symmetric
+/// ```
 pub fn skew_as_printed<T: Scalar>(x: &Vector3<T>) -> Matrix3<T> {
     let z = c::<T>(0.0);
     Matrix3::new(z, -x.x, x.y, x.x, z, -x.z, -x.y, x.z, z)

@@ -347,22 +347,52 @@ impl VehicleParams {
     }
 
     /// Parses and validates a parameter JSON document; `source_name` names it in errors.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::VehicleParams;
+    /// let text = serde_json::to_string(&VehicleParams::folaga()).unwrap();
+    /// let p = VehicleParams::from_json_str(&text, "inline").unwrap();
+    /// assert_eq!(*p, VehicleParams::folaga());
+    /// let bad = text.replace("\"m_p\":9.0", "\"m_p\":-9.0");
+    /// let e = VehicleParams::from_json_str(&bad, "inline").unwrap_err();
+    /// assert_eq!(e.field(), Some("m_p"));
+    /// ```
     pub fn from_json_str(text: &str, source_name: &str) -> Result<ValidParams, ParamError> {
         from_json_str::<Self>(text, source_name)?.validated(source_name)
     }
 
     /// Reads, parses and validates a parameter file.
+    ///
+    /// # Example
+    /// ```
+    /// let e = hauv_model::VehicleParams::from_file(std::path::Path::new("/no/params.json")).unwrap_err();
+    /// assert!(e.to_string().contains("/no/params.json"));
+    /// ```
     pub fn from_file(path: &std::path::Path) -> Result<ValidParams, ParamError> {
         from_json_file::<Self>(path)?.validated(&path.display().to_string())
     }
 
     /// Ballast mass at which weight equals buoyancy, $\epsilon_b = \rho\nabla - m_s$ (may lie
     /// outside the tank range for a parameter set that cannot be trimmed).
+    ///
+    /// # Example
+    /// ```
+    /// let p = hauv_model::VehicleParams::folaga();
+    /// assert!((p.eps_b_neutral() - 0.5).abs() < 1e-12); // half the 1 kg tank
+    /// ```
     pub fn eps_b_neutral(&self) -> f64 {
         self.rho * self.volume - self.m_s
     }
 
     /// Admissible range of the battery's surge coordinate $x_p$.
+    ///
+    /// # Example
+    /// ```
+    /// let p = hauv_model::VehicleParams::folaga();
+    /// let (lo, hi) = p.eps_p_x_range();
+    /// assert_eq!(hi - lo, 2.0 * p.eps_p_travel);
+    /// ```
     pub fn eps_p_x_range(&self) -> (f64, f64) {
         (
             self.eps_p_mid[0] - self.eps_p_travel,
@@ -371,11 +401,24 @@ impl VehicleParams {
     }
 
     /// The static inertia $I_s$ as a matrix.
+    ///
+    /// # Example
+    /// ```
+    /// let p = hauv_model::VehicleParams::folaga();
+    /// assert_eq!(p.i_s_matrix()[(1, 1)], p.i_s[1][1]);
+    /// ```
     pub fn i_s_matrix(&self) -> Matrix3<f64> {
         Matrix3::from_fn(|r, c| self.i_s[r][c])
     }
 
     /// The added-mass matrix $M_A$ as a matrix.
+    ///
+    /// # Example
+    /// ```
+    /// let p = hauv_model::VehicleParams::folaga();
+    /// let m = p.m_a_matrix();
+    /// assert_eq!(m, m.transpose());
+    /// ```
     pub fn m_a_matrix(&self) -> Matrix6<f64> {
         Matrix6::from_fn(|r, c| self.m_a[r][c])
     }
@@ -397,6 +440,14 @@ impl VehicleParams {
     ///   $M_{RB}(\epsilon)$ is the hull's (positive definite) mass matrix plus the point-mass
     ///   matrices of the battery and the water, each positive semidefinite;
     /// - `provenance` names only existing fields.
+    ///
+    /// # Example
+    /// ```
+    /// let mut p = hauv_model::VehicleParams::folaga();
+    /// p.m_a[0][1] = 1.0; // M_A no longer symmetric
+    /// let e = p.validated("edited").unwrap_err();
+    /// assert!(e.to_string().starts_with("edited: field `M_A"), "{e}");
+    /// ```
     pub fn validated(self, source_name: &str) -> Result<ValidParams, ParamError> {
         validation::validate(&self, source_name)?;
         Ok(ValidParams(self))
@@ -424,12 +475,26 @@ pub struct ValidParams(VehicleParams);
 impl ValidParams {
     /// The built-in Fòlaga set ([`VehicleParams::folaga`]), validated (a test checks that it
     /// passes; a failure here would be a bug in the built-in values, hence the panic).
+    ///
+    /// # Example
+    /// ```
+    /// let p = hauv_model::ValidParams::folaga();
+    /// assert_eq!(*p, hauv_model::VehicleParams::folaga());
+    /// ```
     pub fn folaga() -> Self {
         VehicleParams::folaga()
             .validated("built-in")
             .expect("the built-in Fòlaga parameters pass validation")
     }
     /// The parameters, to edit (and validate again).
+    ///
+    /// # Example
+    /// ```
+    /// let mut p = hauv_model::ValidParams::folaga().into_inner();
+    /// p.d_l[0] *= 1.1;
+    /// let p = p.validated("edited").unwrap();
+    /// assert!(p.d_l[0] > hauv_model::VehicleParams::folaga().d_l[0]);
+    /// ```
     pub fn into_inner(self) -> VehicleParams {
         self.0
     }

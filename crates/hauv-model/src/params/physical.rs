@@ -259,6 +259,15 @@ pub struct LiftedParams<T: Scalar> {
 
 impl<T: Scalar> LiftedParams<T> {
     /// The values of `p`, as constants of `T`.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{LiftedParams, PhysicalParams, VehicleParams};
+    /// let p = VehicleParams::folaga();
+    /// let lp = LiftedParams::<f64>::lift(&p);
+    /// assert_eq!(lp.m_a(), PhysicalParams::<f64>::m_a(&p));
+    /// assert_eq!(lp.buoyancy(), p.rho * p.g * p.volume);
+    /// ```
     pub fn lift(p: &VehicleParams) -> Self {
         LiftedParams {
             m_s: p.m_s(),
@@ -277,6 +286,15 @@ impl<T: Scalar> LiftedParams<T> {
 
     /// Replaces one parameter by `v` (both entries of a symmetric pair). An out-of-range
     /// index is ignored; check with [`Parameter::is_valid`].
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{LiftedParams, Parameter, PhysicalParams, VehicleParams};
+    /// let mut lp = LiftedParams::<f64>::lift(&VehicleParams::folaga());
+    /// lp.seed(Parameter::MA(0, 5), 0.2);
+    /// assert_eq!((lp.m_a()[(0, 5)], lp.m_a()[(5, 0)]), (0.2, 0.2));
+    /// lp.seed(Parameter::DL(9), 1.0); // out of range: ignored
+    /// ```
     pub fn seed(&mut self, which: Parameter, v: T) {
         if !which.is_valid() {
             return;

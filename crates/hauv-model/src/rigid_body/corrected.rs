@@ -39,11 +39,35 @@ use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 
 /// $M_{RB}(\epsilon) = \begin{pmatrix} mI & -S(c) \\ S(c) & I_o(\epsilon)\end{pmatrix}$,
 /// $c = m r_g$: symmetric, positive definite for valid parameters.
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = ValidParams::folaga();
+/// let eps = Epsilon::new(Vector3::new(0.01, 0.0, 0.02), 0.6);
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// let m = hauv_model::corrected::mass_matrix(&*p, &eps);
+/// assert_eq!(m, m.transpose());
+/// assert!(m.cholesky().is_some()); // a true mass matrix (the printed one has rank 3)
+/// assert!((m[(0, 0)] - (p.m_s + 0.6)).abs() < 1e-12);
+/// ```
 pub fn mass_matrix<T: Scalar>(p: &impl PhysicalParams<T>, eps: &Epsilon<T>) -> Matrix6<T> {
     mass_matrix_from(&mass_distribution(p, eps))
 }
 
 /// [`mass_matrix`] from a mass distribution already computed.
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = ValidParams::folaga();
+/// let eps = Epsilon::new(Vector3::new(0.01, 0.0, 0.02), 0.6);
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// let md = hauv_model::mass_distribution(&*p, &eps);
+/// assert_eq!(hauv_model::corrected::mass_matrix_from(&md), hauv_model::corrected::mass_matrix(&*p, &eps));
+/// ```
 pub fn mass_matrix_from<T: Scalar>(md: &MassDistribution<T>) -> Matrix6<T> {
     let s = skew(&md.first_moment);
     let mut m = Matrix6::zeros();
@@ -57,6 +81,17 @@ pub fn mass_matrix_from<T: Scalar>(md: &MassDistribution<T>) -> Matrix6<T> {
 
 /// $C_{RB}(\nu,\epsilon)$ in the skew-symmetric Kirchhoff form of $M_{RB}(\epsilon)$
 /// (see [`crate::coriolis_from_mass`]).
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = ValidParams::folaga();
+/// let eps = Epsilon::new(Vector3::new(0.01, 0.0, 0.02), 0.6);
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// let c = hauv_model::corrected::coriolis(&*p, &nu, &eps);
+/// assert!((c + c.transpose()).norm() < 1e-13); // skew-symmetric
+/// ```
 pub fn coriolis<T: Scalar>(
     p: &impl PhysicalParams<T>,
     nu: &Vector6<T>,
@@ -69,6 +104,19 @@ pub fn coriolis<T: Scalar>(
 ///
 /// $$ T = \begin{pmatrix} 2m_pS(\omega) & v - S(r_b)\omega \\
 ///    2m_pS(\epsilon_p)S(\omega) & S(r_b)v - S^2(r_b)\omega\end{pmatrix} $$
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = ValidParams::folaga();
+/// let eps = Epsilon::new(Vector3::new(0.01, 0.0, 0.02), 0.6);
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// let eps_dot = Epsilon::new(Vector3::new(0.002, 0.0, 0.0), 0.01);
+/// let t = hauv_model::corrected::actuation(&*p, &nu, &eps);
+/// let f = hauv_model::corrected::actuation_force(&*p, &nu, &eps, &eps_dot);
+/// assert!((t * eps_dot.stacked() - f).norm() < 1e-15);
+/// ```
 pub fn actuation<T: Scalar>(
     p: &impl PhysicalParams<T>,
     nu: &Vector6<T>,
@@ -93,6 +141,18 @@ pub fn actuation<T: Scalar>(
 /// $$ \begin{pmatrix} \dot\epsilon_b u_b + 2m_p\,\omega\wedge\dot\epsilon_p \\
 ///    \dot\epsilon_b\, r_b\wedge u_b + 2m_p\,\epsilon_p\wedge(\omega\wedge\dot\epsilon_p)
 ///    \end{pmatrix},\qquad u_b = v + \omega\wedge r_b $$
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = ValidParams::folaga();
+/// let eps = Epsilon::new(Vector3::new(0.01, 0.0, 0.02), 0.6);
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// // pumping water in at rest: the water brought to rest with the hull costs nothing
+/// let f = hauv_model::corrected::actuation_force(&*p, &Vector6::zeros(), &eps, &Epsilon::new(Vector3::zeros(), 0.02));
+/// assert_eq!(f.norm(), 0.0);
+/// ```
 pub fn actuation_force<T: Scalar>(
     p: &impl PhysicalParams<T>,
     nu: &Vector6<T>,
@@ -124,6 +184,20 @@ pub fn actuation_force<T: Scalar>(
 /// (water exchanged at the tank's velocity) the generalised force is smaller by
 /// $\dot\epsilon_b(u_b, r_b\wedge u_b)$ — at most ≈ 0.04 N for the Fòlaga (0.020 kg/s, 2 m/s);
 /// `tests/general_body.rs` checks the energy balance of this convention and measures the gap.
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = ValidParams::folaga();
+/// let eps = Epsilon::new(Vector3::new(0.01, 0.0, 0.02), 0.6);
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// let zero = Epsilon::zero();
+/// let (l, h) = hauv_model::corrected::momentum(&*p, &nu, &eps, &zero);
+/// // with the masses at rest in the body, (l, h) = M_RB ν
+/// let mnu = hauv_model::corrected::mass_matrix(&*p, &eps) * nu;
+/// assert!((l - mnu.fixed_rows::<3>(0)).norm() < 1e-12 && (h - mnu.fixed_rows::<3>(3)).norm() < 1e-12);
+/// ```
 pub fn momentum<T: Scalar>(
     p: &impl PhysicalParams<T>,
     nu: &Vector6<T>,
@@ -153,6 +227,18 @@ pub fn momentum<T: Scalar>(
 /// The battery-acceleration term $F_m = (m_p\ddot\epsilon_p,\ \epsilon_p\wedge m_p\ddot\epsilon_p)$,
 /// the only part of the exact rigid-body force the control-oriented model leaves out. It has
 /// the structure of Eq. 20 with the lever arm $\epsilon_p$ in place of $r_g$.
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = ValidParams::folaga();
+/// let eps = Epsilon::new(Vector3::new(0.01, 0.0, 0.02), 0.6);
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// let acc = Epsilon::new(Vector3::new(1e-3, 0.0, 0.0), 0.0);
+/// let f = hauv_model::corrected::neglected_dynamics(&*p, &eps, &acc);
+/// assert!((f[0] - p.m_p * 1e-3).abs() < 1e-15); // m_p ε̈_p
+/// ```
 pub fn neglected_dynamics<T: Scalar>(
     p: &impl PhysicalParams<T>,
     eps: &Epsilon<T>,

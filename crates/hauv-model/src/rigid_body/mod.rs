@@ -84,6 +84,18 @@ pub fn rigid_body<T: Scalar>(
 ///    F_m = \begin{pmatrix} f_m \\ r_g^b\wedge f_m\end{pmatrix}. $$
 ///
 /// $\dot r_g$, $\dot m$ come from Eq. 4 and $\ddot r_g$ from differentiating it again.
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = ValidParams::folaga();
+/// let eps = Epsilon::new(Vector3::new(0.01, 0.0, 0.02), 0.6);
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// use hauv_model::neglected_dynamics_as_printed;
+/// let still = Epsilon::zero();
+/// assert_eq!(neglected_dynamics_as_printed(&*p, &nu, &eps, &still, &still).norm(), 0.0);
+/// ```
 pub fn neglected_dynamics_as_printed<T: Scalar>(
     p: &impl PhysicalParams<T>,
     nu: &Vector6<T>,
@@ -103,6 +115,19 @@ pub fn neglected_dynamics_as_printed<T: Scalar>(
 /// The neglected dynamics $F_m$ of the chosen form: Eq. 19–20 as printed
 /// ([`neglected_dynamics_as_printed`]) or the exact battery-acceleration term
 /// ([`corrected::neglected_dynamics`]).
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = ValidParams::folaga();
+/// let eps = Epsilon::new(Vector3::new(0.01, 0.0, 0.02), 0.6);
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// use hauv_model::{ModelForm, corrected, neglected_dynamics};
+/// let (d, a) = (Epsilon::new(Vector3::new(1e-3, 0.0, 0.0), 0.01), Epsilon::new(Vector3::new(1e-4, 0.0, 0.0), 0.0));
+/// let f = neglected_dynamics(&*p, ModelForm::Corrected, &nu, &eps, &d, &a);
+/// assert_eq!(f, corrected::neglected_dynamics(&*p, &eps, &a));
+/// ```
 pub fn neglected_dynamics<T: Scalar>(
     p: &impl PhysicalParams<T>,
     form: ModelForm,

@@ -26,6 +26,22 @@ fn blocks<T: Scalar>(a: Matrix3<T>, b: Matrix3<T>, c: Matrix3<T>, d: Matrix3<T>)
 /// i.e. with the printed $I_o = -mS(r_g)S(r_g)$: the inertia of a point mass at $r_g$. This
 /// matrix has rank 3 ($\nu^T M_{RB}\nu = m|v + \omega\wedge r_g|^2$ vanishes for
 /// $v = r_g \wedge\omega$), so it is **not** a mass matrix (claim `mass.rank`).
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = ValidParams::folaga();
+/// let eps: Epsilon<f64> = Epsilon::new(Vector3::new(0.01, 0.0, 0.02), 0.6);
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// let m = hauv_model::printed::mass_matrix_as_printed(&*p, &eps);
+/// // rank 3: ν = (r_g ∧ ω, ω) has zero kinetic energy — not a mass matrix
+/// let r_g = hauv_model::mass_distribution(&*p, &eps).r_g;
+/// let w = Vector3::new(0.1, -0.2, 0.3);
+/// let v = r_g.cross(&w);
+/// let null = Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
+/// assert!(null.dot(&(m * null)).abs() < 1e-15);
+/// ```
 pub fn mass_matrix_as_printed<T: Scalar>(
     p: &impl PhysicalParams<T>,
     eps: &Epsilon<T>,
@@ -46,6 +62,18 @@ pub fn mass_matrix_as_printed<T: Scalar>(
 ///    mS(r_g)S(\omega) & -mS(\omega)S^2(r_g) \end{pmatrix}. $$
 ///
 /// Not skew-symmetric, although $\nu^T C_{RB}\nu = 0$ still holds.
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = ValidParams::folaga();
+/// let eps: Epsilon<f64> = Epsilon::new(Vector3::new(0.01, 0.0, 0.02), 0.6);
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// let c = hauv_model::printed::coriolis_as_printed(&*p, &nu, &eps);
+/// assert!(nu.dot(&(c * nu)).abs() < 1e-12); // no work, although not skew-symmetric
+/// assert!((c + c.transpose()).norm() > 1e-3);
+/// ```
 pub fn coriolis_as_printed<T: Scalar>(
     p: &impl PhysicalParams<T>,
     nu: &Vector6<T>,
@@ -68,6 +96,17 @@ pub fn coriolis_as_printed<T: Scalar>(
 /// $$ T = \begin{pmatrix} mS(\omega) & v_o - S(r_g)\omega \\
 ///    mS(r_g)S(\omega) & S(r_g)v_o - S^2(r_g)\omega \end{pmatrix}
 ///    \begin{pmatrix} \frac{m_p}{m}I & \frac{1}{m}(r_b - r_g) \\ 0^T & 1\end{pmatrix} $$
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ValidParams};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = ValidParams::folaga();
+/// let eps: Epsilon<f64> = Epsilon::new(Vector3::new(0.01, 0.0, 0.02), 0.6);
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// let t = hauv_model::printed::actuation_as_printed(&*p, &nu, &eps);
+/// assert_eq!(t.shape(), (6, 4));
+/// ```
 pub fn actuation_as_printed<T: Scalar>(
     p: &impl PhysicalParams<T>,
     nu: &Vector6<T>,
