@@ -1,7 +1,7 @@
 //! Parameter files: the built-in set, JSON round trip, and one test per validation rule that
 //! its error names the field.
 
-use hauv_model::{FIELD_NAMES, ParamError, Provenance, VehicleParams};
+use hauv_model::{FIELD_NAMES, InputError, ParamError, Provenance, VehicleParams};
 
 fn invalid_field(p: VehicleParams) -> String {
     match p.validated("test.json") {
@@ -131,13 +131,13 @@ fn unknown_provenance_key_is_rejected() {
 
 fn parse_err(text: &str) -> (String, usize, usize, String) {
     match VehicleParams::from_json_str(text, "bad.json") {
-        Err(ParamError::Parse {
+        Err(ParamError::Input(InputError::Parse {
             field,
             line,
             column,
             message,
             source_name,
-        }) => {
+        })) => {
             assert_eq!(source_name, "bad.json");
             (field, line, column, message)
         }
@@ -177,7 +177,7 @@ fn malformed_files_name_the_field_and_position() {
 #[test]
 fn missing_file_is_an_io_error_with_the_path() {
     let err = VehicleParams::from_file(std::path::Path::new("/nonexistent/p.json")).unwrap_err();
-    assert!(matches!(err, ParamError::Io { .. }));
+    assert!(matches!(err, ParamError::Input(InputError::Io { .. })));
     assert!(err.to_string().contains("/nonexistent/p.json"));
 }
 

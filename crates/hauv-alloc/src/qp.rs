@@ -56,10 +56,39 @@ pub enum AllocStatus {
 
 impl AllocStatus {
     /// `Solved` or `AlmostSolved`.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// use hauv_model::{Epsilon, VehicleParams};
+    /// use nalgebra::Vector6;
+    /// let p = VehicleParams::folaga();
+    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
+    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// let al = a.allocate(&input);
+    /// assert!(al.status.is_solved() && !al.status.is_flagged());
+    /// ```
     pub fn is_solved(&self) -> bool {
         !matches!(self, AllocStatus::Fallback(_))
     }
     /// A fallback sample (flagged in the run summary).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// use hauv_model::{Epsilon, VehicleParams};
+    /// use nalgebra::Vector6;
+    /// let p = VehicleParams::folaga();
+    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
+    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// assert_eq!(a.allocate(&input).status.is_flagged(), false);
+    /// ```
     pub fn is_flagged(&self) -> bool {
         matches!(self, AllocStatus::Fallback(_))
     }
@@ -166,6 +195,23 @@ pub struct Problem {
 
 impl Problem {
     /// The objective at a scaled point.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// use hauv_model::{Epsilon, VehicleParams};
+    /// use nalgebra::Vector6;
+    /// let p = VehicleParams::folaga();
+    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
+    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// let pr = a.problem(&input);
+    /// let (x, _, _) = a.solve(&pr);
+    /// let zero = nalgebra::SVector::<f64, { hauv_alloc::NV }>::zeros();
+    /// assert!(pr.objective(&x) <= pr.objective(&zero)); // the optimum beats doing nothing
+    /// ```
     pub fn objective(&self, x: &SVector<f64, NV>) -> f64 {
         0.5 * (x.transpose() * self.p * x)[0] + self.q.dot(x)
     }
@@ -173,6 +219,14 @@ impl Problem {
 
 impl Allocator {
     /// Builds the allocator for a vehicle, with control sample time `ts` \[s\].
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_alloc::{AllocError, AllocSettings, Allocator};
+    /// let p = hauv_model::VehicleParams::folaga();
+    /// assert!(Allocator::new(&p, AllocSettings::default(), 0.05).is_ok());
+    /// assert!(matches!(Allocator::new(&p, AllocSettings::default(), 0.0), Err(AllocError::Settings(_))));
+    /// ```
     pub fn new(
         params: &VehicleParams,
         settings: AllocSettings,
@@ -221,16 +275,63 @@ impl Allocator {
     }
 
     /// The configuration matrix $B$.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// use hauv_model::{Epsilon, VehicleParams};
+    /// use nalgebra::Vector6;
+    /// let p = VehicleParams::folaga();
+    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
+    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// let b = a.config_matrix();
+    /// assert_eq!((b.nrows(), b.ncols()), (6, 3)); // three jets
+    /// ```
     pub fn config_matrix(&self) -> &ConfigMatrix {
         &self.b
     }
 
     /// The thrust of the last sample (the slew constraint starts from it).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// use hauv_model::{Epsilon, VehicleParams};
+    /// use nalgebra::Vector6;
+    /// let p = VehicleParams::folaga();
+    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
+    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// let al = a.allocate(&input);
+    /// assert_eq!(a.last_thrust(), al.thrust);
+    /// ```
     pub fn last_thrust(&self) -> [f64; N_JETS] {
         self.u_prev
     }
 
     /// $G = \partial g(\eta,\epsilon)/\partial(x_p, \epsilon_b)$, exactly (dual numbers).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// use hauv_model::{Epsilon, VehicleParams};
+    /// use nalgebra::Vector6;
+    /// let p = VehicleParams::folaga();
+    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
+    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// let g = a.restoring_gradient(&eta, &eps);
+    /// // more water makes the vehicle heavier: g sits on the left of Eq. 6, so its heave
+    /// // entry falls by the weight per kg, −g
+    /// assert!((g[(2, 1)] + p.g).abs() < 1e-12);
+    /// ```
     pub fn restoring_gradient(&self, eta: &Vector6<f64>, eps: &Epsilon<f64>) -> SMatrix<f64, 6, 2> {
         let eta_d = eta.map(Dual64::from);
         let mut g = SMatrix::<f64, 6, 2>::zeros();
@@ -250,6 +351,22 @@ impl Allocator {
     }
 
     /// The QP of this sample (advances the low-pass filter of the slow demand).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// use hauv_model::{Epsilon, VehicleParams};
+    /// use nalgebra::Vector6;
+    /// let p = VehicleParams::folaga();
+    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
+    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// let pr = a.problem(&input);
+    /// assert!(pr.p.cholesky().is_some()); // a strictly convex QP
+    /// assert!((0..hauv_alloc::NV).all(|i| pr.lo[i] <= pr.hi[i]));
+    /// ```
     pub fn problem(&mut self, input: &AllocInput) -> Problem {
         let s = &self.settings;
         let alpha = (self.ts / s.filter_time).min(1.0);
@@ -328,6 +445,23 @@ impl Allocator {
 
     /// Solves a problem with the reused clarabel solver: returns the scaled solution, the
     /// status and the iterations (the fallback's solution when clarabel does not solve it).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// use hauv_model::{Epsilon, VehicleParams};
+    /// use nalgebra::Vector6;
+    /// let p = VehicleParams::folaga();
+    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
+    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// let pr = a.problem(&input);
+    /// let (x, status, iters) = a.solve(&pr);
+    /// assert!(status.is_solved() && iters > 0);
+    /// assert!((0..hauv_alloc::NV).all(|i| x[i] >= pr.lo[i] - 1e-8 && x[i] <= pr.hi[i] + 1e-8));
+    /// ```
     pub fn solve(&mut self, pr: &Problem) -> (SVector<f64, NV>, AllocStatus, u32) {
         for i in 0..NV {
             self.buf_b[i] = pr.hi[i];
@@ -368,6 +502,23 @@ impl Allocator {
 
     /// The KKT data of the last clarabel solve: duals $z$ and slacks $s$ of the box rows
     /// (upper bounds first, then lower).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// use hauv_model::{Epsilon, VehicleParams};
+    /// use nalgebra::Vector6;
+    /// let p = VehicleParams::folaga();
+    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
+    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// let pr = a.problem(&input);
+    /// a.solve(&pr);
+    /// let (y, s) = a.last_duals();
+    /// assert_eq!(y.len(), s.len());
+    /// ```
     pub fn last_duals(&self) -> (Vec<f64>, Vec<f64>) {
         (
             self.solver.solution.z.clone(),
@@ -376,6 +527,23 @@ impl Allocator {
     }
 
     /// One control sample: build the QP, solve it, and return what the actuators are told.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// use hauv_model::{Epsilon, VehicleParams};
+    /// use nalgebra::Vector6;
+    /// let p = VehicleParams::folaga();
+    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
+    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// let al = a.allocate(&input);
+    /// // the surge demand is met by the stern jet, within its slew from rest in one sample
+    /// assert!(al.thrust[0] > 0.0 && al.achieved[0] > 0.0);
+    /// assert!((al.achieved + al.unmet - input.tau_d).norm() < 1e-9);
+    /// ```
     pub fn allocate(&mut self, input: &AllocInput) -> Allocation {
         let pr = self.problem(input);
         let (x, status, iterations) = self.solve(&pr);
@@ -401,6 +569,22 @@ impl Allocator {
     }
 
     /// Restarts the slew and filter states (e.g. at the start of a run).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// use hauv_model::{Epsilon, VehicleParams};
+    /// use nalgebra::Vector6;
+    /// let p = VehicleParams::folaga();
+    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
+    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// a.allocate(&input);
+    /// a.reset();
+    /// assert_eq!(a.last_thrust(), [0.0; 3]);
+    /// ```
     pub fn reset(&mut self) {
         self.u_prev = [0.0; N_JETS];
         self.tau_filtered = None;

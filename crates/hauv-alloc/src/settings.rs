@@ -52,6 +52,14 @@ impl Default for AllocSettings {
 
 impl AllocSettings {
     /// Checks every number; the error names the field.
+    ///
+    /// # Example
+    /// ```
+    /// let mut s = hauv_alloc::AllocSettings::default();
+    /// assert!(s.validate().is_ok());
+    /// s.horizon = -1.0;
+    /// assert!(s.validate().unwrap_err().contains("horizon"));
+    /// ```
     pub fn validate(&self) -> Result<(), String> {
         if let Some(i) = self
             .weights

@@ -47,5 +47,5 @@ pub mod summary;
 pub use analyse::{RunResult, RunStats, analyse, settling_time};
 pub use campaign::{DriftSeries, Shard, drift_runs, run_indices, run_one};
 pub use runs::{LineError, RunsWriter, read_runs};
-pub use spec::{CampaignSpec, Range};
+pub use spec::{CampaignSpec, Range, SpecError};
 pub use summary::{CampaignSummary, Distribution, summarise};

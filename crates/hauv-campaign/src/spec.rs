@@ -94,16 +94,22 @@ impl Default for CampaignSpec {
 /// Most runs accepted in one campaign: 10⁶ (a run's summary is ~1 kB in runs.jsonl).
 pub const MAX_RUNS: usize = 1_000_000;
 
+hauv_model::input_error!(
+    /// An invalid campaign spec, or an unreadable spec file.
+    SpecError,
+    "campaign spec"
+);
+
 impl CampaignSpec {
     /// Parses and validates a spec file; errors name the file and the field.
-    pub fn from_file(path: &std::path::Path) -> Result<Self, hauv_model::ParamError> {
+    pub fn from_file(path: &std::path::Path) -> Result<Self, SpecError> {
         let s: CampaignSpec = hauv_model::from_json_file(path)?;
         s.validated(&path.display().to_string())
     }
 
     /// Checks every range (finite, min ≤ max, scales positive) and the counts.
-    pub fn validated(self, src: &str) -> Result<Self, hauv_model::ParamError> {
-        let bad = |field: &str, reason: String| hauv_model::ParamError::Invalid {
+    pub fn validated(self, src: &str) -> Result<Self, SpecError> {
+        let bad = |field: &str, reason: String| SpecError::Invalid {
             source_name: src.into(),
             field: field.into(),
             reason,

@@ -61,6 +61,12 @@ impl Default for ControllerSettings {
 
 impl ControllerSettings {
     /// $\varrho = \min_i \lambda_i(\mathrm{diag}(K_1, K_2))$, the rate constant of Eq. 16.
+    ///
+    /// # Example
+    /// ```
+    /// let s = hauv_control::ControllerSettings::default();
+    /// assert_eq!(s.rho(), 0.1); // the smallest of K₁ and K₂
+    /// ```
     pub fn rho(&self) -> f64 {
         self.k1
             .iter()
@@ -69,6 +75,14 @@ impl ControllerSettings {
             .fold(f64::INFINITY, f64::min)
     }
     /// Checks gains, sample time and rules; the message names the field.
+    ///
+    /// # Example
+    /// ```
+    /// let mut s = hauv_control::ControllerSettings::default();
+    /// assert!(s.validate().is_ok());
+    /// s.k2[4] = 0.0;
+    /// assert_eq!(s.validate().unwrap_err(), "k2[4]: expected a positive gain, found 0");
+    /// ```
     pub fn validate(&self) -> Result<(), String> {
         for (name, v) in [("k1", &self.k1), ("k2", &self.k2), ("kappa", &self.kappa)] {
             if let Some(i) = v.iter().position(|x| !(x.is_finite() && *x > 0.0)) {
@@ -185,14 +199,65 @@ pub struct ControlOutput {
 impl ControlOutput {
     /// Right-hand side of Eq. 12 for a disturbance $d$, without the $\tilde\beta$ term (which
     /// needs the unknown $\beta^*$): $-z_2^TK_2z_2 + \sum_i z_{2i}(\mathcal F_i - d_i) - z_1^TJz_2$.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
+    /// use hauv_model::{Epsilon, ValidParams};
+    /// use nalgebra::Vector6;
+    /// let p = ValidParams::folaga();
+    /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone());
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let r = RefPoint { eta, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
+    /// eta[0] = -1.0; // a metre behind the reference
+    /// let m = Measurement { eta, nu: Vector6::zeros(), eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero() };
+    /// let out = ctl.compute(&r, &m).unwrap();
+    /// // with the disturbance the fuzzy system compensates exactly, Eq. 12 reduces to Eq. 9's form
+    /// assert!(out.rhs12(&out.fuzzy) <= out.z1_j_z2.abs());
+    /// ```
     pub fn rhs12(&self, d: &Vector6<f64>) -> f64 {
         -self.z2_k2_z2 + self.z2.dot(&(self.fuzzy - d)) - self.z1_j_z2
     }
     /// Right-hand side of Eq. 15: $-z_2^TK_2z_2 + \sum_i|z_{2i}|\omega_i - z_1^TJz_2$.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
+    /// use hauv_model::{Epsilon, ValidParams};
+    /// use nalgebra::Vector6;
+    /// let p = ValidParams::folaga();
+    /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone());
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let r = RefPoint { eta, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
+    /// eta[0] = -1.0; // a metre behind the reference
+    /// let m = Measurement { eta, nu: Vector6::zeros(), eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero() };
+    /// let out = ctl.compute(&r, &m).unwrap();
+    /// let omega = Vector6::from_element(0.0);
+    /// assert_eq!(out.rhs15(&omega), -out.z2_k2_z2 - out.z1_j_z2);
+    /// ```
     pub fn rhs15(&self, omega: &Vector6<f64>) -> f64 {
         -self.z2_k2_z2 + self.z2.abs().dot(omega) - self.z1_j_z2
     }
     /// Right-hand side of Eq. 16: $\|z\|(\varphi - \varrho\|z\|)$ with $\varphi = 6\max_i\omega_i$.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
+    /// use hauv_model::{Epsilon, ValidParams};
+    /// use nalgebra::Vector6;
+    /// let p = ValidParams::folaga();
+    /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone());
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let r = RefPoint { eta, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
+    /// eta[0] = -1.0; // a metre behind the reference
+    /// let m = Measurement { eta, nu: Vector6::zeros(), eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero() };
+    /// let out = ctl.compute(&r, &m).unwrap();
+    /// // no disturbance bound (φ = 0): V̇ ≤ −ϱ‖z‖² < 0 away from z = 0
+    /// assert!(out.rhs16(&Vector6::zeros()) < 0.0);
+    /// ```
     pub fn rhs16(&self, omega: &Vector6<f64>) -> f64 {
         let z = self.z1.norm().hypot(self.z2.norm());
         z * (6.0 * omega.max() - self.rho * z)
@@ -287,6 +352,14 @@ pub struct Law<T: Scalar> {
 
 impl Controller {
     /// A controller with zero integrals and $\beta = 0$.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::{Controller, ControllerSettings};
+    /// let ctl = Controller::new(ControllerSettings::default(), hauv_model::VehicleParams::folaga());
+    /// assert_eq!(ctl.state.beta.len(), 6 * 3); // L = 3 rules per DOF, all zero
+    /// assert!(ctl.state.beta.iter().all(|b| *b == 0.0));
+    /// ```
     pub fn new(settings: ControllerSettings, params: VehicleParams) -> Self {
         let l = settings.fuzzy.rules();
         Controller {
@@ -309,6 +382,27 @@ impl Controller {
     /// $\dot\alpha = J^{-1}(\ddot\eta_d - K_1\dot z_1 - \kappa\dot{\tilde\eta}) + \dot{(J^{-1})}(\dot\eta_d - K_1z_1 - \kappa\tilde\eta)$
     /// (the printed α̇ lacks the dot on $J^{-1}$: claim `alpha.dot`), evaluated on the
     /// controller's own model. With `mdot_compensation`, $-\tfrac12\dot M z_2$ is added.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::{Controller, ControllerSettings, LawInput};
+    /// use hauv_model::{Epsilon, VehicleParams};
+    /// use nalgebra::Vector6;
+    /// let p = VehicleParams::folaga();
+    /// let ctl = Controller::new(ControllerSettings::default(), p.clone());
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let beta = vec![0.0; 18];
+    /// let x = LawInput {
+    ///     eta_d: eta, eta_d_dot: Vector6::zeros(), eta_d_ddot: Vector6::zeros(),
+    ///     eta, nu: Vector6::zeros(),
+    ///     eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero(),
+    ///     integral: Vector6::zeros(), beta: &beta,
+    /// };
+    /// // on the reference, at rest, trimmed: nothing to correct
+    /// let law = ctl.law(&x).unwrap();
+    /// assert!(law.tau.norm() < 1e-9 && law.z1.norm() == 0.0);
+    /// ```
     pub fn law<T: Scalar>(&self, x: &LawInput<'_, T>) -> Result<Law<T>, ModelError> {
         let s = &self.settings;
         let l = s.fuzzy.rules();
@@ -370,6 +464,23 @@ impl Controller {
 
     /// The control law of Sec. IV at one sample (no state change): [`Controller::law`] on
     /// `f64`, plus the ε-loops and the Lyapunov bookkeeping.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
+    /// use hauv_model::{Epsilon, ValidParams};
+    /// use nalgebra::Vector6;
+    /// let p = ValidParams::folaga();
+    /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone());
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let r = RefPoint { eta, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
+    /// eta[0] = -1.0; // a metre behind the reference
+    /// let m = Measurement { eta, nu: Vector6::zeros(), eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero() };
+    /// let out = ctl.compute(&r, &m).unwrap();
+    /// assert!(out.tau[0] > 0.0); // push forward, towards the reference
+    /// assert_eq!(out.eta_tilde[0], -1.0);
+    /// ```
     pub fn compute(&self, r: &RefPoint, m: &Measurement) -> Result<ControlOutput, ModelError> {
         let s = &self.settings;
         let k1 = Vector6::from(s.k1);
@@ -425,12 +536,48 @@ impl Controller {
 
     /// $\dot M(\epsilon) = \partial M_{RB}/\partial\epsilon\cdot\dot\epsilon$ of the controller's
     /// model ([`hauv_model::mass_matrix_rate`], closed form).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
+    /// use hauv_model::{Epsilon, ValidParams};
+    /// use nalgebra::Vector6;
+    /// let p = ValidParams::folaga();
+    /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone());
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let r = RefPoint { eta, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
+    /// eta[0] = -1.0; // a metre behind the reference
+    /// let m = Measurement { eta, nu: Vector6::zeros(), eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero() };
+    /// let out = ctl.compute(&r, &m).unwrap();
+    /// let mut pumping = m;
+    /// pumping.eps_dot = Epsilon::new(nalgebra::Vector3::zeros(), 0.02);
+    /// assert!((ctl.mass_matrix_rate(&pumping)[(0, 0)] - 0.02).abs() < 1e-15); // ṁ = ε̇_b
+    /// assert_eq!(ctl.mass_matrix_rate(&m).norm(), 0.0);
+    /// ```
     pub fn mass_matrix_rate(&self, m: &Measurement) -> Matrix6<f64> {
         mass_matrix_rate(&self.params, self.settings.form, &m.eps, &m.eps_dot)
     }
 
     /// $M\dot\nu + C\nu + D\nu + g + T\dot\epsilon$ on the controller's model: with the plant's
     /// actual $\dot\nu$, $\tau$ minus this is the disturbance $d$ the controller sees (Eq. 6).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
+    /// use hauv_model::{Epsilon, ValidParams};
+    /// use nalgebra::Vector6;
+    /// let p = ValidParams::folaga();
+    /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone());
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let r = RefPoint { eta, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
+    /// eta[0] = -1.0; // a metre behind the reference
+    /// let m = Measurement { eta, nu: Vector6::zeros(), eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero() };
+    /// let out = ctl.compute(&r, &m).unwrap();
+    /// // at rest and trimmed, the model needs no force to stay
+    /// assert!(ctl.model_force(&m, &Vector6::zeros()).unwrap().norm() < 1e-9);
+    /// ```
     pub fn model_force(
         &self,
         m: &Measurement,
@@ -448,6 +595,23 @@ impl Controller {
     /// $\tilde\eta$, the adaptation law $\dot\beta_i = -\Gamma_i(Q(z_{2i})z_{2i} + \sigma_m\beta_i)$
     /// (Eq. 14, with the dot the print lost: claim `eq14`), projection if enabled, and the PI
     /// integrals (forward Euler at the sample rate, as a digital controller does).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
+    /// use hauv_model::{Epsilon, VehicleParams};
+    /// use nalgebra::Vector6;
+    /// let p = VehicleParams::folaga();
+    /// let mut ctl = Controller::new(ControllerSettings::default(), p.clone());
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let r = RefPoint { eta, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
+    /// eta[0] = -1.0;
+    /// let m = Measurement { eta, nu: Vector6::zeros(), eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero() };
+    /// let out = ctl.compute(&r, &m).unwrap();
+    /// ctl.advance(&out, &r, &m);
+    /// assert_eq!(ctl.state.integral[0], -1.0 * ctl.settings.sample_time); // ∫η̃ by one step
+    /// ```
     pub fn advance(&mut self, out: &ControlOutput, r: &RefPoint, m: &Measurement) {
         let s = &self.settings;
         let dt = s.sample_time;

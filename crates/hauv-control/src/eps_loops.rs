@@ -38,11 +38,29 @@ pub struct Pi {
 
 impl Pi {
     /// Output for error `e`, clamped to `[-limit, limit]`; returns (output, saturated).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::Pi;
+    /// let pi = Pi { integral: 2.0 };
+    /// assert_eq!(pi.output(0.5, 0.1, 0.01, 1.0), (0.1 * 0.5 + 0.01 * 2.0, false));
+    /// assert_eq!(pi.output(50.0, 0.1, 0.01, 1.0), (1.0, true)); // clamped
+    /// ```
     pub fn output(&self, e: f64, kp: f64, ki: f64, limit: f64) -> (f64, bool) {
         let u = kp * e + ki * self.integral;
         (u.clamp(-limit, limit), u.abs() > limit)
     }
     /// Advances the integral by `dt`, unless saturated with the error pushing further out.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::Pi;
+    /// let mut pi = Pi::default();
+    /// pi.advance(0.5, 0.1, 0.01, 1.0, 0.05);
+    /// assert_eq!(pi.integral, 0.025);
+    /// pi.advance(50.0, 0.1, 0.01, 1.0, 0.05); // saturated and pushing out: no wind-up
+    /// assert_eq!(pi.integral, 0.025);
+    /// ```
     pub fn advance(&mut self, e: f64, kp: f64, ki: f64, limit: f64, dt: f64) {
         let (u, sat) = self.output(e, kp, ki, limit);
         if !(sat && u * e > 0.0) {

@@ -37,6 +37,11 @@ impl Default for FuzzySettings {
 
 impl FuzzySettings {
     /// Number of rules $L$.
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(hauv_control::FuzzySettings::default().rules(), 3);
+    /// ```
     pub fn rules(&self) -> usize {
         self.xi.len()
     }
@@ -46,6 +51,15 @@ impl FuzzySettings {
     ///
     /// Far from every centre all $\mu_j$ underflow; the rule of the nearest centre (in units of
     /// its width) then takes the whole weight, which is the limit of $Q$.
+    ///
+    /// # Example
+    /// ```
+    /// let f = hauv_control::FuzzySettings::default(); // centres −0.2, 0, 0.2
+    /// let mut q = [0.0f64; 3];
+    /// f.q(0.0, &mut q);
+    /// assert!(q[1] > q[0] && (q[0] - q[2]).abs() < 1e-15); // the middle rule fires most
+    /// assert!((q.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+    /// ```
     pub fn q<T: Scalar>(&self, z: T, q: &mut [T]) {
         for ((qj, x), s) in q.iter_mut().zip(&self.xi).zip(&self.sigma) {
             let u = (z - c::<T>(*x)) / c::<T>(*s);

@@ -28,6 +28,15 @@ impl SigmoidLeg {
     /// path). The leg is centred $6/\rho_{min}$ after `t_start`, where every $\sigma_i$ is still
     /// below [`TAIL`] ≈ 0.25 %. A leg on which nothing moves has unit steepness and is centred
     /// at `t_start`: it ends 6 s later.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::SigmoidLeg;
+    /// // 30 m north at most 0.5 m/s: steepness 4v/|Δ|
+    /// let l = SigmoidLeg::between(&[0.0; 6], &[30.0, 0.0, 0.0, 0.0, 0.0, 0.0], 10.0, 0.5, 0.1);
+    /// assert!((l.rho[0] - 4.0 * 0.5 / 30.0).abs() < 1e-15);
+    /// assert!((l.t_mid - (10.0 + 6.0 / l.rho[0])).abs() < 1e-12);
+    /// ```
     pub fn between(from: &[f64; 6], to: &[f64; 6], t_start: f64, v_max: f64, w_max: f64) -> Self {
         let delta: [f64; 6] = std::array::from_fn(|i| to[i] - from[i]);
         let dist = (delta[0].powi(2) + delta[1].powi(2) + delta[2].powi(2)).sqrt();
@@ -63,6 +72,13 @@ impl SigmoidLeg {
         }
     }
     /// When the slowest $\sigma_i$ has passed $1 - $ [`TAIL`].
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::SigmoidLeg;
+    /// let l = SigmoidLeg::between(&[0.0; 6], &[10.0, 0.0, 0.0, 0.0, 0.0, 0.0], 0.0, 1.0, 0.1);
+    /// assert_eq!(l.t_end(), l.t_mid + 6.0 / l.rho[0]); // 15 s, then 15 s more
+    /// ```
     pub fn t_end(&self) -> f64 {
         let rho_min = self.rho.iter().cloned().fold(f64::INFINITY, f64::min);
         self.t_mid + 6.0 / rho_min
@@ -127,6 +143,15 @@ impl Reference {
         p
     }
     /// End of the last leg ([`SigmoidLeg::t_end`]).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::{Reference, SigmoidLeg};
+    /// let a = SigmoidLeg::between(&[0.0; 6], &[10.0, 0.0, 0.0, 0.0, 0.0, 0.0], 0.0, 1.0, 0.1);
+    /// let b = SigmoidLeg::between(&[10.0, 0.0, 0.0, 0.0, 0.0, 0.0], &[10.0, 0.0, 5.0, 0.0, 0.0, 0.0], a.t_end(), 0.5, 0.1);
+    /// let r = Reference { start: [0.0; 6], legs: vec![a, b.clone()] };
+    /// assert_eq!(r.t_end(), b.t_end());
+    /// ```
     pub fn t_end(&self) -> f64 {
         self.legs.iter().map(|l| l.t_end()).fold(0.0, f64::max)
     }

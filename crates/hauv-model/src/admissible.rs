@@ -4,7 +4,7 @@
 //! start) before the model is evaluated, so that an impossible input is an error naming its
 //! field rather than a number that means nothing.
 
-use crate::error::ParamError;
+use crate::error::StateError;
 use crate::input::fmt_num;
 use crate::params::VehicleParams;
 use crate::plant::PlantState;
@@ -58,8 +58,8 @@ pub fn min_z(p: &VehicleParams) -> f64 {
 /// let e = check_state(&p, &x, "state.json").unwrap_err();
 /// assert_eq!(e.field(), Some("eps_p[1]"));
 /// ```
-pub fn check_state(p: &VehicleParams, x: &PlantState, source: &str) -> Result<(), ParamError> {
-    let bad = |field: String, reason: String| ParamError::Invalid {
+pub fn check_state(p: &VehicleParams, x: &PlantState, source: &str) -> Result<(), StateError> {
+    let bad = |field: String, reason: String| StateError::Invalid {
         source_name: source.to_string(),
         field,
         reason,

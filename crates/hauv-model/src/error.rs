@@ -41,20 +41,12 @@ pub enum ModelError {
     },
 }
 
-/// An invalid parameter set or parameter file.
+/// An input file that could not be read or parsed — any JSON input of the workspace
+/// (parameters, states, missions, campaign specs). Each kind of input wraps it in its own
+/// error type ([`ParamError`], [`StateError`], and `MissionError`, `SpecError` downstream).
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
-pub enum ParamError {
-    /// A field violates a validation rule.
-    #[error("{source_name}: field `{field}`: {reason}")]
-    Invalid {
-        /// Where the parameters came from (a file path, or `built-in`).
-        source_name: String,
-        /// The field's name as it is spelled in the JSON file (e.g. `Lambda[2]`).
-        field: String,
-        /// What is wrong and what was expected.
-        reason: String,
-    },
+pub enum InputError {
     /// The file could not be parsed.
     #[error("{source_name}:{line}:{column}: field `{field}`: {message}")]
     Parse {
@@ -89,8 +81,61 @@ pub enum ParamError {
     },
 }
 
-impl ParamError {
-    /// The field the error is about, if any.
+impl InputError {
+    /// The field the error is about, if any (a parse error's path).
+    ///
+    /// # Example
+    /// ```
+    /// let e = hauv_model::from_json_str::<[f64; 1]>(r#"["x"]"#, "inline").unwrap_err();
+    /// assert_eq!(e.field(), Some("[0]"));
+    /// ```
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            InputError::Parse { field, .. } => Some(field),
+            InputError::Io { .. } | InputError::TooLarge { .. } => None,
+        }
+    }
+}
+
+/// Defines the error type of one kind of input: a rule violated by a field (`Invalid`), or
+/// the file itself unreadable (`Input`). Used for [`ParamError`] and [`StateError`] here and
+/// for the mission and campaign-spec errors of `hauv-sim` and `hauv-campaign`.
+#[macro_export]
+macro_rules! input_error {
+    ($(#[$doc:meta])* $name:ident, $what:literal) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+        #[non_exhaustive]
+        pub enum $name {
+            #[doc = concat!("A field of the ", $what, " violates a rule.")]
+            #[error("{source_name}: field `{field}`: {reason}")]
+            Invalid {
+                #[doc = concat!("Where the ", $what, " came from (a file path, or `built-in`).")]
+                source_name: String,
+                /// The field's name as it is spelled in the JSON file (e.g. `Lambda[2]`).
+                field: String,
+                /// What is wrong and what was expected.
+                reason: String,
+            },
+            /// The file could not be read or parsed.
+            #[error(transparent)]
+            Input(#[from] $crate::InputError),
+        }
+
+        impl $name {
+            /// The field the error is about, if any.
+            pub fn field(&self) -> Option<&str> {
+                match self {
+                    $name::Invalid { field, .. } => Some(field),
+                    $name::Input(e) => e.field(),
+                }
+            }
+        }
+    };
+}
+
+input_error!(
+    /// An invalid parameter set or parameter file.
     ///
     /// # Example
     /// ```
@@ -98,10 +143,22 @@ impl ParamError {
     /// p.m_p = -1.0;
     /// assert_eq!(p.validated("mine").unwrap_err().field(), Some("m_p"));
     /// ```
-    pub fn field(&self) -> Option<&str> {
-        match self {
-            ParamError::Invalid { field, .. } | ParamError::Parse { field, .. } => Some(field),
-            ParamError::Io { .. } | ParamError::TooLarge { .. } => None,
-        }
-    }
-}
+    ParamError,
+    "parameters"
+);
+
+input_error!(
+    /// A plant state that is not admissible for the vehicle, or an unreadable state file.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{PlantState, StateError, ValidParams, check_state};
+    /// let p = ValidParams::folaga();
+    /// let mut x = PlantState::at_rest(&p);
+    /// x.eps.b = 5.0; // more water than the tank holds
+    /// let e = check_state(&p, &x, "state.json").unwrap_err();
+    /// assert!(matches!(e, StateError::Invalid { .. }) && e.field() == Some("eps_b"), "{e}");
+    /// ```
+    StateError,
+    "state"
+);

@@ -343,3 +343,29 @@ fn finish(
         vehicle,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rank counts singular values above 1e-10 of the largest: a direction 1e-13 as strong
+    /// as the main one is not seen, whatever the Jacobian's overall scale.
+    #[test]
+    fn rank_is_relative_to_the_largest_singular_value() {
+        for scale in [1e-6, 1.0, 1e6] {
+            let j = faer::Mat::<f64>::from_fn(3, 2, |i, k| match (i, k) {
+                (0, _) => scale,
+                (1, 1) => scale * 1e-13,
+                _ => 0.0,
+            });
+            let s = solve(&j, &[1.0, 0.0, 0.0], &[1.0, 1.0]).unwrap();
+            assert_eq!(s.rank, 1, "scale {scale}");
+            let j2 = faer::Mat::<f64>::from_fn(3, 2, |i, k| match (i, k) {
+                (0, _) => scale,
+                (1, 1) => scale * 1e-8,
+                _ => 0.0,
+            });
+            assert_eq!(solve(&j2, &[1.0, 0.0, 0.0], &[1.0, 1.0]).unwrap().rank, 2);
+        }
+    }
+}

@@ -1,7 +1,7 @@
 //! Reading JSON input (parameters, states, missions): bounded size, byte-order marks, exact
 //! array lengths, and errors that name the file, the field and line:column.
 
-use crate::error::ParamError;
+use crate::error::InputError;
 use serde::de::{self, Deserialize, Deserializer, IgnoredAny, SeqAccess, Visitor};
 use std::io::Read;
 
@@ -16,19 +16,19 @@ pub const MAX_INPUT_BYTES: u64 = 16 << 20;
 ///
 /// # Example
 /// ```
-/// use hauv_model::{ParamError, from_json_str};
+/// use hauv_model::{InputError, from_json_str};
 /// let v: [f64; 2] = from_json_str("[1.5, 2]", "inline").unwrap();
 /// assert_eq!(v, [1.5, 2.0]);
 /// let e = from_json_str::<[f64; 2]>("[1.5,\n \"x\"]", "inline").unwrap_err();
-/// assert!(matches!(e, ParamError::Parse { line: 2, .. }), "{e}"); // the place, named
+/// assert!(matches!(e, InputError::Parse { line: 2, .. }), "{e}"); // the place, named
 /// ```
 pub fn from_json_str<D: serde::de::DeserializeOwned>(
     text: &str,
     source_name: &str,
-) -> Result<D, ParamError> {
+) -> Result<D, InputError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     if text.trim().is_empty() {
-        return Err(ParamError::Parse {
+        return Err(InputError::Parse {
             source_name: source_name.to_string(),
             field: ".".into(),
             line: 1,
@@ -40,7 +40,7 @@ pub fn from_json_str<D: serde::de::DeserializeOwned>(
     let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner();
-        ParamError::Parse {
+        InputError::Parse {
             source_name: source_name.to_string(),
             field: path,
             line: inner.line(),
@@ -48,7 +48,7 @@ pub fn from_json_str<D: serde::de::DeserializeOwned>(
             message: strip_position(&inner.to_string()),
         }
     })?;
-    de.end().map_err(|e| ParamError::Parse {
+    de.end().map_err(|e| InputError::Parse {
         source_name: source_name.to_string(),
         field: ".".into(),
         line: e.line(),
@@ -65,9 +65,9 @@ pub fn from_json_str<D: serde::de::DeserializeOwned>(
 /// let e = hauv_model::read_text_bounded(std::path::Path::new("/no/such/file")).unwrap_err();
 /// assert!(e.to_string().starts_with("/no/such/file"));
 /// ```
-pub fn read_text_bounded(path: &std::path::Path) -> Result<String, ParamError> {
+pub fn read_text_bounded(path: &std::path::Path) -> Result<String, InputError> {
     let name = path.display().to_string();
-    let io = |e: std::io::Error| ParamError::Io {
+    let io = |e: std::io::Error| InputError::Io {
         source_name: name.clone(),
         message: e.to_string(),
     };
@@ -77,12 +77,12 @@ pub fn read_text_bounded(path: &std::path::Path) -> Result<String, ParamError> {
         .read_to_end(&mut bytes)
         .map_err(io)?;
     if bytes.len() as u64 > MAX_INPUT_BYTES {
-        return Err(ParamError::TooLarge {
+        return Err(InputError::TooLarge {
             source_name: name,
             limit: MAX_INPUT_BYTES,
         });
     }
-    String::from_utf8(bytes).map_err(|e| ParamError::Io {
+    String::from_utf8(bytes).map_err(|e| InputError::Io {
         source_name: name,
         message: format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
     })
@@ -97,7 +97,7 @@ pub fn read_text_bounded(path: &std::path::Path) -> Result<String, ParamError> {
 /// ```
 pub fn from_json_file<D: serde::de::DeserializeOwned>(
     path: &std::path::Path,
-) -> Result<D, ParamError> {
+) -> Result<D, InputError> {
     let text = read_text_bounded(path)?;
     from_json_str(&text, &path.display().to_string())
 }

@@ -64,7 +64,7 @@ pub use admissible::{
 pub use current::{
     SeaCurrent, current_force_body, current_velocity_body, current_wrench, wrench_at,
 };
-pub use error::{ModelError, ParamError};
+pub use error::{InputError, ModelError, ParamError, StateError};
 pub use hydro::{
     coriolis_added_mass, coriolis_force, coriolis_from_mass, damping, damping_force, lamb_k_factors,
 };

@@ -318,12 +318,72 @@ mod identify {
         assert!(f.correlation[1].abs() < 1.0 && f.correlation[1] == f.correlation[2]);
     }
 
+    /// The weights are the channels' noise scales: data off the model by ±σ_ch in every
+    /// channel (alternating, zero mean) leave weighted residuals of ±1, so ŝ ≈ 1 whatever
+    /// the σ_ch — a fit that ignored or misapplied the weights would report ŝ far from 1.
+    #[test]
+    fn the_residual_scale_is_measured_in_units_of_each_channels_noise() {
+        let (plant, mut exp) = experiment();
+        let sigma = Vector6::new(0.01, 0.02, 0.005, 0.001, 0.002, 0.003);
+        exp.nu_sigma = sigma;
+        for (k, y) in exp.nu_measured.iter_mut().enumerate() {
+            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+            *y += sigma * sign;
+        }
+        let f = fit(&plant, &exp, &[Parameter::DL(0)], &FitOptions::default()).unwrap();
+        // 300 residuals of ±1, one parameter fitted: ŝ² = 300/299 up to what the fit absorbs
+        assert!(
+            (f.residual_scale - 1.0).abs() < 0.02,
+            "ŝ = {}",
+            f.residual_scale
+        );
+        // and the zero-mean perturbation leaves the estimate where the truth is, within its error
+        let truth = plant.params().d_l[0];
+        assert!(
+            (f.estimate[0] - truth).abs() < 3.0 * f.std_error[0],
+            "{} ± {}",
+            f.estimate[0],
+            f.std_error[0]
+        );
+    }
+
     #[test]
     fn a_parameter_the_data_cannot_see_is_reported_not_guessed() {
         let (plant, exp) = experiment();
         let q = [Parameter::DL(0), Parameter::DL(0)];
         assert_eq!(
             fit(&plant, &exp, &q, &FitOptions::default()),
+            Err(IdentifyError::NotIdentifiable { rank: 1, n: 2 })
+        );
+    }
+
+    /// Nothing excited: the vehicle stays at rest, every sensitivity is exactly zero, and the
+    /// rank is 0 — not a fit of noise.
+    #[test]
+    fn an_experiment_that_excites_nothing_identifies_nothing() {
+        let (plant, mut exp) = experiment();
+        let rest = PlantState::at_rest(plant.params());
+        exp.inputs = vec![PlantInput::default(); 20];
+        exp.nu_measured = vec![rest.nu; 20];
+        assert_eq!(
+            fit(&plant, &exp, &[Parameter::DL(0)], &FitOptions::default()),
+            Err(IdentifyError::NotIdentifiable { rank: 0, n: 1 })
+        );
+    }
+
+    /// The rank threshold is relative to the largest singular value: with very precise data
+    /// (σ = 1e-9, a Jacobian of ~1e9) two copies of one parameter are still one direction.
+    #[test]
+    fn the_rank_threshold_scales_with_the_jacobian() {
+        let (plant, mut exp) = experiment();
+        exp.nu_sigma = Vector6::from_element(1e-9);
+        assert_eq!(
+            fit(
+                &plant,
+                &exp,
+                &[Parameter::DL(0), Parameter::DL(0)],
+                &FitOptions::default()
+            ),
             Err(IdentifyError::NotIdentifiable { rank: 1, n: 2 })
         );
     }

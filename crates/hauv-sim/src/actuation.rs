@@ -28,6 +28,11 @@ impl Actuation {
     pub const ALL: [Actuation; 3] = [Actuation::Paper, Actuation::Allocation, Actuation::Ideal];
 
     /// The mode's name as in JSON and on the command line.
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(hauv_sim::Actuation::Allocation.name(), "allocation");
+    /// ```
     pub fn name(&self) -> &'static str {
         match self {
             Actuation::Paper => "paper",

@@ -124,6 +124,15 @@ impl ClosedLoop {
     /// Builds the loop: plant (corrected form) with the mission's current, the controller with
     /// the mission's parameter errors, the vehicle trimmed and at rest at $\eta_d(0)$, and the
     /// allocator when the mission's actuation is `allocation`.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_sim::{ClosedLoop, Mission};
+    /// let m = Mission::sampling();
+    /// let cl = ClosedLoop::new(&m, &hauv_model::ValidParams::folaga());
+    /// assert_eq!(cl.t, 0.0);
+    /// assert_eq!(cl.state.eta, cl.reference.at(0.0).eta); // starts on the reference
+    /// ```
     pub fn new(mission: &Mission, params: &ValidParams) -> Self {
         let plant = Plant::new(params.clone())
             .with_current(mission.current)
@@ -168,6 +177,16 @@ impl ClosedLoop {
     /// period with them held, advance the controller. With `record`, also returns the record of
     /// the sample's start (it costs a plant derivative and a model evaluation, so it is only
     /// built for the samples that are logged).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_sim::{ClosedLoop, Mission};
+    /// let m = Mission::sampling();
+    /// let mut cl = ClosedLoop::new(&m, &hauv_model::ValidParams::folaga());
+    /// let rec = cl.step(true).unwrap().unwrap(); // one controller sample, logged
+    /// assert_eq!(rec.t, 0.0);
+    /// assert!((cl.t - m.controller.sample_time).abs() < 1e-15);
+    /// ```
     pub fn step(&mut self, record: bool) -> Result<Option<Record>, SimError> {
         let t = self.t;
         let fail = |x: &PlantState, e: ModelError| SimError::Model {
@@ -343,6 +362,18 @@ pub fn simulate(mission: &Mission, params: &ValidParams, progress: &mut dyn FnMu
 /// signal handler sets it) the run ends at the next controller sample with
 /// [`SimError::Interrupted`], keeping everything simulated so far. A mission beyond `limits`
 /// is not started: the run comes back empty with [`SimError::LimitExceeded`].
+///
+/// # Example
+/// ```
+/// use hauv_sim::{Limits, Mission, SimError, simulate_with};
+/// use std::sync::atomic::AtomicBool;
+/// // a cap on simulated time shorter than the mission: refused before it starts, with the field
+/// let short = Limits::new(100.0, 2.0e7, 2.0e5);
+/// let run = simulate_with(&Mission::sampling(), &hauv_model::ValidParams::folaga(), &short,
+///                         &AtomicBool::new(false), &mut |_| {});
+/// assert!(matches!(run.failure, Some(SimError::LimitExceeded(_))));
+/// assert!(run.log.records.is_empty());
+/// ```
 pub fn simulate_with(
     mission: &Mission,
     params: &ValidParams,

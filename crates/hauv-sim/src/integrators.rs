@@ -3,6 +3,16 @@
 use nalgebra::SVector;
 
 /// One classical Runge–Kutta step of $\dot x = f(x)$ (4th order).
+///
+/// # Example
+/// ```
+/// use hauv_sim::integrators::rk4_step;
+/// use nalgebra::SVector;
+/// // ẋ = −x from 1 for 0.1 s: e^{−0.1} to the method's O(h⁵) per step
+/// let f = |x: &SVector<f64, 1>| Ok::<_, ()>(-x);
+/// let x = rk4_step(&f, &SVector::<f64, 1>::new(1.0), 0.1).unwrap();
+/// assert!((x[0] - (-0.1f64).exp()).abs() < 1e-7);
+/// ```
 pub fn rk4_step<const N: usize, E>(
     f: &impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, E>,
     x: &SVector<f64, N>,
@@ -97,6 +107,17 @@ const B4: [f64; 7] = [
 /// error control (error norm = RMS of $|x_5 - x_4| / (atol + rtol\,|x|)$, step factor
 /// $0.9\,err^{-1/5}$ clamped to \[0.2, 5\]). `h` is the first step to try and returns the last
 /// accepted one. Returns the state at $t_1$ and the number of accepted steps.
+///
+/// # Example
+/// ```
+/// use hauv_sim::integrators::{Tolerances, dopri};
+/// use nalgebra::SVector;
+/// let f = |x: &SVector<f64, 2>| Ok::<_, ()>(SVector::<f64, 2>::new(x[1], -x[0])); // harmonic
+/// let tol = Tolerances { rtol: 1e-10, atol: 1e-12, max_steps: 100_000 };
+/// let mut h = 0.1;
+/// let (x, steps) = dopri(&f, &SVector::<f64, 2>::new(1.0, 0.0), 0.0, 1.0, tol, &mut h).unwrap();
+/// assert!((x[0] - 1f64.cos()).abs() < 1e-8 && steps > 0);
+/// ```
 pub fn dopri<const N: usize, E>(
     f: &impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, E>,
     x0: &SVector<f64, N>,

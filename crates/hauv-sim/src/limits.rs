@@ -3,7 +3,7 @@
 //! names the field responsible, not a process that has to be killed.
 
 use crate::mission::Mission;
-use hauv_model::ParamError;
+use crate::mission::MissionError;
 use serde::Serialize;
 
 /// The bounds a mission must fit in. [`Limits::default`] is what `hauv simulate` uses unless
@@ -31,6 +31,12 @@ impl Default for Limits {
 
 impl Limits {
     /// Limits with the given bounds (each must be positive; checked by [`Limits::validated`]).
+    ///
+    /// # Example
+    /// ```
+    /// let l = hauv_sim::Limits::new(3600.0, 1e6, 1e5);
+    /// assert!(l.validated().is_ok());
+    /// ```
     pub fn new(max_sim_time: f64, max_steps: f64, max_log_rows: f64) -> Self {
         Limits {
             max_sim_time,
@@ -40,6 +46,12 @@ impl Limits {
     }
 
     /// Checks that every bound is a positive finite number.
+    ///
+    /// # Example
+    /// ```
+    /// let e = hauv_sim::Limits::new(0.0, 1e6, 1e5).validated().unwrap_err();
+    /// assert!(e.starts_with("--max-sim-time"));
+    /// ```
     pub fn validated(self) -> Result<Self, String> {
         for (name, v) in [
             ("--max-sim-time", self.max_sim_time),
@@ -55,8 +67,17 @@ impl Limits {
 
     /// Checks a mission against the limits. The error names the field that makes the mission
     /// too long (the phase whose move or hold dominates, or `sim.dt` / `sim.log_every`).
-    pub fn check(&self, mission: &Mission, src: &str) -> Result<(), ParamError> {
-        let bad = |field: String, reason: String| ParamError::Invalid {
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_sim::{Limits, Mission};
+    /// let m = Mission::sampling();
+    /// assert!(Limits::default().check(&m, "built-in").is_ok());
+    /// let e = Limits::new(100.0, 2e7, 2e5).check(&m, "built-in").unwrap_err();
+    /// assert!(e.field().is_some(), "{e}"); // names what makes the mission too long
+    /// ```
+    pub fn check(&self, mission: &Mission, src: &str) -> Result<(), MissionError> {
+        let bad = |field: String, reason: String| MissionError::Invalid {
             source_name: src.to_string(),
             field,
             reason,

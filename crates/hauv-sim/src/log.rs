@@ -117,6 +117,17 @@ impl Record {
 
 impl Record {
     /// Whether every number of the record is finite (a record that is not is never logged).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_sim::{ClosedLoop, Mission};
+    /// let m = Mission::sampling();
+    /// let mut cl = ClosedLoop::new(&m, &hauv_model::ValidParams::folaga());
+    /// let mut rec = cl.step(true).unwrap().unwrap();
+    /// assert!(rec.is_finite());
+    /// rec.nu[0] = f64::NAN;
+    /// assert!(!rec.is_finite());
+    /// ```
     pub fn is_finite(&self) -> bool {
         let vecs = [
             &self.eta,

@@ -91,6 +91,17 @@ pub struct Metrics {
 }
 
 /// Computes the metrics from the (decimated) log by the trapezoid/left-point rule.
+///
+/// # Example
+/// ```
+/// use hauv_sim::{Limits, Mission, metrics, simulate_with};
+/// use std::sync::atomic::AtomicBool;
+/// let p = hauv_model::ValidParams::folaga();
+/// let run = simulate_with(&Mission::sampling(), &p, &Limits::new(100.0, 2e7, 2e5),
+///                         &AtomicBool::new(false), &mut |_| {});
+/// let m = metrics(&run, &p); // a run that never started reached no phase
+/// assert!(m.phases.is_empty() && !m.phases_not_reached.is_empty());
+/// ```
 pub fn metrics(run: &Run, params: &hauv_model::VehicleParams) -> Metrics {
     let (tau_max, g) = (&params.tau_max, params.g);
     let recs = &run.log.records;

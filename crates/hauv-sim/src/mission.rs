@@ -4,8 +4,8 @@
 use hauv_control::{ControllerSettings, Reference, SigmoidLeg};
 use hauv_model::fmt_num;
 use hauv_model::{
-    MAX_ANGLE, MAX_ANGULAR_RATE, MAX_DEPTH, MAX_HORIZONTAL, MAX_SPEED, ParamError, SeaCurrent,
-    VehicleParams, from_json_file, from_json_str,
+    MAX_ANGLE, MAX_ANGULAR_RATE, MAX_DEPTH, MAX_HORIZONTAL, MAX_SPEED, SeaCurrent, VehicleParams,
+    from_json_file, from_json_str,
 };
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -132,8 +132,14 @@ pub struct PhaseWindow {
     pub end: f64,
 }
 
-fn bad(src: &str, field: &str, why: String) -> ParamError {
-    ParamError::Invalid {
+hauv_model::input_error!(
+    /// An invalid mission (or limits), or an unreadable mission file.
+    MissionError,
+    "mission"
+);
+
+fn bad(src: &str, field: &str, why: String) -> MissionError {
+    MissionError::Invalid {
         source_name: src.into(),
         field: field.into(),
         reason: why,
@@ -149,7 +155,7 @@ pub const MAX_CURRENT_SPEED: f64 = 5.0;
 pub const PUBLISHED_TOP_SPEED: f64 = 2.0;
 
 /// A point of the mission `[x, y, z]` (NED) must be in the water and on a flat-Earth scale.
-fn check_point(src: &str, field: &str, p: &[f64]) -> Result<(), ParamError> {
+fn check_point(src: &str, field: &str, p: &[f64]) -> Result<(), MissionError> {
     if let Some(i) = p.iter().position(|x| !x.is_finite()) {
         return Err(bad(
             src,
@@ -182,7 +188,7 @@ fn check_point(src: &str, field: &str, p: &[f64]) -> Result<(), ParamError> {
     Ok(())
 }
 
-fn check_current(src: &str, c: &SeaCurrent) -> Result<(), ParamError> {
+fn check_current(src: &str, c: &SeaCurrent) -> Result<(), MissionError> {
     let (name, v, max, unit) = match c {
         SeaCurrent::None => return Ok(()),
         SeaCurrent::Force { f_w, angles_w } => {
@@ -230,6 +236,14 @@ fn check_current(src: &str, c: &SeaCurrent) -> Result<(), ParamError> {
 impl Mission {
     /// Things that are possible but unlike the vehicle (printed as warnings by `hauv
     /// simulate`): a phase faster than the published top speed.
+    ///
+    /// # Example
+    /// ```
+    /// let mut m = hauv_sim::Mission::sampling();
+    /// assert!(m.warnings().is_empty());
+    /// m.phases[0].v_max = 5.0; // faster than the Fòlaga's published top speed
+    /// assert_eq!(m.warnings().len(), 1);
+    /// ```
     pub fn warnings(&self) -> Vec<String> {
         self.phases
             .iter()
@@ -246,6 +260,13 @@ impl Mission {
 
     /// The built-in water-sampling mission (Sec. V): transit to a point 361 m away and 30 m
     /// deep at ≤ 1 m/s, hold station for 4 minutes while sampling, resurface vertically.
+    ///
+    /// # Example
+    /// ```
+    /// let m = hauv_sim::Mission::sampling();
+    /// assert_eq!(m.actuation, hauv_sim::Actuation::Paper);
+    /// assert!(m.clone().validated("built-in").is_ok());
+    /// ```
     pub fn sampling() -> Self {
         from_json_str(
             include_str!("../missions/sampling.json"),
@@ -258,6 +279,12 @@ impl Mission {
     /// station 100 m away and 10 m deep reached at 0.4 m/s, four minutes of sampling, a
     /// vertical ascent at ≤ 0.1 m/s, with `actuation: allocation`. Every number's reason is in
     /// the file.
+    ///
+    /// # Example
+    /// ```
+    /// let m = hauv_sim::Mission::sampling_real();
+    /// assert_eq!(m.actuation, hauv_sim::Actuation::Allocation);
+    /// ```
     pub fn sampling_real() -> Self {
         from_json_str(
             include_str!("../missions/sampling-real.json"),
@@ -267,6 +294,12 @@ impl Mission {
     }
 
     /// A built-in mission by name: `sampling` (Sec. V, the paper's) or `sampling-real`.
+    ///
+    /// # Example
+    /// ```
+    /// assert!(hauv_sim::Mission::builtin("sampling").is_some());
+    /// assert!(hauv_sim::Mission::builtin("nonesuch").is_none());
+    /// ```
     pub fn builtin(name: &str) -> Option<Self> {
         match name {
             "sampling" => Some(Self::sampling()),
@@ -276,13 +309,27 @@ impl Mission {
     }
 
     /// Parses and validates a mission file.
-    pub fn from_file(path: &std::path::Path) -> Result<Self, ParamError> {
+    ///
+    /// # Example
+    /// ```
+    /// let e = hauv_sim::Mission::from_file(std::path::Path::new("/no/mission.json")).unwrap_err();
+    /// assert!(matches!(e, hauv_sim::MissionError::Input(_)));
+    /// ```
+    pub fn from_file(path: &std::path::Path) -> Result<Self, MissionError> {
         let m: Mission = from_json_file(path)?;
         m.validated(&path.display().to_string())
     }
 
     /// Checks the numbers; errors name the field.
-    pub fn validated(self, src: &str) -> Result<Self, ParamError> {
+    ///
+    /// # Example
+    /// ```
+    /// let mut m = hauv_sim::Mission::sampling();
+    /// m.phases[1].v_max = -1.0;
+    /// let e = m.validated("mine.json").unwrap_err();
+    /// assert_eq!(e.field(), Some("phases[1].v_max"), "{e}");
+    /// ```
+    pub fn validated(self, src: &str) -> Result<Self, MissionError> {
         if self.phases.is_empty() {
             return Err(bad(src, "phases", "expected at least one phase".into()));
         }
@@ -439,6 +486,14 @@ impl Mission {
     }
 
     /// The reference and the phase windows.
+    ///
+    /// # Example
+    /// ```
+    /// let m = hauv_sim::Mission::sampling();
+    /// let (r, phases) = m.reference();
+    /// assert_eq!(phases.len(), m.phases.len());
+    /// assert!((r.at(phases[0].arrive).eta[0] - m.phases[0].to[0]).abs() < 0.01 * m.phases[0].to[0].abs().max(1.0));
+    /// ```
     pub fn reference(&self) -> (Reference, Vec<PhaseWindow>) {
         let mut from = self.start;
         let mut t = 0.0;
@@ -468,11 +523,25 @@ impl Mission {
     }
 
     /// Total simulated time: the last phase's end plus the tail.
+    ///
+    /// # Example
+    /// ```
+    /// let m = hauv_sim::Mission::sampling();
+    /// assert_eq!(m.duration(), m.reference().1.last().unwrap().end + m.sim.tail);
+    /// ```
     pub fn duration(&self) -> f64 {
         self.reference().1.last().map(|w| w.end).unwrap_or(0.0) + self.sim.tail
     }
 
     /// The controller's parameter estimates: the plant's, scaled.
+    ///
+    /// # Example
+    /// ```
+    /// let m = hauv_sim::Mission::sampling();
+    /// let plant = hauv_model::VehicleParams::folaga();
+    /// let est = m.controller_estimates(&plant);
+    /// assert_ne!(est, plant); // the controller's model is deliberately wrong
+    /// ```
     pub fn controller_estimates(&self, plant: &VehicleParams) -> VehicleParams {
         let s = &self.controller_params;
         let mut p = plant.clone();

@@ -164,7 +164,7 @@ pub fn load_dirs(dirs: &[&Path]) -> Result<Program, VerifyError> {
                 .map_err(|e| VerifyError::Io {
                     path: f.display().to_string(),
                     msg: match e {
-                        hauv_model::ParamError::Io { message, .. } => message,
+                        hauv_model::InputError::Io { message, .. } => message,
                         other => other.to_string(),
                     },
                 })

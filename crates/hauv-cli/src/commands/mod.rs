@@ -43,11 +43,24 @@ pub fn first_null(v: &serde_json::Value) -> Option<String> {
     hauv_report::first_null(v)
 }
 
-impl From<hauv_model::ParamError> for CliError {
-    fn from(e: hauv_model::ParamError) -> Self {
-        CliError::Input(e.to_string())
-    }
+/// Every input error (a file unreadable or unparsable, a field breaking a rule) is the user's
+/// input: exit 2 with the message, which names the file and the field.
+macro_rules! input_errors {
+    ($($t:ty),*) => {$(
+        impl From<$t> for CliError {
+            fn from(e: $t) -> Self {
+                CliError::Input(e.to_string())
+            }
+        }
+    )*};
 }
+input_errors!(
+    hauv_model::InputError,
+    hauv_model::ParamError,
+    hauv_model::StateError,
+    hauv_sim::MissionError,
+    hauv_campaign::SpecError
+);
 
 /// Parameters from `--params FILE`, or the built-in Fòlaga set.
 pub fn load_params(path: Option<&std::path::Path>) -> Result<hauv_model::ValidParams, CliError> {
