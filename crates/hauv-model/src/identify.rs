@@ -209,6 +209,11 @@ fn cost(r: &[f64]) -> f64 {
 /// Fits `params` of `plant` (its parameters are the starting point; its form, current and
 /// neglected dynamics are kept) to the experiment by Gauss–Newton with step halving.
 ///
+/// Steps that leave the admissible parameter set ([`crate::VehicleParams::validated`]) are
+/// halved like steps that raise the cost, so a start whose iterates press against a bound
+/// (a damping coefficient driven towards 0) can stall there: that is
+/// [`IdentifyError::NoConvergence`], never an estimate outside the set.
+///
 /// # Example
 /// ```
 /// use hauv_model::identify::{Experiment, FitOptions, fit};

@@ -357,6 +357,152 @@ mod identify {
         );
     }
 
+    /// The reported covariance against an independent computation: the weighted Jacobian of
+    /// ν(t_k) by central differences of whole trajectories, ŝ² from the residuals of a
+    /// simulation at the estimate, (JᵀJ)⁻¹ by hand for two parameters.
+    #[test]
+    fn standard_errors_correlation_and_condition_match_finite_differences() {
+        let (plant, mut exp) = experiment();
+        let sigma = Vector6::new(0.01, 0.02, 0.005, 0.001, 0.002, 0.003);
+        exp.nu_sigma = sigma;
+        for (k, y) in exp.nu_measured.iter_mut().enumerate() {
+            // a deterministic, zero-mean perturbation of a few σ
+            let a = ((k * 7919) % 13) as f64 / 6.0 - 1.0;
+            *y += sigma * (2.0 * a);
+        }
+        let q = [Parameter::DL(0), Parameter::DQ(0)];
+        let f = fit(&plant, &exp, &q, &FitOptions::default()).unwrap();
+        let est = f.vehicle.clone();
+        let nu_at = |p: &VehicleParams| {
+            let pl = plant.with_params(p.clone().validated("fd").unwrap());
+            sensitivity::trajectory(&pl, &exp.x0, &exp.inputs, exp.dt, &q[..1])
+                .unwrap()
+                .states
+        };
+        let base = nu_at(&est);
+        let n = exp.nu_measured.len();
+        let (mut rss, mut jt) = (0.0, vec![[0.0; 2]; 6 * n]);
+        for k in 0..n {
+            for ch in 0..6 {
+                let r = (exp.nu_measured[k][ch] - base[k + 1][6 + ch]) / sigma[ch];
+                rss += r * r;
+            }
+        }
+        for (c, qq) in q.iter().enumerate() {
+            let v = qq.value(&est);
+            let h = 1e-6 * v;
+            let (mut pp, mut pm) = (est.clone().into_inner(), est.clone().into_inner());
+            qq.set(&mut pp, v + h);
+            qq.set(&mut pm, v - h);
+            let (sp, sm) = (nu_at(&pp), nu_at(&pm));
+            for k in 0..n {
+                for ch in 0..6 {
+                    jt[6 * k + ch][c] =
+                        (sp[k + 1][6 + ch] - sm[k + 1][6 + ch]) / (2.0 * h) / sigma[ch];
+                }
+            }
+        }
+        let (mut a, mut b, mut d) = (0.0, 0.0, 0.0);
+        for row in &jt {
+            a += row[0] * row[0];
+            b += row[0] * row[1];
+            d += row[1] * row[1];
+        }
+        let det = a * d - b * b;
+        let s2 = rss / (6 * n - 2) as f64;
+        let (se0, se1) = ((s2 * d / det).sqrt(), (s2 * a / det).sqrt());
+        let corr = -b / (a * d).sqrt();
+        // central differences with h = 1e-6·θ: O(h²) truncation, ~1e-9 relative rounding
+        let close = |x: f64, y: f64| (x - y).abs() <= 1e-5 * y.abs();
+        assert!(
+            (f.residual_scale - s2.sqrt()).abs() < 1e-9,
+            "{} vs {}",
+            f.residual_scale,
+            s2.sqrt()
+        );
+        assert!(
+            close(f.std_error[0], se0) && close(f.std_error[1], se1),
+            "{:?} vs {se0} {se1}",
+            f.std_error
+        );
+        assert!(
+            (f.correlation[1] - corr).abs() < 1e-5,
+            "{} vs {corr}",
+            f.correlation[1]
+        );
+        // condition of the column-scaled Jacobian: √(λmax/λmin) of D JᵀJ D, D = diag|θ|
+        let (t0, t1) = (f.estimate[0].abs(), f.estimate[1].abs());
+        let (sa, sb, sd) = (a * t0 * t0, b * t0 * t1, d * t1 * t1);
+        let (tr, dt) = (sa + sd, sa * sd - sb * sb);
+        let disc = (tr * tr / 4.0 - dt).sqrt();
+        let cond = ((tr / 2.0 + disc) / (tr / 2.0 - disc)).sqrt();
+        assert!(
+            (f.condition - cond).abs() < 1e-4 * cond,
+            "{} vs {cond}",
+            f.condition
+        );
+    }
+
+    /// The stopping rule is relative: one iteration from 30 % above the truth moves the
+    /// estimate by about 0.3/1.3 of its value (noise-free data, nearly linear in D_q).
+    #[test]
+    fn the_reported_step_is_relative_to_the_parameter() {
+        let (plant, exp) = experiment();
+        let mut start = plant.params().clone().into_inner();
+        start.d_q[0] *= 1.3;
+        let mut o = FitOptions::default();
+        o.max_iterations = 1;
+        match fit(
+            &plant.with_params(start.validated("start").unwrap()),
+            &exp,
+            &[Parameter::DQ(0)],
+            &o,
+        ) {
+            Err(IdentifyError::NoConvergence {
+                iterations: 1,
+                step,
+            }) => {
+                assert!((step - 0.3 / 1.3).abs() < 0.05, "relative step {step}");
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    /// A start so far off that the full Gauss–Newton step raises the cost: the step is halved
+    /// until it does not, and the fit still ends at the truth. (From starts where the
+    /// iterates press against d_q ≥ 0 — D_l × 10, d_q × 0.1 — the halved steps stall at that
+    /// bound and the fit reports NoConvergence rather than an estimate.)
+    #[test]
+    fn step_halving_recovers_from_a_far_start() {
+        let (plant, exp) = experiment();
+        let truth = plant.params().clone();
+        let mut start = truth.clone().into_inner();
+        // (checked: from here the first full step raises the cost; a fit that never halved,
+        // or grew the step, ends in NoConvergence at the first iteration)
+        start.d_l[0] *= 0.05;
+        start.d_q[0] *= 10.0;
+        let q = [Parameter::DL(0), Parameter::DQ(0)];
+        let mut o = FitOptions::default();
+        o.max_iterations = 200;
+        let f = fit(
+            &plant.with_params(start.validated("start").unwrap()),
+            &exp,
+            &q,
+            &o,
+        )
+        .unwrap();
+        assert!(
+            (f.estimate[0] - truth.d_l[0]).abs() < 1e-6 * truth.d_l[0],
+            "{:?}",
+            f.estimate
+        );
+        assert!(
+            (f.estimate[1] - truth.d_q[0]).abs() < 1e-6 * truth.d_q[0],
+            "{:?}",
+            f.estimate
+        );
+    }
+
     /// Nothing excited: the vehicle stays at rest, every sensitivity is exactly zero, and the
     /// rank is 0 — not a fit of noise.
     #[test]
