@@ -78,6 +78,13 @@ pub struct RunResult {
 
 /// The settling time after a reference change: three times the slowest position-loop time
 /// constant $1/K_{1,i}$ (a first-order transient is then within 5 %).
+///
+/// # Example
+/// ```
+/// let m = hauv_sim::Mission::sampling();
+/// let slowest = m.controller.k1.iter().cloned().fold(f64::INFINITY, f64::min);
+/// assert_eq!(hauv_campaign::settling_time(&m), 3.0 / slowest);
+/// ```
 pub fn settling_time(mission: &Mission) -> f64 {
     3.0 * mission
         .controller
@@ -88,6 +95,19 @@ pub fn settling_time(mission: &Mission) -> f64 {
 }
 
 /// Measures one simulated run.
+///
+/// # Example
+/// ```
+/// use hauv_campaign::analyse;
+/// use hauv_sim::{Limits, Mission, simulate_with};
+/// use std::sync::atomic::AtomicBool;
+/// let (m, p) = (Mission::sampling(), hauv_model::ValidParams::folaga());
+/// // a run refused by a limit: recorded as a failure, with no statistics
+/// let run = simulate_with(&m, &p, &Limits::new(100.0, 2e7, 2e5), &AtomicBool::new(false), &mut |_| {});
+/// let r = analyse(7, &run, &m, &p);
+/// assert_eq!(r.index, 7);
+/// assert!(r.failure.is_some() && r.stats.is_none());
+/// ```
 pub fn analyse(index: u64, run: &Run, mission: &Mission, params: &VehicleParams) -> RunResult {
     let current_force = match mission.current {
         hauv_model::SeaCurrent::Force { f_w, .. } => Vector3::from(f_w).norm(),

@@ -23,6 +23,13 @@ impl Shard {
     pub const ALL: Shard = Shard { k: 0, count: 1 };
 
     /// Parses `K/N` (0 ≤ K < N).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_campaign::Shard;
+    /// assert_eq!(Shard::parse("2/8"), Ok(Shard { k: 2, count: 8 }));
+    /// assert!(Shard::parse("8/8").is_err() && Shard::parse("x").is_err());
+    /// ```
     pub fn parse(s: &str) -> Result<Self, String> {
         let (k, n) = s
             .split_once('/')
@@ -42,12 +49,28 @@ impl Shard {
     }
 
     /// Whether run `index` belongs to this shard.
+    ///
+    /// # Example
+    /// ```
+    /// let s = hauv_campaign::Shard { k: 1, count: 4 };
+    /// assert!(s.owns(5) && !s.owns(6)); // index % count == k
+    /// ```
     pub fn owns(&self, index: u64) -> bool {
         index % self.count == self.k
     }
 }
 
 /// Draws, simulates and measures run `index`; returns the result and the resolved mission.
+///
+/// # Example
+/// ```
+/// use hauv_campaign::{CampaignSpec, run_one};
+/// use std::sync::atomic::AtomicBool;
+/// // with the stop flag already raised the run ends at once, marked interrupted
+/// let (r, m) = run_one(&CampaignSpec::default(), 1, 3, &hauv_model::ValidParams::folaga(), &AtomicBool::new(true));
+/// assert!(r.failure.unwrap().contains("interrupted"));
+/// assert_eq!(m, hauv_campaign::draw::draw_mission(&CampaignSpec::default(), 1, 3)); // the drawn mission
+/// ```
 pub fn run_one(
     spec: &CampaignSpec,
     seed: u64,
@@ -62,6 +85,18 @@ pub fn run_one(
 
 /// Runs the given indices on `threads` threads, calling `done` (from one thread at a time) for
 /// every finished run in completion order; a run's time series lives only inside its task.
+///
+/// # Example
+/// ```
+/// use hauv_campaign::{CampaignSpec, run_indices};
+/// use std::sync::atomic::AtomicBool;
+/// use std::sync::Mutex;
+/// let seen = Mutex::new(Vec::new());
+/// // stopped before it starts: no run is recorded (a resume would do them all)
+/// run_indices(&CampaignSpec::default(), 1, &[0, 1, 2], &hauv_model::ValidParams::folaga(), 2,
+///             &AtomicBool::new(true), &|r, _| seen.lock().unwrap().push(r.index)).unwrap();
+/// assert!(seen.lock().unwrap().is_empty());
+/// ```
 pub fn run_indices(
     spec: &CampaignSpec,
     seed: u64,
@@ -110,6 +145,16 @@ pub struct DriftSeries {
 /// law, with σ-modification (σ = 0.01: a β of 10 decays at 0.1/s without excitation) and with
 /// projection onto |β_ij| ≤ 5 (the default mission reaches |β_ij| = 3.36, so the box acts
 /// only on drift beyond normal flight).
+///
+/// # Example
+/// ```
+/// use hauv_campaign::{CampaignSpec, drift_runs};
+/// use std::sync::atomic::AtomicBool;
+/// let d = drift_runs(&CampaignSpec::default(), &hauv_model::ValidParams::folaga(), &AtomicBool::new(true));
+/// let laws: Vec<&str> = d.iter().map(|s| s.law.as_str()).collect();
+/// assert_eq!(laws, ["paper", "sigma-modification", "projection"]);
+/// assert!(d.iter().all(|s| s.failure.is_some())); // interrupted at once
+/// ```
 pub fn drift_runs(
     spec: &CampaignSpec,
     params: &ValidParams,

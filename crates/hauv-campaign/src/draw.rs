@@ -8,6 +8,13 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 /// The generator of run `index`: ChaCha8 seeded with the campaign seed, on stream `index`.
+///
+/// # Example
+/// ```
+/// use rand::RngExt;
+/// let (mut a, mut b) = (hauv_campaign::draw::run_rng(1, 5), hauv_campaign::draw::run_rng(1, 5));
+/// assert_eq!(a.random_range(0.0..1.0), b.random_range(0.0..1.0)); // one stream per (seed, run)
+/// ```
 pub fn run_rng(seed: u64, index: u64) -> ChaCha8Rng {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(index);
@@ -23,6 +30,14 @@ fn uniform(rng: &mut ChaCha8Rng, r: &Range) -> f64 {
 }
 
 /// The resolved mission of run `index` (validated; `hauv simulate --mission` replays it).
+///
+/// # Example
+/// ```
+/// use hauv_campaign::{CampaignSpec, draw::draw_mission};
+/// let spec = CampaignSpec::default();
+/// assert_eq!(draw_mission(&spec, 1, 9), draw_mission(&spec, 1, 9)); // reproducible
+/// assert_ne!(draw_mission(&spec, 1, 9), draw_mission(&spec, 1, 10));
+/// ```
 pub fn draw_mission(spec: &CampaignSpec, seed: u64, index: u64) -> Mission {
     let mut rng = run_rng(seed, index);
     let real = rng.random_range(0.0..1.0) < spec.allocation_fraction;

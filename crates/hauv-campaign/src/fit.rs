@@ -32,6 +32,13 @@ impl Samples<'_> {
         self.d.len()
     }
     /// $\max_k |Q_k^T\beta - d_k|$.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_campaign::fit::Samples;
+    /// let s = Samples { q: &[1.0, 0.0, 0.5, 0.5], d: &[1.0, 2.0], l: 2 };
+    /// assert_eq!(s.max_error(&[1.0, 1.0]), 1.0); // |1 − 1|, |1 − 2|
+    /// ```
     pub fn max_error(&self, beta: &[f64]) -> f64 {
         (0..self.n())
             .map(|k| {
@@ -100,6 +107,17 @@ pub enum FitError {
 /// then the samples the subset's solution violates added, until it violates none. The
 /// subset's optimum never exceeds the full one, so a subset solution that satisfies every
 /// sample is the full LP's optimum ([`chebyshev_lp`] solves that LP at once).
+///
+/// # Example
+/// ```
+/// use hauv_campaign::fit::Samples;
+/// // two rules, targets exactly representable by β = (2, −1)
+/// let q = [1.0, 0.0, 0.0, 1.0, 0.5, 0.5];
+/// let d = [2.0, -1.0, 0.5];
+/// let s = Samples { q: &q, d: &d, l: 2 };
+/// let f = hauv_campaign::fit::chebyshev(&s).unwrap();
+/// assert!(f.omega < 1e-7 && (f.beta[0] - 2.0).abs() < 1e-6);
+/// ```
 pub fn chebyshev(s: &Samples) -> Result<Fit, FitError> {
     on_firing(s, chebyshev_firing)
 }
@@ -161,6 +179,17 @@ fn chebyshev_firing(s: &Samples) -> Result<Fit, FitError> {
 
 /// The Chebyshev (minimax) fit as one LP over every sample (no constraint generation), over
 /// the firing rules: the reference [`chebyshev`] is tested against.
+///
+/// # Example
+/// ```
+/// use hauv_campaign::fit::Samples;
+/// // two rules, targets exactly representable by β = (2, −1)
+/// let q = [1.0, 0.0, 0.0, 1.0, 0.5, 0.5];
+/// let d = [2.0, -1.0, 0.5];
+/// let s = Samples { q: &q, d: &d, l: 2 };
+/// let f = hauv_campaign::fit::chebyshev_lp(&s).unwrap();
+/// assert!(f.omega < 1e-7);
+/// ```
 pub fn chebyshev_lp(s: &Samples) -> Result<Fit, FitError> {
     on_firing(s, lp)
 }
@@ -219,6 +248,17 @@ fn lp(s: &Samples) -> Result<Fit, FitError> {
 /// The least-squares fit $\min_\beta \|Q\beta - d\|_2$ over the firing rules ([`MIN_FIRING`]) by
 /// faer's column-pivoted QR (rank deficient when $z_2$ stays near one rule centre), and its
 /// max error — an upper bound of $\omega^*$.
+///
+/// # Example
+/// ```
+/// use hauv_campaign::fit::Samples;
+/// // two rules, targets exactly representable by β = (2, −1)
+/// let q = [1.0, 0.0, 0.0, 1.0, 0.5, 0.5];
+/// let d = [2.0, -1.0, 0.5];
+/// let s = Samples { q: &q, d: &d, l: 2 };
+/// let f = hauv_campaign::fit::least_squares(&s).unwrap();
+/// assert!((f.beta[1] + 1.0).abs() < 1e-12 && f.omega < 1e-12);
+/// ```
 pub fn least_squares(s: &Samples) -> Result<Fit, FitError> {
     on_firing(s, least_squares_firing)
 }

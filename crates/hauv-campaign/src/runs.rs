@@ -23,6 +23,13 @@ impl std::fmt::Display for LineError {
 /// Reads every well-formed line of a runs.jsonl (a later line for the same index replaces an
 /// earlier one), and reports the others by line number. A file larger than the input limit
 /// is read only up to it (the rest reported as one error).
+///
+/// # Example
+/// ```
+/// let (runs, bad) = hauv_campaign::read_runs(std::path::Path::new("/no/runs.jsonl"))
+///     .unwrap_or_default();
+/// assert!(runs.is_empty() && bad.is_empty());
+/// ```
 pub fn read_runs(path: &Path) -> std::io::Result<(Vec<RunResult>, Vec<LineError>)> {
     let f = std::fs::File::open(path)?;
     let mut runs: std::collections::BTreeMap<u64, RunResult> = Default::default();
@@ -57,6 +64,15 @@ pub struct RunsWriter {
 impl RunsWriter {
     /// Opens (creating if needed) for appending. A file whose last line was cut by a crash gets
     /// a newline first, so the next run starts a line of its own.
+    ///
+    /// # Example
+    /// ```
+    /// let dir = tempfile::tempdir().unwrap();
+    /// let path = dir.path().join("runs.jsonl");
+    /// let w = hauv_campaign::RunsWriter::open(&path).unwrap();
+    /// drop(w);
+    /// assert!(path.exists());
+    /// ```
     pub fn open(path: &Path) -> std::io::Result<Self> {
         let mut file = std::fs::OpenOptions::new()
             .create(true)
@@ -78,6 +94,18 @@ impl RunsWriter {
     }
 
     /// Appends one run as one line and hands it to the operating system at once.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_campaign::{CampaignSpec, RunsWriter, read_runs, run_one};
+    /// use std::sync::atomic::AtomicBool;
+    /// let dir = tempfile::tempdir().unwrap();
+    /// let path = dir.path().join("runs.jsonl");
+    /// let (r, _) = run_one(&CampaignSpec::default(), 1, 0, &hauv_model::ValidParams::folaga(), &AtomicBool::new(true));
+    /// RunsWriter::open(&path).unwrap().append(&r).unwrap();
+    /// let (back, bad) = read_runs(&path).unwrap();
+    /// assert_eq!((back, bad.len()), (vec![r], 0));
+    /// ```
     pub fn append(&mut self, r: &RunResult) -> std::io::Result<()> {
         let mut line = serde_json::to_string(r).map_err(std::io::Error::other)?;
         line.push('\n');

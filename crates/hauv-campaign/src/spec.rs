@@ -102,12 +102,25 @@ hauv_model::input_error!(
 
 impl CampaignSpec {
     /// Parses and validates a spec file; errors name the file and the field.
+    ///
+    /// # Example
+    /// ```
+    /// let e = hauv_campaign::CampaignSpec::from_file(std::path::Path::new("/no/spec.json")).unwrap_err();
+    /// assert!(matches!(e, hauv_campaign::SpecError::Input(_)));
+    /// ```
     pub fn from_file(path: &std::path::Path) -> Result<Self, SpecError> {
         let s: CampaignSpec = hauv_model::from_json_file(path)?;
         s.validated(&path.display().to_string())
     }
 
     /// Checks every range (finite, min ≤ max, scales positive) and the counts.
+    ///
+    /// # Example
+    /// ```
+    /// let mut s = hauv_campaign::CampaignSpec::default();
+    /// s.allocation_fraction = 1.5;
+    /// assert_eq!(s.validated("spec.json").unwrap_err().field(), Some("allocation_fraction"));
+    /// ```
     pub fn validated(self, src: &str) -> Result<Self, SpecError> {
         let bad = |field: &str, reason: String| SpecError::Invalid {
             source_name: src.into(),

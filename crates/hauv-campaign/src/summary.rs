@@ -23,6 +23,14 @@ pub struct Distribution {
 
 impl Distribution {
     /// Quantiles by the nearest-rank rule; `None` for an empty sample.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_campaign::Distribution;
+    /// let d = Distribution::of(vec![3.0, 1.0, 2.0, f64::NAN]).unwrap(); // non-finite values dropped
+    /// assert_eq!((d.n, d.min, d.median, d.max), (3, 1.0, 2.0, 3.0));
+    /// assert!(Distribution::of(vec![]).is_none());
+    /// ```
     pub fn of(mut xs: Vec<f64>) -> Option<Self> {
         xs.retain(|x| x.is_finite());
         if xs.is_empty() {
@@ -123,6 +131,15 @@ pub struct CampaignSummary {
 pub const DOF: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
 
 /// Summarises runs (any order: they are sorted by index first).
+///
+/// # Example
+/// ```
+/// use hauv_campaign::{CampaignSpec, run_one, summarise};
+/// use std::sync::atomic::AtomicBool;
+/// let (r, _) = run_one(&CampaignSpec::default(), 1, 0, &hauv_model::ValidParams::folaga(), &AtomicBool::new(true));
+/// let s = summarise(&[r], vec![]);
+/// assert_eq!((s.runs, s.failed.clone(), s.measured), (1, vec![0], 0));
+/// ```
 pub fn summarise(runs: &[RunResult], drift: Vec<DriftSeries>) -> CampaignSummary {
     let mut runs: Vec<&RunResult> = runs.iter().collect();
     runs.sort_by_key(|r| r.index);
