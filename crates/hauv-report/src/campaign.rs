@@ -16,6 +16,16 @@ fn pts(
 }
 
 /// The four campaign figures, by file name.
+///
+/// # Example
+/// ```
+/// use hauv_campaign::{CampaignSpec, run_one, summarise};
+/// use std::sync::atomic::AtomicBool;
+/// let (r, _) = run_one(&CampaignSpec::default(), 1, 0, &hauv_model::ValidParams::folaga(), &AtomicBool::new(false));
+/// let s = summarise(&[r.clone()], vec![]);
+/// let figs = hauv_report::campaign::campaign_figures(&[r], &s).unwrap();
+/// assert_eq!(figs.len(), 4);
+/// ```
 pub fn campaign_figures(
     runs: &[RunResult],
     s: &CampaignSummary,
@@ -215,6 +225,13 @@ fn list(ids: &[u64]) -> String {
 }
 
 /// report.html: the answers in words, with the numbers, and the figures.
+///
+/// # Example
+/// ```
+/// use hauv_campaign::summarise;
+/// let html = hauv_report::campaign::campaign_html(&summarise(&[], vec![]), &[], 1);
+/// assert!(html.starts_with("<!DOCTYPE html>") || html.starts_with("<!doctype html>"), "{}", &html[..40]);
+/// ```
 pub fn campaign_html(s: &CampaignSummary, figures: &[(&str, String)], seed: u64) -> String {
     use maud::{DOCTYPE, PreEscaped, html};
     let measured = s.measured.max(1) as f64;

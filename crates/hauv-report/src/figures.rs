@@ -66,6 +66,14 @@ fn err(e: impl std::fmt::Display) -> String {
 }
 
 /// One panel: title, axis labels with units, curves and a legend.
+///
+/// # Example
+/// ```
+/// use hauv_report::figures::{Series, color, figure, panel};
+/// let s = Series { name: "depth".into(), points: vec![(0.0, 0.0), (1.0, 2.0)], color: color(0), dashed: false };
+/// let svg = figure((400, 300), 1, 1, |a| panel(&a[0], "depth", "t [s]", "z [m]", std::slice::from_ref(&s), true)).unwrap();
+/// assert!(svg.starts_with("<svg") && svg.contains("depth"));
+/// ```
 pub fn panel(
     area: &Area,
     title: &str,
@@ -146,6 +154,14 @@ fn chart<'a, 'b>(
 
 /// A panel of point clouds (one colour per series) and optional lines (dashed series are
 /// drawn as lines, e.g. y = x).
+///
+/// # Example
+/// ```
+/// use hauv_report::figures::{Series, color, figure, scatter_panel};
+/// let s = Series { name: "runs".into(), points: vec![(1.0, 2.0), (2.0, 3.0)], color: color(1), dashed: false };
+/// let svg = figure((400, 300), 1, 1, |a| scatter_panel(&a[0], "bound", "x", "y", std::slice::from_ref(&s))).unwrap();
+/// assert!(svg.contains("<circle"));
+/// ```
 pub fn scatter_panel(
     area: &Area,
     title: &str,
@@ -177,11 +193,27 @@ pub fn scatter_panel(
 }
 
 /// The palette colour `k`.
+///
+/// # Example
+/// ```
+/// use hauv_report::figures::color;
+/// assert_eq!(color(0), color(6)); // a palette of six, cycled
+/// assert_ne!(color(0), color(1));
+/// ```
 pub fn color(k: usize) -> RGBColor {
     PALETTE[k % PALETTE.len()]
 }
 
 /// Renders a figure of `rows` × `cols` panels into an SVG string.
+///
+/// # Example
+/// ```
+/// let svg = hauv_report::figures::figure((200, 100), 1, 2, |a| {
+///     assert_eq!(a.len(), 2); // one area per panel
+///     Ok(())
+/// }).unwrap();
+/// assert!(svg.contains("width=\"200\""));
+/// ```
 pub fn figure(
     size: (u32, u32),
     rows: usize,
@@ -203,6 +235,15 @@ const XYZ: [&str; 3] = ["x (north)", "y (east)", "z (down)"];
 const ANG: [&str; 3] = ["φ (roll)", "θ (pitch)", "ψ (yaw)"];
 
 /// All six figures, by file name.
+///
+/// # Example
+/// ```
+/// let (m, p) = (hauv_sim::Mission::sampling(), hauv_model::ValidParams::folaga());
+/// let run = hauv_sim::simulate(&m, &p, &mut |_| {});
+/// let figs = hauv_report::figures::all_figures(&run).unwrap();
+/// assert_eq!(figs.len(), 6);
+/// assert!(figs.iter().all(|(name, svg)| name.ends_with(".svg") && svg.starts_with("<svg")));
+/// ```
 pub fn all_figures(run: &Run) -> R<Vec<(&'static str, String)>> {
     let r = &run.log.records;
     let deg = 180.0 / std::f64::consts::PI;

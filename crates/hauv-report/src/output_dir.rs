@@ -28,6 +28,11 @@ fn unregister(path: &Path) {
 
 /// Removes every staging directory and every claimed, still-empty output directory of this
 /// process. For a signal handler that is about to exit the process without unwinding.
+///
+/// # Example
+/// ```
+/// hauv_report::cleanup_on_exit(); // nothing claimed in this process: nothing to remove
+/// ```
 pub fn cleanup_on_exit() {
     if let Ok(p) = PENDING.lock() {
         for (path, staging) in p.iter() {
@@ -61,6 +66,16 @@ impl OutputDir {
     /// Claims `target`. Without `force` it must not exist (it is created empty at once, which
     /// fails for every other claimant); with `force` an existing directory is replaced as a
     /// whole at [`OutputDir::commit`].
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_report::OutputDir;
+    /// let dir = tempfile::tempdir().unwrap();
+    /// let target = dir.path().join("run");
+    /// let first = OutputDir::claim(&target, false).unwrap();
+    /// assert!(OutputDir::claim(&target, false).is_err()); // one claimant per directory
+    /// drop(first);
+    /// ```
     pub fn claim(target: &Path, force: bool) -> Result<Self, ReportError> {
         let parent = match target.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -122,11 +137,26 @@ impl OutputDir {
     }
 
     /// The directory the files will end up in.
+    ///
+    /// # Example
+    /// ```
+    /// let dir = tempfile::tempdir().unwrap();
+    /// let out = hauv_report::OutputDir::claim(&dir.path().join("run"), false).unwrap();
+    /// assert!(out.target().ends_with("run"));
+    /// ```
     pub fn target(&self) -> &Path {
         &self.target
     }
 
     /// Writes one file into the staging directory.
+    ///
+    /// # Example
+    /// ```
+    /// let dir = tempfile::tempdir().unwrap();
+    /// let mut out = hauv_report::OutputDir::claim(&dir.path().join("run"), false).unwrap();
+    /// out.write("a.txt", "staged").unwrap();
+    /// assert!(!dir.path().join("run/a.txt").exists()); // not in place before commit
+    /// ```
     pub fn write(&mut self, name: &str, text: &str) -> Result<(), ReportError> {
         let staging = self.staging.as_ref().expect("not committed");
         let path = staging.path().join(name);
@@ -136,6 +166,14 @@ impl OutputDir {
     }
 
     /// The names written so far.
+    ///
+    /// # Example
+    /// ```
+    /// let dir = tempfile::tempdir().unwrap();
+    /// let mut out = hauv_report::OutputDir::claim(&dir.path().join("run"), false).unwrap();
+    /// out.write("a.txt", "1").unwrap();
+    /// assert_eq!(out.written(), ["a.txt"]);
+    /// ```
     pub fn written(&self) -> &[String] {
         &self.written
     }
@@ -143,6 +181,16 @@ impl OutputDir {
     /// Moves the staged files into place in one rename. With `force` and an existing target,
     /// the old directory is first moved aside (and then deleted), so the target is at every
     /// moment either the old complete set or the new one.
+    ///
+    /// # Example
+    /// ```
+    /// let dir = tempfile::tempdir().unwrap();
+    /// let target = dir.path().join("run");
+    /// let mut out = hauv_report::OutputDir::claim(&target, false).unwrap();
+    /// out.write("a.txt", "done").unwrap();
+    /// assert_eq!(out.commit().unwrap(), ["a.txt"]);
+    /// assert_eq!(std::fs::read_to_string(target.join("a.txt")).unwrap(), "done");
+    /// ```
     pub fn commit(mut self) -> Result<Vec<String>, ReportError> {
         let staging = self.staging.take().expect("committed once");
         let parent = staging
@@ -205,6 +253,15 @@ impl Drop for OutputDir {
 
 /// Writes one file atomically: a uniquely named temporary file in the same directory, then a
 /// rename over `path` (two writers never share a temporary file).
+///
+/// # Example
+/// ```
+/// let dir = tempfile::tempdir().unwrap();
+/// let path = dir.path().join("summary.json");
+/// hauv_report::write_file_atomic(&path, "{}").unwrap();
+/// hauv_report::write_file_atomic(&path, "{\"v\": 2}").unwrap(); // replaced whole
+/// assert_eq!(std::fs::read_to_string(&path).unwrap(), "{\"v\": 2}");
+/// ```
 pub fn write_file_atomic(path: &Path, text: &str) -> Result<(), ReportError> {
     use std::io::Write;
     let dir = match path.parent() {

@@ -46,6 +46,13 @@ pub enum ReportError {
 /// The JSON path (`metrics.phases[2].max_z1`) of the first `null` in `v`. serde_json writes
 /// NaN and ±∞ as `null`, and no output of hauv uses `null` for anything, so a `null` is a number
 /// that is not finite.
+///
+/// # Example
+/// ```
+/// let v = serde_json::json!({"a": [1.0, null], "b": 2});
+/// assert_eq!(hauv_report::first_null(&v).as_deref(), Some("a[1]"));
+/// assert_eq!(hauv_report::first_null(&serde_json::json!({"a": 1})), None);
+/// ```
 pub fn first_null(v: &serde_json::Value) -> Option<String> {
     use serde_json::Value;
     // iterative: a JSON value's depth is bounded here, but there is no need to recurse
@@ -76,6 +83,12 @@ pub fn first_null(v: &serde_json::Value) -> Option<String> {
 }
 
 /// Shortest text that reads back as the same `f64` (`1e-170`, not 174 digits), via `ryu`.
+///
+/// # Example
+/// ```
+/// assert_eq!(hauv_report::fmt_f64(1e-170), "1e-170");
+/// assert_eq!(hauv_report::fmt_f64(0.1), "0.1");
+/// ```
 pub fn fmt_f64(x: f64) -> String {
     let mut b = ryu::Buffer::new();
     let s = b.format_finite(x);
@@ -86,6 +99,15 @@ pub fn fmt_f64(x: f64) -> String {
 /// The time series as CSV with a header row; every number in the shortest round-trip form.
 /// A record with a number that is not finite is an error naming its column (the simulator
 /// never logs one, so this is a guard, not a path).
+///
+/// # Example
+/// ```
+/// let (m, p) = (hauv_sim::Mission::sampling(), hauv_model::ValidParams::folaga());
+/// let run = hauv_sim::simulate(&m, &p, &mut |_| {});
+/// let csv = hauv_report::timeseries_csv(&run).unwrap();
+/// assert!(csv.starts_with("t,"));
+/// assert_eq!(csv.lines().count(), run.log.records.len() + 1); // header + one row per record
+/// ```
 pub fn timeseries_csv(run: &Run) -> Result<String, ReportError> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let l = run
@@ -277,6 +299,15 @@ pub struct ModeComparison {
 
 impl ModeComparison {
     /// Summarises a run.
+    ///
+    /// # Example
+    /// ```
+    /// let (m, p) = (hauv_sim::Mission::sampling(), hauv_model::ValidParams::folaga());
+    /// let run = hauv_sim::simulate(&m, &p, &mut |_| {});
+    /// let c = hauv_report::ModeComparison::of(&run, &p);
+    /// assert_eq!(c.actuation, m.actuation);
+    /// assert!(c.failure.is_none() && !c.metrics.phases.is_empty());
+    /// ```
     pub fn of(run: &Run, params: &VehicleParams) -> Self {
         ModeComparison {
             actuation: run.actuation,
@@ -290,6 +321,17 @@ impl ModeComparison {
 /// `out` (commit it to put them in place). Every number is checked finite first: a run that
 /// failed is written with its last finite state and without metrics for phases it never
 /// reached, never with NaN or `null`.
+///
+/// # Example
+/// ```
+/// let (m, p) = (hauv_sim::Mission::sampling(), hauv_model::ValidParams::folaga());
+/// let run = hauv_sim::simulate(&m, &p, &mut |_| {});
+/// let dir = tempfile::tempdir().unwrap();
+/// let mut out = hauv_report::OutputDir::claim(&dir.path().join("run"), false).unwrap();
+/// hauv_report::write_run(&mut out, &run, &m, &p, 1, &[]).unwrap();
+/// let files = out.commit().unwrap();
+/// assert!(files.iter().any(|f| f == "run.json") && files.iter().any(|f| f == "report.html"));
+/// ```
 pub fn write_run(
     out: &mut OutputDir,
     run: &Run,
