@@ -25,6 +25,9 @@ pub const CHUNK: usize = 8;
 pub const MAX_PARAMETERS: usize = 256;
 /// Most integration steps of one trajectory.
 pub const MAX_STEPS: usize = 1_000_000;
+/// Most numbers one trajectory with its sensitivities may hold, $(n+1)\cdot 20\cdot(n_\theta+1)$:
+/// 5·10⁷ (400 MB).
+pub const MAX_VALUES: usize = 50_000_000;
 
 type D = DualSVec64<CHUNK>;
 
@@ -183,8 +186,20 @@ pub fn trajectory(
         )));
     }
     let n = inputs.len();
-    let mut states = vec![x0.to_vector(); n + 1];
-    let mut sens = vec![DMatrix::zeros(STATE_DIM, params.len()); n + 1];
+    let values = (n + 1) * STATE_DIM * (params.len() + 1);
+    if values > MAX_VALUES {
+        return Err(SensitivityError::Bounds(format!(
+            "{} steps × {} parameters would hold {values} numbers; at most {MAX_VALUES} \
+             (fewer steps or parameters per call)",
+            n,
+            params.len()
+        )));
+    }
+    // grown step by step by the first chunk: a run that fails early allocates little
+    let mut states = Vec::with_capacity((n + 1).min(4096));
+    states.push(x0.to_vector());
+    let mut sens: Vec<DMatrix<f64>> = Vec::with_capacity((n + 1).min(4096));
+    sens.push(DMatrix::zeros(STATE_DIM, params.len()));
     let h = c::<D>(dt);
     for (ci, chunk) in params.chunks(CHUNK).enumerate() {
         let lp = seeded(plant, chunk);
@@ -206,7 +221,10 @@ pub fn trajectory(
             let k3 = f(&(x + k2 * half))?;
             let k4 = f(&(x + k3 * h))?;
             x += (k1 + (k2 + k3) * c::<D>(2.0) + k4) * (h / c::<D>(6.0));
-            states[k + 1] = x.map(|v| v.re);
+            if ci == 0 {
+                states.push(x.map(|v| v.re));
+                sens.push(DMatrix::zeros(STATE_DIM, params.len()));
+            }
             for (r, v) in x.iter().enumerate() {
                 let e = gradient(v);
                 for q in 0..chunk.len() {

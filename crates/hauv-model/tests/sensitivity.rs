@@ -173,6 +173,57 @@ fn trajectory_sensitivities_match_central_differences_of_the_trajectory() {
     assert_eq!(plain.states, tr.states);
 }
 
+/// The trajectory is classical RK4 of the f64 plant: the same four stages written out here
+/// on `Plant::rhs` (the f64 path) give the same states to rounding.
+#[test]
+fn trajectory_states_are_rk4_of_the_f64_plant() {
+    let p = VehicleParams::folaga();
+    let (x0, u) = state(&p);
+    let plant = Plant::new(p.validated("test").unwrap());
+    let dt = 0.05;
+    let tr = sensitivity::trajectory(&plant, &x0, &[u; 40], dt, &[Parameter::DL(0)]).unwrap();
+    let f = |x: &SVector<f64, STATE_DIM>| plant.rhs(x, &u).unwrap();
+    let mut x = x0.to_vector();
+    for k in 0..40 {
+        let k1 = f(&x);
+        let k2 = f(&(x + k1 * (dt / 2.0)));
+        let k3 = f(&(x + k2 * (dt / 2.0)));
+        let k4 = f(&(x + k3 * dt));
+        x += (k1 + (k2 + k3) * 2.0 + k4) * (dt / 6.0);
+        // the dual path's Cholesky and the f64 path's LDLᵀ differ in the last bits
+        assert!(
+            (tr.states[k + 1] - x).amax() < 1e-12 * (1.0 + x.amax()),
+            "step {k}"
+        );
+    }
+}
+
+/// The size bounds are checked before any work: exactly `MAX_STEPS` inputs are accepted (this
+/// run then stops at its first step, on a state the model rejects), one more is refused, and
+/// so is a request whose sensitivities would exceed `MAX_VALUES` numbers.
+#[test]
+fn trajectory_sizes_are_bounded_before_any_work() {
+    let p = VehicleParams::folaga();
+    let (mut x0, u) = state(&p);
+    let plant = Plant::new(p.validated("test").unwrap());
+    x0.eta[4] = std::f64::consts::FRAC_PI_2; // J(η) singular: the model fails at step 0
+    let mut inputs = vec![u; sensitivity::MAX_STEPS];
+    let at = sensitivity::trajectory(&plant, &x0, &inputs, 0.1, &[Parameter::MS]);
+    assert!(
+        matches!(at, Err(SensitivityError::Model { step: 0, .. })),
+        "{at:?}"
+    );
+    inputs.push(u);
+    let over = sensitivity::trajectory(&plant, &x0, &inputs, 0.1, &[Parameter::MS]);
+    assert!(matches!(over, Err(SensitivityError::Bounds(_))), "{over:?}");
+    let many = vec![Parameter::MS; sensitivity::MAX_PARAMETERS];
+    let big = sensitivity::trajectory(&plant, &x0, &inputs[..100_000], 0.1, &many);
+    assert!(
+        matches!(big, Err(SensitivityError::Bounds(ref m)) if m.contains("numbers")),
+        "{big:?}"
+    );
+}
+
 #[test]
 fn bad_requests_are_errors_not_panics() {
     let p = VehicleParams::folaga();
