@@ -247,6 +247,24 @@ fn bad_requests_are_errors_not_panics() {
         sd(&[Parameter::DQ(6)]),
         Err(SensitivityError::Parameter(_))
     ));
+    for q in [
+        Parameter::IS(0, 3),
+        Parameter::IS(3, 0),
+        Parameter::MA(0, 6),
+        Parameter::RB(3),
+        Parameter::DL(6),
+    ] {
+        assert_eq!(sd(&[q]), Err(SensitivityError::Parameter(q)));
+        assert!(!q.is_valid());
+    }
+    for q in [
+        Parameter::IS(2, 2),
+        Parameter::MA(5, 5),
+        Parameter::RB(2),
+        Parameter::DQ(5),
+    ] {
+        assert!(q.is_valid(), "{q}");
+    }
     let many = vec![Parameter::MS; sensitivity::MAX_PARAMETERS + 1];
     assert!(matches!(sd(&many), Err(SensitivityError::Bounds(_))));
     assert!(sd(&many[1..]).is_ok(), "exactly the bound is accepted");
