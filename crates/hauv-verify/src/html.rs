@@ -123,6 +123,26 @@ fn errata(report: &Report, prog: &Program) -> Markup {
 }
 
 /// The page.
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 in [-2, 2]
+/// symbol y : vec3 in [-2, 2]
+/// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+/// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+///   evidence independent \"the printed matrix against the cross product\"
+///   corrected: S(x) * y = x ^ y
+///   because \"the printed matrix swaps x1 and x3\"
+/// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+/// ";
+/// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+/// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+/// let (bad, good) = (&report.claims[0], &report.claims[1]);
+/// let page = hauv_verify::html::html(&report, &prog);
+/// assert!(page.contains("<math") && page.contains("S.cross"));
+/// assert!(!page.contains("<script")); // self-contained, no script
+/// ```
 pub fn html(report: &Report, prog: &Program) -> String {
     let count = |f: &dyn Fn(&ClaimReport) -> bool| report.claims.iter().filter(|c| f(c)).count();
     let certified = count(&|c| c.exact_printed().verdict == ExactVerdict::Certified);

@@ -32,6 +32,23 @@ pub struct Program {
 
 impl Program {
     /// Every claim with its unit, in load order.
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 in [-2, 2]
+    /// symbol y : vec3 in [-2, 2]
+    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+    ///   evidence independent \"the printed matrix against the cross product\"
+    ///   corrected: S(x) * y = x ^ y
+    ///   because \"the printed matrix swaps x1 and x3\"
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    /// let ids: Vec<&str> = prog.claims().map(|(_, c)| c.id.as_str()).collect();
+    /// assert_eq!(ids, ["S.cross", "jacobi"]);
+    /// ```
     pub fn claims(&self) -> impl Iterator<Item = (&Unit, &Claim)> {
         self.units
             .iter()
@@ -40,6 +57,25 @@ impl Program {
 }
 
 /// Parses one file's text into a [`Unit`], checking names and probing every claim.
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 in [-2, 2]
+/// symbol y : vec3 in [-2, 2]
+/// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+/// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+///   evidence independent \"the printed matrix against the cross product\"
+///   corrected: S(x) * y = x ^ y
+///   because \"the printed matrix swaps x1 and x3\"
+/// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+/// ";
+/// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+/// assert_eq!(unit.claims.len(), 2);
+/// // a syntax error names the file, line and column
+/// let e = hauv_verify::load_text("bad.hauv", "claim c \"x\": 1 = = 2").unwrap_err();
+/// assert!(e.to_string().starts_with("bad.hauv:1:"), "{e}");
+/// ```
 pub fn load_text(file: &str, text: &str) -> Result<Unit, VerifyError> {
     let File {
         symbols,
@@ -130,6 +166,13 @@ fn probe(unit: &Unit, c: &Claim) -> Result<(), VerifyError> {
 
 /// Loads every `*.hauv` file under the given directories (sorted by path), rejecting duplicate
 /// claim IDs.
+///
+/// # Example
+/// ```
+/// let d = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+/// let prog = hauv_verify::load_dirs(&[&d.join("derivations"), &d.join("proofs")]).unwrap();
+/// assert!(prog.claims().count() >= 59);
+/// ```
 pub fn load_dirs(dirs: &[&Path]) -> Result<Program, VerifyError> {
     let mut files = Vec::new();
     for d in dirs {
@@ -295,6 +338,22 @@ pub const BUILTIN_FILES: &[(&str, &str)] = &[
 ];
 
 /// Loads named texts (in the given order), rejecting duplicate claim IDs.
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 in [-2, 2]
+/// symbol y : vec3 in [-2, 2]
+/// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+/// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+///   evidence independent \"the printed matrix against the cross product\"
+///   corrected: S(x) * y = x ^ y
+///   because \"the printed matrix swaps x1 and x3\"
+/// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+/// ";
+/// let prog = hauv_verify::load_texts(&[("a.hauv", SRC)]).unwrap();
+/// assert_eq!(prog.units.len(), 1);
+/// ```
 pub fn load_texts(files: &[(&str, &str)]) -> Result<Program, VerifyError> {
     let mut prog = Program::default();
     let mut ids: HashMap<String, Pos> = HashMap::new();
@@ -323,6 +382,12 @@ pub fn load_texts(files: &[(&str, &str)]) -> Result<Program, VerifyError> {
 }
 
 /// The built-in transcriptions ([`BUILTIN_FILES`]).
+///
+/// # Example
+/// ```
+/// let prog = hauv_verify::program::builtin().unwrap(); // the whole transcription, compiled in
+/// assert!(prog.claims().any(|(_, c)| c.id == "S.cross"));
+/// ```
 pub fn builtin() -> Result<Program, VerifyError> {
     load_texts(BUILTIN_FILES)
 }

@@ -39,6 +39,24 @@ pub struct ClaimReport {
 
 impl ClaimReport {
     /// The first alternative reading that holds, if the printed form fails.
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 in [-2, 2]
+    /// symbol y : vec3 in [-2, 2]
+    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+    ///   evidence independent \"the printed matrix against the cross product\"
+    ///   corrected: S(x) * y = x ^ y
+    ///   because \"the printed matrix swaps x1 and x3\"
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
+    /// assert!(bad.holding_reading().is_none()); // no alternative reading saves it
+    /// ```
     pub fn holding_reading(&self) -> Option<&VariantResult> {
         if self.printed.outcome == Outcome::Fails {
             self.readings.iter().find(|r| r.holds())
@@ -47,11 +65,47 @@ impl ClaimReport {
         }
     }
     /// Does the printed form fail under every reading (an erratum)?
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 in [-2, 2]
+    /// symbol y : vec3 in [-2, 2]
+    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+    ///   evidence independent \"the printed matrix against the cross product\"
+    ///   corrected: S(x) * y = x ^ y
+    ///   because \"the printed matrix swaps x1 and x3\"
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
+    /// assert!(bad.fails() && !good.fails());
+    /// ```
     pub fn fails(&self) -> bool {
         self.printed.outcome == Outcome::Fails && self.holding_reading().is_none()
     }
     /// `holds`, `fails`, `inconclusive`, or `holds-under-reading-<name>`; a claim that holds on
     /// every sample but rests on a step that fails reads `holds-on-samples-but-rests-on-<ids>`.
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 in [-2, 2]
+    /// symbol y : vec3 in [-2, 2]
+    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+    ///   evidence independent \"the printed matrix against the cross product\"
+    ///   corrected: S(x) * y = x ^ y
+    ///   because \"the printed matrix swaps x1 and x3\"
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
+    /// assert_eq!((bad.verdict(), good.verdict()), ("fails".to_string(), "holds".to_string()));
+    /// ```
     pub fn verdict(&self) -> String {
         match self.printed.outcome {
             Outcome::Holds if !self.rests_on_failing.is_empty() => format!(
@@ -67,18 +121,94 @@ impl ClaimReport {
         }
     }
     /// The corrected form's verdict, if there is one.
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 in [-2, 2]
+    /// symbol y : vec3 in [-2, 2]
+    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+    ///   evidence independent \"the printed matrix against the cross product\"
+    ///   corrected: S(x) * y = x ^ y
+    ///   because \"the printed matrix swaps x1 and x3\"
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
+    /// assert_eq!(bad.corrected_verdict(), Some("holds")); // the fix holds
+    /// assert_eq!(good.corrected_verdict(), None);
+    /// ```
     pub fn corrected_verdict(&self) -> Option<&'static str> {
         self.corrected.as_ref().map(|c| c.outcome.name())
     }
     /// The exact result of the printed form.
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 in [-2, 2]
+    /// symbol y : vec3 in [-2, 2]
+    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+    ///   evidence independent \"the printed matrix against the cross product\"
+    ///   corrected: S(x) * y = x ^ y
+    ///   because \"the printed matrix swaps x1 and x3\"
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
+    /// use hauv_verify::exact::ExactVerdict;
+    /// assert_eq!(bad.exact_printed().verdict, ExactVerdict::RefutedExactly);
+    /// assert_eq!(good.exact_printed().verdict, ExactVerdict::Certified);
+    /// ```
     pub fn exact_printed(&self) -> &ExactResult {
         &self.exact[0]
     }
     /// The exact result of the corrected form, if there is one.
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 in [-2, 2]
+    /// symbol y : vec3 in [-2, 2]
+    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+    ///   evidence independent \"the printed matrix against the cross product\"
+    ///   corrected: S(x) * y = x ^ y
+    ///   because \"the printed matrix swaps x1 and x3\"
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
+    /// use hauv_verify::exact::ExactVerdict;
+    /// assert_eq!(bad.exact_corrected().unwrap().verdict, ExactVerdict::Certified);
+    /// ```
     pub fn exact_corrected(&self) -> Option<&ExactResult> {
         self.corrected.as_ref().and(self.exact.last())
     }
     /// The forms with their float and exact results (printed, readings, corrected).
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 in [-2, 2]
+    /// symbol y : vec3 in [-2, 2]
+    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+    ///   evidence independent \"the printed matrix against the cross product\"
+    ///   corrected: S(x) * y = x ^ y
+    ///   because \"the printed matrix swaps x1 and x3\"
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
+    /// assert_eq!(bad.forms().count(), 2); // printed and corrected
+    /// ```
     pub fn forms(&self) -> impl Iterator<Item = (&VariantResult, &ExactResult)> {
         std::iter::once(&self.printed)
             .chain(&self.readings)
@@ -88,6 +218,24 @@ impl ClaimReport {
     /// Where the float and exact verdicts disagree: a `certified` form that does not hold on
     /// the float samples, a form that holds on them but is `refuted-exactly`, or one that fails
     /// on them but is not `refuted-exactly` although it qualifies. Empty when they agree.
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 in [-2, 2]
+    /// symbol y : vec3 in [-2, 2]
+    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+    ///   evidence independent \"the printed matrix against the cross product\"
+    ///   corrected: S(x) * y = x ^ y
+    ///   because \"the printed matrix swaps x1 and x3\"
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
+    /// assert!(bad.disagreements().is_empty() && good.disagreements().is_empty());
+    /// ```
     pub fn disagreements(&self) -> Vec<String> {
         self.forms()
             .filter_map(|(f, x)| {
@@ -113,14 +261,70 @@ impl ClaimReport {
     }
     /// The evidence level the verdict rests on: the declared one, or `by-construction` when
     /// the lint finds identical sides (see [`crate::evidence`]).
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 in [-2, 2]
+    /// symbol y : vec3 in [-2, 2]
+    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+    ///   evidence independent \"the printed matrix against the cross product\"
+    ///   corrected: S(x) * y = x ^ y
+    ///   because \"the printed matrix swaps x1 and x3\"
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
+    /// use hauv_verify::evidence::Evidence;
+    /// assert_eq!(bad.evidence(), Some(Evidence::Independent));
+    /// assert_eq!(good.evidence(), None); // undeclared
+    /// ```
     pub fn evidence(&self) -> Option<Evidence> {
         effective(self.declared.as_ref().map(|d| d.0), &self.lint)
     }
     /// The evidence level's name, `undeclared` if there is none.
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 in [-2, 2]
+    /// symbol y : vec3 in [-2, 2]
+    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+    ///   evidence independent \"the printed matrix against the cross product\"
+    ///   corrected: S(x) * y = x ^ y
+    ///   because \"the printed matrix swaps x1 and x3\"
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
+    /// assert_eq!((bad.evidence_name(), good.evidence_name()), ("independent", "undeclared"));
+    /// ```
     pub fn evidence_name(&self) -> &'static str {
         self.evidence().map_or("undeclared", Evidence::name)
     }
     /// Note for the report: readings checked, the reason for the correction, marginal samples.
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 in [-2, 2]
+    /// symbol y : vec3 in [-2, 2]
+    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+    ///   evidence independent \"the printed matrix against the cross product\"
+    ///   corrected: S(x) * y = x ^ y
+    ///   because \"the printed matrix swaps x1 and x3\"
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
+    /// assert!(bad.full_note().contains("swaps x1 and x3"));
+    /// ```
     pub fn full_note(&self) -> String {
         let mut parts = Vec::new();
         if let Some(n) = &self.note {
@@ -186,6 +390,27 @@ pub struct Report {
 
 /// Checks every claim (or those whose ID is in `only`, or starts with an entry followed by a
 /// dot), in parallel; the result does not depend on the thread count.
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 in [-2, 2]
+/// symbol y : vec3 in [-2, 2]
+/// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+/// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+///   evidence independent \"the printed matrix against the cross product\"
+///   corrected: S(x) * y = x ^ y
+///   because \"the printed matrix swaps x1 and x3\"
+/// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+/// ";
+/// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+/// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+/// let (bad, good) = (&report.claims[0], &report.claims[1]);
+/// assert_eq!(report.claims.len(), 2);
+/// // one claim (or a group, by its prefix) alone
+/// let only = hauv_verify::report::run(&prog, &report.settings, &["jacobi".to_string()]);
+/// assert_eq!(only.claims.len(), 1);
+/// ```
 pub fn run(prog: &Program, settings: &Settings, only: &[String]) -> Report {
     let wanted = |id: &str| {
         only.is_empty()
@@ -291,6 +516,25 @@ fn shorten(s: &str, n: usize) -> String {
 
 impl Report {
     /// The table `hauv verify` prints.
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 in [-2, 2]
+    /// symbol y : vec3 in [-2, 2]
+    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+    ///   evidence independent \"the printed matrix against the cross product\"
+    ///   corrected: S(x) * y = x ^ y
+    ///   because \"the printed matrix swaps x1 and x3\"
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
+    /// let t = report.table();
+    /// assert!(t.contains("S.cross") && t.contains("jacobi"));
+    /// ```
     pub fn table(&self) -> String {
         let mut out = format!(
             "{:<20} {:<16} {:<34} {:>9} {:>5}  {:<15}  {:<16} {:>8}  {:<12}  {}\n",
@@ -333,6 +577,24 @@ impl Report {
     }
 
     /// Counts of verdicts and of what is established by independent evidence.
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 in [-2, 2]
+    /// symbol y : vec3 in [-2, 2]
+    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+    ///   evidence independent \"the printed matrix against the cross product\"
+    ///   corrected: S(x) * y = x ^ y
+    ///   because \"the printed matrix swaps x1 and x3\"
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
+    /// assert!(report.summary().contains("2 claims"), "{}", report.summary());
+    /// ```
     pub fn summary(&self) -> String {
         let n = self.claims.len();
         let count = |f: &dyn Fn(&ClaimReport) -> bool| self.claims.iter().filter(|c| f(c)).count();
@@ -401,6 +663,25 @@ impl Report {
     }
 
     /// The JSON array of `--json`.
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 in [-2, 2]
+    /// symbol y : vec3 in [-2, 2]
+    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+    ///   evidence independent \"the printed matrix against the cross product\"
+    ///   corrected: S(x) * y = x ^ y
+    ///   because \"the printed matrix swaps x1 and x3\"
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
+    /// let j = report.json();
+    /// assert_eq!(j.as_array().unwrap().len(), 2);
+    /// ```
     pub fn json(&self) -> Json {
         Json::Array(
             self.claims
@@ -444,6 +725,25 @@ impl Report {
     }
 
     /// The errata section: every claim that fails as printed, with its counterexample and fix.
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 in [-2, 2]
+    /// symbol y : vec3 in [-2, 2]
+    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+    ///   evidence independent \"the printed matrix against the cross product\"
+    ///   corrected: S(x) * y = x ^ y
+    ///   because \"the printed matrix swaps x1 and x3\"
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
+    /// let e = report.errata();
+    /// assert!(e.contains("S.cross") && !e.contains("jacobi")); // only what fails as printed
+    /// ```
     pub fn errata(&self) -> String {
         let mut out = String::from(
             "## Errata\n\nWhat fails as printed, found by the checker (`hauv verify`), and the form that holds.\n\n",
@@ -519,6 +819,24 @@ impl Report {
     }
 
     /// A complete Markdown report: table, errata and the quasi-static gap.
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 in [-2, 2]
+    /// symbol y : vec3 in [-2, 2]
+    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+    ///   evidence independent \"the printed matrix against the cross product\"
+    ///   corrected: S(x) * y = x ^ y
+    ///   because \"the printed matrix swaps x1 and x3\"
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
+    /// assert!(report.markdown().starts_with('#'));
+    /// ```
     pub fn markdown(&self) -> String {
         let mut out = String::from(
             "# Verification report — Caiti & Calabrò, *Control-oriented modelling of a hybrid AUV*\n\n",

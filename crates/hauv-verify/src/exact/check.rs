@@ -197,6 +197,25 @@ fn evaluate_point(
 }
 
 /// The exact verdict of a claim's form `var` (printed, a reading, or corrected).
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 in [-2, 2]
+/// symbol y : vec3 in [-2, 2]
+/// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+/// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+///   evidence independent \"the printed matrix against the cross product\"
+///   corrected: S(x) * y = x ^ y
+///   because \"the printed matrix swaps x1 and x3\"
+/// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+/// ";
+/// use hauv_verify::exact::{ExactVerdict, check_claim};
+/// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+/// let (unit, claim) = prog.claims().next().unwrap();
+/// let r = check_claim(unit, claim, &claim.printed, 1);
+/// assert_eq!(r.verdict, ExactVerdict::RefutedExactly);
+/// ```
 pub fn check_claim(unit: &Unit, claim: &Claim, var: &Variant, seed: u64) -> ExactResult {
     if var.relation.rels.iter().any(|r| *r != Rel::Eq) {
         return ExactResult::stop(
@@ -293,6 +312,25 @@ pub fn check_claim(unit: &Unit, claim: &Claim, var: &Variant, seed: u64) -> Exac
 
 /// Exact results of every form of every claim of a program (in load order), in parallel over
 /// claims; the results do not depend on the thread count (each form has its own generator).
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 in [-2, 2]
+/// symbol y : vec3 in [-2, 2]
+/// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
+/// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
+///   evidence independent \"the printed matrix against the cross product\"
+///   corrected: S(x) * y = x ^ y
+///   because \"the printed matrix swaps x1 and x3\"
+/// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+/// ";
+/// use hauv_verify::exact::{ExactVerdict, check_program};
+/// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+/// let r = check_program(&prog, 1);
+/// assert_eq!(r[1].0, "jacobi");
+/// assert_eq!(r[1].1[0].verdict, ExactVerdict::Certified); // an identity over GF(2⁶¹−1)
+/// ```
 pub fn check_program(prog: &crate::program::Program, seed: u64) -> Vec<(String, Vec<ExactResult>)> {
     use rayon::prelude::*;
     let claims: Vec<(&Unit, &Claim)> = prog
