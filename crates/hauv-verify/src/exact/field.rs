@@ -18,22 +18,54 @@ impl Fp {
     pub const ONE: Fp = Fp(1);
 
     /// The residue of `x`.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, P};
+    /// assert_eq!(Fp::new(P + 5).raw(), 5);
+    /// ```
     pub fn new(x: u64) -> Fp {
         Fp(reduce(x as u128))
     }
     /// The representative in $[0, p)$.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, P};
+    /// assert_eq!((Fp::new(3) - Fp::new(5)).raw(), P - 2); // −2 mod p
+    /// ```
     pub fn raw(self) -> u64 {
         self.0
     }
     /// Is it zero?
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, P};
+    /// assert!(Fp::new(P).is_zero() && !Fp::ONE.is_zero());
+    /// ```
     pub fn is_zero(self) -> bool {
         self.0 == 0
     }
     /// $2^e$ for any integer exponent.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, P};
+    /// assert_eq!(Fp::pow2(-1) * Fp::new(2), Fp::ONE); // 2⁻¹ exists: 2⁶¹ ≡ 1
+    /// ```
     pub fn pow2(e: i64) -> Fp {
         Fp(1 << e.rem_euclid(61))
     }
     /// The exact image of a finite `f64` ($m\,2^e$ with integer $m$); `None` for NaN or ±inf.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, P};
+    /// assert_eq!(Fp::from_f64(0.75).unwrap() * Fp::new(4), Fp::new(3)); // 3/4 exactly
+    /// assert_eq!(Fp::from_f64(-2.0), Some(-Fp::new(2)));
+    /// assert_eq!(Fp::from_f64(f64::NAN), None);
+    /// ```
     pub fn from_f64(x: f64) -> Option<Fp> {
         if !x.is_finite() {
             return None;
@@ -54,6 +86,12 @@ impl Fp {
         Some(if x < 0.0 { -v } else { v })
     }
     /// $x^n$ by squaring.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, P};
+    /// assert_eq!(Fp::new(3).pow(P - 1), Fp::ONE); // Fermat
+    /// ```
     pub fn pow(self, mut n: u64) -> Fp {
         let (mut base, mut acc) = (self, Fp::ONE);
         while n > 0 {
@@ -66,6 +104,14 @@ impl Fp {
         acc
     }
     /// The inverse ($x^{p-2}$, Fermat), `None` for zero.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, P};
+    /// let x = Fp::new(123_456_789);
+    /// assert_eq!(x * x.inv().unwrap(), Fp::ONE);
+    /// assert_eq!(Fp::ZERO.inv(), None);
+    /// ```
     pub fn inv(self) -> Option<Fp> {
         (!self.is_zero()).then(|| self.pow(P - 2))
     }

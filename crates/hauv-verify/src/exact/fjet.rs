@@ -30,11 +30,27 @@ thread_local! {
 }
 
 /// The status so far.
+///
+/// # Example
+/// ```
+/// use hauv_verify::exact::{FJet, Fp, fjet};
+/// fjet::reset();
+/// let _ = fjet::not_rational("sqrt");
+/// assert_eq!(fjet::status().not_rational, Some("sqrt"));
+/// ```
 pub fn status() -> Status {
     STATUS.with(|s| s.get())
 }
 
 /// Clears the status (before each exact evaluation).
+///
+/// # Example
+/// ```
+/// use hauv_verify::exact::{FJet, Fp, fjet};
+/// let _ = fjet::not_rational("exp");
+/// fjet::reset();
+/// assert_eq!(fjet::status().not_rational, None);
+/// ```
 pub fn reset() {
     STATUS.with(|s| s.set(Status::default()));
 }
@@ -48,6 +64,15 @@ fn update(f: impl FnOnce(&mut Status)) {
 }
 
 /// Records a non-rational operation and returns the zero that stands in for its result.
+///
+/// # Example
+/// ```
+/// use hauv_verify::exact::{FJet, Fp, fjet};
+/// fjet::reset();
+/// let z = fjet::not_rational("abs");
+/// assert_eq!(z.value(), Fp::ZERO); // a stand-in; the status says the result means nothing
+/// assert_eq!(fjet::status().not_rational, Some("abs"));
+/// ```
 pub fn not_rational(op: &'static str) -> FJet {
     update(|s| {
         s.not_rational.get_or_insert(op);
@@ -75,10 +100,23 @@ pub struct FJet {
 
 impl FJet {
     /// Zero (an angle: cos 0 = 1, sin 0 = 0).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{FJet, Fp, fjet};
+    /// let z = FJet::zero();
+    /// assert_eq!(z.cos().value(), Fp::ONE);
+    /// ```
     pub fn zero() -> FJet {
         FJet::constant(0.0)
     }
     /// The exact image of a finite `f64`; non-finite values are not rational.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{FJet, Fp, fjet};
+    /// assert_eq!(FJet::constant(1.5).times(FJet::constant(2.0)).value(), Fp::new(3));
+    /// ```
     pub fn constant(x: f64) -> FJet {
         let Some(v) = Fp::from_f64(x) else {
             return not_rational("a non-finite constant");
@@ -91,11 +129,27 @@ impl FJet {
     }
     /// A sampled entry with normalised coefficients `c` and, for its trigonometry, the circle
     /// parameter `t`.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{FJet, Fp, fjet};
+    /// let th = FJet::sampled([Fp::ZERO, Fp::ONE, Fp::ZERO, Fp::ZERO], Fp::new(5));
+    /// let (c, s) = (th.cos(), th.sin());
+    /// assert_eq!(c.times(c).plus(s.times(s)).value(), Fp::ONE);
+    /// ```
     pub fn sampled(c: [Fp; 4], t: Fp) -> FJet {
         FJet::from_series(Series::sampled(c), Some(t))
     }
     /// A sampled entry from its series (after `with` overrides) and circle parameter (`None`:
     /// a fixed value whose sine is not rational).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{FJet, Fp, fjet};
+    /// use hauv_verify::exact::series::Series;
+    /// let x = FJet::from_series(Series::constant(Fp::new(2)), None);
+    /// assert_eq!(x.value(), Fp::new(2));
+    /// ```
     pub fn from_series(s: Series, t: Option<Fp>) -> FJet {
         FJet {
             s,
@@ -104,6 +158,12 @@ impl FJet {
         }
     }
     /// The value at $t_0$; records truncation if `ddt` went beyond the order.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{FJet, Fp, fjet};
+    /// assert_eq!(FJet::constant(4.0).value(), Fp::new(4));
+    /// ```
     pub fn value(&self) -> Fp {
         self.s.value().unwrap_or_else(|| {
             update(|s| s.truncated = true);
@@ -115,6 +175,12 @@ impl FJet {
         x.filter(|v| Fp::from_f64(*v) == Some(s.c[0]))
     }
     /// Sum.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{FJet, Fp, fjet};
+    /// assert_eq!(FJet::constant(1.0).plus(FJet::constant(2.0)).value(), Fp::new(3));
+    /// ```
     pub fn plus(self, o: FJet) -> FJet {
         let s = self.s.add(&o.s);
         let trig = match (self.trig, o.trig) {
@@ -127,6 +193,12 @@ impl FJet {
         FJet { s, trig, konst }
     }
     /// Negation.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{FJet, Fp, fjet};
+    /// assert_eq!(FJet::constant(1.0).negated().value(), -Fp::ONE);
+    /// ```
     pub fn negated(self) -> FJet {
         FJet {
             s: self.s.neg(),
@@ -135,10 +207,22 @@ impl FJet {
         }
     }
     /// Difference.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{FJet, Fp, fjet};
+    /// assert_eq!(FJet::constant(1.0).minus(FJet::constant(1.0)).value(), Fp::ZERO);
+    /// ```
     pub fn minus(self, o: FJet) -> FJet {
         self.plus(o.negated())
     }
     /// Product; an angle times a small integer stays an angle.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{FJet, Fp, fjet};
+    /// assert_eq!(FJet::constant(3.0).times(FJet::constant(-2.0)).value(), -Fp::new(6));
+    /// ```
     pub fn times(self, o: FJet) -> FJet {
         let s = self.s.mul(&o.s);
         let int = |k: Option<f64>| k.filter(|x| x.fract() == 0.0 && x.abs() <= 8.0);
@@ -150,6 +234,15 @@ impl FJet {
         FJet { s, trig, konst }
     }
     /// Quotient; a zero divisor is recorded (the point is redrawn) and gives zero.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{FJet, Fp, fjet};
+    /// fjet::reset();
+    /// assert_eq!(FJet::constant(1.0).over(FJet::constant(4.0)).value() * Fp::new(4), Fp::ONE);
+    /// let _ = FJet::constant(1.0).over(FJet::zero());
+    /// assert!(fjet::status().div_zero);
+    /// ```
     pub fn over(self, o: FJet) -> FJet {
         update(|st| st.divisor_degree = st.divisor_degree.saturating_add(o.s.num));
         match self.s.div(&o.s) {
@@ -168,6 +261,13 @@ impl FJet {
         }
     }
     /// Time derivative.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{FJet, Fp, fjet};
+    /// let x = FJet::sampled([Fp::new(2), Fp::new(3), Fp::ZERO, Fp::ZERO], Fp::ONE);
+    /// assert_eq!(x.ddt().value(), Fp::new(3));
+    /// ```
     pub fn ddt(self) -> FJet {
         FJet {
             s: self.s.ddt(),
@@ -176,6 +276,12 @@ impl FJet {
         }
     }
     /// Integer power (negative through the inverse).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{FJet, Fp, fjet};
+    /// assert_eq!(FJet::constant(2.0).powi(10).value(), Fp::new(1024));
+    /// ```
     pub fn powi(self, n: i32) -> FJet {
         let mut acc = FJet::constant(1.0);
         for _ in 0..n.unsigned_abs() {
@@ -188,6 +294,14 @@ impl FJet {
         }
     }
     /// Sine (of an angle).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{FJet, Fp, fjet};
+    /// fjet::reset();
+    /// let _ = FJet::constant(0.5).sin(); // the sine of a literal is not rational
+    /// assert!(fjet::status().not_rational.is_some());
+    /// ```
     pub fn sin(self) -> FJet {
         match self.trig {
             Some((_, s)) => FJet::plain(s),
@@ -195,6 +309,14 @@ impl FJet {
         }
     }
     /// Cosine (of an angle).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{FJet, Fp, fjet};
+    /// let th = FJet::sampled([Fp::ZERO, Fp::ONE, Fp::ZERO, Fp::ZERO], Fp::new(2));
+    /// // (cos θ)' = −sin θ · θ'
+    /// assert_eq!(th.cos().ddt().value(), th.sin().negated().value());
+    /// ```
     pub fn cos(self) -> FJet {
         match self.trig {
             Some((c, _)) => FJet::plain(c),

@@ -33,6 +33,13 @@ pub struct Series {
 
 impl Series {
     /// A constant.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, series::Series};
+    /// let c = Series::constant(Fp::new(7));
+    /// assert!(c.is_constant() && c.ddt().value() == Some(Fp::ZERO));
+    /// ```
     pub fn constant(x: Fp) -> Series {
         Series {
             c: [x, Fp::ZERO, Fp::ZERO, Fp::ZERO],
@@ -43,6 +50,14 @@ impl Series {
     }
     /// A sampled entry: value and normalised derivative coefficients, all independent
     /// variables (degree 1 when the entry does not vary, else 4 with $\tau$).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, series::Series};
+    /// // x(t) = 2 + 3t + …: value 2, derivative 3
+    /// let x = Series::sampled([Fp::new(2), Fp::new(3), Fp::ZERO, Fp::ZERO]);
+    /// assert_eq!((x.value(), x.ddt().value(), x.num), (Some(Fp::new(2)), Some(Fp::new(3)), 4));
+    /// ```
     pub fn sampled(c: [Fp; ORDER]) -> Series {
         let varying = c[1..].iter().any(|x| !x.is_zero());
         Series {
@@ -53,10 +68,24 @@ impl Series {
         }
     }
     /// Is it known to be a constant (degree 0)?
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, series::Series};
+    /// assert!(!Series::sampled([Fp::ONE, Fp::ONE, Fp::ZERO, Fp::ZERO]).is_constant());
+    /// ```
     pub fn is_constant(&self) -> bool {
         self.num == 0 && self.den == 0
     }
     /// The value at $t_0$, if it is still known.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, series::Series};
+    /// let x = Series::sampled([Fp::ONE; 4]);
+    /// // four derivatives exhaust a 4-coefficient series: the value is no longer known
+    /// assert!(x.ddt().ddt().ddt().ddt().value().is_none());
+    /// ```
     pub fn value(&self) -> Option<Fp> {
         (self.known > 0).then_some(self.c[0])
     }
@@ -69,6 +98,13 @@ impl Series {
         )
     }
     /// Sum.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, series::Series};
+    /// let (x, y) = (Series::sampled([Fp::new(2), Fp::new(3), Fp::ZERO, Fp::ZERO]), Series::constant(Fp::new(5)));
+    /// assert_eq!(x.add(&y).value(), Some(Fp::new(7)));
+    /// ```
     pub fn add(&self, o: &Series) -> Series {
         let (num, den) = self.degrees_sum(o);
         Series {
@@ -79,10 +115,24 @@ impl Series {
         }
     }
     /// Difference.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, series::Series};
+    /// let (x, y) = (Series::sampled([Fp::new(2), Fp::new(3), Fp::ZERO, Fp::ZERO]), Series::constant(Fp::new(5)));
+    /// assert_eq!(x.sub(&y).value(), Some(-Fp::new(3)));
+    /// ```
     pub fn sub(&self, o: &Series) -> Series {
         self.add(&o.neg())
     }
     /// Negation.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, series::Series};
+    /// let (x, y) = (Series::sampled([Fp::new(2), Fp::new(3), Fp::ZERO, Fp::ZERO]), Series::constant(Fp::new(5)));
+    /// assert_eq!(x.neg().ddt().value(), Some(-Fp::new(3)));
+    /// ```
     pub fn neg(&self) -> Series {
         Series {
             c: self.c.map(|x| -x),
@@ -90,6 +140,14 @@ impl Series {
         }
     }
     /// Product (Cauchy product, truncated).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, series::Series};
+    /// let (x, y) = (Series::sampled([Fp::new(2), Fp::new(3), Fp::ZERO, Fp::ZERO]), Series::constant(Fp::new(5)));
+    /// // (x y)' = x' y for a constant y: 15
+    /// assert_eq!(x.mul(&y).ddt().value(), Some(Fp::new(15)));
+    /// ```
     pub fn mul(&self, o: &Series) -> Series {
         Series {
             c: std::array::from_fn(|k| (0..=k).fold(Fp::ZERO, |s, i| s + self.c[i] * o.c[k - i])),
@@ -99,6 +157,16 @@ impl Series {
         }
     }
     /// Quotient; `None` when the divisor's value is zero (the sample must be redrawn).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, series::Series};
+    /// let (x, y) = (Series::sampled([Fp::new(2), Fp::new(3), Fp::ZERO, Fp::ZERO]), Series::constant(Fp::new(5)));
+    /// let q = y.div(&x).unwrap(); // 5/x: value 5/2, derivative −5·3/4
+    /// assert_eq!(q.value().unwrap() * Fp::new(2), Fp::new(5));
+    /// assert_eq!(q.ddt().value().unwrap() * Fp::new(4), -Fp::new(15));
+    /// assert!(x.div(&Series::constant(Fp::ZERO)).is_none());
+    /// ```
     pub fn div(&self, o: &Series) -> Option<Series> {
         let inv0 = o.c[0].inv()?;
         let mut q = [Fp::ZERO; ORDER];
@@ -114,6 +182,13 @@ impl Series {
         })
     }
     /// Time derivative: $a'_k = (k+1)\,a_{k+1}$; the last coefficient is lost.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, series::Series};
+    /// let (x, y) = (Series::sampled([Fp::new(2), Fp::new(3), Fp::ZERO, Fp::ZERO]), Series::constant(Fp::new(5)));
+    /// assert_eq!(x.ddt().value(), Some(Fp::new(3)));
+    /// ```
     pub fn ddt(&self) -> Series {
         let mut c = [Fp::ZERO; ORDER];
         for (k, x) in c.iter_mut().take(ORDER - 1).enumerate() {
@@ -132,6 +207,16 @@ impl Series {
     /// $\cos\theta = c_0(1 - \delta^2/2) - s_0(\delta - \delta^3/6)$ and
     /// $\sin\theta = s_0(1 - \delta^2/2) + c_0(\delta - \delta^3/6)$ to order 3, which is
     /// what the recurrences $s' = c\,\theta'$, $c' = -s\,\theta'$ give.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, series::Series};
+    /// let th = Series::sampled([Fp::ZERO, Fp::ONE, Fp::ZERO, Fp::ZERO]); // θ(t) with θ' = 1
+    /// let (c, s) = th.trig(Fp::new(3));
+    /// // on the unit circle, and (sin θ)' = cos θ · θ'
+    /// assert_eq!(c.mul(&c).add(&s.mul(&s)).value(), Some(Fp::ONE));
+    /// assert_eq!(s.ddt().value(), c.value());
+    /// ```
     pub fn trig(&self, t: Fp) -> (Series, Series) {
         let t2 = t * t;
         let inv = (Fp::ONE + t2).inv().expect("1 + t² ≠ 0 when p ≡ 3 (mod 4)");
