@@ -53,6 +53,20 @@ pub enum Expr {
 
 impl Expr {
     /// Position of the expression's first token.
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 varying in ball(2)
+    /// symbol y : vec3 in [-2, 2]
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// claim same \"identical sides\": x + y = x + y
+    ///   evidence independent \"(declared, but the sides are the same expression)\"
+    /// ";
+    /// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+    /// let e = &unit.claims[0].printed.relation.terms[0];
+    /// assert_eq!(e.pos().line, 4);
+    /// ```
     pub fn pos(&self) -> &Pos {
         match self {
             Expr::Num(_, p)
@@ -206,6 +220,20 @@ pub struct File {
 
 impl Expr {
     /// The expression as text without positions (a canonical key for grouping).
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 varying in ball(2)
+    /// symbol y : vec3 in [-2, 2]
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// claim same \"identical sides\": x + y = x + y
+    ///   evidence independent \"(declared, but the sides are the same expression)\"
+    /// ";
+    /// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+    /// let e = &unit.claims[1].printed.relation.terms;
+    /// assert_eq!(e[0].canon(), e[1].canon()); // the same expression, wherever it is written
+    /// ```
     pub fn canon(&self) -> String {
         match self {
             Expr::Num(x, _) => format!("{x}"),

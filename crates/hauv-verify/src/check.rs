@@ -54,6 +54,11 @@ pub enum Outcome {
 
 impl Outcome {
     /// `holds`, `fails` or `inconclusive`.
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(hauv_verify::Outcome::Holds.name(), "holds");
+    /// ```
     pub fn name(self) -> &'static str {
         match self {
             Outcome::Holds => "holds",
@@ -126,6 +131,21 @@ pub struct VariantResult {
 
 impl VariantResult {
     /// Did it hold?
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 varying in ball(2)
+    /// symbol y : vec3 in [-2, 2]
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// claim same \"identical sides\": x + y = x + y
+    ///   evidence independent \"(declared, but the sides are the same expression)\"
+    /// ";
+    /// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+    /// let prog = hauv_verify::Program { units: vec![unit] };
+    /// let r = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 100, ..Default::default() }, &[]);
+    /// assert!(r.claims[0].printed.holds());
+    /// ```
     pub fn holds(&self) -> bool {
         self.outcome == Outcome::Holds
     }
@@ -379,6 +399,19 @@ impl Acc {
 }
 
 /// The variants of a claim in report order: printed, readings, corrected.
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 varying in ball(2)
+/// symbol y : vec3 in [-2, 2]
+/// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+/// claim same \"identical sides\": x + y = x + y
+///   evidence independent \"(declared, but the sides are the same expression)\"
+/// ";
+/// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+/// assert_eq!(hauv_verify::check::variants(&unit.claims[0]).len(), 1); // printed only
+/// ```
 pub fn variants(c: &Claim) -> Vec<&Variant> {
     std::iter::once(&c.printed)
         .chain(&c.readings)
@@ -394,6 +427,21 @@ const CHUNKS: usize = 16;
 /// one random point of every symbol of the file) and the values of the `let` definitions at
 /// that sample, which makes a file of many claims over one model cheap. Returns, per claim,
 /// the results of [`variants`].
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 varying in ball(2)
+/// symbol y : vec3 in [-2, 2]
+/// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+/// claim same \"identical sides\": x + y = x + y
+///   evidence independent \"(declared, but the sides are the same expression)\"
+/// ";
+/// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+/// let claims: Vec<_> = unit.claims.iter().collect();
+/// let r = hauv_verify::check::check_unit(&unit, &claims, &hauv_verify::Settings { samples: 100, ..Default::default() });
+/// assert!(r.iter().all(|forms| forms[0].holds()));
+/// ```
 pub fn check_unit(unit: &Unit, claims: &[&Claim], set: &Settings) -> Vec<Vec<VariantResult>> {
     use rayon::prelude::*;
     let jobs: Vec<(usize, &Claim, &Variant)> = claims

@@ -38,6 +38,13 @@ impl Evidence {
         ["independent", "consistency", "generic", "by-construction"];
 
     /// Parses a level name.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::evidence::Evidence;
+    /// assert_eq!(Evidence::parse("independent"), Some(Evidence::Independent));
+    /// assert_eq!(Evidence::parse("trust-me"), None);
+    /// ```
     pub fn parse(s: &str) -> Option<Evidence> {
         Some(match s {
             "independent" => Evidence::Independent,
@@ -48,6 +55,12 @@ impl Evidence {
         })
     }
     /// The level's name.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::evidence::Evidence;
+    /// assert_eq!(Evidence::Independent.name(), "independent");
+    /// ```
     pub fn name(self) -> &'static str {
         Evidence::NAMES[self as usize]
     }
@@ -161,6 +174,21 @@ impl Hashing<'_> {
 /// The links of `rel` (0-based) whose two sides are the same expression after expanding the
 /// unit's `let`s. Overrides (`with`) are the same on both sides of a link, so they cannot make
 /// identical sides differ.
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 varying in ball(2)
+/// symbol y : vec3 in [-2, 2]
+/// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+/// claim same \"identical sides\": x + y = x + y
+///   evidence independent \"(declared, but the sides are the same expression)\"
+/// ";
+/// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+/// let same = &unit.claims[1];
+/// assert_eq!(hauv_verify::evidence::identical_links(&unit, &same.printed.relation), vec![0]);
+/// assert!(hauv_verify::evidence::identical_links(&unit, &unit.claims[0].printed.relation).is_empty());
+/// ```
 pub fn identical_links(unit: &Unit, rel: &Relation) -> Vec<usize> {
     let mut hs = Hashing {
         lets: &unit.lets,
@@ -184,6 +212,20 @@ pub fn identical_links(unit: &Unit, rel: &Relation) -> Vec<usize> {
 
 /// The lint of one claim: for each form (printed, readings, corrected) with identical sides,
 /// a message naming the form and the link.
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 varying in ball(2)
+/// symbol y : vec3 in [-2, 2]
+/// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+/// claim same \"identical sides\": x + y = x + y
+///   evidence independent \"(declared, but the sides are the same expression)\"
+/// ";
+/// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+/// assert_eq!(hauv_verify::evidence::lint(&unit, &unit.claims[1]).len(), 1);
+/// assert!(hauv_verify::evidence::lint(&unit, &unit.claims[0]).is_empty());
+/// ```
 pub fn lint(unit: &Unit, claim: &Claim) -> Vec<String> {
     crate::check::variants(claim)
         .into_iter()
@@ -210,6 +252,15 @@ pub fn lint(unit: &Unit, claim: &Claim) -> Vec<String> {
 /// The level a claim's verdict rests on: the declared one, unless the lint finds identical
 /// sides in the printed or corrected form (then `by-construction`). `None` if undeclared and
 /// the lint finds nothing.
+///
+/// # Example
+/// ```
+/// use hauv_verify::evidence::{Evidence, effective};
+/// assert_eq!(effective(Some(Evidence::Independent), &[]), Some(Evidence::Independent));
+/// // a lint finding downgrades any declaration to by-construction
+/// let lint = ["printed form: both sides are the same expression after expanding the lets".to_string()];
+/// assert_eq!(effective(Some(Evidence::Independent), &lint), Some(Evidence::ByConstruction));
+/// ```
 pub fn effective(declared: Option<Evidence>, lint: &[String]) -> Option<Evidence> {
     if lint
         .iter()

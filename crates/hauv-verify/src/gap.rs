@@ -22,6 +22,12 @@ pub struct GapRow {
 }
 
 /// The gap over `n` random states per rate fraction (seeded).
+///
+/// # Example
+/// ```
+/// let rows = hauv_verify::gap::quasi_static_gap(1, 20);
+/// assert!(!rows.is_empty());
+/// ```
 pub fn quasi_static_gap(seed: u64, n: usize) -> Vec<GapRow> {
     let p = VehicleParams::folaga();
     let mut rng = rng_for(seed, "quasi-static-gap");

@@ -29,11 +29,24 @@ pub const DEFAULT_MAX_WORK: u64 = 10_000_000;
 static MAX_WORK: AtomicU64 = AtomicU64::new(DEFAULT_MAX_WORK);
 
 /// The current work budget per evaluation (see [`set_max_work`]).
+///
+/// # Example
+/// ```
+/// assert!(hauv_verify::limits::max_work() > 0);
+/// ```
 pub fn max_work() -> u64 {
     MAX_WORK.load(Ordering::Relaxed)
 }
 
 /// Sets the work budget per evaluation for the whole process (`hauv verify --max-work`).
+///
+/// # Example
+/// ```
+/// let before = hauv_verify::limits::max_work();
+/// hauv_verify::limits::set_max_work(1_000);
+/// assert_eq!(hauv_verify::limits::max_work(), 1_000);
+/// hauv_verify::limits::set_max_work(before);
+/// ```
 pub fn set_max_work(n: u64) {
     MAX_WORK.store(n.max(1), Ordering::Relaxed);
 }

@@ -54,6 +54,12 @@ fn greek(s: &str) -> &str {
 }
 
 /// An identifier: `base_sub`, or `base` followed by digits.
+///
+/// # Example
+/// ```
+/// let m = hauv_verify::mathml::ident("eps_b").into_string();
+/// assert!(m.contains("<msub>") && m.contains("ε"), "{m}");
+/// ```
 pub fn ident(name: &str) -> Markup {
     let (base, sub) = match name.split_once('_') {
         Some((b, s)) if !b.is_empty() && !s.is_empty() => (b, Some(s.replace('_', ","))),
@@ -119,6 +125,20 @@ fn dotted(e: &Expr) -> Option<(usize, &str)> {
 }
 
 /// An expression as MathML (without the `<math>` wrapper).
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 varying in ball(2)
+/// symbol y : vec3 in [-2, 2]
+/// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+/// claim same \"identical sides\": x + y = x + y
+///   evidence independent \"(declared, but the sides are the same expression)\"
+/// ";
+/// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+/// let m = hauv_verify::mathml::expr(&unit.claims[0].printed.relation.terms[0]).into_string();
+/// assert!(m.contains("∧"), "{m}"); // x ^ y is the cross product
+/// ```
 pub fn expr(e: &Expr) -> Markup {
     match e {
         Expr::Num(x, _) => html! { mn { (number(*x)) } },
@@ -221,6 +241,20 @@ fn rel(r: Rel) -> &'static str {
 }
 
 /// A relation as a block `<math>` element.
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 varying in ball(2)
+/// symbol y : vec3 in [-2, 2]
+/// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+/// claim same \"identical sides\": x + y = x + y
+///   evidence independent \"(declared, but the sides are the same expression)\"
+/// ";
+/// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+/// let m = hauv_verify::mathml::relation(&unit.claims[0].printed.relation).into_string();
+/// assert!(m.starts_with("<math") && m.contains("<mo>=</mo>"));
+/// ```
 pub fn relation(r: &Relation) -> Markup {
     html! {
         math display="block" {

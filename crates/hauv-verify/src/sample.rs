@@ -28,6 +28,13 @@ fn random_orthogonal(rng: &mut ChaCha8Rng, n: usize) -> DMatrix<f64> {
 }
 
 /// Draws a matrix (row-major entries) from a domain.
+///
+/// # Example
+/// ```
+/// use hauv_verify::{ast::Domain, sample::{draw, rng_for}};
+/// let x = draw(&mut rng_for(1, "d"), &Domain::Ball(2.0), 3, 1);
+/// assert!(x.iter().map(|v| v * v).sum::<f64>() <= 4.0);
+/// ```
 pub fn draw(rng: &mut ChaCha8Rng, d: &Domain, rows: usize, cols: usize) -> Vec<f64> {
     let n = rows * cols;
     match d {
@@ -76,6 +83,21 @@ pub fn draw(rng: &mut ChaCha8Rng, d: &Domain, rows: usize, cols: usize) -> Vec<f
 
 /// The domain of a symbol's derivatives: the declared `rates`, or one like the values'
 /// centred on zero (symmetric stays symmetric, diagonal stays diagonal).
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 varying in ball(2)
+/// symbol y : vec3 in [-2, 2]
+/// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+/// claim same \"identical sides\": x + y = x + y
+///   evidence independent \"(declared, but the sides are the same expression)\"
+/// ";
+/// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+/// use hauv_verify::{ast::Domain, sample::rate_domain};
+/// let x = unit.symbols.iter().find(|s| s.name == "x").unwrap();
+/// assert_eq!(rate_domain(x), Domain::Ball(2.0)); // like the values, centred on zero
+/// ```
 pub fn rate_domain(s: &Symbol) -> Domain {
     if let Some(r) = &s.rates {
         return r.clone();
@@ -101,6 +123,20 @@ pub fn rate_domain(s: &Symbol) -> Domain {
 }
 
 /// Draws every symbol: value, and for varying symbols three random derivatives.
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 varying in ball(2)
+/// symbol y : vec3 in [-2, 2]
+/// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+/// claim same \"identical sides\": x + y = x + y
+///   evidence independent \"(declared, but the sides are the same expression)\"
+/// ";
+/// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+/// let s = hauv_verify::sample::draw_sample(&mut hauv_verify::sample::rng_for(1, "s"), &unit.symbols);
+/// assert_eq!(s.len(), 2);
+/// ```
 pub fn draw_sample(rng: &mut ChaCha8Rng, symbols: &[Symbol]) -> Sample {
     let mut out = HashMap::with_capacity(symbols.len());
     for s in symbols {
@@ -125,6 +161,13 @@ pub fn draw_sample(rng: &mut ChaCha8Rng, symbols: &[Symbol]) -> Sample {
 }
 
 /// Is a row-major matrix inside the domain (up to rounding)?
+///
+/// # Example
+/// ```
+/// use hauv_verify::{ast::Domain, sample::contains};
+/// assert!(contains(&Domain::Interval(0.0, 1.0), 1, 2, &[0.0, 1.0]));
+/// assert!(!contains(&Domain::Interval(0.0, 1.0), 1, 1, &[1.5]));
+/// ```
 pub fn contains(d: &Domain, rows: usize, cols: usize, x: &[f64]) -> bool {
     let tol = 1e-12;
     let symmetric = || {
@@ -164,6 +207,13 @@ pub fn contains(d: &Domain, rows: usize, cols: usize, x: &[f64]) -> bool {
 
 /// The seed of one claim's generator: the campaign seed mixed with the claim's ID (FNV-1a),
 /// so results do not depend on the order or the thread that checks a claim.
+///
+/// # Example
+/// ```
+/// use hauv_verify::sample::claim_seed;
+/// assert_eq!(claim_seed(1, "eq2"), claim_seed(1, "eq2")); // by ID, not by order or thread
+/// assert_ne!(claim_seed(1, "eq2"), claim_seed(1, "eq3"));
+/// ```
 pub fn claim_seed(seed: u64, id: &str) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325 ^ seed.wrapping_mul(0x9e37_79b9_7f4a_7c15);
     for b in id.bytes() {
@@ -174,6 +224,13 @@ pub fn claim_seed(seed: u64, id: &str) -> u64 {
 }
 
 /// A generator for a claim.
+///
+/// # Example
+/// ```
+/// use rand::RngExt;
+/// let (mut a, mut b) = (hauv_verify::sample::rng_for(7, "c"), hauv_verify::sample::rng_for(7, "c"));
+/// assert_eq!(a.random::<u64>(), b.random::<u64>());
+/// ```
 pub fn rng_for(seed: u64, id: &str) -> ChaCha8Rng {
     use rand::SeedableRng;
     ChaCha8Rng::seed_from_u64(claim_seed(seed, id))

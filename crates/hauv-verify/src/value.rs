@@ -43,22 +43,50 @@ pub struct Value {
 }
 
 /// Componentwise absolute value of a jet.
+///
+/// # Example
+/// ```
+/// use hauv_verify::value::{Jet, jabs};
+/// assert_eq!(jabs(Jet::new(-2.0, 1.0, 0.0, 0.0)).re, 2.0);
+/// ```
 pub fn jabs(j: Jet) -> Jet {
     Jet::new(j.re.abs(), j.v1.abs(), j.v2.abs(), j.v3.abs())
 }
 
 /// The time derivative of a jet (the highest coefficient is lost: truncation).
+///
+/// # Example
+/// ```
+/// use hauv_verify::value::{Jet, jdot};
+/// // x = 1 + 2t + 3t²/2…: ẋ(t₀) = 2, ẍ(t₀) = 3
+/// let d = jdot(Jet::new(1.0, 2.0, 3.0, 4.0));
+/// assert_eq!((d.re, d.v1), (2.0, 3.0));
+/// ```
 pub fn jdot(j: Jet) -> Jet {
     Jet::new(j.v1, j.v2, j.v3, f64::NAN)
 }
 
 impl Value {
     /// A value from entries; magnitudes are the entries' absolute values.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::value::{Jet, Value};
+    /// let v = Value::from_jets(1, 2, vec![Jet::from_re(-1.0), Jet::from_re(2.0)]);
+    /// assert_eq!((v.rows, v.cols, v.mag[0].re), (1, 2, 1.0));
+    /// ```
     pub fn from_jets(rows: usize, cols: usize, v: Vec<Jet>) -> Self {
         let mag = v.iter().map(|j| jabs(*j)).collect();
         Value { rows, cols, v, mag }
     }
     /// A jet scalar with its magnitude.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::value::{Jet, Value};
+    /// let v = Value::scalar_jet(Jet::from_re(3.0), Jet::from_re(5.0));
+    /// assert_eq!((v.re(), v.mag[0].re), (vec![3.0], 5.0));
+    /// ```
     pub fn scalar_jet(v: Jet, mag: Jet) -> Self {
         Value {
             rows: 1,
@@ -68,6 +96,13 @@ impl Value {
         }
     }
     /// Largest |entry| of the value part at $t_0$ (NaN if any entry is NaN).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::value::{Jet, Value};
+    /// let v = Value::from_jets(2, 1, vec![Jet::from_re(-4.0), Jet::from_re(2.0)]);
+    /// assert_eq!(v.max_abs(), 4.0);
+    /// ```
     pub fn max_abs(&self) -> f64 {
         self.v.iter().fold(0.0, |acc: f64, j| {
             if j.re.is_nan() || acc.is_nan() {
@@ -78,6 +113,13 @@ impl Value {
         })
     }
     /// The value parts at $t_0$.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::value::{Jet, Value};
+    /// let v = Value::from_jets(2, 1, vec![Jet::new(1.0, 9.0, 0.0, 0.0), Jet::from_re(2.0)]);
+    /// assert_eq!(v.re(), vec![1.0, 2.0]);
+    /// ```
     pub fn re(&self) -> Vec<f64> {
         self.v.iter().map(|j| j.re).collect()
     }
@@ -85,6 +127,15 @@ impl Value {
 
 /// Applies a smooth scalar function with derivative `df` to a jet, with magnitude
 /// $|f(x)| + |f'(x)|\,\mathrm{mag}(x)$.
+///
+/// # Example
+/// ```
+/// use hauv_verify::value::{Jet, apply};
+/// use num_dual::DualNum;
+/// // sin at x = 0 with magnitude 1: value 0, magnitude |sin 0| + |cos 0|·1 = 1
+/// let (v, m) = apply(Jet::from_re(0.0), Jet::from_re(1.0), |x| x.sin(), |x| x.cos());
+/// assert_eq!((v.re, m.re), (0.0, 1.0));
+/// ```
 pub fn apply(x: Jet, mx: Jet, f: impl Fn(Jet) -> Jet, df: impl Fn(Jet) -> Jet) -> (Jet, Jet) {
     let y = f(x);
     (y, jabs(y) + jabs(df(x)) * mx)

@@ -41,6 +41,11 @@ pub enum ExactVerdict {
 
 impl ExactVerdict {
     /// `certified`, `refuted-exactly`, `not-rational`, `not-applicable`, `undecided`.
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(hauv_verify::exact::ExactVerdict::RefutedExactly.name(), "refuted-exactly");
+    /// ```
     pub fn name(self) -> &'static str {
         match self {
             ExactVerdict::Certified => "certified",
@@ -51,6 +56,12 @@ impl ExactVerdict {
         }
     }
     /// Did the claim qualify for exact mode (a rational identity)?
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::ExactVerdict;
+    /// assert!(ExactVerdict::Certified.qualifies() && !ExactVerdict::NotRational.qualifies());
+    /// ```
     pub fn qualifies(self) -> bool {
         matches!(
             self,
@@ -95,6 +106,21 @@ impl ExactResult {
         }
     }
     /// The error bound as text: `≤ 2^-123`, `0` (constant difference) or `-`.
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 varying in ball(2)
+    /// symbol y : vec3 in [-2, 2]
+    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+    /// claim same \"identical sides\": x + y = x + y
+    ///   evidence independent \"(declared, but the sides are the same expression)\"
+    /// ";
+    /// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+    /// let prog = hauv_verify::Program { units: vec![unit] };
+    /// let r = hauv_verify::exact::check_program(&prog, 1);
+    /// assert!(r[0].1[0].bound_text().starts_with("≤ 2^-"), "{}", r[0].1[0].bound_text());
+    /// ```
     pub fn bound_text(&self) -> String {
         match (self.verdict, self.log2_error) {
             (ExactVerdict::Certified, Some(l)) => format!("≤ 2^{}", l.floor() as i64),

@@ -13,6 +13,12 @@ use rand_chacha::ChaCha8Rng;
 use std::collections::HashMap;
 
 /// A uniform element of the field (rejection sampling on 61 bits: no bias).
+///
+/// # Example
+/// ```
+/// let a = hauv_verify::exact::sample::uniform(&mut hauv_verify::sample::rng_for(1, "u"));
+/// assert!(a.raw() < hauv_verify::exact::P);
+/// ```
 pub fn uniform(rng: &mut ChaCha8Rng) -> Fp {
     loop {
         let x = rng.random::<u64>() >> 3;
@@ -126,6 +132,20 @@ fn draw_entries(
 }
 
 /// Draws every symbol at one point.
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 varying in ball(2)
+/// symbol y : vec3 in [-2, 2]
+/// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
+/// claim same \"identical sides\": x + y = x + y
+///   evidence independent \"(declared, but the sides are the same expression)\"
+/// ";
+/// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+/// let pt = hauv_verify::exact::sample::draw_point(&mut hauv_verify::sample::rng_for(1, "p"), &unit.symbols);
+/// assert_eq!(pt.len(), 2);
+/// ```
 pub fn draw_point(rng: &mut ChaCha8Rng, symbols: &[Symbol]) -> FSample {
     let mut out = HashMap::with_capacity(symbols.len());
     for s in symbols {
