@@ -275,6 +275,21 @@ impl Expr {
 
 impl Override {
     /// Canonical text of the override.
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 varying in ball(2)
+    /// symbol y : vec3 in [-2, 2]
+    /// let n2(a) = a' * a
+    /// claim c \"with x fixed\": n2(x) = x' * x
+    ///   reading \"x at rest\" with x const: ddt(n2(x)) = 0
+    /// claim k \"a constant\": 2 * pi = pi + pi
+    /// ";
+    /// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+    /// let with = &unit.claims[0].readings[0].with[0];
+    /// assert_eq!(with.canon(), "x const");
+    /// ```
     pub fn canon(&self) -> String {
         match self {
             Override::Const(n) => format!("{n} const"),

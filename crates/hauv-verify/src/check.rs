@@ -153,6 +153,25 @@ impl VariantResult {
 
 /// Applies `with` overrides to a sample: `x const` zeroes the derivatives of `x`;
 /// `ddt(x) = e` sets the first derivative of `x` to the value of `e` at the sampled instant.
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 varying in ball(2)
+/// symbol y : vec3 in [-2, 2]
+/// let n2(a) = a' * a
+/// claim c \"with x fixed\": n2(x) = x' * x
+///   reading \"x at rest\" with x const: ddt(n2(x)) = 0
+/// claim k \"a constant\": 2 * pi = pi + pi
+/// ";
+/// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+/// use hauv_verify::{check::apply_overrides, sample::{draw_sample, rng_for}};
+/// let base = draw_sample(&mut rng_for(1, "c"), &unit.symbols);
+/// let v = &unit.claims[0].readings[0];
+/// let s = apply_overrides(&unit, &base, v.with.iter()).unwrap();
+/// assert!(s["x"].v.iter().all(|j| j.v1 == 0.0 && j.v2 == 0.0)); // x const: no derivatives
+/// assert!(base["x"].v.iter().any(|j| j.v1 != 0.0));
+/// ```
 pub fn apply_overrides<'a>(
     unit: &Unit,
     base: &Sample,

@@ -13,6 +13,22 @@ use std::rc::Rc;
 type R<T> = Result<T, VerifyError>;
 
 /// Folds an expression without symbols to a number (`pi`, arithmetic on literals).
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 varying in ball(2)
+/// symbol y : vec3 in [-2, 2]
+/// let n2(a) = a' * a
+/// claim c \"with x fixed\": n2(x) = x' * x
+///   reading \"x at rest\" with x const: ddt(n2(x)) = 0
+/// claim k \"a constant\": 2 * pi = pi + pi
+/// ";
+/// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+/// let k = &unit.claims[1].printed.relation.terms;
+/// assert_eq!(hauv_verify::eval::constant(&k[0]), Some(2.0 * std::f64::consts::PI));
+/// assert_eq!(hauv_verify::eval::constant(&unit.claims[0].printed.relation.terms[0]), None);
+/// ```
 pub fn constant(e: &Expr) -> Option<f64> {
     Some(match e {
         Expr::Num(x, _) => *x,
@@ -56,6 +72,24 @@ pub struct Env<'a, M: Mat> {
 
 impl<'a, M: Mat> Env<'a, M> {
     /// An environment over one sample (symbol name → jets).
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 varying in ball(2)
+    /// symbol y : vec3 in [-2, 2]
+    /// let n2(a) = a' * a
+    /// claim c \"with x fixed\": n2(x) = x' * x
+    ///   reading \"x at rest\" with x const: ddt(n2(x)) = 0
+    /// claim k \"a constant\": 2 * pi = pi + pi
+    /// ";
+    /// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+    /// use hauv_verify::{eval::Env, sample::{draw_sample, rng_for}, value::Value};
+    /// let s = draw_sample(&mut rng_for(1, "e"), &unit.symbols);
+    /// let env: Env<'_, Value> = Env::new(&s, &unit.lets);
+    /// let t = &unit.claims[0].printed.relation.terms;
+    /// assert!(env.eval(&t[0]).is_ok());
+    /// ```
     pub fn new(symbols: &'a HashMap<String, M>, lets: &'a HashMap<String, Let>) -> Self {
         let symbols = symbols
             .iter()
@@ -87,11 +121,49 @@ impl<'a, M: Mat> Env<'a, M> {
     }
 
     /// Evaluates an expression at the top level (no local variables).
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 varying in ball(2)
+    /// symbol y : vec3 in [-2, 2]
+    /// let n2(a) = a' * a
+    /// claim c \"with x fixed\": n2(x) = x' * x
+    ///   reading \"x at rest\" with x const: ddt(n2(x)) = 0
+    /// claim k \"a constant\": 2 * pi = pi + pi
+    /// ";
+    /// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+    /// use hauv_verify::{eval::Env, sample::{draw_sample, rng_for}, value::Value};
+    /// let s = draw_sample(&mut rng_for(1, "e"), &unit.symbols);
+    /// let env: Env<'_, Value> = Env::new(&s, &unit.lets);
+    /// let t = &unit.claims[0].printed.relation.terms;
+    /// let (a, b) = (env.eval(&t[0]).unwrap(), env.eval(&t[1]).unwrap());
+    /// assert!((a.re()[0] - b.re()[0]).abs() < 1e-12); // n2(x) = x'x
+    /// ```
     pub fn eval(&self, e: &'a Expr) -> R<M> {
         Ok(Rc::unwrap_or_clone(self.eval_in(e, &[], 0)?))
     }
 
     /// Evaluates, sharing the result (no copy of a symbol's or a definition's value).
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 varying in ball(2)
+    /// symbol y : vec3 in [-2, 2]
+    /// let n2(a) = a' * a
+    /// claim c \"with x fixed\": n2(x) = x' * x
+    ///   reading \"x at rest\" with x const: ddt(n2(x)) = 0
+    /// claim k \"a constant\": 2 * pi = pi + pi
+    /// ";
+    /// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+    /// use hauv_verify::{eval::Env, sample::{draw_sample, rng_for}, value::Value};
+    /// let s = draw_sample(&mut rng_for(1, "e"), &unit.symbols);
+    /// let env: Env<'_, Value> = Env::new(&s, &unit.lets);
+    /// let t = &unit.claims[0].printed.relation.terms;
+    /// let a = env.eval_rc(&t[0]).unwrap();
+    /// assert_eq!((a.rows, a.cols), (1, 1));
+    /// ```
     pub fn eval_rc(&self, e: &'a Expr) -> R<Rc<M>> {
         self.eval_in(e, &[], 0)
     }
@@ -289,6 +361,16 @@ fn index_of<M: Mat>(v: &M, pos: &Pos) -> R<usize> {
 }
 
 /// Applies a binary operator, checking shapes.
+///
+/// # Example
+/// ```
+/// let pos = hauv_verify::Pos { file: "doc".into(), line: 1, col: 1 };
+/// use hauv_verify::{ast::Op, eval::binary, value::{Jet, Value}};
+/// let a = Value::from_jets(2, 1, vec![Jet::from_re(1.0), Jet::from_re(2.0)]);
+/// let b = Value::from_jets(3, 1, vec![Jet::from_re(1.0); 3]);
+/// assert_eq!(binary(Op::Add, &a, &a, &pos).unwrap().re(), vec![2.0, 4.0]);
+/// assert!(binary(Op::Add, &a, &b, &pos).is_err()); // shapes checked: 2-vector + 3-vector
+/// ```
 pub fn binary<M: Mat>(op: Op, a: &M, b: &M, pos: &Pos) -> R<M> {
     match op {
         Op::Add | Op::Sub => {

@@ -221,6 +221,22 @@ pub fn load_dirs(dirs: &[&Path]) -> Result<Program, VerifyError> {
 }
 
 /// The symbols an expression depends on, through `let` definitions (in declaration order).
+///
+/// # Example
+/// ```
+/// const SRC: &str = "
+/// symbol x : vec3 varying in ball(2)
+/// symbol y : vec3 in [-2, 2]
+/// let n2(a) = a' * a
+/// claim c \"with x fixed\": n2(x) = x' * x
+///   reading \"x at rest\" with x const: ddt(n2(x)) = 0
+/// claim k \"a constant\": 2 * pi = pi + pi
+/// ";
+/// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+/// use hauv_verify::program::symbols_used;
+/// let t = &unit.claims[0].printed.relation.terms;
+/// assert_eq!(symbols_used(&unit, &[&t[0]]), ["x"]); // through the let n2
+/// ```
 pub fn symbols_used(unit: &Unit, exprs: &[&crate::ast::Expr]) -> Vec<String> {
     use crate::ast::Expr;
     fn walk(

@@ -17,6 +17,11 @@ mod model;
 type R<T> = Result<T, VerifyError>;
 
 /// The parameter set model builtins use.
+///
+/// # Example
+/// ```
+/// assert_eq!(hauv_verify::builtins::params().m_p, 9.0); // the Fòlaga
+/// ```
 pub fn params() -> &'static VehicleParams {
     static P: OnceLock<VehicleParams> = OnceLock::new();
     P.get_or_init(VehicleParams::folaga)
@@ -25,6 +30,12 @@ pub fn params() -> &'static VehicleParams {
 /// The parameters of the *plant* that `nudot_plant` simulates: the Fòlaga, deliberately unlike
 /// the controller's model (which is [`params`]): hull 0.2 kg lighter, COG 5 mm aft and 3 mm low,
 /// inertia +8 %, added mass +15 %, linear damping +30 %, quadratic damping −20 %.
+///
+/// # Example
+/// ```
+/// let (p, c) = (hauv_verify::builtins::plant_params(), hauv_verify::builtins::params());
+/// assert!((p.d_l[0] / c.d_l[0] - 1.3).abs() < 1e-12); // the plant's damping is 30 % more
+/// ```
 pub fn plant_params() -> &'static hauv_model::ValidParams {
     static P: OnceLock<hauv_model::ValidParams> = OnceLock::new();
     P.get_or_init(|| {
@@ -46,6 +57,12 @@ pub fn plant_params() -> &'static hauv_model::ValidParams {
 
 /// The plant `nudot_plant` evaluates: [`plant_params`], corrected form, neglected dynamics on,
 /// a current of (0.15, −0.1, 0.05) m/s in NED as a relative velocity.
+///
+/// # Example
+/// ```
+/// use hauv_model::SeaCurrent;
+/// assert!(matches!(hauv_verify::builtins::plant().current(), SeaCurrent::RelativeVelocity { .. }));
+/// ```
 pub fn plant() -> &'static hauv_model::Plant {
     static P: OnceLock<hauv_model::Plant> = OnceLock::new();
     P.get_or_init(|| {
@@ -134,6 +151,12 @@ pub const BUILTINS: &[(&str, &str)] = &[
 ];
 
 /// Is `name` a builtin function (the names before `(` in [`BUILTINS`], plus `ddt`, `par`, `sum`)?
+///
+/// # Example
+/// ```
+/// use hauv_verify::builtins::is_builtin;
+/// assert!(is_builtin("S") && is_builtin("ddt") && !is_builtin("Sp"));
+/// ```
 pub fn is_builtin(name: &str) -> bool {
     ["ddt", "par", "sum"].contains(&name)
         || BUILTINS.iter().any(|(sig, _)| {
@@ -212,6 +235,15 @@ fn float_only<'v, M: Mat>(name: &str, v: &'v M, pos: &Pos) -> R<&'v crate::value
 }
 
 /// A Fòlaga parameter as a constant value.
+///
+/// # Example
+/// ```
+/// let pos = hauv_verify::Pos { file: "doc".into(), line: 1, col: 1 };
+/// use hauv_verify::{builtins::parameter, value::Value};
+/// let m_p: Value = parameter("m_p", &pos).unwrap();
+/// assert_eq!(m_p.re(), vec![9.0]);
+/// assert!(parameter::<Value>("m_q", &pos).is_err()); // no such parameter: an error at the place
+/// ```
 pub fn parameter<M: Mat>(name: &str, pos: &Pos) -> R<M> {
     let p = params();
     let s = |x: f64| M::scalar(x);
@@ -264,6 +296,15 @@ pub(crate) fn check_dims(rows: usize, cols: usize, pos: &Pos) -> R<()> {
 }
 
 /// Calls builtin `name`.
+///
+/// # Example
+/// ```
+/// let pos = hauv_verify::Pos { file: "doc".into(), line: 1, col: 1 };
+/// use hauv_verify::{builtins::call, value::{Jet, Value}};
+/// let x = Value::from_jets(3, 1, [1.0, 2.0, 3.0].map(Jet::from_re).to_vec());
+/// let s: Value = call("S", &[x], &pos).unwrap();
+/// assert_eq!((s.rows, s.cols, s.re()[1]), (3, 3, -3.0)); // S(x)₁₂ = −x₃
+/// ```
 pub fn call<M: Mat>(name: &str, args: &[M], pos: &Pos) -> R<M> {
     fn first<'v, M>(name: &str, args: &'v [M], pos: &Pos) -> R<&'v M> {
         want(name, args, 1, pos)?;

@@ -41,6 +41,13 @@ use crate::matrix::{Entry, Mat};
 use crate::value::Value;
 
 /// The error that stops an exact evaluation at a non-rational operation.
+///
+/// # Example
+/// ```
+/// let pos = hauv_verify::Pos { file: "doc".into(), line: 1, col: 1 };
+/// let e = hauv_verify::exact::not_rational_error(&pos, "sqrt");
+/// assert!(e.to_string().contains("sqrt"));
+/// ```
 pub fn not_rational_error(pos: &Pos, op: &str) -> VerifyError {
     VerifyError::NotRational {
         pos: pos.clone(),

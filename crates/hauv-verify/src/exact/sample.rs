@@ -44,6 +44,23 @@ pub struct Drawn {
 
 impl Drawn {
     /// The value the evaluator sees (trigonometry from the current series).
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol x : vec3 varying in ball(2)
+    /// symbol y : vec3 in [-2, 2]
+    /// let n2(a) = a' * a
+    /// claim c \"with x fixed\": n2(x) = x' * x
+    ///   reading \"x at rest\" with x const: ddt(n2(x)) = 0
+    /// claim k \"a constant\": 2 * pi = pi + pi
+    /// ";
+    /// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
+    /// use hauv_verify::{exact::sample::draw_point, sample::rng_for};
+    /// let pt = draw_point(&mut rng_for(1, "v"), &unit.symbols);
+    /// let v = pt["x"].value();
+    /// assert_eq!((v.rows, v.cols, v.e.len()), (3, 1, 3));
+    /// ```
     pub fn value(&self) -> FMat {
         FMat {
             rows: self.rows,
