@@ -27,22 +27,22 @@ impl From<ActuationArg> for Actuation {
 /// The steady motion (shared by `trim` and `linearize`).
 #[derive(clap::Args, Clone)]
 pub struct SpecArgs {
-    /// Speed along the path [m/s] (default 0: hover).
+    /// Speed along the path (m/s) (default 0: hover).
     #[arg(long, conflicts_with = "glide")]
     speed: Option<f64>,
     /// A glide: thrusters off, speed left to the trim (give --flight-path-deg, negative).
     #[arg(long)]
     glide: bool,
-    /// Flight-path angle [deg], positive climbing.
+    /// Flight-path angle (degrees), positive climbing.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     flight_path_deg: f64,
-    /// Heading [deg].
+    /// Heading (degrees).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     heading_deg: f64,
-    /// Turn rate [deg/s].
+    /// Turn rate (degrees/s).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     turn_rate_deg: f64,
-    /// Depth [m].
+    /// Depth (m).
     #[arg(long, default_value_t = 10.0)]
     depth: f64,
     /// Thrusters off (a trim on ballast and battery alone).
