@@ -330,6 +330,14 @@ mod identify {
     use super::*;
     use hauv_model::identify::{Experiment, FitOptions, IdentifyError, MAX_ITERATIONS, fit};
 
+    /// The surge damping pair (D_l[0], d_q[0]) of `f` is the truth's to 1e-6 relative (the
+    /// Gauss–Newton tolerance of 1e-9 per step times the conditioning).
+    fn at_truth(f: &hauv_model::identify::Fit, truth: &VehicleParams) {
+        for (k, t) in [truth.d_l[0], truth.d_q[0]].into_iter().enumerate() {
+            assert!((f.estimate[k] - t).abs() < 1e-6 * t, "{:?}", f.estimate);
+        }
+    }
+
     fn experiment() -> (Plant, Experiment) {
         let p = VehicleParams::folaga();
         let plant = Plant::new(p.clone().validated("test").unwrap());
@@ -369,16 +377,7 @@ mod identify {
         .unwrap();
         // noise-free data from the same discretisation: the optimum is the truth, to the
         // Gauss–Newton tolerance (1e-9 relative step) times the conditioning
-        assert!(
-            (f.estimate[0] - truth.d_l[0]).abs() < 1e-6 * truth.d_l[0],
-            "{:?}",
-            f.estimate
-        );
-        assert!(
-            (f.estimate[1] - truth.d_q[0]).abs() < 1e-6 * truth.d_q[0],
-            "{:?}",
-            f.estimate
-        );
+        at_truth(&f, &truth);
         assert!(f.residual_scale < 1e-4, "{}", f.residual_scale);
         assert_eq!(f.vehicle.d_l[0], f.estimate[0]);
         assert!(f.iterations >= 2);
@@ -560,16 +559,7 @@ mod identify {
             &o,
         )
         .unwrap();
-        assert!(
-            (f.estimate[0] - truth.d_l[0]).abs() < 1e-6 * truth.d_l[0],
-            "{:?}",
-            f.estimate
-        );
-        assert!(
-            (f.estimate[1] - truth.d_q[0]).abs() < 1e-6 * truth.d_q[0],
-            "{:?}",
-            f.estimate
-        );
+        at_truth(&f, &truth);
     }
 
     /// Nothing excited: the vehicle stays at rest, every sensitivity is exactly zero, and the
