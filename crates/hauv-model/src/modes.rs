@@ -163,6 +163,91 @@ mod tests {
         }
     }
 
+    /// A block-diagonal A whose modes are known exactly: damped oscillators
+    /// ẍ + 2ζωẋ + ω²x = 0 on (position, rate) pairs, an unstable real mode, stable real ones.
+    fn blocks(
+        osc: &[(usize, usize, f64, f64)],
+        unstable: usize,
+        actuated: &[usize],
+    ) -> Linearization {
+        let mut a = nalgebra::SMatrix::<f64, STATE_DIM, STATE_DIM>::zeros();
+        for i in 0..STATE_DIM {
+            a[(i, i)] = -3.0;
+        }
+        for &(x, v, w, z) in osc {
+            a[(x, x)] = 0.0;
+            a[(x, v)] = 1.0;
+            a[(v, x)] = -w * w;
+            a[(v, v)] = -2.0 * z * w;
+        }
+        a[(unstable, unstable)] = 0.5;
+        a[(2, 2)] = 0.0; // depth: a zero eigenvalue, neither decaying nor growing
+        Linearization {
+            f0: nalgebra::SVector::zeros(),
+            a,
+            b: nalgebra::DMatrix::from_fn(STATE_DIM, actuated.len(), |i, j| {
+                if i == actuated[j] { 1.0 } else { 0.0 }
+            }),
+            actuation: Actuation::Real,
+        }
+    }
+
+    #[test]
+    fn oscillators_unstable_modes_and_their_order_are_reported_exactly() {
+        // θ–q at ω = 0.5 (θ dominant: |v_θ| = 1 > |v_q| = ω), p–φ reversed at ω = 3 (p rate
+        // dominant: |v_p| = ω|v_φ|), and the same 3 rad/s oscillator again on v–u (a repeated
+        // pair), all at ζ = 0.2; ψ unstable at +0.5; only u is actuated
+        let osc = [(4, 10, 0.5, 0.2), (3, 9, 3.0, 0.2), (7, 6, 3.0, 0.2)];
+        let m = modes(&blocks(&osc, 5, &[6])).unwrap();
+        let complex: Vec<&Mode> = m
+            .modes
+            .iter()
+            .filter(|x| x.natural_frequency.is_some())
+            .collect();
+        assert_eq!(complex.len(), 2, "{:?}", m.modes); // each pair once, the repeated pair merged
+        let slow = complex
+            .iter()
+            .find(|x| x.natural_frequency.unwrap() < 1.0)
+            .unwrap();
+        let fast = complex
+            .iter()
+            .find(|x| x.natural_frequency.unwrap() > 1.0)
+            .unwrap();
+        for (x, w) in [(slow, 0.5), (fast, 3.0)] {
+            assert!((x.natural_frequency.unwrap() - w).abs() < 1e-9);
+            assert!((x.damping_ratio.unwrap() - 0.2).abs() < 1e-9);
+            assert!((x.im - w * (1.0f64 - 0.04).sqrt()).abs() < 1e-9 && x.im > 0.0);
+            assert_eq!(x.time_constant, None); // an oscillation has no time constant
+        }
+        assert_eq!((slow.multiplicity, fast.multiplicity), (1, 2));
+        assert_eq!(slow.dominant, vec!["theta"]);
+        assert_eq!(fast.dominant, vec!["p", "u"]);
+        // the unstable real mode: no time constant, no frequency
+        let up = m.modes.iter().find(|x| (x.re - 0.5).abs() < 1e-9).unwrap();
+        assert_eq!(
+            (up.time_constant, up.natural_frequency, up.dominant.clone()),
+            (None, None, vec!["psi"])
+        );
+        let zero = m
+            .modes
+            .iter()
+            .find(|x| x.re.abs() < 1e-12 && x.im == 0.0)
+            .unwrap();
+        assert_eq!(
+            (zero.time_constant, zero.dominant.clone()),
+            (None, vec!["z"])
+        );
+        // controllability: u is actuated, so of the repeated pair one copy is reachable; the
+        // θ–q pair (2), the p–φ copy (2) and every real mode but none are not
+        assert_eq!(slow.uncontrollable, 1);
+        assert_eq!(m.controllable_rank, 2);
+        // slowest first by |λ|: 0 (z), 0.5 (θ–q and ψ tie), then 3 (the −3 reals and the pair)
+        let mags: Vec<f64> = m.modes.iter().map(|x| x.re.hypot(x.im)).collect();
+        assert!(mags.windows(2).all(|w| w[0] <= w[1] + 1e-12), "{mags:?}");
+        assert!(mags[0] < 1e-12 && (mags[1] - 0.5).abs() < 1e-9);
+        assert!((mags[mags.len() - 1] - 3.0).abs() < 1e-9);
+    }
+
     #[test]
     fn eigenvalues_merge_within_the_tolerance_of_the_scale_only() {
         // tolerance 1e-9 × 100 = 1e-7: a gap of 5e-8 is one eigenvalue of multiplicity 2, a gap
