@@ -297,7 +297,7 @@ pub fn fit(
             .fold(0.0, f64::max);
         (theta, vehicle, r, j) = (trial, v, rt, jt);
         if last_step <= opts.tolerance {
-            return Ok(finish(params, theta, vehicle, &r, &j, it));
+            return finish(params, theta, vehicle, &r, &j, it);
         }
     }
     Err(IdentifyError::NoConvergence {
@@ -313,31 +313,31 @@ fn finish(
     r: &[f64],
     j: &faer::Mat<f64>,
     iterations: usize,
-) -> Fit {
+) -> Result<Fit, IdentifyError> {
     let n = params.len();
     let scale: Vec<f64> = estimate.iter().map(|t| t.abs().max(1e-6)).collect();
-    // the final SVD exists: the last accepted iterate's was full rank and its Jacobian is
-    // finite; a failure here leaves the errors infinite rather than invented
-    let s = solve(j, r, &scale);
+    // the covariance at the optimum needs its own full-rank Jacobian: a rank lost there would
+    // make the pseudo-inverse's errors too small, so it is reported, not used
+    let s = solve(j, r, &scale).ok_or(IdentifyError::NoConvergence {
+        iterations,
+        step: 0.0,
+    })?;
+    if s.rank < n {
+        return Err(IdentifyError::NotIdentifiable { rank: s.rank, n });
+    }
     let dof = (r.len().saturating_sub(n)).max(1) as f64;
     let s2 = cost(r) / dof;
-    let (std_error, correlation, condition) = match s {
-        Some(s) => {
-            let se: Vec<f64> = (0..n)
-                .map(|q| (s2 * s.inverse_normal[q * n + q]).sqrt())
-                .collect();
-            let corr = (0..n * n)
-                .map(|k| {
-                    let (a, b) = (k / n, k % n);
-                    s.inverse_normal[k]
-                        / (s.inverse_normal[a * n + a] * s.inverse_normal[b * n + b]).sqrt()
-                })
-                .collect();
-            (se, corr, s.condition)
-        }
-        None => (vec![f64::MAX; n], vec![0.0; n * n], f64::MAX),
-    };
-    Fit {
+    let std_error: Vec<f64> = (0..n)
+        .map(|q| (s2 * s.inverse_normal[q * n + q]).sqrt())
+        .collect();
+    let correlation = (0..n * n)
+        .map(|k| {
+            let (a, b) = (k / n, k % n);
+            s.inverse_normal[k] / (s.inverse_normal[a * n + a] * s.inverse_normal[b * n + b]).sqrt()
+        })
+        .collect();
+    let condition = s.condition;
+    Ok(Fit {
         params: params.to_vec(),
         estimate,
         std_error,
@@ -346,7 +346,7 @@ fn finish(
         condition,
         iterations,
         vehicle,
-    }
+    })
 }
 
 #[cfg(test)]

@@ -200,7 +200,7 @@ pub fn trajectory(
     states.push(x0.to_vector());
     let mut sens: Vec<DMatrix<f64>> = Vec::with_capacity((n + 1).min(4096));
     sens.push(DMatrix::zeros(STATE_DIM, params.len()));
-    let h = c::<D>(dt);
+    let (h, half, sixth) = (c::<D>(dt), c::<D>(dt / 2.0), c::<D>(dt / 6.0));
     for (ci, chunk) in params.chunks(CHUNK).enumerate() {
         let lp = seeded(plant, chunk);
         let mut x: SVector<D, STATE_DIM> = x0.to_vector().map(D::from_re);
@@ -215,12 +215,11 @@ pub fn trajectory(
                         source,
                     })
             };
-            let half = h * c::<D>(0.5);
             let k1 = f(&x)?;
             let k2 = f(&(x + k1 * half))?;
             let k3 = f(&(x + k2 * half))?;
             let k4 = f(&(x + k3 * h))?;
-            x += (k1 + (k2 + k3) * c::<D>(2.0) + k4) * (h / c::<D>(6.0));
+            x += (k1 + (k2 + k3) * c::<D>(2.0) + k4) * sixth;
             if ci == 0 {
                 states.push(x.map(|v| v.re));
                 sens.push(DMatrix::zeros(STATE_DIM, params.len()));
