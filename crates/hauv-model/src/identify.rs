@@ -202,6 +202,23 @@ fn solve(j: &faer::Mat<f64>, r: &[f64], scale: &[f64]) -> Option<Solve> {
     })
 }
 
+/// [`solve`], and an error unless the Jacobian has full column rank (`iterations` and `step`
+/// for the report of a failed SVD).
+fn full_rank_solve(
+    j: &faer::Mat<f64>,
+    r: &[f64],
+    scale: &[f64],
+    iterations: usize,
+    step: f64,
+) -> Result<Solve, IdentifyError> {
+    let s = solve(j, r, scale).ok_or(IdentifyError::NoConvergence { iterations, step })?;
+    let n = j.ncols();
+    if s.rank < n {
+        return Err(IdentifyError::NotIdentifiable { rank: s.rank, n });
+    }
+    Ok(s)
+}
+
 fn cost(r: &[f64]) -> f64 {
     r.iter().map(|x| x * x).sum()
 }
@@ -249,16 +266,7 @@ pub fn fit(
     let mut last_step = f64::INFINITY;
     for it in 1..=opts.max_iterations {
         let scale: Vec<f64> = theta.iter().map(|t| t.abs().max(1e-6)).collect();
-        let s = solve(&j, &r, &scale).ok_or(IdentifyError::NoConvergence {
-            iterations: it,
-            step: last_step,
-        })?;
-        if s.rank < params.len() {
-            return Err(IdentifyError::NotIdentifiable {
-                rank: s.rank,
-                n: params.len(),
-            });
-        }
+        let s = full_rank_solve(&j, &r, &scale, it, last_step)?;
         let c0 = cost(&r);
         let mut lambda = 1.0;
         let mut accepted = None;
@@ -318,13 +326,7 @@ fn finish(
     let scale: Vec<f64> = estimate.iter().map(|t| t.abs().max(1e-6)).collect();
     // the covariance at the optimum needs its own full-rank Jacobian: a rank lost there would
     // make the pseudo-inverse's errors too small, so it is reported, not used
-    let s = solve(j, r, &scale).ok_or(IdentifyError::NoConvergence {
-        iterations,
-        step: 0.0,
-    })?;
-    if s.rank < n {
-        return Err(IdentifyError::NotIdentifiable { rank: s.rank, n });
-    }
+    let s = full_rank_solve(j, r, &scale, iterations, 0.0)?;
     let dof = (r.len().saturating_sub(n)).max(1) as f64;
     let s2 = cost(r) / dof;
     let std_error: Vec<f64> = (0..n)
