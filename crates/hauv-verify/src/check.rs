@@ -462,6 +462,11 @@ const CHUNKS: usize = 16;
 /// assert!(r.iter().all(|forms| forms[0].holds()));
 /// ```
 pub fn check_unit(unit: &Unit, claims: &[&Claim], set: &Settings) -> Vec<Vec<VariantResult>> {
+    crate::limits::on_eval_threads(|| check_unit_here(unit, claims, set))
+}
+
+/// The body of [`check_unit`], on the evaluation threads.
+fn check_unit_here(unit: &Unit, claims: &[&Claim], set: &Settings) -> Vec<Vec<VariantResult>> {
     use rayon::prelude::*;
     let jobs: Vec<(usize, &Claim, &Variant)> = claims
         .iter()

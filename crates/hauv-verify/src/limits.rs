@@ -12,8 +12,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 /// c` is two levels) each count. Parsing and evaluation recurse once per level.
 pub const MAX_DEPTH: usize = 200;
 /// Deepest evaluation: expression levels summed through nested `let` definitions and
-/// function calls, one stack frame of the evaluator each. A 960-level chain of `let`s
-/// evaluates on rayon's worker threads (2 MiB stacks) in the test suite.
+/// function calls, one stack frame of the evaluator each. The checker evaluates on threads
+/// with [`EVAL_STACK_BYTES`] of stack, where a 960-level chain of `let`s evaluates in both
+/// optimised and unoptimised builds (the test suite runs it in both).
 pub const MAX_EVAL_DEPTH: usize = 1000;
 /// Largest matrix dimension (rows or columns): `I(n)`, `zeros(r, c)`, blocks, shapes.
 pub const MAX_DIM: usize = 64;
@@ -49,4 +50,78 @@ pub fn max_work() -> u64 {
 /// ```
 pub fn set_max_work(n: u64) {
     MAX_WORK.store(n.max(1), Ordering::Relaxed);
+}
+
+/// Stack of each thread the checker evaluates on: [`MAX_EVAL_DEPTH`] nested evaluator frames
+/// need about 2 MiB in an optimised build and several times that unoptimised (a `cargo build`
+/// without `--release`, or a dependent crate's debug build), where rayon's default 2 MiB
+/// overflows — an abort, not an error. 64 MiB is reserved address space; only the pages a
+/// deep evaluation touches are used.
+pub const EVAL_STACK_BYTES: usize = 64 << 20;
+
+thread_local! {
+    static ON_EVAL_THREAD: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `f` on a rayon pool of as many threads as the current one (so `--threads` and
+/// `RAYON_NUM_THREADS` still decide), each with an [`EVAL_STACK_BYTES`] stack; directly when
+/// already on such a thread. [`crate::report::run`], [`crate::check::check_unit`] and
+/// [`crate::exact::check_program`] / [`crate::exact::check_claim`] evaluate through it; call it around your own use of
+/// [`crate::eval::Env::eval`] on programs that nest deeply.
+///
+/// # Example
+/// ```
+/// use hauv_verify::limits::on_eval_threads;
+/// let threads = rayon::current_num_threads();
+/// // the same number of threads, and nested calls do not build another pool
+/// assert_eq!(on_eval_threads(|| (rayon::current_num_threads(), on_eval_threads(|| 7))), (threads, 7));
+/// ```
+pub fn on_eval_threads<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    if ON_EVAL_THREAD.with(|c| c.get()) {
+        return f();
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(rayon::current_num_threads())
+        .stack_size(EVAL_STACK_BYTES)
+        .start_handler(|_| ON_EVAL_THREAD.with(|c| c.set(true)))
+        .build();
+    match pool {
+        Ok(pool) => pool.install(f),
+        // no threads to be had: evaluate here (the limits' depth then needs this thread's stack)
+        Err(_) => f(),
+    }
+}
+
+/// Runs `f` on one thread with an [`EVAL_STACK_BYTES`] stack (directly when already on one):
+/// what [`crate::load_text`] parses and probe-evaluates on, since [`MAX_DEPTH`] levels of the
+/// recursive-descent parser overflow a 2 MiB stack in an unoptimised build.
+///
+/// # Example
+/// ```
+/// let depth = hauv_verify::limits::with_eval_stack(|| hauv_verify::limits::MAX_DEPTH);
+/// assert_eq!(depth, 200);
+/// ```
+pub fn with_eval_stack<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    if ON_EVAL_THREAD.with(|c| c.get()) {
+        return f();
+    }
+    let mut slot = Some(f);
+    let ran = std::thread::scope(|s| {
+        let slot = &mut slot;
+        std::thread::Builder::new()
+            .stack_size(EVAL_STACK_BYTES)
+            .spawn_scoped(s, move || {
+                ON_EVAL_THREAD.with(|c| c.set(true));
+                slot.take().map(|f| f())
+            })
+            .ok()
+            .map(|worker| worker.join())
+    });
+    match (ran, slot.take()) {
+        (Some(Ok(Some(r))), _) => r,
+        (Some(Err(panic)), _) => std::panic::resume_unwind(panic),
+        // no thread to be had: run here (the limits' depth then needs this thread's stack)
+        (_, Some(f)) => f(),
+        (_, None) => unreachable!("the worker took `f` and returned its value"),
+    }
 }

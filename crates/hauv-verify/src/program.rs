@@ -77,6 +77,11 @@ impl Program {
 /// assert!(e.to_string().starts_with("bad.hauv:1:"), "{e}");
 /// ```
 pub fn load_text(file: &str, text: &str) -> Result<Unit, VerifyError> {
+    crate::limits::with_eval_stack(|| load_text_here(file, text))
+}
+
+/// The body of [`load_text`], on a thread with the evaluator's stack.
+fn load_text_here(file: &str, text: &str) -> Result<Unit, VerifyError> {
     let File {
         symbols,
         lets,

@@ -412,6 +412,11 @@ pub struct Report {
 /// assert_eq!(only.claims.len(), 1);
 /// ```
 pub fn run(prog: &Program, settings: &Settings, only: &[String]) -> Report {
+    crate::limits::on_eval_threads(|| run_here(prog, settings, only))
+}
+
+/// The body of [`run`], on the evaluation threads.
+fn run_here(prog: &Program, settings: &Settings, only: &[String]) -> Report {
     let wanted = |id: &str| {
         only.is_empty()
             || only

@@ -258,11 +258,12 @@ mod hostile {
 
 /// The evaluation-depth bound leaves room for real nesting: a 960-level chain of `let`s is
 /// checked on the worker threads without overflowing their stacks, and a deeper one is an
-/// error naming its place (MAX_EVAL_DEPTH = 1000).
+/// error naming its place (MAX_EVAL_DEPTH = 1000) — whatever the caller's stack and the build's
+/// optimisation (an unoptimised build overflowed rayon's 2 MiB stacks before EVAL_STACK_BYTES).
 #[test]
 fn deep_let_chains_evaluate_on_worker_threads_or_fail_cleanly() {
     let chain = |prev: &str| format!("{prev} + {}", vec!["a"; 190].join(" + "));
-    let program = |n: usize| {
+    let program = move |n: usize| {
         let mut t = format!("symbol a : scalar varying\nlet l0 = {}\n", chain("a"));
         for i in 1..n {
             t.push_str(&format!("let l{i} = {}\n", chain(&format!("l{}", i - 1))));
@@ -274,14 +275,24 @@ fn deep_let_chains_evaluate_on_worker_threads_or_fail_cleanly() {
         ));
         t
     };
-    let unit = hauv_verify::load_text("ok.hauv", &program(5)).unwrap();
-    let prog = hauv_verify::Program { units: vec![unit] };
-    let settings = hauv_verify::Settings {
-        samples: 64,
-        ..Default::default()
-    };
-    let report = hauv_verify::run(&prog, &settings, &[]);
+    // called from a thread with a 256 KiB stack, far less than 960 evaluator frames need
+    // in any build: loading and checking move to threads of their own (EVAL_STACK_BYTES)
+    let small = std::thread::Builder::new().stack_size(256 << 10);
+    let report = small
+        .spawn(move || {
+            let unit = hauv_verify::load_text("ok.hauv", &program(5)).unwrap();
+            let prog = hauv_verify::Program { units: vec![unit] };
+            let settings = hauv_verify::Settings {
+                samples: 64,
+                ..Default::default()
+            };
+            let report = hauv_verify::run(&prog, &settings, &[]);
+            let err = hauv_verify::load_text("deep.hauv", &program(7)).unwrap_err();
+            assert!(err.to_string().contains("nests deeper than 1000"), "{err}");
+            report
+        })
+        .unwrap()
+        .join()
+        .unwrap();
     assert_eq!(report.claims[0].verdict(), "holds");
-    let err = hauv_verify::load_text("deep.hauv", &program(7)).unwrap_err();
-    assert!(err.to_string().contains("nests deeper than 1000"), "{err}");
 }

@@ -243,6 +243,11 @@ fn evaluate_point(
 /// assert_eq!(r.verdict, ExactVerdict::RefutedExactly);
 /// ```
 pub fn check_claim(unit: &Unit, claim: &Claim, var: &Variant, seed: u64) -> ExactResult {
+    crate::limits::on_eval_threads(|| check_claim_here(unit, claim, var, seed))
+}
+
+/// The body of [`check_claim`], on an evaluation thread.
+fn check_claim_here(unit: &Unit, claim: &Claim, var: &Variant, seed: u64) -> ExactResult {
     if var.relation.rels.iter().any(|r| *r != Rel::Eq) {
         return ExactResult::stop(
             ExactVerdict::NotApplicable,
@@ -358,6 +363,14 @@ pub fn check_claim(unit: &Unit, claim: &Claim, var: &Variant, seed: u64) -> Exac
 /// assert_eq!(r[1].1[0].verdict, ExactVerdict::Certified); // an identity over GF(2⁶¹−1)
 /// ```
 pub fn check_program(prog: &crate::program::Program, seed: u64) -> Vec<(String, Vec<ExactResult>)> {
+    crate::limits::on_eval_threads(|| check_program_here(prog, seed))
+}
+
+/// The body of [`check_program`], on the evaluation threads.
+fn check_program_here(
+    prog: &crate::program::Program,
+    seed: u64,
+) -> Vec<(String, Vec<ExactResult>)> {
     use rayon::prelude::*;
     let claims: Vec<(&Unit, &Claim)> = prog
         .units
@@ -369,7 +382,7 @@ pub fn check_program(prog: &crate::program::Program, seed: u64) -> Vec<(String, 
         .map(|(u, c)| {
             let r = crate::check::variants(c)
                 .into_iter()
-                .map(|v| check_claim(u, c, v, seed))
+                .map(|v| check_claim_here(u, c, v, seed))
                 .collect();
             (c.id.clone(), r)
         })
