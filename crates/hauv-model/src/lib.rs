@@ -66,7 +66,8 @@ pub use current::{
 };
 pub use error::{InputError, ModelError, ParamError, StateError};
 pub use hydro::{
-    coriolis_added_mass, coriolis_force, coriolis_from_mass, damping, damping_force, lamb_k_factors,
+    coriolis_added_mass, coriolis_force, coriolis_from_mass, coriolis_jacobian, damping,
+    damping_force, damping_jacobian, lamb_k_factors,
 };
 pub use input::{
     Exact, MAX_INPUT_BYTES, exact, fmt_num, from_json_file, from_json_str, read_text_bounded,

@@ -1,6 +1,18 @@
 //! Linearisation of the complete plant: $A = \partial f/\partial x$ and
-//! $B = \partial f/\partial u$ of $\dot x = f(x, u)$ (Eq. 6–7 with the ε-servos), exact, from
-//! one evaluation of [`Plant::state_derivative`] on multi-component dual numbers.
+//! $B = \partial f/\partial u$ of $\dot x = f(x, u)$ (Eq. 6–7 with the ε-servos), exact.
+//!
+//! Block by block rather than one wide dual evaluation: with $M(\epsilon)\dot\nu = \tau +
+//! \text{rhs}$, $\;M\,\delta\dot\nu = \delta\tau + \delta\text{rhs} - \delta M\,\dot\nu_0$, and each
+//! block of variables is differentiated through only the terms of the balance that depend on
+//! it — the attitude (3 duals: $g$, $F_c$, $J\nu$, the relative current), the internal masses
+//! (4 duals: $M$, $C_{RB}$, $g$, $T$, $F_m$), and in the corrected form the velocity and the
+//! internal-mass rates in closed form ([`crate::coriolis_jacobian`], [`crate::damping_jacobian`],
+//! $T$ bilinear, $F_m$ linear; dual blocks for the printed form and the relative current).
+//! $\ddot\epsilon$ is differentiated through the servo law; positions enter nothing. One
+//! evaluation of the whole plant on 25 duals took ≈ 32 µs, mostly moving 200-byte numbers;
+//! this takes ≈ 4 µs (`cargo bench -p hauv-model --bench analysis`), and a test checks it
+//! against that evaluation over both forms, every current, $F_m$ on and off and both
+//! actuations.
 //!
 //! The inputs depend on the [`Actuation`]: the paper's idealised 6-DOF $\tau$ plus the two
 //! ε rate commands, or what the Fòlaga really has — the three jet pumps' thrusts ($\tau = B_j f$,
@@ -8,7 +20,9 @@
 
 use crate::error::ModelError;
 use crate::jets::{N_JETS, configuration_matrix};
-use crate::plant::{Plant, PlantState, STATE_DIM};
+use crate::mass::Epsilon;
+use crate::plant::{Plant, PlantState, STATE_DIM, Terms};
+use crate::rigid_body::ModelForm;
 use nalgebra::{Const, DMatrix, SMatrix, SVector, Vector6};
 use num_dual::{Derivative, DualSVec64};
 
@@ -170,37 +184,245 @@ pub(crate) fn gradient<const N: usize>(d: &DualSVec64<N>) -> SVector<f64, N> {
     d.eps.unwrap_generic(Const::<N>, Const::<1>)
 }
 
-fn jacobians<const N: usize>(
+/// The f64 inputs of [`Plant::balance`], flattened: $\eta$ (0–5), $\nu$ (6–11), $\epsilon$
+/// (12–15), $\dot\epsilon$ (16–19), $\ddot\epsilon$ (20–23).
+type BalanceInputs = SVector<f64, 24>;
+
+/// $\partial(\text{rhs} - M\dot\nu_0)/\partial z$ and $\partial(J\nu)/\partial z$ (6 × N each)
+/// for the N inputs of the balance starting at `offset`, the others held constant — one
+/// evaluation of the `terms` of [`Plant::balance`] that depend on them, on N-component dual
+/// numbers.
+fn balance_block<const N: usize>(
+    plant: &Plant,
+    z: &BalanceInputs,
+    offset: usize,
+    terms: Terms,
+    nu_dot0: &Vector6<f64>,
+) -> Result<(SMatrix<f64, 6, N>, SMatrix<f64, 6, N>), ModelError> {
+    let d = SVector::<DualSVec64<N>, 24>::from_fn(|i, _| {
+        if (offset..offset + N).contains(&i) {
+            DualSVec64::<N>::new(
+                z[i],
+                Derivative::derivative_generic(Const::<N>, Const::<1>, i - offset),
+            )
+        } else {
+            DualSVec64::<N>::from_re(z[i])
+        }
+    });
+    let eta: Vector6<DualSVec64<N>> = d.fixed_rows::<6>(0).into_owned();
+    let nu: Vector6<DualSVec64<N>> = d.fixed_rows::<6>(6).into_owned();
+    let eps = |k: usize| Epsilon::new(d.fixed_rows::<3>(k).into_owned(), d[k + 3]);
+    let b = plant.balance_terms(
+        plant.params(),
+        &eta,
+        &nu,
+        &eps(12),
+        &eps(16),
+        &eps(20),
+        terms,
+    )?;
+    let force = match b.m {
+        Some(m) => b.rhs - m * nu_dot0.map(DualSVec64::<N>::from_re),
+        None => b.rhs,
+    };
+    let eta_dot = b.j.map(|j| j * nu).unwrap_or_else(Vector6::zeros);
+    let rows = |v: &Vector6<DualSVec64<N>>| {
+        let mut out = SMatrix::<f64, 6, N>::zeros();
+        for (i, vi) in v.iter().enumerate() {
+            out.set_row(i, &gradient(vi).transpose());
+        }
+        out
+    };
+    Ok((rows(&force), rows(&eta_dot)))
+}
+
+/// The blocks of $\partial\,\text{rhs}$ with respect to $\nu$, $\dot\epsilon$ and $\ddot\epsilon$
+/// in closed form, for the corrected form without a relative-velocity current, where
+/// $\text{rhs} = -C(\nu)\nu - D(\nu)\nu - T(\nu, \epsilon)\dot\epsilon - F_m(\epsilon,
+/// \ddot\epsilon) + \ldots$ with $C$ of $M = M_{RB} + M_A$ ([`crate::coriolis_jacobian`]),
+/// $D$ ([`crate::damping_jacobian`]), $T\dot\epsilon$ bilinear in $(\nu, \dot\epsilon)$ and
+/// $F_m$ linear in $\ddot\epsilon$ — so their columns are the functions themselves at the unit
+/// directions. Nothing else depends on these variables there (the dual-number blocks of the
+/// other forms, and the test against the whole plant's dual Jacobian, confirm it).
+fn velocity_blocks_corrected(
+    plant: &Plant,
+    x: &PlantState,
+    m: &nalgebra::Matrix6<f64>,
+) -> (SMatrix<f64, 6, 6>, SMatrix<f64, 6, 4>, SMatrix<f64, 6, 4>) {
+    use crate::rigid_body::corrected::{actuation_force, neglected_dynamics};
+    let p = plant.params();
+    let unit = |k: usize| {
+        let mut e = [0.0; 4];
+        e[k] = 1.0;
+        Epsilon::new(nalgebra::Vector3::new(e[0], e[1], e[2]), e[3])
+    };
+    let mut f_nu = -crate::coriolis_jacobian(m, &x.nu) - crate::damping_jacobian(p, &x.nu);
+    for k in 0..6 {
+        let e = Vector6::from_fn(|i, _| if i == k { 1.0 } else { 0.0 });
+        let mut col = f_nu.column_mut(k);
+        col -= actuation_force(p, &e, &x.eps, &x.eps_dot);
+    }
+    let f_eps_dot = SMatrix::<f64, 6, 4>::from_columns(
+        &[0, 1, 2, 3].map(|k| -actuation_force(p, &x.nu, &x.eps, &unit(k))),
+    );
+    let f_eps_ddot = if plant.neglected_dynamics() {
+        SMatrix::<f64, 6, 4>::from_columns(
+            &[0, 1, 2, 3].map(|k| -neglected_dynamics(p, &x.eps, &unit(k))),
+        )
+    } else {
+        SMatrix::<f64, 6, 4>::zeros()
+    };
+    (f_nu, f_eps_dot, f_eps_ddot)
+}
+
+/// $A$ and $B$ assembled from the blocks of the balance: $M\,\delta\dot\nu = \delta\tau +
+/// \delta\text{rhs} - \delta M\,\dot\nu_0$, with $\ddot\epsilon$ differentiated through the servo
+/// law. Positions enter nothing (the current is uniform), so their columns are exactly zero.
+fn jacobians(
     plant: &Plant,
     actuation: Actuation,
     x0: &SVector<f64, STATE_DIM>,
     u0: &[f64],
 ) -> Result<Linearization, ModelError> {
-    let all: Vec<f64> = x0.iter().chain(u0).copied().collect();
-    let d = seeded::<N>(&all);
-    let x = SVector::<DualSVec64<N>, STATE_DIM>::from_fn(|i, _| d[i]);
-    let u = &d[STATE_DIM..];
-    let f = state_derivative_with(plant, actuation, &x, u)?;
     let m = u0.len();
-    let mut a = SMatrix::<f64, STATE_DIM, STATE_DIM>::zeros();
-    let mut b = DMatrix::<f64>::zeros(STATE_DIM, m);
-    for (i, fi) in f.iter().enumerate() {
-        let g = gradient(fi);
-        for j in 0..STATE_DIM {
-            a[(i, j)] = g[j];
-        }
-        for k in 0..m {
-            b[(i, k)] = g[STATE_DIM + k];
-        }
+    let x = PlantState::from_vector(x0);
+    let (p_rate, b_rate) = (u0[m - 2], u0[m - 1]);
+    // the servo law on 10-component duals: ∂ε̈/∂(ε, ε̇, rate commands), 4 × 10
+    let s = {
+        let mut z = [0.0; 10];
+        z[..3].copy_from_slice(x.eps.p.as_slice());
+        z[3] = x.eps.b;
+        z[4..7].copy_from_slice(x.eps_dot.p.as_slice());
+        z[7] = x.eps_dot.b;
+        (z[8], z[9]) = (p_rate, b_rate);
+        let d: [DualSVec64<10>; 10] = std::array::from_fn(|i| {
+            DualSVec64::<10>::new(
+                z[i],
+                Derivative::derivative_generic(Const::<10>, Const::<1>, i),
+            )
+        });
+        let e = Epsilon::new(nalgebra::Vector3::new(d[0], d[1], d[2]), d[3]);
+        let ed = Epsilon::new(nalgebra::Vector3::new(d[4], d[5], d[6]), d[7]);
+        let acc = crate::actuator::servo_acceleration_of(plant.params(), &e, &ed, d[8], d[9]);
+        let g = [acc.p.x, acc.p.y, acc.p.z, acc.b].map(|v| gradient(&v));
+        SMatrix::<f64, 4, 10>::from_fn(|i, j| g[i][j])
+    };
+    let eps_ddot =
+        crate::actuator::servo_acceleration_of(plant.params(), &x.eps, &x.eps_dot, p_rate, b_rate);
+    let b0 = plant.balance(plant.params(), &x.eta, &x.nu, &x.eps, &x.eps_dot, &eps_ddot)?;
+    let (Some(m0), Some(j0)) = (b0.m, b0.j) else {
+        unreachable!("Terms::ALL forms M and J")
+    };
+    let tau0 = tau_of(plant, actuation, u0);
+    let chol = m0
+        .cholesky()
+        .ok_or_else(|| crate::model::not_positive_definite(&x.eps))?;
+    let nu_dot0 = chol.solve(&(tau0 + b0.rhs));
+    // M⁻¹ once, from its Cholesky factor, for the 20 + m columns
+    let m_inv = chol.inverse();
+    if !nu_dot0.iter().all(|v| v.is_finite()) {
+        return Err(ModelError::NonFinite {
+            what: "ν̇ of the plant (overflow)",
+        });
     }
-    let jac_ok = a.iter().chain(b.iter()).all(|v| v.is_finite());
+    let mut z = BalanceInputs::zeros();
+    z.fixed_rows_mut::<20>(0).copy_from(x0);
+    let eps_ddot4 = nalgebra::Vector4::new(eps_ddot.p.x, eps_ddot.p.y, eps_ddot.p.z, eps_ddot.b);
+    z.fixed_rows_mut::<4>(20).copy_from(&eps_ddot4);
+    // each block of variables through the terms that depend on it (Terms' documentation)
+    let only = |mass, hydro, restoring, internal| Terms {
+        mass,
+        rigid: mass,
+        hydro,
+        restoring,
+        internal,
+        kinematics: false,
+    };
+    let relative = matches!(plant.current(), crate::SeaCurrent::RelativeVelocity { .. });
+    let (f_ang, jnu_ang) = balance_block::<3>(
+        plant,
+        &z,
+        3,
+        Terms {
+            kinematics: true,
+            ..only(false, relative, true, false)
+        },
+        &nu_dot0,
+    )?;
+    let (f_nu, f_eps_dot, f_eps_ddot) = if plant.form() == ModelForm::Corrected && !relative {
+        velocity_blocks_corrected(plant, &x, &m0)
+    } else {
+        let (f_nu, _) = balance_block::<6>(
+            plant,
+            &z,
+            6,
+            Terms {
+                mass: false,
+                ..only(true, true, false, true)
+            },
+            &nu_dot0,
+        )?;
+        let (f_rates, _) =
+            balance_block::<8>(plant, &z, 16, only(false, false, false, true), &nu_dot0)?;
+        (
+            f_nu,
+            f_rates.fixed_columns::<4>(0).into_owned(),
+            f_rates.fixed_columns::<4>(4).into_owned(),
+        )
+    };
+    let (f_eps, _) = balance_block::<4>(plant, &z, 12, only(true, false, true, true), &nu_dot0)?;
+    // the force's derivative with respect to the state (columns 0–19) and the inputs
+    let mut force = SMatrix::<f64, 6, STATE_DIM>::zeros();
+    force.fixed_columns_mut::<3>(3).copy_from(&f_ang);
+    force.fixed_columns_mut::<6>(6).copy_from(&f_nu);
+    force.fixed_columns_mut::<4>(12).copy_from(&f_eps);
+    force.fixed_columns_mut::<4>(16).copy_from(&f_eps_dot);
+    // ε̈ = servo(ε, ε̇, commands): the chain rule through the servo law
+    let chain = f_eps_ddot * s.fixed_columns::<8>(0);
+    let mut tail = force.fixed_columns_mut::<8>(12);
+    tail += chain;
+    let mut force_u = DMatrix::<f64>::zeros(6, m);
+    match actuation {
+        Actuation::Ideal => force_u
+            .view_mut((0, 0), (6, 6))
+            .copy_from(&nalgebra::Matrix6::identity()),
+        Actuation::Real => force_u
+            .view_mut((0, 0), (6, N_JETS))
+            .copy_from(&configuration_matrix(&plant.params().jets)),
+    }
+    force_u
+        .view_mut((0, m - 2), (6, 2))
+        .copy_from(&(f_eps_ddot * s.fixed_columns::<2>(8)));
+    let mut a = SMatrix::<f64, STATE_DIM, STATE_DIM>::zeros();
+    a.fixed_view_mut::<6, 3>(0, 3).copy_from(&jnu_ang);
+    a.fixed_view_mut::<6, 6>(0, 6).copy_from(&j0);
+    a.fixed_view_mut::<6, STATE_DIM>(6, 0)
+        .copy_from(&(m_inv * force));
+    for k in 0..4 {
+        a[(12 + k, 16 + k)] = 1.0;
+    }
+    a.fixed_view_mut::<4, 8>(16, 12)
+        .copy_from(&s.fixed_columns::<8>(0));
+    let mut b = DMatrix::<f64>::zeros(STATE_DIM, m);
+    let nu_u = m_inv * force_u;
+    b.view_mut((6, 0), (6, m)).copy_from(&nu_u);
+    b.view_mut((16, m - 2), (4, 2))
+        .copy_from(&s.fixed_columns::<2>(8));
+    let jac_ok =
+        a.as_slice().iter().all(|v| v.is_finite()) && b.as_slice().iter().all(|v| v.is_finite());
     if !jac_ok {
         return Err(ModelError::NonFinite {
             what: "Jacobian of the plant",
         });
     }
+    let mut f0 = SVector::<f64, STATE_DIM>::zeros();
+    f0.fixed_rows_mut::<6>(0).copy_from(&(j0 * x.nu));
+    f0.fixed_rows_mut::<6>(6).copy_from(&nu_dot0);
+    f0.fixed_rows_mut::<4>(12)
+        .copy_from(&x0.fixed_rows::<4>(16));
+    f0.fixed_rows_mut::<4>(16).copy_from(&eps_ddot4);
     Ok(Linearization {
-        f0: f.map(|v| v.re),
+        f0,
         a,
         b,
         actuation,
@@ -208,7 +430,7 @@ fn jacobians<const N: usize>(
 }
 
 /// Linearises the plant at state `x` and input `u` (the actuation's layout: τ or thrusts, then
-/// the two ε rate commands): exact $A$ and $B$ from one dual-number evaluation.
+/// the two ε rate commands): exact $A$ and $B$, assembled block by block (module documentation).
 ///
 /// # Example
 /// ```
@@ -240,8 +462,5 @@ pub fn linearize(
         });
     }
     let x0 = x.to_vector();
-    match actuation {
-        Actuation::Ideal => jacobians::<28>(plant, actuation, &x0, u),
-        Actuation::Real => jacobians::<25>(plant, actuation, &x0, u),
-    }
+    jacobians(plant, actuation, &x0, u)
 }

@@ -12,7 +12,7 @@ use crate::params::{PhysicalParams, ValidParams, VehicleParams};
 use crate::restoring::restoring_forces_from;
 use crate::rigid_body::{ModelForm, corrected, neglected_dynamics, rigid_body};
 use crate::scalar::{Scalar, c};
-use nalgebra::{Matrix6, SVector, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
 
 /// Length of the flat plant state vector: $\eta$ (6), $\nu$ (6), $\epsilon_p$ (3),
 /// $\epsilon_b$ (1), $\dot\epsilon_p$ (3), $\dot\epsilon_b$ (1).
@@ -148,6 +148,47 @@ fn cholesky_solve<T: Scalar>(m: &Matrix6<T>, b: &Vector6<T>) -> Option<Vector6<T
 
 /// $(\dot\nu, d, J(\eta))$ of [`Plant::acceleration`]'s body.
 type Accel<T> = (Vector6<T>, Vector6<T>, Matrix6<T>);
+
+/// Which terms of [`Plant::balance_terms`] to evaluate.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Terms {
+    /// $M(\epsilon)$ (depends on ε).
+    pub mass: bool,
+    /// $C_{RB}(\nu)\nu$ (ε, ν).
+    pub rigid: bool,
+    /// $C_A\nu_r + D\nu_r$ and the current's velocity shift (ν, attitude).
+    pub hydro: bool,
+    /// $g(\eta, \epsilon)$ and the current's force $F_c$ (attitude, ε).
+    pub restoring: bool,
+    /// $T\dot\epsilon$ and $F_m$ (ν, ε, ε̇, ε̈).
+    pub internal: bool,
+    /// $J(\eta)$, returned for $\dot\eta = J\nu$.
+    pub kinematics: bool,
+}
+
+impl Terms {
+    /// Every term.
+    pub const ALL: Terms = Terms {
+        mass: true,
+        rigid: true,
+        hydro: true,
+        restoring: true,
+        internal: true,
+        kinematics: true,
+    };
+}
+
+/// Eq. 6 before the solve: $M\dot\nu = \tau + \text{rhs}$ (see [`Plant::balance`]).
+pub(crate) struct Balance<T: Scalar> {
+    /// $M_{RB}(\epsilon) + M_A$ (when [`Terms::mass`]).
+    pub m: Option<Matrix6<T>>,
+    /// Everything on the right of Eq. 6 but $\tau$.
+    pub rhs: Vector6<T>,
+    /// The disturbance $d$.
+    pub d: Vector6<T>,
+    /// $J(\eta)$ (when [`Terms::kinematics`]).
+    pub j: Option<Matrix6<T>>,
+}
 
 /// The "complete vehicle dynamics" the paper simulates against (Sec. V).
 ///
@@ -498,54 +539,127 @@ impl Plant {
         tau: &Vector6<T>,
         solve: impl Fn(&Matrix6<T>, &Vector6<T>) -> Option<Vector6<T>>,
     ) -> Result<Accel<T>, ModelError> {
-        let (r, j) = rotation_and_jacobian(eta)?;
-        let md = mass_distribution(p, eps);
-        let m_a = p.m_a();
-        let (m_rb, c_rb_nu, t_eps_dot) = match self.form {
-            ModelForm::Corrected => {
-                let m_rb = corrected::mass_matrix_from(&md);
-                (
-                    m_rb,
-                    coriolis_force(&m_rb, nu),
-                    corrected::actuation_force(p, nu, eps, eps_dot),
-                )
-            }
-            ModelForm::AsPrinted => {
-                let rb = rigid_body(p, self.form, nu, eps);
-                (rb.m_rb, rb.c_rb * nu, rb.t * eps_dot.stacked())
-            }
+        let b = self.balance(p, eta, nu, eps, eps_dot, eps_ddot)?;
+        let (Some(m), Some(j)) = (b.m, b.j) else {
+            unreachable!("Terms::ALL forms M and J")
         };
-        let hydro = coriolis_force(&m_a, nu) + damping_force(p, nu);
-        let hydro_shift = if let SeaCurrent::RelativeVelocity { .. } = self.current {
-            let v_c = r.transpose() * self.current_velocity_ned.map(c::<T>);
-            let zero = c::<T>(0.0);
-            let nu_r = nu - Vector6::new(v_c.x, v_c.y, v_c.z, zero, zero, zero);
-            let wc = Vector3::new(nu[3], nu[4], nu[5]).cross(&v_c);
-            coriolis_force(&m_a, &nu_r)
-                + damping_force(p, &nu_r)
-                + m_a * Vector6::new(wc.x, wc.y, wc.z, zero, zero, zero)
-                - hydro
-        } else {
-            Vector6::zeros()
-        };
-        let f_m = if self.neglected {
-            neglected_dynamics(p, self.form, nu, eps, eps_dot, eps_ddot)
-        } else {
-            Vector6::zeros()
-        };
-        let f_c = wrench_at(
-            &(r.transpose() * self.current_force_ned.map(c::<T>)),
-            &md.r_g,
-        );
-        let d = f_m - f_c + hydro_shift;
-        let rhs = tau - c_rb_nu - hydro - restoring_forces_from(p, &r, &md) - t_eps_dot - d;
-        let nu_dot = solve(&(m_rb + m_a), &rhs).ok_or_else(|| not_positive_definite(eps))?;
+        let nu_dot = solve(&m, &(tau + b.rhs)).ok_or_else(|| not_positive_definite(eps))?;
         if !nu_dot.iter().all(|v| v.is_finite()) {
             return Err(ModelError::NonFinite {
                 what: "ν̇ of the plant (overflow)",
             });
         }
-        Ok((nu_dot, d, j))
+        Ok((nu_dot, b.d, j))
+    }
+
+    /// The force balance of Eq. 6 before the solve: $M(\epsilon)$, the right-hand side
+    /// without $\tau$, $d$ and $J(\eta)$ — $M\dot\nu = \tau + \text{rhs}$.
+    pub(crate) fn balance<T: Scalar>(
+        &self,
+        p: &impl PhysicalParams<T>,
+        eta: &Vector6<T>,
+        nu: &Vector6<T>,
+        eps: &Epsilon<T>,
+        eps_dot: &Epsilon<T>,
+        eps_ddot: &Epsilon<T>,
+    ) -> Result<Balance<T>, ModelError> {
+        self.balance_terms(p, eta, nu, eps, eps_dot, eps_ddot, Terms::ALL)
+    }
+
+    /// [`Plant::balance`] with only some of its terms (the others, and $d$, left at zero): the
+    /// linearisation differentiates each block of variables through the terms that depend on
+    /// it ([`crate::linearize`]), and its test checks the result against the whole balance.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn balance_terms<T: Scalar>(
+        &self,
+        p: &impl PhysicalParams<T>,
+        eta: &Vector6<T>,
+        nu: &Vector6<T>,
+        eps: &Epsilon<T>,
+        eps_dot: &Epsilon<T>,
+        eps_ddot: &Epsilon<T>,
+        terms: Terms,
+    ) -> Result<Balance<T>, ModelError> {
+        let relative = matches!(self.current, SeaCurrent::RelativeVelocity { .. });
+        // what each term needs: R(η) and J(η) only for the attitude's terms (the f64 path, and
+        // with it the pitch guard, always asks for them), the mass distribution for M, g, F_c
+        // and the printed T
+        let needs_r = terms.kinematics || terms.restoring || (terms.hydro && relative);
+        let (r, j) = if needs_r {
+            let (r, j) = rotation_and_jacobian(eta)?;
+            (r, terms.kinematics.then_some(j))
+        } else {
+            (Matrix3::identity(), None)
+        };
+        let printed = self.form == ModelForm::AsPrinted;
+        let md = (terms.mass || terms.rigid || terms.restoring || (terms.internal && printed))
+            .then(|| mass_distribution(p, eps));
+        let mut rhs = Vector6::zeros();
+        let mut m = None;
+        if let Some(md) = md
+            .as_ref()
+            .filter(|_| terms.mass || terms.rigid || terms.internal)
+        {
+            let (m_rb, c_rb_nu, t_eps_dot) = match self.form {
+                ModelForm::Corrected => {
+                    let m_rb = corrected::mass_matrix_from(md);
+                    let c_rb_nu = if terms.rigid {
+                        coriolis_force(&m_rb, nu)
+                    } else {
+                        Vector6::zeros()
+                    };
+                    (m_rb, c_rb_nu, Vector6::zeros())
+                }
+                ModelForm::AsPrinted => {
+                    let rb = rigid_body(p, self.form, nu, eps);
+                    (rb.m_rb, rb.c_rb * nu, rb.t * eps_dot.stacked())
+                }
+            };
+            if terms.mass {
+                m = Some(m_rb + p.m_a());
+            }
+            if terms.rigid {
+                rhs -= c_rb_nu;
+            }
+            if terms.internal {
+                rhs -= t_eps_dot;
+            }
+        }
+        if terms.internal && !printed {
+            rhs -= corrected::actuation_force(p, nu, eps, eps_dot);
+        }
+        let mut d = Vector6::zeros();
+        if terms.hydro {
+            let m_a = p.m_a();
+            let hydro = coriolis_force(&m_a, nu) + damping_force(p, nu);
+            if relative {
+                let v_c = r.transpose() * self.current_velocity_ned.map(c::<T>);
+                let zero = c::<T>(0.0);
+                let nu_r = nu - Vector6::new(v_c.x, v_c.y, v_c.z, zero, zero, zero);
+                let wc = Vector3::new(nu[3], nu[4], nu[5]).cross(&v_c);
+                d += coriolis_force(&m_a, &nu_r)
+                    + damping_force(p, &nu_r)
+                    + m_a * Vector6::new(wc.x, wc.y, wc.z, zero, zero, zero)
+                    - hydro;
+            }
+            rhs -= hydro;
+        }
+        if terms.internal && self.neglected {
+            d += neglected_dynamics(p, self.form, nu, eps, eps_dot, eps_ddot);
+        }
+        if let Some(md) = md.as_ref().filter(|_| terms.restoring) {
+            d -= wrench_at(
+                &(r.transpose() * self.current_force_ned.map(c::<T>)),
+                &md.r_g,
+            );
+            rhs -= restoring_forces_from(p, &r, md);
+        }
+        Ok(Balance {
+            m,
+            rhs: rhs - d,
+            d,
+            j,
+        })
     }
 
     /// [`Plant::derivative`] on the flat state vector, for integrators.

@@ -213,3 +213,96 @@ fn inputs_of_the_wrong_size_or_not_finite_are_named_errors() {
         assert!(linearize(&plant, &x, &vec![0.0; n], act).is_ok());
     }
 }
+
+/// A and B of the whole plant on 28-component dual numbers in one evaluation: the
+/// differentiation route `linearize` used before it went block by block. Both are exact, so
+/// they agree to rounding; this checks that each block's choice of terms misses no
+/// dependence (a consistency check of two routes through the same plant code — the finite
+/// differences above are the independent one).
+fn whole_plant_jacobian(
+    plant: &Plant,
+    act: Actuation,
+    x0: &nalgebra::SVector<f64, 20>,
+    u0: &[f64],
+) -> (nalgebra::SVector<f64, 20>, nalgebra::DMatrix<f64>) {
+    use num_dual::{Derivative, DualSVec64};
+    const N: usize = 28;
+    let seed = |i: usize, v: f64| {
+        DualSVec64::<N>::new(
+            v,
+            Derivative::derivative_generic(nalgebra::Const::<N>, nalgebra::Const::<1>, i),
+        )
+    };
+    let x = nalgebra::SVector::<DualSVec64<N>, 20>::from_fn(|i, _| seed(i, x0[i]));
+    let u: Vec<_> = u0
+        .iter()
+        .enumerate()
+        .map(|(k, v)| seed(20 + k, *v))
+        .collect();
+    let f = hauv_model::state_derivative_with(plant, act, &x, &u).unwrap();
+    let jac = nalgebra::DMatrix::from_fn(20, 20 + u0.len(), |i, j| {
+        f[i].eps
+            .unwrap_generic(nalgebra::Const::<N>, nalgebra::Const::<1>)[j]
+    });
+    (f.map(|v| v.re), jac)
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+    /// Over both forms, the three currents, F_m on and off, both actuations and random
+    /// moving, rotated states: the block-by-block A and B equal the whole plant's dual Jacobian.
+    #[test]
+    fn block_jacobians_equal_the_whole_plant_dual_jacobian(
+        angles in proptest::array::uniform3(-0.6f64..0.6),
+        nu in proptest::array::uniform6(-0.5f64..0.5),
+        deps in proptest::array::uniform4(-0.01f64..0.01),
+        eps_dot in proptest::array::uniform4(-1e-3f64..1e-3),
+        u in proptest::array::uniform8(-5.0f64..5.0),
+        config in 0usize..24,
+    ) {
+        let p = VehicleParams::folaga();
+        let form = [ModelForm::Corrected, ModelForm::AsPrinted][config % 2];
+        let current = [
+            SeaCurrent::None,
+            SeaCurrent::Force { f_w: [0.8, -0.5, 0.2], angles_w: [0.1, 0.2, -0.3] },
+            SeaCurrent::RelativeVelocity { v_n: [0.2, -0.1, 0.05] },
+        ][(config / 2) % 3];
+        let act = [Actuation::Real, Actuation::Ideal][(config / 6) % 2];
+        let plant = Plant::new(p.clone().validated("test").unwrap())
+            .with_form(form)
+            .with_current(current)
+            .with_neglected_dynamics(config / 12 == 0);
+        let mut x = PlantState::at_rest(&p);
+        x.eta = Vector6::new(1.0, -2.0, 5.0, angles[0], angles[1], angles[2]);
+        x.nu = Vector6::from(nu);
+        x.eps.p += nalgebra::Vector3::new(deps[0], deps[1], deps[2]);
+        x.eps.b += deps[3] * 10.0;
+        x.eps_dot = hauv_model::Epsilon::new(
+            nalgebra::Vector3::new(eps_dot[0], eps_dot[1], eps_dot[2]),
+            eps_dot[3],
+        );
+        let mut u = u[..act.inputs()].to_vec();
+        let m = u.len();
+        (u[m - 2], u[m - 1]) = (u[m - 2] * 1e-4, u[m - 1] * 1e-3);
+        let lin = linearize(&plant, &x, &u, act).unwrap();
+        let (f0, jac) = whole_plant_jacobian(&plant, act, &x.to_vector(), &u);
+        // both exact: they differ by rounding, ~1e-16 × the entries' magnitude × the few
+        // dozen operations that separate the two routes
+        let tol = |v: f64| 1e-12 * (1.0 + v.abs());
+        for i in 0..20 {
+            proptest::prop_assert!((lin.f0[i] - f0[i]).abs() <= tol(f0[i]), "f0[{}]", i);
+            for j in 0..20 {
+                proptest::prop_assert!(
+                    (lin.a[(i, j)] - jac[(i, j)]).abs() <= tol(jac[(i, j)]),
+                    "A[{},{}] = {} vs {} ({:?})", i, j, lin.a[(i, j)], jac[(i, j)], plant.form()
+                );
+            }
+            for k in 0..m {
+                proptest::prop_assert!(
+                    (lin.b[(i, k)] - jac[(i, 20 + k)]).abs() <= tol(jac[(i, 20 + k)]),
+                    "B[{},{}]", i, k
+                );
+            }
+        }
+    }
+}

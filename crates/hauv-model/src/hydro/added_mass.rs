@@ -105,3 +105,39 @@ pub fn coriolis_force<T: Scalar>(m: &Matrix6<T>, nu: &Vector6<T>) -> Vector6<T> 
     let mo = w.cross(&p2) + v.cross(&p1);
     Vector6::new(f.x, f.y, f.z, mo.x, mo.y, mo.z)
 }
+
+/// $\partial\,(C(\nu)\nu)/\partial\nu$ of [`coriolis_force`] for a constant $M$:
+///
+/// $$ \frac{\partial\,C(\nu)\nu}{\partial\nu} = C(\nu) + W(\nu)\,M, \qquad
+///    W(\nu) = \begin{pmatrix} S(\omega) & 0 \\ S(v) & S(\omega) \end{pmatrix} $$
+///
+/// (differentiating $(\omega\wedge p_1,\ \omega\wedge p_2 + v\wedge p_1)$ with $p = M\nu$: the
+/// derivative through $v, \omega$ is $C(\nu)$ of [`coriolis_from_mass`], the one through $p$ is
+/// $W M$). The linearisation's velocity block for the corrected form.
+///
+/// # Example
+/// ```
+/// use hauv_model::{ValidParams, coriolis_force, coriolis_jacobian};
+/// use nalgebra::Vector6;
+/// use num_dual::{Dual64, DualNum};
+/// let m = ValidParams::folaga().m_a_matrix();
+/// let nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.1, -0.2);
+/// let jac = coriolis_jacobian(&m, &nu);
+/// for k in 0..6 {
+///     // the k-th column against a dual-number derivative along e_k
+///     let nu_d = Vector6::from_fn(|i, _| Dual64::new(nu[i], if i == k { 1.0 } else { 0.0 }));
+///     let f = coriolis_force(&m.map(Dual64::from_re), &nu_d);
+///     for i in 0..6 {
+///         assert!((jac[(i, k)] - f[i].eps).abs() < 1e-14);
+///     }
+/// }
+/// ```
+pub fn coriolis_jacobian(m: &Matrix6<f64>, nu: &Vector6<f64>) -> Matrix6<f64> {
+    let sv = skew(&Vector3::new(nu[0], nu[1], nu[2]));
+    let sw = skew(&Vector3::new(nu[3], nu[4], nu[5]));
+    let mut w = Matrix6::zeros();
+    w.fixed_view_mut::<3, 3>(0, 0).copy_from(&sw);
+    w.fixed_view_mut::<3, 3>(3, 0).copy_from(&sv);
+    w.fixed_view_mut::<3, 3>(3, 3).copy_from(&sw);
+    coriolis_from_mass(m, nu) + w * m
+}
