@@ -254,7 +254,9 @@ impl Allocator {
             .presolve_enable(false)
             .input_sparse_dropzeros(false)
             .max_iter(settings.max_iter)
-            .time_limit(settings.time_limit)
+            // no time limit (clarabel's default is none; said explicitly): results must not
+            // depend on the machine's load
+            .time_limit(f64::INFINITY)
             .build()
             .map_err(|e| AllocError::Solver(format!("{e:?}")))?;
         let solver = DefaultSolver::new(&upper_csc(&p0), &q0, &box_csc(), &b0, &cones, st)

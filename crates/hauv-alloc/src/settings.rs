@@ -27,12 +27,11 @@ pub struct AllocSettings {
     /// Time constant $T_f$ of the low-pass filter on the slow demand \[s\]: 2 s, above the
     /// controller's velocity loop (≈ 1–2 s) so the ε-actuators see its low-frequency part.
     pub filter_time: f64,
-    /// Iteration cap of clarabel: 50 (a solve here takes 7–12).
+    /// Iteration cap of clarabel: 50 (a solve here takes 7–12) — the only budget of a solve.
+    /// There is no wall-clock cap: a 50 ms one (one control sample) was hit when a loaded
+    /// machine descheduled the solving thread, and the run then took the fallback where an
+    /// unloaded one did not — a campaign's runs came out different from the same runs sharded.
     pub max_iter: u32,
-    /// Time cap of one solve \[s\]: 50 ms, one control sample. A safety net only: a solve
-    /// takes ≈ 20 µs, and a cap close to that would make results depend on the machine's load
-    /// (the iteration cap is the deterministic budget).
-    pub time_limit: f64,
 }
 
 impl Default for AllocSettings {
@@ -45,7 +44,6 @@ impl Default for AllocSettings {
             horizon: 10.0,
             filter_time: 2.0,
             max_iter: 50,
-            time_limit: 0.05,
         }
     }
 }
@@ -73,7 +71,6 @@ impl AllocSettings {
             ("eps_penalty", self.eps_penalty),
             ("horizon", self.horizon),
             ("filter_time", self.filter_time),
-            ("time_limit", self.time_limit),
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(format!("{name}: expected a positive number, found {v}"));

@@ -1,0 +1,145 @@
+//! The float checker's bookkeeping, value by value: the relative residual of each relation
+//! (=, ≤, ≥), scalars compared with every entry of a matrix, which term of a relation is NaN
+//! or infinite, the counts (evaluated, rejected, marginal) over the chunks, readings with
+//! their own `with` overrides, and the local search that finds a violation random samples
+//! miss. Each expectation is worked out by hand from the claim.
+
+use hauv_verify::{Outcome, Program, Settings, VariantResult, load_text, run};
+
+fn check(header: &str, claims: &str, samples: usize) -> Vec<hauv_verify::ClaimReport> {
+    let unit =
+        load_text("s.hauv", &format!("{header}\n{claims}")).unwrap_or_else(|e| panic!("{e}"));
+    let settings = Settings {
+        samples,
+        seed: 5,
+        search_steps: 200,
+    };
+    run(&Program { units: vec![unit] }, &settings, &[]).claims
+}
+
+fn printed(header: &str, claim: &str, samples: usize) -> VariantResult {
+    check(header, &format!("claim t \"t\": {claim}\n"), samples)
+        .remove(0)
+        .printed
+}
+
+const A: &str = "symbol a : scalar varying in [1, 2]";
+const X: &str = "symbol x : vec3 varying in [-2, 2]";
+
+#[test]
+fn residuals_are_the_difference_over_the_magnitudes() {
+    // |2a − a| / (|2a| + |a|) = 1/3 at every a > 0, for = and for both inequalities
+    for claim in ["2 * a = a", "2 * a <= a", "a >= 2 * a"] {
+        let r = printed(A, claim, 64);
+        assert_eq!(r.outcome, Outcome::Fails, "{claim}");
+        // one rounding in each of a handful of operations
+        assert!(
+            (r.residual - 1.0 / 3.0).abs() < 1e-14,
+            "{claim}: {}",
+            r.residual
+        );
+    }
+    // a true inequality's score is negative: (a − 2a)/(3a) = −1/3
+    let r = printed(A, "a <= 2 * a", 64);
+    assert_eq!(r.outcome, Outcome::Holds);
+    assert!((r.residual + 1.0 / 3.0).abs() < 1e-14, "{}", r.residual);
+}
+
+#[test]
+fn every_entry_of_a_matrix_relation_is_compared() {
+    assert_eq!(printed(X, "x - x = 0 * x", 64).outcome, Outcome::Holds);
+    // vectors that differ in their third entry alone: |x₃ − (x₃ + 1)| / (|x₃| + |x₃ + 1|)
+    let r = printed(X, "x = x + [0; 0; 1]", 64);
+    assert_eq!(r.outcome, Outcome::Fails, "{r:?}");
+    assert_eq!(r.link, Some(0));
+    // the worst sample has x₃ near −1/2: a score of at least 1/(|x₃| + |x₃ + 1|) ≥ 1/5 on
+    // [−2, 2], and 1 at best
+    assert!(
+        r.residual > 0.2 && r.residual <= 1.0 + 1e-15,
+        "{}",
+        r.residual
+    );
+}
+
+#[test]
+fn the_rejection_names_the_term_and_what_it_is() {
+    // e^(1000 a) overflows; e^(1000 a) − e^(1000 a) is ∞ − ∞ = NaN
+    let cases = [
+        (
+            "exp(1000 * a) = a",
+            "term 1 of the relation is infinite (overflow) (entry 1)",
+        ),
+        (
+            "a = exp(1000 * a)",
+            "term 2 of the relation is infinite (overflow) (entry 1)",
+        ),
+        (
+            "exp(1000 * a) - exp(1000 * a) = a",
+            "term 1 of the relation is NaN (entry 1)",
+        ),
+        (
+            "a = exp(1000 * a) - exp(1000 * a)",
+            "term 2 of the relation is NaN (entry 1)",
+        ),
+        (
+            "a <= a + 1 <= exp(1000 * a)",
+            "term 3 of the relation is infinite (overflow)",
+        ),
+    ];
+    for (claim, why) in cases {
+        let r = printed(A, claim, 32);
+        assert_eq!(r.outcome, Outcome::Inconclusive, "{claim}");
+        assert_eq!((r.evaluated, r.rejected), (0, 32), "{claim}");
+        let first = r.rejection.as_deref().unwrap_or("");
+        assert!(first.contains(why), "{claim}: {first}");
+    }
+}
+
+#[test]
+fn every_sample_is_counted_once_over_the_chunks() {
+    // 100 samples over 16 chunks of 7 (the last ones short or empty)
+    for n in [1, 15, 16, 17, 100, 113] {
+        let r = printed(A, "a + a = 2 * a", n);
+        assert_eq!((r.evaluated, r.rejected, r.excluded), (n, 0, 0), "{n}");
+        assert_eq!(r.outcome, Outcome::Holds);
+    }
+}
+
+#[test]
+fn relative_errors_between_rounding_and_failure_are_marginal() {
+    // a relative error of 1e-10 (score 5e-11) is above the rounding estimate (2.3e-13) and
+    // below the failure threshold (1e-8): every sample is marginal, in every chunk
+    let r = printed(A, "a * (1 + 1e-10) = a", 100);
+    assert_eq!(r.marginal, 100, "{r:?}");
+    assert_eq!(r.evaluated, 100);
+    let exact = printed(A, "a * 2 = a + a", 100);
+    assert_eq!(exact.marginal, 0);
+}
+
+#[test]
+fn readings_are_evaluated_with_their_own_overrides() {
+    let hdr = format!("{X}\nlet n2(v) = v' * v");
+    let claims = "claim c \"the rate of |x|²\": ddt(n2(x)) = 2 * x' * ddt(x)\n  reading \"x at rest\" with x const: ddt(n2(x)) = 0\n";
+    let c = check(&hdr, claims, 64).remove(0);
+    assert_eq!(c.printed.outcome, Outcome::Holds);
+    assert_eq!(c.readings.len(), 1);
+    // only with its override does the reading hold (ddt(x) = 0 there)
+    assert_eq!(c.readings[0].outcome, Outcome::Holds, "{:?}", c.readings[0]);
+    let without = printed(&hdr, "ddt(n2(x)) = 0", 64);
+    assert_eq!(without.outcome, Outcome::Fails);
+}
+
+#[test]
+fn the_local_search_finds_a_violation_random_samples_miss() {
+    // |x|² ≥ 0.01 fails only within 0.1 of the origin: 200 uniform samples of [−2, 2]³
+    // land there with probability 200 · (4π/3 · 0.1³)/64 ≈ 0.013, so it is the hill-climb
+    // from the best samples that finds it (its steps count as evaluations)
+    let r = printed(X, "x' * x >= 0.01", 200);
+    assert_eq!(r.outcome, Outcome::Fails, "{r:?}");
+    assert!(r.counterexample.is_some() && r.evaluated > 200);
+    // a violation the samples find already (half of them here) is not searched for again
+    let r = printed(A, "a <= 1.5", 64);
+    assert_eq!((r.outcome, r.evaluated), (Outcome::Fails, 64));
+    // and an equality that holds does not go searching
+    assert_eq!(printed(X, "x' * x = x' * x", 200).outcome, Outcome::Holds);
+}
