@@ -248,7 +248,7 @@ fn velocity_blocks_corrected(
     plant: &Plant,
     x: &PlantState,
     m: &nalgebra::Matrix6<f64>,
-) -> (SMatrix<f64, 6, 6>, SMatrix<f64, 6, 4>, SMatrix<f64, 6, 4>) {
+) -> VelocityBlocks {
     use crate::rigid_body::corrected::{actuation_force, neglected_dynamics};
     let p = plant.params();
     let unit = |k: usize| {
@@ -272,7 +272,18 @@ fn velocity_blocks_corrected(
     } else {
         SMatrix::<f64, 6, 4>::zeros()
     };
-    (f_nu, f_eps_dot, f_eps_ddot)
+    VelocityBlocks {
+        nu: f_nu,
+        eps_dot: f_eps_dot,
+        eps_ddot: f_eps_ddot,
+    }
+}
+
+/// $\partial\,\text{rhs}$ with respect to $\nu$, $\dot\epsilon$ and $\ddot\epsilon$.
+struct VelocityBlocks {
+    nu: SMatrix<f64, 6, 6>,
+    eps_dot: SMatrix<f64, 6, 4>,
+    eps_ddot: SMatrix<f64, 6, 4>,
 }
 
 /// $A$ and $B$ assembled from the blocks of the balance: $M\,\delta\dot\nu = \delta\tau +
@@ -350,7 +361,8 @@ fn jacobians(
         &nu_dot0,
     )?;
     let (f_nu, f_eps_dot, f_eps_ddot) = if plant.form() == ModelForm::Corrected && !relative {
-        velocity_blocks_corrected(plant, &x, &m0)
+        let v = velocity_blocks_corrected(plant, &x, &m0);
+        (v.nu, v.eps_dot, v.eps_ddot)
     } else {
         let (f_nu, _) = balance_block::<6>(
             plant,

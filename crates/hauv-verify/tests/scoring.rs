@@ -85,6 +85,11 @@ fn the_rejection_names_the_term_and_what_it_is() {
             "a <= a + 1 <= exp(1000 * a)",
             "term 3 of the relation is infinite (overflow)",
         ),
+        // a finite value (a) whose magnitude estimate |1.5e308| + |1.5e308| + |a| overflowed
+        (
+            "1.5e308 - 1.5e308 + a = a",
+            "term 1 of the relation is infinite (overflow)",
+        ),
     ];
     for (claim, why) in cases {
         let r = printed(A, claim, 32);
