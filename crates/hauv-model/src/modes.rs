@@ -249,6 +249,65 @@ mod tests {
     }
 
     #[test]
+    fn the_order_is_by_modulus_not_by_frequency() {
+        // a pair at ω = 3 (λ = −0.6 ± 2.94i, |λ| = 3) among distinct real modes at −2.5 …
+        // −2.9 on both sides of it along the diagonal: the reals come first although the
+        // pair's imaginary part (2.94) alone is larger than their modulus' square root
+        let mut lin = blocks(&[(4, 10, 3.0, 0.2)], 5, &[6]);
+        for i in 0..STATE_DIM {
+            if lin.a[(i, i)] == -3.0 {
+                lin.a[(i, i)] = -2.5 - 0.02 * i as f64;
+            }
+        }
+        let m = modes(&lin).unwrap();
+        let mags: Vec<f64> = m.modes.iter().map(|x| x.re.hypot(x.im)).collect();
+        assert!(mags.windows(2).all(|w| w[0] <= w[1] + 1e-12), "{mags:?}");
+        let last = m.modes.last().unwrap();
+        assert!(
+            (last.natural_frequency.unwrap() - 3.0).abs() < 1e-9,
+            "{last:?}"
+        );
+        assert_eq!(m.modes.len(), 19); // 0, 0.5, 16 distinct reals, the pair
+    }
+
+    #[test]
+    fn the_dominant_state_is_the_largest_in_modulus_whatever_its_sign() {
+        // upper-triangular couplings give real modes with eigenvectors ∝ (−2, 1) on (u, v)
+        // (λ = −2.25) and ∝ (2, 1) on (p, q) (λ = −5.5): u and p dominate, whichever overall
+        // sign the eigensolver returns
+        let mut lin = diagonal(1.0);
+        let a = &mut lin.a;
+        for i in 0..STATE_DIM {
+            for j in 0..STATE_DIM {
+                if i != j {
+                    a[(i, j)] = 0.0;
+                }
+            }
+        }
+        (a[(6, 6)], a[(7, 7)], a[(6, 7)]) = (-1.25, -2.25, 2.0);
+        (a[(9, 9)], a[(10, 10)], a[(9, 10)]) = (-4.5, -5.5, -2.0);
+        let m = modes(&lin).unwrap();
+        let at = |re: f64| m.modes.iter().find(|x| (x.re - re).abs() < 1e-9).unwrap();
+        assert_eq!(at(-2.25).dominant, vec!["u"], "{:?}", at(-2.25));
+        assert_eq!(at(-5.5).dominant, vec!["p"], "{:?}", at(-5.5));
+    }
+
+    #[test]
+    fn a_slow_oscillation_is_dominated_by_its_position_at_any_damping() {
+        // eigenvector (1, λ) of ẍ + 2ζωẋ + ω²x: |λ| = ω < 1, so the position dominates for
+        // every ζ < 1, whatever complex phase the eigensolver gives the vector
+        for (w, z) in [(0.5, 0.05), (0.8, 0.5), (0.9, 0.9), (0.3, 0.7), (0.95, 0.3)] {
+            let m = modes(&blocks(&[(4, 10, w, z)], 5, &[6])).unwrap();
+            let osc = m
+                .modes
+                .iter()
+                .find(|x| x.natural_frequency.is_some())
+                .unwrap();
+            assert_eq!(osc.dominant, vec!["theta"], "ω = {w}, ζ = {z}: {osc:?}");
+        }
+    }
+
+    #[test]
     fn eigenvalues_merge_within_the_tolerance_of_the_scale_only() {
         // tolerance 1e-9 × 100 = 1e-7: a gap of 5e-8 is one eigenvalue of multiplicity 2, a gap
         // of 5e-7 two; the tolerance scales with ‖A‖ (not its inverse, not an offset)
