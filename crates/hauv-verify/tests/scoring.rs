@@ -148,3 +148,39 @@ fn the_local_search_finds_a_violation_random_samples_miss() {
     // and an equality that holds does not go searching
     assert_eq!(printed(X, "x' * x = x' * x", 200).outcome, Outcome::Holds);
 }
+
+#[test]
+fn too_few_valid_samples_is_inconclusive_and_enough_is_not() {
+    // `assume a > 1.95` keeps ~5 % of 400 samples, ~20 < MIN_VALID = 50
+    let r = printed(A, "a + a = 2 * a\n  assume a > 1.95", 400);
+    assert_eq!(r.outcome, Outcome::Inconclusive, "{r:?}");
+    assert!(r.reason.as_deref().unwrap().starts_with("only "), "{r:?}");
+    assert!(r.evaluated > 0 && r.evaluated < hauv_verify::MIN_VALID);
+    // fewer samples asked than MIN_VALID: all of them valid is enough
+    let r = printed(A, "a + a = 2 * a", 7);
+    assert_eq!((r.outcome, r.evaluated), (Outcome::Holds, 7));
+}
+
+#[test]
+fn constant_expressions_fold_to_their_value() {
+    use hauv_verify::eval::constant;
+    let unit = load_text(
+        "k.hauv",
+        "symbol a : scalar\nclaim k \"k\": 1 + 2 = 5 - 2 = 6 / 2 = -(-pi) - pi + 3 = sqrt(9) = exp(0) * 3 = a\n",
+    )
+    .unwrap();
+    let terms = &unit.claims[0].printed.relation.terms;
+    let values: Vec<Option<f64>> = terms.iter().map(constant).collect();
+    assert_eq!(
+        values,
+        vec![
+            Some(3.0),
+            Some(3.0),
+            Some(3.0),
+            Some(3.0),
+            Some(3.0),
+            Some(3.0),
+            None
+        ]
+    );
+}
