@@ -420,8 +420,11 @@ fn jacobians(
     b.view_mut((6, 0), (6, m)).copy_from(&nu_u);
     b.view_mut((16, m - 2), (4, 2))
         .copy_from(&s.fixed_columns::<2>(8));
-    let jac_ok =
-        a.as_slice().iter().all(|v| v.is_finite()) && b.as_slice().iter().all(|v| v.is_finite());
+    let jac_ok = a
+        .as_slice()
+        .iter()
+        .chain(b.as_slice())
+        .all(|v| v.is_finite());
     if !jac_ok {
         return Err(ModelError::NonFinite {
             what: "Jacobian of the plant",
