@@ -184,13 +184,13 @@ pub(crate) fn gradient<const N: usize>(d: &DualSVec64<N>) -> SVector<f64, N> {
     d.eps.unwrap_generic(Const::<N>, Const::<1>)
 }
 
-/// The f64 inputs of [`Plant::balance`], flattened: $\eta$ (0–5), $\nu$ (6–11), $\epsilon$
+/// The f64 inputs of [`Plant::balance_terms`], flattened: $\eta$ (0–5), $\nu$ (6–11), $\epsilon$
 /// (12–15), $\dot\epsilon$ (16–19), $\ddot\epsilon$ (20–23).
 type BalanceInputs = SVector<f64, 24>;
 
 /// $\partial(\text{rhs} - M\dot\nu_0)/\partial z$ and $\partial(J\nu)/\partial z$ (6 × N each)
 /// for the N inputs of the balance starting at `offset`, the others held constant — one
-/// evaluation of the `terms` of [`Plant::balance`] that depend on them, on N-component dual
+/// evaluation of the `terms` of [`Plant::balance_terms`] that depend on them, on N-component dual
 /// numbers.
 fn balance_block<const N: usize>(
     plant: &Plant,
@@ -306,12 +306,7 @@ fn jacobians(
         z[4..7].copy_from_slice(x.eps_dot.p.as_slice());
         z[7] = x.eps_dot.b;
         (z[8], z[9]) = (p_rate, b_rate);
-        let d: [DualSVec64<10>; 10] = std::array::from_fn(|i| {
-            DualSVec64::<10>::new(
-                z[i],
-                Derivative::derivative_generic(Const::<10>, Const::<1>, i),
-            )
-        });
+        let d = seeded::<10>(&z);
         let e = Epsilon::new(nalgebra::Vector3::new(d[0], d[1], d[2]), d[3]);
         let ed = Epsilon::new(nalgebra::Vector3::new(d[4], d[5], d[6]), d[7]);
         let acc = crate::actuator::servo_acceleration_of(plant.params(), &e, &ed, d[8], d[9]);
@@ -320,7 +315,15 @@ fn jacobians(
     };
     let eps_ddot =
         crate::actuator::servo_acceleration_of(plant.params(), &x.eps, &x.eps_dot, p_rate, b_rate);
-    let b0 = plant.balance(plant.params(), &x.eta, &x.nu, &x.eps, &x.eps_dot, &eps_ddot)?;
+    let b0 = plant.balance_terms(
+        plant.params(),
+        &x.eta,
+        &x.nu,
+        &x.eps,
+        &x.eps_dot,
+        &eps_ddot,
+        Terms::ALL,
+    )?;
     let (Some(m0), Some(j0)) = (b0.m, b0.j) else {
         unreachable!("Terms::ALL forms M and J")
     };

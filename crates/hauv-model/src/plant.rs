@@ -178,7 +178,7 @@ impl Terms {
     };
 }
 
-/// Eq. 6 before the solve: $M\dot\nu = \tau + \text{rhs}$ (see [`Plant::balance`]).
+/// Eq. 6 before the solve: $M\dot\nu = \tau + \text{rhs}$ (see [`Plant::balance_terms`]).
 pub(crate) struct Balance<T: Scalar> {
     /// $M_{RB}(\epsilon) + M_A$ (when [`Terms::mass`]).
     pub m: Option<Matrix6<T>>,
@@ -539,7 +539,7 @@ impl Plant {
         tau: &Vector6<T>,
         solve: impl Fn(&Matrix6<T>, &Vector6<T>) -> Option<Vector6<T>>,
     ) -> Result<Accel<T>, ModelError> {
-        let b = self.balance(p, eta, nu, eps, eps_dot, eps_ddot)?;
+        let b = self.balance_terms(p, eta, nu, eps, eps_dot, eps_ddot, Terms::ALL)?;
         let (Some(m), Some(j)) = (b.m, b.j) else {
             unreachable!("Terms::ALL forms M and J")
         };
@@ -552,21 +552,9 @@ impl Plant {
         Ok((nu_dot, b.d, j))
     }
 
-    /// The force balance of Eq. 6 before the solve: $M(\epsilon)$, the right-hand side
-    /// without $\tau$, $d$ and $J(\eta)$ — $M\dot\nu = \tau + \text{rhs}$.
-    pub(crate) fn balance<T: Scalar>(
-        &self,
-        p: &impl PhysicalParams<T>,
-        eta: &Vector6<T>,
-        nu: &Vector6<T>,
-        eps: &Epsilon<T>,
-        eps_dot: &Epsilon<T>,
-        eps_ddot: &Epsilon<T>,
-    ) -> Result<Balance<T>, ModelError> {
-        self.balance_terms(p, eta, nu, eps, eps_dot, eps_ddot, Terms::ALL)
-    }
-
-    /// [`Plant::balance`] with only some of its terms (the others, and $d$, left at zero): the
+    /// The force balance of Eq. 6 before the solve: $M(\epsilon)$, the right-hand side without
+    /// $\tau$, $d$ and $J(\eta)$ — $M\dot\nu = \tau + \text{rhs}$ — with only the chosen terms
+    /// (the others, and $d$, left at zero); [`Terms::ALL`] for the whole plant. The
     /// linearisation differentiates each block of variables through the terms that depend on
     /// it ([`crate::linearize`]), and its test checks the result against the whole balance.
     #[allow(clippy::too_many_arguments)]

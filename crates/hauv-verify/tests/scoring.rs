@@ -53,7 +53,7 @@ fn every_entry_of_a_matrix_relation_is_compared() {
     assert_eq!(r.outcome, Outcome::Fails, "{r:?}");
     assert_eq!(r.link, Some(0));
     // the worst sample has x₃ near −1/2: a score of at least 1/(|x₃| + |x₃ + 1|) ≥ 1/5 on
-    // [−2, 2], and 1 at best
+    // [−2, 2], and 1 at best (plus one rounding of the quotient, hence 1 + 1e-15)
     assert!(
         r.residual > 0.2 && r.residual <= 1.0 + 1e-15,
         "{}",
