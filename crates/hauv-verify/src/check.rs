@@ -628,3 +628,7 @@ fn inconclusive_reason(r: &VariantResult, asked: usize) -> Option<String> {
         None
     }
 }
+
+#[cfg(test)]
+#[path = "check_tests.rs"]
+mod tests;

@@ -184,3 +184,59 @@ fn constant_expressions_fold_to_their_value() {
         ]
     );
 }
+
+#[test]
+fn exactly_a_tenth_rejected_is_still_conclusive() {
+    // 0 · e^(1000 (a − c)) is 0 while 1000 (a − c) < ln(f64::MAX) ≈ 709.78 and 0 · ∞ = NaN
+    // (rejected) above: bisect c until exactly n of 100 samples are rejected
+    let with_rejected = |n: usize| {
+        let (mut lo, mut hi) = (0.2f64, 1.3f64); // every sample rejected at lo, none at hi
+        for _ in 0..60 {
+            let c = 0.5 * (lo + hi);
+            let r = printed(A, &format!("a = a + 0 * exp(1000 * (a - {c}))"), 100);
+            match r.rejected.cmp(&n) {
+                std::cmp::Ordering::Equal => return r,
+                std::cmp::Ordering::Greater => lo = c,
+                std::cmp::Ordering::Less => hi = c,
+            }
+        }
+        panic!("100 distinct samples: some threshold rejects exactly {n}");
+    };
+    // at MAX_REJECTED = 10 % the claim is still decided
+    let r = with_rejected(10);
+    assert_eq!((r.evaluated, r.rejected), (90, 10));
+    assert_eq!(r.outcome, Outcome::Holds, "{r:?}");
+    // one more rejected sample is over the bound
+    let r = with_rejected(11);
+    assert_eq!(r.outcome, Outcome::Inconclusive, "{r:?}");
+    assert!(
+        r.reason
+            .as_deref()
+            .unwrap()
+            .starts_with("11 of 100 samples rejected, more than 10 %"),
+        "{r:?}"
+    );
+}
+
+#[test]
+fn only_one_argument_calls_fold() {
+    // `sqrt` and `exp` fold with one argument; any other arity is left to the evaluator
+    use hauv_verify::ast::Expr;
+    use hauv_verify::eval::constant;
+    let unit = load_text("k.hauv", "symbol a : scalar\nclaim k \"k\": sqrt(4) = a\n").unwrap();
+    let Expr::Call(_, args, span) = &unit.claims[0].printed.relation.terms[0] else {
+        panic!("a call");
+    };
+    assert_eq!(
+        constant(&unit.claims[0].printed.relation.terms[0]),
+        Some(2.0)
+    );
+    let two = Expr::Call(
+        "sqrt".into(),
+        vec![args[0].clone(), args[0].clone()],
+        span.clone(),
+    );
+    assert_eq!(constant(&two), None);
+    let none = Expr::Call("exp".into(), vec![], span.clone());
+    assert_eq!(constant(&none), None);
+}
