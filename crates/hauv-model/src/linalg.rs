@@ -4,7 +4,7 @@
 //! and this routine both take ~57 ns on a 6×6, but inside [`crate::Plant::derivative`] the
 //! generic factorisation costs ~100 ns more (plant ≈ 320 ns with it, ≈ 225 ns with this), which
 //! is the margin of the 300 ns budget. Tested against nalgebra's `Cholesky` in
-//! `tests/structure.rs`. Everywhere else the crate uses nalgebra.
+//! `tests/structure.rs` (this crate's). Everywhere else the crate uses nalgebra.
 
 use nalgebra::{Matrix6, Vector6};
 

@@ -183,7 +183,7 @@ pub fn actuation_force<T: Scalar>(
 /// carries $\dot\epsilon_b u_b$, $u_b = v + \omega\wedge r_b$. Under the other common convention
 /// (water exchanged at the tank's velocity) the generalised force is smaller by
 /// $\dot\epsilon_b(u_b, r_b\wedge u_b)$ — at most ≈ 0.04 N for the Fòlaga (0.020 kg/s, 2 m/s);
-/// `tests/general_body.rs` checks the energy balance of this convention and measures the gap.
+/// `crates/hauv-model/tests/general_body.rs` checks the energy balance of this convention and measures the gap.
 ///
 /// # Example
 /// ```
