@@ -6,7 +6,6 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
-use faer::linalg::solvers::SolveLstsq;
 
 /// A fit of one DOF.
 #[derive(Debug, Clone, PartialEq)]
@@ -245,9 +244,12 @@ fn lp(s: &Samples) -> Result<Fit, FitError> {
     })
 }
 
-/// The least-squares fit $\min_\beta \|Q\beta - d\|_2$ over the firing rules ([`MIN_FIRING`]) by
-/// faer's column-pivoted QR (rank deficient when $z_2$ stays near one rule centre), and its
-/// max error — an upper bound of $\omega^*$.
+/// The least-squares fit $\min_\beta \|Q\beta - d\|_2$ over the firing rules ([`MIN_FIRING`]), and
+/// its max error — an upper bound of $\omega^*$. The minimum-norm solution $Q^+d$ from faer's
+/// thin SVD (singular values below $\max(n, L)\,\epsilon\,\sigma_{max}$ dropped): $Q$ is rank
+/// deficient whenever $z_2$ stays at one value (every row the same, rank 1) and has fewer
+/// rows than rules on a short settled window, where a QR solve divides by rounding noise
+/// (its max error came out at 2·10¹⁵ on a constant $z_2$) or refuses the shape.
 ///
 /// # Example
 /// ```
@@ -269,9 +271,47 @@ fn least_squares_firing(s: &Samples) -> Result<Fit, FitError> {
         return Err(FitError::Empty);
     }
     let a = faer::Mat::<f64>::from_fn(n, l, |k, j| s.q[k * l + j]);
-    let rhs = faer::Mat::<f64>::from_fn(n, 1, |k, _| s.d[k]);
-    let x = a.col_piv_qr().solve_lstsq(&rhs);
-    let beta: Vec<f64> = (0..l).map(|j| x[(j, 0)]).collect();
+    // sequential on purpose: faer's default parallelism follows the current rayon pool, whose
+    // size (a campaign's --threads) would then change the rounding of every run's fit
+    let par = faer::Par::Seq;
+    let size = n.min(l);
+    let (mut u, mut v) = (
+        faer::Mat::<f64>::zeros(n, size),
+        faer::Mat::<f64>::zeros(l, size),
+    );
+    let mut sv = faer::diag::Diag::<f64>::zeros(size);
+    let thin = faer::linalg::svd::ComputeSvdVectors::Thin;
+    let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::svd::svd_scratch::<f64>(
+        n,
+        l,
+        thin,
+        thin,
+        par,
+        Default::default(),
+    ));
+    faer::linalg::svd::svd(
+        a.as_ref(),
+        sv.as_mut(),
+        Some(u.as_mut()),
+        Some(v.as_mut()),
+        par,
+        faer::dyn_stack::MemStack::new(&mut mem),
+        Default::default(),
+    )
+    .map_err(|e| FitError::Solver(format!("least squares: SVD {e:?}")))?;
+    // β = Σ_j (u_jᵀd/σ_j) v_j over σ_j above max(n, L)·ε·σ_max (numpy's and faer's rcond)
+    let sigma: Vec<f64> = (0..size).map(|j| sv[j]).collect();
+    let smax = sigma.iter().copied().fold(0.0, f64::max);
+    let tol = n.max(l) as f64 * f64::EPSILON * smax;
+    let mut beta = vec![0.0f64; l];
+    for (j, &sj) in sigma.iter().enumerate() {
+        if sj > tol {
+            let c = (0..n).map(|k| u[(k, j)] * s.d[k]).sum::<f64>() / sj;
+            for (i, b) in beta.iter_mut().enumerate() {
+                *b += c * v[(i, j)];
+            }
+        }
+    }
     if !beta.iter().all(|b| b.is_finite()) {
         return Err(FitError::Solver("least squares: not finite".into()));
     }

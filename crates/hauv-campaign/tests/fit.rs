@@ -71,6 +71,33 @@ proptest! {
     }
 }
 
+/// Rank-deficient and short problems, which a settled window of a real run can be: z₂ at one
+/// value makes every row of Q the same (rank 1), so the best the rules can do is one
+/// constant — least squares the mean, the minimax fit the midrange; fewer samples than rules
+/// are fitted exactly. (Before the SVD, least squares gave a max error of 2·10¹⁵ on the first and
+/// panicked on the second.)
+#[test]
+fn rank_deficient_and_short_samples_fit_what_one_constant_can() {
+    let d = [0.3, -1.2, 2.0, 0.7, 0.1];
+    let (q, _) = samples(&[0.05; 5], &d);
+    let s = Samples { q: &q, d: &d, l: 3 };
+    let mean = d.iter().sum::<f64>() / 5.0;
+    let ls = least_squares(&s).unwrap();
+    let worst = d.iter().map(|x| (x - mean).abs()).fold(0.0, f64::max);
+    // rounding of a 3-term product on O(1) values
+    assert!((ls.omega - worst).abs() < 1e-12, "{} vs {worst}", ls.omega);
+    // the minimum-norm solution: β of the size of d, not of 1/rounding
+    assert!(ls.beta.iter().all(|b| b.abs() < 10.0), "{:?}", ls.beta);
+    let cheb = chebyshev(&s).unwrap();
+    // (max + min)/2 attains (max − min)/2 = 1.6; the LP's tolerance 1e-8 relative
+    assert!((cheb.omega - 1.6).abs() < 1e-7, "{}", cheb.omega);
+    // two samples, three rules: an exact fit
+    let (q, d) = samples(&[-0.1, 0.15], &[1.0, -2.0]);
+    let s = Samples { q: &q, d: &d, l: 3 };
+    assert!(least_squares(&s).unwrap().omega < 1e-12);
+    assert!(chebyshev(&s).unwrap().omega < 1e-7);
+}
+
 #[test]
 fn bad_specs_are_rejected_naming_the_field() {
     let check = |f: &dyn Fn(&mut CampaignSpec), field: &str| {
