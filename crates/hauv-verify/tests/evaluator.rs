@@ -1,0 +1,65 @@
+//! The evaluator at its edges: indexing (a column vector and a row vector by one index, a
+//! matrix by two, a matrix by one is an error) and the nesting bound through `let`s, at
+//! exactly MAX_EVAL_DEPTH and one beyond.
+
+use hauv_verify::eval::Env;
+use hauv_verify::limits::{MAX_EVAL_DEPTH, with_eval_stack};
+use hauv_verify::load_text;
+use hauv_verify::sample::{draw_sample, rng_for};
+use hauv_verify::value::Value;
+
+#[test]
+fn vectors_take_one_index_and_matrices_two() {
+    const SRC: &str = "symbol x : vec3 in [-2, 2]
+symbol A : mat3 in [-1, 1]
+claim i \"indexing\": x[2] = x'[2] = A[2, 3] = A'[3, 2]
+";
+    let unit = load_text("i.hauv", SRC).unwrap();
+    let s = draw_sample(&mut rng_for(2, "i"), &unit.symbols);
+    let env: Env<'_, Value> = Env::new(&s, &unit.lets);
+    let t = &unit.claims[0].printed.relation.terms;
+    let get = |k: usize| env.eval(&t[k]).map(|v| v.re());
+    let (x, a) = (s["x"].re(), s["A"].re());
+    assert_eq!(get(0).unwrap(), vec![x[1]]);
+    assert_eq!(get(1).unwrap(), vec![x[1]]); // the row vector x' by one index
+    assert_eq!(get(2).unwrap(), vec![a[3 + 2]]); // row-major: row 2, column 3
+    assert_eq!(get(3).unwrap(), vec![a[3 + 2]]);
+    // a matrix by one index is refused when the file is loaded, at its place
+    let bad = SRC.replace("A'[3, 2]", "A[2]");
+    let e = load_text("i.hauv", &bad).unwrap_err().to_string();
+    assert!(
+        e.contains("i.hauv:3:") && e.contains("index a 3×3 matrix with [i, j]"),
+        "{e}"
+    );
+}
+
+#[test]
+fn let_chains_nest_up_to_the_bound_and_no_further() {
+    // evaluating l_n: the body of l_k is evaluated at depth n − k + 1, so the symbol at the
+    // bottom (the body of l_0) is at depth n + 1
+    let chain = |n: usize| {
+        let mut t = String::from("symbol a : scalar in [1, 2]\nlet l0 = a\n");
+        for i in 1..=n {
+            t.push_str(&format!("let l{i} = l{}\n", i - 1));
+        }
+        t.push_str(&format!("claim c \"c\": l{n} = a\n"));
+        t
+    };
+    // loading already evaluates every claim once (shapes), so the bound shows there
+    let at = |n: usize| {
+        with_eval_stack(move || {
+            let unit = load_text("d.hauv", &chain(n)).map_err(|e| e.to_string())?;
+            let s = draw_sample(&mut rng_for(3, "d"), &unit.symbols);
+            let env: Env<'_, Value> = Env::new(&s, &unit.lets);
+            env.eval(&unit.claims[0].printed.relation.terms[0])
+                .map(|v| v.re()[0] == s["a"].re()[0])
+                .map_err(|e| e.to_string())
+        })
+    };
+    assert_eq!(at(MAX_EVAL_DEPTH - 1), Ok(true));
+    let e = at(MAX_EVAL_DEPTH).unwrap_err();
+    assert!(
+        e.contains(&format!("deeper than {MAX_EVAL_DEPTH} levels")),
+        "{e}"
+    );
+}
