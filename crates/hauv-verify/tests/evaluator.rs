@@ -31,6 +31,17 @@ claim i \"indexing\": x[2] = x'[2] = A[2, 3] = A'[3, 2]
         e.contains("i.hauv:3:") && e.contains("index a 3×3 matrix with [i, j]"),
         "{e}"
     );
+    // beyond the last row or the last column, whichever of the two
+    for (idx, rc) in [
+        ("x[4]", "(4, 1)"),
+        ("A[4, 1]", "(4, 1)"),
+        ("A[1, 4]", "(1, 4)"),
+        ("x'[4]", "(1, 4)"),
+    ] {
+        let bad = SRC.replace("x'[2]", idx);
+        let e = load_text("i.hauv", &bad).unwrap_err().to_string();
+        assert!(e.contains(&format!("index {rc} outside")), "{idx}: {e}");
+    }
 }
 
 #[test]
