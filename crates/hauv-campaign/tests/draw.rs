@@ -1,0 +1,134 @@
+//! The drawn missions against the spec they come from: every drawn number inside its range
+//! (and exactly the value of a degenerate range), one station offset shared by every phase,
+//! the depth offset on every phase but the resurfacing one and never shallower than 1 m, the
+//! actuation family by `allocation_fraction`, K₂ scaled only when asked, and both laws drawn.
+
+use hauv_campaign::draw::draw_mission;
+use hauv_campaign::{CampaignSpec, Range};
+use hauv_model::SeaCurrent;
+use hauv_sim::{Actuation, Mission};
+
+fn inside(x: f64, r: &Range) -> bool {
+    r.min <= x && x <= r.max
+}
+
+fn point(v: f64) -> Range {
+    Range {
+        min: v,
+        max: v,
+        why: String::new(),
+    }
+}
+
+#[test]
+fn every_drawn_number_is_inside_its_range() {
+    let spec = CampaignSpec::default();
+    let (mut real, mut mdot) = (0, 0);
+    for i in 0..300 {
+        let m = draw_mission(&spec, 4, i);
+        let base = match m.actuation {
+            Actuation::Allocation => {
+                real += 1;
+                Mission::sampling_real()
+            }
+            _ => Mission::sampling(),
+        };
+        let SeaCurrent::Force { f_w, angles_w } = m.current else {
+            panic!("a force current")
+        };
+        assert!(inside(f_w[0], &spec.current_force) && f_w[1] == 0.0 && f_w[2] == 0.0);
+        assert!(inside(angles_w[2], &spec.current_direction) && angles_w[..2] == [0.0, 0.0]);
+        for k in 0..2 {
+            assert!(inside(m.start[k] - base.start[k], &spec.start_offset));
+        }
+        assert_eq!(m.start[2..], base.start[2..]);
+        let n = m.phases.len();
+        let (dx, dy) = (
+            m.phases[0].to[0] - base.phases[0].to[0],
+            m.phases[0].to[1] - base.phases[0].to[1],
+        );
+        assert!(inside(dx, &spec.station_offset) && inside(dy, &spec.station_offset));
+        for (k, (p, b)) in m.phases.iter().zip(&base.phases).enumerate() {
+            // one offset for the whole station (rounding of x + dx − x: 1 ulp of the position)
+            assert!(
+                ((p.to[0] - b.to[0]) - dx).abs() < 1e-12
+                    && ((p.to[1] - b.to[1]) - dy).abs() < 1e-12
+            );
+            if k + 1 < n {
+                assert!(p.to[2] >= 1.0);
+                let dz = p.to[2] - b.to[2];
+                assert!(p.to[2] == 1.0 || inside(dz, &spec.depth_offset), "{dz}");
+            } else {
+                assert_eq!(p.to[2], b.to[2], "the last phase resurfaces");
+            }
+            assert_eq!(p.to[3], b.to[3]);
+        }
+        let c = &m.controller_params;
+        assert!(inside(c.m_s, &spec.mass_scale) && inside(c.i_s, &spec.inertia_scale));
+        assert!(inside(c.m_a, &spec.added_mass_scale));
+        assert!(inside(c.d_l, &spec.linear_damping_scale));
+        assert!(inside(c.d_q, &spec.quadratic_damping_scale));
+        assert!(c.cog_offset.iter().all(|x| inside(*x, &spec.cog_offset)));
+        assert_eq!(
+            m.controller.k2, base.controller.k2,
+            "K₂ is not varied by default"
+        );
+        mdot += usize::from(m.controller.mdot_compensation);
+        assert!(m.name.contains(&format!("run {i} ")));
+    }
+    // 20 % real actuation, half the runs with −½Ṁz₂: binomial, 300 draws, ±5σ
+    assert!((35..=85).contains(&real), "{real}");
+    assert!((107..=193).contains(&mdot), "{mdot}");
+}
+
+#[test]
+fn degenerate_ranges_and_fractions_are_exact() {
+    let mut spec = CampaignSpec::default();
+    spec.current_force = point(2.5);
+    spec.current_direction = point(0.25);
+    spec.start_offset = point(1.0);
+    spec.station_offset = point(-3.0);
+    spec.depth_offset = point(-100.0); // pushes every station above 1 m: clamped there
+    spec.mass_scale = point(1.02);
+    spec.inertia_scale = point(0.9);
+    spec.added_mass_scale = point(1.1);
+    spec.linear_damping_scale = point(0.8);
+    spec.quadratic_damping_scale = point(1.2);
+    spec.cog_offset = point(0.001);
+    spec.k2_scale = Some(point(2.0));
+    for (fraction, family) in [(0.0, Actuation::Paper), (1.0, Actuation::Allocation)] {
+        spec.allocation_fraction = fraction;
+        for i in 0..20 {
+            let m = draw_mission(&spec, 9, i);
+            assert_eq!(m.actuation, family);
+            let base = if family == Actuation::Paper {
+                Mission::sampling()
+            } else {
+                Mission::sampling_real()
+            };
+            assert_eq!(
+                m.current,
+                SeaCurrent::Force {
+                    f_w: [2.5, 0.0, 0.0],
+                    angles_w: [0.0, 0.0, 0.25]
+                }
+            );
+            assert_eq!(m.start[0], base.start[0] + 1.0);
+            assert_eq!(m.start[1], base.start[1] + 1.0);
+            let n = m.phases.len();
+            for (k, (p, b)) in m.phases.iter().zip(&base.phases).enumerate() {
+                assert_eq!(p.to[0], b.to[0] - 3.0);
+                assert_eq!(p.to[1], b.to[1] - 3.0);
+                assert_eq!(p.to[2], if k + 1 < n { 1.0 } else { b.to[2] });
+            }
+            let c = &m.controller_params;
+            assert_eq!(
+                (c.m_s, c.i_s, c.m_a, c.d_l, c.d_q),
+                (1.02, 0.9, 1.1, 0.8, 1.2)
+            );
+            assert_eq!(c.cog_offset, [0.001; 3]);
+            let k2: Vec<f64> = base.controller.k2.iter().map(|k| k * 2.0).collect();
+            assert_eq!(m.controller.k2.to_vec(), k2);
+        }
+    }
+}
