@@ -2,7 +2,7 @@
 //! interrupt loses no finished run; read back with the line number of anything corrupt.
 
 use crate::analyse::RunResult;
-use std::io::{BufRead, Write};
+use std::io::{BufRead, Read, Write};
 use std::path::Path;
 
 /// A line of runs.jsonl that could not be read.
@@ -20,9 +20,18 @@ impl std::fmt::Display for LineError {
     }
 }
 
+/// Longest line read from runs.jsonl: a run's line is ≈ 1.5 kB, so 1 MiB is room for any
+/// failure message and phase list, and bounds what one corrupt line can make us hold.
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
+/// Unreadable lines reported before reading stops (the rest of the file is then left out,
+/// and a resume redoes its runs).
+pub const MAX_BAD_LINES: usize = 100;
+
 /// Reads every well-formed line of a runs.jsonl (a later line for the same index replaces an
-/// earlier one), and reports the others by line number. A file larger than the input limit
-/// is read only up to it (the rest reported as one error).
+/// earlier one), and reports the others by line number: a line longer than
+/// [`MAX_LINE_BYTES`] is skipped unread, more than [`crate::spec::MAX_RUNS`] distinct runs or
+/// [`MAX_BAD_LINES`] bad lines end the reading with one more error saying where.
 ///
 /// # Example
 /// ```
@@ -34,26 +43,72 @@ pub fn read_runs(path: &Path) -> std::io::Result<(Vec<RunResult>, Vec<LineError>
     let f = std::fs::File::open(path)?;
     let mut runs: std::collections::BTreeMap<u64, RunResult> = Default::default();
     let mut errors = Vec::new();
-    let reader = std::io::BufReader::new(f);
-    for (k, line) in reader.split(b'\n').enumerate() {
-        let line = line?;
-        if line.iter().all(|b| b.is_ascii_whitespace()) {
-            continue;
+    let mut reader = std::io::BufReader::new(f);
+    let mut line = Vec::new();
+    let mut k = 0;
+    loop {
+        line.clear();
+        let n = (&mut reader)
+            .take(MAX_LINE_BYTES as u64 + 1)
+            .read_until(b'\n', &mut line)?;
+        if n == 0 {
+            break;
         }
-        match std::str::from_utf8(&line)
-            .map_err(|e| e.to_string())
-            .and_then(|s| serde_json::from_str::<RunResult>(s).map_err(|e| e.to_string()))
-        {
-            Ok(r) => {
-                runs.insert(r.index, r);
+        k += 1;
+        if line.last() == Some(&b'\n') {
+            line.pop();
+        } else if line.len() > MAX_LINE_BYTES {
+            skip_line(&mut reader)?;
+            errors.push(LineError {
+                line: k,
+                message: format!("longer than {MAX_LINE_BYTES} bytes: not read"),
+            });
+        }
+        if line.len() <= MAX_LINE_BYTES && !line.iter().all(|b| b.is_ascii_whitespace()) {
+            match std::str::from_utf8(&line)
+                .map_err(|e| e.to_string())
+                .and_then(|s| serde_json::from_str::<RunResult>(s).map_err(|e| e.to_string()))
+            {
+                Ok(r) => {
+                    runs.insert(r.index, r);
+                }
+                Err(message) => errors.push(LineError { line: k, message }),
             }
-            Err(message) => errors.push(LineError {
-                line: k + 1,
-                message,
-            }),
+        }
+        let stop = if runs.len() > crate::spec::MAX_RUNS {
+            Some(format!("more than {} runs", crate::spec::MAX_RUNS))
+        } else if errors.len() >= MAX_BAD_LINES {
+            Some(format!("{MAX_BAD_LINES} unreadable lines"))
+        } else {
+            None
+        };
+        if let Some(why) = stop {
+            errors.push(LineError {
+                line: k,
+                message: format!("{why}: the rest of the file is not read"),
+            });
+            break;
         }
     }
     Ok((runs.into_values().collect(), errors))
+}
+
+/// Consumes the reader up to and including the next newline, holding at most one buffer.
+fn skip_line(r: &mut impl BufRead) -> std::io::Result<()> {
+    loop {
+        let buf = r.fill_buf()?;
+        if buf.is_empty() {
+            return Ok(());
+        }
+        let (used, done) = match buf.iter().position(|b| *b == b'\n') {
+            Some(i) => (i + 1, true),
+            None => (buf.len(), false),
+        };
+        r.consume(used);
+        if done {
+            return Ok(());
+        }
+    }
 }
 
 /// The appending writer of runs.jsonl.
@@ -81,7 +136,7 @@ impl RunsWriter {
             .open(path)?;
         let len = file.metadata()?.len();
         if len > 0 {
-            use std::io::{Read, Seek, SeekFrom};
+            use std::io::{Seek, SeekFrom};
             let mut last = [0u8; 1];
             let mut r = std::fs::File::open(path)?;
             r.seek(SeekFrom::Start(len - 1))?;

@@ -83,19 +83,21 @@ fn every_drawn_number_is_inside_its_range() {
 
 #[test]
 fn degenerate_ranges_and_fractions_are_exact() {
-    let mut spec = CampaignSpec::default();
-    spec.current_force = point(2.5);
-    spec.current_direction = point(0.25);
-    spec.start_offset = point(1.0);
-    spec.station_offset = point(-3.0);
-    spec.depth_offset = point(-100.0); // pushes every station above 1 m: clamped there
-    spec.mass_scale = point(1.02);
-    spec.inertia_scale = point(0.9);
-    spec.added_mass_scale = point(1.1);
-    spec.linear_damping_scale = point(0.8);
-    spec.quadratic_damping_scale = point(1.2);
-    spec.cog_offset = point(0.001);
-    spec.k2_scale = Some(point(2.0));
+    let mut spec = CampaignSpec {
+        current_force: point(2.5),
+        current_direction: point(0.25),
+        start_offset: point(1.0),
+        station_offset: point(-3.0),
+        depth_offset: point(-100.0), // pushes every station above 1 m: clamped there
+        mass_scale: point(1.02),
+        inertia_scale: point(0.9),
+        added_mass_scale: point(1.1),
+        linear_damping_scale: point(0.8),
+        quadratic_damping_scale: point(1.2),
+        cog_offset: point(0.001),
+        k2_scale: Some(point(2.0)),
+        ..Default::default()
+    };
     for (fraction, family) in [(0.0, Actuation::Paper), (1.0, Actuation::Allocation)] {
         spec.allocation_fraction = fraction;
         for i in 0..20 {

@@ -1,0 +1,96 @@
+//! runs.jsonl read back: good lines kept (a later line for an index replacing an earlier
+//! one), blank lines skipped, every bad line reported by its number — unparsable, cut by a
+//! crash, or longer than MAX_LINE_BYTES (skipped without being held) — and reading stopped
+//! with a message after MAX_BAD_LINES bad lines.
+
+use hauv_campaign::runs::{MAX_BAD_LINES, MAX_LINE_BYTES};
+use hauv_campaign::{RunResult, RunsWriter, read_runs};
+use hauv_sim::Actuation;
+use std::io::Write;
+
+fn run(index: u64, simulated: f64) -> RunResult {
+    RunResult {
+        index,
+        actuation: Actuation::Paper,
+        mdot_compensation: false,
+        current_force: 1.0,
+        simulated,
+        failure: Some("interrupted".into()),
+        stats: None,
+    }
+}
+
+fn line(r: &RunResult) -> String {
+    serde_json::to_string(r).unwrap() + "\n"
+}
+
+#[test]
+fn bad_lines_are_reported_by_number_and_good_ones_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("runs.jsonl");
+    let long = format!(
+        "{{\"index\": 9, \"x\": \"{}\"}}\n",
+        "y".repeat(MAX_LINE_BYTES)
+    );
+    let text = [
+        line(&run(3, 1.0)),                   // 1
+        "\n".into(),                          // 2: blank
+        "{\"index\": oops}\n".into(),         // 3: not JSON
+        long,                                 // 4: too long
+        line(&run(1, 2.0)),                   // 5
+        line(&run(3, 5.0)),                   // 6: replaces line 1
+        "   \n".into(),                       // 7: blank
+        line(&run(2, 3.0))[..20].to_string(), // 8: cut by a crash (no newline)
+    ]
+    .concat();
+    std::fs::write(&path, &text).unwrap();
+    let (runs, bad) = read_runs(&path).unwrap();
+    assert_eq!(runs, vec![run(1, 2.0), run(3, 5.0)]);
+    let lines: Vec<usize> = bad.iter().map(|e| e.line).collect();
+    assert_eq!(lines, vec![3, 4, 8], "{bad:?}");
+    assert!(
+        bad[1]
+            .message
+            .contains(&format!("longer than {MAX_LINE_BYTES} bytes"))
+    );
+    assert!(bad[0].to_string().starts_with("line 3: "));
+    // the writer starts a new line after the cut one, and the next run reads back
+    let mut w = RunsWriter::open(&path).unwrap();
+    w.append(&run(2, 4.0)).unwrap();
+    drop(w);
+    let (runs, bad) = read_runs(&path).unwrap();
+    assert_eq!(runs, vec![run(1, 2.0), run(2, 4.0), run(3, 5.0)]);
+    assert_eq!(
+        bad.iter().map(|e| e.line).collect::<Vec<_>>(),
+        vec![3, 4, 8]
+    );
+}
+
+#[test]
+fn reading_stops_after_too_many_bad_lines() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("runs.jsonl");
+    let mut f = std::fs::File::create(&path).unwrap();
+    f.write_all(line(&run(0, 1.0)).as_bytes()).unwrap();
+    for _ in 0..3 * MAX_BAD_LINES {
+        f.write_all(b"garbage\n").unwrap();
+    }
+    f.write_all(line(&run(1, 1.0)).as_bytes()).unwrap();
+    drop(f);
+    let (runs, bad) = read_runs(&path).unwrap();
+    assert_eq!(runs, vec![run(0, 1.0)], "nothing after the stop is read");
+    assert_eq!(bad.len(), MAX_BAD_LINES + 1);
+    let last = bad.last().unwrap();
+    assert_eq!(last.line, MAX_BAD_LINES + 1);
+    assert!(
+        last.message.contains("the rest of the file is not read"),
+        "{last}"
+    );
+    // one bad line fewer than the bound: everything is read
+    let mut text = line(&run(0, 1.0));
+    text += &"garbage\n".repeat(MAX_BAD_LINES - 1);
+    text += &line(&run(1, 1.0));
+    std::fs::write(&path, text).unwrap();
+    let (runs, bad) = read_runs(&path).unwrap();
+    assert_eq!((runs.len(), bad.len()), (2, MAX_BAD_LINES - 1));
+}
