@@ -1,0 +1,86 @@
+//! The campaign spec's validation at every bound: each edge accepted, just past it refused
+//! with the field named.
+
+use hauv_campaign::{CampaignSpec, Range};
+
+fn point(v: f64) -> Range {
+    Range {
+        min: v,
+        max: v,
+        why: String::new(),
+    }
+}
+
+/// Every bound of the spec's validation, at its edge (accepted) and just past it (refused,
+/// naming the field).
+#[test]
+fn spec_bounds_are_inclusive_at_their_edges() {
+    use hauv_campaign::spec::MAX_RUNS;
+    let ok = |f: &dyn Fn(&mut CampaignSpec)| {
+        let mut s = CampaignSpec::default();
+        f(&mut s);
+        s.validated("spec.json")
+            .map(|_| ())
+            .map_err(|e| e.field().map(String::from))
+    };
+    let refused = |field: &str| Err(Some(field.to_string()));
+    assert_eq!(ok(&|s| s.runs = 1), Ok(()));
+    assert_eq!(ok(&|s| s.runs = MAX_RUNS), Ok(()));
+    assert_eq!(ok(&|s| s.runs = MAX_RUNS + 1), refused("runs"));
+    assert_eq!(ok(&|s| s.allocation_fraction = 0.0), Ok(()));
+    assert_eq!(ok(&|s| s.allocation_fraction = 1.0), Ok(()));
+    assert_eq!(
+        ok(&|s| s.allocation_fraction = -1e-9),
+        refused("allocation_fraction")
+    );
+    assert_eq!(ok(&|s| s.drift_duration = 86_400.0), Ok(()));
+    assert_eq!(
+        ok(&|s| s.drift_duration = 86_400.5),
+        refused("drift_duration")
+    );
+    assert_eq!(
+        ok(&|s| s.drift_duration = f64::INFINITY),
+        refused("drift_duration")
+    );
+    assert_eq!(ok(&|s| s.drift_duration = -1.0), refused("drift_duration"));
+    // a range may be a point; a scale must stay above 0, an offset may not
+    assert_eq!(ok(&|s| s.mass_scale = point(1.0)), Ok(()));
+    assert_eq!(ok(&|s| s.mass_scale.min = 0.0), refused("mass_scale"));
+    assert_eq!(
+        ok(&|s| s.linear_damping_scale.min = 0.0),
+        refused("linear_damping_scale")
+    );
+    assert_eq!(
+        ok(&|s| s.quadratic_damping_scale.max = f64::INFINITY),
+        refused("quadratic_damping_scale")
+    );
+    assert_eq!(
+        ok(&|s| s.added_mass_scale.min = -0.1),
+        refused("added_mass_scale")
+    );
+    assert_eq!(ok(&|s| s.cog_offset.min = -0.01), Ok(()));
+    assert_eq!(ok(&|s| s.depth_offset = point(0.0)), Ok(()));
+    assert_eq!(
+        ok(&|s| s.station_offset.min = f64::NEG_INFINITY),
+        refused("station_offset")
+    );
+    assert_eq!(ok(&|s| s.start_offset.max = -3.0), refused("start_offset"));
+    assert_eq!(
+        ok(&|s| s.current_direction.min = f64::NAN),
+        refused("current_direction")
+    );
+    assert_eq!(ok(&|s| s.k2_scale = Some(point(0.5))), Ok(()));
+    assert_eq!(ok(&|s| s.k2_scale = Some(point(0.0))), refused("k2_scale"));
+    // the current force: [0, MAX_CURRENT_FORCE] N
+    let fmax = hauv_sim::MAX_CURRENT_FORCE;
+    assert_eq!(ok(&|s| s.current_force = point(0.0)), Ok(()));
+    assert_eq!(ok(&|s| s.current_force.max = fmax), Ok(()));
+    assert_eq!(
+        ok(&|s| s.current_force.max = fmax * (1.0 + 1e-12)),
+        refused("current_force")
+    );
+    assert_eq!(
+        ok(&|s| s.current_force.min = -1e-9),
+        refused("current_force")
+    );
+}
