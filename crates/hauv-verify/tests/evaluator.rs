@@ -74,3 +74,34 @@ fn let_chains_nest_up_to_the_bound_and_no_further() {
         "{e}"
     );
 }
+
+#[test]
+fn sums_run_from_their_first_index_to_their_last_up_to_the_bound() {
+    use hauv_verify::limits::MAX_SUM_TERMS;
+    let value = |from: usize, to: usize| {
+        let src = format!(
+            "symbol a : scalar in [1, 2]\nclaim s \"s\": sum(i = {from}..{to}, i * a) = a\n"
+        );
+        load_text("s.hauv", &src).and_then(|unit| {
+            let s = draw_sample(&mut rng_for(4, "s"), &unit.symbols);
+            let env: Env<'_, Value> = Env::new(&s, &unit.lets);
+            let v = env.eval(&unit.claims[0].printed.relation.terms[0])?;
+            Ok(v.re()[0] / s["a"].re()[0])
+        })
+    };
+    // Σ_{i=3}^{7} i = 25; one term; exactly MAX_SUM_TERMS terms (Σ i = n(n+1)/2)
+    assert_eq!(value(3, 7).unwrap(), 25.0);
+    assert_eq!(value(4, 4).unwrap(), 4.0);
+    let n = MAX_SUM_TERMS as f64;
+    // rounding: 10⁴ additions, each off by at most ε · 10⁸ (the partial sums, times a ≤ 2)
+    let exact = n * (n + 1.0) / 2.0;
+    assert!((value(1, MAX_SUM_TERMS).unwrap() - exact).abs() < 1e4 * f64::EPSILON * 1e8);
+    // one more is refused, and so is an empty sum
+    let e = value(1, MAX_SUM_TERMS + 1).unwrap_err().to_string();
+    assert!(
+        e.contains(&format!("more than {MAX_SUM_TERMS} terms")),
+        "{e}"
+    );
+    let e = value(3, 1).unwrap_err().to_string();
+    assert!(e.contains("empty sum 3..1"), "{e}");
+}
