@@ -105,3 +105,41 @@ fn sums_run_from_their_first_index_to_their_last_up_to_the_bound() {
     let e = value(3, 1).unwrap_err().to_string();
     assert!(e.contains("empty sum 3..1"), "{e}");
 }
+
+/// The nesting bound counts function calls and sum bodies too: a call's body is one level
+/// below the call, a sum's body one below the sum.
+#[test]
+fn function_calls_and_sum_bodies_count_towards_the_nesting_bound() {
+    let outcome = |src: String| {
+        with_eval_stack(move || {
+            load_text("d.hauv", &src)
+                .map(|_| ())
+                .map_err(|e| e.to_string())
+        })
+    };
+    let deeper = |r: Result<(), String>| {
+        r.unwrap_err()
+            .contains(&format!("deeper than {MAX_EVAL_DEPTH} levels"))
+    };
+    // f_k(x) = f_{k−1}(x), f_0(x) = x: evaluating f_n(a), the body of f_0 is at depth n + 1
+    let calls = |n: usize| {
+        let mut t = String::from("symbol a : scalar in [1, 2]\nlet f0(x) = x\n");
+        for i in 1..=n {
+            t.push_str(&format!("let f{i}(x) = f{}(x)\n", i - 1));
+        }
+        t + &format!("claim c \"c\": f{n}(a) = a\n")
+    };
+    assert_eq!(outcome(calls(MAX_EVAL_DEPTH - 1)), Ok(()));
+    assert!(deeper(outcome(calls(MAX_EVAL_DEPTH))));
+    // l_0 = sum(i = 1..1, −a) under n lets: the sum at depth n + 1, its body −a at n + 2 and
+    // the a inside it at n + 3 (its bounds only at n + 2)
+    let sums = |n: usize| {
+        let mut t = String::from("symbol a : scalar in [1, 2]\nlet l0 = sum(i = 1..1, -a)\n");
+        for i in 1..=n {
+            t.push_str(&format!("let l{i} = l{}\n", i - 1));
+        }
+        t + &format!("claim c \"c\": l{n} = -a\n")
+    };
+    assert_eq!(outcome(sums(MAX_EVAL_DEPTH - 3)), Ok(()));
+    assert!(deeper(outcome(sums(MAX_EVAL_DEPTH - 2))));
+}
