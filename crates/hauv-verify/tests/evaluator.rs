@@ -42,6 +42,15 @@ claim i \"indexing\": x[2] = x'[2] = A[2, 3] = A'[3, 2]
         let e = load_text("i.hauv", &bad).unwrap_err().to_string();
         assert!(e.contains(&format!("index {rc} outside")), "{idx}: {e}");
     }
+    // an index is a whole number ≥ 1: not 0, not 1.5, not a vector
+    for idx in ["x[0]", "x[1.5]", "x[-1]", "A[x, 1]"] {
+        let bad = SRC.replace("x'[2]", idx);
+        let e = load_text("i.hauv", &bad).unwrap_err().to_string();
+        assert!(
+            e.contains("an index must be a whole number ≥ 1"),
+            "{idx}: {e}"
+        );
+    }
 }
 
 #[test]
