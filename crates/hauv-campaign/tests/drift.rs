@@ -1,0 +1,49 @@
+//! The parameter-drift runs: the three adaptation laws on the same station keeping, ‖β‖
+//! sampled every 30 s from t = 0, the position error over the last hour, and the laws
+//! themselves told apart — a box the adaptation never reaches changes nothing, the
+//! σ-modification does.
+
+use hauv_campaign::{CampaignSpec, drift_runs};
+use hauv_model::ValidParams;
+use std::sync::atomic::AtomicBool;
+
+#[test]
+fn three_laws_on_one_station_keeping() {
+    let spec = CampaignSpec {
+        drift_duration: 300.0,
+        ..Default::default()
+    };
+    let d = drift_runs(&spec, &ValidParams::folaga(), &AtomicBool::new(false));
+    let laws: Vec<&str> = d.iter().map(|s| s.law.as_str()).collect();
+    assert_eq!(laws, ["paper", "sigma-modification", "projection"]);
+    for s in &d {
+        assert_eq!(s.failure, None, "{}", s.law);
+        // logged every 5 s, every 6th kept: 0, 30, …, ≥ 270 (the mission's approach adds time)
+        let t: Vec<f64> = s.beta_norm.iter().map(|p| p.0).collect();
+        assert_eq!(t[0], 0.0);
+        assert!(
+            t.windows(2).all(|w| (w[1] - w[0] - 30.0).abs() < 1e-6),
+            "{t:?}"
+        );
+        assert!(*t.last().unwrap() >= 270.0, "{t:?}");
+        assert!(s.beta_norm.iter().all(|p| p.1.is_finite() && p.1 >= 0.0));
+        assert_eq!(s.beta_norm[0].1, 0.0, "β starts at 0");
+        assert!(
+            s.beta_norm.last().unwrap().1 > 0.0,
+            "{}: the current makes β adapt",
+            s.law
+        );
+        // against the current the vehicle is pushed off and held: some error, well under 1 m
+        assert!(
+            s.max_position_error > 0.0 && s.max_position_error < 1.0,
+            "{}",
+            s.max_position_error
+        );
+    }
+    // the box |β_ij| ≤ 5 is never reached in 5 minutes: projection is the paper's law
+    assert_eq!(d[2].beta_norm, d[0].beta_norm);
+    assert_eq!(d[2].max_position_error, d[0].max_position_error);
+    // σ-modification (σ = 0.01) pulls β back: a smaller ‖β‖ at the end
+    let end = |k: usize| d[k].beta_norm.last().unwrap().1;
+    assert!(end(1) < end(0), "σ-mod {} vs paper {}", end(1), end(0));
+}
