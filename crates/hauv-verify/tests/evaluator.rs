@@ -152,3 +152,72 @@ fn function_calls_and_sum_bodies_count_towards_the_nesting_bound() {
     assert_eq!(outcome(sums(MAX_EVAL_DEPTH - 3)), Ok(()));
     assert!(deeper(outcome(sums(MAX_EVAL_DEPTH - 2))));
 }
+
+#[test]
+fn block_matrices_are_assembled_block_by_block_within_the_size_limit() {
+    use hauv_verify::limits::MAX_DIM;
+    const SRC: &str = "symbol x : vec3 in [-2, 2]
+symbol A : mat3 in [-1, 1]
+claim b \"blocks\": [A, x; x', 7] = [A, x; x', 7]
+";
+    let unit = load_text("b.hauv", SRC).unwrap();
+    let s = draw_sample(&mut rng_for(5, "b"), &unit.symbols);
+    let env: Env<'_, Value> = Env::new(&s, &unit.lets);
+    let m = env.eval(&unit.claims[0].printed.relation.terms[0]).unwrap();
+    let (x, a) = (s["x"].re(), s["A"].re());
+    assert_eq!((m.rows, m.cols), (4, 4));
+    let mut want = Vec::new();
+    for i in 0..3 {
+        want.extend_from_slice(&a[3 * i..3 * i + 3]);
+        want.push(x[i]);
+    }
+    want.extend_from_slice(&x);
+    want.push(7.0);
+    assert_eq!(m.re(), want);
+    // the bounds (21 blocks of 3 and one of 1 make 64): MAX_DIM wide or high is accepted,
+    // one more is not
+    assert_eq!(MAX_DIM, 64);
+    let row = |last: &str| format!("[{}, {last}]", vec!["x'"; 21].join(", "));
+    let col = |last: &str| format!("[{}; {last}]", vec!["x"; 21].join("; "));
+    let load = |e: &str| {
+        let src = format!("symbol x : vec3 in [-2, 2]\nclaim w \"w\": {e} = {e}\n");
+        load_text("b.hauv", &src).map_err(|e| e.to_string())
+    };
+    assert_eq!(load(&row("1")).map(|_| ()), Ok(()));
+    assert_eq!(load(&col("1")).map(|_| ()), Ok(()));
+    let e = load(&row("[1, 1]")).unwrap_err();
+    assert!(e.contains("65 wide exceeds the limit of 64"), "{e}");
+    let e = load(&col("[1; 1]")).unwrap_err();
+    assert!(e.contains("a 65 × 1 block matrix exceeds"), "{e}");
+    // blocks must fit: equal rows side by side, equal columns stacked
+    let bad = SRC.replace("[A, x; x', 7] = [A, x; x', 7]", "[A, x'] = [A, x']");
+    let e = load_text("b.hauv", &bad).unwrap_err().to_string();
+    assert!(e.contains("blocks side by side need equal rows"), "{e}");
+    let bad = SRC.replace("[A, x; x', 7] = [A, x; x', 7]", "[A; x] = [A; x]");
+    let e = load_text("b.hauv", &bad).unwrap_err().to_string();
+    assert!(e.contains("stacked blocks need equal columns"), "{e}");
+}
+
+#[test]
+fn operators_check_their_operands_shapes() {
+    const SRC: &str = "symbol x : vec3 in [-2, 2]
+symbol A : mat3 in [-1, 1]
+symbol a : scalar in [1, 2]
+claim ok \"shapes that fit\": A * x / a - x * a = A * x / a - a * x
+";
+    assert!(load_text("o.hauv", SRC).is_ok());
+    for (expr, what) in [
+        ("x + A", "+"),
+        ("x - A", "-"),
+        ("x' * A * A * x' * x", "*"),
+        ("A / x", "/ (divisor must be a scalar)"),
+        ("x ^ (A * x)'", "∧ (needs two 3-vectors)"),
+        ("(A * x)' ^ x", "∧ (needs two 3-vectors)"),
+    ] {
+        let src = format!(
+            "symbol x : vec3 in [-2, 2]\nsymbol A : mat3 in [-1, 1]\nclaim c \"c\": {expr} = {expr}\n"
+        );
+        let e = load_text("o.hauv", &src).unwrap_err().to_string();
+        assert!(e.contains(what), "{expr}: {e}");
+    }
+}
