@@ -145,3 +145,77 @@ fn ideal_actuation_and_bad_specifications() {
         Err(TrimError::Spec(_))
     ));
 }
+
+/// Every layout of unknowns — speed given or free, thrusters on or off, real or ideal
+/// actuation (7, 8, 10, 11, 13 and 14 unknowns) — is solved, and each trim re-checked.
+#[test]
+fn every_layout_of_unknowns_trims() {
+    let p = plant();
+    let glide = TrimSpec::glide(-45f64.to_radians());
+    let mut hover_off = TrimSpec::level(0.0);
+    hover_off.thrusters = false;
+    let mut glide_on = glide;
+    glide_on.thrusters = true;
+    let cases = [
+        (hover_off, Actuation::Real, 7, 0),
+        (glide, Actuation::Real, 8, 0),
+        (TrimSpec::level(1.0), Actuation::Real, 10, 3),
+        (glide_on, Actuation::Real, 11, 3),
+        (TrimSpec::level(1.0), Actuation::Ideal, 13, 6),
+        (glide_on, Actuation::Ideal, 14, 6),
+    ];
+    // (the spec, the actuation, unknowns, thrust inputs solved for)
+    for (spec, act, unknowns, thrusts) in cases {
+        let t = trim(&p, &spec, act).unwrap_or_else(|e| panic!("{unknowns}: {e}"));
+        // the input vector is the actuation's whole (ε commands last, 0 at a trim)
+        assert_eq!((t.unknowns, t.input.len()), (unknowns, act.inputs()));
+        assert!(
+            t.input[thrusts..].iter().all(|u| *u == 0.0),
+            "{:?}",
+            t.input
+        );
+        check_equilibrium(&p, &t);
+        assert!(t.rank <= unknowns.min(8) && t.rank > 0);
+        // ε_b, ε_p,x and one range per thrust input
+        assert_eq!(t.limits.len(), 2 + thrusts);
+    }
+    // level flight with the thrusters off: nothing balances the drag
+    let mut off = TrimSpec::level(1.0);
+    off.thrusters = false;
+    assert!(matches!(
+        trim(&p, &off, Actuation::Real),
+        Err(TrimError::NoTrim { .. })
+    ));
+}
+
+/// The specification's bounds, each at its edge: ±90° and the top speed.
+#[test]
+fn specification_bounds_at_their_edges() {
+    let p = plant();
+    let spec_err = |s: &TrimSpec| matches!(trim(&p, s, Actuation::Real), Err(TrimError::Spec(_)));
+    let mut s = TrimSpec::level(1.0);
+    s.flight_path = std::f64::consts::FRAC_PI_2;
+    assert!(spec_err(&s), "90° is not a flight path");
+    s.flight_path = -std::f64::consts::FRAC_PI_2;
+    assert!(spec_err(&s));
+    s.flight_path = 0.0;
+    s.speed = Some(hauv_model::MAX_SPEED);
+    assert!(
+        !spec_err(&s),
+        "the top speed is a valid request (Newton may still fail)"
+    );
+    s.speed = Some(hauv_model::MAX_SPEED * (1.0 + 1e-12));
+    assert!(spec_err(&s));
+    s.speed = Some(0.0);
+    assert!(!spec_err(&s));
+    for bad in [f64::NAN, f64::INFINITY] {
+        assert!(spec_err(&TrimSpec::level(1.0).with_depth(bad)));
+        let mut h = TrimSpec::level(1.0);
+        h.heading = bad;
+        assert!(spec_err(&h));
+        assert!(spec_err(&TrimSpec::level(1.0).with_turn_rate(bad)));
+    }
+    assert!(spec_err(
+        &TrimSpec::level(1.0).with_turn_rate(-hauv_model::MAX_ANGULAR_RATE * 1.001)
+    ));
+}
