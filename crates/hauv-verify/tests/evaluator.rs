@@ -207,12 +207,21 @@ claim ok \"shapes that fit\": A * x / a - x * a = A * x / a - a * x
 ";
     assert!(load_text("o.hauv", SRC).is_ok());
     for (expr, what) in [
-        ("x + A", "+"),
-        ("x - A", "-"),
-        ("x' * A * A * x' * x", "*"),
-        ("A / x", "/ (divisor must be a scalar)"),
-        ("x ^ (A * x)'", "∧ (needs two 3-vectors)"),
-        ("(A * x)' ^ x", "∧ (needs two 3-vectors)"),
+        ("x + A", "in +: 3-vector vs 3×3 matrix"),
+        ("x - A", "in -: 3-vector vs 3×3 matrix"),
+        ("x' * A * A * x' * x", "in *: 1×3 matrix vs 1×3 matrix"),
+        (
+            "A / x",
+            "in / (divisor must be a scalar): 3×3 matrix vs 3-vector",
+        ),
+        (
+            "x ^ (A * x)'",
+            "in ∧ (needs two 3-vectors): 3-vector vs 1×3 matrix",
+        ),
+        (
+            "(A * x)' ^ x",
+            "in ∧ (needs two 3-vectors): 1×3 matrix vs 3-vector",
+        ),
     ] {
         let src = format!(
             "symbol x : vec3 in [-2, 2]\nsymbol A : mat3 in [-1, 1]\nclaim c \"c\": {expr} = {expr}\n"
