@@ -306,3 +306,38 @@ proptest::proptest! {
         }
     }
 }
+
+/// The inputs' names and counts, which label the columns of B in reports.
+#[test]
+fn inputs_are_named_in_the_order_of_b() {
+    assert_eq!(
+        Actuation::Real.input_names(),
+        [
+            "thrust_stern",
+            "thrust_fore",
+            "thrust_aft",
+            "eps_p_rate_cmd",
+            "eps_b_rate_cmd"
+        ]
+    );
+    assert_eq!(
+        Actuation::Ideal.input_names(),
+        [
+            "tau_X",
+            "tau_Y",
+            "tau_Z",
+            "tau_K",
+            "tau_M",
+            "tau_N",
+            "eps_p_rate_cmd",
+            "eps_b_rate_cmd"
+        ]
+    );
+    for a in [Actuation::Real, Actuation::Ideal] {
+        assert_eq!(a.input_names().len(), a.inputs());
+    }
+    assert_eq!(
+        (Actuation::Real.name(), Actuation::Ideal.name()),
+        ("real", "ideal")
+    );
+}
