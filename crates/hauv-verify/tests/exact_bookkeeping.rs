@@ -1,0 +1,114 @@
+//! Exact mode's bookkeeping, number by number: the Schwartz–Zippel bound
+//! (degree / (p − divisor degree))^points with p = 2⁶¹ − 1, how many points it takes to reach
+//! 2⁻¹⁰⁰ (and that 32 is the most), a constant difference (bound 0 after 2 points), a
+//! violation's place, redraws when a denominator vanishes (at most 100), and `with`
+//! overrides evaluated in the field.
+
+use hauv_verify::exact::check::{MAX_POINTS, MAX_REDRAWS};
+use hauv_verify::exact::{ExactResult, ExactVerdict, check_program};
+use hauv_verify::{Program, load_text};
+
+/// The exact result of every form of the single claim of `src`.
+fn exact(src: &str) -> Vec<ExactResult> {
+    let unit = load_text("b.hauv", src).unwrap_or_else(|e| panic!("{e}"));
+    check_program(&Program { units: vec![unit] }, 1).remove(0).1
+}
+
+/// a^(2^k) by k squarings (degree 2^k in a), claimed equal to itself times one.
+fn power_claim(k: usize) -> String {
+    let mut t = String::from("symbol a : scalar in [1, 2]\nlet l0 = a\n");
+    for i in 1..=k {
+        t.push_str(&format!("let l{i} = l{} * l{}\n", i - 1, i - 1));
+    }
+    t + &format!("claim p \"p\": l{k} * 1 = l{k}\n")
+}
+
+#[test]
+fn the_error_bound_is_the_degree_over_p_per_point() {
+    // degree 2: 2/2⁶¹ = 2⁻⁶⁰ a point, 2⁻¹²⁰ after the 2 points every certificate needs
+    let r = exact(
+        "symbol x : vec3 in [-2, 2]\nsymbol y : vec3 in [-2, 2]\nclaim b \"b\": x' * y = y' * x\n",
+    );
+    assert_eq!(r[0].verdict, ExactVerdict::Certified);
+    assert_eq!((r[0].degree, r[0].points, r[0].redrawn), (2, 2, 0));
+    assert_eq!(r[0].log2_error, Some(-120.0));
+    assert_eq!(r[0].bound_text(), "≤ 2^-120");
+    // degree 2⁵⁷: 2⁻⁴ a point, 25 points reach exactly 2⁻¹⁰⁰
+    let r = exact(&power_claim(57));
+    assert_eq!(
+        (r[0].verdict, r[0].degree),
+        (ExactVerdict::Certified, 1 << 57)
+    );
+    assert_eq!((r[0].points, r[0].log2_error), (25, Some(-100.0)));
+    // degree 2⁵⁸: 2⁻³ a point, 32 points reach only 2⁻⁹⁶
+    let r = exact(&power_claim(58));
+    assert_eq!(
+        (r[0].verdict, r[0].points),
+        (ExactVerdict::Undecided, MAX_POINTS)
+    );
+    assert_eq!(r[0].log2_error, Some(-96.0));
+    assert_eq!(r[0].reason.as_deref(), Some("32 points reach only 2^-96"));
+    // degree 2⁶¹ is not below p (as a float, p = 2⁶¹): no bound at all
+    let r = exact(&power_claim(61));
+    assert_eq!((r[0].verdict, r[0].points), (ExactVerdict::Undecided, 1));
+    assert!(
+        r[0].reason.as_deref().unwrap().contains("is not below p"),
+        "{:?}",
+        r[0].reason
+    );
+    assert_eq!(r[0].bound_text(), "-");
+}
+
+#[test]
+fn a_constant_difference_needs_two_points_and_has_bound_zero() {
+    let r = exact("symbol a : scalar in [1, 2]\nclaim c \"c\": 1 + 1 = 2\n");
+    assert_eq!(r[0].verdict, ExactVerdict::Certified);
+    assert_eq!((r[0].degree, r[0].points, r[0].log2_error), (0, 2, None));
+    assert_eq!(r[0].bound_text(), "0");
+}
+
+#[test]
+fn a_violation_names_its_point_link_and_entry() {
+    let r = exact("symbol a : scalar in [1, 2]\nclaim v \"v\": [a; a] = [a; a] = [a; 2 * a]\n");
+    assert_eq!(r[0].verdict, ExactVerdict::RefutedExactly);
+    assert_eq!(
+        r[0].reason.as_deref(),
+        Some("violated at field point 1 (entry 2 of link 2)")
+    );
+    assert_eq!(r[0].points, 1);
+    assert_eq!(r[0].bound_text(), "-");
+}
+
+#[test]
+fn a_denominator_that_always_vanishes_is_redrawn_up_to_the_bound() {
+    let r = exact("symbol a : scalar in [1, 2]\nclaim z \"z\": 1 / (a - a) = 1 / (a - a)\n");
+    assert_eq!(r[0].verdict, ExactVerdict::Undecided);
+    assert_eq!((r[0].redrawn, r[0].points), (MAX_REDRAWS + 1, 0));
+    assert!(
+        r[0].reason
+            .as_deref()
+            .unwrap()
+            .starts_with("a denominator vanished at 101 points")
+    );
+}
+
+#[test]
+fn with_overrides_hold_in_the_field() {
+    let src = "symbol x : vec3 varying in [-2, 2]
+symbol y : vec3 in [-2, 2]
+claim w \"|x|² changes at 2 x'ẋ\": ddt(x' * x) = 2 * x' * ddt(x)
+  reading \"x at rest\" with x const: ddt(x' * x) = 0
+  reading \"ẋ = y\" with ddt(x) = y: ddt(x' * x) = 2 * x' * y
+";
+    let r = exact(src);
+    assert_eq!(r.len(), 3);
+    for f in &r {
+        assert_eq!(f.verdict, ExactVerdict::Certified, "{:?}", f.reason);
+    }
+    // and without its override the reading is refuted
+    let bare = src.replace(" with ddt(x) = y", "");
+    let r = exact(&bare);
+    assert_eq!(r[2].verdict, ExactVerdict::RefutedExactly);
+    let bare = src.replace(" with x const", "");
+    assert_eq!(exact(&bare)[1].verdict, ExactVerdict::RefutedExactly);
+}
