@@ -668,3 +668,7 @@ impl Plant {
         Ok(self.derivative(&PlantState::from_vector(x), u)?.to_vector())
     }
 }
+
+#[cfg(test)]
+#[path = "plant_tests.rs"]
+mod tests;
