@@ -6,6 +6,7 @@
 use hauv_verify::Pos;
 use hauv_verify::matrix::{Entry, Mat};
 use hauv_verify::value::{Jet, Shape, Value, jabs, jdot};
+use num_dual::DualNum;
 
 type E = (Jet, Jet);
 
@@ -23,14 +24,25 @@ fn each_operation_carries_its_magnitude() {
     // a difference keeps the sum of the magnitudes: cancellation does not shrink it
     assert_eq!(re(e(2.0, 3.0).sub(e(5.0, 7.0))), (-3.0, 10.0));
     assert_eq!(re(e(2.0, 3.0).mul(e(5.0, 7.0))), (10.0, 21.0));
-    // q = 6/2 = 3, magnitude 3/|2| + |3|·1/|2| = 3
-    assert_eq!(re(e(6.0, 3.0).div(e(2.0, 1.0))), (3.0, 3.0));
-    assert_eq!(re(e(6.0, 3.0).div(e(-2.0, 1.0))), (-3.0, 3.0));
+    // q = 6/2 = 3, magnitude 3/|2| + |3|·4/|2| = 7.5 (no magnitude 1, where · and / agree)
+    assert_eq!(re(e(6.0, 3.0).div(e(2.0, 4.0))), (3.0, 7.5));
+    assert_eq!(re(e(6.0, 3.0).div(e(-2.0, 4.0))), (-3.0, 7.5));
     assert_eq!(re(e(2.0, 3.0).neg()), (-2.0, 3.0));
     assert_eq!(re(e(-2.0, 3.0).abs()), (2.0, 3.0));
     assert_eq!(re(e(2.0, 3.0).abs()), (2.0, 3.0));
-    // x³ at 2 with magnitude 1: 8, and |8| + |3·2²|·1 = 20
-    assert_eq!(re(e(2.0, 1.0).powf(3.0)), (8.0, 20.0));
+    // x³ at 2 with magnitude 2: 8, and |8| + |3·2²|·2 = 32
+    assert_eq!(re(e(2.0, 2.0).powf(3.0)), (8.0, 32.0));
+    // a smooth function: |f(x)| + |f'(x)|·mag(x); exp at 0 with magnitude 3: 1 + 1·3
+    let (v, m) = hauv_verify::value::apply(
+        Jet::from_re(0.0),
+        Jet::from_re(3.0),
+        |x| x.exp(),
+        |x| x.exp(),
+    );
+    assert_eq!((v.re, m.re), (1.0, 4.0));
+    let (v, m) =
+        hauv_verify::value::apply(Jet::from_re(2.0), Jet::from_re(3.0), |x| x * x, |x| x * 2.0);
+    assert_eq!((v.re, m.re), (4.0, 16.0));
     assert_eq!(re(e(4.0, 9.0).sqrt_norm()), (2.0, 3.0));
     assert_eq!(re(<E as Entry>::constant(-1.5)), (-1.5, 1.5));
     assert_eq!(
