@@ -45,7 +45,7 @@ fn every_bound_constant_is_what_the_log_gives() {
     assert_eq!(ts, 30.0); // 3 / min K₁ = 3 / 0.1
     // the log interval is max(log_every 0.5, controller sample time 0.05) = 0.5 s
     let rho = 0.1; // min over K₁ and K₂
-    // two phases; settled: A [10 + 30, 45], B [1000 + 30, 1031]
+    // two phases; settled: A [10 + 30, 45], B [45 + 30, 1031]
     run.phases = vec![
         PhaseWindow {
             name: "A".into(),
@@ -53,9 +53,10 @@ fn every_bound_constant_is_what_the_log_gives() {
             arrive: 20.0,
             end: 45.0,
         },
+        // B starts where A ends (phases are contiguous): A's samples are not B's
         PhaseWindow {
             name: "B".into(),
-            start: 1000.0,
+            start: 45.0,
             arrive: 1010.0,
             end: 1031.0,
         },
@@ -201,4 +202,87 @@ fn fewer_than_two_settled_samples_measure_nothing() {
     run.log.records = vec![at(30.0), at(30.5)];
     let s = analyse(0, &run, &m, &p).stats.expect("two settled samples");
     assert_eq!((s.settled_samples, s.eq16_pairs), (2, 1));
+}
+
+/// Eq. 16 integrated with β moving: V = V₁ + V₂ + ½‖β − β*‖², with β* the LP's minimiser,
+/// which is exact and unique when d is what the rules can represent (ω* = 0, so φ = 0 and
+/// the bound is −ϱ‖z‖² dt); ‖z‖ counts z₂ as well as z₁; a pair 1.5 log intervals apart
+/// still counts, one further apart does not.
+#[test]
+fn eq16_integrates_v_with_the_lp_beta_star_and_z_whole() {
+    let (m, p, mut run) = setup();
+    let fz = m.controller.fuzzy.clone();
+    let l = fz.rules();
+    assert_eq!(l, 3);
+    let rho = 0.1;
+    run.phases = vec![PhaseWindow {
+        name: "W".into(),
+        start: 0.0,
+        arrive: 1.0,
+        end: 100.0,
+    }];
+    // settled from 30 s; the gap 31.75 → 32.75 (2 log intervals) is not a pair, 31 → 31.75
+    // (exactly 1.5) is
+    let t = [30.0, 30.5, 31.0, 31.75, 32.75, 33.25, 33.75];
+    let z2: [f64; 7] = [-0.2, 0.0, 0.2, 0.1, -0.1, 0.05, 0.15];
+    let w: [f64; 7] = [0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5];
+    let beta_true = |i: usize| [1.0 + i as f64, 2.0 - i as f64, 0.5 * i as f64];
+    let q_of = |z: f64| {
+        let mut q = [0.0; 3];
+        fz.q(z, &mut q);
+        q
+    };
+    // ‖z‖ = √(w² + 6 z₂²) (z₂ the same in every DOF)
+    let zn: Vec<f64> = (0..7)
+        .map(|k| (w[k] * w[k] + 6.0 * z2[k] * z2[k]).sqrt())
+        .collect();
+    // β_k = β* + k/2 in every entry: ½‖β_k − β*‖² = ½ · 18 · k²/4
+    let half_beta = |k: usize| 0.5 * 18.0 * (k as f64 / 2.0).powi(2);
+    let v2 = |k: usize| 0.1 * k as f64;
+    let pairs = [
+        (0, 1, 1.0),
+        (1, 2, -1.0),
+        (2, 3, -1.0),
+        (4, 5, -1.0),
+        (5, 6, -1.0),
+    ];
+    let mut vtot = [0.0; 7];
+    vtot[4] = 50.0; // after the gap V may jump
+    for (a, b, extra) in pairs {
+        let bound = 0.5 * (-rho * zn[a] * zn[a] - rho * zn[b] * zn[b]) * (t[b] - t[a]);
+        vtot[b] = vtot[a] + bound + extra;
+    }
+    let template = run.log.records[0].clone();
+    run.log.records = (0..7)
+        .map(|k| {
+            let mut r = template.clone();
+            r.t = t[k];
+            r.z1 = Vector6::new(w[k], 0.0, 0.0, 0.0, 0.0, 0.0);
+            r.z2 = Vector6::repeat(z2[k]);
+            let q = q_of(z2[k]);
+            r.d = Vector6::from_fn(|i, _| (0..3).map(|j| q[j] * beta_true(i)[j]).sum());
+            r.beta = (0..6 * l)
+                .map(|n| beta_true(n / l)[n % l] + k as f64 / 2.0)
+                .collect();
+            r.v2 = v2(k);
+            r.v1 = vtot[k] - v2(k) - half_beta(k);
+            r
+        })
+        .collect();
+    let s = analyse(0, &run, &m, &p).stats.expect("7 settled samples");
+    // d is exactly representable: the LP's error is its tolerance (1e-8 relative on |d| ≤ 6)
+    assert!(s.omega_star.iter().all(|w| *w < 1e-6), "{:?}", s.omega_star);
+    assert_eq!((s.eq16_violations, s.eq16_pairs), (1, 5));
+    let emp = zn.iter().copied().fold(0.0, f64::max);
+    assert!(
+        (s.empirical - emp).abs() < 1e-12,
+        "{} vs {emp}",
+        s.empirical
+    );
+    // ‖β‖ of the last sample: β* + 3 in every entry
+    let last: f64 = (0..18)
+        .map(|n| (beta_true(n / 3)[n % 3] + 3.0).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!((s.beta_norm_max - last).abs() < 1e-12);
 }
