@@ -239,18 +239,29 @@ fn eq16_integrates_v_with_the_lp_beta_star_and_z_whole() {
     // β_k = β* + k/2 in every entry: ½‖β_k − β*‖² = ½ · 18 · k²/4
     let half_beta = |k: usize| 0.5 * 18.0 * (k as f64 / 2.0).powi(2);
     let v2 = |k: usize| 0.1 * k as f64;
-    let pairs = [
+    // V near 10⁹, so the rounding allowance 10⁻¹² (|V_a| + |V_b|) ≈ 2·10⁻³ is far above both
+    // the float rounding of V (10⁻⁷) and the LP's error in β* (≈ 10⁻⁵ in ½‖β − β*‖²):
+    // margins ±1, and two at the allowance — half of it (allowed) and twice it (a violation)
+    let tol = |a: f64, b: f64| 1e-12 * (a.abs() + b.abs());
+    let mut vtot = [0.0; 7];
+    vtot[0] = 1e9;
+    vtot[4] = 1e9 + 50.0; // after the gap V may jump
+    let pairs: [(usize, usize, f64); 5] = [
         (0, 1, 1.0),
         (1, 2, -1.0),
-        (2, 3, -1.0),
-        (4, 5, -1.0),
+        (2, 3, 0.5),
+        (4, 5, 2.0),
         (5, 6, -1.0),
     ];
-    let mut vtot = [0.0; 7];
-    vtot[4] = 50.0; // after the gap V may jump
     for (a, b, extra) in pairs {
         let bound = 0.5 * (-rho * zn[a] * zn[a] - rho * zn[b] * zn[b]) * (t[b] - t[a]);
-        vtot[b] = vtot[a] + bound + extra;
+        let v_b = vtot[a] + bound;
+        vtot[b] = v_b
+            + if extra.abs() == 1.0 {
+                extra
+            } else {
+                extra * tol(vtot[a], v_b)
+            };
     }
     let template = run.log.records[0].clone();
     run.log.records = (0..7)
@@ -272,7 +283,8 @@ fn eq16_integrates_v_with_the_lp_beta_star_and_z_whole() {
     let s = analyse(0, &run, &m, &p).stats.expect("7 settled samples");
     // d is exactly representable: the LP's error is its tolerance (1e-8 relative on |d| ≤ 6)
     assert!(s.omega_star.iter().all(|w| *w < 1e-6), "{:?}", s.omega_star);
-    assert_eq!((s.eq16_violations, s.eq16_pairs), (1, 5));
+    // the pairs with +1 and with twice the allowance
+    assert_eq!((s.eq16_violations, s.eq16_pairs), (2, 5));
     let emp = zn.iter().copied().fold(0.0, f64::max);
     assert!(
         (s.empirical - emp).abs() < 1e-12,

@@ -112,3 +112,39 @@ claim w \"|x|² changes at 2 x'ẋ\": ddt(x' * x) = 2 * x' * ddt(x)
     let bare = src.replace(" with x const", "");
     assert_eq!(exact(&bare)[1].verdict, ExactVerdict::RefutedExactly);
 }
+
+#[test]
+fn verdicts_are_named_as_reports_print_them() {
+    use ExactVerdict::*;
+    let names: Vec<&str> = [
+        Certified,
+        RefutedExactly,
+        NotRational,
+        NotApplicable,
+        Undecided,
+    ]
+    .iter()
+    .map(|v| v.name())
+    .collect();
+    assert_eq!(
+        names,
+        [
+            "certified",
+            "refuted-exactly",
+            "not-rational",
+            "not-applicable",
+            "undecided"
+        ]
+    );
+    let q: Vec<bool> = [
+        Certified,
+        RefutedExactly,
+        NotRational,
+        NotApplicable,
+        Undecided,
+    ]
+    .iter()
+    .map(|v| v.qualifies())
+    .collect();
+    assert_eq!(q, [true, true, false, false, true]);
+}
