@@ -47,3 +47,36 @@ fn three_laws_on_one_station_keeping() {
     let end = |k: usize| d[k].beta_norm.last().unwrap().1;
     assert!(end(1) < end(0), "σ-mod {} vs paper {}", end(1), end(0));
 }
+
+/// Runs on a pool: every index is run once and recorded, with the result `run_one` gives
+/// on its own (the pool's thread count does not change a run), whether it completed or
+/// diverged.
+#[test]
+fn run_indices_records_every_run_as_run_one_gives_it() {
+    use hauv_campaign::{run_indices, run_one};
+    use std::sync::Mutex;
+    let (spec, p) = (CampaignSpec::default(), ValidParams::folaga());
+    let never = AtomicBool::new(false);
+    let seen = Mutex::new(Vec::new());
+    run_indices(&spec, 2, &[5, 3], &p, 2, &never, &|r, m| {
+        seen.lock().unwrap().push((r, m))
+    })
+    .unwrap();
+    let mut seen = seen.into_inner().unwrap();
+    seen.sort_by_key(|(r, _)| r.index);
+    assert_eq!(seen.len(), 2);
+    for (r, m) in seen {
+        assert_eq!(
+            (r.clone(), m.clone()),
+            run_one(&spec, 2, r.index, &p, &never)
+        );
+        // a run that diverged is recorded too (run 3 of seed 2 does, at 5.6 N of current);
+        // only an interrupted one would not be
+        assert!(
+            r.failure
+                .as_ref()
+                .is_none_or(|f| !f.contains("interrupted"))
+        );
+        assert!(r.stats.is_some(), "{r:?}");
+    }
+}
