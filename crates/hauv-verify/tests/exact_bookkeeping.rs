@@ -111,6 +111,14 @@ claim w \"|x|² changes at 2 x'ẋ\": ddt(x' * x) = 2 * x' * ddt(x)
     assert_eq!(r[2].verdict, ExactVerdict::RefutedExactly);
     let bare = src.replace(" with x const", "");
     assert_eq!(exact(&bare)[1].verdict, ExactVerdict::RefutedExactly);
+    // a rate of the wrong shape is refused when the file is loaded (so the field never
+    // sees one)
+    let bad = src.replace("with ddt(x) = y", "with ddt(x) = y'");
+    let e = load_text("b.hauv", &bad).unwrap_err().to_string();
+    assert!(
+        e.contains("shape mismatch in with ddt(x) =: 3-vector vs 1×3 matrix"),
+        "{e}"
+    );
 }
 
 #[test]
