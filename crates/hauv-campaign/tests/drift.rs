@@ -40,6 +40,33 @@ fn three_laws_on_one_station_keeping() {
             s.max_position_error
         );
     }
+    // the paper's law flown here on the same station keeping (built as the docs describe
+    // it): the series is its ‖β‖₂ every 6th record, its error the largest ‖η̃₁..₃‖
+    let mut m = hauv_sim::Mission::sampling();
+    let to = [m.start[0], m.start[1], m.start[2], m.start[5]];
+    m.phases.truncate(1);
+    m.phases[0].to = to;
+    m.phases[0].hold = spec.drift_duration;
+    m.sim.log_every = 5.0;
+    let run = hauv_sim::simulate(&m, &ValidParams::folaga(), &mut |_| {});
+    let mine: Vec<(f64, f64)> = run
+        .log
+        .records
+        .iter()
+        .step_by(6)
+        .map(|r| (r.t, r.beta.iter().map(|b| b * b).sum::<f64>().sqrt()))
+        .collect();
+    assert_eq!(d[0].beta_norm, mine);
+    let err = run
+        .log
+        .records
+        .iter()
+        .map(|r| r.eta_tilde.fixed_rows::<3>(0).norm())
+        .fold(0.0, f64::max);
+    assert_eq!(
+        d[0].max_position_error, err,
+        "shorter than an hour: the whole run"
+    );
     // the box |β_ij| ≤ 5 is never reached in 5 minutes: projection is the paper's law
     assert_eq!(d[2].beta_norm, d[0].beta_norm);
     assert_eq!(d[2].max_position_error, d[0].max_position_error);
