@@ -156,3 +156,28 @@ fn verdicts_are_named_as_reports_print_them() {
     .collect();
     assert_eq!(q, [true, true, false, false, true]);
 }
+
+#[test]
+fn inequality_assumptions_are_counted_as_ignored_and_equalities_refuse_the_claim() {
+    let r = exact(
+        "symbol a : scalar in [1, 2]\nclaim i \"i\": a * a = a * a\n  assume a > 1.5\n  assume a < 1.9\n",
+    );
+    assert_eq!(
+        (r[0].verdict, r[0].ignored_assumptions),
+        (ExactVerdict::Certified, 2)
+    );
+    let r = exact("symbol a : scalar in [1, 2]\nclaim e \"e\": a * a = a * a\n  assume a = 1.5\n");
+    assert_eq!(r[0].verdict, ExactVerdict::NotApplicable);
+    assert!(
+        r[0].reason
+            .as_deref()
+            .unwrap()
+            .starts_with("an equality `assume`")
+    );
+    let r = exact("symbol a : scalar in [1, 2]\nclaim n \"n\": a <= a + 1\n");
+    assert_eq!(r[0].verdict, ExactVerdict::NotApplicable);
+    assert_eq!(
+        r[0].reason.as_deref(),
+        Some("an inequality: GF(p) has no order")
+    );
+}
