@@ -103,6 +103,7 @@ fn the_hull_glides_steeply_on_ballast_and_battery_alone() {
     }
     let steep = trim(&p, &TrimSpec::glide(-60f64.to_radians()), Actuation::Real).unwrap();
     check_equilibrium(&p, &steep);
+    assert!(!steep.reachable());
     let b = steep.binding();
     assert_eq!(b.len(), 1);
     assert_eq!(b[0].name, "eps_p_x");
