@@ -181,3 +181,30 @@ fn inequality_assumptions_are_counted_as_ignored_and_equalities_refuse_the_claim
         Some("an inequality: GF(p) has no order")
     );
 }
+
+/// A denominator of degree D leaves p − D field values where it does not vanish: the bound
+/// per point is degree / (p − D), visible once D is a sizeable fraction of p.
+#[test]
+fn the_bound_counts_the_denominators_degree() {
+    let mut t = String::from("symbol a : scalar in [1, 2]\nlet l0 = a\n");
+    for i in 1..=57 {
+        t.push_str(&format!("let l{i} = l{} * l{}\n", i - 1, i - 1));
+    }
+    t.push_str("claim q \"q\": l57 / l57 = 1\n");
+    let r = exact(&t);
+    assert_eq!(r[0].verdict, ExactVerdict::Certified, "{:?}", r[0].reason);
+    assert_eq!(r[0].divisor_degree, 1 << 57);
+    let p = hauv_verify::exact::P as f64;
+    let per_point = (r[0].degree as f64).log2() - (p - r[0].divisor_degree as f64).log2();
+    // D = p/16 costs log2(16/15) ≈ 0.093 bits a point against the bound with D = 0:
+    // 57 − 60.907 = −3.907 instead of −4, so 26 points instead of 25
+    let deg = (r[0].degree as f64).log2();
+    assert!(
+        per_point > deg - 61.0 && per_point < deg - 60.9,
+        "{per_point}"
+    );
+    assert_eq!(r[0].points, 26);
+    let points = (-100.0 / per_point).ceil() as usize;
+    assert_eq!(r[0].points, points.max(2));
+    assert_eq!(r[0].log2_error, Some(per_point * points as f64));
+}
