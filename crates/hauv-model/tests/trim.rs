@@ -220,3 +220,29 @@ fn specification_bounds_at_their_edges() {
         &TrimSpec::level(1.0).with_turn_rate(-hauv_model::MAX_ANGULAR_RATE * 1.001)
     ));
 }
+
+/// Any heading: the velocity equations hold along ψ, not along north.
+#[test]
+fn a_trim_flies_along_its_heading() {
+    let p = plant();
+    for psi in [60f64.to_radians(), -135f64.to_radians()] {
+        let mut s = TrimSpec::level(1.0);
+        s.heading = psi;
+        let t = trim(&p, &s, Actuation::Real).unwrap();
+        let (_, eta_dot) = check_equilibrium(&p, &t);
+        // Newton's 1e-10 on the velocity residual
+        assert!((eta_dot[0] - psi.cos()).abs() < 1e-9, "{psi}: {eta_dot:?}");
+        assert!((eta_dot[1] - psi.sin()).abs() < 1e-9, "{psi}: {eta_dot:?}");
+        assert!(eta_dot[2].abs() < 1e-9 && (t.state.eta[5] - psi).abs() < 1e-15);
+        let mut g = TrimSpec::glide(-45f64.to_radians());
+        g.heading = psi;
+        let t = trim(&p, &g, Actuation::Real).unwrap();
+        let (_, eta_dot) = check_equilibrium(&p, &t);
+        let horizontal = eta_dot[0] * psi.cos() + eta_dot[1] * psi.sin();
+        let across = -eta_dot[0] * psi.sin() + eta_dot[1] * psi.cos();
+        assert!((horizontal - t.speed * 45f64.to_radians().cos()).abs() < 1e-9);
+        assert!((eta_dot[2] - t.speed * 45f64.to_radians().sin()).abs() < 1e-9);
+        // sideslip is free, but a straight glide of a symmetric hull has none
+        assert!(across.abs() < 1e-6, "{across}");
+    }
+}
