@@ -175,3 +175,43 @@ fn a_replay_file_reproduces_the_run_bit_for_bit() {
         serde_json::to_string(&again).unwrap()
     );
 }
+
+/// A rule that never fires on the samples (z₂ stays near 0.75, the rule centred at −0.2 has
+/// a weight below 10⁻⁶) keeps the consequent 0, and both fits equal the fits over the other
+/// two rules alone.
+#[test]
+fn rules_that_never_fire_keep_a_zero_consequent() {
+    let zs = [0.72, 0.75, 0.8, 0.74, 0.78];
+    let d = [0.3, -0.2, 0.1, 0.4, 0.0];
+    let (q, _) = samples(&zs, &d);
+    assert!(
+        zs.iter()
+            .all(|z| q_of(*z)[0] < hauv_campaign::fit::MIN_FIRING)
+    );
+    assert!(
+        zs.iter()
+            .all(|z| q_of(*z)[1] >= hauv_campaign::fit::MIN_FIRING)
+    );
+    let s = Samples { q: &q, d: &d, l: 3 };
+    // the same samples with the first column left out
+    let q2: Vec<f64> = zs.iter().flat_map(|z| q_of(*z)[1..].to_vec()).collect();
+    let s2 = Samples {
+        q: &q2,
+        d: &d,
+        l: 2,
+    };
+    for (full, two) in [
+        (chebyshev(&s).unwrap(), chebyshev(&s2).unwrap()),
+        (least_squares(&s).unwrap(), least_squares(&s2).unwrap()),
+    ] {
+        assert_eq!(full.beta[0], 0.0);
+        assert_eq!(full.beta[1..], two.beta[..]);
+        // ω over all three columns: the first contributes q·0, below 10⁻⁶ · 0 = 0
+        assert!(
+            (full.omega - two.omega).abs() < 1e-15,
+            "{} vs {}",
+            full.omega,
+            two.omega
+        );
+    }
+}
