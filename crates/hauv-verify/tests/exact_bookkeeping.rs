@@ -14,13 +14,18 @@ fn exact(src: &str) -> Vec<ExactResult> {
     check_program(&Program { units: vec![unit] }, 1).remove(0).1
 }
 
-/// a^(2^k) by k squarings (degree 2^k in a), claimed equal to itself times one.
-fn power_claim(k: usize) -> String {
+/// `l_k = a^(2^k)` by k squarings (degree 2^k in a).
+fn squarings(k: usize) -> String {
     let mut t = String::from("symbol a : scalar in [1, 2]\nlet l0 = a\n");
     for i in 1..=k {
         t.push_str(&format!("let l{i} = l{} * l{}\n", i - 1, i - 1));
     }
-    t + &format!("claim p \"p\": l{k} * 1 = l{k}\n")
+    t
+}
+
+/// a^(2^k) claimed equal to itself times one.
+fn power_claim(k: usize) -> String {
+    squarings(k) + &format!("claim p \"p\": l{k} * 1 = l{k}\n")
 }
 
 #[test]
@@ -124,16 +129,14 @@ claim w \"|x|² changes at 2 x'ẋ\": ddt(x' * x) = 2 * x' * ddt(x)
 #[test]
 fn verdicts_are_named_as_reports_print_them() {
     use ExactVerdict::*;
-    let names: Vec<&str> = [
+    let all = [
         Certified,
         RefutedExactly,
         NotRational,
         NotApplicable,
         Undecided,
-    ]
-    .iter()
-    .map(|v| v.name())
-    .collect();
+    ];
+    let names: Vec<&str> = all.iter().map(|v| v.name()).collect();
     assert_eq!(
         names,
         [
@@ -144,16 +147,7 @@ fn verdicts_are_named_as_reports_print_them() {
             "undecided"
         ]
     );
-    let q: Vec<bool> = [
-        Certified,
-        RefutedExactly,
-        NotRational,
-        NotApplicable,
-        Undecided,
-    ]
-    .iter()
-    .map(|v| v.qualifies())
-    .collect();
+    let q: Vec<bool> = all.iter().map(|v| v.qualifies()).collect();
     assert_eq!(q, [true, true, false, false, true]);
 }
 
@@ -186,11 +180,7 @@ fn inequality_assumptions_are_counted_as_ignored_and_equalities_refuse_the_claim
 /// per point is degree / (p − D), visible once D is a sizeable fraction of p.
 #[test]
 fn the_bound_counts_the_denominators_degree() {
-    let mut t = String::from("symbol a : scalar in [1, 2]\nlet l0 = a\n");
-    for i in 1..=57 {
-        t.push_str(&format!("let l{i} = l{} * l{}\n", i - 1, i - 1));
-    }
-    t.push_str("claim q \"q\": l57 / l57 = 1\n");
+    let t = squarings(57) + "claim q \"q\": l57 / l57 = 1\n";
     let r = exact(&t);
     assert_eq!(r[0].verdict, ExactVerdict::Certified, "{:?}", r[0].reason);
     assert_eq!(r[0].divisor_degree, 1 << 57);
