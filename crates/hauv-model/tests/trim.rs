@@ -246,3 +246,43 @@ fn a_trim_flies_along_its_heading() {
         assert!(across.abs() < 1e-6, "{across}");
     }
 }
+
+/// The Fòlaga is symmetric about its x–z plane, and so is the initial guess (level, no
+/// thrust): a trim in the vertical plane (no turn) has no roll, no sway and no lateral force,
+/// in every layout of unknowns — the lateral jets, or τ's sway, roll and yaw components, are
+/// zero and the stern jet (or surge force) alone balances the drag.
+#[test]
+fn a_trim_in_the_vertical_plane_is_port_starboard_symmetric() {
+    let p = plant();
+    let mut glide_on = TrimSpec::glide(-45f64.to_radians());
+    glide_on.thrusters = true;
+    let mut climb = TrimSpec::level(0.8);
+    climb.flight_path = 10f64.to_radians();
+    for spec in [
+        TrimSpec::level(1.0),
+        climb,
+        TrimSpec::glide(-45f64.to_radians()),
+        glide_on,
+    ] {
+        for act in [Actuation::Real, Actuation::Ideal] {
+            let t = trim(&p, &spec, act).unwrap_or_else(|e| panic!("{spec:?} {act:?}: {e}"));
+            check_equilibrium(&p, &t);
+            let lateral: &[usize] = match act {
+                Actuation::Real => &[1, 2],
+                _ => &[1, 3, 5],
+            };
+            // Newton's stopping level 1e-10; the symmetric part of each step is exact, so
+            // anything lateral is rounding
+            let tol = 1e-9;
+            assert!(t.state.eta[3].abs() < tol, "roll {:?}", t.state.eta);
+            assert!(t.state.nu[1].abs() < tol, "sway {:?}", t.state.nu);
+            for &k in lateral {
+                assert!(t.input[k].abs() < tol, "{act:?} input {k}: {:?}", t.input);
+            }
+            if spec.speed.is_some_and(|u| u > 0.0) {
+                // powered flight at a given speed: the surge input carries the drag
+                assert!(t.input[0].abs() > 1e-3, "{:?}", t.input);
+            }
+        }
+    }
+}
