@@ -122,12 +122,27 @@ pub fn chebyshev(s: &Samples) -> Result<Fit, FitError> {
 }
 
 fn chebyshev_firing(s: &Samples) -> Result<Fit, FitError> {
+    generate(s).map(|(fit, _)| fit)
+}
+
+/// What constraint generation did: LPs solved and the rows of the last one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Rounds {
+    lps: usize,
+    rows: usize,
+}
+
+/// Most samples solved as one LP at once; above it, constraint generation.
+const DIRECT_LP: usize = 256;
+
+/// [`chebyshev_firing`] with its [`Rounds`].
+fn generate(s: &Samples) -> Result<(Fit, Rounds), FitError> {
     let n = s.n();
     if n == 0 {
         return Err(FitError::Empty);
     }
-    if n <= 256 {
-        return lp(s);
+    if n <= DIRECT_LP {
+        return lp(s).map(|f| (f, Rounds { lps: 1, rows: n }));
     }
     let l = s.l;
     let ls = least_squares_firing(s)?;
@@ -151,7 +166,7 @@ fn chebyshev_firing(s: &Samples) -> Result<Fit, FitError> {
         )
     });
     active.extend([imin, imax]);
-    for _ in 0..100 {
+    for round in 1..=100 {
         active.sort_unstable();
         active.dedup();
         let q: Vec<f64> = active
@@ -164,16 +179,23 @@ fn chebyshev_firing(s: &Samples) -> Result<Fit, FitError> {
         let worst = r.iter().copied().fold(0.0, f64::max);
         // the subset attains `sub.omega`; every sample within it (plus rounding) ⇒ optimal
         if worst <= sub.omega * (1.0 + 1e-12) + 1e-15 {
-            return Ok(Fit {
-                omega: worst,
-                beta: sub.beta,
-            });
+            let rounds = Rounds {
+                lps: round,
+                rows: active.len(),
+            };
+            return Ok((
+                Fit {
+                    omega: worst,
+                    beta: sub.beta,
+                },
+                rounds,
+            ));
         }
         let mut viol: Vec<usize> = (0..n).filter(|k| r[*k] > sub.omega).collect();
         viol.sort_by(|a, b| r[*b].total_cmp(&r[*a]));
         active.extend(viol.into_iter().take(32));
     }
-    lp(s)
+    lp(s).map(|f| (f, Rounds { lps: 101, rows: n }))
 }
 
 /// The Chebyshev (minimax) fit as one LP over every sample (no constraint generation), over
@@ -320,3 +342,7 @@ fn least_squares_firing(s: &Samples) -> Result<Fit, FitError> {
         beta,
     })
 }
+
+#[cfg(test)]
+#[path = "fit_tests.rs"]
+mod tests;
