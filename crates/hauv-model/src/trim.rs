@@ -14,8 +14,12 @@
 //! [`Plant::state_derivative`]) and a backtracking line search; each step is the
 //! minimum-norm least-squares solution of the scaled linear system by faer's SVD, which
 //! reveals the rank: when there are more unknowns than independent equations (the trim is not
-//! unique) Newton moves least from the initial guess — level, neutral ballast, battery at
-//! mid-travel, no thrust — so the reported trim is the one nearest to it.
+//! unique) each step moves least from where Newton is, so the reported trim is the member of
+//! the family that these steps reach from the initial guess — level, neutral ballast, battery
+//! at mid-travel, no thrust (a glide: at the path angle, 0.3 m/s, 10 % of the tank heavy or
+//! light). That member is near the guess but in general not the nearest one: along the 45°
+//! glide's family, faster glides with more ballast are closer to the guess in the scaled
+//! norm than the one reported (`tests/trim.rs` measures it).
 
 use crate::error::ModelError;
 use crate::jets::N_JETS;
@@ -171,8 +175,8 @@ pub struct Trim {
     /// Newton iterations.
     pub iterations: usize,
     /// Number of unknowns and the rank of the Jacobian at the trim: fewer equations than
-    /// unknowns (or a rank below them) means the trim is not unique and this is the one
-    /// nearest the initial guess.
+    /// unknowns (or a rank below them) means the trim is not unique and this is the member
+    /// that minimum-norm Newton steps reach from the initial guess (see the module docs).
     pub unknowns: usize,
     /// Rank of the Jacobian at the trim.
     pub rank: usize,
@@ -516,5 +520,40 @@ fn limit(name: &'static str, value: f64, lo: f64, hi: f64) -> LimitUse {
         lo,
         hi,
         excess: (lo - value).max(value - hi).max(0.0),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rank threshold is relative: 1e-10 of the largest singular value (here 100), so a
+    /// singular value of 1e-9 is a direction the equations do not see and gets no step.
+    #[test]
+    fn the_step_drops_singular_values_below_1e_10_of_the_largest() {
+        let mut j = faer::Mat::<f64>::zeros(8, 8);
+        for i in 0..8 {
+            j[(i, i)] = if i == 7 { 1e-9 } else { 100.0 };
+        }
+        let r = [1.0; 8];
+        let (dz, rank) = step(&j, &r, &[1.0; 8]).unwrap();
+        assert_eq!(rank, 7);
+        assert_eq!(dz[7], 0.0);
+        // the kept directions: −r/σ exactly (a diagonal J's SVD is exact up to a sign)
+        for d in &dz[..7] {
+            assert!((d + 0.01).abs() < 1e-15, "{dz:?}");
+        }
+        // scaling the unknowns leaves a full-rank direction's step as it is: S·(JS)⁺ = J⁻¹
+        let (dz2, _) = step(&j, &r, &[2.0; 8]).unwrap();
+        assert!((dz2[0] + 0.01).abs() < 1e-15, "{dz2:?}");
+    }
+
+    /// Equations that see no unknown at all: rank 0 and no step (not a division by zero).
+    #[test]
+    fn a_zero_jacobian_gives_rank_0_and_no_step() {
+        let j = faer::Mat::<f64>::zeros(8, 7);
+        let (dz, rank) = step(&j, &[1.0; 8], &[1.0; 7]).unwrap();
+        assert_eq!(rank, 0);
+        assert!(dz.iter().all(|d| *d == 0.0), "{dz:?}");
     }
 }

@@ -63,7 +63,7 @@ fn level_flight_thrust_balances_the_drag() {
         );
         // the vertical plane needs neither thrust nor a trim change: level, neutral, centred
         assert!(t.state.eta[4].abs() < 1e-3 && t.state.eta[3].abs() < 1e-9);
-        // more unknowns than equations: not unique (the nearest to the guess is reported)
+        // more unknowns than equations: not unique (the member Newton reaches is reported)
         assert!(t.rank < t.unknowns);
     }
 }
@@ -283,6 +283,95 @@ fn a_trim_in_the_vertical_plane_is_port_starboard_symmetric() {
                 // powered flight at a given speed: the surge input carries the drag
                 assert!(t.input[0].abs() > 1e-3, "{:?}", t.input);
             }
+        }
+    }
+}
+
+/// The scaled unknowns of a thrust-free trim: φ, θ, u, v, w, ε_b, ε_p,x, U over their scales.
+fn scaled_unknowns(p: &Plant, t: &Trim) -> [f64; 8] {
+    let (s, q) = (&t.state, p.params());
+    [
+        s.eta[3],
+        s.eta[4],
+        s.nu[0],
+        s.nu[1],
+        s.nu[2],
+        s.eps.b / q.eps_b_max,
+        s.eps.p.x / q.eps_p_travel,
+        t.speed,
+    ]
+}
+
+/// The 45° glide is a one-parameter family (rank 7 of 8 unknowns), parameterised here by its
+/// speed: a glide trim with the speed given is isolated (7 unknowns), solved on its own and
+/// re-checked by the f64 plant. The member reported from the documented guess (at the path
+/// angle, 0.3 m/s, neutral + 10 % of the tank) is the README's — and it is not the family's
+/// nearest member to that guess: a glide 0.01 m/s faster is closer in the scaled norm
+/// (a counterexample to a "nearest" claim the docs used to make).
+#[test]
+fn the_glide_reported_is_the_readmes_member_of_its_family() {
+    let p = plant();
+    let q = p.params();
+    let g = -45f64.to_radians();
+    let t = trim(&p, &TrimSpec::glide(g), Actuation::Real).unwrap();
+    check_equilibrium(&p, &t);
+    // the README's figures, to the digits printed there
+    assert_eq!((t.rank, t.unknowns), (7, 8));
+    assert!((t.speed - 0.227).abs() < 5e-4, "U = {}", t.speed);
+    assert!((t.state.eta[4].to_degrees() + 35.008).abs() < 5e-4);
+    assert!((t.state.eps.b - 0.5965).abs() < 5e-5 && (t.state.eps.p.x - 0.0454).abs() < 5e-5);
+    let guess = [
+        0.0,
+        g,
+        0.3,
+        0.0,
+        0.0,
+        (q.eps_b_neutral() + 0.1 * q.eps_b_max) / q.eps_b_max,
+        q.eps_p_mid[0] / q.eps_p_travel,
+        0.3,
+    ];
+    let dist = |t: &Trim| -> f64 {
+        let z = scaled_unknowns(&p, t);
+        (0..8).map(|k| (z[k] - guess[k]).powi(2)).sum()
+    };
+    let member = |u: f64| {
+        let mut s = TrimSpec::glide(g);
+        s.speed = Some(u);
+        let m = trim(&p, &s, Actuation::Real).unwrap();
+        check_equilibrium(&p, &m);
+        assert_eq!(m.rank, 7, "an isolated member");
+        m
+    };
+    // the member at the reported speed is the reported trim (a second, independent solve)
+    let same = member(t.speed);
+    assert!((same.state.eps.b - t.state.eps.b).abs() < 1e-9);
+    // distances measured: 0.8685 at U*, 0.8641 at U* + 0.01 — a difference far above
+    // Newton's 1e-10 in each member
+    let (here, faster) = (dist(&t), dist(&member(t.speed + 0.01)));
+    assert!(faster < here - 1e-3, "{faster} vs {here}");
+}
+
+/// Newton's iteration counts from the documented initial guess. Hover is the guess itself;
+/// level flight starts at the right surge speed (two steps settle the pitch and ballast);
+/// the glide needs 7 (the README's count). These pin the solver's path: a change in the
+/// guess, the step or the line search shows here.
+#[test]
+fn newton_iterations_from_the_documented_guess() {
+    let p = plant();
+    let cases = [
+        (TrimSpec::level(0.0), 0),
+        (TrimSpec::level(0.5), 2),
+        (TrimSpec::level(1.0), 2),
+        (TrimSpec::level(1.0).with_turn_rate(0.05), 3),
+        (TrimSpec::glide(-45f64.to_radians()), 7),
+        (TrimSpec::glide(-60f64.to_radians()), 7),
+    ];
+    for (spec, iterations) in cases {
+        for act in [Actuation::Real, Actuation::Ideal] {
+            let t = trim(&p, &spec, act).unwrap();
+            assert_eq!(t.iterations, iterations, "{spec:?} {act:?}");
+            // converged means Newton's tolerance, 1e-10
+            assert!(t.residual <= 1e-10);
         }
     }
 }

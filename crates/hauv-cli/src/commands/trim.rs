@@ -143,7 +143,7 @@ pub fn trim_table(t: &Trim) -> String {
         t.rank,
         t.unknowns,
         if t.rank < t.unknowns {
-            " (not unique: the trim nearest level, neutral, centred, no thrust)"
+            " (not unique: the member of the family reached from level, neutral, centred, no thrust)"
         } else {
             ""
         }
