@@ -102,7 +102,7 @@ pub enum FitError {
 
 /// The Chebyshev (minimax) fit over the firing rules ([`MIN_FIRING`]), exactly, by constraint
 /// generation: the LP on a subset of the
-/// samples (the least-squares fit's worst residuals, the extremes of $d$, an even spread),
+/// samples (the least-squares fit's 64 worst residuals and an even spread of 64),
 /// then the samples the subset's solution violates added, until it violates none. The
 /// subset's optimum never exceeds the full one, so a subset solution that satisfies every
 /// sample is the full LP's optimum ([`chebyshev_lp`] solves that LP at once).
@@ -159,13 +159,6 @@ fn generate(s: &Samples) -> Result<(Fit, Rounds), FitError> {
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|a, b| r0[*b].total_cmp(&r0[*a]));
     active.extend(order.iter().take(64));
-    let (imin, imax) = (0..n).fold((0, 0), |(lo, hi), k| {
-        (
-            if s.d[k] < s.d[lo] { k } else { lo },
-            if s.d[k] > s.d[hi] { k } else { hi },
-        )
-    });
-    active.extend([imin, imax]);
     for round in 1..=100 {
         active.sort_unstable();
         active.dedup();

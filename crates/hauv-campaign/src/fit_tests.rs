@@ -48,9 +48,9 @@ fn the_direct_lp_stops_at_256_samples() {
 }
 
 /// On a long run constraint generation solves a few small LPs: the first on the seeds (an even
-/// spread of 64, least squares' 64 worst, the extremes of d), each later one with at most 32
-/// more samples; 100 rounds would be the fallback to the full LP. The minimax optimum is
-/// supported on L + 1 = 4 samples, so the subset must keep at least that many.
+/// spread of 64 and least squares' 64 worst), each later one with at most 32 more samples; 100
+/// rounds would be the fallback to the full LP. The minimax optimum is supported on L + 1 = 4
+/// samples, so the subset must keep at least that many.
 #[test]
 fn constraint_generation_solves_few_small_lps() {
     for n in [300, 2000, 20_000] {
@@ -66,7 +66,7 @@ fn constraint_generation_solves_few_small_lps() {
         assert_eq!(fit.omega, s.max_error(&fit.beta));
         assert!(rounds.lps <= 5, "{n}: {rounds:?}");
         assert!(
-            rounds.rows >= 4 && rounds.rows <= 64 + 64 + 2 + 32 * (rounds.lps - 1),
+            rounds.rows >= 4 && rounds.rows <= 64 + 64 + 32 * (rounds.lps - 1),
             "{n}: {rounds:?}"
         );
     }
@@ -90,4 +90,17 @@ fn violated_samples_join_the_next_lp() {
     let (fit, rounds) = generate(&s).unwrap();
     assert!(rounds.lps >= 2 && rounds.lps <= 5, "{rounds:?}");
     assert!((fit.omega - lp(&s).unwrap().omega).abs() < 1e-6);
+}
+
+/// A run the rules fit exactly (d ≡ 0: β = 0, ω = 0): the first subset's solution satisfies
+/// every sample to within rounding, so one LP is enough — the stopping test's absolute
+/// allowance (1e-15) is what accepts an optimum of zero, where a relative one cannot.
+#[test]
+fn an_exact_fit_stops_after_one_lp() {
+    let (q, _) = run(1000);
+    let d = vec![0.0; 1000];
+    let s = Samples { q: &q, d: &d, l: 3 };
+    let (fit, rounds) = generate(&s).unwrap();
+    assert_eq!(rounds.lps, 1, "{rounds:?}");
+    assert!(fit.omega < 1e-12, "{fit:?}");
 }
