@@ -134,3 +134,47 @@ fn degenerate_ranges_and_fractions_are_exact() {
         }
     }
 }
+
+/// A range with room in it is sampled across that room: over 400 runs the current's force
+/// (uniform on its range) lands in each quarter of the range. P(a quarter empty) =
+/// 4·(3/4)^400 ≈ 10⁻⁴⁹, and the seed is fixed, so this is a test of the drawing, not of luck.
+#[test]
+fn a_range_is_drawn_across_it() {
+    let spec = CampaignSpec::default();
+    let r = &spec.current_force;
+    assert!(r.max > r.min, "the default current force is a range");
+    let mut quarters = [0usize; 4];
+    for i in 0..400 {
+        let SeaCurrent::Force { f_w, .. } = draw_mission(&spec, 11, i).current else {
+            panic!("a force current")
+        };
+        let k = (((f_w[0] - r.min) / (r.max - r.min)) * 4.0).floor() as usize;
+        quarters[k.min(3)] += 1;
+    }
+    assert!(quarters.iter().all(|n| *n > 0), "{quarters:?}");
+}
+
+/// A seed names the same missions in every version: a published campaign's (seed, run) is
+/// replayable later. The first 16 runs of seed 1 under the default spec, which law each flies
+/// (1: −½Ṁz₂ compensated) and with which actuation (R: allocation onto the jets, I: ideal τ),
+/// as drawn when this test was written. A change here must be deliberate (and said in the
+/// README): it re-deals every published campaign.
+#[test]
+fn a_seed_draws_the_same_missions_in_every_version() {
+    let spec = CampaignSpec::default();
+    let (mut law, mut act) = (String::new(), String::new());
+    for i in 0..16 {
+        let m = draw_mission(&spec, 1, i);
+        law.push(if m.controller.mdot_compensation {
+            '1'
+        } else {
+            '0'
+        });
+        act.push(match m.actuation {
+            Actuation::Allocation => 'R',
+            _ => 'I',
+        });
+    }
+    assert_eq!(law, "0110011011100100");
+    assert_eq!(act, "IIIIIIIIRIIIIIIR");
+}

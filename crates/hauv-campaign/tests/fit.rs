@@ -215,3 +215,22 @@ fn rules_that_never_fire_keep_a_zero_consequent() {
         );
     }
 }
+
+/// Rows equal to within rounding are one row: two samples of 1000·(1, 1) and 1000·(1, 1 + 2
+/// ulp) have singular values 2000 and ≈ 1e-13, below the threshold max(n, L)·ε·σ_max = 8.9e-13,
+/// so least squares fits them as the one row they are — β along (1, 1), the mean of d, an error
+/// of 0.5 — instead of dividing by the rounding (β ≈ 10¹³).
+#[test]
+fn rows_equal_to_within_rounding_are_fitted_as_one() {
+    let a = 1000.0f64;
+    let b = f64::from_bits(a.to_bits() + 2);
+    let q = [a, a, a, b];
+    let d = [1.0, 2.0];
+    let s = Samples { q: &q, d: &d, l: 2 };
+    let ls = least_squares(&s).unwrap();
+    // β = 1.5/2000 in each entry (to rounding: 1e-12 relative)
+    for bj in &ls.beta {
+        assert!((bj - 7.5e-4).abs() < 1e-15, "{:?}", ls.beta);
+    }
+    assert!((ls.omega - 0.5).abs() < 1e-12, "{}", ls.omega);
+}

@@ -177,8 +177,18 @@ fn every_layout_of_unknowns_trims() {
         );
         check_equilibrium(&p, &t);
         assert!(t.rank <= unknowns.min(8) && t.rank > 0);
-        // ε_b, ε_p,x and one range per thrust input
+        // ε_b, ε_p,x and one range per thrust input: the jets are reversible (stern −8…20 N,
+        // lateral ±4 N) and the ideal τ is limited to ±τ_max
         assert_eq!(t.limits.len(), 2 + thrusts);
+        for (k, l) in t.limits[2..].iter().enumerate() {
+            match act {
+                Actuation::Real => assert!(l.lo < 0.0 && l.hi > 0.0, "{l:?}"),
+                _ => assert!(l.hi == p.params().tau_max[k] && l.lo == -l.hi, "{l:?}"),
+            }
+        }
+        if act == Actuation::Real {
+            assert!(t.reachable(), "{unknowns}: {:?}", t.binding());
+        }
     }
     // level flight with the thrusters off: nothing balances the drag
     let mut off = TrimSpec::level(1.0);
