@@ -40,6 +40,11 @@ pub const MAX_BAD_LINES: usize = 100;
 /// assert!(runs.is_empty() && bad.is_empty());
 /// ```
 pub fn read_runs(path: &Path) -> std::io::Result<(Vec<RunResult>, Vec<LineError>)> {
+    read_at_most(path, crate::spec::MAX_RUNS)
+}
+
+/// [`read_runs`] with its run bound as a parameter (a test can reach it with a small file).
+fn read_at_most(path: &Path, max_runs: usize) -> std::io::Result<(Vec<RunResult>, Vec<LineError>)> {
     let f = std::fs::File::open(path)?;
     let mut runs: std::collections::BTreeMap<u64, RunResult> = Default::default();
     let mut errors = Vec::new();
@@ -75,8 +80,8 @@ pub fn read_runs(path: &Path) -> std::io::Result<(Vec<RunResult>, Vec<LineError>
                 Err(message) => errors.push(LineError { line: k, message }),
             }
         }
-        let stop = if runs.len() > crate::spec::MAX_RUNS {
-            Some(format!("more than {} runs", crate::spec::MAX_RUNS))
+        let stop = if runs.len() > max_runs {
+            Some(format!("more than {max_runs} runs"))
         } else if errors.len() >= MAX_BAD_LINES {
             Some(format!("{MAX_BAD_LINES} unreadable lines"))
         } else {
@@ -167,5 +172,43 @@ impl RunsWriter {
         self.file.write_all(line.as_bytes())?;
         self.file.flush()?;
         self.file.sync_data()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The run bound at a small size: exactly the bound is read whole; one run more stops
+    /// there with the reason, keeping what was read (replacing lines do not count twice).
+    #[test]
+    fn reading_stops_just_past_the_run_bound() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("runs.jsonl");
+        let line = |i: u64| {
+            let r = RunResult {
+                index: i,
+                actuation: hauv_sim::Actuation::Paper,
+                mdot_compensation: false,
+                current_force: 1.0,
+                simulated: 1.0,
+                failure: None,
+                stats: None,
+            };
+            serde_json::to_string(&r).unwrap() + "\n"
+        };
+        // runs 0, 1, 2 and run 1 again: three runs
+        std::fs::write(&path, line(0) + &line(1) + &line(2) + &line(1)).unwrap();
+        let (runs, bad) = read_at_most(&path, 3).unwrap();
+        assert_eq!((runs.len(), bad.len()), (3, 0), "{bad:?}");
+        std::fs::write(&path, line(0) + &line(1) + &line(2) + &line(3) + &line(4)).unwrap();
+        let (runs, bad) = read_at_most(&path, 3).unwrap();
+        assert_eq!(runs.len(), 4);
+        assert_eq!(bad.len(), 1);
+        assert_eq!(bad[0].line, 4);
+        assert_eq!(
+            bad[0].message,
+            "more than 3 runs: the rest of the file is not read"
+        );
     }
 }
