@@ -94,3 +94,31 @@ fn reading_stops_after_too_many_bad_lines() {
     let (runs, bad) = read_runs(&path).unwrap();
     assert_eq!((runs.len(), bad.len()), (2, MAX_BAD_LINES - 1));
 }
+
+/// The line bound is inclusive: a last line (no newline: a campaign killed after writing it)
+/// of exactly MAX_LINE_BYTES bytes — a run padded with spaces — is read, with no error.
+#[test]
+fn a_last_line_of_exactly_the_bound_is_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("runs.jsonl");
+    let mut text = serde_json::to_string(&run(7, 2.5)).unwrap();
+    text += &" ".repeat(MAX_LINE_BYTES - text.len());
+    assert_eq!(text.len(), MAX_LINE_BYTES);
+    std::fs::write(&path, &text).unwrap();
+    let (runs, bad) = read_runs(&path).unwrap();
+    assert!(bad.is_empty(), "{bad:?}");
+    assert_eq!(runs, vec![run(7, 2.5)]);
+}
+
+/// Appending to a file that exists but is empty (created by a shard that died at once) adds
+/// no separator line: the first run is line 1.
+#[test]
+fn appending_to_an_empty_file_starts_at_line_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("runs.jsonl");
+    std::fs::write(&path, "").unwrap();
+    let mut w = RunsWriter::open(&path).unwrap();
+    w.append(&run(0, 1.0)).unwrap();
+    drop(w);
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), line(&run(0, 1.0)));
+}

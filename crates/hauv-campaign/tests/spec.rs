@@ -84,3 +84,22 @@ fn spec_bounds_are_inclusive_at_their_edges() {
         refused("current_force")
     );
 }
+
+/// A spec file is read for what it says (not the defaults), and an invalid one is refused
+/// naming the file and the field.
+#[test]
+fn a_spec_file_is_read_and_its_errors_name_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("spec.json");
+    let mut s = CampaignSpec::default();
+    s.runs = 7;
+    s.allocation_fraction = 0.75;
+    std::fs::write(&path, serde_json::to_string(&s).unwrap()).unwrap();
+    let read = CampaignSpec::from_file(&path).unwrap();
+    assert_eq!((read.runs, read.allocation_fraction), (7, 0.75));
+    s.allocation_fraction = 1.5;
+    std::fs::write(&path, serde_json::to_string(&s).unwrap()).unwrap();
+    let e = CampaignSpec::from_file(&path).unwrap_err();
+    assert_eq!(e.field(), Some("allocation_fraction"));
+    assert!(e.to_string().contains("spec.json"), "{e}");
+}
