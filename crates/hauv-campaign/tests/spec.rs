@@ -43,6 +43,9 @@ fn spec_bounds_are_inclusive_at_their_edges() {
         refused("drift_duration")
     );
     assert_eq!(ok(&|s| s.drift_duration = -1.0), refused("drift_duration"));
+    // a drift of no duration is no drift: the lower bound is exclusive
+    assert_eq!(ok(&|s| s.drift_duration = 0.0), refused("drift_duration"));
+    assert_eq!(ok(&|s| s.drift_duration = 1e-3), Ok(()));
     // a range may be a point; a scale must stay above 0, an offset may not
     assert_eq!(ok(&|s| s.mass_scale = point(1.0)), Ok(()));
     assert_eq!(ok(&|s| s.mass_scale.min = 0.0), refused("mass_scale"));
