@@ -94,9 +94,11 @@ fn spec_bounds_are_inclusive_at_their_edges() {
 fn a_spec_file_is_read_and_its_errors_name_it() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("spec.json");
-    let mut s = CampaignSpec::default();
-    s.runs = 7;
-    s.allocation_fraction = 0.75;
+    let mut s = CampaignSpec {
+        runs: 7,
+        allocation_fraction: 0.75,
+        ..CampaignSpec::default()
+    };
     std::fs::write(&path, serde_json::to_string(&s).unwrap()).unwrap();
     let read = CampaignSpec::from_file(&path).unwrap();
     assert_eq!((read.runs, read.allocation_fraction), (7, 0.75));
