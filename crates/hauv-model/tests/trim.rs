@@ -190,13 +190,24 @@ fn every_layout_of_unknowns_trims() {
             assert!(t.reachable(), "{unknowns}: {:?}", t.binding());
         }
     }
-    // level flight with the thrusters off: nothing balances the drag
+    // level flight with the thrusters off: nothing balances the drag. The line search only
+    // accepts a step that lowers the residual, so what Newton reports is below the residual
+    // of the initial guess (level, neutral, centred, at 1 m/s: the drag's deceleration, from
+    // the f64 plant), not wherever full steps would have thrown it
     let mut off = TrimSpec::level(1.0);
     off.thrusters = false;
-    assert!(matches!(
-        trim(&p, &off, Actuation::Real),
-        Err(TrimError::NoTrim { .. })
-    ));
+    let Err(TrimError::NoTrim { residual, .. }) = trim(&p, &off, Actuation::Real) else {
+        panic!("level flight with the thrusters off is no trim")
+    };
+    let mut guess = hauv_model::PlantState::at_rest(p.params());
+    guess.eta[2] = off.depth;
+    guess.nu[0] = 1.0;
+    let d = p.derivative(&guess, &PlantInput::default()).unwrap();
+    assert!(
+        residual <= d.nu_dot.amax(),
+        "{residual} vs {}",
+        d.nu_dot.amax()
+    );
 }
 
 /// The specification's bounds, each at its edge: ±90° and the top speed.
