@@ -84,8 +84,10 @@ fn runs() -> Vec<RunResult> {
         radii: (5.0, 5.0, 10.0), // empirical exactly at the printed radius: not exceeding
         outside: 0.0,
         eq16: (0, 10),
-        omega_star: w(1.0, 2.0),
-        omega_ls: w(1.0, below),
+        // the heave DOF dominates here (2.5 against 1 and 2): the dominant DOF is the largest
+        // anywhere, not a comparison of neighbours
+        omega_star: [1.0, 2.0, 2.5, 0.0, 0.0, 0.0],
+        omega_ls: [1.0, below, 2.5, 0.0, 0.0, 0.0],
     };
     let r1 = Run {
         index: 1,
@@ -199,8 +201,8 @@ fn every_field_of_the_summary_is_what_the_runs_give() {
     assert_eq!(s.eq16_rate_paper_law, 3.0 / 16.0);
     assert_eq!(s.eq16_rate_mdot_law, 3.0 / 12.0);
     let dominant: Vec<usize> = s.dominant_dof.iter().map(|(_, c)| *c).collect();
-    assert_eq!(dominant, vec![2, 1, 0, 0, 0, 0]);
-    assert_eq!(s.dominant_dof[1].0, DOF[1]);
+    assert_eq!(dominant, vec![2, 0, 1, 0, 0, 0]);
+    assert_eq!(s.dominant_dof[2].0, DOF[2]);
     assert_eq!(s.omega_star.len(), 6);
     assert_eq!(
         s.omega_star[0],
