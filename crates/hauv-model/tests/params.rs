@@ -303,6 +303,12 @@ fn added_mass_may_be_semidefinite_within_rounding_only() {
         .validated("t")
         .expect("a rounding-sized negative eigenvalue is accepted");
     assert_eq!(invalid_field(with(|p| p.m_a[3][3] = -3e-12 * scale)), "M_A");
+    // at exactly the bound (roll is decoupled in M_A, so that entry is an eigenvalue, found
+    // exactly): accepted, the bound being inclusive
+    assert!((0..6).all(|k| k == 3 || (p0.m_a[3][k] == 0.0 && p0.m_a[k][3] == 0.0)));
+    with(|p| p.m_a[3][3] = -1e-12 * scale)
+        .validated("t")
+        .expect("an eigenvalue of exactly -1e-12 of the scale is accepted");
 }
 
 #[test]
