@@ -135,6 +135,9 @@ struct Rounds {
 /// Most samples solved as one LP at once; above it, constraint generation.
 const DIRECT_LP: usize = 256;
 
+/// Most constraint-generation rounds before the full LP is solved instead.
+const MAX_ROUNDS: usize = 100;
+
 /// [`chebyshev_firing`] with its [`Rounds`].
 fn generate(s: &Samples) -> Result<(Fit, Rounds), FitError> {
     let n = s.n();
@@ -159,7 +162,7 @@ fn generate(s: &Samples) -> Result<(Fit, Rounds), FitError> {
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|a, b| r0[*b].total_cmp(&r0[*a]));
     active.extend(order.iter().take(64));
-    for round in 1..=100 {
+    for round in 1..=MAX_ROUNDS {
         active.sort_unstable();
         active.dedup();
         let q: Vec<f64> = active
@@ -188,7 +191,13 @@ fn generate(s: &Samples) -> Result<(Fit, Rounds), FitError> {
         viol.sort_by(|a, b| r[*b].total_cmp(&r[*a]));
         active.extend(viol.into_iter().take(32));
     }
-    lp(s).map(|f| (f, Rounds { lps: 101, rows: n }))
+    lp(s).map(|f| {
+        let rounds = Rounds {
+            lps: MAX_ROUNDS + 1,
+            rows: n,
+        };
+        (f, rounds)
+    })
 }
 
 /// The Chebyshev (minimax) fit as one LP over every sample (no constraint generation), over

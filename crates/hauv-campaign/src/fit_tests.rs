@@ -48,9 +48,9 @@ fn the_direct_lp_stops_at_256_samples() {
 }
 
 /// On a long run constraint generation solves a few small LPs: the first on the seeds (an even
-/// spread of 64 and least squares' 64 worst), each later one with at most 32 more samples; 100
-/// rounds would be the fallback to the full LP. The minimax optimum is supported on L + 1 = 4
-/// samples, so the subset must keep at least that many.
+/// spread of 64 and least squares' 64 worst), each later one with at most 32 more samples;
+/// MAX_ROUNDS (100) rounds would be the fallback to the full LP. The minimax optimum is
+/// supported on L + 1 = 4 samples, so the subset must keep at least that many.
 #[test]
 fn constraint_generation_solves_few_small_lps() {
     for n in [300, 2000, 20_000] {
