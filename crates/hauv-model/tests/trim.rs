@@ -301,7 +301,8 @@ fn a_trim_in_the_vertical_plane_is_port_starboard_symmetric() {
                 assert!(t.input[k].abs() < tol, "{act:?} input {k}: {:?}", t.input);
             }
             if spec.speed.is_some_and(|u| u > 0.0) {
-                // powered flight at a given speed: the surge input carries the drag
+                // powered flight at a given speed: the surge input carries the drag (≥ 1.75 N
+                // at 0.5 m/s; 1e-3 only tells "pushes" from "does not")
                 assert!(t.input[0].abs() > 1e-3, "{:?}", t.input);
             }
         }
@@ -365,6 +366,7 @@ fn the_glide_reported_is_the_readmes_member_of_its_family() {
     };
     // the member at the reported speed is the reported trim (a second, independent solve)
     let same = member(t.speed);
+    // two Newton solves each to a 1e-10 residual, on a well-conditioned isolated trim
     assert!((same.state.eps.b - t.state.eps.b).abs() < 1e-9);
     // distances measured: 0.8685 at U*, 0.8641 at U* + 0.01 — a difference far above
     // Newton's 1e-10 in each member
