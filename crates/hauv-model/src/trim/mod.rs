@@ -21,6 +21,8 @@
 //! glide's family, faster glides with more ballast are closer to the guess in the scaled
 //! norm than the one reported (`tests/trim.rs` measures it).
 
+mod newton;
+
 use crate::error::ModelError;
 use crate::jets::N_JETS;
 use crate::linearize::{Actuation, state_derivative_with};
@@ -212,14 +214,9 @@ impl Trim {
     }
 }
 
-/// Convergence: largest residual 1e-10 (m/s², m/s), ~1e5 ε above the rounding of ν̇ at
-/// these magnitudes.
-const TOL: f64 = 1e-10;
 /// Slowest speed accepted as a glide \[m/s\]: 1 mm/s, far below any real glide (≈ 0.2 m/s)
 /// and far above the 1e-10 of the trivial solution's residual.
 const MIN_GLIDE_SPEED: f64 = 1e-3;
-/// Most Newton iterations.
-const MAX_ITER: usize = 60;
 
 struct Layout {
     speed_free: bool,
@@ -319,33 +316,6 @@ impl Problem<'_> {
     }
 }
 
-fn max_abs(r: &[f64]) -> f64 {
-    r.iter().fold(
-        0.0,
-        |m, v| if v.is_nan() { f64::NAN } else { m.max(v.abs()) },
-    )
-}
-
-/// Minimum-norm least-squares step $\Delta = -J^+ r$ in scaled unknowns, and the rank of $J$.
-fn step(j: &faer::Mat<f64>, r: &[f64; 8], scale: &[f64]) -> Option<(Vec<f64>, usize)> {
-    let n = j.ncols();
-    let js = faer::Mat::<f64>::from_fn(8, n, |i, k| j[(i, k)] * scale[k]);
-    let svd = js.thin_svd().ok()?;
-    let (u, s, v) = (svd.U(), svd.S().column_vector(), svd.V());
-    let smax = (0..s.nrows()).map(|i| s[i]).fold(0.0, f64::max);
-    // rank threshold: 1e-10 of the largest singular value (the equations are accurate to
-    // ~1e-15 relative; what is below this is a direction the equations do not see)
-    let rank = (0..s.nrows()).filter(|&i| s[i] > 1e-10 * smax).count();
-    let mut dz = vec![0.0; n];
-    for k in 0..rank {
-        let coef = -(0..8).map(|i| u[(i, k)] * r[i]).sum::<f64>() / s[k];
-        for (q, d) in dz.iter_mut().enumerate() {
-            *d += coef * v[(q, k)] * scale[q];
-        }
-    }
-    Some((dz, rank))
-}
-
 /// Solves for the trim of `spec` with the given actuation.
 ///
 /// # Example
@@ -411,20 +381,7 @@ pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: Actuation) -> Result<Trim
         actuation,
     };
     let (x_lo, x_hi) = p.eps_p_x_range();
-    // initial guess: level, neutral ballast, battery mid-travel, no thrust; a glide starts
-    // at the path angle with 0.3 m/s
-    let mut z = vec![0.0; n];
-    z[5] = p.eps_b_neutral();
-    z[6] = p.eps_p_mid[0];
-    if speed_free {
-        z[7] = 0.3;
-        z[1] = spec.flight_path;
-        z[2] = 0.3;
-        z[5] = p.eps_b_neutral() + 0.1 * p.eps_b_max * (-spec.flight_path.signum());
-    } else {
-        z[2] = spec.speed.unwrap_or(0.0) * spec.flight_path.cos();
-        z[1] = spec.flight_path;
-    }
+    let z0 = initial_guess(p, spec, n);
     let thrust_scale = |k: usize| match actuation {
         Actuation::Real => p.jets[k].thrust_max.abs().max(1.0),
         Actuation::Ideal => p.tau_max[k].max(1.0),
@@ -442,45 +399,16 @@ pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: Actuation) -> Result<Trim
         scale.push(1.0);
     }
     scale.extend((0..inputs).map(thrust_scale));
-    let (mut r, mut j) = prob.jacobian_any(&z)?;
-    let mut res = max_abs(&r);
-    let mut iterations = 0;
-    let mut rank = 0;
-    // NaN is never converged
-    let converged = |r: f64| r <= TOL;
-    while iterations < MAX_ITER && !converged(res) {
-        iterations += 1;
-        let Some((dz, rk)) = step(&j, &r, &scale) else {
-            break;
-        };
-        rank = rk;
-        // backtracking on the residual; a failed model evaluation halves the step too
-        let mut t = 1.0;
-        let mut accepted = false;
-        while t > 1e-4 {
-            let cand: Vec<f64> = z.iter().zip(&dz).map(|(a, d)| a + t * d).collect();
-            if let Ok((rc, jc)) = prob.jacobian_any(&cand) {
-                let rn = max_abs(&rc);
-                if rn < res || rn <= TOL {
-                    (z, r, j, res, accepted) = (cand, rc, jc, rn, true);
-                    break;
-                }
-            }
-            t *= 0.5;
-        }
-        if !accepted {
-            break;
-        }
-    }
-    if !converged(res) {
+    let o = newton::solve(|z| prob.jacobian_any(z), z0, &scale)?;
+    if !o.converged() {
         return Err(TrimError::NoTrim {
-            iterations,
-            residual: res,
+            iterations: o.iterations,
+            residual: o.residual,
         });
     }
-    if let Some((_, rk)) = step(&j, &r, &scale) {
-        rank = rk;
-    }
+    // the rank at the trim itself (the last step's was taken before it)
+    let rank = newton::step(&o.j, &o.r, &scale).map_or(o.rank, |(_, rk)| rk);
+    let (z, res, iterations) = (o.z, o.residual, o.iterations);
     let (x, u, speed) = prob.unpack(&z)?;
     // a glide's speed is free, and U = 0 satisfies every velocity equation: that is no glide
     if speed_free && speed < MIN_GLIDE_SPEED {
@@ -513,6 +441,27 @@ pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: Actuation) -> Result<Trim
     })
 }
 
+/// The initial guess, in the unknowns' order $(\phi, \theta, u, v, w, \epsilon_b,
+/// \epsilon_{p,x}[, U], \text{inputs})$: the path's pitch $\theta = \gamma$, no roll, neutral
+/// ballast, the battery at mid-travel and no thrust; a given speed is flown as surge
+/// $u = U\cos\gamma$, a glide starts at $u = U = 0.3$ m/s with 10 % of the tank
+/// $\epsilon_{b,\max}$ heavy (descending) or light (climbing).
+fn initial_guess(p: &crate::params::VehicleParams, spec: &TrimSpec, n: usize) -> Vec<f64> {
+    let mut z = vec![0.0; n];
+    z[1] = spec.flight_path;
+    z[5] = p.eps_b_neutral();
+    z[6] = p.eps_p_mid[0];
+    match spec.speed {
+        Some(speed) => z[2] = speed * spec.flight_path.cos(),
+        None => {
+            z[2] = 0.3;
+            z[7] = 0.3;
+            z[5] += (0.1 * p.eps_b_max).copysign(-spec.flight_path);
+        }
+    }
+    z
+}
+
 fn limit(name: &'static str, value: f64, lo: f64, hi: f64) -> LimitUse {
     LimitUse {
         name,
@@ -526,34 +475,49 @@ fn limit(name: &'static str, value: f64, lo: f64, hi: f64) -> LimitUse {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::params::VehicleParams;
 
-    /// The rank threshold is relative: 1e-10 of the largest singular value (here 100), so a
-    /// singular value of 1e-9 is a direction the equations do not see and gets no step.
+    /// The documented guess on a vehicle whose tank is not 1 kg (the Fòlaga's is, where 10 %
+    /// of the tank and a tenth of a kilogram coincide) and on a climb (where $U\cos\gamma$
+    /// and $U$ differ).
     #[test]
-    fn the_step_drops_singular_values_below_1e_10_of_the_largest() {
-        let mut j = faer::Mat::<f64>::zeros(8, 8);
-        for i in 0..8 {
-            j[(i, i)] = if i == 7 { 1e-9 } else { 100.0 };
-        }
-        let r = [1.0; 8];
-        let (dz, rank) = step(&j, &r, &[1.0; 8]).unwrap();
-        assert_eq!(rank, 7);
-        assert_eq!(dz[7], 0.0);
-        // the kept directions: −r/σ exactly (a diagonal J's SVD is exact up to a sign)
-        for d in &dz[..7] {
-            assert!((d + 0.01).abs() < 1e-15, "{dz:?}");
-        }
-        // scaling the unknowns leaves a full-rank direction's step as it is: S·(JS)⁺ = J⁻¹
-        let (dz2, _) = step(&j, &r, &[2.0; 8]).unwrap();
-        assert!((dz2[0] + 0.01).abs() < 1e-15, "{dz2:?}");
-    }
-
-    /// Equations that see no unknown at all: rank 0 and no step (not a division by zero).
-    #[test]
-    fn a_zero_jacobian_gives_rank_0_and_no_step() {
-        let j = faer::Mat::<f64>::zeros(8, 7);
-        let (dz, rank) = step(&j, &[1.0; 8], &[1.0; 7]).unwrap();
-        assert_eq!(rank, 0);
-        assert!(dz.iter().all(|d| *d == 0.0), "{dz:?}");
+    fn the_initial_guess_is_the_documented_one() {
+        let p = VehicleParams {
+            eps_b_max: 2.5,
+            ..VehicleParams::folaga()
+        };
+        let neutral = p.eps_b_neutral();
+        let climb = (10f64).to_radians();
+        let level = initial_guess(
+            &p,
+            &TrimSpec {
+                flight_path: climb,
+                ..TrimSpec::level(0.5)
+            },
+            7,
+        );
+        let expected = [
+            0.0,
+            climb,
+            0.5 * climb.cos(),
+            0.0,
+            0.0,
+            neutral,
+            p.eps_p_mid[0],
+        ];
+        assert_eq!(level, expected);
+        // a descending glide starts heavy by 10 % of the tank, a climbing one light
+        let down = initial_guess(&p, &TrimSpec::glide(-0.5), 8);
+        assert_eq!(down[..3], [0.0, -0.5, 0.3]);
+        assert_eq!(down[7], 0.3);
+        assert_eq!(down[5], neutral + 0.25);
+        let up = initial_guess(&p, &TrimSpec::glide(0.5), 8);
+        assert_eq!(up[5], neutral - 0.25);
+        // inputs start at zero
+        assert!(
+            initial_guess(&p, &TrimSpec::level(1.0), 11)[7..]
+                .iter()
+                .all(|u| *u == 0.0)
+        );
     }
 }
