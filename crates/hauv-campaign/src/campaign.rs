@@ -188,7 +188,6 @@ pub fn drift_runs(
                 s.spawn(move || {
                     let run = simulate_with(&m, params, &Limits::default(), stop, &mut |_| {});
                     let recs = &run.log.records;
-                    let t_end = recs.last().map(|r| r.t).unwrap_or(0.0);
                     DriftSeries {
                         law: name.to_string(),
                         beta_norm: recs
@@ -196,11 +195,10 @@ pub fn drift_runs(
                             .step_by(6)
                             .map(|r| (r.t, r.beta.iter().map(|b| b * b).sum::<f64>().sqrt()))
                             .collect(),
-                        max_position_error: recs
-                            .iter()
-                            .filter(|r| r.t >= t_end - 3600.0)
-                            .map(|r| r.eta_tilde.fixed_rows::<3>(0).norm())
-                            .fold(0.0, f64::max),
+                        max_position_error: max_over_last_hour(
+                            recs.iter()
+                                .map(|r| (r.t, r.eta_tilde.fixed_rows::<3>(0).norm())),
+                        ),
                         failure: run.failure.as_ref().map(|e| e.to_string()),
                     }
                 })
@@ -208,4 +206,41 @@ pub fn drift_runs(
             .collect();
         handles.into_iter().filter_map(|h| h.join().ok()).collect()
     })
+}
+
+/// The largest value of a time series over its last hour, $t \ge t_{end} - 3600$ s (all of
+/// it when shorter); 0 for an empty series.
+fn max_over_last_hour(series: impl Iterator<Item = (f64, f64)>) -> f64 {
+    let series: Vec<(f64, f64)> = series.collect();
+    let t_end = series.last().map_or(0.0, |s| s.0);
+    series
+        .iter()
+        .filter(|s| s.0 >= t_end - 3600.0)
+        .map(|s| s.1)
+        .fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::max_over_last_hour;
+
+    /// Two hours logged every 5 s: an error early on is outside the last hour, one at its
+    /// first instant (t = 3600 s of 7200) is inside; a run shorter than an hour counts whole.
+    #[test]
+    fn the_drift_error_is_taken_over_the_last_hour() {
+        // one spike of 9 m at t_s on a floor of 0.1 m
+        let series = |t_s: f64| {
+            (0..=1440).map(move |k| {
+                let t = 5.0 * k as f64;
+                (t, if t == t_s { 9.0 } else { 0.1 })
+            })
+        };
+        assert_eq!(max_over_last_hour(series(100.0)), 0.1);
+        assert_eq!(max_over_last_hour(series(3595.0)), 0.1);
+        assert_eq!(max_over_last_hour(series(3600.0)), 9.0);
+        assert_eq!(max_over_last_hour(series(7200.0)), 9.0);
+        let short = [(0.0, 3.0), (5.0, 0.2), (600.0, 0.1)];
+        assert_eq!(max_over_last_hour(short.into_iter()), 3.0);
+        assert_eq!(max_over_last_hour(std::iter::empty()), 0.0);
+    }
 }
