@@ -200,3 +200,19 @@ fn evidence_levels_parse_and_bad_ones_are_reported() {
     .to_string();
     assert!(e.contains("twice"), "{e}");
 }
+
+/// The verdict names the reports and the JSON carry are the documented three, each for its
+/// outcome: a corrected form that holds, one that fails and one that cannot be evaluated.
+#[test]
+fn a_corrected_forms_verdict_is_named_for_its_outcome() {
+    for (corrected, name, outcome) in [
+        ("a + a = 2 * a", "holds", Outcome::Holds),
+        ("a + a = 3 * a", "fails", Outcome::Fails),
+        ("sqrt(-a) = 0", "inconclusive", Outcome::Inconclusive),
+    ] {
+        let c = one(A, &format!("a * a = a\n  corrected: {corrected}"));
+        assert_eq!(c.corrected.as_ref().map(|f| f.outcome), Some(outcome));
+        assert_eq!(c.corrected_verdict(), Some(name), "{corrected}");
+        assert_eq!(outcome.name(), name);
+    }
+}
