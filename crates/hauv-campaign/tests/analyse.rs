@@ -65,12 +65,15 @@ fn every_bound_constant_is_what_the_log_gives() {
     // 1030.5, 1031 (= end); unsettled: 39.5, 45.5, 1031.5
     let settled_t = [40.0, 40.5, 41.0, 42.0, 42.5, 1030.0, 1030.5, 1031.0];
     // ‖z‖ (z₁ only, z₂ = 0) against the printed radius 6 · max ω* / ϱ = 6 · 6 / 0.1 = 360:
-    // three samples beyond it
-    let zn = [100.0, 350.0, 800.0, 50.0, 10.0, 900.0, 20.0, 400.0];
+    // three samples beyond it; A's largest is above B's, so a window of B that reached back
+    // into A would report A's
+    let zn = [100.0, 370.0, 950.0, 50.0, 10.0, 900.0, 20.0, 355.0];
     let phi = 36.0;
     let rhs = |z: f64| z * (phi - rho * z);
     // V changes by the trapezoid bound ± 1: the pairs (40, 40.5) and (1030.5, 1031) violate;
-    // after the gaps (41 → 42, 42.5 → 1030) V may jump: those are not pairs
+    // after the gaps (41 → 42, 42.5 → 1030) V may jump: those are not pairs. The bound is
+    // positive on three pairs, a violating and a satisfied one among them, and negative on
+    // two, so a wrong bound of either sign changes the count
     let pairs = [
         (0, 1, 1.0),
         (1, 2, -1.0),
@@ -168,14 +171,14 @@ fn every_bound_constant_is_what_the_log_gives() {
     let factor = (ev.max().max(1.0) / ev.min().min(1.0)).sqrt();
     assert!(factor > 1.0 && close(s.level_factor, factor));
     assert!(close(s.radius_level, factor * l2 / rho));
-    assert_eq!(s.empirical, 900.0);
+    assert_eq!(s.empirical, 950.0);
     assert_eq!(
         s.empirical_per_phase,
-        vec![("A".to_string(), 800.0), ("B".to_string(), 900.0)]
+        vec![("A".to_string(), 950.0), ("B".to_string(), 900.0)]
     );
-    assert!(close(s.tightness_printed, 900.0 / 360.0));
-    assert!(close(s.tightness_l2, 900.0 / (l2 / rho)));
-    assert!(close(s.tightness_level, 900.0 / (factor * l2 / rho)));
+    assert!(close(s.tightness_printed, 950.0 / 360.0));
+    assert!(close(s.tightness_l2, 950.0 / (l2 / rho)));
+    assert!(close(s.tightness_level, 950.0 / (factor * l2 / rho)));
     assert_eq!((s.eq16_violations, s.eq16_pairs), (2, 5));
     assert_eq!(s.outside_fraction, 3.0 / 8.0);
     assert_eq!(s.beta_norm_max, 5.0);
