@@ -118,3 +118,27 @@ proptest! {
         prop_assert!((formula - exact).amax() <= 1e-13, "{:e}", (formula - exact).amax());
     }
 }
+
+proptest! {
+    #[test]
+    fn kinematics_with_rates_gives_j_its_inverse_and_the_inverse_rate(eta in common::eta(), nu in common::nu()) {
+        // The controller's one-call path builds J, J⁻¹ and d/dt J⁻¹ from one set of sines and
+        // cosines, apart from `jacobian`, `jacobian_inverse` and their duals; each is checked
+        // against those: J equal to `jacobian`, J⁻¹ a two-sided inverse of it, and d/dt J⁻¹ the
+        // dual part of J⁻¹(η(t)) along η̇ = Jν.
+        use num_dual::Dual64;
+        let (j, j_inv, j_inv_dot) = hauv_model::kinematics_with_rates(&eta, &nu).unwrap();
+        let j_ref = jacobian(&eta).unwrap();
+        // the same products in the same order
+        prop_assert_eq!(j, j_ref);
+        // as in jacobian_inverse_is_the_inverse: entries up to 1/cos θ, a few products
+        let scale = 1.0 / eta[4].cos().abs();
+        prop_assert!((j_inv * j_ref - Matrix6::identity()).norm() < 20.0 * f64::EPSILON * scale * scale);
+        prop_assert!((j_ref * j_inv - Matrix6::identity()).norm() < 20.0 * f64::EPSILON * scale * scale);
+        let rate = j_ref * nu;
+        let eta_d = Vector6::from_fn(|i, _| Dual64::new(eta[i], rate[i]));
+        let exact = jacobian_inverse(&eta_d).unwrap().map(|x| x.eps);
+        // as in jacobian_inverse_rate_is_the_exact_derivative
+        prop_assert!((j_inv_dot - exact).amax() <= 1e-13, "{:e}", (j_inv_dot - exact).amax());
+    }
+}
