@@ -7,7 +7,7 @@ use hauv_model::{
     Epsilon, ModelForm, cog_rate, coriolis_added_mass, damping, mass_distribution, model_terms,
     rigid_body,
 };
-use nalgebra::{Matrix6, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use num_dual::Dual64;
 use proptest::prelude::*;
 
@@ -136,5 +136,24 @@ proptest! {
         let f = hauv_model::corrected::actuation_force(&p, &nu, &eps, &eps_dot);
         let full = t * eps_dot.stacked();
         prop_assert!((f - full).amax() <= tol(full.amax()));
+    }
+}
+
+proptest! {
+    #[test]
+    fn inertia_about_the_origin_adds_the_moving_point_masses_by_the_parallel_axis_theorem(
+        p in common::params(), sx in 0.0f64..=1.0, sb in 0.0f64..=1.0,
+        dyz in prop::array::uniform2(-0.01f64..0.01),
+    ) {
+        // I_o(ε) = I_s + m_p(|ε_p|² I − ε_p ε_pᵀ) + ε_b(|r_b|² I − r_b r_bᵀ): each point mass's
+        // inertia about the origin, written with outer products rather than the code's S(·)².
+        // The battery is also moved off the x-axis, so every entry is exercised.
+        let mut eps = common::eps_in(&p, sx, sb);
+        eps.p += Vector3::new(0.0, dyz[0], dyz[1]);
+        let point = |m: f64, r: Vector3<f64>| (Matrix3::identity() * r.norm_squared() - r * r.transpose()) * m;
+        let expected = Matrix3::from(p.i_s) + point(p.m_p, eps.p) + point(eps.b, Vector3::from(p.r_b));
+        let i_o = mass_distribution(&p, &eps).i_o;
+        // entries ≲ 3 kg m², a few roundings each
+        prop_assert!((i_o - expected).amax() <= 1e-14 * expected.amax(), "{:e}", (i_o - expected).amax());
     }
 }
