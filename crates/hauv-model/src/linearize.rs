@@ -371,9 +371,15 @@ fn jacobians(
             plant,
             &z,
             6,
+            // ν enters C_RB, C_A, D and T, not M: written out in full, since `mass: false`
+            // over a base would only save work (and its deletion is a mutant no test can see)
             Terms {
                 mass: false,
-                ..only(true, true, false, true)
+                rigid: true,
+                hydro: true,
+                restoring: false,
+                internal: true,
+                kinematics: false,
             },
             &nu_dot0,
         )?;
