@@ -106,6 +106,10 @@ fn leg_steepness_and_timing_follow_the_speed_bounds() {
         l.t_mid
     );
     assert!((l.t_end() - (l.t_mid + 6.0 / rho_min)).abs() < 1e-12);
+    // a dive along the path: |Δ_xyz| = |(2, 3, 6)| = 7 counts the depth change too
+    // (√49 = 7 exactly, so 4v/7 is the same rounding)
+    let l = SigmoidLeg::between(&[0.0; 6], &[2.0, 3.0, 6.0, 0.0, 0.0, 0.0], 0.0, v, w);
+    assert_eq!(l.rho[..3], [4.0 * v / 7.0; 3]);
     // a pure rotation: the translations take the slowest rotation's steepness
     let l = SigmoidLeg::between(&from, &[10.0, -5.0, 2.0, 0.1, 0.0, 2.0], 0.0, v, w);
     assert_eq!(l.rho, [0.4; 6]);
@@ -147,4 +151,53 @@ fn a_reference_ends_with_its_last_leg() {
         .t_end(),
         0.0
     );
+}
+
+/// η̇_d and η̈_d of a reference are the time derivatives of η_d and η̇_d: central differences
+/// over a whole leg moving in every DOF but pitch.
+#[test]
+fn reference_rates_are_the_time_derivatives_of_the_reference() {
+    let leg = SigmoidLeg::between(&[0.0; 6], &[10.0, -4.0, 3.0, 0.2, 0.0, -0.5], 0.0, 0.5, 0.1);
+    let r = Reference {
+        start: [0.0; 6],
+        legs: vec![leg.clone()],
+    };
+    // h = 1e-4 s: truncation h²|Δ_i|ρ_i³ max|σ'''|/6 ≤ 3.3e-10 (roll: Δ = 0.2 rad, ρ = 4w/Δ = 2,
+    // max|σ'''| = 1/8), rounding ε|η|/h ≲ 2e-11
+    let h = 1e-4;
+    // and the leg is where its timing says: half way at t_mid, within TAIL of its ends at
+    // t_start = 0 and t_end (σ(∓6) = TAIL)
+    let (start, mid, end) = (r.at(0.0), r.at(leg.t_mid), r.at(leg.t_end()));
+    for i in [0, 1, 2, 3, 5] {
+        let d = leg.delta[i];
+        assert!(
+            (mid.eta[i] - d / 2.0).abs() < 1e-15 * d.abs(),
+            "η{i}(t_mid) = {}",
+            mid.eta[i]
+        );
+        assert!(
+            start.eta[i].abs() <= hauv_control::TAIL * d.abs() * (1.0 + 1e-12),
+            "η{i}(0)"
+        );
+        assert!(
+            (end.eta[i] - d).abs() <= hauv_control::TAIL * d.abs() * (1.0 + 1e-12),
+            "η{i}(t_end)"
+        );
+    }
+    for k in 0..=40 {
+        let t = leg.t_end() * f64::from(k) / 40.0;
+        let (before, at, after) = (r.at(t - h), r.at(t), r.at(t + h));
+        let eta_dot = (after.eta - before.eta) / (2.0 * h);
+        let eta_ddot = (after.eta_dot - before.eta_dot) / (2.0 * h);
+        assert!(
+            (eta_dot - at.eta_dot).amax() < 1e-8,
+            "t = {t}: {:e}",
+            (eta_dot - at.eta_dot).amax()
+        );
+        assert!(
+            (eta_ddot - at.eta_ddot).amax() < 1e-8,
+            "t = {t}: {:e}",
+            (eta_ddot - at.eta_ddot).amax()
+        );
+    }
 }
