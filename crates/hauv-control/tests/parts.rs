@@ -167,6 +167,8 @@ fn reference_rates_are_the_time_derivatives_of_the_reference() {
     let h = 1e-4;
     // and the leg is where its timing says: half way at t_mid, within TAIL of its ends at
     // t_start = 0 and t_end (σ(∓6) = TAIL)
+    // σ(0) = 1/(1 + e⁰) = ½ exactly, so η(t_mid) = Δ/2 to one rounding (1e-15|Δ|); the tail
+    // bounds allow 1e-12 relative for exp(∓6) and the leg's t_mid/ρ arithmetic
     let (start, mid, end) = (r.at(0.0), r.at(leg.t_mid), r.at(leg.t_end()));
     for i in [0, 1, 2, 3, 5] {
         let d = leg.delta[i];
