@@ -5,7 +5,8 @@
 
 use hauv_model::sensitivity::{self, SensitivityError};
 use hauv_model::{
-    EpsCommand, Epsilon, Parameter, Plant, PlantInput, PlantState, STATE_DIM, VehicleParams,
+    EpsCommand, Epsilon, ModelError, Parameter, Plant, PlantInput, PlantState, STATE_DIM,
+    VehicleParams,
 };
 use nalgebra::{SVector, Vector3, Vector6};
 
@@ -222,6 +223,71 @@ fn trajectory_sizes_are_bounded_before_any_work() {
         matches!(big, Err(SensitivityError::Bounds(ref m)) if m.contains("numbers")),
         "{big:?}"
     );
+}
+
+/// The stored-numbers bound is `(n + 1)·20·(n_θ + 1) ≤ MAX_VALUES`, exactly: with 4 parameters
+/// each step stores 100 numbers, so 499 999 steps hold 5·10⁷ (accepted; the run then fails at
+/// step 0, before it allocates more than one page of steps) and 500 000 steps one step more
+/// than that (refused before any work).
+#[test]
+fn the_stored_numbers_bound_is_exact() {
+    let p = VehicleParams::folaga();
+    let (mut x0, u) = state(&p);
+    let plant = Plant::new(p.validated("test").unwrap());
+    x0.eta[4] = std::f64::consts::FRAC_PI_2; // J(η) singular: the model fails at step 0
+    let four = [
+        Parameter::MS,
+        Parameter::RB(0),
+        Parameter::MA(0, 0),
+        Parameter::DL(0),
+    ];
+    let per_step = sensitivity_values_per_step(four.len());
+    assert_eq!(per_step, 100);
+    let n_at = sensitivity::MAX_VALUES / per_step - 1;
+    assert_eq!((n_at + 1) * per_step, sensitivity::MAX_VALUES);
+    let inputs = vec![u; n_at + 1];
+    let at = sensitivity::trajectory(&plant, &x0, &inputs[..n_at], 0.1, &four);
+    assert!(
+        matches!(at, Err(SensitivityError::Model { step: 0, .. })),
+        "exactly MAX_VALUES numbers is accepted: {at:?}"
+    );
+    let over = sensitivity::trajectory(&plant, &x0, &inputs, 0.1, &four);
+    assert!(
+        matches!(over, Err(SensitivityError::Bounds(ref m)) if m.contains("numbers")),
+        "one step past MAX_VALUES is refused: {over:?}"
+    );
+}
+
+/// Numbers stored per step: the state and one column per parameter, 20 rows each.
+fn sensitivity_values_per_step(n_params: usize) -> usize {
+    STATE_DIM * (n_params + 1)
+}
+
+/// A run that fails part way reports the failing step and its time `t_k = k·dt`: here the
+/// fourth input's thrust is NaN, so steps 0–2 succeed and step 3 (t = 0.75 s at dt = 0.25 s,
+/// exact in binary) fails, with one parameter and with every parameter (several chunks: the
+/// first chunk's pass meets the failure).
+#[test]
+fn a_failure_part_way_names_its_step_and_time() {
+    let p = VehicleParams::folaga();
+    let (x0, u) = state(&p);
+    let plant = Plant::new(p.validated("test").unwrap());
+    let mut inputs = vec![u; 6];
+    inputs[3].tau[0] = f64::NAN;
+    for params in [vec![Parameter::MS], all_parameters()] {
+        let e = sensitivity::trajectory(&plant, &x0, &inputs, 0.25, &params).unwrap_err();
+        match e {
+            SensitivityError::Model {
+                step,
+                t,
+                ref source,
+            } => {
+                assert_eq!((step, t), (3, 0.75), "{e}");
+                assert!(matches!(source, ModelError::NonFinite { .. }), "{e}");
+            }
+            _ => panic!("expected a model error, found {e}"),
+        }
+    }
 }
 
 #[test]
