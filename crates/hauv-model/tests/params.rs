@@ -311,6 +311,29 @@ fn added_mass_may_be_semidefinite_within_rounding_only() {
         .expect("an eigenvalue of exactly -1e-12 of the scale is accepted");
 }
 
+/// The built-in jets are where their documentation (and the provenance) puts them, for any
+/// hull length: the stern jet on the axis at x = −L/2, the tunnel jets at x = ±0.7 m. The
+/// stern jet's x produces no moment (it thrusts along its own axis), so neither the dynamics
+/// nor the allocation tests could see it misplaced; the reports' jet geometry can.
+#[test]
+fn the_folaga_jets_sit_where_documented_for_any_hull_length() {
+    for length in [2.0, 2.4, 3.0] {
+        let [stern, fore, aft] = hauv_model::folaga_jets(length);
+        assert_eq!(stern.position, [-length / 2.0, 0.0, 0.0], "L = {length}");
+        assert_eq!(stern.direction, [1.0, 0.0, 0.0]);
+        assert_eq!(
+            (fore.position, aft.position),
+            ([0.7, 0.0, 0.0], [-0.7, 0.0, 0.0])
+        );
+        assert_eq!(
+            (fore.direction, aft.direction),
+            ([0.0, 1.0, 0.0], [0.0, 1.0, 0.0])
+        );
+    }
+    let p = VehicleParams::folaga();
+    assert_eq!(p.jets, hauv_model::folaga_jets(p.length));
+}
+
 #[test]
 fn each_jet_is_checked_at_its_boundaries() {
     let p0 = VehicleParams::folaga();
