@@ -103,10 +103,37 @@ const B4: [f64; 7] = [
     1.0 / 40.0,
 ];
 
+/// One Dormand–Prince step of size `h` from `x`: the 5th-order solution (the one kept) and the
+/// embedded 4th-order one (for the error estimate), from the same seven stages.
+fn pair_step<const N: usize, E>(
+    f: &impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+    x: &SVector<f64, N>,
+    h: f64,
+) -> Result<(SVector<f64, N>, SVector<f64, N>), E> {
+    let mut k = [SVector::<f64, N>::zeros(); 7];
+    k[0] = f(x)?;
+    for s in 1..7 {
+        let mut xs = *x;
+        for (j, kj) in k.iter().enumerate().take(s) {
+            xs += kj * (h * A[s - 1][j]);
+        }
+        k[s] = f(&xs)?;
+    }
+    let mut x5 = *x;
+    let mut x4 = *x;
+    for j in 0..7 {
+        x5 += k[j] * (h * B5[j]);
+        x4 += k[j] * (h * B4[j]);
+    }
+    Ok((x5, x4))
+}
+
 /// Integrates $\dot x = f(x)$ from $t_0$ to $t_1$ with Dormand–Prince 5(4) and the standard
 /// error control (error norm = RMS of $|x_5 - x_4| / (atol + rtol\,|x|)$, step factor
-/// $0.9\,err^{-1/5}$ clamped to \[0.2, 5\]). `h` is the first step to try and returns the last
-/// accepted one. Returns the state at $t_1$ and the number of accepted steps.
+/// $0.9\,err^{-1/5}$ clamped to \[0.2, 5\]; a NaN error, from a non-finite stage, rejects the
+/// step with factor 0.2). `h` is the first step to try; on return it holds the step the
+/// controller proposes next (a last step clipped to end at $t_1$ shortens it only if that
+/// step's error asks for less). Returns the state at $t_1$ and the number of accepted steps.
 ///
 /// # Example
 /// ```
@@ -137,21 +164,7 @@ pub fn dopri<const N: usize, E>(
             return Err(StepError::TooManySteps { t });
         }
         let hh = h.min(t1 - t);
-        let mut k = [SVector::<f64, N>::zeros(); 7];
-        k[0] = f(&x).map_err(StepError::Rhs)?;
-        for s in 1..7 {
-            let mut xs = x;
-            for (j, kj) in k.iter().enumerate().take(s) {
-                xs += kj * (hh * A[s - 1][j]);
-            }
-            k[s] = f(&xs).map_err(StepError::Rhs)?;
-        }
-        let mut x5 = x;
-        let mut x4 = x;
-        for j in 0..7 {
-            x5 += k[j] * (hh * B5[j]);
-            x4 += k[j] * (hh * B4[j]);
-        }
+        let (x5, x4) = pair_step(f, &x, hh).map_err(StepError::Rhs)?;
         let err = ((0..N)
             .map(|i| {
                 ((x5[i] - x4[i]) / (tol.atol + tol.rtol * x[i].abs().max(x5[i].abs()))).powi(2)
@@ -161,6 +174,10 @@ pub fn dopri<const N: usize, E>(
             .sqrt();
         let factor = if err == 0.0 {
             5.0
+        } else if err.is_nan() {
+            // a non-finite stage: rejected and shortened as far as allowed, so a failure
+            // that persists ends in `StepTooSmall` at its time
+            0.2
         } else {
             (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
         };
@@ -180,3 +197,7 @@ pub fn dopri<const N: usize, E>(
     }
     Ok((x, steps))
 }
+
+#[cfg(test)]
+#[path = "integrators_tests.rs"]
+mod tests;
