@@ -109,3 +109,41 @@ fn either_an_error_or_every_number_finite() {
         errors.get()
     );
 }
+
+/// `ModelTerms::check_finite` names the first term that is not finite, for each of its nine
+/// terms and for the mass itself (reported with the first term checked), and passes finite
+/// terms: a term it skipped would let `hauv model` print a NaN.
+#[test]
+fn check_finite_names_each_non_finite_term() {
+    use hauv_model::{ModelError, ModelTerms};
+    let p = VehicleParams::folaga();
+    let eps = Epsilon::new(Vector3::from(p.eps_p_mid), 0.5);
+    let (eta, nu) = (
+        Vector6::new(1.0, 2.0, 3.0, 0.1, 0.2, 0.3),
+        Vector6::new(1.0, 0.1, 0.05, 0.02, 0.03, 0.04),
+    );
+    let good = model_terms(&p, ModelForm::Corrected, &eta, &nu, &eps).unwrap();
+    assert_eq!(good.check_finite(), Ok(()));
+    type Spoil = fn(&mut ModelTerms<f64>);
+    let spoil: [(&str, Spoil); 10] = [
+        ("M_RB", |t| t.rigid.m_rb[(2, 4)] = f64::NAN),
+        ("C_RB", |t| t.rigid.c_rb[(5, 0)] = f64::INFINITY),
+        ("T", |t| t.rigid.t[(3, 1)] = f64::NAN),
+        ("M_A", |t| t.m_a[(1, 1)] = f64::NEG_INFINITY),
+        ("C_A", |t| t.c_a[(0, 5)] = f64::NAN),
+        ("D", |t| t.d[(4, 4)] = f64::INFINITY),
+        ("g", |t| t.g[3] = f64::NAN),
+        ("J", |t| t.j[(0, 2)] = f64::NAN),
+        ("r_g", |t| t.mass.r_g[2] = f64::INFINITY),
+        ("M_RB", |t| t.mass.m = f64::NAN),
+    ];
+    for (name, f) in spoil {
+        let mut t = good;
+        f(&mut t);
+        assert_eq!(
+            t.check_finite(),
+            Err(ModelError::NonFinite { what: name }),
+            "{name}"
+        );
+    }
+}

@@ -7,8 +7,8 @@ mod common;
 
 use hauv_model::{
     EpsCommand, Epsilon, ModelError, ModelForm, Plant, PlantInput, PlantState, SeaCurrent,
-    VehicleParams, coriolis_added_mass, damping, mass_distribution, neglected_dynamics,
-    restoring_forces, rigid_body, rotation_body_to_ned,
+    VehicleParams, coriolis_added_mass, damping, mass_distribution, model_terms,
+    neglected_dynamics, restoring_forces, rigid_body, rotation_body_to_ned, solve_nu_dot,
 };
 use hauv_model::{servo_acceleration, servo_axis};
 use nalgebra::{Vector3, Vector6};
@@ -105,6 +105,39 @@ proptest! {
         let scale = slow.amax().max(1.0);
         prop_assert!((fast.nu_dot - slow).amax() <= 1e-11 * scale, "{:e}", (fast.nu_dot - slow).amax());
         prop_assert!((fast.eta_dot - hauv_model::jacobian(&eta).unwrap() * nu).amax() <= 1e-12 * nu.amax().max(1.0));
+    }
+
+    /// The term-by-term path behind `hauv model` (`model_terms`, then `solve_nu_dot` with the
+    /// neglected dynamics d) gives the simulated plant's ν̇, in both forms: a sign of one
+    /// term of Eq. 6 in `solve_nu_dot`, or C = C_RB + C_A in `ModelTerms::coriolis`, would
+    /// make the command print another vehicle's acceleration.
+    #[test]
+    fn the_model_commands_path_is_the_plants_nu_dot(
+        p in common::params(), eta in common::eta(), nu in common::nu(),
+        sx in 0.0f64..1.0, sb in 0.0f64..1.0, neglected in any::<bool>(),
+        printed in any::<bool>(), tau in prop::array::uniform6(-60.0f64..60.0),
+        rates in prop::array::uniform4(-1.0f64..1.0), cmd in prop::array::uniform2(-1.0f64..1.0),
+    ) {
+        let form = if printed { ModelForm::AsPrinted } else { ModelForm::Corrected };
+        let plant = Plant::new(p.clone()).with_form(form).with_neglected_dynamics(neglected);
+        let x = PlantState {
+            eta, nu, eps: common::eps_in(&p, sx, sb),
+            eps_dot: Epsilon::new(Vector3::new(rates[0] * p.eps_p_rate_max, 0.0, 0.0), rates[3] * p.eps_b_rate_max),
+        };
+        let u = PlantInput {
+            tau: Vector6::from(tau),
+            eps_cmd: EpsCommand { p_rate: cmd[0] * p.eps_p_rate_max, b_rate: cmd[1] * p.eps_b_rate_max },
+        };
+        let plant_dx = plant.derivative(&x, &u).unwrap();
+        let terms = model_terms(&*p, form, &x.eta, &x.nu, &x.eps).unwrap();
+        terms.check_finite().unwrap();
+        let nu_dot = solve_nu_dot(&terms, &x.nu, &x.eps, &x.eps_dot, &u.tau, &plant_dx.d).unwrap();
+        // the same tolerance as above: two assemblies of forces ≲ 10² N, cond(M) ≲ 10²
+        let scale = nu_dot.amax().max(1.0);
+        prop_assert!((plant_dx.nu_dot - nu_dot).amax() <= 1e-11 * scale, "{:e}", (plant_dx.nu_dot - nu_dot).amax());
+        // and the sum C = C_RB + C_A against its parts
+        let c = terms.rigid.c_rb + coriolis_added_mass(&p.m_a_matrix(), &x.nu);
+        prop_assert!((terms.coriolis() - c).amax() <= 1e-15 * c.amax().max(1.0));
     }
 }
 
