@@ -72,3 +72,20 @@ proptest! {
         prop_assert!((got - expected).amax() <= 1e-13 * scale, "{:e}", (got - expected).amax());
     }
 }
+
+/// `--form` on the command line and in files: each form parses from the name it serialises
+/// to, and anything else is an error that lists both names.
+#[test]
+fn each_form_parses_from_its_own_name() {
+    for form in [ModelForm::AsPrinted, ModelForm::Corrected] {
+        let name = serde_json::to_value(form).unwrap();
+        let parsed: ModelForm = name.as_str().unwrap().parse().unwrap();
+        assert_eq!(parsed, form, "{name}");
+    }
+    assert_eq!("printed".parse::<ModelForm>(), Ok(ModelForm::AsPrinted));
+    let e = "Printed".parse::<ModelForm>().unwrap_err();
+    assert!(
+        e.contains("`printed` or `corrected`") && e.contains("`Printed`"),
+        "{e}"
+    );
+}
