@@ -53,3 +53,28 @@ impl std::str::FromStr for Actuation {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Actuation;
+
+    /// Each mode's name is the one its JSON uses, and parses back to the mode (`--actuation`
+    /// on the command line, `actuation` in missions and campaign specs); anything else is an
+    /// error that lists the three names.
+    #[test]
+    fn each_mode_parses_from_the_name_it_serialises_to() {
+        for a in Actuation::ALL {
+            assert_eq!(serde_json::to_value(a).unwrap(), a.name());
+            assert_eq!(a.name().parse::<Actuation>(), Ok(a));
+        }
+        assert_eq!(
+            Actuation::ALL.map(|a| a.name()),
+            ["paper", "allocation", "ideal"]
+        );
+        let e = "Paper".parse::<Actuation>().unwrap_err();
+        assert!(
+            e.contains("paper, allocation or ideal") && e.contains("`Paper`"),
+            "{e}"
+        );
+    }
+}

@@ -137,3 +137,93 @@ impl Limits {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Limits;
+    use crate::mission::{Integrator, Mission};
+
+    /// The field a check names, or `None` when the mission fits.
+    fn field(l: Limits, m: &Mission) -> Option<String> {
+        l.check(m, "test")
+            .err()
+            .map(|e| e.field().unwrap().to_string())
+    }
+
+    // one part in 10¹² below an exact bound: beyond rounding of the quotient it is compared
+    // with, so `>` turned into `>=` or `==` is seen
+    const UNDER: f64 = 1.0 - 1e-12;
+
+    #[test]
+    fn each_bound_must_be_a_positive_finite_number() {
+        assert_eq!(Limits::default().validated(), Ok(Limits::default()));
+        let tiny = Limits::new(1e-300, 1e-300, 1e-300);
+        assert_eq!(tiny.validated(), Ok(tiny));
+        for (k, flag) in ["--max-sim-time", "--max-steps", "--max-log-rows"]
+            .iter()
+            .enumerate()
+        {
+            for bad in [0.0, -1.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut v = [1.0; 3];
+                v[k] = bad;
+                let e = Limits::new(v[0], v[1], v[2]).validated().unwrap_err();
+                assert!(e.starts_with(flag), "{bad}: {e}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_simulated_time_is_bounded_and_the_longest_part_named() {
+        let m = Mission::sampling();
+        let (steps, rows) = (1e12, 1e12);
+        let d = m.duration();
+        assert_eq!(
+            field(Limits::new(d, steps, rows), &m),
+            None,
+            "exactly the limit"
+        );
+        // the built-in mission's longest part is the 361 m transit at ≤ 1 m/s
+        assert_eq!(
+            field(Limits::new(d * UNDER, steps, rows), &m).as_deref(),
+            Some("phases[0]")
+        );
+        let mut long_hold = m.clone();
+        long_hold.phases[1].hold = 5000.0;
+        assert_eq!(
+            field(Limits::new(3600.0, steps, rows), &long_hold).as_deref(),
+            Some("phases[1].hold")
+        );
+        let mut long_tail = m.clone();
+        long_tail.sim.tail = 5000.0;
+        assert_eq!(
+            field(Limits::new(3600.0, steps, rows), &long_tail).as_deref(),
+            Some("sim.tail")
+        );
+    }
+
+    #[test]
+    fn fixed_steps_and_log_rows_are_bounded_by_their_own_fields() {
+        let mut m = Mission::sampling();
+        let d = m.duration();
+        let ts = m.controller.sample_time;
+        let steps = d / m.sim.dt;
+        let rows = d / m.sim.log_every;
+        let l = |s: f64, r: f64| Limits::new(1e9, s, r);
+        assert_eq!(field(l(steps, rows), &m), None, "exactly at both limits");
+        assert_eq!(field(l(steps * UNDER, rows), &m).as_deref(), Some("sim.dt"));
+        assert_eq!(
+            field(l(steps, rows * UNDER), &m).as_deref(),
+            Some("sim.log_every")
+        );
+        // the adaptive integrator's steps are counted as it runs, not here
+        m.sim.integrator = Integrator::Dopri;
+        assert_eq!(field(l(1.0, rows), &m), None);
+        // a log interval below the sample time logs once a sample
+        m.sim.log_every = ts / 10.0;
+        assert_eq!(field(l(1.0, d / ts), &m), None);
+        assert_eq!(
+            field(l(1.0, d / ts * UNDER), &m).as_deref(),
+            Some("sim.log_every")
+        );
+    }
+}
