@@ -2,7 +2,7 @@
 //! battery through the allocation QP, and what the paper's idealisation hides.
 
 use hauv_model::ValidParams;
-use hauv_sim::{Actuation, Mission, metrics, simulate};
+use hauv_sim::{Actuation, ClosedLoop, Mission, metrics, simulate};
 
 #[test]
 fn real_mission_with_allocation_reaches_holds_and_resurfaces() {
@@ -113,4 +113,29 @@ fn ideal_mode_freezes_eps() {
         m.phases
     );
     assert!(m.phases[1].max_position_error < 0.05, "{:?}", m.phases[1]);
+}
+
+/// The run's counts of fallback samples: with clarabel allowed one iteration every sample of
+/// the real mission falls back (flagged in its record, and counted once), with the default 50
+/// none does and none is solved at reduced accuracy. 40 samples (2 s) of the real mission.
+#[test]
+fn fallback_samples_are_counted_once_each() {
+    let params = ValidParams::folaga();
+    for max_iter in [1, 50] {
+        let mut mission = Mission::sampling_real();
+        mission.allocation.max_iter = max_iter;
+        let mut cl = ClosedLoop::new(&mission, &params);
+        let mut flagged = 0;
+        for _ in 0..40 {
+            let rec = cl.step(true).unwrap().expect("recorded");
+            flagged += usize::from(rec.flagged);
+        }
+        assert_eq!(cl.flagged_samples, flagged, "max_iter {max_iter}");
+        assert_eq!(
+            flagged,
+            if max_iter == 1 { 40 } else { 0 },
+            "max_iter {max_iter}"
+        );
+        assert_eq!(cl.almost_solved_samples, 0, "max_iter {max_iter}");
+    }
 }
