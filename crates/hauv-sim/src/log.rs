@@ -174,3 +174,34 @@ pub struct Log {
     /// Records in time order.
     pub records: Vec<Record>,
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::{ClosedLoop, Mission};
+
+    /// A record is finite until any one of its numbers is not: one from each group of
+    /// fields (vectors, β, thrusts, ε commands, scalars), each spoiled alone.
+    #[test]
+    fn one_non_finite_number_anywhere_makes_a_record_non_finite() {
+        let mut cl = ClosedLoop::new(&Mission::sampling(), &hauv_model::ValidParams::folaga());
+        let good = cl.step(true).unwrap().expect("recorded");
+        assert!(good.is_finite());
+        type Spoil = fn(&mut super::Record);
+        let spoil: [Spoil; 9] = [
+            |r| r.eta[2] = f64::NAN,
+            |r| r.unmet[5] = f64::INFINITY,
+            |r| r.d[0] = f64::NAN,
+            |r| r.beta[0] = f64::NAN,
+            |r| r.thrust[2] = f64::INFINITY,
+            |r| r.eps_cmd[1] = f64::NAN,
+            |r| r.t = f64::NAN,
+            |r| r.rhs16 = f64::NEG_INFINITY,
+            |r| r.eps_b_dot = f64::NAN,
+        ];
+        for (k, f) in spoil.iter().enumerate() {
+            let mut r = good.clone();
+            f(&mut r);
+            assert!(!r.is_finite(), "spoil {k}");
+        }
+    }
+}

@@ -197,3 +197,7 @@ pub fn metrics(run: &Run, params: &hauv_model::VehicleParams) -> Metrics {
         }),
     }
 }
+
+#[cfg(test)]
+#[path = "metrics_tests.rs"]
+mod tests;
