@@ -73,9 +73,10 @@ fn run(failure: Option<SimError>, n: usize) -> (Run, VehicleParams) {
             [0.0, 0.0, 0.0],
             (0.3, 0.05),
             (false, true, true),
+            // τ₃ν₃ = 3 is heave, which no thruster produces: not counted
             (
-                [0.0, 4.0, 0.0, 0.0, 0.0, 0.0],
-                [0.0, 0.5, 0.0, 0.0, 0.0, 0.0],
+                [0.0, 4.0, 3.0, 0.0, 0.0, 0.0],
+                [0.0, 0.5, 1.0, 0.0, 0.0, 0.0],
             ),
             -1.0,
             (0.6, -0.02, -0.02, -0.002),
