@@ -76,7 +76,7 @@ fn run(failure: Option<SimError>, n: usize) -> (Run, VehicleParams) {
             // τ₃ν₃ = 3 is heave, which no thruster produces: not counted
             (
                 [0.0, 4.0, 3.0, 0.0, 0.0, 0.0],
-                [0.0, 0.5, 1.0, 0.0, 0.0, 0.0],
+                [0.0, 0.5, 1.0, 0.0, 0.0, 0.5],
             ),
             -1.0,
             (0.6, -0.02, -0.02, -0.002),
@@ -172,8 +172,8 @@ fn the_integrals_and_extremes_of_a_log_are_its_left_point_sums() {
     );
     assert_eq!(m.unmet_max, [1.0, 2.0, 0.0, 0.0, 0.0, 3.0]);
     // stern jet 2 N at 1 m/s (its yaw-induced velocity is across its axis); fore jet 1 N at
-    // 0.5 m/s sideways
-    assert!(close(m.jet_energy, (2.0 + 0.5) * 0.5), "{}", m.jet_energy);
+    // 0.5 m/s sideways plus 0.5 rad/s of yaw at 0.7 m ahead, 0.85 m/s
+    assert!(close(m.jet_energy, (2.0 + 0.85) * 0.5), "{}", m.jet_energy);
     assert_eq!(
         (m.simulated, m.actuation),
         (11.5, crate::Actuation::Allocation)
@@ -187,10 +187,29 @@ fn a_failed_run_completes_only_the_phases_it_covered() {
         t: 11.5,
         state: String::new(),
     };
-    let (r, p) = run(Some(stop), 3);
+    let (mut r, p) = run(Some(stop), 3);
     let m = metrics(&r, &p);
     // the last record (11 s) plus one interval reaches past A's end (10.2 s), not B's (30 s)
     assert!(m.phases[0].complete && !m.phases[1].complete);
+    // a window ending within that interval is covered; one ending exactly where it ends is
+    // not (the run stopped somewhere in it, perhaps before the window's end)
+    r.phases = ["within", "at"]
+        .iter()
+        .zip([11.2, 11.5])
+        .map(|(name, end)| PhaseWindow {
+            name: name.to_string(),
+            start: 10.9,
+            arrive: 10.9,
+            end,
+        })
+        .collect();
+    let m = metrics(&r, &p);
+    assert_eq!(m.phases.len(), 2);
+    assert!(
+        m.phases[0].complete && !m.phases[1].complete,
+        "{:?}",
+        m.phases
+    );
 }
 
 #[test]
