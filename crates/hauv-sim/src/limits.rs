@@ -172,33 +172,63 @@ mod tests {
         }
     }
 
+    /// The field and the message of a mission refused for its length.
+    fn too_long(m: &Mission, limit: f64) -> (String, String) {
+        let e = Limits::new(limit, 1e12, 1e12).check(m, "test").unwrap_err();
+        (e.field().unwrap().to_string(), e.to_string())
+    }
+
     #[test]
     fn the_simulated_time_is_bounded_and_the_longest_part_named() {
         let m = Mission::sampling();
-        let (steps, rows) = (1e12, 1e12);
         let d = m.duration();
+        let w = m.reference().1;
+        let moves: Vec<f64> = w.iter().map(|w| w.arrive - w.start).collect();
         assert_eq!(
-            field(Limits::new(d, steps, rows), &m),
+            field(Limits::new(d, 1e12, 1e12), &m),
             None,
             "exactly the limit"
         );
-        // the built-in mission's longest part is the 361 m transit at ≤ 1 m/s
-        assert_eq!(
-            field(Limits::new(d * UNDER, steps, rows), &m).as_deref(),
-            Some("phases[0]")
+        // the built-in mission's longest part is the 361 m transit at ≤ 1 m/s, a move
+        let (f, msg) = too_long(&m, d * UNDER);
+        assert_eq!(f, "phases[0]");
+        assert!(
+            msg.contains(&format!("a move of {:.4e} s", moves[0])),
+            "{msg}"
         );
+        // a slow last phase: its move is named with its own length (not its end time)
+        let mut slow = m.clone();
+        slow.phases[2].v_max = 0.005;
+        let (f, msg) = too_long(&slow, 3600.0);
+        let l2 = slow.reference().1[2].arrive - slow.reference().1[2].start;
+        assert!(l2 > moves[0] && w[2].start > 0.0);
+        assert_eq!(f, "phases[2]");
+        assert!(msg.contains(&format!("a move of {l2:.4e} s")), "{msg}");
+        // a long hold, named with its own length, after a phase that starts late
         let mut long_hold = m.clone();
         long_hold.phases[1].hold = 5000.0;
-        assert_eq!(
-            field(Limits::new(3600.0, steps, rows), &long_hold).as_deref(),
-            Some("phases[1].hold")
+        let (f, msg) = too_long(&long_hold, 3600.0);
+        assert_eq!(f, "phases[1].hold");
+        assert!(
+            msg.contains("(5.0000e3 s)") && !msg.contains("a move"),
+            "{msg}"
         );
         let mut long_tail = m.clone();
         long_tail.sim.tail = 5000.0;
-        assert_eq!(
-            field(Limits::new(3600.0, steps, rows), &long_tail).as_deref(),
-            Some("sim.tail")
+        let (f, msg) = too_long(&long_tail, 3600.0);
+        assert_eq!(f, "sim.tail");
+        assert!(
+            msg.contains("(5.0000e3 s)") && !msg.contains("a move"),
+            "{msg}"
         );
+        // a part must be strictly longer to be named: ties keep the part listed first (the
+        // tail, then each phase's move, then its hold)
+        let mut tie = m.clone();
+        tie.sim.tail = moves[0];
+        assert_eq!(too_long(&tie, 100.0).0, "sim.tail");
+        let mut tie = m.clone();
+        tie.phases[0].hold = moves[0];
+        assert_eq!(too_long(&tie, 100.0).0, "phases[0]");
     }
 
     #[test]

@@ -567,3 +567,7 @@ impl Mission {
         p
     }
 }
+
+#[cfg(test)]
+#[path = "mission_tests.rs"]
+mod tests;
