@@ -173,6 +173,15 @@ impl ClosedLoop {
         }
     }
 
+    /// Counts an allocation sample by its status: a fallback, or a solve at reduced accuracy.
+    fn tally(&mut self, status: AllocStatus) {
+        if status.is_flagged() {
+            self.flagged_samples += 1;
+        } else if status == AllocStatus::AlmostSolved {
+            self.almost_solved_samples += 1;
+        }
+    }
+
     /// One controller sample: compute τ and the ε-commands, integrate the plant over the sample
     /// period with them held, advance the controller. With `record`, also returns the record of
     /// the sample's start (it costs a plant derivative and a model evaluation, so it is only
@@ -207,11 +216,6 @@ impl ClosedLoop {
                     eta: m.eta,
                     eps: m.eps,
                 });
-                if al.status.is_flagged() {
-                    self.flagged_samples += 1;
-                } else if al.status == AllocStatus::AlmostSolved {
-                    self.almost_solved_samples += 1;
-                }
                 let u = PlantInput {
                     tau: al.achieved,
                     eps_cmd: al.eps_rate,
@@ -233,6 +237,9 @@ impl ClosedLoop {
                 None,
             ),
         };
+        if let Some(al) = &alloc {
+            self.tally(al.status);
+        }
         let record = if record {
             let dx = self
                 .plant
@@ -436,5 +443,33 @@ pub fn simulate_with(
         actuation: mission.actuation,
         flagged_samples: cl.flagged_samples,
         almost_solved_samples: cl.almost_solved_samples,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{AllocStatus, ClosedLoop};
+    use crate::Mission;
+    use clarabel::solver::SolverStatus;
+
+    /// Each allocation status lands in its own count, once: clarabel's reduced-accuracy
+    /// `AlmostSolved` cannot be produced on demand by a run, so the tally is tested directly.
+    #[test]
+    fn each_allocation_status_is_counted_in_its_own_tally() {
+        let mut cl = ClosedLoop::new(
+            &Mission::sampling_real(),
+            &hauv_model::ValidParams::folaga(),
+        );
+        for s in [
+            AllocStatus::Solved,
+            AllocStatus::AlmostSolved,
+            AllocStatus::Fallback(SolverStatus::MaxIterations),
+            AllocStatus::AlmostSolved,
+            AllocStatus::Fallback(SolverStatus::NumericalError),
+            AllocStatus::Fallback(SolverStatus::PrimalInfeasible),
+        ] {
+            cl.tally(s);
+        }
+        assert_eq!((cl.flagged_samples, cl.almost_solved_samples), (3, 2));
     }
 }
