@@ -188,3 +188,53 @@ fn the_built_in_missions_are_found_by_name() {
             .expect("a built-in mission is valid");
     }
 }
+
+/// The controller's model is the plant's with the mission's errors applied as documented:
+/// each scale multiplies its parameter, a heavier mass estimate displaces more (so the
+/// estimate is still trimmed at the same ballast), and the COG offset δ moves Λ by m δ.
+#[test]
+fn the_controllers_estimates_are_the_plants_with_the_documented_errors() {
+    let plant = VehicleParams::folaga();
+    let mut m = Mission::sampling();
+    m.controller_params = ParamScale {
+        m_s: 1.1,
+        i_s: 1.2,
+        m_a: 0.8,
+        d_l: 0.7,
+        d_q: 1.25,
+        cog_offset: [0.01, -0.02, 0.005],
+        why: None,
+    };
+    let e = m.controller_estimates(&plant);
+    assert_eq!(e.m_s, plant.m_s * 1.1);
+    // the same neutral ballast (to rounding of ρ∇ ≈ 31 kg)
+    assert!((e.eps_b_neutral() - plant.eps_b_neutral()).abs() < 1e-13);
+    for r in 0..3 {
+        for c in 0..3 {
+            assert_eq!(e.i_s[r][c], plant.i_s[r][c] * 1.2);
+        }
+    }
+    for r in 0..6 {
+        for c in 0..6 {
+            assert_eq!(e.m_a[r][c], plant.m_a[r][c] * 0.8);
+        }
+        assert_eq!(e.d_l[r], plant.d_l[r] * 0.7);
+        assert_eq!(e.d_q[r], plant.d_q[r] * 1.25);
+    }
+    let mass = e.m_s + e.eps_b_neutral();
+    for i in 0..3 {
+        let expected = plant.lambda[i] + mass * m.controller_params.cog_offset[i];
+        assert!((e.lambda[i] - expected).abs() < 1e-15, "Λ[{i}]");
+    }
+    // and with no errors, the plant itself
+    m.controller_params = ParamScale {
+        m_s: 1.0,
+        i_s: 1.0,
+        m_a: 1.0,
+        d_l: 1.0,
+        d_q: 1.0,
+        cog_offset: [0.0; 3],
+        why: None,
+    };
+    assert_eq!(m.controller_estimates(&plant), plant);
+}
