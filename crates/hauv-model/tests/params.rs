@@ -407,3 +407,29 @@ fn each_jet_is_checked_at_its_boundaries() {
         "jets[2].position"
     );
 }
+
+/// The built-in inertia is documented as that of a solid prolate spheroid of the neutral
+/// mass about the COB, with the moving masses at neutral (I_s is what remains when their
+/// parallel-axis terms are taken out): the model's own I_o(ε) at neutral must give back
+/// 2/5 m b² in roll and 1/5 m (a² + b²) in pitch and yaw, a = L/2, b = D/2. The mass is the
+/// neutral one too, and its COG 0.02 m straight below the COB.
+#[test]
+fn the_built_in_inertia_at_neutral_is_the_solid_spheroids() {
+    use hauv_model::{Epsilon, mass_distribution};
+    let p = VehicleParams::folaga();
+    let eps = Epsilon::new(nalgebra::Vector3::from(p.eps_p_mid), p.eps_b_neutral());
+    let md = mass_distribution(&p, &eps);
+    let (a, b) = (p.length / 2.0, p.diameter / 2.0);
+    let m = p.m_s + p.eps_b_neutral();
+    assert!((md.m - m).abs() < 1e-13 && (md.m - p.rho * p.volume).abs() < 1e-13);
+    let (ix, iy) = (0.4 * m * b * b, 0.2 * m * (a * a + b * b));
+    let expected = nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(ix, iy, iy));
+    // sums of a few terms ≲ 6 kg m² (the parallel-axis terms taken out and put back)
+    assert!(
+        (md.i_o - expected).amax() < 1e-14 * 8.0,
+        "I_o at neutral {}, spheroid {}",
+        md.i_o,
+        expected
+    );
+    assert!((md.r_g - nalgebra::Vector3::new(0.0, 0.0, 0.02)).amax() < 1e-15);
+}
