@@ -78,6 +78,36 @@ fn reference_nu_dot(
     (rb.m_rb + m_a).lu().solve(&rhs).unwrap()
 }
 
+/// A state with the internal masses at fractions (sx, sb) of their ranges and moving at
+/// fractions of their rate limits, and an input with the servo commands likewise.
+fn state_and_input(
+    p: &VehicleParams,
+    eta: Vector6<f64>,
+    nu: Vector6<f64>,
+    (sx, sb): (f64, f64),
+    rates: [f64; 4],
+    tau: [f64; 6],
+    cmd: [f64; 2],
+) -> (PlantState, PlantInput) {
+    let x = PlantState {
+        eta,
+        nu,
+        eps: common::eps_in(p, sx, sb),
+        eps_dot: Epsilon::new(
+            Vector3::new(rates[0] * p.eps_p_rate_max, 0.0, 0.0),
+            rates[3] * p.eps_b_rate_max,
+        ),
+    };
+    let u = PlantInput {
+        tau: Vector6::from(tau),
+        eps_cmd: EpsCommand {
+            p_rate: cmd[0] * p.eps_p_rate_max,
+            b_rate: cmd[1] * p.eps_b_rate_max,
+        },
+    };
+    (x, u)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(512))]
 
@@ -90,14 +120,7 @@ proptest! {
     ) {
         let form = if printed { ModelForm::AsPrinted } else { ModelForm::Corrected };
         let plant = Plant::new(p.clone()).with_form(form).with_current(cur).with_neglected_dynamics(neglected);
-        let x = PlantState {
-            eta, nu, eps: common::eps_in(&p, sx, sb),
-            eps_dot: Epsilon::new(Vector3::new(rates[0] * p.eps_p_rate_max, 0.0, 0.0), rates[3] * p.eps_b_rate_max),
-        };
-        let u = PlantInput {
-            tau: Vector6::from(tau),
-            eps_cmd: EpsCommand { p_rate: cmd[0] * p.eps_p_rate_max, b_rate: cmd[1] * p.eps_b_rate_max },
-        };
+        let (x, u) = state_and_input(&p, eta, nu, (sx, sb), rates, tau, cmd);
         let fast = plant.derivative(&x, &u).unwrap();
         let slow = reference_nu_dot(&p, form, &cur, neglected, &x, &u);
         // two assemblies (fast Kirchhoff vectors + LDLᵀ vs matrices + LU) of forces up to
@@ -120,14 +143,7 @@ proptest! {
     ) {
         let form = if printed { ModelForm::AsPrinted } else { ModelForm::Corrected };
         let plant = Plant::new(p.clone()).with_form(form).with_neglected_dynamics(neglected);
-        let x = PlantState {
-            eta, nu, eps: common::eps_in(&p, sx, sb),
-            eps_dot: Epsilon::new(Vector3::new(rates[0] * p.eps_p_rate_max, 0.0, 0.0), rates[3] * p.eps_b_rate_max),
-        };
-        let u = PlantInput {
-            tau: Vector6::from(tau),
-            eps_cmd: EpsCommand { p_rate: cmd[0] * p.eps_p_rate_max, b_rate: cmd[1] * p.eps_b_rate_max },
-        };
+        let (x, u) = state_and_input(&p, eta, nu, (sx, sb), rates, tau, cmd);
         let plant_dx = plant.derivative(&x, &u).unwrap();
         let terms = model_terms(&*p, form, &x.eta, &x.nu, &x.eps).unwrap();
         terms.check_finite().unwrap();

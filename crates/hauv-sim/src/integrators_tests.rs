@@ -182,6 +182,16 @@ fn tol(atol: f64, rtol: f64, max_steps: usize) -> Tolerances {
     }
 }
 
+type Outcome = Result<(V2, usize), StepError<()>>;
+
+/// `dopri` on ẏ = t⁴ from `x0` at t = 0 to 1, first trying `h0`: the outcome and the h it
+/// returns.
+fn on_quartic(x0: V2, h0: f64, tol: Tolerances) -> (Outcome, f64) {
+    let mut h = h0;
+    let r = dopri(&quartic, &x0, 0.0, 1.0, tol, &mut h);
+    (r, h)
+}
+
 /// The controller's step factor for an error norm (documented: 0.9·err^(−1/5) in [0.2, 5]).
 fn factor(err: f64) -> f64 {
     (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
@@ -201,16 +211,8 @@ fn a_step_within_tolerance_is_accepted_and_sets_the_next_step() {
     // (< h). The same when the first step tried (10) is longer than the interval: the clipped
     // step still shrinks h because its factor is below 1.
     for h0 in [1.0, 10.0] {
-        let mut h = h0;
-        let (x, steps) = dopri(
-            &quartic,
-            &V2::zeros(),
-            0.0,
-            1.0,
-            tol(atol_for(0.7, 1.0), 0.0, 1),
-            &mut h,
-        )
-        .unwrap();
+        let (r, h) = on_quartic(V2::zeros(), h0, tol(atol_for(0.7, 1.0), 0.0, 1));
+        let (x, steps) = r.unwrap();
         assert_eq!(steps, 1);
         assert!(close(x[0], 1.0) && close(x[1], 0.2), "{x}");
         assert!(
@@ -226,18 +228,8 @@ fn a_rejected_step_is_retried_shorter_and_the_last_clipped_step_keeps_h() {
     // err(1) = 2: rejected, h₁ = 0.9·2^(−1/5); err(h₁) = 2h₁⁵ < 1: accepted at t = h₁, with
     // h₂ = h₁·factor(2h₁⁵); the last step 1 − h₁ < h₂ is clipped, with a factor above 1, so
     // h stays h₂. Three attempts, two accepted steps.
-    let run = |max_steps: usize| {
-        let mut h = 1.0;
-        let r = dopri(
-            &quartic,
-            &V2::zeros(),
-            0.0,
-            1.0,
-            tol(atol_for(2.0, 1.0), 0.0, max_steps),
-            &mut h,
-        );
-        (r, h)
-    };
+    let run =
+        |max_steps: usize| on_quartic(V2::zeros(), 1.0, tol(atol_for(2.0, 1.0), 0.0, max_steps));
     let h1 = factor(2.0);
     let h2 = h1 * factor(2.0 * h1.powi(5));
     assert!(1.0 - h1 < h2 && factor(2.0 * (1.0 - h1).powi(5)) > 1.0);
@@ -275,15 +267,7 @@ fn an_exact_step_grows_h_fivefold_unless_it_was_clipped() {
 fn a_large_error_shrinks_h_by_the_lower_clamp() {
     // err(1) = 10⁶: 0.9·err^(−1/5) = 0.057 is clamped to 0.2. One attempt allowed, so the call
     // stops at the second with h = 0.2 exactly.
-    let mut h = 1.0;
-    let r = dopri(
-        &quartic,
-        &V2::zeros(),
-        0.0,
-        1.0,
-        tol(atol_for(1e6, 1.0), 0.0, 1),
-        &mut h,
-    );
+    let (r, h) = on_quartic(V2::zeros(), 1.0, tol(atol_for(1e6, 1.0), 0.0, 1));
     assert!(
         matches!(r, Err(StepError::TooManySteps { t: 0.0 })),
         "{r:?}"
@@ -299,16 +283,8 @@ fn the_error_is_relative_to_the_larger_of_the_old_and_new_state() {
     let atol = 1e-5;
     let scale = E4.abs() / (0.7 * 2f64.sqrt());
     let rtol = (scale - atol) / 10.2;
-    let mut h = 1.0;
-    let (x, steps) = dopri(
-        &quartic,
-        &V2::new(0.0, 10.0),
-        0.0,
-        1.0,
-        tol(atol, rtol, 1),
-        &mut h,
-    )
-    .unwrap();
+    let (r, h) = on_quartic(V2::new(0.0, 10.0), 1.0, tol(atol, rtol, 1));
+    let (x, steps) = r.unwrap();
     assert_eq!(steps, 1);
     assert!(close(x[1], 10.2), "{x}");
     assert!(close(h, factor(0.7)), "h = {h}, expected {}", factor(0.7));
