@@ -433,3 +433,61 @@ fn the_built_in_inertia_at_neutral_is_the_solid_spheroids() {
     );
     assert!((md.r_g - nalgebra::Vector3::new(0.0, 0.0, 0.02)).amax() < 1e-15);
 }
+
+/// The built-in added mass and damping are the formulas their provenance states, written out
+/// here from that text (a second transcription): Lamb's k-factors on the displaced mass ρ∇,
+/// the linear damping's time constants and damping ratios, the quadratic drag coefficients
+/// (cross-flow 1.2, axial 0.4, strip theory ∫|x|³dx = a⁴/2 over the hull).
+#[test]
+fn the_built_in_hydrodynamics_are_their_documented_formulas() {
+    let p = VehicleParams::folaga();
+    let (l, d) = (p.length, p.diameter);
+    let (a, b) = (l / 2.0, d / 2.0);
+    let m = p.rho * p.volume;
+    let (ix, iy) = (0.4 * m * b * b, 0.2 * m * (a * a + b * b));
+    let (k1, k2, kp) = hauv_model::lamb_k_factors(a, b);
+    let ma = [m * k1, m * k2, m * k2, 0.0, kp * iy, kp * iy];
+    for (i, &ma_i) in ma.iter().enumerate() {
+        for j in 0..6 {
+            let expected = if i == j { ma_i } else { 0.0 };
+            // products of a few factors: rounding of each
+            assert!(
+                (p.m_a[i][j] - expected).abs() <= 1e-14 * expected.abs().max(1.0),
+                "M_A[{i}][{j}] = {}, documented {expected}",
+                p.m_a[i][j]
+            );
+        }
+    }
+    let w_bg = m * p.g * 0.02;
+    let d_l = [
+        (m + ma[0]) / 20.0,
+        (m + ma[1]) / 5.0,
+        (m + ma[2]) / 5.0,
+        2.0 * 0.3 * (w_bg * ix).sqrt(),
+        2.0 * 0.5 * (w_bg * (iy + ma[4])).sqrt(),
+        (iy + ma[5]) / 5.0,
+    ];
+    let half_rho = 0.5 * p.rho;
+    let d_q = [
+        half_rho * 0.4 * std::f64::consts::PI * b * b,
+        half_rho * 1.2 * d * l,
+        half_rho * 1.2 * d * l,
+        0.05,
+        half_rho * 1.2 * d * a.powi(4) / 2.0,
+        half_rho * 1.2 * d * a.powi(4) / 2.0,
+    ];
+    for i in 0..6 {
+        assert!(
+            (p.d_l[i] - d_l[i]).abs() <= 1e-14 * d_l[i],
+            "D_l[{i}] = {}, documented {}",
+            p.d_l[i],
+            d_l[i]
+        );
+        assert!(
+            (p.d_q[i] - d_q[i]).abs() <= 1e-14 * d_q[i],
+            "D_q[{i}] = {}, documented {}",
+            p.d_q[i],
+            d_q[i]
+        );
+    }
+}
