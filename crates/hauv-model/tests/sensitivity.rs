@@ -241,7 +241,8 @@ fn the_stored_numbers_bound_is_exact() {
         Parameter::MA(0, 0),
         Parameter::DL(0),
     ];
-    let per_step = sensitivity_values_per_step(four.len());
+    // numbers stored per step: the state and one column per parameter, 20 rows each
+    let per_step = STATE_DIM * (four.len() + 1);
     assert_eq!(per_step, 100);
     let n_at = sensitivity::MAX_VALUES / per_step - 1;
     assert_eq!((n_at + 1) * per_step, sensitivity::MAX_VALUES);
@@ -256,11 +257,6 @@ fn the_stored_numbers_bound_is_exact() {
         matches!(over, Err(SensitivityError::Bounds(ref m)) if m.contains("numbers")),
         "one step past MAX_VALUES is refused: {over:?}"
     );
-}
-
-/// Numbers stored per step: the state and one column per parameter, 20 rows each.
-fn sensitivity_values_per_step(n_params: usize) -> usize {
-    STATE_DIM * (n_params + 1)
 }
 
 /// A run that fails part way reports the failing step and its time `t_k = k·dt`: here the
