@@ -68,4 +68,4 @@ mod qp;
 mod settings;
 
 pub use qp::{AllocError, AllocInput, AllocStatus, Allocation, Allocator, NV, Problem};
-pub use settings::AllocSettings;
+pub use settings::{AllocSettings, MAX_TIME, MAX_WEIGHT, MIN_PENALTY};

@@ -48,6 +48,15 @@ impl Default for AllocSettings {
     }
 }
 
+/// Largest weight or penalty accepted: 10⁶ per (normalised) unit², the weight of a force
+/// reach of 1 mN.
+pub const MAX_WEIGHT: f64 = 1e6;
+/// Smallest thrust or ε-rate penalty accepted: 10⁻⁶; with weights up to [`MAX_WEIGHT`] the
+/// QP's Hessian then spans at most 10¹², within what clarabel's 10⁻⁸ tolerances resolve.
+pub const MIN_PENALTY: f64 = 1e-6;
+/// Longest horizon or filter time accepted \[s\]: an hour.
+pub const MAX_TIME: f64 = 3600.0;
+
 impl AllocSettings {
     /// Checks every number; the error names the field.
     ///
@@ -66,6 +75,12 @@ impl AllocSettings {
         {
             return Err(format!("weights[{i}]: expected a finite weight ≥ 0"));
         }
+        if let Some(i) = self.weights.iter().position(|w| *w > MAX_WEIGHT) {
+            return Err(format!(
+                "weights[{i}]: expected at most {MAX_WEIGHT:e} (a reach of 1 mN), found {}",
+                self.weights[i]
+            ));
+        }
         for (name, v) in [
             ("thrust_penalty", self.thrust_penalty),
             ("eps_penalty", self.eps_penalty),
@@ -74,6 +89,23 @@ impl AllocSettings {
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(format!("{name}: expected a positive number, found {v}"));
+            }
+        }
+        for (name, v) in [
+            ("thrust_penalty", self.thrust_penalty),
+            ("eps_penalty", self.eps_penalty),
+        ] {
+            if !(MIN_PENALTY..=MAX_WEIGHT).contains(&v) {
+                return Err(format!(
+                    "{name}: expected {MIN_PENALTY:e} … {MAX_WEIGHT:e} (beyond, the QP's weights span more than clarabel's tolerances resolve), found {v}"
+                ));
+            }
+        }
+        for (name, v) in [("horizon", self.horizon), ("filter_time", self.filter_time)] {
+            if v > MAX_TIME {
+                return Err(format!(
+                    "{name}: expected at most {MAX_TIME} s (an hour: the slowest ε-actuator crosses its range in minutes), found {v}"
+                ));
             }
         }
         if self.max_iter == 0 || self.max_iter > 1000 {

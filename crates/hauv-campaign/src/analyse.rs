@@ -71,9 +71,15 @@ pub struct RunResult {
     /// Why the run stopped early, if it did.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub failure: Option<String>,
-    /// The measurements (absent when the run failed before any settled sample).
+    /// The measurements (absent when the run failed before any settled sample, or when they
+    /// could not be computed: see `analysis_error`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stats: Option<RunStats>,
+    /// Why a run that did not fail has no measurements (fewer than two settled samples, an
+    /// LP or SVD failure, a model-term error, a statistic that is not finite). Such a run is
+    /// counted apart (`unanalysable` in campaign.json), never dropped.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub analysis_error: Option<String>,
 }
 
 /// The settling time after a reference change: three times the slowest position-loop time
@@ -121,12 +127,44 @@ pub fn analyse(index: u64, run: &Run, mission: &Mission, params: &VehicleParams)
         simulated: run.t_end,
         failure: run.failure.as_ref().map(|e| e.to_string()),
         stats: None,
+        analysis_error: None,
     };
-    out.stats = stats(run, mission, params);
+    match stats(run, mission, params).and_then(finite_stats) {
+        Ok(s) => out.stats = Some(s),
+        // a failed run without statistics is explained by its failure
+        Err(why) if out.failure.is_none() || why.contains("not finite") => {
+            out.analysis_error = Some(why)
+        }
+        Err(_) => {}
+    }
     out
 }
 
-fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Option<RunStats> {
+/// The statistics if every number in them is finite (runs.jsonl cannot hold another: JSON
+/// writes NaN and ±∞ as `null`, which no reader takes for a number); else which one is not.
+fn finite_stats(s: RunStats) -> Result<RunStats, String> {
+    let v = serde_json::to_value(&s).map_err(|e| e.to_string())?;
+    match first_null_path(&v, "stats") {
+        Some(field) => Err(format!("`{field}` is not finite")),
+        None => Ok(s),
+    }
+}
+
+fn first_null_path(v: &serde_json::Value, at: &str) -> Option<String> {
+    match v {
+        serde_json::Value::Null => Some(at.to_string()),
+        serde_json::Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .find_map(|(i, x)| first_null_path(x, &format!("{at}[{i}]"))),
+        serde_json::Value::Object(m) => m
+            .iter()
+            .find_map(|(k, x)| first_null_path(x, &format!("{at}.{k}"))),
+        _ => None,
+    }
+}
+
+fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStats, String> {
     let ts = settling_time(mission);
     let settled: Vec<&hauv_sim::Record> = run
         .log
@@ -139,7 +177,10 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Option<RunStat
         })
         .collect();
     if settled.len() < 2 {
-        return None;
+        return Err(format!(
+            "{} settled sample(s): at least 2 are needed",
+            settled.len()
+        ));
     }
     let fz = &mission.controller.fuzzy;
     let l = fz.rules();
@@ -157,8 +198,9 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Option<RunStat
             omega_adapted[i] = f64::max(omega_adapted[i], (r.fuzzy[i] - r.d[i]).abs());
         }
         let s = Samples { q: &q, d: &d, l };
-        let cheb = chebyshev(&s).ok()?;
-        let ls = least_squares(&s).ok()?;
+        let cheb = chebyshev(&s).map_err(|e| format!("the ω* LP of DOF {}: {e}", i + 1))?;
+        let ls = least_squares(&s)
+            .map_err(|e| format!("the least-squares fit of DOF {}: {e}", i + 1))?;
         omega_star[i] = cheb.omega;
         omega_ls[i] = ls.omega;
         beta_star[i * l..(i + 1) * l].copy_from_slice(&cheb.beta);
@@ -186,7 +228,7 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Option<RunStat
         &Vector6::zeros(),
         &eps,
     )
-    .ok()?;
+    .map_err(|e| format!("the controller's model terms: {e}"))?;
     let ev = terms.mass_matrix().symmetric_eigenvalues();
     let level_factor = (ev.max().max(1.0) / ev.min().min(1.0)).sqrt();
     let znorm = |r: &hauv_sim::Record| (r.z1.norm_squared() + r.z2.norm_squared()).sqrt();
@@ -244,7 +286,7 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Option<RunStat
         .map(|r| r.beta.iter().map(|b| b * b).sum::<f64>().sqrt())
         .fold(0.0, f64::max);
     let ratio = |a: f64, b: f64| if b > 0.0 { a / b } else { 0.0 };
-    Some(RunStats {
+    Ok(RunStats {
         settled_samples: n,
         omega_star,
         omega_ls,

@@ -29,7 +29,46 @@ fn uniform(rng: &mut ChaCha8Rng, r: &Range) -> f64 {
     }
 }
 
-/// The resolved mission of run `index` (validated; `hauv simulate --mission` replays it).
+/// Where each drawn value comes from: the run's generator, or a corner of the spec's box
+/// (for [`check_corners`]).
+enum Pick<'a> {
+    Rng(&'a mut ChaCha8Rng),
+    /// `field` (or, with `None`, every range) at its max (`high`) or min; the others at their
+    /// nominal value (0 for an offset, 1 for a scale) clamped into their range.
+    Corner {
+        field: Option<&'a str>,
+        high: bool,
+    },
+}
+
+impl Pick<'_> {
+    fn value(&mut self, name: &str, r: &Range) -> f64 {
+        match self {
+            Pick::Rng(rng) => uniform(rng, r),
+            Pick::Corner { field, high } => {
+                if field.is_none_or(|f| f == name) {
+                    if *high { r.max } else { r.min }
+                } else {
+                    // the others at their nominal value (no offset, an exact model), or the
+                    // nearest end of their range: a field is judged on its own
+                    let nominal: f64 = if name.ends_with("_scale") { 1.0 } else { 0.0 };
+                    nominal.clamp(r.min, r.max)
+                }
+            }
+        }
+    }
+
+    fn coin(&mut self, p: f64) -> bool {
+        match self {
+            Pick::Rng(rng) => rng.random_range(0.0..1.0) < p,
+            Pick::Corner { high, .. } => *high,
+        }
+    }
+}
+
+/// The resolved mission of run `index`. It is valid (`hauv simulate --mission` replays it)
+/// whenever the spec passed [`CampaignSpec::validated`], which checks the missions drawn at
+/// every corner of the spec's ranges ([`check_corners`]).
 ///
 /// # Example
 /// ```
@@ -41,6 +80,79 @@ fn uniform(rng: &mut ChaCha8Rng, r: &Range) -> f64 {
 pub fn draw_mission(spec: &CampaignSpec, seed: u64, index: u64) -> Mission {
     let mut rng = run_rng(seed, index);
     let real = rng.random_range(0.0..1.0) < spec.allocation_fraction;
+    let mut m = build(spec, real, &mut Pick::Rng(&mut rng));
+    m.name = format!("campaign run {index} (seed {seed})");
+    m
+}
+
+/// The names of the spec's ranges in the order a run draws them.
+pub const RANGE_FIELDS: [&str; 12] = [
+    "current_force",
+    "current_direction",
+    "start_offset",
+    "station_offset",
+    "depth_offset",
+    "mass_scale",
+    "inertia_scale",
+    "added_mass_scale",
+    "linear_damping_scale",
+    "quadratic_damping_scale",
+    "cog_offset",
+    "k2_scale",
+];
+
+/// Checks that every mission the spec can draw is valid and within the default resource
+/// limits: the missions drawn with each range at its min and at its max, and with all ranges at their min or all at their max, for each mission family the
+/// spec flies. Every rule of [`Mission::validated`] and [`hauv_sim::Limits::check`] is an
+/// interval on a value that one range moves monotonically, so the corners decide it.
+/// The error names the spec's field and what the drawn mission breaks.
+///
+/// # Example
+/// ```
+/// let mut spec = hauv_campaign::CampaignSpec::default();
+/// assert!(hauv_campaign::draw::check_corners(&spec).is_ok());
+/// spec.cog_offset.max = 0.1; // beyond the mission's 0.05 m
+/// let (field, why) = hauv_campaign::draw::check_corners(&spec).unwrap_err();
+/// assert_eq!(field, "cog_offset");
+/// assert!(why.contains("cog_offset"), "{why}");
+/// ```
+pub fn check_corners(spec: &CampaignSpec) -> Result<(), (String, String)> {
+    let families: Vec<bool> = [false, true]
+        .into_iter()
+        .filter(|real| {
+            if *real {
+                spec.allocation_fraction > 0.0
+            } else {
+                spec.allocation_fraction < 1.0
+            }
+        })
+        .collect();
+    let fields = RANGE_FIELDS.iter().map(|f| Some(*f)).chain([None]);
+    for field in fields {
+        for high in [false, true] {
+            for &real in &families {
+                let m = build(spec, real, &mut Pick::Corner { field, high });
+                let end = if high { "max" } else { "min" };
+                let at = match field {
+                    Some(f) => format!("{f} at its {end}"),
+                    None => format!("every range at its {end}"),
+                };
+                let name = field.unwrap_or("ranges").to_string();
+                let m = m
+                    .validated(&format!("the mission drawn with {at}"))
+                    .map_err(|e| (name.clone(), e.to_string()))?;
+                hauv_sim::Limits::default()
+                    .check(&m, &format!("the mission drawn with {at}"))
+                    .map_err(|e| (name.clone(), e.to_string()))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The mission of one family (`real`: `sampling-real` with allocation) with every drawn value
+/// taken from `pick`, in the order of [`RANGE_FIELDS`] (the order pins every published run).
+fn build(spec: &CampaignSpec, real: bool, pick: &mut Pick) -> Mission {
     let mut m = if real {
         Mission::sampling_real()
     } else {
@@ -51,18 +163,17 @@ pub fn draw_mission(spec: &CampaignSpec, seed: u64, index: u64) -> Mission {
     } else {
         Actuation::Paper
     };
-    m.name = format!("campaign run {index} (seed {seed})");
-    let f = uniform(&mut rng, &spec.current_force);
-    let dir = uniform(&mut rng, &spec.current_direction);
+    let f = pick.value("current_force", &spec.current_force);
+    let dir = pick.value("current_direction", &spec.current_direction);
     m.current = SeaCurrent::Force {
         f_w: [f, 0.0, 0.0],
         angles_w: [0.0, 0.0, dir],
     };
-    m.start[0] += uniform(&mut rng, &spec.start_offset);
-    m.start[1] += uniform(&mut rng, &spec.start_offset);
-    let dx = uniform(&mut rng, &spec.station_offset);
-    let dy = uniform(&mut rng, &spec.station_offset);
-    let dz = uniform(&mut rng, &spec.depth_offset);
+    m.start[0] += pick.value("start_offset", &spec.start_offset);
+    m.start[1] += pick.value("start_offset", &spec.start_offset);
+    let dx = pick.value("station_offset", &spec.station_offset);
+    let dy = pick.value("station_offset", &spec.station_offset);
+    let dz = pick.value("depth_offset", &spec.depth_offset);
     let n = m.phases.len();
     for (k, p) in m.phases.iter_mut().enumerate() {
         p.to[0] += dx;
@@ -72,20 +183,20 @@ pub fn draw_mission(spec: &CampaignSpec, seed: u64, index: u64) -> Mission {
         }
     }
     let c = &mut m.controller_params;
-    c.m_s = uniform(&mut rng, &spec.mass_scale);
-    c.i_s = uniform(&mut rng, &spec.inertia_scale);
-    c.m_a = uniform(&mut rng, &spec.added_mass_scale);
-    c.d_l = uniform(&mut rng, &spec.linear_damping_scale);
-    c.d_q = uniform(&mut rng, &spec.quadratic_damping_scale);
+    c.m_s = pick.value("mass_scale", &spec.mass_scale);
+    c.i_s = pick.value("inertia_scale", &spec.inertia_scale);
+    c.m_a = pick.value("added_mass_scale", &spec.added_mass_scale);
+    c.d_l = pick.value("linear_damping_scale", &spec.linear_damping_scale);
+    c.d_q = pick.value("quadratic_damping_scale", &spec.quadratic_damping_scale);
     for k in 0..3 {
-        c.cog_offset[k] = uniform(&mut rng, &spec.cog_offset);
+        c.cog_offset[k] = pick.value("cog_offset", &spec.cog_offset);
     }
     c.why = Some("drawn by the campaign".into());
     if let Some(r) = &spec.k2_scale {
-        let s = uniform(&mut rng, r);
+        let s = pick.value("k2_scale", r);
         m.controller.k2 = m.controller.k2.map(|k| k * s);
     }
     // half the runs with the law the corrected proof needs (−½Ṁz₂), half with the paper's
-    m.controller.mdot_compensation = rng.random_range(0.0..1.0) < 0.5;
+    m.controller.mdot_compensation = pick.coin(0.5);
     m
 }

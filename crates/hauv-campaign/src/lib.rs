@@ -46,6 +46,6 @@ pub mod summary;
 
 pub use analyse::{RunResult, RunStats, analyse, settling_time};
 pub use campaign::{DriftSeries, Shard, drift_runs, run_indices, run_one};
-pub use runs::{LineError, RunsWriter, read_runs};
+pub use runs::{LineError, Owner, RunsRead, RunsWriter, read_runs, read_runs_of};
 pub use spec::{CampaignSpec, Range, SpecError};
 pub use summary::{CampaignSummary, Distribution, summarise};

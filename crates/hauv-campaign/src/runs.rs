@@ -24,14 +24,37 @@ impl std::fmt::Display for LineError {
 /// failure message and phase list, and bounds what one corrupt line can make us hold.
 pub const MAX_LINE_BYTES: usize = 1 << 20;
 
-/// Unreadable lines reported before reading stops (the rest of the file is then left out,
-/// and a resume redoes its runs).
+/// Unreadable lines listed one by one; reading goes on past them (every later run is still
+/// read) and the rest are counted ([`RunsRead::bad_lines`]).
 pub const MAX_BAD_LINES: usize = 100;
+
+/// What reading a runs.jsonl found.
+#[derive(Debug, Default, Clone, PartialEq)]
+pub struct RunsRead {
+    /// The runs, by index (of several lines for one run, the last one read).
+    pub runs: Vec<RunResult>,
+    /// The first [`MAX_BAD_LINES`] unreadable lines, by number, and why.
+    pub errors: Vec<LineError>,
+    /// Every unreadable line, listed or not.
+    pub bad_lines: usize,
+    /// Lines that repeated a run already read (the later one is kept).
+    pub duplicates: usize,
+}
+
+/// Which run indices a runs.jsonl may hold: those below `runs` that `shard` owns. A line for
+/// any other index is unreadable (it belongs to another campaign or shard).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Owner {
+    /// Runs in the campaign.
+    pub runs: u64,
+    /// The shard whose file it is.
+    pub shard: crate::campaign::Shard,
+}
 
 /// Reads every well-formed line of a runs.jsonl (a later line for the same index replaces an
 /// earlier one), and reports the others by line number: a line longer than
-/// [`MAX_LINE_BYTES`] is skipped unread, more than [`crate::spec::MAX_RUNS`] distinct runs or
-/// [`MAX_BAD_LINES`] bad lines end the reading with one more error saying where.
+/// [`MAX_LINE_BYTES`] is skipped unread; more than [`crate::spec::MAX_RUNS`] distinct runs end
+/// the reading with one more error saying where. Bad lines do not stop it.
 ///
 /// # Example
 /// ```
@@ -40,14 +63,76 @@ pub const MAX_BAD_LINES: usize = 100;
 /// assert!(runs.is_empty() && bad.is_empty());
 /// ```
 pub fn read_runs(path: &Path) -> std::io::Result<(Vec<RunResult>, Vec<LineError>)> {
-    read_at_most(path, crate::spec::MAX_RUNS)
+    let r = read_runs_of(path, None)?;
+    Ok((r.runs, r.errors))
 }
 
-/// [`read_runs`] with its run bound as a parameter (a test can reach it with a small file).
-fn read_at_most(path: &Path, max_runs: usize) -> std::io::Result<(Vec<RunResult>, Vec<LineError>)> {
+/// [`read_runs`] with the whole account ([`RunsRead`]) and, with `owner`, every line whose
+/// index the campaign or shard does not own counted as unreadable.
+///
+/// # Example
+/// ```
+/// use hauv_campaign::runs::{Owner, read_runs_of};
+/// use hauv_campaign::Shard;
+/// let dir = tempfile::tempdir().unwrap();
+/// let path = dir.path().join("runs.jsonl");
+/// std::fs::write(&path, "garbage\n").unwrap();
+/// let owner = Owner { runs: 10, shard: Shard { k: 1, count: 2 } };
+/// let r = read_runs_of(&path, Some(owner)).unwrap();
+/// assert_eq!((r.runs.len(), r.bad_lines), (0, 1));
+/// ```
+pub fn read_runs_of(path: &Path, owner: Option<Owner>) -> std::io::Result<RunsRead> {
+    read_at_most(path, crate::spec::MAX_RUNS, owner)
+}
+
+/// Rewrites runs.jsonl atomically with one line per run (sorted by index): what `--resume`
+/// does after a read that found bad or repeated lines, so that they are reported once and a
+/// file with many bad lines cannot hide the runs appended after them.
+///
+/// # Example
+/// ```
+/// let dir = tempfile::tempdir().unwrap();
+/// let path = dir.path().join("runs.jsonl");
+/// std::fs::write(&path, "garbage\n").unwrap();
+/// hauv_campaign::runs::compact(&path, &[]).unwrap();
+/// assert_eq!(std::fs::read_to_string(&path).unwrap(), "");
+/// ```
+pub fn compact(path: &Path, runs: &[RunResult]) -> std::io::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut sorted: Vec<&RunResult> = runs.iter().collect();
+    sorted.sort_by_key(|r| r.index);
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".runs.jsonl.")
+        .suffix(".tmp")
+        .tempfile_in(dir)?;
+    for r in sorted {
+        let mut line = serde_json::to_string(r).map_err(std::io::Error::other)?;
+        line.push('\n');
+        tmp.write_all(line.as_bytes())?;
+    }
+    tmp.as_file().sync_data()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
+}
+
+/// [`read_runs_of`] with its run bound as a parameter (a test can reach it with a small file).
+fn read_at_most(path: &Path, max_runs: usize, owner: Option<Owner>) -> std::io::Result<RunsRead> {
     let f = std::fs::File::open(path)?;
+    // a device or FIFO (a link to /dev/zero) would be read for ever
+    if !f.metadata()?.is_file() {
+        return Err(std::io::Error::other("not a regular file"));
+    }
     let mut runs: std::collections::BTreeMap<u64, RunResult> = Default::default();
-    let mut errors = Vec::new();
+    let mut out = RunsRead::default();
+    let bad = |out: &mut RunsRead, e: LineError| {
+        out.bad_lines += 1;
+        if out.errors.len() < MAX_BAD_LINES {
+            out.errors.push(e);
+        }
+    };
     let mut reader = std::io::BufReader::new(f);
     let mut line = Vec::new();
     let mut k = 0;
@@ -64,38 +149,57 @@ fn read_at_most(path: &Path, max_runs: usize) -> std::io::Result<(Vec<RunResult>
             line.pop();
         } else if line.len() > MAX_LINE_BYTES {
             skip_line(&mut reader)?;
-            errors.push(LineError {
-                line: k,
-                message: format!("longer than {MAX_LINE_BYTES} bytes: not read"),
-            });
+            bad(
+                &mut out,
+                LineError {
+                    line: k,
+                    message: format!("longer than {MAX_LINE_BYTES} bytes: not read"),
+                },
+            );
         }
         if line.len() <= MAX_LINE_BYTES && !line.iter().all(|b| b.is_ascii_whitespace()) {
-            match std::str::from_utf8(&line)
+            let parsed = std::str::from_utf8(&line)
                 .map_err(|e| e.to_string())
                 .and_then(|s| serde_json::from_str::<RunResult>(s).map_err(|e| e.to_string()))
-            {
+                .and_then(|r| match owner {
+                    Some(o) if r.index >= o.runs => Err(format!(
+                        "run {} is outside the campaign's runs 0 … {}",
+                        r.index,
+                        o.runs.saturating_sub(1)
+                    )),
+                    Some(o) if !o.shard.owns(r.index) => Err(format!(
+                        "run {} does not belong to shard {}/{}",
+                        r.index, o.shard.k, o.shard.count
+                    )),
+                    _ => Ok(r),
+                });
+            match parsed {
                 Ok(r) => {
-                    runs.insert(r.index, r);
+                    if runs.insert(r.index, r).is_some() {
+                        out.duplicates += 1;
+                    }
                 }
-                Err(message) => errors.push(LineError { line: k, message }),
+                Err(message) => bad(&mut out, LineError { line: k, message }),
             }
         }
-        let stop = if runs.len() > max_runs {
-            Some(format!("more than {max_runs} runs"))
-        } else if errors.len() >= MAX_BAD_LINES {
-            Some(format!("{MAX_BAD_LINES} unreadable lines"))
-        } else {
-            None
-        };
-        if let Some(why) = stop {
-            errors.push(LineError {
+        if runs.len() > max_runs {
+            out.bad_lines += 1;
+            out.errors.push(LineError {
                 line: k,
-                message: format!("{why}: the rest of the file is not read"),
+                message: format!("more than {max_runs} runs: the rest of the file is not read"),
             });
             break;
         }
     }
-    Ok((runs.into_values().collect(), errors))
+    if out.bad_lines > out.errors.len() {
+        let more = out.bad_lines - out.errors.len();
+        out.errors.push(LineError {
+            line: k,
+            message: format!("and {more} more unreadable line(s) up to here, not listed"),
+        });
+    }
+    out.runs = runs.into_values().collect();
+    Ok(out)
 }
 
 /// Consumes the reader up to and including the next newline, holding at most one buffer.
@@ -194,15 +298,17 @@ mod tests {
                 simulated: 1.0,
                 failure: None,
                 stats: None,
+                analysis_error: None,
             };
             serde_json::to_string(&r).unwrap() + "\n"
         };
         // runs 0, 1, 2 and run 1 again: three runs
         std::fs::write(&path, line(0) + &line(1) + &line(2) + &line(1)).unwrap();
-        let (runs, bad) = read_at_most(&path, 3).unwrap();
-        assert_eq!((runs.len(), bad.len()), (3, 0), "{bad:?}");
+        let r = read_at_most(&path, 3, None).unwrap();
+        assert_eq!((r.runs.len(), r.errors.len(), r.duplicates), (3, 0, 1));
         std::fs::write(&path, line(0) + &line(1) + &line(2) + &line(3) + &line(4)).unwrap();
-        let (runs, bad) = read_at_most(&path, 3).unwrap();
+        let r = read_at_most(&path, 3, None).unwrap();
+        let (runs, bad) = (r.runs, r.errors);
         assert_eq!(runs.len(), 4);
         assert_eq!(bad.len(), 1);
         assert_eq!(bad[0].line, 4);

@@ -113,7 +113,8 @@ impl CampaignSpec {
         s.validated(&path.display().to_string())
     }
 
-    /// Checks every range (finite, min ≤ max, scales positive) and the counts.
+    /// Checks every range (finite, min ≤ max, scales positive), the counts, and that every
+    /// mission a run can draw is valid ([`crate::draw::check_corners`]).
     ///
     /// # Example
     /// ```
@@ -202,6 +203,8 @@ impl CampaignSpec {
                 format!("expected within [0, {}] N", hauv_sim::MAX_CURRENT_FORCE),
             ));
         }
+        // every mission a run can draw must be one `hauv simulate --mission` accepts
+        crate::draw::check_corners(&self).map_err(|(field, why)| bad(&field, why))?;
         Ok(self)
     }
 }

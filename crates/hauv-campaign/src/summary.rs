@@ -88,6 +88,18 @@ pub struct CampaignSummary {
     pub failed: Vec<u64>,
     /// Completed runs with measurements: the population of every bound statistic below.
     pub measured: usize,
+    /// Completed runs whose measurements could not be computed (`analysis_error` in
+    /// runs.jsonl says why): in neither `failed` nor `measured`, and never dropped.
+    #[serde(default)]
+    pub unanalysable: Vec<u64>,
+    /// Run indices of the campaign (of its shard) with no line in runs.jsonl: an unfinished,
+    /// interrupted or partially merged campaign. Filled by the reader that knows the spec.
+    #[serde(default)]
+    pub missing: Vec<u64>,
+    /// Lines of runs.jsonl that could not be read (their runs are in `missing` unless a good
+    /// line for the same run exists).
+    #[serde(default)]
+    pub unreadable_lines: usize,
     /// Runs per actuation mode.
     pub per_mode: Vec<(String, usize)>,
     /// Tightness over all measured runs.
@@ -236,6 +248,13 @@ pub fn summarise(runs: &[RunResult], drift: Vec<DriftSeries>) -> CampaignSummary
             .map(|r| r.index)
             .collect(),
         measured: measured.len(),
+        unanalysable: runs
+            .iter()
+            .filter(|r| r.failure.is_none() && r.stats.is_none())
+            .map(|r| r.index)
+            .collect(),
+        missing: Vec::new(),
+        unreadable_lines: 0,
         per_mode,
         tightness: Tightness::of(measured.iter().copied()),
         tightness_per_mode,

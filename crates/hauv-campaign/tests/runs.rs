@@ -1,7 +1,7 @@
 //! runs.jsonl read back: good lines kept (a later line for an index replacing an earlier
 //! one), blank lines skipped, every bad line reported by its number — unparsable, cut by a
-//! crash, or longer than MAX_LINE_BYTES (skipped without being held) — and reading stopped
-//! with a message after MAX_BAD_LINES bad lines.
+//! crash, or longer than MAX_LINE_BYTES (skipped without being held) — and reading going on
+//! past any number of bad lines (the first MAX_BAD_LINES listed, the rest counted).
 
 use hauv_campaign::runs::{MAX_BAD_LINES, MAX_LINE_BYTES};
 use hauv_campaign::{RunResult, RunsWriter, read_runs};
@@ -17,6 +17,7 @@ fn run(index: u64, simulated: f64) -> RunResult {
         simulated,
         failure: Some("interrupted".into()),
         stats: None,
+        analysis_error: None,
     }
 }
 
@@ -66,8 +67,10 @@ fn bad_lines_are_reported_by_number_and_good_ones_kept() {
     );
 }
 
+/// Bad lines do not stop the reading: 300 of them between two runs, and the run after them
+/// is read; the first MAX_BAD_LINES are listed by number, the rest counted in one more entry.
 #[test]
-fn reading_stops_after_too_many_bad_lines() {
+fn reading_goes_on_past_many_bad_lines() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("runs.jsonl");
     let mut f = std::fs::File::create(&path).unwrap();
@@ -77,22 +80,82 @@ fn reading_stops_after_too_many_bad_lines() {
     }
     f.write_all(line(&run(1, 1.0)).as_bytes()).unwrap();
     drop(f);
-    let (runs, bad) = read_runs(&path).unwrap();
-    assert_eq!(runs, vec![run(0, 1.0)], "nothing after the stop is read");
-    assert_eq!(bad.len(), MAX_BAD_LINES + 1);
-    let last = bad.last().unwrap();
-    assert_eq!(last.line, MAX_BAD_LINES + 1);
+    let r = hauv_campaign::read_runs_of(&path, None).unwrap();
+    assert_eq!(
+        r.runs,
+        vec![run(0, 1.0), run(1, 1.0)],
+        "the run after them is read"
+    );
+    assert_eq!(r.bad_lines, 3 * MAX_BAD_LINES);
+    assert_eq!(r.errors.len(), MAX_BAD_LINES + 1);
+    assert_eq!(r.errors[MAX_BAD_LINES - 1].line, MAX_BAD_LINES + 1);
+    let last = r.errors.last().unwrap();
     assert!(
-        last.message.contains("the rest of the file is not read"),
+        last.message.contains(&format!(
+            "and {} more unreadable line(s)",
+            2 * MAX_BAD_LINES
+        )),
         "{last}"
     );
-    // one bad line fewer than the bound: everything is read
+    // compaction leaves one good line per run, so a second read finds nothing bad
+    hauv_campaign::runs::compact(&path, &r.runs).unwrap();
+    let again = hauv_campaign::read_runs_of(&path, None).unwrap();
+    assert_eq!((again.runs, again.bad_lines), (r.runs, 0));
+    // one bad line fewer than the bound: each listed, no summary entry
     let mut text = line(&run(0, 1.0));
     text += &"garbage\n".repeat(MAX_BAD_LINES - 1);
     text += &line(&run(1, 1.0));
     std::fs::write(&path, text).unwrap();
     let (runs, bad) = read_runs(&path).unwrap();
     assert_eq!((runs.len(), bad.len()), (2, MAX_BAD_LINES - 1));
+}
+
+/// With the campaign's owner, a line for a run outside the campaign or another shard's is
+/// unreadable, named by its index.
+#[test]
+fn lines_the_shard_does_not_own_are_unreadable() {
+    use hauv_campaign::{Owner, Shard};
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("runs.jsonl");
+    std::fs::write(
+        &path,
+        line(&run(1, 1.0)) + &line(&run(2, 1.0)) + &line(&run(7, 1.0)),
+    )
+    .unwrap();
+    let owner = Owner {
+        runs: 6,
+        shard: Shard { k: 1, count: 2 },
+    };
+    let r = hauv_campaign::read_runs_of(&path, Some(owner)).unwrap();
+    assert_eq!(r.runs, vec![run(1, 1.0)]);
+    assert_eq!(r.bad_lines, 2);
+    assert_eq!(r.errors[0].line, 2);
+    assert!(
+        r.errors[0]
+            .message
+            .contains("run 2 does not belong to shard 1/2"),
+        "{:?}",
+        r.errors
+    );
+    assert!(
+        r.errors[1]
+            .message
+            .contains("run 7 is outside the campaign's runs 0 … 5"),
+        "{:?}",
+        r.errors
+    );
+    // the same file read for the whole campaign of 8 runs: all three are its
+    let all = Owner {
+        runs: 8,
+        shard: Shard::ALL,
+    };
+    assert_eq!(
+        hauv_campaign::read_runs_of(&path, Some(all))
+            .unwrap()
+            .runs
+            .len(),
+        3
+    );
 }
 
 /// The line bound is inclusive: a last line (no newline: a campaign killed after writing it)

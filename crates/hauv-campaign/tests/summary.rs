@@ -57,6 +57,7 @@ fn result(r: &Run, with_stats: bool) -> RunResult {
         simulated: 100.0,
         failure: r.failure.map(String::from),
         stats: with_stats.then_some(stats),
+        analysis_error: None,
     }
 }
 

@@ -145,10 +145,32 @@ fn same_results_for_any_thread_count_and_sharding_and_merge_equals_unsharded() {
     lines[1] = cut;
     std::fs::write(a.join("runs.jsonl"), lines.join("\n") + "\n").unwrap();
     let m2 = dir.join("merged2");
+    // the run of that line is missing: an incomplete merge exits 2, writing nothing
     let (code, _, err) = hauv(&["campaign", "merge", s(&a), s(&b), "--out", s(&m2)]);
-    assert_eq!(code, 0, "{err}");
+    assert_eq!(code, 2, "{err}");
     assert!(err.contains("runs.jsonl: line 2:"), "{err}");
+    assert!(err.contains("1 of 6 runs missing"), "{err}");
+    assert!(!m2.exists(), "an incomplete merge leaves no output");
+    let (code, _, err) = hauv(&[
+        "campaign",
+        "merge",
+        s(&a),
+        s(&b),
+        "--out",
+        s(&m2),
+        "--allow-incomplete",
+    ]);
+    assert_eq!(code, 0, "{err}");
     assert_eq!(sorted_runs(&m2).len(), 5, "the other runs still merge");
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(m2.join("campaign.json")).unwrap()).unwrap();
+    assert_eq!(
+        j["missing"].as_array().unwrap().len(),
+        1,
+        "{}",
+        j["missing"]
+    );
+    assert_eq!(j["unreadable_lines"], 1);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

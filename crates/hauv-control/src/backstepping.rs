@@ -59,6 +59,14 @@ impl Default for ControllerSettings {
     }
 }
 
+/// Smallest K₁ or K₂ gain [`ControllerSettings::validate`] accepts, 10⁻⁶ 1/s: a time
+/// constant of 11 days is no loop, and below it ϱ and φ/ϱ leave the range where f64 holds
+/// them (κ, the integral gain, only needs to be positive).
+pub const MIN_GAIN: f64 = 1e-6;
+/// Largest gain (K₁, K₂ or κ) accepted, 10⁶ 1/s: a microsecond loop, 5·10⁴ times faster than the 20 Hz
+/// controller can act.
+pub const MAX_GAIN: f64 = 1e6;
+
 impl ControllerSettings {
     /// $\varrho = \min_i \lambda_i(\mathrm{diag}(K_1, K_2))$, the rate constant of Eq. 16.
     ///
@@ -88,6 +96,16 @@ impl ControllerSettings {
             if let Some(i) = v.iter().position(|x| !(x.is_finite() && *x > 0.0)) {
                 return Err(format!(
                     "{name}[{i}]: expected a positive gain, found {}",
+                    fmt_num(v[i])
+                ));
+            }
+            // κ only shapes the integral action; K₁ and K₂ set ϱ, which needs the floor
+            let lo = if name == "kappa" { 0.0 } else { MIN_GAIN };
+            if let Some(i) = v.iter().position(|x| *x < lo || *x > MAX_GAIN) {
+                return Err(format!(
+                    "{name}[{i}]: expected a gain within [{}, {}] (a loop slower than days or faster than a microsecond), found {}",
+                    fmt_num(lo),
+                    fmt_num(MAX_GAIN),
                     fmt_num(v[i])
                 ));
             }

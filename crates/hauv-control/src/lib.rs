@@ -12,8 +12,8 @@ mod fuzzy;
 mod reference;
 
 pub use backstepping::{
-    ControlOutput, Controller, ControllerSettings, ControllerState, Law, LawInput, MAX_RULES,
-    Measurement,
+    ControlOutput, Controller, ControllerSettings, ControllerState, Law, LawInput, MAX_GAIN,
+    MAX_RULES, MIN_GAIN, Measurement,
 };
 pub use eps_loops::{EpsLoopSettings, Pi};
 pub use fuzzy::FuzzySettings;

@@ -587,6 +587,18 @@ fn settings_are_validated_field_by_field() {
         bad(&|s| s.kappa[i] = f64::NAN, &format!("kappa[{i}]"));
         bad(&|s| s.k1[i] = f64::INFINITY, &format!("k1[{i}]"));
         good(&|s| s.kappa[i] = 1e-300);
+        // K₁ and K₂ within [MIN_GAIN, MAX_GAIN] (they set ϱ); κ up to MAX_GAIN
+        use hauv_control::{MAX_GAIN, MIN_GAIN};
+        good(&|s| s.k1[i] = MIN_GAIN);
+        good(&|s| s.k2[i] = MAX_GAIN);
+        good(&|s| s.kappa[i] = MAX_GAIN);
+        bad(&|s| s.k1[i] = MIN_GAIN * (1.0 - 1e-12), &format!("k1[{i}]"));
+        bad(&|s| s.k2[i] = 5e-324, &format!("k2[{i}]"));
+        bad(&|s| s.k2[i] = MAX_GAIN * (1.0 + 1e-12), &format!("k2[{i}]"));
+        bad(
+            &|s| s.kappa[i] = MAX_GAIN * (1.0 + 1e-12),
+            &format!("kappa[{i}]"),
+        );
         bad(&|s| s.fuzzy.gamma[i] = -1e-300, "fuzzy.gamma");
         bad(&|s| s.fuzzy.gamma[i] = f64::INFINITY, "fuzzy.gamma");
         good(&|s| s.fuzzy.gamma[i] = 0.0);

@@ -85,7 +85,8 @@ pub use mass::{
 pub use model::{ModelTerms, model_terms, solve_nu_dot};
 pub use modes::{Mode, Modes, ModesError, modes};
 pub use params::{
-    FIELD_NAMES, LiftedParams, Parameter, PhysicalParams, Provenance, ValidParams, VehicleParams,
+    FIELD_NAMES, LiftedParams, MAX_HULL_LENGTH, MAX_JET_THRUST, Parameter, PhysicalParams,
+    Provenance, ValidParams, VehicleParams,
 };
 pub use plant::{Plant, PlantDerivative, PlantInput, PlantState, STATE_DIM};
 pub use restoring::{restoring_forces, restoring_forces_from};

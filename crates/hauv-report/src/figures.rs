@@ -35,12 +35,21 @@ fn series(name: &str, recs: &[Record], k: usize, f: impl Fn(&Record) -> f64) -> 
     }
 }
 
+/// Points beyond this magnitude on either axis are off the scale of any quantity a figure
+/// shows (a hand-edited input can hold 1.7e308): left out of the axes and of the drawing,
+/// so that an axis always spans a range whose tick marks plotters can place.
+pub const OFF_SCALE: f64 = 1e150;
+
+fn on_scale(p: &(f64, f64)) -> bool {
+    p.0.is_finite() && p.1.is_finite() && p.0.abs() <= OFF_SCALE && p.1.abs() <= OFF_SCALE
+}
+
 fn bounds(all: &[Series]) -> ((f64, f64), (f64, f64)) {
     let mut xs = (f64::INFINITY, f64::NEG_INFINITY);
     let mut ys = (f64::INFINITY, f64::NEG_INFINITY);
     for s in all {
         for (x, y) in &s.points {
-            if x.is_finite() && y.is_finite() {
+            if on_scale(&(*x, *y)) {
                 xs = (xs.0.min(*x), xs.1.max(*x));
                 ys = (ys.0.min(*y), ys.1.max(*y));
             }
@@ -88,13 +97,21 @@ pub fn panel(
         let color = s.color;
         if s.dashed {
             chart
-                .draw_series(DashedLineSeries::new(s.points.iter().cloned(), 6, 4, style))
+                .draw_series(DashedLineSeries::new(
+                    s.points.iter().copied().filter(on_scale),
+                    6,
+                    4,
+                    style,
+                ))
                 .map_err(err)?
                 .label(s.name.clone())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color));
         } else {
             chart
-                .draw_series(LineSeries::new(s.points.iter().cloned(), style))
+                .draw_series(LineSeries::new(
+                    s.points.iter().copied().filter(on_scale),
+                    style,
+                ))
                 .map_err(err)?
                 .label(s.name.clone())
                 .legend(move |(x, y)| {
@@ -175,7 +192,7 @@ pub fn scatter_panel(
         if s.dashed {
             chart
                 .draw_series(LineSeries::new(
-                    s.points.iter().cloned(),
+                    s.points.iter().copied().filter(on_scale),
                     color.stroke_width(1),
                 ))
                 .map_err(err)?
@@ -183,7 +200,12 @@ pub fn scatter_panel(
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color));
         } else {
             chart
-                .draw_series(s.points.iter().map(|p| Circle::new(*p, 2, color.filled())))
+                .draw_series(
+                    s.points
+                        .iter()
+                        .filter(|p| on_scale(p))
+                        .map(|p| Circle::new(*p, 2, color.filled())),
+                )
                 .map_err(err)?
                 .label(s.name.clone())
                 .legend(move |(x, y)| Circle::new((x + 9, y), 3, color.filled()));

@@ -6,10 +6,14 @@
 //! file and a rename ([`write_file_atomic`]). HTML is built with maud, which escapes.
 #![warn(missing_docs)]
 
+mod atomic_file;
 pub mod campaign;
 pub mod figures;
 mod output_dir;
 mod writers;
 
-pub use output_dir::{OutputDir, cleanup_on_exit, write_file_atomic};
+pub use atomic_file::{
+    FileId, MAX_SYMLINK_HOPS, check_distinct, check_not_inside, write_file_atomic,
+};
+pub use output_dir::{OutputDir, StagedFiles, cleanup_on_exit};
 pub use writers::{ModeComparison, ReportError, first_null, fmt_f64, timeseries_csv, write_run};

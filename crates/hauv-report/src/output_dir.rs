@@ -14,6 +14,10 @@ use std::sync::Mutex;
 /// and claimed, still-empty targets. See [`cleanup_on_exit`].
 static PENDING: Mutex<Vec<(PathBuf, bool)>> = Mutex::new(Vec::new());
 
+/// Held while staged files are renamed into place: [`cleanup_on_exit`] waits for it, so a
+/// second interrupt never exits between two renames of one commit (renames take microseconds).
+static COMMITTING: Mutex<()> = Mutex::new(());
+
 fn register(path: &Path, is_staging: bool) {
     if let Ok(mut p) = PENDING.lock() {
         p.push((path.to_path_buf(), is_staging));
@@ -34,6 +38,8 @@ fn unregister(path: &Path) {
 /// hauv_report::cleanup_on_exit(); // nothing claimed in this process: nothing to remove
 /// ```
 pub fn cleanup_on_exit() {
+    // a commit under way finishes first: the target is then the old set or the new one
+    let _commit = COMMITTING.lock();
     if let Ok(p) = PENDING.lock() {
         for (path, staging) in p.iter() {
             let _ = if *staging {
@@ -91,7 +97,8 @@ impl OutputDir {
             .to_string();
         std::fs::create_dir_all(&parent).map_err(io(&parent))?;
         if target.exists() && !target.is_dir() {
-            return Err(ReportError::Exists {
+            // not a taken directory (exit 2) but a path no directory can be written at (exit 3)
+            return Err(ReportError::Io {
                 path: target.display().to_string(),
                 msg: "exists and is not a directory".into(),
             });
@@ -160,6 +167,9 @@ impl OutputDir {
     pub fn write(&mut self, name: &str, text: &str) -> Result<(), ReportError> {
         let staging = self.staging.as_ref().expect("not committed");
         let path = staging.path().join(name);
+        if let Some(sub) = path.parent() {
+            std::fs::create_dir_all(sub).map_err(io(sub))?;
+        }
         std::fs::write(&path, text).map_err(io(&path))?;
         self.written.push(name.to_string());
         Ok(())
@@ -198,6 +208,7 @@ impl OutputDir {
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_else(|| PathBuf::from("."));
+        let _commit = COMMITTING.lock();
         let mut attempts = 0;
         loop {
             attempts += 1;
@@ -251,30 +262,77 @@ impl Drop for OutputDir {
     }
 }
 
-/// Writes one file atomically: a uniquely named temporary file in the same directory, then a
-/// rename over `path` (two writers never share a temporary file).
-///
-/// # Example
-/// ```
-/// let dir = tempfile::tempdir().unwrap();
-/// let path = dir.path().join("summary.json");
-/// hauv_report::write_file_atomic(&path, "{}").unwrap();
-/// hauv_report::write_file_atomic(&path, "{\"v\": 2}").unwrap(); // replaced whole
-/// assert_eq!(std::fs::read_to_string(&path).unwrap(), "{\"v\": 2}");
-/// ```
-pub fn write_file_atomic(path: &Path, text: &str) -> Result<(), ReportError> {
-    use std::io::Write;
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
-    let mut tmp = tempfile::Builder::new()
-        .prefix(&format!(".{name}."))
-        .suffix(".tmp")
-        .tempfile_in(dir)
-        .map_err(io(path))?;
-    tmp.write_all(text.as_bytes()).map_err(io(path))?;
-    tmp.persist(path).map_err(|e| io(path)(e.error))?;
-    Ok(())
+/// Files written into a private staging directory inside an existing directory and moved into
+/// place together at [`StagedFiles::commit`] — for a directory that is not replaced as a whole
+/// (a campaign's, whose runs.jsonl grows in place): its derived files are then either all the
+/// previous ones or all the new ones, and an interrupt before the commit leaves the previous
+/// set untouched. Dropped without a commit, it leaves nothing behind.
+#[derive(Debug)]
+pub struct StagedFiles {
+    dir: PathBuf,
+    staging: Option<tempfile::TempDir>,
+    written: Vec<String>,
+}
+
+impl StagedFiles {
+    /// Starts staging files for `dir` (which must exist).
+    ///
+    /// # Example
+    /// ```
+    /// let dir = tempfile::tempdir().unwrap();
+    /// let mut s = hauv_report::StagedFiles::new(dir.path()).unwrap();
+    /// s.write("sub/a.txt", "1").unwrap();
+    /// assert!(!dir.path().join("sub/a.txt").exists()); // not before the commit
+    /// assert_eq!(s.commit().unwrap(), ["sub/a.txt"]);
+    /// assert_eq!(std::fs::read_to_string(dir.path().join("sub/a.txt")).unwrap(), "1");
+    /// ```
+    pub fn new(dir: &Path) -> Result<Self, ReportError> {
+        let staging = tempfile::Builder::new()
+            .prefix(".staging-")
+            .tempdir_in(dir)
+            .map_err(io(dir))?;
+        register(staging.path(), true);
+        Ok(StagedFiles {
+            dir: dir.to_path_buf(),
+            staging: Some(staging),
+            written: Vec::new(),
+        })
+    }
+
+    /// Stages one file (`name` may hold subdirectories).
+    pub fn write(&mut self, name: &str, text: &str) -> Result<(), ReportError> {
+        let staging = self.staging.as_ref().expect("not committed");
+        let path = staging.path().join(name);
+        if let Some(sub) = path.parent() {
+            std::fs::create_dir_all(sub).map_err(io(sub))?;
+        }
+        std::fs::write(&path, text).map_err(io(&path))?;
+        self.written.push(name.to_string());
+        Ok(())
+    }
+
+    /// Renames every staged file into place (each rename atomic; a second interrupt waits for
+    /// the last one) and returns their names.
+    pub fn commit(mut self) -> Result<Vec<String>, ReportError> {
+        let staging = self.staging.take().expect("committed once");
+        let _commit = COMMITTING.lock();
+        for name in &self.written {
+            let to = self.dir.join(name);
+            if let Some(sub) = to.parent() {
+                std::fs::create_dir_all(sub).map_err(io(sub))?;
+            }
+            std::fs::rename(staging.path().join(name), &to).map_err(io(&to))?;
+        }
+        unregister(staging.path());
+        drop(staging); // now empty but for subdirectories: removed
+        Ok(std::mem::take(&mut self.written))
+    }
+}
+
+impl Drop for StagedFiles {
+    fn drop(&mut self) {
+        if let Some(s) = self.staging.take() {
+            unregister(s.path());
+        }
+    }
 }

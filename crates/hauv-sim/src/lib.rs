@@ -20,6 +20,6 @@ pub use limits::Limits;
 pub use log::{Log, Record};
 pub use metrics::{Metrics, PhaseMetrics, PhaseNotReached, metrics};
 pub use mission::{
-    Integrator, MAX_CURRENT_FORCE, MAX_CURRENT_SPEED, Mission, MissionError, PUBLISHED_TOP_SPEED,
-    ParamScale, Phase, PhaseWindow, SimSettings,
+    Integrator, MAX_CURRENT_FORCE, MAX_CURRENT_SPEED, MAX_MODEL_SCALE, MIN_MODEL_SCALE, Mission,
+    MissionError, PUBLISHED_TOP_SPEED, ParamScale, Phase, PhaseWindow, SimSettings,
 };

@@ -151,6 +151,12 @@ fn bad(src: &str, field: &str, why: String) -> MissionError {
 pub const MAX_CURRENT_FORCE: f64 = 5000.0;
 /// The fastest current accepted \[m/s\], twice the fastest ocean currents.
 pub const MAX_CURRENT_SPEED: f64 = 5.0;
+/// Smallest controller-to-plant ratio accepted in `controller_params` (m_s, I_s, M_A, D_l,
+/// D_q): a model a hundred times off is no estimate, and the controller's terms would leave
+/// the range the plant's are checked in.
+pub const MIN_MODEL_SCALE: f64 = 0.01;
+/// Largest controller-to-plant ratio accepted (see [`MIN_MODEL_SCALE`]).
+pub const MAX_MODEL_SCALE: f64 = 100.0;
 /// Speeds above this draw a warning: the Fòlaga's published top speed \[m/s\] (Sec. II).
 pub const PUBLISHED_TOP_SPEED: f64 = 2.0;
 
@@ -465,6 +471,16 @@ impl Mission {
                     src,
                     &format!("controller_params.{name}"),
                     format!("expected a positive scale, found {}", fmt_num(v)),
+                ));
+            }
+            if !(MIN_MODEL_SCALE..=MAX_MODEL_SCALE).contains(&v) {
+                return Err(bad(
+                    src,
+                    &format!("controller_params.{name}"),
+                    format!(
+                        "expected a scale within [{MIN_MODEL_SCALE}, {MAX_MODEL_SCALE}] (a model a hundred times off is no estimate), found {}",
+                        fmt_num(v)
+                    ),
                 ));
             }
         }

@@ -147,8 +147,16 @@ fn the_controllers_parameter_errors_are_positive_scales_and_a_small_cog_offset()
         *[&mut c.m_s, &mut c.i_s, &mut c.m_a, &mut c.d_l, &mut c.d_q][k] = v;
     };
     for (k, name) in ["m_s", "I_s", "M_A", "D_l", "D_q"].iter().enumerate() {
-        ok(|m| set(m, k, 1e-300));
-        for bad in [0.0, -1.0, f64::INFINITY] {
+        ok(|m| set(m, k, crate::MIN_MODEL_SCALE));
+        ok(|m| set(m, k, crate::MAX_MODEL_SCALE));
+        for bad in [
+            0.0,
+            -1.0,
+            f64::INFINITY,
+            1e-300,
+            crate::MIN_MODEL_SCALE * (1.0 - 1e-12),
+            crate::MAX_MODEL_SCALE * (1.0 + 1e-12),
+        ] {
             named(&format!("controller_params.{name}"), |m| set(m, k, bad));
         }
     }

@@ -500,6 +500,9 @@ fn check_unit_here(unit: &Unit, claims: &[&Claim], set: &Settings) -> Vec<Vec<Va
             let mut rng = rng_for(set.seed, &format!("{}#{chunk}", unit.file));
             let n = per_chunk.min(set.samples.saturating_sub(chunk * per_chunk));
             for _ in 0..n {
+                if crate::limits::should_stop() {
+                    break; // a signal, or the run's work budget: the caller reports it
+                }
                 let base = draw_sample(&mut rng, &unit.symbols);
                 for (_, members) in &groups {
                     let (_, c0, v0) = jobs[members[0]];
@@ -522,6 +525,7 @@ fn check_unit_here(unit: &Unit, claims: &[&Claim], set: &Settings) -> Vec<Vec<Va
                         let (_, c, v) = jobs[j];
                         accs[j].record(evaluate_env(&env, c, v), &base, is_ineq[j]);
                     }
+                    crate::limits::charge_run(env.work());
                 }
             }
             accs

@@ -5,8 +5,8 @@ use thiserror::Error;
 /// A position in a derivation file (1-based).
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct Pos {
-    /// File name.
-    pub file: String,
+    /// File name (shared by every position of one file).
+    pub file: std::sync::Arc<str>,
     /// Line.
     pub line: usize,
     /// Column.

@@ -104,6 +104,12 @@ impl<'a, M: Mat> Env<'a, M> {
         }
     }
 
+    /// Operations charged so far (scalar jet operations of every evaluation in this
+    /// environment).
+    pub fn work(&self) -> u64 {
+        self.work.get()
+    }
+
     /// Charges `n` operations; an error at the budget names the place.
     fn charge(&self, n: usize, pos: &Pos) -> R<()> {
         let w = self.work.get().saturating_add(n as u64);

@@ -31,135 +31,152 @@ const SYMS: [&str; 21] = [
     ">", "|", ".",
 ];
 
-/// Splits a file into tokens; `#` starts a comment to the end of the line.
-pub fn lex(file: &str, text: &str) -> Result<Vec<Token>, VerifyError> {
-    let chars: Vec<char> = text.chars().collect();
-    let (mut i, mut line, mut col) = (0usize, 1usize, 1usize);
-    let mut out = Vec::new();
-    while i < chars.len() {
-        let ch = chars[i];
-        let pos = Pos {
-            file: file.to_string(),
-            line,
-            col,
-        };
-        let advance = |n: usize, i: &mut usize, col: &mut usize| {
-            *i += n;
-            *col += n;
-        };
-        if ch == '\n' {
-            i += 1;
-            line += 1;
-            col = 1;
-        } else if ch.is_whitespace() {
-            advance(1, &mut i, &mut col);
-        } else if ch == '#' {
-            while i < chars.len() && chars[i] != '\n' {
-                i += 1;
-            }
-        } else if ch == '"' {
-            let mut s = String::new();
-            let mut j = i + 1;
-            while j < chars.len() && chars[j] != '"' {
-                if chars[j] == '\n' {
-                    return Err(VerifyError::syntax(pos, "unterminated string"));
-                }
-                s.push(chars[j]);
-                j += 1;
-            }
-            if j >= chars.len() {
-                return Err(VerifyError::syntax(pos, "unterminated string"));
-            }
-            let n = j + 1 - i;
-            out.push(Token {
-                tok: Tok::Str(s),
-                pos,
-            });
-            advance(n, &mut i, &mut col);
-        } else if ch.is_ascii_digit() {
-            let mut j = i;
-            while j < chars.len()
-                && (chars[j].is_ascii_digit()
-                    || (chars[j] == '.' && chars.get(j + 1) != Some(&'.')))
-            {
-                j += 1;
-            }
-            if j < chars.len() && (chars[j] == 'e' || chars[j] == 'E') {
-                let mut k = j + 1;
-                if k < chars.len() && (chars[k] == '+' || chars[k] == '-') {
-                    k += 1;
-                }
-                if k < chars.len() && chars[k].is_ascii_digit() {
-                    j = k;
-                    while j < chars.len() && chars[j].is_ascii_digit() {
-                        j += 1;
-                    }
-                }
-            }
-            let s: String = chars[i..j].iter().collect();
-            let x: f64 = s
-                .parse()
-                .map_err(|_| VerifyError::syntax(pos.clone(), format!("bad number `{s}`")))?;
-            if !x.is_finite() {
-                return Err(VerifyError::syntax(
-                    pos,
-                    format!("number `{s}` is out of the range of f64"),
-                ));
-            }
-            out.push(Token {
-                tok: Tok::Num(x),
-                pos,
-            });
-            advance(j - i, &mut i, &mut col);
-        } else if ch.is_alphabetic() || ch == '_' {
-            let mut j = i;
-            while j < chars.len() && (chars[j].is_alphanumeric() || chars[j] == '_') {
-                j += 1;
-            }
-            let s: String = chars[i..j].iter().collect();
-            out.push(Token {
-                tok: Tok::Ident(s),
-                pos,
-            });
-            advance(j - i, &mut i, &mut col);
-        } else if ch == '∧' {
-            out.push(Token {
-                tok: Tok::Sym("^"),
-                pos,
-            });
-            advance(1, &mut i, &mut col);
-        } else if ch == '≤' || ch == '≥' {
-            out.push(Token {
-                tok: Tok::Sym(if ch == '≤' { "<=" } else { ">=" }),
-                pos,
-            });
-            advance(1, &mut i, &mut col);
-        } else {
-            let rest: String = chars[i..(i + 2).min(chars.len())].iter().collect();
-            match SYMS.iter().find(|s| rest.starts_with(**s)) {
-                Some(s) => {
-                    out.push(Token {
-                        tok: Tok::Sym(s),
-                        pos,
-                    });
-                    advance(s.len(), &mut i, &mut col);
-                }
-                None => {
-                    return Err(VerifyError::syntax(
-                        pos,
-                        format!("unexpected character `{ch}`"),
-                    ));
-                }
+/// Splits a file into tokens, one at a time (the parser pulls them, so a hostile file is
+/// refused at its first broken limit without first being held whole as tokens); `#` starts a
+/// comment to the end of the line. All tokens share one file name.
+pub struct Lexer<'a> {
+    file: std::sync::Arc<str>,
+    text: &'a str,
+    /// Byte offset of the next character.
+    i: usize,
+    line: usize,
+    col: usize,
+}
+
+impl<'a> Lexer<'a> {
+    /// A lexer over `text`; a leading byte-order mark is skipped (as JSON inputs skip it).
+    pub fn new(file: &str, text: &'a str) -> Self {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        Lexer {
+            file: file.into(),
+            text,
+            i: 0,
+            line: 1,
+            col: 1,
+        }
+    }
+
+    fn peek_char(&self, k: usize) -> Option<char> {
+        self.text[self.i..].chars().nth(k)
+    }
+
+    /// Advances over `n` characters of one line.
+    fn advance(&mut self, n: usize) {
+        for _ in 0..n {
+            if let Some(c) = self.text[self.i..].chars().next() {
+                self.i += c.len_utf8();
+                self.col += 1;
             }
         }
     }
-    out.push(Token {
-        tok: Tok::Eof,
-        pos: Pos {
-            file: file.to_string(),
-            line,
-            col,
-        },
-    });
-    Ok(out)
+
+    /// The next token (`Tok::Eof` at the end, again on every later call).
+    pub fn next_token(&mut self) -> Result<Token, VerifyError> {
+        loop {
+            let pos = Pos {
+                file: self.file.clone(),
+                line: self.line,
+                col: self.col,
+            };
+            let Some(ch) = self.peek_char(0) else {
+                return Ok(Token { tok: Tok::Eof, pos });
+            };
+            let rest = &self.text[self.i..];
+            if ch == '\n' {
+                self.i += 1;
+                self.line += 1;
+                self.col = 1;
+            } else if ch.is_whitespace() {
+                self.advance(1);
+            } else if ch == '#' {
+                let n = rest.find('\n').unwrap_or(rest.len());
+                self.i += n; // a comment does not move the column of anything after it
+            } else if ch == '"' {
+                let body = &rest[1..];
+                match body.find(['"', '\n']) {
+                    Some(j) if body.as_bytes()[j] == b'"' => {
+                        let s = body[..j].to_string();
+                        let n = s.chars().count() + 2;
+                        self.advance(n);
+                        return Ok(Token {
+                            tok: Tok::Str(s),
+                            pos,
+                        });
+                    }
+                    _ => return Err(VerifyError::syntax(pos, "unterminated string")),
+                }
+            } else if ch.is_ascii_digit() {
+                let b = rest.as_bytes();
+                let mut j = 0;
+                while j < b.len()
+                    && (b[j].is_ascii_digit() || (b[j] == b'.' && b.get(j + 1) != Some(&b'.')))
+                {
+                    j += 1;
+                }
+                if j < b.len() && (b[j] == b'e' || b[j] == b'E') {
+                    let mut k = j + 1;
+                    if k < b.len() && (b[k] == b'+' || b[k] == b'-') {
+                        k += 1;
+                    }
+                    if k < b.len() && b[k].is_ascii_digit() {
+                        j = k;
+                        while j < b.len() && b[j].is_ascii_digit() {
+                            j += 1;
+                        }
+                    }
+                }
+                let s = &rest[..j];
+                let x: f64 = s
+                    .parse()
+                    .map_err(|_| VerifyError::syntax(pos.clone(), format!("bad number `{s}`")))?;
+                if !x.is_finite() {
+                    return Err(VerifyError::syntax(
+                        pos,
+                        format!("number `{s}` is out of the range of f64"),
+                    ));
+                }
+                self.advance(j);
+                return Ok(Token {
+                    tok: Tok::Num(x),
+                    pos,
+                });
+            } else if ch.is_alphabetic() || ch == '_' {
+                let n = rest
+                    .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+                    .unwrap_or(rest.len());
+                let s = rest[..n].to_string();
+                self.advance(s.chars().count());
+                return Ok(Token {
+                    tok: Tok::Ident(s),
+                    pos,
+                });
+            } else if ch == '∧' {
+                self.advance(1);
+                return Ok(Token {
+                    tok: Tok::Sym("^"),
+                    pos,
+                });
+            } else if ch == '≤' || ch == '≥' {
+                self.advance(1);
+                return Ok(Token {
+                    tok: Tok::Sym(if ch == '≤' { "<=" } else { ">=" }),
+                    pos,
+                });
+            } else {
+                return match SYMS.iter().find(|s| rest.starts_with(**s)) {
+                    Some(s) => {
+                        self.advance(s.len());
+                        Ok(Token {
+                            tok: Tok::Sym(s),
+                            pos,
+                        })
+                    }
+                    None => Err(VerifyError::syntax(
+                        pos,
+                        format!("unexpected character `{ch}`"),
+                    )),
+                };
+            }
+        }
+    }
 }

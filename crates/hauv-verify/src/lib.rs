@@ -59,6 +59,7 @@
 pub mod ast;
 pub mod builtins;
 pub mod check;
+mod ddt_order;
 mod error;
 pub mod eval;
 pub mod evidence;

@@ -29,6 +29,73 @@ pub const DEFAULT_MAX_WORK: u64 = 10_000_000;
 
 static MAX_WORK: AtomicU64 = AtomicU64::new(DEFAULT_MAX_WORK);
 
+/// Default budget of a whole run (every claim at every sample, float mode), in the same
+/// operations: 2·10¹⁰, about 100 s of jet arithmetic here; the built-in transcription at the
+/// report's 10⁴ samples uses under 10⁹. Past it the run stops and the command says so
+/// (`hauv verify --max-total-work`).
+pub const DEFAULT_MAX_RUN_WORK: u64 = 20_000_000_000;
+
+static MAX_RUN_WORK: AtomicU64 = AtomicU64::new(DEFAULT_MAX_RUN_WORK);
+static RUN_WORK: AtomicU64 = AtomicU64::new(0);
+static STOP: std::sync::OnceLock<&'static std::sync::atomic::AtomicBool> =
+    std::sync::OnceLock::new();
+
+/// Sets the work budget of a whole run ([`DEFAULT_MAX_RUN_WORK`]) for the process.
+///
+/// # Example
+/// ```
+/// let before = hauv_verify::limits::max_run_work();
+/// hauv_verify::limits::set_max_run_work(5);
+/// assert_eq!(hauv_verify::limits::max_run_work(), 5);
+/// hauv_verify::limits::set_max_run_work(before);
+/// ```
+pub fn set_max_run_work(n: u64) {
+    MAX_RUN_WORK.store(n.max(1), Ordering::Relaxed);
+}
+
+/// The work budget of a whole run.
+pub fn max_run_work() -> u64 {
+    MAX_RUN_WORK.load(Ordering::Relaxed)
+}
+
+/// Work done by the current run so far (reset by [`crate::report::run`]).
+pub fn run_work() -> u64 {
+    RUN_WORK.load(Ordering::Relaxed)
+}
+
+/// Starts counting a new run's work.
+pub fn reset_run_work() {
+    RUN_WORK.store(0, Ordering::Relaxed);
+}
+
+/// Adds one evaluation's work to the run's.
+pub fn charge_run(n: u64) {
+    RUN_WORK.fetch_add(n, Ordering::Relaxed);
+}
+
+/// A flag that, once set (by a signal handler), makes the checker stop at the next sample.
+/// Set once per process; later calls are ignored.
+pub fn set_stop_flag(flag: &'static std::sync::atomic::AtomicBool) {
+    let _ = STOP.set(flag);
+}
+
+/// Whether the checker should stop at the next sample: the stop flag is raised, or the run's
+/// work exceeds [`max_run_work`].
+///
+/// # Example
+/// ```
+/// hauv_verify::limits::reset_run_work();
+/// assert!(!hauv_verify::limits::should_stop());
+/// ```
+pub fn should_stop() -> bool {
+    STOP.get().is_some_and(|f| f.load(Ordering::Relaxed)) || run_over_budget()
+}
+
+/// Whether the run's work exceeds its budget.
+pub fn run_over_budget() -> bool {
+    run_work() > max_run_work()
+}
+
 /// The current work budget per evaluation (see [`set_max_work`]).
 ///
 /// # Example

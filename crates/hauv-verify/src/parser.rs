@@ -2,12 +2,13 @@
 
 use crate::ast::*;
 use crate::error::{Pos, VerifyError};
-use crate::lexer::{Tok, Token, lex};
+use crate::lexer::{Lexer, Tok, Token};
 use crate::limits::{MAX_DEPTH, MAX_DIM};
 
-struct Parser {
-    toks: Vec<Token>,
-    i: usize,
+struct Parser<'a> {
+    lexer: Lexer<'a>,
+    /// The current token (one token of lookahead is all the grammar needs).
+    cur: Token,
     /// Current recursion depth of the expression parser (bounded by [`MAX_DEPTH`]).
     nest: usize,
 }
@@ -47,9 +48,10 @@ const CLAIM_KEYWORDS: [&str; 8] = [
 
 /// Parses one derivation file.
 pub fn parse_file(file: &str, text: &str) -> R<File> {
+    let mut lexer = Lexer::new(file, text);
     let mut p = Parser {
-        toks: lex(file, text)?,
-        i: 0,
+        cur: lexer.next_token()?,
+        lexer,
         nest: 0,
     };
     let mut out = File::default();
@@ -66,9 +68,10 @@ pub fn parse_file(file: &str, text: &str) -> R<File> {
 
 /// Parses a standalone expression (for tests and the `--only` helpers).
 pub fn parse_expr(file: &str, text: &str) -> R<Expr> {
+    let mut lexer = Lexer::new(file, text);
     let mut p = Parser {
-        toks: lex(file, text)?,
-        i: 0,
+        cur: lexer.next_token()?,
+        lexer,
         nest: 0,
     };
     let e = p.expr()?;
@@ -78,19 +81,21 @@ pub fn parse_expr(file: &str, text: &str) -> R<Expr> {
     Ok(e)
 }
 
-impl Parser {
+impl Parser<'_> {
     fn peek(&self) -> &Tok {
-        &self.toks[self.i].tok
+        &self.cur.tok
     }
     fn pos(&self) -> Pos {
-        self.toks[self.i].pos.clone()
+        self.cur.pos.clone()
     }
-    fn bump(&mut self) -> Token {
-        let t = self.toks[self.i].clone();
-        if self.i + 1 < self.toks.len() {
-            self.i += 1;
+    /// Takes the current token and reads the next (a lexical error surfaces here, at its
+    /// place in the file).
+    fn bump(&mut self) -> R<Token> {
+        if self.cur.tok == Tok::Eof {
+            return Ok(self.cur.clone());
         }
-        t
+        let next = self.lexer.next_token()?;
+        Ok(std::mem::replace(&mut self.cur, next))
     }
     fn describe(t: &Tok) -> String {
         match t {
@@ -115,7 +120,7 @@ impl Parser {
     }
     fn eat_sym(&mut self, s: &str) -> R<()> {
         if self.is_sym(s) {
-            self.bump();
+            self.bump()?;
             Ok(())
         } else {
             Err(self.expected(&format!("`{s}`")))
@@ -124,7 +129,7 @@ impl Parser {
     fn ident(&mut self) -> R<String> {
         match self.peek().clone() {
             Tok::Ident(s) => {
-                self.bump();
+                self.bump()?;
                 Ok(s)
             }
             _ => Err(self.expected("a name")),
@@ -133,7 +138,7 @@ impl Parser {
     fn string(&mut self) -> R<String> {
         match self.peek().clone() {
             Tok::Str(s) => {
-                self.bump();
+                self.bump()?;
                 Ok(s)
             }
             _ => Err(self.expected("a quoted string")),
@@ -156,7 +161,7 @@ impl Parser {
 
     fn symbol(&mut self) -> R<Symbol> {
         let pos = self.pos();
-        self.bump(); // symbol
+        self.bump()?; // symbol
         let name = self.ident()?;
         self.eat_sym(":")?;
         let spos = self.pos();
@@ -169,17 +174,17 @@ impl Parser {
         })?;
         let mut varying = false;
         if self.is_kw("varying") {
-            self.bump();
+            self.bump()?;
             varying = true;
         }
         let mut domain = Domain::Interval(-1.0, 1.0);
         if self.is_kw("in") {
-            self.bump();
+            self.bump()?;
             domain = self.domain()?;
         }
         let mut rates = None;
         if self.is_kw("rates") {
-            self.bump();
+            self.bump()?;
             rates = Some(self.domain()?);
         }
         Ok(Symbol {
@@ -196,7 +201,7 @@ impl Parser {
     fn domain(&mut self) -> R<Domain> {
         let pos = self.pos();
         if self.is_sym("[") {
-            self.bump();
+            self.bump()?;
             let a = self.constant()?;
             self.eat_sym(",")?;
             let b = self.constant()?;
@@ -274,7 +279,7 @@ impl Parser {
         self.eat_sym("[")?;
         let mut v = vec![self.constant()?];
         while self.is_sym(",") {
-            self.bump();
+            self.bump()?;
             v.push(self.constant()?);
         }
         self.eat_sym("]")?;
@@ -283,14 +288,14 @@ impl Parser {
 
     fn let_def(&mut self) -> R<Let> {
         let pos = self.pos();
-        self.bump(); // let
+        self.bump()?; // let
         let name = self.ident()?;
         let mut params = Vec::new();
         if self.is_sym("(") {
-            self.bump();
+            self.bump()?;
             params.push(self.ident()?);
             while self.is_sym(",") {
-                self.bump();
+                self.bump()?;
                 params.push(self.ident()?);
             }
             self.eat_sym(")")?;
@@ -308,13 +313,13 @@ impl Parser {
     fn claim_id(&mut self) -> R<String> {
         let mut id = self.ident()?;
         while self.is_sym(".") {
-            self.bump();
+            self.bump()?;
             match self.peek().clone() {
                 Tok::Ident(s) => id.push_str(&format!(".{s}")),
                 Tok::Num(x) if x.fract() == 0.0 => id.push_str(&format!(".{}", x as i64)),
                 _ => return Err(self.expected("the rest of a claim ID")),
             }
-            self.bump();
+            self.bump()?;
         }
         Ok(id)
     }
@@ -323,7 +328,7 @@ impl Parser {
         let mut out = Vec::new();
         loop {
             if self.is_kw("ddt") {
-                self.bump();
+                self.bump()?;
                 self.eat_sym("(")?;
                 let n = self.ident()?;
                 self.eat_sym(")")?;
@@ -334,13 +339,13 @@ impl Parser {
                 if !self.is_kw("const") {
                     return Err(self.expected("`const` (as in `with x const`)"));
                 }
-                self.bump();
+                self.bump()?;
                 out.push(Override::Const(n));
             }
             if !self.is_sym(",") {
                 return Ok(out);
             }
-            self.bump();
+            self.bump()?;
         }
     }
 
@@ -348,7 +353,7 @@ impl Parser {
         let pos = self.pos();
         let mut with = Vec::new();
         if self.is_kw("with") {
-            self.bump();
+            self.bump()?;
             with = self.overrides()?;
         }
         self.eat_sym(":")?;
@@ -363,13 +368,13 @@ impl Parser {
 
     fn claim(&mut self) -> R<Claim> {
         let pos = self.pos();
-        self.bump(); // claim
+        self.bump()?; // claim
         let id = self.claim_id()?;
         let equation = self.string()?;
         // `claim ID "…" with x const: rel` — overrides on the claim line apply to every variant
         let mut with = Vec::new();
         if self.is_kw("with") {
-            self.bump();
+            self.bump()?;
             with = self.overrides()?;
         }
         let ppos = self.pos();
@@ -401,7 +406,7 @@ impl Parser {
                 Tok::Eof => return Ok(c),
                 _ => return Err(self.expected("a claim clause (with, assume, reading, corrected, because, note, uses, evidence) or the next item")),
             };
-            self.bump();
+            self.bump()?;
             match kw.as_str() {
                 "with" => c.with.extend(self.overrides()?),
                 "assume" => c.assume.push(self.relation()?),
@@ -424,7 +429,7 @@ impl Parser {
                     let mut word = self.ident()?;
                     // `by-construction` lexes as `by`, `-`, `construction`
                     if word == "by" && self.is_sym("-") {
-                        self.bump();
+                        self.bump()?;
                         word = format!("by-{}", self.ident()?);
                     }
                     let level = crate::evidence::Evidence::parse(&word).ok_or_else(|| {
@@ -451,7 +456,7 @@ impl Parser {
                 "uses" => {
                     c.uses.push(self.claim_id()?);
                     while self.is_sym(",") {
-                        self.bump();
+                        self.bump()?;
                         c.uses.push(self.claim_id()?);
                     }
                 }
@@ -472,7 +477,7 @@ impl Parser {
                 Tok::Sym(">") => Rel::Gt,
                 _ => break,
             };
-            self.bump();
+            self.bump()?;
             rels.push(rel);
             terms.push(self.expr()?);
         }
@@ -505,7 +510,7 @@ impl Parser {
                 _ => return Ok((e, d)),
             };
             let pos = self.pos();
-            self.bump();
+            self.bump()?;
             let (r, dr) = self.term()?;
             (e, d) = node(
                 Expr::Bin(op, Box::new(e), Box::new(r), pos.clone()),
@@ -524,7 +529,7 @@ impl Parser {
                 _ => return Ok((e, d)),
             };
             let pos = self.pos();
-            self.bump();
+            self.bump()?;
             let (r, dr) = self.cross()?;
             (e, d) = node(
                 Expr::Bin(op, Box::new(e), Box::new(r), pos.clone()),
@@ -540,7 +545,7 @@ impl Parser {
             return Ok((l, dl));
         }
         let pos = self.pos();
-        self.bump();
+        self.bump()?;
         let (r, dr) = self.unary()?;
         if self.is_sym("^") {
             return Err(VerifyError::syntax(
@@ -559,7 +564,7 @@ impl Parser {
         if self.is_sym("-") || self.is_sym("+") {
             let pos = self.pos();
             let neg = self.is_sym("-");
-            self.bump();
+            self.bump()?;
             self.nest += 1;
             if self.nest > MAX_DEPTH {
                 return Err(too_deep(pos));
@@ -581,16 +586,16 @@ impl Parser {
         loop {
             if self.is_sym("'") {
                 let pos = self.pos();
-                self.bump();
+                self.bump()?;
                 (e, d) = node(Expr::Transpose(Box::new(e), pos.clone()), d + 1, &pos)?;
             } else if self.is_sym("[") {
                 let pos = self.pos();
-                self.bump();
+                self.bump()?;
                 let (i0, d0) = self.expr_d()?;
                 let mut idx = vec![i0];
                 let mut di = d0;
                 if self.is_sym(",") {
-                    self.bump();
+                    self.bump()?;
                     let (i1, d1) = self.expr_d()?;
                     idx.push(i1);
                     di = di.max(d1);
@@ -611,7 +616,7 @@ impl Parser {
         let pos = self.pos();
         match self.peek().clone() {
             Tok::Num(x) => {
-                self.bump();
+                self.bump()?;
                 Ok((Expr::Num(x, pos), 1))
             }
             Tok::Ident(name) => {
@@ -619,9 +624,9 @@ impl Parser {
                 {
                     return Err(self.expected("an expression"));
                 }
-                self.bump();
+                self.bump()?;
                 if name == "sum" && self.is_sym("(") {
-                    self.bump();
+                    self.bump()?;
                     let var = self.ident()?;
                     self.eat_sym("=")?;
                     let (from, d0) = self.expr_d()?;
@@ -644,7 +649,7 @@ impl Parser {
                     );
                 }
                 if self.is_sym("(") {
-                    self.bump();
+                    self.bump()?;
                     let mut args = Vec::new();
                     let mut d = 0;
                     if !self.is_sym(")") {
@@ -652,7 +657,7 @@ impl Parser {
                         args.push(a);
                         d = da;
                         while self.is_sym(",") {
-                            self.bump();
+                            self.bump()?;
                             let (a, da) = self.expr_d()?;
                             args.push(a);
                             d = d.max(da);
@@ -664,22 +669,22 @@ impl Parser {
                 Ok((Expr::Var(name, pos), 1))
             }
             Tok::Sym("(") => {
-                self.bump();
+                self.bump()?;
                 let e = self.expr_d()?;
                 self.eat_sym(")")?;
                 Ok(e)
             }
             Tok::Sym("[") => {
-                self.bump();
+                self.bump()?;
                 let (e0, mut d) = self.expr_d()?;
                 let mut rows = vec![vec![e0]];
                 let mut count = 1usize;
                 loop {
                     let more = if self.is_sym(",") {
-                        self.bump();
+                        self.bump()?;
                         true
                     } else if self.is_sym(";") {
-                        self.bump();
+                        self.bump()?;
                         rows.push(Vec::new());
                         true
                     } else {
@@ -689,7 +694,9 @@ impl Parser {
                         break;
                     }
                     count += 1;
-                    if rows.len() > MAX_DIM || count > MAX_DIM * MAX_DIM {
+                    // each entry is at least one column: a row of more entries is too wide
+                    let row = rows.last().map_or(0, Vec::len);
+                    if rows.len() > MAX_DIM || row >= MAX_DIM || count > MAX_DIM * MAX_DIM {
                         return Err(VerifyError::invalid(
                             &pos,
                             format!("matrix literal larger than {MAX_DIM} × {MAX_DIM}"),
@@ -728,7 +735,7 @@ fn parse_shape(s: &str, p: &mut Parser) -> R<Option<(usize, usize)>> {
                     ),
                 ));
             }
-            p.bump();
+            p.bump()?;
             return Ok(Some((x as usize, 1)));
         }
         return Ok(num(rest).map(|n| (n, 1)));

@@ -109,7 +109,7 @@ fn load_text_here(file: &str, text: &str) -> Result<Unit, VerifyError> {
     if claims.is_empty() {
         return Err(VerifyError::invalid(
             &Pos {
-                file: file.to_string(),
+                file: file.into(),
                 line: 1,
                 col: 1,
             },
@@ -118,12 +118,13 @@ fn load_text_here(file: &str, text: &str) -> Result<Unit, VerifyError> {
     }
     let lets: HashMap<String, Let> = lets.into_iter().map(|l| (l.name.clone(), l)).collect();
     let unit = Unit {
-        file: file.to_string(),
+        file: file.into(),
         symbols,
         lets,
         claims,
     };
     for c in &unit.claims {
+        crate::ddt_order::check(&unit, c)?;
         probe(&unit, c)?;
     }
     Ok(unit)

@@ -186,11 +186,27 @@ fn unknown_names_are_reported() {
 
 #[test]
 fn ddt_deeper_than_the_jet_is_not_silently_wrong() {
-    // jets carry three derivatives: a fourth ddt is NaN, the samples are rejected, no verdict
-    // "holds" can come out of it
-    let c = check("ddt(ddt(ddt(ddt(s)))) = 0", 20, 1);
-    assert_eq!(c.printed.outcome, hauv_verify::Outcome::Inconclusive);
-    assert_eq!(c.printed.evaluated, 0);
+    // jets carry three derivatives: a fourth ddt is refused when the file loads, at the ddt
+    // that goes one too deep — also when the nesting runs through lets and function calls
+    let e = load_err(&format!(
+        "{HEADER}\nclaim t \"x\": ddt(ddt(ddt(ddt(s)))) = 0\n"
+    ))
+    .to_string();
+    assert!(e.contains("ddt nested 4 times"), "{e}");
+    let line = HEADER.lines().count() + 2;
+    assert!(e.starts_with(&format!("bad.hauv:{line}:14:")), "{e}");
+    let through_lets = format!(
+        "{HEADER}\nlet d2(x) = ddt(ddt(x))\nlet v = ddt(s)\nclaim t \"x\": d2(ddt(v)) = 0\n"
+    );
+    let e = load_err(&through_lets).to_string();
+    assert!(e.contains("ddt nested 4 times"), "{e}");
+    // three is the most, also through lets: it loads and is evaluated
+    let three = format!(
+        "{HEADER}\nlet d2(x) = ddt(ddt(x))\nclaim t \"x\": d2(ddt(s)) = ddt(ddt(ddt(s)))\n"
+    );
+    assert!(load_text("ok.hauv", &three).is_ok());
+    let c = check("ddt(ddt(ddt(s))) = ddt(ddt(ddt(s)))", 20, 1);
+    assert!(c.printed.holds());
 }
 
 proptest! {

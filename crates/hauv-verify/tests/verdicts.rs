@@ -28,11 +28,7 @@ const A: &str = "symbol a : scalar varying in [1, 2]";
 
 #[test]
 fn nan_everywhere_is_inconclusive_not_fails() {
-    for claim in [
-        "sqrt(-a) = 0",
-        "(a - a) / (a - a) = 1",
-        "ddt(ddt(ddt(ddt(a)))) = 0",
-    ] {
+    for claim in ["sqrt(-a) = 0", "(a - a) / (a - a) = 1"] {
         let c = one(A, claim);
         assert_eq!(c.printed.outcome, Outcome::Inconclusive, "{claim}");
         assert_eq!(c.verdict(), "inconclusive", "{claim}");

@@ -2,7 +2,7 @@
 //! [--resume]` and `hauv campaign merge DIR… --out DIR`.
 
 use super::CliError;
-use hauv_campaign::{CampaignSpec, RunResult, RunsWriter, Shard, read_runs, summarise};
+use hauv_campaign::{CampaignSpec, Owner, RunResult, RunsWriter, Shard, read_runs_of, summarise};
 use hauv_report::write_file_atomic;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -50,6 +50,10 @@ enum Sub {
         /// Output directory of the merged campaign.
         #[arg(long, default_value = "hauv-campaign")]
         out: PathBuf,
+        /// Merge even when runs are missing (a shard absent or unfinished); they are listed in
+        /// campaign.json's `missing` and on stderr. Without it an incomplete merge exits 2.
+        #[arg(long)]
+        allow_incomplete: bool,
     },
 }
 
@@ -64,10 +68,26 @@ fn io(p: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
     move |e| CliError::Output(format!("{}: {e}", p.display()))
 }
 
+/// An input file that cannot be read is the user's input: exit 2.
+fn input_io(p: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
+    move |e| CliError::Input(format!("{}: {e}", p.display()))
+}
+
+fn report(e: hauv_report::ReportError) -> CliError {
+    match e {
+        hauv_report::ReportError::Exists { .. } => CliError::Input(e.to_string()),
+        hauv_report::ReportError::NonFinite { .. } => CliError::Failed(e.to_string()),
+        _ => CliError::Output(e.to_string()),
+    }
+}
+
 /// Creates `out` exclusively: of two campaigns into one new directory exactly one proceeds.
 fn claim(out: &Path, hint: &str) -> Result<(), CliError> {
     match std::fs::create_dir(out) {
         Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && !out.is_dir() => Err(
+            CliError::Output(format!("{}: exists and is not a directory", out.display())),
+        ),
         Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Err(CliError::Input(format!(
             "{}: already exists; {hint}",
             out.display()
@@ -89,13 +109,22 @@ fn shard_of(args: &Args) -> Result<Shard, CliError> {
                 "SLURM_ARRAY_TASK_ID/COUNT: {e} (use --array=0-(N-1))"
             ))
         }),
+        (Ok(k), Err(_)) => Err(CliError::Input(format!(
+            "SLURM_ARRAY_TASK_ID is {k} but SLURM_ARRAY_TASK_COUNT is not set: not an array of \
+             shards this command can place (pass --shard K/N, or submit with --array=0-(N-1))"
+        ))),
         _ => Ok(Shard::ALL),
     }
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
-    if let Some(Sub::Merge { dirs, out }) = &args.merge {
-        return merge(dirs, out);
+    if let Some(Sub::Merge {
+        dirs,
+        out,
+        allow_incomplete,
+    }) = &args.merge
+    {
+        return merge(dirs, out, *allow_incomplete);
     }
     let mut spec = match &args.spec {
         Some(p) => CampaignSpec::from_file(p)?,
@@ -131,14 +160,30 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             )));
         }
         if runs_path.exists() {
-            let (runs, errors) = read_runs(&runs_path).map_err(io(&runs_path))?;
-            for e in &errors {
+            let owner = Owner {
+                runs: spec.runs as u64,
+                shard,
+            };
+            let read = read_runs_of(&runs_path, Some(owner)).map_err(input_io(&runs_path))?;
+            for e in &read.errors {
                 eprintln!(
                     "hauv: warning: {}: {e} (the run is redone)",
                     runs_path.display()
                 );
             }
-            done = runs;
+            // one good line per run from now on: a bad line is reported once, and no number
+            // of them can hide the runs appended after
+            if read.bad_lines > 0 || read.duplicates > 0 {
+                hauv_campaign::runs::compact(&runs_path, &read.runs).map_err(io(&runs_path))?;
+                eprintln!(
+                    "hauv: {}: rewritten with the {} good line(s) ({} unreadable, {} repeated removed)",
+                    runs_path.display(),
+                    read.runs.len(),
+                    read.bad_lines,
+                    read.duplicates
+                );
+            }
+            done = read.runs;
         }
     } else {
         claim(out, "pass --resume to continue it, or choose another --out")?;
@@ -173,8 +218,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         args.threads,
         stop,
         &|r, _| {
+            let mut failed = failed_write.lock().expect("flag");
+            if failed.is_some() {
+                return; // the first failed append stopped the campaign
+            }
             if let Err(e) = writer.lock().expect("writer").append(&r) {
-                *failed_write.lock().expect("flag") = Some(e.to_string());
+                *failed = Some(e.to_string());
+                // stop at once: a campaign that cannot record its runs must not fly them
+                stop.store(true, std::sync::atomic::Ordering::SeqCst);
             }
             bar.inc(1);
         },
@@ -182,7 +233,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     .map_err(CliError::Failed)?;
     bar.finish_and_clear();
     if let Some(e) = failed_write.into_inner().expect("flag") {
-        return Err(CliError::Output(format!("{}: {e}", runs_path.display())));
+        return Err(CliError::Output(format!(
+            "{}: {e}; the campaign stopped at the first run it could not record (the runs before it are kept; continue with --resume)",
+            runs_path.display()
+        )));
     }
     if crate::signals::stopped() {
         return Err(CliError::Interrupted(format!(
@@ -194,47 +248,122 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         Vec::new()
     } else {
         let d = hauv_campaign::drift_runs(&spec, &params, stop);
-        write_file_atomic(
-            &out.join("drift.json"),
-            &serde_json::to_string_pretty(&d).expect("serialisable"),
-        )
-        .map_err(|e| CliError::Output(e.to_string()))?;
+        if crate::signals::stopped() {
+            return Err(CliError::Interrupted(format!(
+                "interrupted during the parameter-drift runs: every campaign run is in {}; \
+                 drift.json and the report are not written (continue with --resume)",
+                runs_path.display()
+            )));
+        }
         d
     };
-    finish(out, &spec, drift)
-}
-
-/// Reads runs.jsonl of `out`, writes the summary, figures, report and replays.
-fn finish(
-    out: &Path,
-    spec: &CampaignSpec,
-    drift: Vec<hauv_campaign::DriftSeries>,
-) -> Result<(), CliError> {
-    let runs_path = out.join("runs.jsonl");
-    let (runs, errors) = read_runs(&runs_path).map_err(io(&runs_path))?;
-    for e in &errors {
+    let owner = Owner {
+        runs: spec.runs as u64,
+        shard,
+    };
+    let read = read_runs_of(&runs_path, Some(owner)).map_err(input_io(&runs_path))?;
+    for e in &read.errors {
         eprintln!("hauv: warning: {}: {e} (left out)", runs_path.display());
     }
-    let summary = summarise(&runs, drift);
-    let put = |name: &str, text: &str| {
-        write_file_atomic(&out.join(name), text).map_err(|e| CliError::Output(e.to_string()))
+    let mut staged = hauv_report::StagedFiles::new(out).map_err(report)?;
+    if !drift.is_empty() {
+        staged
+            .write(
+                "drift.json",
+                &serde_json::to_string_pretty(&drift).expect("serialisable"),
+            )
+            .map_err(report)?;
+    }
+    let missing = missing_runs(&read.runs, spec.runs as u64, shard);
+    let summary = finish(
+        &mut staged,
+        &spec,
+        read.runs,
+        read.bad_lines,
+        missing,
+        drift,
+    )?;
+    staged.commit().map_err(report)?;
+    super::print_stdout(&headline(&summary, out))
+}
+
+/// The runs of `shard` (of a campaign of `runs`) with no result.
+fn missing_runs(have: &[RunResult], runs: u64, shard: Shard) -> Vec<u64> {
+    let have: std::collections::BTreeSet<u64> = have.iter().map(|r| r.index).collect();
+    (0..runs)
+        .filter(|i| shard.owns(*i) && !have.contains(i))
+        .collect()
+}
+
+/// What the command prints when it is done.
+fn headline(summary: &hauv_campaign::CampaignSummary, out: &Path) -> String {
+    let mut extra = String::new();
+    if !summary.unanalysable.is_empty() {
+        extra += &format!("; {} unanalysable", summary.unanalysable.len());
+    }
+    if !summary.missing.is_empty() {
+        extra += &format!("; {} missing", summary.missing.len());
+    }
+    if summary.unreadable_lines > 0 {
+        extra += &format!("; {} unreadable line(s)", summary.unreadable_lines);
+    }
+    match &summary.tightness.printed {
+        Some(d) => format!(
+            "{} runs ({} measured{extra}): sup‖z‖ inside φ/ϱ as printed in {} of them; tightness median {:.4}, worst {:.4}\nwrote {}",
+            summary.runs,
+            summary.measured,
+            summary.measured - summary.exceeds_printed.len(),
+            d.median,
+            d.max,
+            out.display()
+        ),
+        None => format!(
+            "{} runs, none measured{extra}\nwrote {}",
+            summary.runs,
+            out.display()
+        ),
+    }
+}
+
+/// The summary, figures, report and replays of a campaign, staged into `sink` (renamed into
+/// place together by the caller). Checks the stop flag between outputs: an interrupt leaves
+/// the previous set untouched.
+fn finish(
+    sink: &mut dyn Sink,
+    spec: &CampaignSpec,
+    runs: Vec<RunResult>,
+    unreadable_lines: usize,
+    missing: Vec<u64>,
+    drift: Vec<hauv_campaign::DriftSeries>,
+) -> Result<hauv_campaign::CampaignSummary, CliError> {
+    let interrupted = || {
+        CliError::Interrupted(
+            "interrupted while writing the summary: nothing of it is written (the runs are kept)"
+                .into(),
+        )
     };
+    let mut summary = summarise(&runs, drift);
+    summary.missing = missing;
+    summary.unreadable_lines = unreadable_lines;
     let json = serde_json::to_value(&summary).expect("serialisable");
     if let Some(field) = hauv_report::first_null(&json) {
         return Err(CliError::Failed(format!(
             "campaign.json: `{field}` is not a finite number"
         )));
     }
-    put(
+    sink.put(
         "campaign.json",
         &serde_json::to_string_pretty(&json).expect("serialisable"),
     )?;
     let figures =
         hauv_report::campaign::campaign_figures(&runs, &summary).map_err(CliError::Failed)?;
     for (name, svg) in &figures {
-        put(name, svg)?;
+        if crate::signals::stopped() {
+            return Err(interrupted());
+        }
+        sink.put(name, svg)?;
     }
-    put(
+    sink.put(
         "report.html",
         &hauv_report::campaign::campaign_html(&summary, &figures, spec.seed),
     )?;
@@ -247,44 +376,116 @@ fn finish(
         .chain(&summary.eq16_violating_mdot_law)
         .chain(&summary.failed)
         .chain(&summary.exceeds_level)
+        .chain(&summary.unanalysable)
         .copied()
         .collect();
     named.sort_unstable();
     named.dedup();
-    if !named.is_empty() {
-        std::fs::create_dir_all(out.join("replays")).map_err(io(out))?;
-    }
     for i in named.iter().take(1000) {
+        if crate::signals::stopped() {
+            return Err(interrupted());
+        }
         let m = hauv_campaign::draw::draw_mission(spec, spec.seed, *i);
-        put(
+        sink.put(
             &format!("replays/run-{i}.json"),
             &serde_json::to_string_pretty(&m).expect("serialisable"),
         )?;
     }
-    let t = &summary.tightness.printed;
-    let msg = match t {
-        Some(d) => format!(
-            "{} runs ({} measured): sup‖z‖ inside φ/ϱ as printed in {} of them; tightness median {:.4}, worst {:.4}\nwrote {}",
-            summary.runs,
-            summary.measured,
-            summary.measured - summary.exceeds_printed.len(),
-            d.median,
-            d.max,
-            out.display()
-        ),
-        None => format!(
-            "{} runs, none measured\nwrote {}",
-            summary.runs,
-            out.display()
-        ),
-    };
-    super::print_stdout(&msg)
+    if crate::signals::stopped() {
+        return Err(interrupted());
+    }
+    Ok(summary)
 }
 
-fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), CliError> {
+/// Where a campaign's derived files go: a whole new directory (merge) or the staged files of
+/// an existing one (campaign).
+trait Sink {
+    fn put(&mut self, name: &str, text: &str) -> Result<(), CliError>;
+}
+
+impl Sink for hauv_report::StagedFiles {
+    fn put(&mut self, name: &str, text: &str) -> Result<(), CliError> {
+        self.write(name, text).map_err(report)
+    }
+}
+
+impl Sink for hauv_report::OutputDir {
+    fn put(&mut self, name: &str, text: &str) -> Result<(), CliError> {
+        self.write(name, text).map_err(report)
+    }
+}
+
+/// A drift.json as a campaign writes it: three series of finite numbers within what a
+/// station keeping can produce (t within a day, ‖β‖ and the error below 10¹²), so that a
+/// hand-edited file cannot blow up the figure's axes.
+fn read_drift(path: &Path) -> Result<Vec<hauv_campaign::DriftSeries>, CliError> {
+    let d: Vec<hauv_campaign::DriftSeries> = hauv_model::from_json_file(path)?;
+    let bad = |what: String| CliError::Input(format!("{}: {what}", path.display()));
+    if d.len() > 16 {
+        return Err(bad(format!(
+            "expected at most 16 series, found {}",
+            d.len()
+        )));
+    }
+    for (k, s) in d.iter().enumerate() {
+        if s.beta_norm.len() > 100_000 {
+            return Err(bad(format!(
+                "[{k}].beta_norm: at most 100000 points, found {}",
+                s.beta_norm.len()
+            )));
+        }
+        for (j, (t, b)) in s.beta_norm.iter().enumerate() {
+            if !(t.is_finite() && (0.0..=86_400.0).contains(t)) {
+                return Err(bad(format!(
+                    "[{k}].beta_norm[{j}]: t = {} s is outside 0 … 86400 s",
+                    hauv_model::fmt_num(*t)
+                )));
+            }
+            if !(b.is_finite() && (0.0..=1e12).contains(b)) {
+                return Err(bad(format!(
+                    "[{k}].beta_norm[{j}]: ‖β‖ = {} is outside 0 … 1e12",
+                    hauv_model::fmt_num(*b)
+                )));
+            }
+        }
+        let e = s.max_position_error;
+        if !(e.is_finite() && (0.0..=1e12).contains(&e)) {
+            return Err(bad(format!(
+                "[{k}].max_position_error: {} is outside 0 … 1e12 m",
+                hauv_model::fmt_num(e)
+            )));
+        }
+    }
+    Ok(d)
+}
+
+fn merge(dirs: &[PathBuf], out: &Path, allow_incomplete: bool) -> Result<(), CliError> {
+    // the same directory named twice (by any path) would count its runs twice
+    let mut ids: Vec<(hauv_report::FileId, &PathBuf)> = Vec::new();
+    for d in dirs {
+        if !d.is_dir() {
+            return Err(CliError::Input(format!(
+                "{}: not a campaign directory",
+                d.display()
+            )));
+        }
+        if let Some(id) = hauv_report::FileId::of(d) {
+            if let Some((_, first)) = ids.iter().find(|(i, _)| *i == id) {
+                return Err(CliError::Input(format!(
+                    "{} and {} are the same directory",
+                    first.display(),
+                    d.display()
+                )));
+            }
+            ids.push((id, d));
+        }
+    }
     let mut spec: Option<CampaignSpec> = None;
+    let mut count: Option<u64> = None;
+    let mut shards: std::collections::BTreeMap<u64, &PathBuf> = Default::default();
     let mut all: std::collections::BTreeMap<u64, RunResult> = Default::default();
     let mut drift = Vec::new();
+    let mut unreadable = 0;
     for d in dirs {
         let r: Resolved = hauv_model::from_json_file(&d.join("spec.json"))?;
         match &spec {
@@ -298,45 +499,105 @@ fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), CliError> {
             }
             _ => {}
         }
+        match count {
+            None => count = Some(r.shard.count),
+            Some(n) if n != r.shard.count => {
+                return Err(CliError::Input(format!(
+                    "{}: shard {}/{}, but {} is one of {n} shards: the shards of one campaign share N",
+                    d.display(),
+                    r.shard.k,
+                    r.shard.count,
+                    dirs[0].display()
+                )));
+            }
+            _ => {}
+        }
+        if let Some(first) = shards.insert(r.shard.k, d) {
+            return Err(CliError::Input(format!(
+                "{} and {} are both shard {}/{}",
+                first.display(),
+                d.display(),
+                r.shard.k,
+                r.shard.count
+            )));
+        }
         let p = d.join("runs.jsonl");
-        let (runs, errors) = read_runs(&p).map_err(io(&p))?;
-        for e in &errors {
+        let owner = Owner {
+            runs: r.spec.runs as u64,
+            shard: r.shard,
+        };
+        let read = read_runs_of(&p, Some(owner)).map_err(input_io(&p))?;
+        for e in &read.errors {
             eprintln!(
                 "hauv: warning: {}: {e} (left out of the merge)",
                 p.display()
             );
         }
-        for r in runs {
-            all.entry(r.index).or_insert(r);
+        unreadable += read.bad_lines;
+        for r in read.runs {
+            // shards own disjoint runs, so no run comes twice
+            all.insert(r.index, r);
         }
         let dp = d.join("drift.json");
-        if drift.is_empty() && dp.exists() {
-            drift = hauv_model::from_json_file(&dp)?;
+        if r.shard.k == 0 && dp.exists() {
+            drift = read_drift(&dp)?;
         }
     }
     let spec = spec.ok_or_else(|| CliError::Input("merge: no directory".into()))?;
-    claim(out, "choose another --out")?;
+    let runs: Vec<RunResult> = all.into_values().collect();
+    let missing = missing_runs(&runs, spec.runs as u64, Shard::ALL);
+    if !missing.is_empty() {
+        let n = count.unwrap_or(1);
+        let absent: Vec<String> = (0..n)
+            .filter(|k| !shards.contains_key(k))
+            .map(|k| format!("{k}/{n}"))
+            .collect();
+        let first: Vec<String> = missing.iter().take(10).map(|i| i.to_string()).collect();
+        let what = format!(
+            "{} of {} runs missing (runs {}{}){}{}",
+            missing.len(),
+            spec.runs,
+            first.join(", "),
+            if missing.len() > 10 { ", …" } else { "" },
+            if absent.is_empty() {
+                String::new()
+            } else {
+                format!("; shards not given: {}", absent.join(", "))
+            },
+            if unreadable > 0 {
+                format!("; {unreadable} unreadable line(s)")
+            } else {
+                String::new()
+            }
+        );
+        if !allow_incomplete {
+            return Err(CliError::Input(format!(
+                "merge: the campaign is incomplete: {what} (finish the shards with --resume, or pass --allow-incomplete)"
+            )));
+        }
+        eprintln!("hauv: warning: merge: {what}; listed in campaign.json's `missing`");
+    }
+    let mut dir = hauv_report::OutputDir::claim(out, false).map_err(report)?;
     let resolved = Resolved {
         spec: spec.clone(),
         shard: Shard::ALL,
     };
-    write_file_atomic(
-        &out.join("spec.json"),
+    dir.put(
+        "spec.json",
         &serde_json::to_string_pretty(&resolved).expect("serialisable"),
-    )
-    .map_err(|e| CliError::Output(e.to_string()))?;
-    let lines: String = all
-        .values()
+    )?;
+    let lines: String = runs
+        .iter()
         .map(|r| serde_json::to_string(r).expect("serialisable") + "\n")
         .collect();
-    write_file_atomic(&out.join("runs.jsonl"), &lines)
-        .map_err(|e| CliError::Output(e.to_string()))?;
+    dir.put("runs.jsonl", &lines)?;
     if !drift.is_empty() {
-        write_file_atomic(
-            &out.join("drift.json"),
+        dir.put(
+            "drift.json",
             &serde_json::to_string_pretty(&drift).expect("serialisable"),
-        )
-        .map_err(|e| CliError::Output(e.to_string()))?;
+        )?;
     }
-    finish(out, &spec, drift)
+    let summary = finish(&mut dir, &spec, runs, unreadable, missing, drift)?;
+    dir.commit().map_err(report)?;
+    super::print_stdout(&headline(&summary, out))
 }

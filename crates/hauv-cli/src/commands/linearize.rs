@@ -47,6 +47,10 @@ pub fn modes_table(m: &Modes) -> String {
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
+    super::distinct(
+        &[("--params", args.spec.params_path())],
+        &[("--json", args.json.as_deref())],
+    )?;
     let (plant, t) = args.spec.solve()?;
     let lin = linearize(&plant, &t.state, &t.input, t.actuation)
         .map_err(|e| CliError::Failed(format!("linearisation failed: {e}")))?;

@@ -62,6 +62,24 @@ input_errors!(
     hauv_campaign::SpecError
 );
 
+/// Refuses outputs that name an input or each other (exit 2, naming both flags): the output
+/// would destroy the input it was computed from. Absent (`None`) paths are left out.
+pub fn distinct(
+    inputs: &[(&str, Option<&std::path::Path>)],
+    outputs: &[(&str, Option<&std::path::Path>)],
+) -> Result<(), CliError> {
+    let present = |v: &[(&str, Option<&std::path::Path>)]| {
+        v.iter()
+            .filter_map(|(f, p)| p.map(|p| (f.to_string(), p.to_path_buf())))
+            .collect::<Vec<_>>()
+    };
+    let (i, o) = (present(inputs), present(outputs));
+    fn view(v: &[(String, std::path::PathBuf)]) -> Vec<(&str, &std::path::Path)> {
+        v.iter().map(|(f, p)| (f.as_str(), p.as_path())).collect()
+    }
+    hauv_report::check_distinct(&view(&i), &view(&o)).map_err(CliError::Input)
+}
+
 /// Parameters from `--params FILE`, or the built-in Fòlaga set.
 pub fn load_params(path: Option<&std::path::Path>) -> Result<hauv_model::ValidParams, CliError> {
     Ok(match path {

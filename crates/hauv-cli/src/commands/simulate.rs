@@ -46,6 +46,11 @@ pub struct Args {
     max_log_rows: f64,
 }
 
+/// Fraction of allocation samples that may fall back to clipped least squares before a
+/// completed run exits 1: 1 %. The built-in missions have none; a run with more is flown by
+/// the fallback rather than by the QP, and its numbers are not the allocation's.
+pub const MAX_FALLBACK_FRACTION: f64 = 0.01;
+
 fn report_error(e: ReportError) -> CliError {
     match e {
         ReportError::Exists { .. } => CliError::Input(e.to_string()),
@@ -121,6 +126,17 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     for w in mission.warnings() {
         eprintln!("hauv: warning: {src}: {w}");
     }
+    // with --force the whole directory is replaced: it must not hold what the run reads
+    if args.force {
+        let mut inputs: Vec<(&str, &std::path::Path)> = Vec::new();
+        if let Some(p) = &args.mission {
+            inputs.push(("--mission", p));
+        }
+        if let Some(p) = &args.params {
+            inputs.push(("--params", p));
+        }
+        hauv_report::check_not_inside(&inputs, ("--out", &args.out)).map_err(CliError::Input)?;
+    }
     // claim the directory before the run, so that a taken --out fails at once
     let mut out = OutputDir::claim(&args.out, args.force).map_err(report_error)?;
     let bar = ProgressBar::new(1000);
@@ -143,6 +159,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     } else {
         compare(&mission, &params, &limits, &run)
     };
+    // a signal during the comparison runs cuts them short (each is marked `interrupted` in
+    // run.json's `comparison` and in report.html); the command then exits 130 as well
+    let compare_cut = comparison.iter().any(|c| {
+        c.failure
+            .as_deref()
+            .is_some_and(|f| f.contains("interrupted"))
+    });
     hauv_report::write_run(&mut out, &run, &mission, &params, args.seed, &comparison)
         .map_err(report_error)?;
     let written = out.commit().map_err(report_error)?;
@@ -161,6 +184,16 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     for p in &m.phases_not_reached {
         text.push_str(&format!("  {:<10} not reached\n", p.name));
     }
+    let samples = (run.t_end / mission.controller.sample_time)
+        .round()
+        .max(1.0) as usize;
+    if run.flagged_samples > 0 || run.almost_solved_samples > 0 {
+        text.push_str(&format!(
+            "  allocation: {} of {samples} samples fell back to clipped least squares (flagged), {} solved at reduced accuracy\n",
+            run.flagged_samples, run.almost_solved_samples
+        ));
+    }
+    let too_many_fallbacks = run.flagged_samples as f64 > MAX_FALLBACK_FRACTION * samples as f64;
     text.push_str(&format!(
         "wrote {} files to {}: {}\n",
         written.len(),
@@ -169,6 +202,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     ));
     super::print_stdout(text.trim_end())?;
     match run.failure {
+        None if too_many_fallbacks => Err(CliError::Failed(format!(
+            "the allocation fell back to clipped least squares on {} of {samples} samples (more than {} %): the run is not what the QP would fly (the files are written; check the allocation settings)",
+            run.flagged_samples,
+            100.0 * MAX_FALLBACK_FRACTION
+        ))),
+        None if compare_cut => Err(CliError::Interrupted(
+            "interrupted during the comparison runs: the mission's run is complete; the comparison runs are written cut short, marked `interrupted` in run.json and report.html".into(),
+        )),
         None => Ok(()),
         Some(e @ SimError::Interrupted { .. }) => Err(CliError::Interrupted(format!(
             "{e}; the run up to then is written, marked `interrupted` in run.json"

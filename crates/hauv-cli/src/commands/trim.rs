@@ -180,7 +180,18 @@ pub fn trim_table(t: &Trim) -> String {
     out
 }
 
+impl SpecArgs {
+    /// The parameter file, if any (an input no output may name).
+    pub fn params_path(&self) -> Option<&std::path::Path> {
+        self.params.as_deref()
+    }
+}
+
 pub fn run(args: &Args) -> Result<(), CliError> {
+    super::distinct(
+        &[("--params", args.spec.params_path())],
+        &[("--json", args.json.as_deref())],
+    )?;
     let (_, t) = args.spec.solve()?;
     if let Some(p) = &args.json {
         let text = serde_json::to_string_pretty(&trim_json(&t))

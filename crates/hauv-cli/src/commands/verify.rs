@@ -32,6 +32,9 @@ pub struct Args {
     /// Work budget of one evaluation (one claim at one sample), in scalar operations.
     #[arg(long, default_value_t = hauv_verify::limits::DEFAULT_MAX_WORK)]
     max_work: u64,
+    /// Work budget of the whole run (every claim at every sample), in scalar operations.
+    #[arg(long, default_value_t = hauv_verify::limits::DEFAULT_MAX_RUN_WORK)]
+    max_total_work: u64,
 }
 
 /// Most samples accepted: 10⁷ (the report uses 10⁴; the checker's time grows linearly).
@@ -44,32 +47,27 @@ fn write(path: &std::path::Path, text: &str) -> Result<(), CliError> {
     hauv_report::write_file_atomic(path, text).map_err(|e| CliError::Output(e.to_string()))
 }
 
-/// Two output flags naming one file would overwrite each other.
-fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
-    match (std::path::absolute(a), std::path::absolute(b)) {
-        (Ok(x), Ok(y)) => x == y,
-        _ => a == b,
-    }
-}
-
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let outputs = [
-        ("--json", &args.json),
-        ("--report", &args.report),
-        ("--html", &args.html),
-    ];
-    for (i, (fa, a)) in outputs.iter().enumerate() {
-        for (fb, b) in &outputs[i + 1..] {
-            if let (Some(a), Some(b)) = (a, b)
-                && same_file(a, b)
-            {
-                return Err(CliError::Input(format!(
-                    "{fa} and {fb} both name {}: they would overwrite each other",
-                    a.display()
-                )));
-            }
+    // every `*.hauv` file of the --dir directories is an input no output may name
+    let mut read: Vec<PathBuf> = Vec::new();
+    for d in &args.dirs {
+        if let Ok(rd) = std::fs::read_dir(d) {
+            read.extend(
+                rd.filter_map(|e| e.ok().map(|e| e.path()))
+                    .filter(|p| p.extension().is_some_and(|x| x == "hauv")),
+            );
         }
     }
+    let inputs: Vec<(&str, Option<&std::path::Path>)> =
+        read.iter().map(|p| ("--dir", Some(p.as_path()))).collect();
+    super::distinct(
+        &inputs,
+        &[
+            ("--json", args.json.as_deref()),
+            ("--report", args.report.as_deref()),
+            ("--html", args.html.as_deref()),
+        ],
+    )?;
     if args.samples > MAX_SAMPLES {
         return Err(CliError::Input(format!(
             "--samples: at most {MAX_SAMPLES}, found {}",
@@ -85,7 +83,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if args.max_work == 0 {
         return Err(CliError::Input("--max-work: expected at least 1".into()));
     }
+    if args.max_total_work == 0 {
+        return Err(CliError::Input(
+            "--max-total-work: expected at least 1".into(),
+        ));
+    }
     hauv_verify::limits::set_max_work(args.max_work);
+    hauv_verify::limits::set_max_run_work(args.max_total_work);
+    hauv_verify::limits::set_stop_flag(crate::signals::stop_flag());
     let prog = if args.dirs.is_empty() {
         hauv_verify::builtin()
     } else {
@@ -114,6 +119,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         return Err(CliError::Interrupted(
             "interrupted: no verdict is written".into(),
         ));
+    }
+    if report.cut_short || hauv_verify::limits::run_over_budget() {
+        return Err(CliError::Input(format!(
+            "the run exceeds the total work limit of {} operations (every claim at every sample; raise it with --max-total-work, or check fewer --samples): no verdict is written",
+            hauv_verify::limits::max_run_work()
+        )));
     }
     if let Some(p) = &args.json {
         write(

@@ -11,6 +11,7 @@ mod physical;
 mod validation;
 
 pub use physical::{LiftedParams, Parameter, PhysicalParams};
+pub use validation::{MAX_HULL_LENGTH, MAX_JET_THRUST};
 
 /// Where a parameter value comes from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -67,6 +67,11 @@ fn flat6(m: &[[f64; 6]; 6]) -> Vec<f64> {
     m.iter().flatten().copied().collect()
 }
 
+/// Longest hull accepted \[m\]: 200 m, beyond the largest submarine.
+pub const MAX_HULL_LENGTH: f64 = 200.0;
+/// Largest jet thrust accepted, either way \[N\]: 10⁴ N, a tonne-force.
+pub const MAX_JET_THRUST: f64 = 1e4;
+
 pub(super) fn validate(p: &VehicleParams, source: &str) -> Result<(), ParamError> {
     let ck = Check { source };
     for (name, v) in [
@@ -101,6 +106,25 @@ pub(super) fn validate(p: &VehicleParams, source: &str) -> Result<(), ParamError
             format!(
                 "the battery ({} kg) must weigh less than the static mass m_s = {} kg, which includes it",
                 p.m_p, p.m_s
+            ),
+        ));
+    }
+    if p.length > MAX_HULL_LENGTH {
+        return Err(ck.fail(
+            "length",
+            format!(
+                "expected at most {MAX_HULL_LENGTH} m (the largest submarines are under 200 m), found {}",
+                fmt_num(p.length)
+            ),
+        ));
+    }
+    if p.diameter > p.length {
+        return Err(ck.fail(
+            "diameter",
+            format!(
+                "expected at most the length {} m (a torpedo-shaped hull), found {}",
+                fmt_num(p.length),
+                fmt_num(p.diameter)
             ),
         ));
     }
@@ -208,6 +232,20 @@ pub(super) fn validate(p: &VehicleParams, source: &str) -> Result<(), ParamError
                 f("direction"),
                 format!("expected a unit vector, found one of length {}", fmt_num(n)),
             ));
+        }
+        for (name, v) in [
+            ("thrust_min", jet.thrust_min),
+            ("thrust_max", jet.thrust_max),
+        ] {
+            if v.abs() > MAX_JET_THRUST {
+                return Err(ck.fail(
+                    f(name),
+                    format!(
+                        "expected |thrust| ≤ {MAX_JET_THRUST} N (a tonne-force: far beyond any AUV's jet), found {}",
+                        fmt_num(v)
+                    ),
+                ));
+            }
         }
         if !(jet.thrust_min <= 0.0 && 0.0 <= jet.thrust_max && jet.thrust_min < jet.thrust_max) {
             return Err(ck.fail(

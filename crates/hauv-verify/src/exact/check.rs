@@ -268,6 +268,9 @@ fn check_claim_here(unit: &Unit, claim: &Claim, var: &Variant, seed: u64) -> Exa
     res.reason = None;
     let p_bits = (crate::exact::P as f64).log2();
     while res.points < MAX_POINTS {
+        if crate::limits::should_stop() {
+            break; // the caller reports the stop; the report is not used
+        }
         let mut s = draw_point(&mut rng, &unit.symbols);
         let outcome = evaluate_point(unit, claim, var, &mut s);
         res.divisor_degree = res.divisor_degree.max(fjet::status().divisor_degree);
