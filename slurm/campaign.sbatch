@@ -11,6 +11,10 @@
 # was preempted or failed is resubmitted with the same array index and continues where it
 # stopped (--resume skips the runs already in its runs.jsonl). Results are identical to an
 # unsharded campaign with the same seed, whatever the shard count or the cores per task.
+# An array that is stepped (--array=0-15:2), 1-based (--array=1-16) or has failed tasks leaves
+# runs no shard did: `merge` finds them (it checks that the shards are 0…N-1 of one N and that
+# every run of the spec is there) and exits 2 naming them and the shards not given; finish the
+# missing tasks (resubmit their indices) or pass --allow-incomplete to merge what exists.
 #SBATCH --job-name=hauv-campaign
 #SBATCH --cpus-per-task=4
 #SBATCH --mem=2G
