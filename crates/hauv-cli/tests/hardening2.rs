@@ -491,6 +491,77 @@ fn a_runs_file_that_is_a_device_is_refused_at_once() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Class 9: the first append that fails stops the campaign. The disk is "full" through the
+/// child's file-size limit (RLIMIT_FSIZE, 8 kB, with SIGXFSZ ignored so that a write past it
+/// fails with EFBIG instead of killing the process): spec.json fits, runs.jsonl takes a few
+/// runs' lines (≈ 1.5 kB each) and then refuses. Of 60 runs, only those in flight when the
+/// first append failed may still finish; the campaign then exits 3 without flying the rest.
+#[test]
+fn the_first_failed_append_stops_the_campaign() {
+    use std::os::unix::process::CommandExt;
+    let dir = scratch("c9full");
+    let out = dir.join("c");
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_hauv"));
+    cmd.args([
+        "campaign",
+        "--runs",
+        "60",
+        "--no-drift",
+        "--threads",
+        "2",
+        "--out",
+        s(&out),
+    ])
+    .stdout(Stdio::null())
+    .stderr(Stdio::piped());
+    // SAFETY: async-signal-safe calls only, between fork and exec
+    unsafe {
+        cmd.pre_exec(|| {
+            libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+            let lim = libc::rlimit {
+                rlim_cur: 8192,
+                rlim_max: 8192,
+            };
+            if libc::setrlimit(libc::RLIMIT_FSIZE, &lim) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+    let t = Instant::now();
+    let o = cmd.output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(
+        err.contains("stopped at the first run it could not record"),
+        "{err}"
+    );
+    let recorded = std::fs::read_to_string(out.join("runs.jsonl"))
+        .unwrap()
+        .lines()
+        .count();
+    // ≈ 1 kB a line under an 8 kB limit: a handful, never the 60
+    assert!((1..=16).contains(&recorded), "{recorded} runs recorded");
+    // runs finished = those recorded, the one whose append failed, and at most one more in
+    // flight on the other thread (before the fix all 60 were flown)
+    let flown: usize = err
+        .split("after ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no count in: {err}"));
+    assert!(err.contains("of the 60 runs to do"), "{err}");
+    assert!(
+        flown <= recorded + 2,
+        "{flown} runs flown, {recorded} recorded: {err}"
+    );
+    eprintln!(
+        "stopped after {:?}: {flown} runs flown, {recorded} recorded",
+        t.elapsed()
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// Class 13: absurd but finite parameters and allocation settings are refused naming the
 /// field; a run whose allocation falls back on most samples says so and exits 1.
 #[test]

@@ -87,13 +87,14 @@ fn load_text_here(file: &str, text: &str) -> Result<Unit, VerifyError> {
         lets,
         claims,
     } = parse_file(file, text)?;
-    let mut names: HashMap<String, Pos> = HashMap::new();
+    // borrowed names and positions: a file of many lets is not copied once more here
+    let mut names: HashMap<&str, &Pos> = HashMap::with_capacity(symbols.len() + lets.len());
     for (n, p) in symbols
         .iter()
         .map(|s| (&s.name, &s.pos))
         .chain(lets.iter().map(|l| (&l.name, &l.pos)))
     {
-        if let Some(first) = names.insert(n.clone(), p.clone()) {
+        if let Some(first) = names.insert(n.as_str(), p) {
             return Err(VerifyError::invalid(
                 p,
                 format!("`{n}` is already defined at {first}"),
@@ -116,6 +117,7 @@ fn load_text_here(file: &str, text: &str) -> Result<Unit, VerifyError> {
             "the file has no `claim`: nothing to check",
         ));
     }
+    drop(names);
     let lets: HashMap<String, Let> = lets.into_iter().map(|l| (l.name.clone(), l)).collect();
     let unit = Unit {
         file: file.into(),

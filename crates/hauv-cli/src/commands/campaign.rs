@@ -200,6 +200,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let total = (0..spec.runs as u64).filter(|i| shard.owns(*i)).count() as u64;
     let writer = Mutex::new(RunsWriter::open(&runs_path).map_err(io(&runs_path))?);
     let failed_write = Mutex::new(None::<String>);
+    let finished = std::sync::atomic::AtomicUsize::new(0);
     let bar = ProgressBar::new(total);
     bar.set_style(
         ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} runs, {per_sec}, ETA {eta}")
@@ -218,6 +219,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         args.threads,
         stop,
         &|r, _| {
+            finished.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
             let mut failed = failed_write.lock().expect("flag");
             if failed.is_some() {
                 return; // the first failed append stopped the campaign
@@ -234,8 +236,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     bar.finish_and_clear();
     if let Some(e) = failed_write.into_inner().expect("flag") {
         return Err(CliError::Output(format!(
-            "{}: {e}; the campaign stopped at the first run it could not record (the runs before it are kept; continue with --resume)",
-            runs_path.display()
+            "{}: {e}; the campaign stopped at the first run it could not record, after {} of the {} runs to do (the runs before it are kept; continue with --resume)",
+            runs_path.display(),
+            finished.load(std::sync::atomic::Ordering::SeqCst),
+            todo.len()
         )));
     }
     if crate::signals::stopped() {
