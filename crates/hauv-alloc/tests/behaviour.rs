@@ -215,6 +215,33 @@ fn settings_are_validated_naming_the_field() {
     };
     ok.weights[3] = 0.0; // a zero weight is allowed: roll, which nothing actuates
     assert!(ok.validate().is_ok());
+    // the physical bounds, accepted at them and refused just beyond (1e-12 relative)
+    use hauv_alloc::{MAX_TIME, MAX_WEIGHT, MIN_PENALTY};
+    let good = |f: &dyn Fn(&mut AllocSettings)| {
+        let mut s = AllocSettings::default();
+        f(&mut s);
+        assert_eq!(s.validate(), Ok(()));
+    };
+    let (up, down) = (1.0 + 1e-12, 1.0 - 1e-12);
+    for i in 0..6 {
+        good(&|s| s.weights[i] = MAX_WEIGHT);
+        bad(
+            &|s| s.weights[i] = MAX_WEIGHT * up,
+            &format!("weights[{i}]"),
+        );
+    }
+    good(&|s| s.thrust_penalty = MIN_PENALTY);
+    good(&|s| s.thrust_penalty = MAX_WEIGHT);
+    bad(&|s| s.thrust_penalty = MIN_PENALTY * down, "thrust_penalty");
+    bad(&|s| s.thrust_penalty = MAX_WEIGHT * up, "thrust_penalty");
+    good(&|s| s.eps_penalty = MIN_PENALTY);
+    good(&|s| s.eps_penalty = MAX_WEIGHT);
+    bad(&|s| s.eps_penalty = MIN_PENALTY * down, "eps_penalty");
+    bad(&|s| s.eps_penalty = MAX_WEIGHT * up, "eps_penalty");
+    good(&|s| s.horizon = MAX_TIME);
+    good(&|s| s.filter_time = MAX_TIME);
+    bad(&|s| s.horizon = MAX_TIME * up, "horizon");
+    bad(&|s| s.filter_time = MAX_TIME * up, "filter_time");
     assert!(Allocator::new(&VehicleParams::folaga(), AllocSettings::default(), 0.0).is_err());
 }
 

@@ -310,3 +310,89 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
         beta_norm_max,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn stats() -> RunStats {
+        RunStats {
+            settled_samples: 2,
+            omega_star: [0.1; 6],
+            omega_ls: [0.2; 6],
+            omega_adapted: [0.3; 6],
+            rho: 0.1,
+            phi_printed: 3.6,
+            phi_sqrt6: 1.5,
+            phi_l2: 0.25,
+            radius_printed: 36.0,
+            radius_l2: 2.5,
+            level_factor: 30.0,
+            radius_level: 75.0,
+            empirical: 0.5,
+            empirical_per_phase: vec![("transit".into(), 0.5)],
+            tightness_printed: 0.5 / 36.0,
+            tightness_l2: 0.2,
+            tightness_level: 0.5 / 75.0,
+            eq16_violations: 0,
+            eq16_pairs: 1,
+            outside_fraction: 0.0,
+            beta_norm_max: 1.0,
+        }
+    }
+
+    /// A statistic that is not finite (φ/ϱ = ∞ when ϱ underflows) is named, scalar, array
+    /// entry or inside a pair; finite statistics pass unchanged.
+    #[test]
+    fn a_non_finite_statistic_is_named() {
+        assert_eq!(finite_stats(stats()), Ok(stats()));
+        let mut s = stats();
+        s.radius_printed = f64::INFINITY;
+        assert_eq!(
+            finite_stats(s),
+            Err("`stats.radius_printed` is not finite".into())
+        );
+        let mut s = stats();
+        s.omega_star[4] = f64::NAN;
+        assert_eq!(
+            finite_stats(s),
+            Err("`stats.omega_star[4]` is not finite".into())
+        );
+        let mut s = stats();
+        s.empirical_per_phase[0].1 = f64::NEG_INFINITY;
+        assert_eq!(
+            finite_stats(s),
+            Err("`stats.empirical_per_phase[0][1]` is not finite".into())
+        );
+    }
+
+    /// A run that completes before anything settles has no statistics and no failure: it gets
+    /// an `analysis_error` (it was in no count before), and the summary lists it apart.
+    #[test]
+    fn a_completed_run_without_settled_samples_is_unanalysable() {
+        let mut m = Mission::sampling();
+        m.phases.truncate(1);
+        m.phases[0].to = [m.start[0] + 1.0, m.start[1], m.start[2], m.start[5]];
+        m.phases[0].hold = 0.0;
+        m.sim.tail = 0.0;
+        let p = hauv_model::ValidParams::folaga();
+        assert!(
+            m.duration() < settling_time(&m),
+            "the run must end before settling"
+        );
+        let run = hauv_sim::simulate(&m, &p, &mut |_| {});
+        assert!(run.failure.is_none());
+        let r = analyse(4, &run, &m, &p);
+        assert!(r.stats.is_none() && r.failure.is_none());
+        let why = r.analysis_error.clone().expect("an analysis error");
+        assert!(
+            why.contains("settled sample(s): at least 2 are needed"),
+            "{why}"
+        );
+        let s = crate::summarise(&[r], vec![]);
+        assert_eq!(
+            (s.unanalysable.clone(), s.measured, s.failed.len()),
+            (vec![4], 0, 0)
+        );
+    }
+}

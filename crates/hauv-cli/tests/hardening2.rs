@@ -204,6 +204,9 @@ fn resume_reads_every_run_past_many_bad_lines_and_compacts() {
         err.contains("rewritten with the 3 good line(s) (151 unreadable"),
         "{err}"
     );
+    // each bad line is reported once, by its number in the file as it was
+    assert_eq!(err.matches("runs.jsonl: line 3:").count(), 1, "{err}");
+    assert_eq!(err.matches("runs.jsonl: line 2:").count(), 1, "{err}");
     let sorted = |t: &str| {
         let mut v: Vec<String> = t.lines().map(String::from).collect();
         v.sort();

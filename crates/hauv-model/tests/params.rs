@@ -491,3 +491,50 @@ fn the_built_in_hydrodynamics_are_their_documented_formulas() {
         );
     }
 }
+
+/// The physical bounds on the hull and the jets: accepted at the bound, refused just beyond
+/// it (1e-12 relative), naming the field. The hull is scaled whole (volume with it) so that
+/// only the bound under test can fail.
+#[test]
+fn hull_size_and_jet_thrust_are_bounded() {
+    use hauv_model::{MAX_HULL_LENGTH, MAX_JET_THRUST};
+    let ok = |p: VehicleParams| assert!(p.validated("test.json").is_ok());
+    let (up, down) = (1.0 + 1e-12, 1.0 - 1e-12);
+    // a diameter equal to the length is accepted, a wider hull is not
+    let p0 = VehicleParams::folaga();
+    assert_eq!(
+        invalid_field(with(|p| p.diameter = p0.length * up)),
+        "diameter"
+    );
+    assert_eq!(
+        invalid_field(with(|p| p.length = MAX_HULL_LENGTH * up)),
+        "length"
+    );
+    assert_eq!(
+        invalid_field(with(|p| p.diameter = 1e300)),
+        "diameter",
+        "the hostile case"
+    );
+    // at the bounds: a 200 m hull (the same diameter) and a diameter equal to the length
+    ok(with(|p| p.length = MAX_HULL_LENGTH));
+    ok(with(|p| p.diameter = p.length));
+    ok(with(|p| p.diameter = p.length * down));
+    for (j, which) in [(0usize, "thrust_max"), (1, "thrust_min")] {
+        let at = with(|p| {
+            if which == "thrust_max" {
+                p.jets[j].thrust_max = MAX_JET_THRUST
+            } else {
+                p.jets[j].thrust_min = -MAX_JET_THRUST
+            }
+        });
+        ok(at);
+        let beyond = with(|p| {
+            if which == "thrust_max" {
+                p.jets[j].thrust_max = MAX_JET_THRUST * up
+            } else {
+                p.jets[j].thrust_min = -MAX_JET_THRUST * up
+            }
+        });
+        assert_eq!(invalid_field(beyond), format!("jets[{j}].{which}"));
+    }
+}

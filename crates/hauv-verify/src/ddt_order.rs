@@ -21,6 +21,8 @@ struct Walk<'a> {
     unit: &'a Unit,
     memo: std::cell::RefCell<HashMap<String, usize>>,
     steps: Cell<u64>,
+    /// [`MAX_STEPS`], or less in a test.
+    max_steps: u64,
 }
 
 /// `Ok(None)`: gave up (too large or too deep to analyse: the evaluator reports that itself).
@@ -29,7 +31,7 @@ type R = Result<Option<usize>, VerifyError>;
 impl Walk<'_> {
     fn order(&self, e: &Expr, params: &[(&str, usize)], depth: usize) -> R {
         self.steps.set(self.steps.get() + 1);
-        if self.steps.get() > MAX_STEPS || depth > MAX_EVAL_DEPTH {
+        if self.steps.get() > self.max_steps || depth > MAX_EVAL_DEPTH {
             return Ok(None);
         }
         let max_of = |es: &mut dyn Iterator<Item = &Expr>| -> R {
@@ -127,6 +129,7 @@ pub(crate) fn check(unit: &Unit, c: &Claim) -> Result<(), VerifyError> {
         unit,
         memo: Default::default(),
         steps: Cell::new(0),
+        max_steps: MAX_STEPS,
     };
     let variants = std::iter::once(&c.printed)
         .chain(&c.readings)
@@ -147,4 +150,69 @@ pub(crate) fn check(unit: &Unit, c: &Claim) -> Result<(), VerifyError> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unit(text: &str) -> Unit {
+        crate::program::load_text("t.hauv", text).unwrap()
+    }
+
+    /// The walk counts every node it visits and gives up past its bound (an expansion that
+    /// large is left to the evaluator's work limit); within it, the order is exact.
+    #[test]
+    fn the_walk_gives_up_past_its_step_bound() {
+        let u =
+            unit("symbol x : scalar varying in [1, 2]\nclaim c \"t\": ddt(ddt(x + x)) = 0 * x\n");
+        let e = &u.claims[0].printed.relation.terms[0]; // ddt, ddt, +, x, x: 5 nodes
+        let walk = |max_steps| Walk {
+            unit: &u,
+            memo: Default::default(),
+            steps: Cell::new(0),
+            max_steps,
+        };
+        assert_eq!(walk(5).order(e, &[], 0), Ok(Some(2)));
+        assert_eq!(walk(4).order(e, &[], 0), Ok(None));
+        let w = walk(100);
+        w.order(e, &[], 0).unwrap();
+        assert_eq!(w.steps.get(), 5);
+        // the depth bound is inclusive: a leaf at MAX_EVAL_DEPTH is read, one below it not
+        let leaf = Expr::Num(1.0, e.pos().clone());
+        assert_eq!(walk(100).order(&leaf, &[], MAX_EVAL_DEPTH), Ok(Some(0)));
+        assert_eq!(walk(100).order(&leaf, &[], MAX_EVAL_DEPTH + 1), Ok(None));
+        assert_eq!(walk(100).order(e, &[], MAX_EVAL_DEPTH), Ok(None));
+    }
+
+    /// Every kind of node visits its children one level deeper: each term below, started at
+    /// the depth bound, reaches past it and gives up, while from the top it is walked whole
+    /// with its true `ddt` order.
+    #[test]
+    fn every_node_kind_counts_its_depth() {
+        let u = unit(
+            "symbol x : scalar varying in [1, 2]\nsymbol v : vec3 varying in ball(2)\n\
+             let a = ddt(x)\nlet f(b) = ddt(b)\n\
+             claim c \"t\": -x = x' = v[1] = [x] = sum(i = 1..2, x) = x + x = ddt(x) = a = f(x) = f(-x)\n",
+        );
+        let terms = &u.claims[0].printed.relation.terms;
+        let orders = [0, 0, 0, 0, 0, 0, 1, 1, 1, 1];
+        let walk = || Walk {
+            unit: &u,
+            memo: Default::default(),
+            steps: Cell::new(0),
+            max_steps: MAX_STEPS,
+        };
+        for (e, k) in terms.iter().zip(orders) {
+            assert_eq!(walk().order(e, &[], 0), Ok(Some(k)), "{e:?}");
+            assert_eq!(walk().order(e, &[], MAX_EVAL_DEPTH), Ok(None), "{e:?}");
+        }
+        // f(-x) one level above the bound: the argument's leaf lies past it (the body's
+        // does not), so the arguments count their depth too
+        assert_eq!(walk().order(&terms[9], &[], MAX_EVAL_DEPTH - 1), Ok(None));
+        // a parameterless let is walked once (memoised); a function let per call
+        let w = walk();
+        assert_eq!(w.order(&terms[7], &[], 0), Ok(Some(1)));
+        assert_eq!(w.memo.borrow().get("a"), Some(&1));
+    }
 }

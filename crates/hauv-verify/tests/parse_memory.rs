@@ -62,12 +62,27 @@ fn hostile_files_load_within_a_small_multiple_of_their_size() {
         }
         t + "claim c \"t\": a0 = x\n"
     };
-    for (name, text, refused) in [
+    // the paper's own transcription, file by file, for the ratio a real file has
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut real: Vec<(String, String)> = Vec::new();
+    for sub in ["derivations", "proofs"] {
+        for e in std::fs::read_dir(dir.join(sub)).unwrap() {
+            let p = e.unwrap().path();
+            real.push((
+                p.file_name().unwrap().to_string_lossy().into_owned(),
+                std::fs::read_to_string(&p).unwrap(),
+            ));
+        }
+    }
+    real.sort();
+    let mut cases: Vec<(&str, &String, bool)> = vec![
         ("literal", &literal, true),
         ("nesting", &nesting, true),
         ("chain", &chain, true),
         ("lets", &lets, false),
-    ] {
+    ];
+    cases.extend(real.iter().map(|(n, t)| (n.as_str(), t, false)));
+    for (name, text, refused) in cases {
         let mut result = None;
         let peak = peak_of(|| result = Some(hauv_verify::load_text("h.hauv", text)));
         let r = result.unwrap();
