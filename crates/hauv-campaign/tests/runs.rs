@@ -185,3 +185,17 @@ fn appending_to_an_empty_file_starts_at_line_one() {
     drop(w);
     assert_eq!(std::fs::read_to_string(&path).unwrap(), line(&run(0, 1.0)));
 }
+
+/// Only a regular file is read: a device (a link to /dev/zero would be endless zeros) or a
+/// directory is an error, not a loop.
+#[test]
+fn only_a_regular_file_is_read() {
+    for p in ["/dev/null", "/dev/zero", "/"] {
+        let e = read_runs(std::path::Path::new(p)).unwrap_err();
+        assert!(
+            e.to_string().contains("not a regular file")
+                || e.kind() == std::io::ErrorKind::IsADirectory,
+            "{p}: {e}"
+        );
+    }
+}
