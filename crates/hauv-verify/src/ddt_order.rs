@@ -215,4 +215,26 @@ mod tests {
         assert_eq!(w.order(&terms[7], &[], 0), Ok(Some(1)));
         assert_eq!(w.memo.borrow().get("a"), Some(&1));
     }
+
+    /// A function let is expanded only when it is called with its own number of arguments:
+    /// used as a bare name, or with the wrong count, it is the evaluator's error to report,
+    /// not a `ddt` count through a body whose parameters are unbound or bound wrongly.
+    #[test]
+    fn a_function_let_is_expanded_only_on_a_proper_call() {
+        let head = "symbol x : scalar varying in [1, 2]\nlet f(b) = ddt(ddt(ddt(b)))\n";
+        for claim in ["ddt(f) = 0 * x", "f(ddt(x), x) = 0 * x"] {
+            let e = crate::program::load_text("t.hauv", &format!("{head}claim c \"t\": {claim}\n"))
+                .expect_err(claim)
+                .to_string();
+            assert!(!e.contains("ddt nested"), "{claim}: {e}");
+        }
+        // called properly, the parameter carries its argument's order
+        let e = crate::program::load_text(
+            "t.hauv",
+            &format!("{head}claim c \"t\": f(ddt(x)) = 0 * x\n"),
+        )
+        .expect_err("four")
+        .to_string();
+        assert!(e.contains("ddt nested 4 times"), "{e}");
+    }
 }
