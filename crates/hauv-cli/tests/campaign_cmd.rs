@@ -171,6 +171,13 @@ fn same_results_for_any_thread_count_and_sharding_and_merge_equals_unsharded() {
         j["missing"]
     );
     assert_eq!(j["unreadable_lines"], 1);
+    let missing = j["missing"][0].as_u64().unwrap();
+    let html = std::fs::read_to_string(m2.join("report.html")).unwrap();
+    assert!(
+        html.contains("Runs without measurements"),
+        "the report names them"
+    );
+    assert!(html.contains(&format!("Missing (no result in runs.jsonl: an unfinished, interrupted or incompletely merged campaign): 1 — run {missing}.")));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

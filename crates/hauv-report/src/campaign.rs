@@ -207,6 +207,20 @@ fn dist(d: &Option<Distribution>, digits: usize) -> String {
     }
 }
 
+/// Run indices without replays (runs that were never flown).
+fn plain_list(ids: &[u64]) -> String {
+    if ids.is_empty() {
+        return "none".into();
+    }
+    let shown: Vec<String> = ids.iter().take(20).map(|i| format!("run {i}")).collect();
+    let more = if ids.len() > 20 {
+        format!(" and {} more", ids.len() - 20)
+    } else {
+        String::new()
+    };
+    format!("{}{more}", shown.join(", "))
+}
+
 fn list(ids: &[u64]) -> String {
     if ids.is_empty() {
         return "none".into();
@@ -256,6 +270,10 @@ pub fn campaign_html(s: &CampaignSummary, figures: &[(&str, String)], seed: u64)
                 @if !s.failed.is_empty() {
                     h2 { "Runs that diverged" }
                     p { (s.failed.len()) " of " (s.runs) " runs (" (f(100.0 * s.failed.len() as f64 / s.runs.max(1) as f64, 1)) " %) stopped early — the state left the plausible range (an angular rate beyond 20 rad/s, or a speed beyond 20 m/s) — so on them the claim of uniform ultimate boundedness fails outright, as simulated: " (list(&s.failed)) ". Each run's failure, with its time and last finite state, is in runs.jsonl; the statistics below are over the " (s.measured) " runs that completed." }
+                }
+                @if !s.unanalysable.is_empty() || !s.missing.is_empty() || s.unreadable_lines > 0 {
+                    h2 { "Runs without measurements" }
+                    p { "Every run of the spec is accounted for. Completed but unanalysable (no statistic could be computed: too few settled samples, a failed fit, a number that is not finite; `analysis_error` in runs.jsonl says why): " (s.unanalysable.len()) " — " (list(&s.unanalysable)) ". Missing (no result in runs.jsonl: an unfinished, interrupted or incompletely merged campaign): " (s.missing.len()) " — " (plain_list(&s.missing)) ". Unreadable lines of runs.jsonl: " (s.unreadable_lines) ". None of these enters the statistics below." }
                 }
                 h2 { "Is the paper's bound respected?" }
                 p { "In " (s.measured - s.exceeds_printed.len()) " of " (s.measured) " runs (" (f(100.0 * (s.measured - s.exceeds_printed.len()) as f64 / measured, 1)) " %) the empirical sup‖z(t)‖₂ over the settled part of the phases stays inside φ/ϱ as printed, φ = 6 max ωᵢ* with ωᵢ* the best approximation error the rule base could achieve on that run. Runs where it does not: " (list(&s.exceeds_printed)) ". Runs never inside the printed ball after settling: " (list(&s.never_inside)) ". Runs beyond even the level-set bound: " (list(&s.exceeds_level)) "." }
