@@ -192,11 +192,11 @@ mod tests {
     fn every_node_kind_counts_its_depth() {
         let u = unit(
             "symbol x : scalar varying in [1, 2]\nsymbol v : vec3 varying in ball(2)\n\
-             let a = ddt(x)\nlet f(b) = ddt(b)\n\
-             claim c \"t\": -x = x' = v[1] = [x] = sum(i = 1..2, x) = x + x = ddt(x) = a = f(x) = f(-x)\n",
+             let a = ddt(x)\nlet f(b) = ddt(b)\nlet a0 = x\nlet g(b) = b\n\
+             claim c \"t\": -x = x' = v[1] = [x] = sum(i = 1..2, x) = x + x = ddt(x) = a = f(x) = f(-x) = a0 = g(-x)\n",
         );
         let terms = &u.claims[0].printed.relation.terms;
-        let orders = [0, 0, 0, 0, 0, 0, 1, 1, 1, 1];
+        let orders = [0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 0, 0];
         let walk = || Walk {
             unit: &u,
             memo: Default::default(),
@@ -210,6 +210,9 @@ mod tests {
         // f(-x) one level above the bound: the argument's leaf lies past it (the body's
         // does not), so the arguments count their depth too
         assert_eq!(walk().order(&terms[9], &[], MAX_EVAL_DEPTH - 1), Ok(None));
+        // a let's body, and a call's arguments, one level deeper than the name: with a leaf
+        // body (a0 = x, g(b) = b) only the counted level reaches past the bound
+        assert_eq!(walk().order(&terms[11], &[], MAX_EVAL_DEPTH - 1), Ok(None));
         // a parameterless let is walked once (memoised); a function let per call
         let w = walk();
         assert_eq!(w.order(&terms[7], &[], 0), Ok(Some(1)));
