@@ -193,10 +193,10 @@ mod tests {
         let u = unit(
             "symbol x : scalar varying in [1, 2]\nsymbol v : vec3 varying in ball(2)\n\
              let a = ddt(x)\nlet f(b) = ddt(b)\nlet a0 = x\nlet g(b) = b\nlet g2(b) = -b\n\
-             claim c \"t\": -x = x' = v[1] = [x] = sum(i = 1..2, x) = x + x = ddt(x) = a = f(x) = f(-x) = a0 = g(-x) = g2(x)\n",
+             claim c \"t\": -x = x' = v[1] = [x] = sum(i = 1..2, x) = x + x = ddt(x) = a = f(x) = f(-x) = a0 = g(-x) = g2(x) = sum(i = 1..2, -x)\n",
         );
         let terms = &u.claims[0].printed.relation.terms;
-        let orders = [0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 0, 0, 0];
+        let orders = [0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 0, 0, 0, 0];
         let walk = || Walk {
             unit: &u,
             memo: Default::default(),
@@ -216,6 +216,8 @@ mod tests {
         // and a function's body one level deeper than its call: g2(x)'s argument stays within
         // the bound, the body's leaf (−b's b) does not
         assert_eq!(walk().order(&terms[12], &[], MAX_EVAL_DEPTH - 1), Ok(None));
+        // a sum's body too, below its bounds
+        assert_eq!(walk().order(&terms[13], &[], MAX_EVAL_DEPTH - 1), Ok(None));
         // a parameterless let is walked once (memoised); a function let per call
         let w = walk();
         assert_eq!(w.order(&terms[7], &[], 0), Ok(Some(1)));
