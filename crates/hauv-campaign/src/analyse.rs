@@ -394,5 +394,14 @@ mod tests {
             (s.unanalysable.clone(), s.measured, s.failed.len()),
             (vec![4], 0, 0)
         );
+        // a run that failed before anything settled is explained by its failure alone
+        let limits = hauv_sim::Limits::new(1.0, 2e7, 2e5);
+        let stop = std::sync::atomic::AtomicBool::new(false);
+        let failed = hauv_sim::simulate_with(&m, &p, &limits, &stop, &mut |_| {});
+        let r = analyse(5, &failed, &m, &p);
+        assert!(r.failure.is_some() && r.stats.is_none());
+        assert_eq!(r.analysis_error, None);
+        let s = crate::summarise(&[r], vec![]);
+        assert_eq!((s.unanalysable.len(), s.failed.clone()), (0, vec![5]));
     }
 }
