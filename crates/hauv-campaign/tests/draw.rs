@@ -178,3 +178,25 @@ fn a_seed_draws_the_same_missions_in_every_version() {
     assert_eq!(law, "0110011011100100");
     assert_eq!(act, "IIIIIIIIRIIIIIIR");
 }
+
+/// The corner check judges only the mission families the spec flies: a station 10 km out is
+/// within a day for `sampling` (1 m/s) but not for `sampling-real` (0.4 m/s), so it is
+/// accepted with no allocation runs and refused, naming the field, as soon as there are any.
+#[test]
+fn the_corner_check_covers_the_families_the_spec_flies() {
+    use hauv_campaign::draw::check_corners;
+    let far = |fraction: f64| CampaignSpec {
+        allocation_fraction: fraction,
+        station_offset: Range {
+            min: 0.0,
+            max: 10_000.0,
+            why: "far".into(),
+        },
+        ..CampaignSpec::default()
+    };
+    assert_eq!(check_corners(&far(0.0)), Ok(()));
+    for f in [0.2, 1.0] {
+        let (field, why) = check_corners(&far(f)).unwrap_err();
+        assert_eq!(field, "station_offset", "{why}");
+    }
+}

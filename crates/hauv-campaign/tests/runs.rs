@@ -199,3 +199,18 @@ fn only_a_regular_file_is_read() {
         );
     }
 }
+
+/// A bare file name (no directory) is compacted in the current directory. (This test moves
+/// the process into a scratch directory and back; every other test here uses absolute paths.)
+#[test]
+fn a_bare_file_name_compacts_in_the_current_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    let back = std::env::current_dir().unwrap();
+    std::env::set_current_dir(dir.path()).unwrap();
+    std::fs::write("runs.jsonl", "garbage\n").unwrap();
+    let r = hauv_campaign::runs::compact(std::path::Path::new("runs.jsonl"), &[run(2, 1.0)]);
+    let text = std::fs::read_to_string("runs.jsonl");
+    std::env::set_current_dir(back).unwrap();
+    r.unwrap();
+    assert_eq!(text.unwrap(), line(&run(2, 1.0)));
+}
