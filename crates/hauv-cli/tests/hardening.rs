@@ -3,7 +3,7 @@
 //! escaped HTML; atomic, exclusive output directories; bounded work; clean interrupts.
 
 mod common;
-use common::hauv;
+use common::{hauv, kill};
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -351,13 +351,6 @@ fn class5_unbounded_work_is_refused_with_the_field_and_an_override() {
         "{help}"
     );
     std::fs::remove_dir_all(&dir).unwrap();
-}
-
-fn kill(pid: u32, sig: &str) {
-    Command::new("kill")
-        .args([sig, &pid.to_string()])
-        .status()
-        .unwrap();
 }
 
 #[test]

@@ -3,7 +3,7 @@
 //! that were late or ended in exit 0, exit codes, absurd but finite values.
 
 mod common;
-use common::hauv;
+use common::{hauv, kill};
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -308,13 +308,6 @@ fn merge_refuses_an_absurd_drift_file_at_once() {
     );
     assert!(t.elapsed() < Duration::from_secs(20), "{:?}", t.elapsed());
     std::fs::remove_dir_all(&dir).unwrap();
-}
-
-fn kill(pid: u32, sig: &str) {
-    Command::new("kill")
-        .args([sig, &pid.to_string()])
-        .status()
-        .unwrap();
 }
 
 /// Class 5: verify stops within a sample of a signal, and a run whose total work exceeds its

@@ -166,11 +166,7 @@ impl OutputDir {
     /// ```
     pub fn write(&mut self, name: &str, text: &str) -> Result<(), ReportError> {
         let staging = self.staging.as_ref().expect("not committed");
-        let path = staging.path().join(name);
-        if let Some(sub) = path.parent() {
-            std::fs::create_dir_all(sub).map_err(io(sub))?;
-        }
-        std::fs::write(&path, text).map_err(io(&path))?;
+        stage(staging.path(), name, text)?;
         self.written.push(name.to_string());
         Ok(())
     }
@@ -249,6 +245,15 @@ impl OutputDir {
     }
 }
 
+/// Writes `name` (which may hold subdirectories) into a staging directory.
+fn stage(staging: &Path, name: &str, text: &str) -> Result<(), ReportError> {
+    let path = staging.join(name);
+    if let Some(sub) = path.parent() {
+        std::fs::create_dir_all(sub).map_err(io(sub))?;
+    }
+    std::fs::write(&path, text).map_err(io(&path))
+}
+
 impl Drop for OutputDir {
     fn drop(&mut self) {
         if let Some(s) = self.staging.take() {
@@ -302,11 +307,7 @@ impl StagedFiles {
     /// Stages one file (`name` may hold subdirectories).
     pub fn write(&mut self, name: &str, text: &str) -> Result<(), ReportError> {
         let staging = self.staging.as_ref().expect("not committed");
-        let path = staging.path().join(name);
-        if let Some(sub) = path.parent() {
-            std::fs::create_dir_all(sub).map_err(io(sub))?;
-        }
-        std::fs::write(&path, text).map_err(io(&path))?;
+        stage(staging.path(), name, text)?;
         self.written.push(name.to_string());
         Ok(())
     }

@@ -14,3 +14,12 @@ pub fn hauv(args: &[&str]) -> (i32, String, String) {
         String::from_utf8(out.stderr).unwrap(),
     )
 }
+
+/// Sends `sig` (`-INT`, `-TERM`, `-KILL`) to a process.
+#[allow(dead_code)] // used by the tests that interrupt the binary
+pub fn kill(pid: u32, sig: &str) {
+    Command::new("kill")
+        .args([sig, &pid.to_string()])
+        .status()
+        .unwrap();
+}
