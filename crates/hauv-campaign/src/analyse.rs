@@ -1,15 +1,105 @@
 //! One run's bound constants, measured (see the crate docs for the definitions).
 
 use crate::fit::{Samples, chebyshev, least_squares};
-use hauv_model::{Epsilon, ModelForm, VehicleParams, model_terms};
-use hauv_sim::{Actuation, Mission, Run};
+use hauv_model::{Epsilon, VehicleParams, model_terms};
+use hauv_sim::{Actuation, Mission, PhaseWindow, Record, Run, SimError};
 use nalgebra::{Vector3, Vector6};
 use serde::{Deserialize, Serialize};
+
+/// The radii of [`crate::radii`], in the units of $z$ (m, rad, m/s, rad/s mixed), each named
+/// for what it is.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Radii {
+    /// $\varphi/\varrho$ as printed, Eq. 17: $6\max_i\omega_i^*/\min(K_1, K_2)$.
+    pub printed: f64,
+    /// $\|\omega^*\|_2/\varrho$ (Cauchy–Schwarz on $\sum_i|z_{2i}|\omega_i$).
+    pub cauchy_schwarz: f64,
+    /// The block-wise radius: $\varrho_1 = \min K_1$ on $z_1$, $\varrho_2 = \min K_2$ on $z_2$.
+    pub block: f64,
+    /// $\max\|z\|$ over the region where the unrelaxed bound $b(z)$ of Eq. 15 is $\ge 0$.
+    pub region: f64,
+    /// $\max\|z\|$ on the smallest sublevel set of $V_z$ containing that region, over the
+    /// corners of the ε range flown: the ultimate bound the argument gives ($\tilde\beta$ frozen).
+    pub level: f64,
+}
+
+impl Radii {
+    /// The radii by name, loosest first.
+    pub fn named(&self) -> [(&'static str, f64); 5] {
+        [
+            ("printed", self.printed),
+            ("cauchy_schwarz", self.cauchy_schwarz),
+            ("block", self.block),
+            ("region", self.region),
+            ("level", self.level),
+        ]
+    }
+}
+
+/// empirical / radius for each radius; `None` is ∞ (a zero radius with $\|z\| > 0$).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunTightness {
+    /// Against [`Radii::printed`].
+    pub printed: Option<f64>,
+    /// Against [`Radii::cauchy_schwarz`].
+    pub cauchy_schwarz: Option<f64>,
+    /// Against [`Radii::block`].
+    pub block: Option<f64>,
+    /// Against [`Radii::region`].
+    pub region: Option<f64>,
+    /// Against [`Radii::level`].
+    pub level: Option<f64>,
+}
+
+/// The tightness of one empirical bound against one radius: 0 when nothing was seen, ∞
+/// (`None`) when the radius is 0 and something was.
+///
+/// # Example
+/// ```
+/// use hauv_campaign::analyse::tightness;
+/// assert_eq!(tightness(1.0, 4.0), Some(0.25));
+/// assert_eq!(tightness(0.0, 0.0), Some(0.0));
+/// assert_eq!(tightness(1e-9, 0.0), None); // ∞, not 0
+/// ```
+pub fn tightness(empirical: f64, radius: f64) -> Option<f64> {
+    if empirical == 0.0 {
+        Some(0.0)
+    } else if radius > 0.0 {
+        Some(empirical / radius)
+    } else {
+        None
+    }
+}
+
+/// $\sup\|z\|$ over the final part of the holds: from `after` × τ* after the references
+/// arrive to the end of each hold.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Window {
+    /// Start of the window after arrival, in multiples of τ*.
+    pub after: f64,
+    /// Controller samples in it.
+    pub samples: usize,
+    /// $\sup\|z(t)\|_2$ over it (0 when it has no sample).
+    pub sup: f64,
+}
+
+/// The start of the ultimate window, in multiples of τ* (a transient of the slowest pole is
+/// then at $e^{-10} \approx 4.5\cdot10^{-5}$ of its start).
+pub const ULTIMATE_AFTER: f64 = 10.0;
+/// The sensitivity row: windows starting 1×, 3× (the settling time) and 10× τ* after arrival.
+pub const WINDOWS: [f64; 3] = [1.0, 3.0, ULTIMATE_AFTER];
 
 /// The measured constants and bounds of one run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunStats {
-    /// Logged samples in the settled windows (the ones every number below uses).
+    /// The slowest closed-loop time constant τ* \[s\] ([`crate::settling`]) and its DOF.
+    pub tau_star: f64,
+    /// The DOF τ* belongs to.
+    pub tau_dof: String,
+    /// The settling time $T_s = 3\tau^*$ \[s\]: a phase is settled from $T_s$ after its
+    /// reference starts to move.
+    pub settling_time: f64,
+    /// Controller samples in the settled windows (ω*, the fits and Eq. 15–16 use them all).
     pub settled_samples: usize,
     /// $\omega_i^*$: the best error the rule base could achieve on this run (Chebyshev LP).
     pub omega_star: [f64; 6],
@@ -23,36 +113,77 @@ pub struct RunStats {
     pub phi_printed: f64,
     /// $\varphi = \sqrt6\max_i\omega_i^*$ (Cauchy–Schwarz with the max).
     pub phi_sqrt6: f64,
-    /// $\varphi = \|\omega^*\|_2$ (Cauchy–Schwarz: $\sum|z_{2i}|\omega_i \le \|z_2\|\|\omega\|$), the tightest.
+    /// $\varphi = \|\omega^*\|_2$.
     pub phi_l2: f64,
-    /// $\varphi_{printed}/\varrho$: the paper's radius, Eq. 17.
-    pub radius_printed: f64,
-    /// $\|\omega^*\|_2/\varrho$.
-    pub radius_l2: f64,
-    /// $\sqrt{\max(1,\lambda_{max}(\hat M))/\min(1,\lambda_{min}(\hat M))}$: the factor the level-set
-    /// argument adds, because $V$ weights $z_2$ by $M$.
-    pub level_factor: f64,
-    /// `level_factor · radius_l2`: the bound on ‖z‖ the argument really gives (β̃ frozen).
-    pub radius_level: f64,
-    /// $\sup\|z(t)\|_2$ over the settled windows.
+    /// The radii, printed to level set.
+    pub radii: Radii,
+    /// The ε range flown, `[[x_p min, max], [ε_b min, max]]` (the level set's corners).
+    pub eps_range: [[f64; 2]; 2],
+    /// The empirical ultimate bound: $\sup\|z(t)\|_2$ over the final part of the holds,
+    /// from 10 τ* after arrival ([`ULTIMATE_AFTER`]); for a failed run, over what it reached
+    /// of them (0 if nothing).
     pub empirical: f64,
+    /// The sensitivity row: the sup over windows from 1×, 3×, 10× τ* after arrival.
+    pub windows: Vec<Window>,
+    /// $\sup\|z(t)\|_2$ over every settled sample (moving references included).
+    pub empirical_settled: f64,
     /// The same per phase (settled part of each phase; absent when it has none).
     pub empirical_per_phase: Vec<(String, f64)>,
-    /// empirical / radius_printed.
-    pub tightness_printed: f64,
-    /// empirical / radius_l2.
-    pub tightness_l2: f64,
-    /// empirical / radius_level.
-    pub tightness_level: f64,
-    /// Consecutive settled sample pairs where Eq. 16 integrated fails: $V(t_{k+1}) - V(t_k) >
-    /// \int \|z\|(\varphi - \varrho\|z\|)\,dt$ (trapezoid, printed φ, β* of the LP in V).
+    /// The ultimate bound against each radius.
+    pub tightness: RunTightness,
+    /// Consecutive settled sample pairs where Eq. 15 integrated fails: $V(t_{k+1}) - V(t_k) >
+    /// \int b(z)\,dt$, $b$ the unrelaxed bound with ω* (trapezoid, at the controller rate).
+    pub eq15_violations: usize,
+    /// The same for Eq. 16, $\int\|z\|(\varphi - \varrho\|z\|)\,dt$ with printed φ.
     pub eq16_violations: usize,
-    /// Pairs checked.
+    /// Pairs checked (both).
     pub eq16_pairs: usize,
-    /// Fraction of settled samples with ‖z‖ > radius_printed.
+    /// Fraction of settled samples with ‖z‖ > the printed radius.
     pub outside_fraction: f64,
     /// Largest ‖β‖ over the run.
     pub beta_norm_max: f64,
+}
+
+/// Why a run stopped early, by cause. Only a divergence is evidence against ultimate
+/// boundedness; the others say the run could not be carried out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FailureClass {
+    /// The state left the plausible range (a speed or angular rate beyond 20 m/s, rad/s, or a
+    /// non-finite state).
+    Divergence,
+    /// The model failed (the pitch singularity of J(η), M not positive definite, NaN).
+    ModelError,
+    /// A resource limit (simulated time, steps, log rows) refused or stopped the run.
+    ResourceLimit,
+    /// The adaptive integrator's step fell below its minimum.
+    StepTooSmall,
+    /// Stopped from outside.
+    Interrupted,
+}
+
+impl FailureClass {
+    /// The class of a simulator error.
+    pub fn of(e: &SimError) -> Self {
+        match e {
+            SimError::Diverged { .. } => FailureClass::Divergence,
+            SimError::Model { .. } => FailureClass::ModelError,
+            SimError::LimitExceeded(_) => FailureClass::ResourceLimit,
+            SimError::StepTooSmall { .. } => FailureClass::StepTooSmall,
+            SimError::Interrupted { .. } => FailureClass::Interrupted,
+        }
+    }
+
+    /// The name used in campaign.json and the report.
+    pub fn name(&self) -> &'static str {
+        match self {
+            FailureClass::Divergence => "divergence",
+            FailureClass::ModelError => "model error",
+            FailureClass::ResourceLimit => "resource limit",
+            FailureClass::StepTooSmall => "integrator step too small",
+            FailureClass::Interrupted => "interrupted",
+        }
+    }
 }
 
 /// One run of a campaign: what was drawn and what was measured.
@@ -71,33 +202,37 @@ pub struct RunResult {
     /// Why the run stopped early, if it did.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub failure: Option<String>,
+    /// The failure's cause.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure_class: Option<FailureClass>,
+    /// For a divergence: the DOF whose velocity was largest (relative to the 20 m/s, 20 rad/s
+    /// bounds) at the last finite state.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diverged_dof: Option<String>,
     /// The measurements (absent when the run failed before any settled sample, or when they
     /// could not be computed: see `analysis_error`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stats: Option<RunStats>,
-    /// Why a run that did not fail has no measurements (fewer than two settled samples, an
-    /// LP or SVD failure, a model-term error, a statistic that is not finite). Such a run is
-    /// counted apart (`unanalysable` in campaign.json), never dropped.
+    /// Why a run that did not fail has no measurements (fewer than two settled samples, no
+    /// hold long enough for the ultimate window, an LP or SVD failure, a model-term error, a
+    /// statistic that is not finite). Such a run is counted apart (`unanalysable` in
+    /// campaign.json), never dropped.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub analysis_error: Option<String>,
 }
 
-/// The settling time after a reference change: three times the slowest position-loop time
-/// constant $1/K_{1,i}$ (a first-order transient is then within 5 %).
+/// The settling time after a reference change, $T_s = 3\tau^*$ with τ* the slowest
+/// closed-loop time constant of the mission's controller on this plant
+/// ([`crate::settling::slowest`]): the slowest mode is then within 5 %.
 ///
 /// # Example
 /// ```
-/// let m = hauv_sim::Mission::sampling();
-/// let slowest = m.controller.k1.iter().cloned().fold(f64::INFINITY, f64::min);
-/// assert_eq!(hauv_campaign::settling_time(&m), 3.0 / slowest);
+/// let (m, p) = (hauv_sim::Mission::sampling(), hauv_model::VehicleParams::folaga());
+/// let (tau, _) = hauv_campaign::settling::slowest(&m, &p).unwrap();
+/// assert_eq!(hauv_campaign::settling_time(&m, &p).unwrap(), 3.0 * tau);
 /// ```
-pub fn settling_time(mission: &Mission) -> f64 {
-    3.0 * mission
-        .controller
-        .k1
-        .iter()
-        .map(|k| 1.0 / k)
-        .fold(0.0, f64::max)
+pub fn settling_time(mission: &Mission, plant: &VehicleParams) -> Result<f64, String> {
+    Ok(3.0 * crate::settling::slowest(mission, plant)?.0)
 }
 
 /// Measures one simulated run.
@@ -113,12 +248,19 @@ pub fn settling_time(mission: &Mission) -> f64 {
 /// let r = analyse(7, &run, &m, &p);
 /// assert_eq!(r.index, 7);
 /// assert!(r.failure.is_some() && r.stats.is_none());
+/// assert_eq!(r.failure_class, Some(hauv_campaign::analyse::FailureClass::ResourceLimit));
 /// ```
 pub fn analyse(index: u64, run: &Run, mission: &Mission, params: &VehicleParams) -> RunResult {
     let current_force = match mission.current {
         hauv_model::SeaCurrent::Force { f_w, .. } => Vector3::from(f_w).norm(),
         _ => 0.0,
     };
+    let class = run.failure.as_ref().map(FailureClass::of);
+    let diverged_dof = (class == Some(FailureClass::Divergence)).then(|| {
+        let nu = run.final_state.nu;
+        let i = (0..6).fold(0, |k, i| if nu[i].abs() > nu[k].abs() { i } else { k });
+        crate::summary::DOF[i].to_string()
+    });
     let mut out = RunResult {
         index,
         actuation: mission.actuation,
@@ -126,6 +268,8 @@ pub fn analyse(index: u64, run: &Run, mission: &Mission, params: &VehicleParams)
         current_force,
         simulated: run.t_end,
         failure: run.failure.as_ref().map(|e| e.to_string()),
+        failure_class: class,
+        diverged_dof,
         stats: None,
         analysis_error: None,
     };
@@ -142,8 +286,12 @@ pub fn analyse(index: u64, run: &Run, mission: &Mission, params: &VehicleParams)
 
 /// The statistics if every number in them is finite (runs.jsonl cannot hold another: JSON
 /// writes NaN and ±∞ as `null`, which no reader takes for a number); else which one is not.
+/// A tightness of ∞ is stored as an absent value, which is not a number written as null.
 fn finite_stats(s: RunStats) -> Result<RunStats, String> {
-    let v = serde_json::to_value(&s).map_err(|e| e.to_string())?;
+    let mut v = serde_json::to_value(&s).map_err(|e| e.to_string())?;
+    if let Some(t) = v.get_mut("tightness").and_then(|t| t.as_object_mut()) {
+        t.retain(|_, x| !x.is_null());
+    }
     match first_null_path(&v, "stats") {
         Some(field) => Err(format!("`{field}` is not finite")),
         None => Ok(s),
@@ -164,22 +312,69 @@ fn first_null_path(v: &serde_json::Value, at: &str) -> Option<String> {
     }
 }
 
+fn znorm(r: &Record) -> f64 {
+    (r.z1.norm_squared() + r.z2.norm_squared()).sqrt()
+}
+
+/// Whether a record is in the settled part of a phase: from $T_s$ after the phase's
+/// reference starts to move to its end (the last phase's to the end of the run: the tail
+/// after it is flown at rest on the last reference).
+fn in_settled(r: &Record, phases: &[PhaseWindow], ts: f64, t_end: f64) -> Option<usize> {
+    let n = phases.len();
+    phases.iter().enumerate().position(|(k, w)| {
+        let end = if k + 1 == n { w.end.max(t_end) } else { w.end };
+        r.t >= w.start + ts && r.t <= end
+    })
+}
+
+/// Whether a record is in a hold's final part: from `after` · τ* after the references arrive
+/// to the hold's end (the last hold's to the end of the run).
+fn in_hold_after(r: &Record, phases: &[PhaseWindow], from: f64, t_end: f64) -> bool {
+    let n = phases.len();
+    phases.iter().enumerate().any(|(k, w)| {
+        let end = if k + 1 == n { w.end.max(t_end) } else { w.end };
+        r.t >= w.arrive + from && r.t <= end
+    })
+}
+
 fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStats, String> {
-    let ts = settling_time(mission);
-    let settled: Vec<&hauv_sim::Record> = run
-        .log
-        .records
+    let (tau_star, tau_dof) = crate::settling::slowest(mission, params)?;
+    let ts = 3.0 * tau_star;
+    let recs = &run.log.records;
+    let t_end = recs.last().map_or(0.0, |r| r.t);
+    let settled: Vec<(usize, &Record)> = recs
         .iter()
-        .filter(|r| {
-            run.phases
-                .iter()
-                .any(|w| r.t >= w.start + ts && r.t <= w.end)
-        })
+        .filter_map(|r| in_settled(r, &run.phases, ts, t_end).map(|k| (k, r)))
         .collect();
     if settled.len() < 2 {
         return Err(format!(
-            "{} settled sample(s): at least 2 are needed",
-            settled.len()
+            "{} settled sample(s) (T_s = 3 τ* = {:.1} s): at least 2 are needed",
+            settled.len(),
+            ts
+        ));
+    }
+    let windows: Vec<Window> = WINDOWS
+        .iter()
+        .map(|&after| {
+            let z: Vec<f64> = recs
+                .iter()
+                .filter(|r| in_hold_after(r, &run.phases, after * tau_star, t_end))
+                .map(znorm)
+                .collect();
+            Window {
+                after,
+                samples: z.len(),
+                sup: z.iter().copied().fold(0.0, f64::max),
+            }
+        })
+        .collect();
+    let ultimate = windows.last().expect("three windows");
+    // a failed run is measured up to where it stopped (ω*, Eq. 15–16), its ultimate window
+    // being what it reached of it; a completed one must have reached it
+    if ultimate.samples < 2 && run.failure.is_none() {
+        return Err(format!(
+            "no hold lasts {ULTIMATE_AFTER} τ* = {:.1} s after arrival: no ultimate regime to measure",
+            ULTIMATE_AFTER * tau_star
         ));
     }
     let fz = &mission.controller.fuzzy;
@@ -192,7 +387,7 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
     let mut q = vec![0.0; n * l];
     let mut d = vec![0.0; n];
     for i in 0..6 {
-        for (k, r) in settled.iter().enumerate() {
+        for (k, (_, r)) in settled.iter().enumerate() {
             fz.q(r.z2[i], &mut q[k * l..(k + 1) * l]);
             d[k] = r.d[i];
             omega_adapted[i] = f64::max(omega_adapted[i], (r.fuzzy[i] - r.d[i]).abs());
@@ -206,87 +401,115 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
         beta_star[i * l..(i + 1) * l].copy_from_slice(&cheb.beta);
     }
     let c = &mission.controller;
-    let rho =
-        c.k1.iter()
-            .chain(&c.k2)
-            .copied()
-            .fold(f64::INFINITY, f64::min);
+    let rho = c.rho();
+    let rho1 = c.k1.iter().copied().fold(f64::INFINITY, f64::min);
+    let rho2 = c.k2.iter().copied().fold(f64::INFINITY, f64::min);
     let wmax = omega_star.iter().copied().fold(0.0, f64::max);
     let phi_printed = 6.0 * wmax;
     let phi_sqrt6 = 6f64.sqrt() * wmax;
     let phi_l2 = omega_star.iter().map(|w| w * w).sum::<f64>().sqrt();
-    // the controller's M̂ at neutral ε (the ε range changes its spectrum by < 2 %)
+    // the controller's M̂ (V₂ = ½z₂ᵀM̂z₂) at the corners of the ε range flown
     let est = mission.controller_estimates(params);
-    let eps = Epsilon::new(
-        Vector3::from(est.eps_p_mid),
-        est.eps_b_neutral().clamp(0.0, est.eps_b_max),
-    );
-    let terms = model_terms(
-        &est,
-        ModelForm::Corrected,
-        &Vector6::zeros(),
-        &Vector6::zeros(),
-        &eps,
-    )
-    .map_err(|e| format!("the controller's model terms: {e}"))?;
-    let ev = terms.mass_matrix().symmetric_eigenvalues();
-    let level_factor = (ev.max().max(1.0) / ev.min().min(1.0)).sqrt();
-    let znorm = |r: &hauv_sim::Record| (r.z1.norm_squared() + r.z2.norm_squared()).sqrt();
-    let empirical = settled.iter().map(|r| znorm(r)).fold(0.0, f64::max);
+    let span = |f: fn(&Record) -> f64| {
+        recs.iter()
+            .map(f)
+            .fold([f64::INFINITY, f64::NEG_INFINITY], |[a, b], x| {
+                [a.min(x), b.max(x)]
+            })
+    };
+    let eps_range = [span(|r| r.eps_p), span(|r| r.eps_b)];
+    let mut masses = Vec::with_capacity(4);
+    for xp in eps_range[0] {
+        for eb in eps_range[1] {
+            let eps = Epsilon::new(Vector3::new(xp, est.eps_p_mid[1], est.eps_p_mid[2]), eb);
+            let t = model_terms(&est, c.form, &Vector6::zeros(), &Vector6::zeros(), &eps)
+                .map_err(|e| format!("the controller's model terms: {e}"))?;
+            masses.push(t.mass_matrix());
+        }
+    }
+    let radii = Radii {
+        printed: phi_printed / rho,
+        cauchy_schwarz: phi_l2 / rho,
+        block: crate::radii::block_radius(phi_l2, rho1, rho2),
+        region: crate::radii::region_radius(&c.k1, &c.k2, &omega_star),
+        level: crate::radii::level_radius(&c.k1, &c.k2, &omega_star, &masses),
+    };
+    let empirical = ultimate.sup;
+    let empirical_settled = settled.iter().map(|(_, r)| znorm(r)).fold(0.0, f64::max);
     let empirical_per_phase = run
         .phases
         .iter()
-        .filter_map(|w| {
+        .enumerate()
+        .filter_map(|(k, w)| {
             let v = settled
                 .iter()
-                .filter(|r| r.t >= w.start + ts && r.t <= w.end)
-                .map(|r| znorm(r))
+                .filter(|(p, _)| *p == k)
+                .map(|(_, r)| znorm(r))
                 .fold(f64::NAN, f64::max);
             v.is_finite().then(|| (w.name.clone(), v))
         })
         .collect();
-    let radius_printed = phi_printed / rho;
-    let radius_l2 = phi_l2 / rho;
-    let radius_level = level_factor * radius_l2;
-    // Eq. 16 integrated between consecutive settled samples of one window
-    let v_of = |r: &hauv_sim::Record| {
-        let bt: f64 = r
-            .beta
-            .iter()
-            .zip(&beta_star)
-            .map(|(b, s)| (b - s).powi(2))
+    // Eq. 15 (unrelaxed, ω*) and Eq. 16 (printed φ) integrated between consecutive settled
+    // samples, V = V₁ + V₂ + ½ β̃ᵀΓ⁻¹β̃ with β* the LP's minimiser
+    let gamma = fz.gamma;
+    let v_of = |r: &Record| {
+        let bt: f64 = (0..6 * l)
+            .filter(|n| gamma[n / l] > 0.0)
+            .map(|n| (r.beta[n] - beta_star[n]).powi(2) / gamma[n / l])
             .sum();
         r.v1 + r.v2 + 0.5 * bt
     };
-    let rhs = |r: &hauv_sim::Record| {
+    let rhs16 = |r: &Record| {
         let z = znorm(r);
         z * (phi_printed - rho * z)
     };
+    let rhs15 = |r: &Record| {
+        (0..6)
+            .map(|i| {
+                -c.k1[i] * r.z1[i] * r.z1[i] - c.k2[i] * r.z2[i] * r.z2[i]
+                    + omega_star[i] * r.z2[i].abs()
+            })
+            .sum::<f64>()
+    };
     let dt_log = mission.sim.log_every.max(c.sample_time);
     let mut pairs = 0;
-    let mut violations = 0;
+    let (mut v15, mut v16) = (0, 0);
     for w in settled.windows(2) {
-        let dt = w[1].t - w[0].t;
+        let (a, b) = (w[0].1, w[1].1);
+        let dt = b.t - a.t;
         if dt > 1.5 * dt_log {
             continue; // a gap between windows
         }
         pairs += 1;
-        let dv = v_of(w[1]) - v_of(w[0]);
-        let bound = 0.5 * (rhs(w[0]) + rhs(w[1])) * dt;
+        let dv = v_of(b) - v_of(a);
         // rounding of V (sums of ~20 terms): 1e-12 of its size
-        if dv > bound + 1e-12 * (v_of(w[0]).abs() + v_of(w[1]).abs()) {
-            violations += 1;
+        let tol = 1e-12 * (v_of(a).abs() + v_of(b).abs());
+        if dv > 0.5 * (rhs15(a) + rhs15(b)) * dt + tol {
+            v15 += 1;
+        }
+        if dv > 0.5 * (rhs16(a) + rhs16(b)) * dt + tol {
+            v16 += 1;
         }
     }
-    let outside = settled.iter().filter(|r| znorm(r) > radius_printed).count();
-    let beta_norm_max = run
-        .log
-        .records
+    let outside = settled
+        .iter()
+        .filter(|(_, r)| znorm(r) > radii.printed)
+        .count();
+    let beta_norm_max = recs
         .iter()
         .map(|r| r.beta.iter().map(|b| b * b).sum::<f64>().sqrt())
         .fold(0.0, f64::max);
-    let ratio = |a: f64, b: f64| if b > 0.0 { a / b } else { 0.0 };
+    let tight = RunTightness {
+        printed: tightness(empirical, radii.printed),
+        cauchy_schwarz: tightness(empirical, radii.cauchy_schwarz),
+        block: tightness(empirical, radii.block),
+        region: tightness(empirical, radii.region),
+        level: tightness(empirical, radii.level),
+    };
     Ok(RunStats {
+        tau_star,
+        tau_dof: crate::summary::DOF[tau_dof].to_string(),
+        settling_time: ts,
         settled_samples: n,
         omega_star,
         omega_ls,
@@ -295,16 +518,15 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
         phi_printed,
         phi_sqrt6,
         phi_l2,
-        radius_printed,
-        radius_l2,
-        level_factor,
-        radius_level,
+        radii,
+        eps_range,
         empirical,
+        windows,
+        empirical_settled,
         empirical_per_phase,
-        tightness_printed: ratio(empirical, radius_printed),
-        tightness_l2: ratio(empirical, radius_l2),
-        tightness_level: ratio(empirical, radius_level),
-        eq16_violations: violations,
+        tightness: tight,
+        eq15_violations: v15,
+        eq16_violations: v16,
         eq16_pairs: pairs,
         outside_fraction: outside as f64 / n as f64,
         beta_norm_max,
@@ -317,6 +539,9 @@ mod tests {
 
     fn stats() -> RunStats {
         RunStats {
+            tau_star: 96.0,
+            tau_dof: "sway".into(),
+            settling_time: 288.0,
             settled_samples: 2,
             omega_star: [0.1; 6],
             omega_ls: [0.2; 6],
@@ -325,15 +550,30 @@ mod tests {
             phi_printed: 3.6,
             phi_sqrt6: 1.5,
             phi_l2: 0.25,
-            radius_printed: 36.0,
-            radius_l2: 2.5,
-            level_factor: 30.0,
-            radius_level: 75.0,
-            empirical: 0.5,
+            radii: Radii {
+                printed: 36.0,
+                cauchy_schwarz: 2.5,
+                block: 0.6,
+                region: 0.1,
+                level: 2.0,
+            },
+            eps_range: [[0.0, 0.01], [0.5, 0.6]],
+            empirical: 0.05,
+            windows: vec![Window {
+                after: 10.0,
+                samples: 2,
+                sup: 0.05,
+            }],
+            empirical_settled: 0.5,
             empirical_per_phase: vec![("transit".into(), 0.5)],
-            tightness_printed: 0.5 / 36.0,
-            tightness_l2: 0.2,
-            tightness_level: 0.5 / 75.0,
+            tightness: RunTightness {
+                printed: Some(0.05 / 36.0),
+                cauchy_schwarz: Some(0.02),
+                block: Some(0.05 / 0.6),
+                region: None,
+                level: Some(0.025),
+            },
+            eq15_violations: 0,
             eq16_violations: 0,
             eq16_pairs: 1,
             outside_fraction: 0.0,
@@ -347,11 +587,15 @@ mod tests {
     fn a_non_finite_statistic_is_named() {
         assert_eq!(finite_stats(stats()), Ok(stats()));
         let mut s = stats();
-        s.radius_printed = f64::INFINITY;
+        s.radii.printed = f64::INFINITY;
         assert_eq!(
             finite_stats(s),
-            Err("`stats.radius_printed` is not finite".into())
+            Err("`stats.radii.printed` is not finite".into())
         );
+        // an infinite tightness is an absent one, not a number written as null
+        let mut s = stats();
+        s.tightness.level = None;
+        assert_eq!(finite_stats(s.clone()), Ok(s));
         let mut s = stats();
         s.omega_star[4] = f64::NAN;
         assert_eq!(
@@ -377,7 +621,7 @@ mod tests {
         m.sim.tail = 0.0;
         let p = hauv_model::ValidParams::folaga();
         assert!(
-            m.duration() < settling_time(&m),
+            m.duration() < settling_time(&m, &p).unwrap(),
             "the run must end before settling"
         );
         let run = hauv_sim::simulate(&m, &p, &mut |_| {});
@@ -386,7 +630,8 @@ mod tests {
         assert!(r.stats.is_none() && r.failure.is_none());
         let why = r.analysis_error.clone().expect("an analysis error");
         assert!(
-            why.contains("settled sample(s): at least 2 are needed"),
+            why.contains("settled sample(s) (T_s = 3 τ* = ")
+                && why.ends_with("at least 2 are needed"),
             "{why}"
         );
         let s = crate::summarise(&[r], vec![]);

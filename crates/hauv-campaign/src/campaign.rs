@@ -2,7 +2,7 @@
 //! measured and dropped; and the long station-keeping runs that show parameter drift.
 
 use crate::analyse::{RunResult, analyse};
-use crate::draw::draw_mission;
+use crate::draw::resolved_mission;
 use crate::spec::CampaignSpec;
 use hauv_model::ValidParams;
 use hauv_sim::{Limits, Mission, simulate_with};
@@ -69,7 +69,8 @@ impl Shard {
 /// // with the stop flag already raised the run ends at once, marked interrupted
 /// let (r, m) = run_one(&CampaignSpec::default(), 1, 3, &hauv_model::ValidParams::folaga(), &AtomicBool::new(true));
 /// assert!(r.failure.unwrap().contains("interrupted"));
-/// assert_eq!(m, hauv_campaign::draw::draw_mission(&CampaignSpec::default(), 1, 3)); // the drawn mission
+/// let p = hauv_model::ValidParams::folaga();
+/// assert_eq!(m, hauv_campaign::draw::resolved_mission(&CampaignSpec::default(), 1, 3, &p)); // the mission it flew
 /// ```
 pub fn run_one(
     spec: &CampaignSpec,
@@ -78,7 +79,7 @@ pub fn run_one(
     params: &ValidParams,
     stop: &AtomicBool,
 ) -> (RunResult, Mission) {
-    let mission = draw_mission(spec, seed, index);
+    let mission = resolved_mission(spec, seed, index, params);
     let run = simulate_with(&mission, params, &Limits::default(), stop, &mut |_| {});
     (analyse(index, &run, &mission, params), mission)
 }

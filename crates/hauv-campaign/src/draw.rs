@@ -85,6 +85,57 @@ pub fn draw_mission(spec: &CampaignSpec, seed: u64, index: u64) -> Mission {
     m
 }
 
+/// The longest station hold a campaign run is given \[s\]: one hour (at the controller rate
+/// the whole run then logs ≈ 10⁵ rows, half the default `--max-log-rows`).
+pub const MAX_STATION_HOLD: f64 = 3600.0;
+
+/// The mission run `index` flies: [`draw_mission`], logged at every controller sample (ω*
+/// and Eq. 15–16 are checked at the controller rate), with the station hold (the phase with
+/// the longest hold) lengthened by $10\tau^*$ ([`crate::analyse::ULTIMATE_AFTER`]), τ* the
+/// slowest closed-loop time constant on this plant ([`crate::settling::slowest`]), so that
+/// the hold's last part, as long as the mission's own hold, is in the ultimate regime. The
+/// hold is capped at [`MAX_STATION_HOLD`]; where the cap (or a loop that does not settle)
+/// leaves no such part, the run is unanalysable and says why.
+///
+/// # Example
+/// ```
+/// use hauv_campaign::{CampaignSpec, draw::{draw_mission, resolved_mission}};
+/// let p = hauv_model::VehicleParams::folaga();
+/// let (short, m) = (draw_mission(&CampaignSpec::default(), 1, 0), resolved_mission(&CampaignSpec::default(), 1, 0, &p));
+/// let (tau, _) = hauv_campaign::settling::slowest(&short, &p).unwrap();
+/// assert_eq!(m.phases[1].hold, short.phases[1].hold + 10.0 * tau); // 240 s + 10 τ*
+/// assert_eq!(m.sim.log_every, m.controller.sample_time);
+/// ```
+pub fn resolved_mission(
+    spec: &CampaignSpec,
+    seed: u64,
+    index: u64,
+    plant: &hauv_model::VehicleParams,
+) -> Mission {
+    let mut m = draw_mission(spec, seed, index);
+    let extra = crate::settling::slowest(&m, plant)
+        .map(|(tau, _)| crate::analyse::ULTIMATE_AFTER * tau)
+        .unwrap_or(0.0);
+    lengthen_station_hold(&mut m, extra);
+    m
+}
+
+/// Adds `extra` seconds to the longest hold (capped at [`MAX_STATION_HOLD`]) and logs at
+/// the controller rate.
+fn lengthen_station_hold(m: &mut Mission, extra: f64) {
+    m.sim.log_every = m.controller.sample_time;
+    let k = (0..m.phases.len()).fold(0, |k, i| {
+        if m.phases[i].hold > m.phases[k].hold {
+            i
+        } else {
+            k
+        }
+    });
+    if let Some(p) = m.phases.get_mut(k) {
+        p.hold = (p.hold + extra).min(MAX_STATION_HOLD).max(p.hold);
+    }
+}
+
 /// The names of the spec's ranges in the order a run draws them.
 pub const RANGE_FIELDS: [&str; 12] = [
     "current_force",
@@ -131,7 +182,9 @@ pub fn check_corners(spec: &CampaignSpec) -> Result<(), (String, String)> {
     for field in fields {
         for high in [false, true] {
             for &real in &families {
-                let m = build(spec, real, &mut Pick::Corner { field, high });
+                // with the longest station hold a run can be given
+                let mut m = build(spec, real, &mut Pick::Corner { field, high });
+                lengthen_station_hold(&mut m, MAX_STATION_HOLD);
                 let end = if high { "max" } else { "min" };
                 let at = match field {
                     Some(f) => format!("{f} at its {end}"),

@@ -40,7 +40,9 @@ pub mod analyse;
 pub mod campaign;
 pub mod draw;
 pub mod fit;
+pub mod radii;
 pub mod runs;
+pub mod settling;
 pub mod spec;
 pub mod summary;
 

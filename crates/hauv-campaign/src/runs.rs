@@ -297,6 +297,8 @@ mod tests {
                 current_force: 1.0,
                 simulated: 1.0,
                 failure: None,
+                failure_class: None,
+                diverged_dof: None,
                 stats: None,
                 analysis_error: None,
             };

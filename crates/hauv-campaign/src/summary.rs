@@ -2,7 +2,7 @@
 //! dominates φ, which runs violate what. Computed from the runs sorted by index, so it is the
 //! same for any thread count or sharding.
 
-use crate::analyse::RunResult;
+use crate::analyse::{FailureClass, RunResult, RunTightness, tightness};
 use crate::campaign::DriftSeries;
 use serde::{Deserialize, Serialize};
 
@@ -48,35 +48,84 @@ impl Distribution {
     }
 }
 
-/// Tightness (empirical / theoretical radius) for one group of runs.
+/// Tightness (empirical ultimate bound / radius) for one group of runs, per radius.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Tightness {
     /// Against φ/ϱ as printed (6 max ω*).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub printed: Option<Distribution>,
-    /// Against ‖ω*‖₂/ϱ.
+    /// Against ‖ω*‖₂/ϱ (Cauchy–Schwarz).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub l2: Option<Distribution>,
-    /// Against the level-set bound.
+    pub cauchy_schwarz: Option<Distribution>,
+    /// Against the block-wise radius.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub block: Option<Distribution>,
+    /// Against the region's radius.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub region: Option<Distribution>,
+    /// Against the level-set radius (the ultimate bound the argument gives).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub level: Option<Distribution>,
+    /// Runs with an infinite tightness (a zero radius and ‖z‖ > 0), per radius; they are
+    /// not in the distributions, and they exceed the radius.
+    pub infinite: Vec<(String, usize)>,
 }
+
+type Pick = fn(&RunTightness) -> Option<f64>;
+const PICKS: [(&str, Pick); 5] = [
+    ("printed", |t| t.printed),
+    ("cauchy_schwarz", |t| t.cauchy_schwarz),
+    ("block", |t| t.block),
+    ("region", |t| t.region),
+    ("level", |t| t.level),
+];
 
 impl Tightness {
     fn of<'a>(runs: impl Iterator<Item = &'a RunResult> + Clone) -> Self {
-        let f = |g: fn(&crate::analyse::RunStats) -> f64| {
+        let stats = runs.filter_map(|r| r.stats.as_ref());
+        let d = |k: usize| {
             Distribution::of(
-                runs.clone()
-                    .filter_map(|r| r.stats.as_ref().map(g))
+                stats
+                    .clone()
+                    .filter_map(|s| PICKS[k].1(&s.tightness))
                     .collect(),
             )
         };
         Tightness {
-            printed: f(|s| s.tightness_printed),
-            l2: f(|s| s.tightness_l2),
-            level: f(|s| s.tightness_level),
+            printed: d(0),
+            cauchy_schwarz: d(1),
+            block: d(2),
+            region: d(3),
+            level: d(4),
+            infinite: PICKS
+                .iter()
+                .map(|(n, f)| {
+                    (
+                        n.to_string(),
+                        stats.clone().filter(|s| f(&s.tightness).is_none()).count(),
+                    )
+                })
+                .collect(),
         }
     }
+}
+
+/// One window of the sensitivity row: the sup‖z‖ over the holds from `after` · τ* after
+/// arrival, over the measured runs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WindowSummary {
+    /// Start of the window after arrival, in multiples of τ*.
+    pub after: f64,
+    /// The sup over the runs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sup: Option<Distribution>,
+    /// Its tightness against the printed radius.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tightness_printed: Option<Distribution>,
+    /// Runs whose sup exceeds the printed radius.
+    pub exceeds_printed: usize,
+    /// Runs whose sup exceeds the level-set radius.
+    pub exceeds_level: usize,
 }
 
 /// The campaign summary (`campaign.json`).
@@ -84,8 +133,12 @@ impl Tightness {
 pub struct CampaignSummary {
     /// Runs recorded.
     pub runs: usize,
-    /// Runs that stopped early (diverged: no ultimate bound; their indices).
+    /// Runs that stopped early (their indices).
     pub failed: Vec<u64>,
+    /// The failed runs by cause (`divergence (roll)`, `model error`, `resource limit`,
+    /// `integrator step too small`): only a divergence is evidence against UUB.
+    #[serde(default)]
+    pub failure_classes: Vec<(String, Vec<u64>)>,
     /// Completed runs with measurements: the population of every bound statistic below.
     pub measured: usize,
     /// Completed runs whose measurements could not be computed (`analysis_error` in
@@ -102,20 +155,38 @@ pub struct CampaignSummary {
     pub unreadable_lines: usize,
     /// Runs per actuation mode.
     pub per_mode: Vec<(String, usize)>,
-    /// Tightness over all measured runs.
+    /// The slowest closed-loop time constant τ* over the runs \[s\].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tau_star: Option<Distribution>,
+    /// Tightness of the ultimate bound over all measured runs.
     pub tightness: Tightness,
     /// Tightness per actuation mode.
     pub tightness_per_mode: Vec<(String, Tightness)>,
     /// Tightness with the paper's law and with −½Ṁz₂.
     pub tightness_per_law: Vec<(String, Tightness)>,
-    /// Runs whose empirical bound exceeds φ/ϱ as printed (the paper's claim fails there).
+    /// The sensitivity row: the sup over windows from 1×, 3×, 10× τ* after arrival.
+    pub windows: Vec<WindowSummary>,
+    /// Runs whose ultimate bound exceeds φ/ϱ as printed (Eq. 17 mis-stated there; not a
+    /// failure of UUB).
     pub exceeds_printed: Vec<u64>,
-    /// Runs whose empirical bound exceeds the level-set bound.
+    /// Runs whose ultimate bound exceeds the level-set radius.
     pub exceeds_level: Vec<u64>,
     /// Runs never inside the printed ball after settling.
     pub never_inside: Vec<u64>,
     /// Runs (failed ones included, up to where they stopped) with at least one integrated
-    /// Eq. 16 violation, with the paper's law.
+    /// Eq. 15 violation (unrelaxed, ω*), with the paper's law.
+    #[serde(default)]
+    pub eq15_violating_paper_law: Vec<u64>,
+    /// The same with −½Ṁz₂.
+    #[serde(default)]
+    pub eq15_violating_mdot_law: Vec<u64>,
+    /// Violating pairs / checked pairs of Eq. 15, paper's law.
+    #[serde(default)]
+    pub eq15_rate_paper_law: f64,
+    /// The same with −½Ṁz₂.
+    #[serde(default)]
+    pub eq15_rate_mdot_law: f64,
+    /// Runs with at least one integrated Eq. 16 violation, with the paper's law.
     pub eq16_violating_paper_law: Vec<u64>,
     /// The same with −½Ṁz₂.
     pub eq16_violating_mdot_law: Vec<u64>,
@@ -129,18 +200,67 @@ pub struct CampaignSummary {
     pub omega_star: Vec<(String, Distribution)>,
     /// Runs where the LP's ω* exceeds the least-squares error (must be none: a cross-check).
     pub lp_above_ls: Vec<u64>,
-    /// The radius φ/ϱ as printed over the runs \[the units of z\].
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub radius_printed: Option<Distribution>,
-    /// The empirical bound over the runs.
+    /// Each radius over the runs \[the units of z\], loosest first.
+    pub radii: Vec<(String, Distribution)>,
+    /// The empirical ultimate bound over the runs.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub empirical: Option<Distribution>,
+    /// sup‖z‖ over every settled sample, moving references included.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub empirical_settled: Option<Distribution>,
     /// Parameter drift over long station keeping, per adaptation law.
     pub drift: Vec<DriftSeries>,
 }
 
 /// DOF names in the order of ν.
 pub const DOF: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
+
+impl CampaignSummary {
+    /// The headline, counting every run: "K of N runs inside φ/ϱ as printed (F failed:
+    /// classes …; A unanalysable; M missing)".
+    ///
+    /// # Example
+    /// ```
+    /// let s = hauv_campaign::summarise(&[], vec![]);
+    /// assert_eq!(s.headline(), "0 of 0 runs: ultimate sup‖z‖ inside φ/ϱ as printed");
+    /// ```
+    pub fn headline(&self) -> String {
+        let inside = self.measured - self.exceeds_printed.len();
+        let mut h = format!(
+            "{inside} of {} runs: ultimate sup‖z‖ inside φ/ϱ as printed",
+            self.runs
+        );
+        let mut extra = Vec::new();
+        if !self.failed.is_empty() {
+            let classes: Vec<String> = self
+                .failure_classes
+                .iter()
+                .map(|(c, ids)| format!("{} {c}", ids.len()))
+                .collect();
+            extra.push(format!(
+                "{} failed: {}",
+                self.failed.len(),
+                classes.join(", ")
+            ));
+        }
+        if !self.exceeds_printed.is_empty() {
+            extra.push(format!("{} outside", self.exceeds_printed.len()));
+        }
+        if !self.unanalysable.is_empty() {
+            extra.push(format!("{} unanalysable", self.unanalysable.len()));
+        }
+        if !self.missing.is_empty() {
+            extra.push(format!("{} missing", self.missing.len()));
+        }
+        if !extra.is_empty() {
+            h += &format!(" ({})", extra.join("; "));
+        }
+        if let Some(t) = &self.tightness.printed {
+            h += &format!("; tightness median {:.4}, worst {:.4}", t.median, t.max);
+        }
+        h
+    }
+}
 
 /// Summarises runs (any order: they are sorted by index first).
 ///
@@ -151,12 +271,13 @@ pub const DOF: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
 /// let (r, _) = run_one(&CampaignSpec::default(), 1, 0, &hauv_model::ValidParams::folaga(), &AtomicBool::new(true));
 /// let s = summarise(&[r], vec![]);
 /// assert_eq!((s.runs, s.failed.clone(), s.measured), (1, vec![0], 0));
+/// assert_eq!(s.failure_classes, vec![("interrupted".to_string(), vec![0])]);
 /// ```
 pub fn summarise(runs: &[RunResult], drift: Vec<DriftSeries>) -> CampaignSummary {
     let mut runs: Vec<&RunResult> = runs.iter().collect();
     runs.sort_by_key(|r| r.index);
     // the bound's statistics use the runs that completed: a run that diverged has no ultimate
-    // bound at all (it is listed in `failed`); Eq. 16 is checked on every measured run
+    // bound at all (it is listed in `failed`); Eq. 15–16 are checked on every run with stats
     let measured: Vec<&RunResult> = runs
         .iter()
         .copied()
@@ -209,19 +330,19 @@ pub fn summarise(runs: &[RunResult], drift: Vec<DriftSeries>) -> CampaignSummary
             .map(|r| r.index)
             .collect()
     };
-    let law = |mdot: bool| {
+    let law = |mdot: bool, pick: fn(&crate::analyse::RunStats) -> usize| {
         let group: Vec<&&RunResult> = with_stats
             .iter()
             .filter(|r| r.mdot_compensation == mdot)
             .collect();
         let v: Vec<u64> = group
             .iter()
-            .filter(|r| st(r).eq16_violations > 0)
+            .filter(|r| pick(&st(r)) > 0)
             .map(|r| r.index)
             .collect();
         let (bad, all) = group.iter().fold((0usize, 0usize), |(b, a), r| {
             let s = st(r);
-            (b + s.eq16_violations, a + s.eq16_pairs)
+            (b + pick(&s), a + s.eq16_pairs)
         });
         (
             v,
@@ -232,21 +353,64 @@ pub fn summarise(runs: &[RunResult], drift: Vec<DriftSeries>) -> CampaignSummary
             },
         )
     };
-    let (vp, rp) = law(false);
-    let (vm, rm) = law(true);
+    let (v15p, r15p) = law(false, |s| s.eq15_violations);
+    let (v15m, r15m) = law(true, |s| s.eq15_violations);
+    let (vp, rp) = law(false, |s| s.eq16_violations);
+    let (vm, rm) = law(true, |s| s.eq16_violations);
     let mut dominant = [0usize; 6];
     for r in &measured {
         let w = st(r).omega_star;
         let i = (0..6).fold(0, |k, i| if w[i] > w[k] { i } else { k });
         dominant[i] += 1;
     }
+    let failed: Vec<&RunResult> = runs
+        .iter()
+        .copied()
+        .filter(|r| r.failure.is_some())
+        .collect();
+    let mut failure_classes: Vec<(String, Vec<u64>)> = Vec::new();
+    for r in &failed {
+        let name = match (r.failure_class, &r.diverged_dof) {
+            (Some(FailureClass::Divergence), Some(dof)) => format!("divergence ({dof})"),
+            (Some(c), _) => c.name().to_string(),
+            (None, _) => "unclassified".to_string(),
+        };
+        match failure_classes.iter_mut().find(|(n, _)| *n == name) {
+            Some((_, v)) => v.push(r.index),
+            None => failure_classes.push((name, vec![r.index])),
+        }
+    }
+    failure_classes.sort();
+    let windows = crate::analyse::WINDOWS
+        .iter()
+        .enumerate()
+        .map(|(k, &after)| {
+            let sup = |r: &&RunResult| st(r).windows.get(k).map(|w| w.sup);
+            WindowSummary {
+                after,
+                sup: Distribution::of(measured.iter().filter_map(sup).collect()),
+                tightness_printed: Distribution::of(
+                    measured
+                        .iter()
+                        .filter_map(|r| sup(r).and_then(|e| tightness(e, st(r).radii.printed)))
+                        .collect(),
+                ),
+                exceeds_printed: measured
+                    .iter()
+                    .filter(|r| sup(r).is_some_and(|e| e > st(r).radii.printed))
+                    .count(),
+                exceeds_level: measured
+                    .iter()
+                    .filter(|r| sup(r).is_some_and(|e| e > st(r).radii.level))
+                    .count(),
+            }
+        })
+        .collect();
+    let radius_names = ["printed", "cauchy_schwarz", "block", "region", "level"];
     CampaignSummary {
         runs: runs.len(),
-        failed: runs
-            .iter()
-            .filter(|r| r.failure.is_some())
-            .map(|r| r.index)
-            .collect(),
+        failed: failed.iter().map(|r| r.index).collect(),
+        failure_classes,
         measured: measured.len(),
         unanalysable: runs
             .iter()
@@ -256,12 +420,18 @@ pub fn summarise(runs: &[RunResult], drift: Vec<DriftSeries>) -> CampaignSummary
         missing: Vec::new(),
         unreadable_lines: 0,
         per_mode,
+        tau_star: Distribution::of(measured.iter().map(|r| st(r).tau_star).collect()),
         tightness: Tightness::of(measured.iter().copied()),
         tightness_per_mode,
         tightness_per_law,
-        exceeds_printed: ids(&|s| s.empirical > s.radius_printed),
-        exceeds_level: ids(&|s| s.empirical > s.radius_level),
+        windows,
+        exceeds_printed: ids(&|s| s.empirical > s.radii.printed),
+        exceeds_level: ids(&|s| s.empirical > s.radii.level),
         never_inside: ids(&|s| s.outside_fraction >= 1.0),
+        eq15_violating_paper_law: v15p,
+        eq15_violating_mdot_law: v15m,
+        eq15_rate_paper_law: r15p,
+        eq15_rate_mdot_law: r15m,
         eq16_violating_paper_law: vp,
         eq16_violating_mdot_law: vm,
         eq16_rate_paper_law: rp,
@@ -281,8 +451,18 @@ pub fn summarise(runs: &[RunResult], drift: Vec<DriftSeries>) -> CampaignSummary
         lp_above_ls: ids(&|s| {
             (0..6).any(|i| s.omega_star[i] > s.omega_ls[i] * (1.0 + 1e-6) + 1e-9)
         }),
-        radius_printed: Distribution::of(measured.iter().map(|r| st(r).radius_printed).collect()),
+        radii: radius_names
+            .iter()
+            .enumerate()
+            .filter_map(|(k, n)| {
+                Distribution::of(measured.iter().map(|r| st(r).radii.named()[k].1).collect())
+                    .map(|d| (n.to_string(), d))
+            })
+            .collect(),
         empirical: Distribution::of(measured.iter().map(|r| st(r).empirical).collect()),
+        empirical_settled: Distribution::of(
+            measured.iter().map(|r| st(r).empirical_settled).collect(),
+        ),
         drift,
     }
 }

@@ -179,9 +179,11 @@ fn a_seed_draws_the_same_missions_in_every_version() {
     assert_eq!(act, "IIIIIIIIRIIIIIIR");
 }
 
-/// The corner check judges only the mission families the spec flies: a station 10 km out is
-/// within a day for `sampling` (1 m/s) but not for `sampling-real` (0.4 m/s), so it is
-/// accepted with no allocation runs and refused, naming the field, as soon as there are any.
+/// The corner check judges only the mission families the spec flies: a station 800 m further
+/// out on both axes, with the longest station hold (an hour) and a log row per controller
+/// sample, fits the default 2·10⁵ log rows for `sampling` (≈ 8 500 s at 20 Hz) but not for
+/// `sampling-real` (its 0.4 m/s transit: ≈ 13 000 s), so it is accepted with no allocation
+/// runs and refused, naming the field, as soon as there are any.
 #[test]
 fn the_corner_check_covers_the_families_the_spec_flies() {
     use hauv_campaign::draw::check_corners;
@@ -189,7 +191,7 @@ fn the_corner_check_covers_the_families_the_spec_flies() {
         allocation_fraction: fraction,
         station_offset: Range {
             min: 0.0,
-            max: 10_000.0,
+            max: 800.0,
             why: "far".into(),
         },
         ..CampaignSpec::default()

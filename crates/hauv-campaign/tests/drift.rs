@@ -97,13 +97,12 @@ fn run_indices_records_every_run_as_run_one_gives_it() {
             (r.clone(), m.clone()),
             run_one(&spec, 2, r.index, &p, &never)
         );
-        // a run that diverged is recorded too (run 3 of seed 2 does, at 5.6 N of current);
-        // only an interrupted one would not be
-        assert!(
-            r.failure
-                .as_ref()
-                .is_none_or(|f| !f.contains("interrupted"))
-        );
-        assert!(r.stats.is_some(), "{r:?}");
+        // a run that diverged is recorded too: runs 5 and 3 of seed 2 both diverge in roll
+        // (at 46.7 s and 138.75 s; 2.0 and 5.6 N of current) — before their settling time
+        // 3 τ* ≈ 288 s, so with no statistics; only an interrupted run would not be recorded
+        use hauv_campaign::analyse::FailureClass;
+        assert_eq!(r.failure_class, Some(FailureClass::Divergence), "{r:?}");
+        assert_eq!(r.diverged_dof.as_deref(), Some("roll"));
+        assert!(r.simulated < 288.0 && r.stats.is_none() && r.analysis_error.is_none());
     }
 }

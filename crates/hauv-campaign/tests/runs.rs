@@ -16,6 +16,8 @@ fn run(index: u64, simulated: f64) -> RunResult {
         current_force: 1.0,
         simulated,
         failure: Some("interrupted".into()),
+        failure_class: Some(hauv_campaign::analyse::FailureClass::Interrupted),
+        diverged_dof: None,
         stats: None,
         analysis_error: None,
     }

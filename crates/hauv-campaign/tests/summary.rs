@@ -4,6 +4,7 @@
 //! (failed runs with statistics included), the dominant DOF (ties go to the first), and the
 //! LP ≤ least-squares cross-check at its tolerance.
 
+use hauv_campaign::analyse::{FailureClass, Radii, RunTightness, Window};
 use hauv_campaign::summary::{DOF, Tightness};
 use hauv_campaign::{Distribution, DriftSeries, RunResult, RunStats, summarise};
 use hauv_sim::Actuation;
@@ -27,6 +28,9 @@ struct Run {
 
 fn result(r: &Run, with_stats: bool) -> RunResult {
     let stats = RunStats {
+        tau_star: 96.0,
+        tau_dof: "sway".into(),
+        settling_time: 288.0,
         settled_samples: 100,
         omega_star: r.omega_star,
         omega_ls: r.omega_ls,
@@ -35,20 +39,47 @@ fn result(r: &Run, with_stats: bool) -> RunResult {
         phi_printed: 1.0,
         phi_sqrt6: 1.0,
         phi_l2: 1.0,
-        radius_printed: r.radii.1,
-        radius_l2: 1.0,
-        level_factor: 1.0,
-        radius_level: r.radii.2,
+        radii: Radii {
+            printed: r.radii.1,
+            cauchy_schwarz: 1.0,
+            block: 0.5,
+            region: 0.25,
+            level: r.radii.2,
+        },
+        eps_range: [[0.0, 0.0], [0.0, 0.0]],
         empirical: r.radii.0,
+        // the sensitivity row: the 1× window sees twice the ultimate sup, the 3× window 1.5×
+        windows: [(1.0, 2.0), (3.0, 1.5), (10.0, 1.0)]
+            .iter()
+            .map(|(after, k)| Window {
+                after: *after,
+                samples: 10,
+                sup: k * r.radii.0,
+            })
+            .collect(),
+        empirical_settled: 3.0 * r.radii.0,
         empirical_per_phase: vec![],
-        tightness_printed: r.tight.0,
-        tightness_l2: r.tight.1,
-        tightness_level: r.tight.2,
+        tightness: RunTightness {
+            printed: Some(r.tight.0),
+            cauchy_schwarz: Some(r.tight.1),
+            block: Some(r.tight.1),
+            // run 4's region radius is taken as 0: an infinite tightness
+            region: (r.index != 4).then_some(r.tight.2),
+            level: Some(r.tight.2),
+        },
+        eq15_violations: r.eq16.0 / 2,
         eq16_violations: r.eq16.0,
         eq16_pairs: r.eq16.1,
         outside_fraction: r.outside,
         beta_norm_max: 1.0,
     };
+    let class = r.failure.map(|f| {
+        if f.contains("interrupted") {
+            FailureClass::Interrupted
+        } else {
+            FailureClass::Divergence
+        }
+    });
     RunResult {
         index: r.index,
         actuation: r.actuation,
@@ -56,6 +87,8 @@ fn result(r: &Run, with_stats: bool) -> RunResult {
         current_force: 3.0,
         simulated: 100.0,
         failure: r.failure.map(String::from),
+        failure_class: class,
+        diverged_dof: (class == Some(FailureClass::Divergence)).then(|| "roll".to_string()),
         stats: with_stats.then_some(stats),
         analysis_error: None,
     }
@@ -151,29 +184,56 @@ fn every_field_of_the_summary_is_what_the_runs_give() {
     let s = summarise(&runs(), drift.clone());
     assert_eq!(s.runs, 5);
     assert_eq!(s.failed, vec![2, 3]);
+    assert_eq!(
+        s.failure_classes,
+        vec![
+            ("divergence (roll)".to_string(), vec![2]),
+            ("interrupted".to_string(), vec![3])
+        ]
+    );
     assert_eq!(s.measured, 3);
+    assert_eq!(
+        s.headline(),
+        "1 of 5 runs: ultimate sup‖z‖ inside φ/ϱ as printed (2 failed: 1 divergence (roll), 1 interrupted; 2 outside); tightness median 0.4000, worst 0.8000"
+    );
     assert_eq!(
         s.per_mode,
         vec![("paper".to_string(), 3), ("allocation".to_string(), 2)]
     );
     // runs 0, 1, 4: printed tightness 0.2, 0.4, 0.8 (nearest rank: median the 2nd, p90 the 3rd)
+    let inf = |region: usize| -> Vec<(String, usize)> {
+        ["printed", "cauchy_schwarz", "block", "region", "level"]
+            .iter()
+            .map(|n| (n.to_string(), if *n == "region" { region } else { 0 }))
+            .collect()
+    };
     assert_eq!(
         s.tightness,
         Tightness {
             printed: dist(3, 0.2, 0.4, 0.8, 0.8),
-            l2: dist(3, 0.5, 0.6, 0.9, 0.9),
+            cauchy_schwarz: dist(3, 0.5, 0.6, 0.9, 0.9),
+            block: dist(3, 0.5, 0.6, 0.9, 0.9),
+            // run 4's infinite tightness is counted apart, not in the distribution
+            region: dist(2, 0.1, 0.1, 0.3, 0.3),
             level: dist(3, 0.1, 0.3, 1.2, 1.2),
+            infinite: inf(1),
         }
     );
     let paper_only = Tightness {
         printed: dist(1, 0.2, 0.2, 0.2, 0.2),
-        l2: dist(1, 0.5, 0.5, 0.5, 0.5),
+        cauchy_schwarz: dist(1, 0.5, 0.5, 0.5, 0.5),
+        block: dist(1, 0.5, 0.5, 0.5, 0.5),
+        region: dist(1, 0.1, 0.1, 0.1, 0.1),
         level: dist(1, 0.1, 0.1, 0.1, 0.1),
+        infinite: inf(0),
     };
     let allocation = Tightness {
         printed: dist(2, 0.4, 0.4, 0.8, 0.8),
-        l2: dist(2, 0.6, 0.6, 0.9, 0.9),
+        cauchy_schwarz: dist(2, 0.6, 0.6, 0.9, 0.9),
+        block: dist(2, 0.6, 0.6, 0.9, 0.9),
+        region: dist(1, 0.3, 0.3, 0.3, 0.3),
         level: dist(2, 0.3, 0.3, 1.2, 1.2),
+        infinite: inf(1),
     };
     assert_eq!(
         s.tightness_per_mode,
@@ -201,6 +261,25 @@ fn every_field_of_the_summary_is_what_the_runs_give() {
     assert_eq!(s.eq16_violating_mdot_law, vec![1, 2]);
     assert_eq!(s.eq16_rate_paper_law, 3.0 / 16.0);
     assert_eq!(s.eq16_rate_mdot_law, 3.0 / 12.0);
+    // Eq. 15: half the Eq. 16 count (rounded down): paper law 0 + 1, −½Ṁz₂ 1 + 0
+    assert_eq!(s.eq15_violating_paper_law, vec![4]);
+    assert_eq!(s.eq15_violating_mdot_law, vec![1]);
+    assert_eq!(s.eq15_rate_paper_law, 1.0 / 16.0);
+    assert_eq!(s.eq15_rate_mdot_law, 1.0 / 12.0);
+    // the sensitivity row over runs 0, 1, 4 (ultimate sup 5, 6, 12; printed radii 5, 5, 4;
+    // level radii 10, 6, 11): at 1× the sups double, every run is outside the printed radius
+    // and two (1: 12 > 6, 4: 24 > 11) outside the level set; at 10× it is the ultimate row
+    let row: Vec<(f64, usize, usize)> = s
+        .windows
+        .iter()
+        .map(|w| (w.after, w.exceeds_printed, w.exceeds_level))
+        .collect();
+    assert_eq!(row, vec![(1.0, 3, 2), (3.0, 3, 2), (10.0, 2, 1)]);
+    assert_eq!(s.windows[0].sup, dist(3, 10.0, 12.0, 24.0, 24.0));
+    assert_eq!(s.windows[2].sup, s.empirical);
+    assert_eq!(s.windows[2].tightness_printed, dist(3, 1.0, 1.2, 3.0, 3.0));
+    assert_eq!(s.empirical_settled, dist(3, 15.0, 18.0, 36.0, 36.0));
+    assert_eq!(s.tau_star, dist(3, 96.0, 96.0, 96.0, 96.0));
     let dominant: Vec<usize> = s.dominant_dof.iter().map(|(_, c)| *c).collect();
     assert_eq!(dominant, vec![2, 0, 1, 0, 0, 0]);
     assert_eq!(s.dominant_dof[2].0, DOF[2]);
@@ -211,7 +290,13 @@ fn every_field_of_the_summary_is_what_the_runs_give() {
     );
     assert_eq!(s.omega_star[1].1, dist(3, 1.0, 2.0, 2.0, 2.0).unwrap());
     assert_eq!(s.lp_above_ls, vec![1]);
-    assert_eq!(s.radius_printed, dist(3, 4.0, 5.0, 5.0, 5.0));
+    let names: Vec<&str> = s.radii.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(
+        names,
+        ["printed", "cauchy_schwarz", "block", "region", "level"]
+    );
+    assert_eq!(s.radii[0].1, dist(3, 4.0, 5.0, 5.0, 5.0).unwrap());
+    assert_eq!(s.radii[4].1, dist(3, 6.0, 10.0, 11.0, 11.0).unwrap());
     assert_eq!(s.empirical, dist(3, 5.0, 6.0, 12.0, 12.0));
     assert_eq!(s.drift, drift);
 }
@@ -223,7 +308,12 @@ fn no_measured_run_leaves_the_statistics_empty() {
     let s = summarise(&failed, vec![]);
     assert_eq!((s.runs, s.measured), (2, 0));
     assert_eq!(s.tightness.printed, None);
-    assert!(s.omega_star.is_empty() && s.radius_printed.is_none() && s.empirical.is_none());
+    assert!(s.omega_star.is_empty() && s.radii.is_empty() && s.empirical.is_none());
+    assert!(
+        s.windows
+            .iter()
+            .all(|w| w.sup.is_none() && w.exceeds_printed == 0)
+    );
     // run 2 still counts for Eq. 16 (1 of 4 pairs); no paper-law run has statistics
     assert_eq!((s.eq16_rate_mdot_law, s.eq16_rate_paper_law), (0.25, 0.0));
     assert_eq!(s.dominant_dof.iter().map(|(_, c)| c).sum::<usize>(), 0);

@@ -52,7 +52,11 @@ fn same_results_for_any_thread_count_and_sharding_and_merge_equals_unsharded() {
         "--no-drift",
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("6 runs"), "{out}");
+    // the headline counts every run
+    assert!(
+        out.contains(" of 6 runs: ultimate sup‖z‖ inside φ/ϱ as printed"),
+        "{out}"
+    );
     let (code, _, err) = hauv(&[
         "campaign",
         "--runs",
@@ -123,16 +127,52 @@ fn same_results_for_any_thread_count_and_sharding_and_merge_equals_unsharded() {
     }
     let html = std::fs::read_to_string(one.join("report.html")).unwrap();
     for q in [
-        "Is the paper's bound respected?",
-        "How conservative is it?",
+        "What is measured",
+        "Is the ultimate bound consistent with φ/ϱ?",
+        "The radii side by side",
+        "The β̃ caveat.",
+        "How much the window matters",
         "Which DOF's ω dominates φ?",
+        "Do Eq. 15 and Eq. 16 hold along the trajectories, and with which law?",
         "Does β drift?",
     ] {
         assert!(html.contains(q), "{q}");
     }
     let j = std::fs::read_to_string(one.join("campaign.json")).unwrap();
-    assert!(!j.contains("null") && !j.contains("NaN"));
     let summary: serde_json::Value = serde_json::from_str(&j).unwrap();
+    // no statistic came out as JSON's null (what serde writes for NaN and ±∞)
+    fn no_null(v: &serde_json::Value, at: &str) {
+        match v {
+            serde_json::Value::Null => panic!("{at} is null"),
+            serde_json::Value::Array(a) => a
+                .iter()
+                .enumerate()
+                .for_each(|(i, x)| no_null(x, &format!("{at}[{i}]"))),
+            serde_json::Value::Object(m) => {
+                m.iter().for_each(|(k, x)| no_null(x, &format!("{at}.{k}")))
+            }
+            _ => {}
+        }
+    }
+    no_null(&summary, "campaign.json");
+    // the five radii, loosest first, and the three windows of the sensitivity row
+    let names: Vec<&str> = summary["radii"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r[0].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        ["printed", "cauchy_schwarz", "block", "region", "level"]
+    );
+    let after: Vec<f64> = summary["windows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w["after"].as_f64().unwrap())
+        .collect();
+    assert_eq!(after, [1.0, 3.0, 10.0]);
     assert_eq!(
         summary["lp_above_ls"],
         serde_json::json!([]),

@@ -2,13 +2,30 @@
 //! drift.svg and report.html, answering in words what the campaign measured.
 
 use crate::figures::{Series, color, figure, panel, scatter_panel};
+use hauv_campaign::analyse::RunTightness;
 use hauv_campaign::summary::DOF;
 use hauv_campaign::{CampaignSummary, Distribution, RunResult};
+use plotters::style::RGBColor;
+
+/// The radii by their field name and what they are called in the figures and the report,
+/// loosest first.
+const RADII: [(&str, &str); 5] = [
+    ("printed", "φ/ϱ as printed (Eq. 17)"),
+    ("cauchy_schwarz", "‖ω*‖₂/ϱ (Cauchy–Schwarz)"),
+    ("block", "block-wise (ϱ₁ on z₁, ϱ₂ on z₂)"),
+    ("region", "region where the Eq. 15 bound is ≥ 0"),
+    ("level", "level set of V containing it (ultimate bound)"),
+];
+
+fn tightness_of(t: &RunTightness, k: usize) -> Option<f64> {
+    [t.printed, t.cauchy_schwarz, t.block, t.region, t.level][k]
+}
 
 fn pts(
     runs: &[RunResult],
     f: impl Fn(&hauv_campaign::RunStats) -> Option<(f64, f64)>,
 ) -> Vec<(f64, f64)> {
+    // every run given, its statistics mapped (the caller chooses the population)
     runs.iter()
         .filter_map(|r| r.stats.as_ref().and_then(&f))
         .filter(|(x, y)| x.is_finite() && y.is_finite())
@@ -30,37 +47,54 @@ pub fn campaign_figures(
     runs: &[RunResult],
     s: &CampaignSummary,
 ) -> Result<Vec<(&'static str, String)>, String> {
-    // histogram of log10(tightness) for the three radii, as step curves over 30 bins
-    let tight = figure((1000, 480), 1, 1, |a| {
-        let series: Vec<Series> = [
-            ("φ/ϱ as printed", 0usize),
-            ("‖ω*‖₂/ϱ", 1),
-            ("level-set bound", 2),
-        ]
+    // the population of the text: completed runs with measurements; failed runs drawn apart
+    let measured: Vec<RunResult> = runs
         .iter()
-        .map(|(name, k)| {
-            let xs: Vec<f64> = runs
-                .iter()
-                .filter_map(|r| r.stats.as_ref())
-                .map(|st| match k {
-                    0 => st.tightness_printed,
-                    1 => st.tightness_l2,
-                    _ => st.tightness_level,
-                })
-                .filter(|x| *x > 0.0)
-                .map(f64::log10)
-                .collect();
-            Series {
-                name: name.to_string(),
-                points: histogram(&xs, -4.0, 1.0, 50),
-                color: color(*k),
-                dashed: false,
-            }
-        })
+        .filter(|r| r.failure.is_none())
+        .cloned()
         .collect();
+    let failed: Vec<RunResult> = runs
+        .iter()
+        .filter(|r| r.failure.is_some())
+        .cloned()
+        .collect();
+    // histogram of log10(tightness) of the ultimate bound for the five radii, as step curves
+    let tight = figure((1000, 480), 1, 1, |a| {
+        let mut series: Vec<Series> = RADII
+            .iter()
+            .enumerate()
+            .map(|(k, (_, label))| {
+                let xs: Vec<f64> = measured
+                    .iter()
+                    .filter_map(|r| r.stats.as_ref())
+                    .filter_map(|st| tightness_of(&st.tightness, k))
+                    .filter(|x| *x > 0.0)
+                    .map(f64::log10)
+                    .collect();
+                Series {
+                    name: label.to_string(),
+                    points: histogram(&xs, -5.0, 1.0, 60),
+                    color: color(k),
+                    dashed: false,
+                }
+            })
+            .collect();
+        let top = series
+            .iter()
+            .flat_map(|x| x.points.iter().map(|p| p.1))
+            .fold(1.0, f64::max);
+        series.push(Series {
+            name: "tightness 1 (bound met exactly)".into(),
+            points: vec![(0.0, 0.0), (0.0, top)],
+            color: RGBColor(0, 0, 0),
+            dashed: true,
+        });
         panel(
             &a[0],
-            "tightness = empirical sup‖z‖ / theoretical radius (runs per bin)",
+            &format!(
+                "tightness = ultimate sup‖z‖ / radius, {} completed runs (runs per bin)",
+                s.measured
+            ),
             "log₁₀ tightness",
             "runs",
             &series,
@@ -68,13 +102,25 @@ pub fn campaign_figures(
         )
     })?;
     let bound = figure((1000, 600), 1, 1, |a| {
-        let p = pts(runs, |st| {
-            Some((st.radius_printed.log10(), st.empirical.log10()))
+        let logs = |rs: &[RunResult], k: usize| {
+            pts(rs, |st| {
+                let r = st.radii.named()[k].1;
+                (r > 0.0 && st.empirical > 0.0).then(|| (r.log10(), st.empirical.log10()))
+            })
+        };
+        let p = logs(&measured, 0);
+        let l = logs(&measured, 4);
+        // a failed run has no ultimate regime: its sup‖z‖ up to where it stopped
+        let fp = pts(&failed, |st| {
+            let (r, e) = (st.radii.printed, st.empirical_settled);
+            (r > 0.0 && e > 0.0).then(|| (r.log10(), e.log10()))
         });
-        let l = pts(runs, |st| {
-            Some((st.radius_l2.log10(), st.empirical.log10()))
-        });
-        let all: Vec<f64> = p.iter().chain(&l).flat_map(|(x, y)| [*x, *y]).collect();
+        let all: Vec<f64> = p
+            .iter()
+            .chain(&l)
+            .chain(&fp)
+            .flat_map(|(x, y)| [*x, *y])
+            .collect();
         let (lo, hi) = all
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
@@ -93,9 +139,15 @@ pub fn campaign_figures(
                 dashed: false,
             },
             Series {
-                name: "‖ω*‖₂/ϱ".into(),
+                name: "level-set radius".into(),
                 points: l,
-                color: color(1),
+                color: color(4),
+                dashed: false,
+            },
+            Series {
+                name: "failed runs: printed radius vs sup‖z‖ until they stopped (not in the statistics)".into(),
+                points: fp,
+                color: color(3),
                 dashed: false,
             },
             Series {
@@ -107,9 +159,9 @@ pub fn campaign_figures(
         ];
         scatter_panel(
             &a[0],
-            "one point per run: theoretical radius vs empirical sup‖z‖ (below the line: bound respected)",
-            "log₁₀ radius",
-            "log₁₀ empirical sup‖z‖",
+            "one point per run: radius vs ultimate sup‖z‖ (below the line: consistent with the bound)",
+            "log₁₀ radius [units of z: m, rad, m/s, rad/s mixed]",
+            "log₁₀ ultimate sup‖z‖ [same units]",
             &series,
         )
     })?;
@@ -117,7 +169,7 @@ pub fn campaign_figures(
         let series: Vec<Series> = (0..6)
             .map(|i| Series {
                 name: format!("ω*_{} ({})", i + 1, DOF[i]),
-                points: pts(runs, |st| {
+                points: pts(&measured, |st| {
                     (st.omega_star[i] > 0.0).then(|| (0.0, st.omega_star[i].log10()))
                 })
                 .into_iter()
@@ -255,37 +307,87 @@ pub fn campaign_html(s: &CampaignSummary, figures: &[(&str, String)], seed: u64)
         .max_by_key(|(_, c)| *c)
         .map(|(n, c)| format!("{n} ({c} of {} runs)", s.measured))
         .unwrap_or_default();
+    let divergences: usize = s
+        .failure_classes
+        .iter()
+        .filter(|(c, _)| c.starts_with("divergence"))
+        .map(|(_, v)| v.len())
+        .sum();
+    let radius = |name: &str| {
+        s.radii
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, d)| d.clone())
+    };
+    let tight = |k: usize| {
+        [
+            &s.tightness.printed,
+            &s.tightness.cauchy_schwarz,
+            &s.tightness.block,
+            &s.tightness.region,
+            &s.tightness.level,
+        ][k]
+            .clone()
+    };
+    let infinite = |name: &str| {
+        s.tightness
+            .infinite
+            .iter()
+            .find(|(n, _)| n == name)
+            .map_or(0, |x| x.1)
+    };
     let page = html! {
         (DOCTYPE)
         html {
             head {
                 meta charset="utf-8";
                 title { "hauv — ultimate-bound campaign" }
-                style { (PreEscaped("body{font-family:sans-serif;max-width:1100px;margin:auto;padding:1em;line-height:1.45}h2{margin-top:1.6em}figure{margin:1em 0}figcaption{color:#555}code{background:#f4f4f4;padding:0 3px}")) }
+                style { (PreEscaped("body{font-family:sans-serif;max-width:1100px;margin:auto;padding:1em;line-height:1.45}h2{margin-top:1.6em}figure{margin:1em 0}figcaption{color:#555}code{background:#f4f4f4;padding:0 3px}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px;text-align:left}")) }
             }
             body {
                 h1 { "How tight is the ultimate bound φ/ϱ of Sec. IV?" }
-                p { (s.runs) " runs (seed " (seed) "), " (s.measured) " with measurements, " (s.failed.len()) " stopped early; per mode: "
-                    @for (m, n) in &s.per_mode { (m) " " (n) "; " } }
+                p id="headline" { strong { (s.headline()) } " (seed " (seed) "; per mode: "
+                    @for (m, n) in &s.per_mode { (m) " " (n) "; " } ")" }
+                h2 { "What is measured" }
+                p { "Each run's settling time is derived from its closed loop: τ* is the slowest time constant of the linearised z₁–z₂–β̃ loop per DOF (gains, rule base, Γ, σ-modification and the plant's inertia; crate docs of " code { "hauv_campaign::settling" } "), over the runs " (dist(&s.tau_star, 1)) " s. A phase is settled from T_s = 3 τ* after its reference starts to move; ω*, the fits and Eq. 15–16 use every controller sample of the settled parts (the tail after the last phase included). The station hold of each run is lengthened by 10 τ*, so that its last part is in the ultimate regime: the " strong { "ultimate bound" } " is sup‖z(t)‖₂ over the holds from 10 τ* after the references arrive (a transient of the slowest pole is then below 5·10⁻⁵ of its start). ‖z‖ mixes units (m and rad in z₁, m/s and rad/s in z₂), as the paper's does." }
                 @if !s.failed.is_empty() {
-                    h2 { "Runs that diverged" }
-                    p { (s.failed.len()) " of " (s.runs) " runs (" (f(100.0 * s.failed.len() as f64 / s.runs.max(1) as f64, 1)) " %) stopped early — the state left the plausible range (an angular rate beyond 20 rad/s, or a speed beyond 20 m/s) — so on them the claim of uniform ultimate boundedness fails outright, as simulated: " (list(&s.failed)) ". Each run's failure, with its time and last finite state, is in runs.jsonl; the statistics below are over the " (s.measured) " runs that completed." }
+                    h2 { "Runs that failed, by cause" }
+                    p { (s.failed.len()) " of " (s.runs) " runs (" (f(100.0 * s.failed.len() as f64 / s.runs.max(1) as f64, 1)) " %) stopped early. Only a divergence (the state leaving the plausible range: a speed beyond 20 m/s or an angular rate beyond 20 rad/s) is evidence against ultimate boundedness — and then for this simulation of a sampled implementation of the law (the controller's zero-order hold at its sample rate), not for the continuous-time law; the other causes say the run could not be carried out. " (divergences) " diverged." }
+                    ul { @for (c, ids) in &s.failure_classes { li { (c) ": " (ids.len()) " — " (list(ids)) } } }
+                    p { "Each run's failure, with its time and last finite state, is in runs.jsonl; the statistics below are over the " (s.measured) " runs that completed." }
                 }
                 @if !s.unanalysable.is_empty() || !s.missing.is_empty() || s.unreadable_lines > 0 {
                     h2 { "Runs without measurements" }
-                    p { "Every run of the spec is accounted for. Completed but unanalysable (no statistic could be computed: too few settled samples, a failed fit, a number that is not finite; `analysis_error` in runs.jsonl says why): " (s.unanalysable.len()) " — " (list(&s.unanalysable)) ". Missing (no result in runs.jsonl: an unfinished, interrupted or incompletely merged campaign): " (s.missing.len()) " — " (plain_list(&s.missing)) ". Unreadable lines of runs.jsonl: " (s.unreadable_lines) ". None of these enters the statistics below." }
+                    p { "Every run of the spec is accounted for. Completed but unanalysable (no statistic could be computed: too few settled samples, no hold reaching the ultimate window, a failed fit, a number that is not finite; `analysis_error` in runs.jsonl says why): " (s.unanalysable.len()) " — " (list(&s.unanalysable)) ". Missing (no result in runs.jsonl: an unfinished, interrupted or incompletely merged campaign): " (s.missing.len()) " — " (plain_list(&s.missing)) ". Unreadable lines of runs.jsonl: " (s.unreadable_lines) ". None of these enters the statistics below." }
                 }
-                h2 { "Is the paper's bound respected?" }
-                p { "In " (s.measured - s.exceeds_printed.len()) " of " (s.measured) " runs (" (f(100.0 * (s.measured - s.exceeds_printed.len()) as f64 / measured, 1)) " %) the empirical sup‖z(t)‖₂ over the settled part of the phases stays inside φ/ϱ as printed, φ = 6 max ωᵢ* with ωᵢ* the best approximation error the rule base could achieve on that run. Runs where it does not: " (list(&s.exceeds_printed)) ". Runs never inside the printed ball after settling: " (list(&s.never_inside)) ". Runs beyond even the level-set bound: " (list(&s.exceeds_level)) "." }
-                h2 { "How conservative is it?" }
-                p { "Tightness = empirical / theoretical. Against φ/ϱ as printed: " (dist(&s.tightness.printed, 4)) ". Against the tightest constant the same argument allows, ‖ω*‖₂/ϱ (Cauchy–Schwarz; √6·max ωᵢ* is in between): " (dist(&s.tightness.l2, 4)) ". Against the bound the level-set argument really gives (× √(max(1, λmax M)/min(1, λmin M)), because V weights z₂ by M): " (dist(&s.tightness.level, 5)) ". A tightness far below 1 means the bound is valid but says little about the error one will see." }
-                @for (m, t) in &s.tightness_per_mode { p { "Mode " (m) ", printed: " (dist(&t.printed, 4)) "." } }
+                h2 { "Is the ultimate bound consistent with φ/ϱ?" }
+                p { "In " (s.measured - s.exceeds_printed.len()) " of " (s.measured) " completed runs (" (f(100.0 * (s.measured - s.exceeds_printed.len()) as f64 / measured, 1)) " %) the ultimate sup‖z‖ is inside φ/ϱ as printed, φ = 6 max ωᵢ* with ωᵢ* the best approximation error the rule base could achieve on that run: consistent with the bound (a simulation cannot show a bound valid). Runs outside it: " (list(&s.exceeds_printed)) " — a run outside φ/ϱ shows Eq. 17 mis-stated there, not that ultimate boundedness fails. Runs never inside the printed ball after settling: " (list(&s.never_inside)) ". Runs beyond the level-set radius: " (list(&s.exceeds_level)) "." }
+                h2 { "The radii side by side" }
+                p { "Each radius is what a step of the Lyapunov argument gives, from the printed one to the argument's own level set (" code { "hauv_campaign::radii" } "). Tightness = ultimate sup‖z‖ / radius; a zero radius with ‖z‖ > 0 has tightness ∞ (counted apart, and it exceeds the radius)." }
+                table {
+                    tr { th { "radius" } th { "over the runs" } th { "tightness" } th { "tightness ∞" } }
+                    @for (k, (name, label)) in RADII.iter().enumerate() {
+                        tr { td { (label) } td { (dist(&radius(name), 4)) } td { (dist(&tight(k), 5)) } td { (infinite(name)) } }
+                    }
+                }
+                p { strong { "The β̃ caveat." } " With the paper's adaptation law (Γ = 1, no σ-modification, no projection) the argument bounds V = V_z + ½ β̃ᵀΓ⁻¹β̃, not z alone: every radius above holds for z only with β̃'s share of V frozen, which the law does not guarantee. They are what the argument would give if it closed." }
+                h2 { "How much the window matters" }
+                p { "The sup over the holds from a multiple of τ* after arrival, and over every settled sample (moving references included), over the completed runs:" }
+                table {
+                    tr { th { "window" } th { "sup‖z‖" } th { "tightness vs printed" } th { "outside printed" } th { "outside level set" } }
+                    @for w in &s.windows {
+                        tr { td { "holds, from " (f(w.after, 0)) " τ*" @if w.after == hauv_campaign::analyse::ULTIMATE_AFTER { " (the ultimate bound)" } }
+                             td { (dist(&w.sup, 4)) } td { (dist(&w.tightness_printed, 5)) } td { (w.exceeds_printed) } td { (w.exceeds_level) } }
+                    }
+                    tr { td { "every settled sample (3 τ* after each phase starts)" } td { (dist(&s.empirical_settled, 4)) } td { "—" } td { "—" } td { "—" } }
+                }
+                @for (m, t) in &s.tightness_per_mode { p { "Mode " (m) ", tightness vs printed: " (dist(&t.printed, 4)) "; vs level set: " (dist(&t.level, 4)) "." } }
                 h2 { "Which DOF's ω dominates φ?" }
                 p { "The largest ωᵢ* (which sets φ) is most often in " (dominant) ". Counts: " @for (n, c) in &s.dominant_dof { (n) " " (c) "; " } }
                 @for (n, d) in &s.omega_star { p { "ω* " (n) ": " (dist(&Some(d.clone()), 4)) } }
                 p { "Cross-check: runs where the LP's ω* exceeds the least-squares fit's max error (impossible for a correct minimax): " (list(&s.lp_above_ls)) "." }
-                h2 { "Does Eq. 16 hold along the trajectories, and with which law?" }
-                p { "Eq. 16 integrated between consecutive 2 Hz samples, V(t₂) − V(t₁) ≤ ∫‖z‖(φ − ϱ‖z‖)dt with V including ½Σ‖βᵢ − βᵢ*‖²: violating sample pairs " (f(100.0 * s.eq16_rate_paper_law, 3)) " % with the paper's law (runs: " (list(&s.eq16_violating_paper_law)) "), " (f(100.0 * s.eq16_rate_mdot_law, 3)) " % with the law the corrected proof needs, −½Ṁz₂ (runs: " (list(&s.eq16_violating_mdot_law)) ")." }
+                h2 { "Do Eq. 15 and Eq. 16 hold along the trajectories, and with which law?" }
+                p { "Integrated between consecutive controller samples of the settled parts, V(t₂) − V(t₁) ≤ ∫ bound dt with V = V₁ + V₂ + ½ β̃ᵀΓ⁻¹β̃ (β* the LP's minimiser). Eq. 15 unrelaxed (−z₁ᵀK₁z₁ − z₂ᵀK₂z₂ + Σ|z₂ᵢ|ωᵢ*): violating pairs " (f(100.0 * s.eq15_rate_paper_law, 3)) " % with the paper's law (runs: " (list(&s.eq15_violating_paper_law)) "), " (f(100.0 * s.eq15_rate_mdot_law, 3)) " % with −½Ṁz₂ (runs: " (list(&s.eq15_violating_mdot_law)) "). Eq. 16 (‖z‖(φ − ϱ‖z‖), printed φ): " (f(100.0 * s.eq16_rate_paper_law, 3)) " % with the paper's law (runs: " (list(&s.eq16_violating_paper_law)) "), " (f(100.0 * s.eq16_rate_mdot_law, 3)) " % with −½Ṁz₂ (runs: " (list(&s.eq16_violating_mdot_law)) ")." }
                 @for (m, t) in &s.tightness_per_law { p { (m) ", tightness (printed): " (dist(&t.printed, 4)) "." } }
                 h2 { "Does β drift?" }
                 @for d in &s.drift {

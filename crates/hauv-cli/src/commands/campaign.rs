@@ -286,6 +286,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         read.bad_lines,
         missing,
         drift,
+        &params,
     )?;
     staged.commit().map_err(report)?;
     super::print_stdout(&headline(&summary, out))
@@ -299,34 +300,13 @@ fn missing_runs(have: &[RunResult], runs: u64, shard: Shard) -> Vec<u64> {
         .collect()
 }
 
-/// What the command prints when it is done.
+/// What the command prints when it is done: the summary's headline (every run counted).
 fn headline(summary: &hauv_campaign::CampaignSummary, out: &Path) -> String {
     let mut extra = String::new();
-    if !summary.unanalysable.is_empty() {
-        extra += &format!("; {} unanalysable", summary.unanalysable.len());
-    }
-    if !summary.missing.is_empty() {
-        extra += &format!("; {} missing", summary.missing.len());
-    }
     if summary.unreadable_lines > 0 {
         extra += &format!("; {} unreadable line(s)", summary.unreadable_lines);
     }
-    match &summary.tightness.printed {
-        Some(d) => format!(
-            "{} runs ({} measured{extra}): sup‖z‖ inside φ/ϱ as printed in {} of them; tightness median {:.4}, worst {:.4}\nwrote {}",
-            summary.runs,
-            summary.measured,
-            summary.measured - summary.exceeds_printed.len(),
-            d.median,
-            d.max,
-            out.display()
-        ),
-        None => format!(
-            "{} runs, none measured{extra}\nwrote {}",
-            summary.runs,
-            out.display()
-        ),
-    }
+    format!("{}{extra}\nwrote {}", summary.headline(), out.display())
 }
 
 /// The summary, figures, report and replays of a campaign, staged into `sink` (renamed into
@@ -339,6 +319,7 @@ fn finish(
     unreadable_lines: usize,
     missing: Vec<u64>,
     drift: Vec<hauv_campaign::DriftSeries>,
+    params: &hauv_model::VehicleParams,
 ) -> Result<hauv_campaign::CampaignSummary, CliError> {
     let interrupted = || {
         CliError::Interrupted(
@@ -389,7 +370,7 @@ fn finish(
         if crate::signals::stopped() {
             return Err(interrupted());
         }
-        let m = hauv_campaign::draw::draw_mission(spec, spec.seed, *i);
+        let m = hauv_campaign::draw::resolved_mission(spec, spec.seed, *i, params);
         sink.put(
             &format!("replays/run-{i}.json"),
             &serde_json::to_string_pretty(&m).expect("serialisable"),
@@ -601,7 +582,9 @@ fn merge(dirs: &[PathBuf], out: &Path, allow_incomplete: bool) -> Result<(), Cli
             &serde_json::to_string_pretty(&drift).expect("serialisable"),
         )?;
     }
-    let summary = finish(&mut dir, &spec, runs, unreadable, missing, drift)?;
+    // campaigns fly the built-in Fòlaga (the replays are resolved on it)
+    let params = hauv_model::ValidParams::folaga();
+    let summary = finish(&mut dir, &spec, runs, unreadable, missing, drift, &params)?;
     dir.commit().map_err(report)?;
     super::print_stdout(&headline(&summary, out))
 }
