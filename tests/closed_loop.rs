@@ -106,17 +106,18 @@ fn end_state(mut m: Mission, samples: usize) -> Vector6<f64> {
 
 #[test]
 fn fixed_step_is_converged() {
-    // 300 s of the transit (6000 controller samples), including the start transient.
+    // 300 s of the transit (15 000 controller samples at 50 Hz), including the start transient.
     let base = Mission::sampling();
-    let coarse = end_state(base.clone(), 6000);
+    let n = (300.0 / base.controller.sample_time).round() as usize;
+    let coarse = end_state(base.clone(), n);
     let mut half = base.clone();
     half.sim.dt = base.sim.dt / 2.0;
-    let fine = end_state(half, 6000);
+    let fine = end_state(half, n);
     let mut adaptive = base.clone();
     adaptive.sim.integrator = Integrator::Dopri;
     adaptive.sim.rtol = 1e-10;
     adaptive.sim.atol = 1e-12;
-    let reference = end_state(adaptive, 6000);
+    let reference = end_state(adaptive, n);
     // RK4 at h = 10 ms: global error ~ C h⁴, measured ≈ 3e-12 m against both the half step
     // and the adaptive 5(4) solution at 1e-10 relative tolerance; 1e-9 m leaves room for
     // other machines' rounding and would still catch a first- or second-order slip.
@@ -137,7 +138,8 @@ fn fixed_step_is_converged() {
 #[test]
 fn divergence_stops_with_time_and_state_and_keeps_the_log() {
     let mut m = Mission::sampling();
-    // a velocity gain far beyond what a 20 Hz zero-order hold can take on the roll axis
+    // a velocity gain far beyond what a 50 Hz zero-order hold can take on the roll axis
+    // (h·K₂/I_x ≈ 0.02 · 50 / 0.074 ≈ 13.5, against 2)
     m.controller.k2[3] = 50.0;
     let run = simulate(&m, &ValidParams::folaga(), &mut |_| {});
     let e = run.failure.expect("must fail");
@@ -166,7 +168,7 @@ fn bad_mission_files_name_the_field() {
         .to_string();
     assert!(e.contains("phases[1].v_max"), "{e}");
     let mut v = good.clone();
-    v["sim"]["dt"] = serde_json::json!(0.03);
+    v["sim"]["dt"] = serde_json::json!(0.015); // ≤ the 0.02 s sample, but no divisor of it
     let e = Mission::from_file(&write("b.json", &v))
         .unwrap_err()
         .to_string();

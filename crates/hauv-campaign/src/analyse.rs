@@ -1,8 +1,10 @@
 //! One run's bound constants, measured (see the crate docs for the definitions).
 
+use crate::failure::SampledLoop;
 use crate::fit::{Samples, chebyshev, least_squares};
 use hauv_model::{Epsilon, VehicleParams, model_terms};
-use hauv_sim::{Actuation, Mission, PhaseWindow, Record, Run, SimError};
+use hauv_sim::watch::Flag;
+use hauv_sim::{Actuation, Mission, PhaseWindow, Record, Run};
 use nalgebra::{Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
@@ -144,47 +146,7 @@ pub struct RunStats {
     pub beta_norm_max: f64,
 }
 
-/// Why a run stopped early, by cause. Only a divergence is evidence against ultimate
-/// boundedness; the others say the run could not be carried out.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum FailureClass {
-    /// The state left the plausible range (a speed or angular rate beyond 20 m/s, rad/s, or a
-    /// non-finite state).
-    Divergence,
-    /// The model failed (the pitch singularity of J(η), M not positive definite, NaN).
-    ModelError,
-    /// A resource limit (simulated time, steps, log rows) refused or stopped the run.
-    ResourceLimit,
-    /// The adaptive integrator's step fell below its minimum.
-    StepTooSmall,
-    /// Stopped from outside.
-    Interrupted,
-}
-
-impl FailureClass {
-    /// The class of a simulator error.
-    pub fn of(e: &SimError) -> Self {
-        match e {
-            SimError::Diverged { .. } => FailureClass::Divergence,
-            SimError::Model { .. } => FailureClass::ModelError,
-            SimError::LimitExceeded(_) => FailureClass::ResourceLimit,
-            SimError::StepTooSmall { .. } => FailureClass::StepTooSmall,
-            SimError::Interrupted { .. } => FailureClass::Interrupted,
-        }
-    }
-
-    /// The name used in campaign.json and the report.
-    pub fn name(&self) -> &'static str {
-        match self {
-            FailureClass::Divergence => "divergence",
-            FailureClass::ModelError => "model error",
-            FailureClass::ResourceLimit => "resource limit",
-            FailureClass::StepTooSmall => "integrator step too small",
-            FailureClass::Interrupted => "interrupted",
-        }
-    }
-}
+pub use crate::failure::FailureClass;
 
 /// One run of a campaign: what was drawn and what was measured.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -205,10 +167,24 @@ pub struct RunResult {
     /// The failure's cause.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub failure_class: Option<FailureClass>,
-    /// For a divergence: the DOF whose velocity was largest (relative to the 20 m/s, 20 rad/s
-    /// bounds) at the last finite state.
+    /// For a divergence: the DOF whose velocity was largest at the last finite state.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub diverged_dof: Option<String>,
+    /// The failure's cause in words ([`crate::failure::cause`]): a sampled-data instability
+    /// of a named DOF (chatter came first), a heading loss, a divergence of a named DOF, or
+    /// the class of a stop that was no divergence.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cause: Option<String>,
+    /// What the simulator flagged at the controller rate, in order: chatter, heading loss.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub flags: Vec<Flag>,
+    /// Each DOF's sampled velocity loop: the fuzzy gain it tolerates and the largest it saw.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sampled_loop: Option<SampledLoop>,
+    /// Every value the run drew from its generator, by name, in drawing order (so a run can
+    /// be read without replaying the draw).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub drawn: Vec<(String, f64)>,
     /// The measurements (absent when the run failed before any settled sample, or when they
     /// could not be computed: see `analysis_error`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -261,6 +237,7 @@ pub fn analyse(index: u64, run: &Run, mission: &Mission, params: &VehicleParams)
         let i = (0..6).fold(0, |k, i| if nu[i].abs() > nu[k].abs() { i } else { k });
         crate::summary::DOF[i].to_string()
     });
+    let cause = class.map(|c| crate::failure::cause(c, diverged_dof.as_deref(), &run.flags));
     let mut out = RunResult {
         index,
         actuation: mission.actuation,
@@ -270,6 +247,11 @@ pub fn analyse(index: u64, run: &Run, mission: &Mission, params: &VehicleParams)
         failure: run.failure.as_ref().map(|e| e.to_string()),
         failure_class: class,
         diverged_dof,
+        cause,
+        flags: run.flags.clone(),
+        sampled_loop: crate::failure::sampled_loop(&run.log.records, &run.flags, mission, params)
+            .ok(),
+        drawn: Vec::new(),
         stats: None,
         analysis_error: None,
     };

@@ -81,7 +81,9 @@ pub fn run_one(
 ) -> (RunResult, Mission) {
     let mission = resolved_mission(spec, seed, index, params);
     let run = simulate_with(&mission, params, &Limits::default(), stop, &mut |_| {});
-    (analyse(index, &run, &mission, params), mission)
+    let mut r = analyse(index, &run, &mission, params);
+    r.drawn = crate::draw::draw(spec, seed, index).1;
+    (r, mission)
 }
 
 /// Runs the given indices on `threads` threads, calling `done` (from one thread at a time) for

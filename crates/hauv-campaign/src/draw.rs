@@ -64,6 +64,22 @@ impl Pick<'_> {
             Pick::Corner { high, .. } => *high,
         }
     }
+
+    /// One of `xs` (not empty), uniformly; at a corner of `name` (or of every range) the
+    /// largest or least, else the first.
+    fn choice(&mut self, name: &str, xs: &[f64]) -> f64 {
+        match self {
+            Pick::Rng(rng) => xs[rng.random_range(0..xs.len())],
+            Pick::Corner { field, high } => {
+                if field.is_none_or(|f| f == name) {
+                    let f = if *high { f64::max } else { f64::min };
+                    xs.iter().copied().fold(xs[0], f)
+                } else {
+                    xs[0]
+                }
+            }
+        }
+    }
 }
 
 /// The resolved mission of run `index`. It is valid (`hauv simulate --mission` replays it)
@@ -78,16 +94,35 @@ impl Pick<'_> {
 /// assert_ne!(draw_mission(&spec, 1, 9), draw_mission(&spec, 1, 10));
 /// ```
 pub fn draw_mission(spec: &CampaignSpec, seed: u64, index: u64) -> Mission {
-    let mut rng = run_rng(seed, index);
-    let real = rng.random_range(0.0..1.0) < spec.allocation_fraction;
-    let mut m = build(spec, real, &mut Pick::Rng(&mut rng));
-    m.name = format!("campaign run {index} (seed {seed})");
-    m
+    draw(spec, seed, index).0
 }
 
-/// The longest station hold a campaign run is given \[s\]: one hour (at the controller rate
-/// the whole run then logs ≈ 10⁵ rows, half the default `--max-log-rows`).
-pub const MAX_STATION_HOLD: f64 = 3600.0;
+/// [`draw_mission`] and every value drawn for it, by name, in drawing order: `allocation`
+/// (1 for the real-actuator family), each range (`start_offset.x`, `cog_offset.z`, …),
+/// `mdot_compensation` (1 or 0) and `controller_rate` \[Hz\].
+///
+/// # Example
+/// ```
+/// use hauv_campaign::{CampaignSpec, draw::draw};
+/// let (m, drawn) = draw(&CampaignSpec::default(), 1, 0);
+/// let rate = drawn.iter().find(|(n, _)| n == "controller_rate").unwrap().1;
+/// assert_eq!(m.controller.sample_time, 1.0 / rate);
+/// assert_eq!(drawn[0].0, "allocation");
+/// ```
+pub fn draw(spec: &CampaignSpec, seed: u64, index: u64) -> (Mission, Vec<(String, f64)>) {
+    let mut rng = run_rng(seed, index);
+    let real = rng.random_range(0.0..1.0) < spec.allocation_fraction;
+    let mut drawn = vec![("allocation".to_string(), if real { 1.0 } else { 0.0 })];
+    let mut m = build(spec, real, &mut Pick::Rng(&mut rng), &mut drawn);
+    m.name = format!("campaign run {index} (seed {seed})");
+    (m, drawn)
+}
+
+/// The longest station hold a campaign run is given \[s\]: 2000 s, 1.7 × what the built-in
+/// gains need (10 τ* + 240 s ≈ 1200 s). Runs log every controller sample, so at 50 Hz the
+/// longest mission the built-in spec draws, with this hold, stays within the default 2·10⁵
+/// log rows (≈ 1.8·10⁵).
+pub const MAX_STATION_HOLD: f64 = 2000.0;
 
 /// The mission run `index` flies: [`draw_mission`], logged at every controller sample (ω*
 /// and Eq. 15–16 are checked at the controller rate), with the station hold (the phase with
@@ -137,7 +172,7 @@ fn lengthen_station_hold(m: &mut Mission, extra: f64) {
 }
 
 /// The names of the spec's ranges in the order a run draws them.
-pub const RANGE_FIELDS: [&str; 12] = [
+pub const RANGE_FIELDS: [&str; 15] = [
     "current_force",
     "current_direction",
     "start_offset",
@@ -150,6 +185,9 @@ pub const RANGE_FIELDS: [&str; 12] = [
     "quadratic_damping_scale",
     "cog_offset",
     "k2_scale",
+    "controller_rates",
+    "gamma_scale",
+    "sigma_mod",
 ];
 
 /// Checks that every mission the spec can draw is valid and within the default resource
@@ -183,7 +221,12 @@ pub fn check_corners(spec: &CampaignSpec) -> Result<(), (String, String)> {
         for high in [false, true] {
             for &real in &families {
                 // with the longest station hold a run can be given
-                let mut m = build(spec, real, &mut Pick::Corner { field, high });
+                let mut m = build(
+                    spec,
+                    real,
+                    &mut Pick::Corner { field, high },
+                    &mut Vec::new(),
+                );
                 lengthen_station_hold(&mut m, MAX_STATION_HOLD);
                 let end = if high { "max" } else { "min" };
                 let at = match field {
@@ -205,7 +248,12 @@ pub fn check_corners(spec: &CampaignSpec) -> Result<(), (String, String)> {
 
 /// The mission of one family (`real`: `sampling-real` with allocation) with every drawn value
 /// taken from `pick`, in the order of [`RANGE_FIELDS`] (the order pins every published run).
-fn build(spec: &CampaignSpec, real: bool, pick: &mut Pick) -> Mission {
+fn build(
+    spec: &CampaignSpec,
+    real: bool,
+    pick: &mut Pick,
+    drawn: &mut Vec<(String, f64)>,
+) -> Mission {
     let mut m = if real {
         Mission::sampling_real()
     } else {
@@ -216,17 +264,23 @@ fn build(spec: &CampaignSpec, real: bool, pick: &mut Pick) -> Mission {
     } else {
         Actuation::Paper
     };
-    let f = pick.value("current_force", &spec.current_force);
-    let dir = pick.value("current_direction", &spec.current_direction);
+    // every value is drawn through here, and recorded under its name (and axis)
+    let mut v = |name: &str, axis: &str, r: &Range| {
+        let x = pick.value(name, r);
+        drawn.push((format!("{name}{axis}"), x));
+        x
+    };
+    let f = v("current_force", "", &spec.current_force);
+    let dir = v("current_direction", "", &spec.current_direction);
     m.current = SeaCurrent::Force {
         f_w: [f, 0.0, 0.0],
         angles_w: [0.0, 0.0, dir],
     };
-    m.start[0] += pick.value("start_offset", &spec.start_offset);
-    m.start[1] += pick.value("start_offset", &spec.start_offset);
-    let dx = pick.value("station_offset", &spec.station_offset);
-    let dy = pick.value("station_offset", &spec.station_offset);
-    let dz = pick.value("depth_offset", &spec.depth_offset);
+    m.start[0] += v("start_offset", ".x", &spec.start_offset);
+    m.start[1] += v("start_offset", ".y", &spec.start_offset);
+    let dx = v("station_offset", ".x", &spec.station_offset);
+    let dy = v("station_offset", ".y", &spec.station_offset);
+    let dz = v("depth_offset", "", &spec.depth_offset);
     let n = m.phases.len();
     for (k, p) in m.phases.iter_mut().enumerate() {
         p.to[0] += dx;
@@ -236,20 +290,42 @@ fn build(spec: &CampaignSpec, real: bool, pick: &mut Pick) -> Mission {
         }
     }
     let c = &mut m.controller_params;
-    c.m_s = pick.value("mass_scale", &spec.mass_scale);
-    c.i_s = pick.value("inertia_scale", &spec.inertia_scale);
-    c.m_a = pick.value("added_mass_scale", &spec.added_mass_scale);
-    c.d_l = pick.value("linear_damping_scale", &spec.linear_damping_scale);
-    c.d_q = pick.value("quadratic_damping_scale", &spec.quadratic_damping_scale);
-    for k in 0..3 {
-        c.cog_offset[k] = pick.value("cog_offset", &spec.cog_offset);
+    c.m_s = v("mass_scale", "", &spec.mass_scale);
+    c.i_s = v("inertia_scale", "", &spec.inertia_scale);
+    c.m_a = v("added_mass_scale", "", &spec.added_mass_scale);
+    c.d_l = v("linear_damping_scale", "", &spec.linear_damping_scale);
+    c.d_q = v("quadratic_damping_scale", "", &spec.quadratic_damping_scale);
+    for (k, axis) in [".x", ".y", ".z"].iter().enumerate() {
+        c.cog_offset[k] = v("cog_offset", axis, &spec.cog_offset);
     }
     c.why = Some("drawn by the campaign".into());
     if let Some(r) = &spec.k2_scale {
-        let s = pick.value("k2_scale", r);
+        let s = v("k2_scale", "", r);
         m.controller.k2 = m.controller.k2.map(|k| k * s);
     }
     // half the runs with the law the corrected proof needs (−½Ṁz₂), half with the paper's
     m.controller.mdot_compensation = pick.coin(0.5);
+    let mdot = if m.controller.mdot_compensation {
+        1.0
+    } else {
+        0.0
+    };
+    drawn.push(("mdot_compensation".into(), mdot));
+    // drawn after everything the published runs drew, so that those draws are unchanged
+    if !spec.controller_rates.is_empty() {
+        let rate = pick.choice("controller_rates", &spec.controller_rates);
+        m.controller.sample_time = 1.0 / rate;
+        drawn.push(("controller_rate".into(), rate));
+    }
+    if let Some(r) = &spec.gamma_scale {
+        let s = pick.value("gamma_scale", r);
+        drawn.push(("gamma_scale".into(), s));
+        m.controller.fuzzy.gamma = m.controller.fuzzy.gamma.map(|g| g * s);
+    }
+    if let Some(r) = &spec.sigma_mod {
+        let s = pick.value("sigma_mod", r);
+        drawn.push(("sigma_mod".into(), s));
+        m.controller.fuzzy.sigma_mod = s;
+    }
     m
 }

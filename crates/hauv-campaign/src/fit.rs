@@ -121,10 +121,6 @@ pub fn chebyshev(s: &Samples) -> Result<Fit, FitError> {
     on_firing(s, chebyshev_firing)
 }
 
-fn chebyshev_firing(s: &Samples) -> Result<Fit, FitError> {
-    generate(s).map(|(fit, _)| fit)
-}
-
 /// What constraint generation did: LPs solved and the rows of the last one.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Rounds {
@@ -214,7 +210,7 @@ fn generate(s: &Samples) -> Result<(Fit, Rounds), FitError> {
 /// assert!(f.omega < 1e-7);
 /// ```
 pub fn chebyshev_lp(s: &Samples) -> Result<Fit, FitError> {
-    on_firing(s, lp)
+    on_firing(s, |s| in_basis(s, lp))
 }
 
 /// The LP $\min w$ s.t. $-w \le Q\beta - d \le w$ over every sample, in clarabel's form
@@ -289,53 +285,135 @@ pub fn least_squares(s: &Samples) -> Result<Fit, FitError> {
     on_firing(s, least_squares_firing)
 }
 
-fn least_squares_firing(s: &Samples) -> Result<Fit, FitError> {
-    let (n, l) = (s.n(), s.l);
-    if n == 0 {
-        return Err(FitError::Empty);
-    }
-    let a = faer::Mat::<f64>::from_fn(n, l, |k, j| s.q[k * l + j]);
-    // sequential on purpose: faer's default parallelism follows the current rayon pool, whose
-    // size (a campaign's --threads) would then change the rounding of every run's fit
-    let par = faer::Par::Seq;
-    let size = n.min(l);
-    let (mut u, mut v) = (
-        faer::Mat::<f64>::zeros(n, size),
-        faer::Mat::<f64>::zeros(l, size),
-    );
-    let mut sv = faer::diag::Diag::<f64>::zeros(size);
-    let thin = faer::linalg::svd::ComputeSvdVectors::Thin;
-    let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::svd::svd_scratch::<f64>(
-        n,
-        l,
-        thin,
-        thin,
-        par,
-        Default::default(),
-    ));
-    faer::linalg::svd::svd(
-        a.as_ref(),
-        sv.as_mut(),
-        Some(u.as_mut()),
-        Some(v.as_mut()),
-        par,
-        faer::dyn_stack::MemStack::new(&mut mem),
-        Default::default(),
-    )
-    .map_err(|e| FitError::Solver(format!("least squares: SVD {e:?}")))?;
-    // β = Σ_j (u_jᵀd/σ_j) v_j over σ_j above max(n, L)·ε·σ_max (numpy's and faer's rcond)
-    let sigma: Vec<f64> = (0..size).map(|j| sv[j]).collect();
-    let smax = sigma.iter().copied().fold(0.0, f64::max);
-    let tol = n.max(l) as f64 * f64::EPSILON * smax;
-    let mut beta = vec![0.0f64; l];
-    for (j, &sj) in sigma.iter().enumerate() {
-        if sj > tol {
-            let c = (0..n).map(|k| u[(k, j)] * s.d[k]).sum::<f64>() / sj;
-            for (i, b) in beta.iter_mut().enumerate() {
-                *b += c * v[(i, j)];
-            }
+/// $Q = U\Sigma V^T$, faer's thin SVD, keeping the singular values above
+/// $\max(n, L)\,\epsilon\,\sigma_{max}$ (numpy's and faer's rcond).
+struct Basis {
+    /// $U$, row-major `n × r`: orthonormal columns spanning $Q$'s column space.
+    u: Vec<f64>,
+    /// The kept $\sigma_j$.
+    sigma: Vec<f64>,
+    /// $V$, row-major `l × r`.
+    v: Vec<f64>,
+}
+
+impl Basis {
+    fn of(s: &Samples) -> Result<Self, FitError> {
+        let (n, l) = (s.n(), s.l);
+        if n == 0 {
+            return Err(FitError::Empty);
         }
+        let a = faer::Mat::<f64>::from_fn(n, l, |k, j| s.q[k * l + j]);
+        // sequential on purpose: faer's default parallelism follows the current rayon pool,
+        // whose size (a campaign's --threads) would then change the rounding of every run's fit
+        let par = faer::Par::Seq;
+        let size = n.min(l);
+        let (mut u, mut v) = (
+            faer::Mat::<f64>::zeros(n, size),
+            faer::Mat::<f64>::zeros(l, size),
+        );
+        let mut sv = faer::diag::Diag::<f64>::zeros(size);
+        let thin = faer::linalg::svd::ComputeSvdVectors::Thin;
+        let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::svd::svd_scratch::<f64>(
+            n,
+            l,
+            thin,
+            thin,
+            par,
+            Default::default(),
+        ));
+        faer::linalg::svd::svd(
+            a.as_ref(),
+            sv.as_mut(),
+            Some(u.as_mut()),
+            Some(v.as_mut()),
+            par,
+            faer::dyn_stack::MemStack::new(&mut mem),
+            Default::default(),
+        )
+        .map_err(|e| FitError::Solver(format!("SVD {e:?}")))?;
+        let smax = (0..size).map(|j| sv[j]).fold(0.0, f64::max);
+        let tol = n.max(l) as f64 * f64::EPSILON * smax;
+        let keep: Vec<usize> = (0..size).filter(|&j| sv[j] > tol).collect();
+        Ok(Basis {
+            u: (0..n)
+                .flat_map(|k| keep.iter().map(move |&j| (k, j)))
+                .map(|(k, j)| u[(k, j)])
+                .collect(),
+            sigma: keep.iter().map(|&j| sv[j]).collect(),
+            v: (0..l)
+                .flat_map(|i| keep.iter().map(move |&j| (i, j)))
+                .map(|(i, j)| v[(i, j)])
+                .collect(),
+        })
     }
+
+    fn rank(&self) -> usize {
+        self.sigma.len()
+    }
+
+    /// β = V Σ⁻¹ γ: the consequents whose $Q\beta$ is $U\gamma$.
+    fn beta(&self, gamma: &[f64]) -> Vec<f64> {
+        let (r, l) = (self.rank(), self.v.len() / self.rank().max(1));
+        (0..l)
+            .map(|i| {
+                (0..r)
+                    .map(|j| self.v[i * r + j] * gamma[j] / self.sigma[j])
+                    .sum()
+            })
+            .collect()
+    }
+}
+
+/// The Chebyshev fit in the basis $U$ of $Q$'s column space: where $z_2$ barely moves, $Q$'s
+/// columns are nearly collinear (σ_min/σ_max ≈ 10⁻⁵ on a station keeping) and the optimum
+/// needs |β| ~ 10³ against |d| ~ 10⁻²; an interior-point solve in β then stops with an
+/// attained error 0.2 % above the optimum (measured on run 0 of seed 1, sway). In $\gamma =
+/// \Sigma V^T\beta$ the columns are orthonormal and the LP is well scaled.
+fn chebyshev_firing(s: &Samples) -> Result<Fit, FitError> {
+    in_basis(s, |u| generate(u).map(|(f, _)| f))
+}
+
+/// Solves a Chebyshev fit `solve` in the basis $U$ and maps its $\gamma$ back to β.
+fn in_basis(
+    s: &Samples,
+    solve: impl Fn(&Samples) -> Result<Fit, FitError>,
+) -> Result<Fit, FitError> {
+    let basis = Basis::of(s)?;
+    if basis.rank() == 0 {
+        // Q = 0 to rounding: no rule can contribute
+        let beta = vec![0.0; s.l];
+        return Ok(Fit {
+            omega: s.max_error(&beta),
+            beta,
+        });
+    }
+    let fit = solve(&Samples {
+        q: &basis.u,
+        d: s.d,
+        l: basis.rank(),
+    })?;
+    let beta = basis.beta(&fit.beta);
+    if !beta.iter().all(|b| b.is_finite()) {
+        return Err(FitError::Solver("Chebyshev fit: not finite".into()));
+    }
+    Ok(Fit {
+        omega: s.max_error(&beta),
+        beta,
+    })
+}
+
+fn least_squares_firing(s: &Samples) -> Result<Fit, FitError> {
+    let basis = Basis::of(s)?;
+    let (n, r) = (s.n(), basis.rank());
+    // β = Σ_j (u_jᵀd/σ_j) v_j: the minimum-norm solution
+    let gamma: Vec<f64> = (0..r)
+        .map(|j| (0..n).map(|k| basis.u[k * r + j] * s.d[k]).sum::<f64>())
+        .collect();
+    let beta = if r == 0 {
+        vec![0.0; s.l]
+    } else {
+        basis.beta(&gamma)
+    };
     if !beta.iter().all(|b| b.is_finite()) {
         return Err(FitError::Solver("least squares: not finite".into()));
     }

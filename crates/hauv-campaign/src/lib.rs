@@ -39,6 +39,7 @@
 pub mod analyse;
 pub mod campaign;
 pub mod draw;
+pub mod failure;
 pub mod fit;
 pub mod radii;
 pub mod runs;

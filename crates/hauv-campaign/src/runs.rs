@@ -299,6 +299,10 @@ mod tests {
                 failure: None,
                 failure_class: None,
                 diverged_dof: None,
+                cause: None,
+                flags: vec![],
+                sampled_loop: None,
+                drawn: vec![],
                 stats: None,
                 analysis_error: None,
             };

@@ -60,6 +60,17 @@ pub struct CampaignSpec {
     /// Factor on the velocity-loop gains $K_2$ (1 = the mission's); `None`: gains not varied.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub k2_scale: Option<Range>,
+    /// Controller sample rates \[Hz\] a run draws from, uniformly (one: fixed; empty: the
+    /// mission's own). The zero-order hold's rate decides whether the roll loop's adapted
+    /// gain stays inside its sampled-data limit ([`crate::failure`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub controller_rates: Vec<f64>,
+    /// Factor on the adaptation gain Γ of every DOF (1 = the paper's Γ = 1); `None`: not varied.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gamma_scale: Option<Range>,
+    /// σ-modification σ_m of the adaptation law (0 = the paper's); `None`: not varied.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sigma_mod: Option<Range>,
     /// Simulated length of each parameter-drift run (station keeping) \[s\].
     pub drift_duration: f64,
     /// Why the numbers are what they are, in one place.
@@ -85,8 +96,11 @@ impl Default for CampaignSpec {
             quadratic_damping_scale: Range::new(0.7, 1.3, "drag coefficients ±30 %"),
             cog_offset: Range::new(-0.003, 0.003, "COG estimate ±3 mm per axis (BG is 20 mm)"),
             k2_scale: None,
+            controller_rates: vec![20.0, 50.0],
+            gamma_scale: None,
+            sigma_mod: None,
             drift_duration: 7200.0,
-            notes: "built-in spec: the paper's mission family (paper actuation) and the real-actuator family (allocation), with current, geometry and controller model error drawn per run".into(),
+            notes: "built-in spec: the paper's mission family (paper actuation) and the real-actuator family (allocation), with current, geometry and controller model error drawn per run; the controller at 20 Hz (the rate the paper's failures were found at) or 50 Hz (the built-in missions' rate), half the runs each".into(),
         }
     }
 }
@@ -173,7 +187,9 @@ impl CampaignSpec {
             ("cog_offset", &self.cog_offset, false),
         ];
         let k2 = self.k2_scale.iter().map(|r| ("k2_scale", r, true));
-        for (name, r, positive) in ranges.into_iter().chain(k2) {
+        let gamma = self.gamma_scale.iter().map(|r| ("gamma_scale", r, false));
+        let sigma = self.sigma_mod.iter().map(|r| ("sigma_mod", r, false));
+        for (name, r, positive) in ranges.into_iter().chain(k2).chain(gamma).chain(sigma) {
             if !(r.min.is_finite() && r.max.is_finite()) {
                 return Err(bad(name, "expected finite min and max".into()));
             }
@@ -196,6 +212,38 @@ impl CampaignSpec {
                     ),
                 ));
             }
+        }
+        for (name, r) in [
+            ("gamma_scale", &self.gamma_scale),
+            ("sigma_mod", &self.sigma_mod),
+        ] {
+            if let Some(r) = r
+                && r.min < 0.0
+            {
+                return Err(bad(
+                    name,
+                    format!("expected ≥ 0, found min {}", hauv_model::fmt_num(r.min)),
+                ));
+            }
+        }
+        if self.controller_rates.len() > 16 {
+            return Err(bad(
+                "controller_rates",
+                format!("at most 16 rates, found {}", self.controller_rates.len()),
+            ));
+        }
+        if let Some(r) = self
+            .controller_rates
+            .iter()
+            .find(|r| !(r.is_finite() && **r >= 1.0 && **r <= 1000.0))
+        {
+            return Err(bad(
+                "controller_rates",
+                format!(
+                    "expected rates within [1, 1000] Hz, found {}",
+                    hauv_model::fmt_num(*r)
+                ),
+            ));
         }
         if self.current_force.min < 0.0 || self.current_force.max > hauv_sim::MAX_CURRENT_FORCE {
             return Err(bad(

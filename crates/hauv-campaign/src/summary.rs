@@ -128,6 +128,44 @@ pub struct WindowSummary {
     pub exceeds_level: usize,
 }
 
+/// A run whose chattering DOF's adapted fuzzy gain passed what its sampled loop tolerates
+/// ([`crate::failure`]), with the numbers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Chatter {
+    /// Run index.
+    pub run: u64,
+    /// The DOF that chattered.
+    pub dof: String,
+    /// The controller rate \[Hz\].
+    pub rate: f64,
+    /// When the chatter was flagged \[s\].
+    pub onset: f64,
+    /// The fuzzy gain $g_F = -Q'(0)^T\beta$ there.
+    pub gain: f64,
+    /// The largest the sampled loop tolerates, on the controller's inertia estimate.
+    pub limit: f64,
+    /// The same on the plant's inertia.
+    pub limit_plant: f64,
+    /// Whether the run then diverged.
+    pub diverged: bool,
+}
+
+/// The runs of one controller rate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RateSummary {
+    /// The rate \[Hz\].
+    pub rate: f64,
+    /// Runs flown at it.
+    pub runs: usize,
+    /// Those that failed by divergence (any cause).
+    pub diverged: Vec<u64>,
+    /// Completed runs among them that chattered.
+    pub chattering: Vec<u64>,
+    /// Tightness of the ultimate bound against the printed radius.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tightness_printed: Option<Distribution>,
+}
+
 /// The campaign summary (`campaign.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CampaignSummary {
@@ -135,10 +173,25 @@ pub struct CampaignSummary {
     pub runs: usize,
     /// Runs that stopped early (their indices).
     pub failed: Vec<u64>,
-    /// The failed runs by cause (`divergence (roll)`, `model error`, `resource limit`,
-    /// `integrator step too small`): only a divergence is evidence against UUB.
+    /// The failed runs by cause (`sampled-data instability (roll)`, `heading loss, then
+    /// divergence`, `divergence (pitch)`, `model error`, `resource limit`, `integrator step
+    /// too small`): only a divergence is evidence against UUB, and a sampled-data
+    /// instability only against the sampled implementation.
     #[serde(default)]
     pub failure_classes: Vec<(String, Vec<u64>)>,
+    /// Completed runs in which chatter was flagged (a sampled loop at its stability limit
+    /// that did not diverge in the time flown: their statistics are in, but say so).
+    #[serde(default)]
+    pub chattering: Vec<u64>,
+    /// Completed runs that lost their heading (|ψ̃| > 0.5 rad) at some point.
+    #[serde(default)]
+    pub heading_lost: Vec<u64>,
+    /// Runs per controller rate \[Hz\] (from what each run drew), with their failures.
+    #[serde(default)]
+    pub per_rate: Vec<RateSummary>,
+    /// Every run in which chatter was flagged, with its fuzzy gain and the sampled limit.
+    #[serde(default)]
+    pub chatter: Vec<Chatter>,
     /// Completed runs with measurements: the population of every bound statistic below.
     pub measured: usize,
     /// Completed runs whose measurements could not be computed (`analysis_error` in
@@ -370,10 +423,10 @@ pub fn summarise(runs: &[RunResult], drift: Vec<DriftSeries>) -> CampaignSummary
         .collect();
     let mut failure_classes: Vec<(String, Vec<u64>)> = Vec::new();
     for r in &failed {
-        let name = match (r.failure_class, &r.diverged_dof) {
-            (Some(FailureClass::Divergence), Some(dof)) => format!("divergence ({dof})"),
-            (Some(c), _) => c.name().to_string(),
-            (None, _) => "unclassified".to_string(),
+        let name = match (&r.cause, r.failure_class) {
+            (Some(c), _) => c.clone(),
+            (None, Some(c)) => c.name().to_string(),
+            (None, None) => "unclassified".to_string(),
         };
         match failure_classes.iter_mut().find(|(n, _)| *n == name) {
             Some((_, v)) => v.push(r.index),
@@ -407,10 +460,79 @@ pub fn summarise(runs: &[RunResult], drift: Vec<DriftSeries>) -> CampaignSummary
         })
         .collect();
     let radius_names = ["printed", "cauchy_schwarz", "block", "region", "level"];
+    let flagged = |f: fn(&hauv_sim::watch::Flag) -> bool| -> Vec<u64> {
+        measured
+            .iter()
+            .filter(|r| r.flags.iter().any(f))
+            .map(|r| r.index)
+            .collect()
+    };
+    let chattering = flagged(|f| matches!(f, hauv_sim::watch::Flag::Chatter { .. }));
+    let heading_lost = flagged(|f| matches!(f, hauv_sim::watch::Flag::HeadingLoss { .. }));
+    let rate_of = |r: &RunResult| {
+        r.drawn
+            .iter()
+            .find(|(n, _)| n == "controller_rate")
+            .map(|x| x.1)
+    };
+    let mut rates: Vec<f64> = runs.iter().filter_map(|r| rate_of(r)).collect();
+    rates.sort_by(f64::total_cmp);
+    rates.dedup();
+    let per_rate = rates
+        .iter()
+        .map(|&rate| {
+            let at: Vec<&RunResult> = runs
+                .iter()
+                .copied()
+                .filter(|r| rate_of(r) == Some(rate))
+                .collect();
+            RateSummary {
+                rate,
+                runs: at.len(),
+                diverged: at
+                    .iter()
+                    .filter(|r| r.failure_class == Some(FailureClass::Divergence))
+                    .map(|r| r.index)
+                    .collect(),
+                chattering: at
+                    .iter()
+                    .filter(|r| chattering.contains(&r.index))
+                    .map(|r| r.index)
+                    .collect(),
+                tightness_printed: Tightness::of(
+                    at.iter().copied().filter(|r| r.failure.is_none()),
+                )
+                .printed,
+            }
+        })
+        .collect();
     CampaignSummary {
         runs: runs.len(),
         failed: failed.iter().map(|r| r.index).collect(),
         failure_classes,
+        chattering,
+        heading_lost,
+        per_rate,
+        chatter: runs
+            .iter()
+            .filter_map(|r| {
+                let (t, dof) = r.flags.iter().find_map(|f| match f {
+                    hauv_sim::watch::Flag::Chatter { t, dof } => Some((*t, *dof)),
+                    _ => None,
+                })?;
+                let l = r.sampled_loop.as_ref()?;
+                Some(Chatter {
+                    run: r.index,
+                    dof: DOF[dof].to_string(),
+                    rate: 1.0 / l.sample_time,
+                    onset: t,
+                    gain: l.slope_at_chatter?,
+                    limit: l.slope_limit[dof],
+                    limit_plant: l.slope_limit_plant[dof],
+                    diverged: r.failure_class == Some(FailureClass::Divergence),
+                })
+            })
+            .collect(),
         measured: measured.len(),
         unanalysable: runs
             .iter()

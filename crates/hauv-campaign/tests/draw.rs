@@ -180,10 +180,10 @@ fn a_seed_draws_the_same_missions_in_every_version() {
 }
 
 /// The corner check judges only the mission families the spec flies: a station 800 m further
-/// out on both axes, with the longest station hold (an hour) and a log row per controller
-/// sample, fits the default 2·10⁵ log rows for `sampling` (≈ 8 500 s at 20 Hz) but not for
-/// `sampling-real` (its 0.4 m/s transit: ≈ 13 000 s), so it is accepted with no allocation
-/// runs and refused, naming the field, as soon as there are any.
+/// out on both axes, with the longest station hold (2000 s) and a log row per 20 Hz
+/// controller sample, fits the default 2·10⁵ log rows for `sampling` (≈ 6 900 s) but not
+/// for `sampling-real` (its 0.4 m/s transit: ≈ 11 500 s), so it is accepted with no
+/// allocation runs and refused, naming the field, as soon as there are any.
 #[test]
 fn the_corner_check_covers_the_families_the_spec_flies() {
     use hauv_campaign::draw::check_corners;
@@ -194,6 +194,7 @@ fn the_corner_check_covers_the_families_the_spec_flies() {
             max: 800.0,
             why: "far".into(),
         },
+        controller_rates: vec![20.0],
         ..CampaignSpec::default()
     };
     assert_eq!(check_corners(&far(0.0)), Ok(()));

@@ -97,12 +97,33 @@ fn run_indices_records_every_run_as_run_one_gives_it() {
             (r.clone(), m.clone()),
             run_one(&spec, 2, r.index, &p, &never)
         );
-        // a run that diverged is recorded too: runs 5 and 3 of seed 2 both diverge in roll
-        // (at 46.7 s and 138.75 s; 2.0 and 5.6 N of current) — before their settling time
-        // 3 τ* ≈ 288 s, so with no statistics; only an interrupted run would not be recorded
+        // run 5 of seed 2 draws a 20 Hz controller: roll chatters sample for sample from
+        // 20.4 s, its adapted fuzzy gain (2.68) past what the sampled loop tolerates (2.24 on
+        // the controller's inertia estimate), and it diverges at 46.7 s — recorded, with its
+        // cause; run 3 draws 50 Hz (limit 7.2) and completes, its roll gain staying ≤ 2.8
         use hauv_campaign::analyse::FailureClass;
-        assert_eq!(r.failure_class, Some(FailureClass::Divergence), "{r:?}");
-        assert_eq!(r.diverged_dof.as_deref(), Some("roll"));
-        assert!(r.simulated < 288.0 && r.stats.is_none() && r.analysis_error.is_none());
+        let rate = r
+            .drawn
+            .iter()
+            .find(|(n, _)| n == "controller_rate")
+            .unwrap()
+            .1;
+        let l = r.sampled_loop.clone().expect("the sampled loops");
+        if r.index == 5 {
+            assert_eq!(rate, 20.0);
+            assert_eq!(r.failure_class, Some(FailureClass::Divergence), "{r:?}");
+            assert_eq!(r.cause.as_deref(), Some("sampled-data instability (roll)"));
+            let hauv_sim::watch::Flag::Chatter { t, dof } = r.flags[0] else {
+                panic!("{:?}", r.flags)
+            };
+            assert!(dof == 3 && t < r.simulated, "{:?}", r.flags);
+            assert!(l.slope_at_chatter.unwrap() > l.slope_limit[3], "{l:?}");
+        } else {
+            assert_eq!((rate, &r.failure, r.stats.is_some()), (50.0, &None, true));
+            assert!(
+                r.flags.is_empty() && l.slope_max[3] < l.slope_limit[3],
+                "{l:?}"
+            );
+        }
     }
 }

@@ -169,7 +169,10 @@ fn a_replay_file_reproduces_the_run_bit_for_bit() {
     let back: hauv_sim::Mission = hauv_model::from_json_str(&text, "replay").unwrap();
     let back = back.validated("replay").unwrap();
     let run = hauv_sim::simulate(&back, &p, &mut |_| {});
-    let again = hauv_campaign::analyse(3, &run, &back, &p);
+    let mut again = hauv_campaign::analyse(3, &run, &back, &p);
+    // what was drawn is the campaign's record of the run, not something the replay measures
+    assert!(again.drawn.is_empty() && r.drawn.len() > 10);
+    again.drawn = hauv_campaign::draw::draw(&spec, 1, 3).1;
     assert_eq!(
         serde_json::to_string(&r).unwrap(),
         serde_json::to_string(&again).unwrap()

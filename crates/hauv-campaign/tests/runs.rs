@@ -18,6 +18,10 @@ fn run(index: u64, simulated: f64) -> RunResult {
         failure: Some("interrupted".into()),
         failure_class: Some(hauv_campaign::analyse::FailureClass::Interrupted),
         diverged_dof: None,
+        cause: None,
+        flags: vec![],
+        sampled_loop: None,
+        drawn: vec![],
         stats: None,
         analysis_error: None,
     }

@@ -89,6 +89,10 @@ fn result(r: &Run, with_stats: bool) -> RunResult {
         failure: r.failure.map(String::from),
         failure_class: class,
         diverged_dof: (class == Some(FailureClass::Divergence)).then(|| "roll".to_string()),
+        cause: class.map(|c| hauv_campaign::failure::cause(c, Some("roll"), &[])),
+        flags: vec![],
+        sampled_loop: None,
+        drawn: vec![],
         stats: with_stats.then_some(stats),
         analysis_error: None,
     }

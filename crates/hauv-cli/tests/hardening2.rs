@@ -198,7 +198,7 @@ fn resume_reads_every_run_past_many_bad_lines_and_compacts() {
     a.push("--resume");
     let (code, out_text, err) = hauv(&a);
     assert_eq!(code, 0, "{err}");
-    assert!(out_text.starts_with("3 runs"), "{out_text}");
+    assert!(out_text.starts_with("3 of 3 runs:"), "{out_text}");
     assert!(err.contains("run 99 is outside the campaign"), "{err}");
     assert!(
         err.contains("rewritten with the 3 good line(s) (151 unreadable"),

@@ -354,7 +354,26 @@ pub fn campaign_html(s: &CampaignSummary, figures: &[(&str, String)], seed: u64)
                     h2 { "Runs that failed, by cause" }
                     p { (s.failed.len()) " of " (s.runs) " runs (" (f(100.0 * s.failed.len() as f64 / s.runs.max(1) as f64, 1)) " %) stopped early. Only a divergence (the state leaving the plausible range: a speed beyond 20 m/s or an angular rate beyond 20 rad/s) is evidence against ultimate boundedness — and then for this simulation of a sampled implementation of the law (the controller's zero-order hold at its sample rate), not for the continuous-time law; the other causes say the run could not be carried out. " (divergences) " diverged." }
                     ul { @for (c, ids) in &s.failure_classes { li { (c) ": " (ids.len()) " — " (list(ids)) } } }
-                    p { "Each run's failure, with its time and last finite state, is in runs.jsonl; the statistics below are over the " (s.measured) " runs that completed." }
+                    p { "A " em { "sampled-data instability" } " is a divergence that sample-to-sample chatter of the named DOF's velocity error preceded (flagged when z₂ᵢ had alternated in sign at every one of 20 consecutive samples): the sign of a sampled loop whose pole has crossed −1. A " em { "heading loss" } " is one that a yaw error beyond 0.5 rad preceded. Each run's failure, with its time and last finite state, is in runs.jsonl; the statistics below are over the " (s.measured) " runs that completed." }
+                }
+                @if !s.chatter.is_empty() {
+                    h2 { "Chatter and the sampled loop's limit" }
+                    p { "Held over a sample h, a DOF's velocity loop ν⁺ ≈ (1 − h k_eff/m) ν, k_eff = k₂ + m̂(k₁ + κ) + g_F, is unstable once k_eff > 2m/h; g_F = −Q′(0)ᵀβᵢ is the gain the adapted fuzzy term adds (the paper's law, without σ-modification or projection, lets it grow). The limit g_lim = 2m̂/h − k₂ − m̂(k₁ + κ) is on the controller's inertia estimate m̂; on the plant's it is lower where m̂ overestimates. In continuous time there is no such limit: these runs show the ultimate-boundedness claim failing for a sampled implementation of the law, not for the law." }
+                    table {
+                        tr { th { "run" } th { "DOF" } th { "rate [Hz]" } th { "chatter from [s]" } th { "g_F there" } th { "g_lim (m̂)" } th { "g_lim (plant)" } th { "then" } }
+                        @for c in &s.chatter {
+                            tr { td { (c.run) } td { (c.dof) } td { (f(c.rate, 0)) } td { (f(c.onset, 2)) } td { (f(c.gain, 3)) } td { (f(c.limit, 3)) } td { (f(c.limit_plant, 3)) } td { @if c.diverged { "diverged" } @else { "completed (its statistics are in)" } } }
+                        }
+                    }
+                }
+                @if !s.per_rate.is_empty() {
+                    h2 { "By controller rate" }
+                    table {
+                        tr { th { "rate [Hz]" } th { "runs" } th { "diverged" } th { "completed but chattering" } th { "tightness vs printed" } }
+                        @for r in &s.per_rate {
+                            tr { td { (f(r.rate, 0)) } td { (r.runs) } td { (r.diverged.len()) } td { (r.chattering.len()) } td { (dist(&r.tightness_printed, 5)) } }
+                        }
+                    }
                 }
                 @if !s.unanalysable.is_empty() || !s.missing.is_empty() || s.unreadable_lines > 0 {
                     h2 { "Runs without measurements" }

@@ -79,6 +79,9 @@ pub struct Run {
     pub flagged_samples: usize,
     /// Allocation samples solved at reduced accuracy.
     pub almost_solved_samples: usize,
+    /// Early signs of trouble seen at the controller rate ([`crate::watch`]): chatter of a
+    /// velocity error, a lost heading.
+    pub flags: Vec<crate::watch::Flag>,
 }
 
 fn show(x: &PlantState) -> String {
@@ -118,6 +121,8 @@ pub struct ClosedLoop {
     pub flagged_samples: usize,
     /// Allocation samples clarabel solved at reduced accuracy (`AlmostSolved`).
     pub almost_solved_samples: usize,
+    /// Watches every sample for chatter and heading loss.
+    pub watch: crate::watch::Watch,
 }
 
 impl ClosedLoop {
@@ -161,6 +166,7 @@ impl ClosedLoop {
             }),
             flagged_samples: 0,
             almost_solved_samples: 0,
+            watch: crate::watch::Watch::default(),
         }
     }
 
@@ -209,6 +215,7 @@ impl ClosedLoop {
             .controller
             .compute(&r, &m)
             .map_err(|e| fail(&self.state, e))?;
+        self.watch.observe(t, &out.z2, out.eta_tilde[5]);
         let (u, alloc) = match (&mut self.allocator, self.mission.actuation) {
             (Some(a), Actuation::Allocation) => {
                 let al = a.allocate(&AllocInput {
@@ -401,6 +408,7 @@ pub fn simulate_with(
             actuation: mission.actuation,
             flagged_samples: 0,
             almost_solved_samples: 0,
+            flags: Vec::new(),
         };
     }
     let ts = mission.controller.sample_time;
@@ -443,6 +451,7 @@ pub fn simulate_with(
         actuation: mission.actuation,
         flagged_samples: cl.flagged_samples,
         almost_solved_samples: cl.almost_solved_samples,
+        flags: cl.watch.flags,
     }
 }
 

@@ -13,6 +13,7 @@ mod limits;
 mod log;
 mod metrics;
 mod mission;
+pub mod watch;
 
 pub use actuation::Actuation;
 pub use closed_loop::{ClosedLoop, Run, SimError, simulate, simulate_with};

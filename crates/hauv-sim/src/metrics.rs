@@ -88,6 +88,9 @@ pub struct Metrics {
     /// Jet energy $\int \sum_j |u_j|\,|v_j|\,dt$ with $v_j$ the body velocity along jet $j$
     /// (`allocation` only; the useful mechanical work, pump losses not modelled) \[J\].
     pub jet_energy: f64,
+    /// Early signs of trouble seen at the controller rate: chatter of a velocity error
+    /// (a sampled loop at or near its stability limit), a lost heading ([`crate::watch`]).
+    pub flags: Vec<crate::watch::Flag>,
 }
 
 /// Computes the metrics from the (decimated) log by the trapezoid/left-point rule.
@@ -195,6 +198,7 @@ pub fn metrics(run: &Run, params: &hauv_model::VehicleParams) -> Metrics {
                 })
                 .sum()
         }),
+        flags: run.flags.clone(),
     }
 }
 
