@@ -51,6 +51,11 @@ pub struct RunTightness {
     pub region: Option<f64>,
     /// Against [`Radii::level`].
     pub level: Option<f64>,
+    /// The scaled variant: $\max_j \sup_t|z_j(t)| / \bar z_j$, each of the 12 components of
+    /// $z$ against its own bound on the level set ([`RunStats::level_component`]), so that no
+    /// metres, radians and their rates are added.
+    #[serde(default)]
+    pub scaled: Option<f64>,
 }
 
 /// The tightness of one empirical bound against one radius: 0 when nothing was seen, ∞
@@ -119,6 +124,11 @@ pub struct RunStats {
     pub phi_l2: f64,
     /// The radii, printed to level set.
     pub radii: Radii,
+    /// The level set's bound on each component of $z = (z_1, z_2)$: $\max|z_j|$ on it
+    /// (m, m, m, rad, rad, rad, then m/s … rad/s).
+    pub level_component: [f64; 12],
+    /// $\sup|z_j(t)|$ over the ultimate window, per component.
+    pub empirical_component: [f64; 12],
     /// The ε range flown, `[[x_p min, max], [ε_b min, max]]` (the level set's corners).
     pub eps_range: [[f64; 2]; 2],
     /// The empirical ultimate bound: $\sup\|z(t)\|_2$ over the final part of the holds,
@@ -409,13 +419,27 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
             masses.push(t.mass_matrix());
         }
     }
+    let level = crate::radii::level_set(&c.k1, &c.k2, &omega_star, &masses);
     let radii = Radii {
         printed: phi_printed / rho,
         cauchy_schwarz: phi_l2 / rho,
         block: crate::radii::block_radius(phi_l2, rho1, rho2),
         region: crate::radii::region_radius(&c.k1, &c.k2, &omega_star),
-        level: crate::radii::level_radius(&c.k1, &c.k2, &omega_star, &masses),
+        level: level.radius,
     };
+    let mut empirical_component = [0.0f64; 12];
+    for r in recs
+        .iter()
+        .filter(|r| in_hold_after(r, &run.phases, ULTIMATE_AFTER * tau_star, t_end))
+    {
+        for (j, e) in empirical_component.iter_mut().enumerate() {
+            let z = if j < 6 { r.z1[j] } else { r.z2[j - 6] };
+            *e = e.max(z.abs());
+        }
+    }
+    let scaled = (0..12)
+        .map(|j| tightness(empirical_component[j], level.component[j]))
+        .try_fold(0.0f64, |m, t| t.map(|t| m.max(t)));
     let empirical = ultimate.sup;
     let empirical_settled = settled.iter().map(|(_, r)| znorm(r)).fold(0.0, f64::max);
     let empirical_per_phase = run
@@ -487,6 +511,7 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
         block: tightness(empirical, radii.block),
         region: tightness(empirical, radii.region),
         level: tightness(empirical, radii.level),
+        scaled,
     };
     Ok(RunStats {
         tau_star,
@@ -501,6 +526,8 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
         phi_sqrt6,
         phi_l2,
         radii,
+        level_component: level.component,
+        empirical_component,
         eps_range,
         empirical,
         windows,
@@ -539,6 +566,8 @@ mod tests {
                 region: 0.1,
                 level: 2.0,
             },
+            level_component: [1.0; 12],
+            empirical_component: [0.01; 12],
             eps_range: [[0.0, 0.01], [0.5, 0.6]],
             empirical: 0.05,
             windows: vec![Window {
@@ -554,6 +583,7 @@ mod tests {
                 block: Some(0.05 / 0.6),
                 region: None,
                 level: Some(0.025),
+                scaled: Some(0.1),
             },
             eq15_violations: 0,
             eq16_violations: 0,

@@ -174,6 +174,20 @@ fn region(
     (d, x0, c)
 }
 
+/// The level set of the argument: $c^* = \max_R V_z$, the radius $\max\|z\|$ on
+/// $\{V_z \le c^*\}$, and the same per component (the scaled variant: each of the 12
+/// components of $z$ against its own bound, so that no m, rad, m/s and rad/s are added).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LevelSet {
+    /// $c^*$, the level \[the units of $V$\].
+    pub cstar: f64,
+    /// $\sqrt{2c^*/\lambda_{min}}$.
+    pub radius: f64,
+    /// $\max|z_j|$ on the level set, $\sqrt{2c^*(P^{-1})_{jj}}$ with $P = \mathrm{diag}(I, M)$
+    /// (a linear function's maximum on an ellipsoid), worst over the mass matrices.
+    pub component: [f64; 12],
+}
+
 /// The level-set radius: $\sqrt{2c^*/\lambda_{min}}$ with $c^* = \max_R V_z$ and
 /// $\lambda_{min}$ the least eigenvalue of $\mathrm{diag}(I, M)$, both taken at their worst
 /// over the given mass matrices (the controller's $\hat M$ at the corners of the ε range
@@ -195,12 +209,45 @@ pub fn level_radius(
     omega: &[f64; 6],
     masses: &[nalgebra::Matrix6<f64>],
 ) -> f64 {
+    level_set(k1, k2, omega, masses).radius
+}
+
+/// [`level_radius`] with its level and per-component bounds.
+///
+/// # Example
+/// ```
+/// use hauv_campaign::radii::level_set;
+/// use nalgebra::Matrix6;
+/// let (k1, k2, w) = ([0.1; 6], [0.5; 6], [0.3, 0.2, 0.1, 0.0, 0.05, 0.0]);
+/// let m = Matrix6::from_diagonal_element(4.0);
+/// let l = level_set(&k1, &k2, &w, &[m]);
+/// // z₁'s components are bounded by √(2c*), z₂'s by √(2c*/4); the radius by the loosest
+/// assert!((l.component[0] - (2.0 * l.cstar).sqrt()).abs() < 1e-12);
+/// assert!((l.component[6] - (2.0 * l.cstar / 4.0).sqrt()).abs() < 1e-12);
+/// assert!((l.radius - l.component[0]).abs() < 1e-12);
+/// ```
+pub fn level_set(
+    k1: &[f64; 6],
+    k2: &[f64; 6],
+    omega: &[f64; 6],
+    masses: &[nalgebra::Matrix6<f64>],
+) -> LevelSet {
     let mut cstar: f64 = 0.0;
     let mut lmin = f64::INFINITY;
+    let mut pinv_diag = [0.0f64; 12];
     for m in masses {
         let mut p = DMatrix::identity(12, 12);
         p.view_mut((6, 6), (6, 6)).copy_from(m);
         lmin = lmin.min(m.symmetric_eigenvalues().min().min(1.0));
+        match m.try_inverse() {
+            Some(mi) => {
+                for (j, x) in pinv_diag.iter_mut().enumerate() {
+                    let v = if j < 6 { 1.0 } else { mi[(j - 6, j - 6)] };
+                    *x = x.max(v);
+                }
+            }
+            None => pinv_diag = [f64::INFINITY; 12],
+        }
         for pattern in 0..64u32 {
             let sign: [f64; 6] =
                 std::array::from_fn(|i| if pattern >> i & 1 == 1 { -1.0 } else { 1.0 });
@@ -212,8 +259,14 @@ pub fn level_radius(
             cstar = cstar.max(0.5 * max_quadratic_on_ellipsoid(&p, &d, &x0, c).0);
         }
     }
-    if lmin.is_nan() || lmin <= 0.0 {
-        return f64::INFINITY;
+    let radius = if lmin.is_nan() || lmin <= 0.0 {
+        f64::INFINITY
+    } else {
+        (2.0 * cstar / lmin).sqrt()
+    };
+    LevelSet {
+        cstar,
+        radius,
+        component: pinv_diag.map(|x| (2.0 * cstar * x).sqrt()),
     }
-    (2.0 * cstar / lmin).sqrt()
 }

@@ -66,18 +66,22 @@ pub struct Tightness {
     /// Against the level-set radius (the ultimate bound the argument gives).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub level: Option<Distribution>,
+    /// The scaled variant: each component of z against its own level-set bound.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scaled: Option<Distribution>,
     /// Runs with an infinite tightness (a zero radius and ‖z‖ > 0), per radius; they are
     /// not in the distributions, and they exceed the radius.
     pub infinite: Vec<(String, usize)>,
 }
 
 type Pick = fn(&RunTightness) -> Option<f64>;
-const PICKS: [(&str, Pick); 5] = [
+const PICKS: [(&str, Pick); 6] = [
     ("printed", |t| t.printed),
     ("cauchy_schwarz", |t| t.cauchy_schwarz),
     ("block", |t| t.block),
     ("region", |t| t.region),
     ("level", |t| t.level),
+    ("scaled", |t| t.scaled),
 ];
 
 impl Tightness {
@@ -97,6 +101,7 @@ impl Tightness {
             block: d(2),
             region: d(3),
             level: d(4),
+            scaled: d(5),
             infinite: PICKS
                 .iter()
                 .map(|(n, f)| {

@@ -217,6 +217,13 @@ fn every_bound_constant_is_what_the_log_gives() {
     assert!(close(t.printed.unwrap(), 900.0 / 360.0));
     assert!(close(t.cauchy_schwarz.unwrap(), 900.0 / (l2 / rho)));
     assert!(close(t.level.unwrap(), 900.0 / lv));
+    // the scaled variant: only z₁'s surge component moves (900 at most in the ultimate
+    // window), against its own bound on the level set, which is within the level radius
+    let mut comp = [0.0; 12];
+    comp[0] = 900.0;
+    assert_eq!(s.empirical_component, comp);
+    assert!(s.level_component[0] <= s.radii.level * (1.0 + 1e-12));
+    assert!(close(t.scaled.unwrap(), 900.0 / s.level_component[0]));
     assert_eq!((s.eq16_violations, s.eq16_pairs), (2, 5));
     // Eq. 15's bound here is −K₁₁‖z₁‖², below Eq. 16's by 36 ‖z‖ ≥ 360 per second: every
     // pair that meets Eq. 16 within ± 1 breaks Eq. 15

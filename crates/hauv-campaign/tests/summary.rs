@@ -46,6 +46,8 @@ fn result(r: &Run, with_stats: bool) -> RunResult {
             region: 0.25,
             level: r.radii.2,
         },
+        level_component: [1.0; 12],
+        empirical_component: [0.0; 12],
         eps_range: [[0.0, 0.0], [0.0, 0.0]],
         empirical: r.radii.0,
         // the sensitivity row: the 1× window sees twice the ultimate sup, the 3× window 1.5×
@@ -66,6 +68,7 @@ fn result(r: &Run, with_stats: bool) -> RunResult {
             // run 4's region radius is taken as 0: an infinite tightness
             region: (r.index != 4).then_some(r.tight.2),
             level: Some(r.tight.2),
+            scaled: Some(2.0 * r.tight.2),
         },
         eq15_violations: r.eq16.0 / 2,
         eq16_violations: r.eq16.0,
@@ -206,10 +209,17 @@ fn every_field_of_the_summary_is_what_the_runs_give() {
     );
     // runs 0, 1, 4: printed tightness 0.2, 0.4, 0.8 (nearest rank: median the 2nd, p90 the 3rd)
     let inf = |region: usize| -> Vec<(String, usize)> {
-        ["printed", "cauchy_schwarz", "block", "region", "level"]
-            .iter()
-            .map(|n| (n.to_string(), if *n == "region" { region } else { 0 }))
-            .collect()
+        [
+            "printed",
+            "cauchy_schwarz",
+            "block",
+            "region",
+            "level",
+            "scaled",
+        ]
+        .iter()
+        .map(|n| (n.to_string(), if *n == "region" { region } else { 0 }))
+        .collect()
     };
     assert_eq!(
         s.tightness,
@@ -220,6 +230,7 @@ fn every_field_of_the_summary_is_what_the_runs_give() {
             // run 4's infinite tightness is counted apart, not in the distribution
             region: dist(2, 0.1, 0.1, 0.3, 0.3),
             level: dist(3, 0.1, 0.3, 1.2, 1.2),
+            scaled: dist(3, 0.2, 0.6, 2.4, 2.4),
             infinite: inf(1),
         }
     );
@@ -229,6 +240,7 @@ fn every_field_of_the_summary_is_what_the_runs_give() {
         block: dist(1, 0.5, 0.5, 0.5, 0.5),
         region: dist(1, 0.1, 0.1, 0.1, 0.1),
         level: dist(1, 0.1, 0.1, 0.1, 0.1),
+        scaled: dist(1, 0.2, 0.2, 0.2, 0.2),
         infinite: inf(0),
     };
     let allocation = Tightness {
@@ -237,6 +249,7 @@ fn every_field_of_the_summary_is_what_the_runs_give() {
         block: dist(2, 0.6, 0.6, 0.9, 0.9),
         region: dist(1, 0.3, 0.3, 0.3, 0.3),
         level: dist(2, 0.3, 0.3, 1.2, 1.2),
+        scaled: dist(2, 0.6, 0.6, 2.4, 2.4),
         infinite: inf(1),
     };
     assert_eq!(

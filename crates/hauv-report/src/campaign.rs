@@ -388,6 +388,7 @@ pub fn campaign_html(s: &CampaignSummary, figures: &[(&str, String)], seed: u64)
                     @for (k, (name, label)) in RADII.iter().enumerate() {
                         tr { td { (label) } td { (dist(&radius(name), 4)) } td { (dist(&tight(k), 5)) } td { (infinite(name)) } }
                     }
+                    tr { td { "scaled: each component of z against its own bound on the level set (no units mixed)" } td { "—" } td { (dist(&s.tightness.scaled, 5)) } td { (infinite("scaled")) } }
                 }
                 p { strong { "The β̃ caveat." } " With the paper's adaptation law (Γ = 1, no σ-modification, no projection) the argument bounds V = V_z + ½ β̃ᵀΓ⁻¹β̃, not z alone: every radius above holds for z only with β̃'s share of V frozen, which the law does not guarantee. They are what the argument would give if it closed." }
                 h2 { "How much the window matters" }
