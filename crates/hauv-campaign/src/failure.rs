@@ -185,3 +185,72 @@ pub fn sampled_loop(
         slope_at_chatter,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The limits are 2m/h less the law's own gains on ν, term by term (gains chosen so that
+    /// every term shows), on the controller's estimate and on the plant; the fuzzy gain is
+    /// −∂F/∂z₂ at 0, here against a central difference of F (not the dual numbers), and the
+    /// largest over the records is kept, as is the chattering DOF's at the onset.
+    #[test]
+    fn sampled_limits_and_fuzzy_gains_are_what_they_say() {
+        let mut m = Mission::sampling();
+        let c = &mut m.controller;
+        c.sample_time = 0.05;
+        c.k1 = [0.1, 0.2, 0.3, 0.5, 0.6, 0.7];
+        c.kappa = [0.01, 0.02, 0.03, 0.04, 0.05, 0.06];
+        c.k2 = [20.0, 30.0, 31.0, 0.5, 10.0, 11.0];
+        let p = hauv_model::VehicleParams::folaga();
+        let est = crate::settling::plant_inertia(&m.controller_estimates(&p)).unwrap();
+        let plant = crate::settling::plant_inertia(&p).unwrap();
+        let c = &m.controller;
+        // one real record as the template; its β and time are set here
+        let mut cl = hauv_sim::ClosedLoop::new(&m, &hauv_model::ValidParams::folaga());
+        let rec = cl.step(true).unwrap().unwrap();
+        let l = c.fuzzy.rules();
+        let at = |t: f64, roll: [f64; 3]| {
+            let mut r = rec.clone();
+            r.t = t;
+            r.beta = vec![0.0; 6 * l];
+            r.beta[3 * l..4 * l].copy_from_slice(&roll);
+            r
+        };
+        // F_roll(z) = Q(z)ᵀβ with β tilted (large for z < 0): a positive gain g_F
+        let (b1, b2) = ([2.0, 0.0, -2.0], [5.0, 1.0, -4.0]);
+        let records = [at(1.0, b1), at(2.0, b2), at(3.0, b1)];
+        let flags = [Flag::Chatter { t: 3.5, dof: 3 }];
+        let s = sampled_loop(&records, &flags, &m, &p).unwrap();
+        for i in 0..6 {
+            let tail = c.k2[i] + est[i] * (c.k1[i] + c.kappa[i]);
+            let want = 2.0 * est[i] / 0.05 - tail;
+            assert!((s.slope_limit[i] - want).abs() <= 1e-12 * want.abs(), "{i}");
+            let want = 2.0 * plant[i] / 0.05 - tail;
+            assert!(
+                (s.slope_limit_plant[i] - want).abs() <= 1e-12 * want.abs(),
+                "{i}"
+            );
+        }
+        let gain = |beta: [f64; 3]| {
+            let f = |z: f64| {
+                let mut q = [0.0; 3];
+                c.fuzzy.q(z, &mut q);
+                q.iter().zip(beta).map(|(a, b)| a * b).sum::<f64>()
+            };
+            let h = 1e-5;
+            -(f(h) - f(-h)) / (2.0 * h)
+        };
+        // central difference: O(h²) ≈ 1e-10 of the slope, rounding ≈ 1e-16/1e-5
+        assert!(
+            (s.slope_max[3] - gain(b2)).abs() < 1e-8,
+            "{:?}",
+            s.slope_max
+        );
+        assert!(gain(b2) > gain(b1) && gain(b1) > 0.0);
+        assert_eq!(s.slope_max[0], 0.0); // β = 0 elsewhere
+        // the onset's record is the last at or before 3.5 s: t = 3, β = b1
+        assert!((s.slope_at_chatter.unwrap() - gain(b1)).abs() < 1e-8);
+        assert_eq!(s.sample_time, 0.05);
+    }
+}
