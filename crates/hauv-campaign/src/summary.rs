@@ -178,6 +178,9 @@ pub struct CampaignSummary {
     pub runs: usize,
     /// Runs that stopped early (their indices).
     pub failed: Vec<u64>,
+    /// Those that diverged (any cause): the only failures that are evidence against UUB.
+    #[serde(default)]
+    pub diverged: Vec<u64>,
     /// The failed runs by cause (`sampled-data instability (roll)`, `heading loss, then
     /// divergence`, `divergence (pitch)`, `model error`, `resource limit`, `integrator step
     /// too small`): only a divergence is evidence against UUB, and a sampled-data
@@ -514,6 +517,11 @@ pub fn summarise(runs: &[RunResult], drift: Vec<DriftSeries>) -> CampaignSummary
     CampaignSummary {
         runs: runs.len(),
         failed: failed.iter().map(|r| r.index).collect(),
+        diverged: failed
+            .iter()
+            .filter(|r| r.failure_class == Some(FailureClass::Divergence))
+            .map(|r| r.index)
+            .collect(),
         failure_classes,
         chattering,
         heading_lost,

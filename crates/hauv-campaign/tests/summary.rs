@@ -191,6 +191,7 @@ fn every_field_of_the_summary_is_what_the_runs_give() {
     let s = summarise(&runs(), drift.clone());
     assert_eq!(s.runs, 5);
     assert_eq!(s.failed, vec![2, 3]);
+    assert_eq!(s.diverged, vec![2], "run 3 was interrupted, not diverged");
     assert_eq!(
         s.failure_classes,
         vec![

@@ -307,12 +307,7 @@ pub fn campaign_html(s: &CampaignSummary, figures: &[(&str, String)], seed: u64)
         .max_by_key(|(_, c)| *c)
         .map(|(n, c)| format!("{n} ({c} of {} runs)", s.measured))
         .unwrap_or_default();
-    let divergences: usize = s
-        .failure_classes
-        .iter()
-        .filter(|(c, _)| c.starts_with("divergence"))
-        .map(|(_, v)| v.len())
-        .sum();
+    let divergences = s.diverged.len();
     let radius = |name: &str| {
         s.radii
             .iter()
@@ -347,7 +342,7 @@ pub fn campaign_html(s: &CampaignSummary, figures: &[(&str, String)], seed: u64)
             body {
                 h1 { "How tight is the ultimate bound φ/ϱ of Sec. IV?" }
                 p id="headline" { strong { (s.headline()) } " (seed " (seed) "; per mode: "
-                    @for (m, n) in &s.per_mode { (m) " " (n) "; " } ")" }
+                    (s.per_mode.iter().map(|(m, n)| format!("{m} {n}")).collect::<Vec<_>>().join(", ")) ")" }
                 h2 { "What is measured" }
                 p { "Each run's settling time is derived from its closed loop: τ* is the slowest time constant of the linearised z₁–z₂–β̃ loop per DOF (gains, rule base, Γ, σ-modification and the plant's inertia; crate docs of " code { "hauv_campaign::settling" } "), over the runs " (dist(&s.tau_star, 1)) " s. A phase is settled from T_s = 3 τ* after its reference starts to move; ω*, the fits and Eq. 15–16 use every controller sample of the settled parts (the tail after the last phase included). The station hold of each run is lengthened by 10 τ*, so that its last part is in the ultimate regime: the " strong { "ultimate bound" } " is sup‖z(t)‖₂ over the holds from 10 τ* after the references arrive (a transient of the slowest pole is then below 5·10⁻⁵ of its start). ‖z‖ mixes units (m and rad in z₁, m/s and rad/s in z₂), as the paper's does." }
                 @if !s.failed.is_empty() {
