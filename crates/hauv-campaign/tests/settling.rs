@@ -144,3 +144,24 @@ fn the_linear_loop_decays_with_its_time_constant() {
     let e5 = (-5.0f64).exp();
     assert!(ratio > 0.5 * e5 && ratio < 2.0 * e5, "{ratio} vs {e5}");
 }
+
+/// An inertia that is not a positive finite number is refused, naming the entry; a loop that
+/// is not asymptotically stable (a negative gain) too.
+#[test]
+fn bad_inertias_and_unstable_loops_are_refused() {
+    let c = ControllerSettings::default();
+    for bad in [0.0, -1.0, f64::INFINITY, f64::NAN] {
+        let mut m = [1.0; 6];
+        m[2] = bad;
+        let e = time_constants(&c, &m).unwrap_err();
+        assert!(
+            e.starts_with("M[2][2] = ") && e.ends_with("is not a positive inertia"),
+            "{e}"
+        );
+    }
+    assert!(time_constants(&c, &[1e-3; 6]).is_ok()); // a gram of inertia is still an inertia
+    let mut c = ControllerSettings::default();
+    c.k1[4] = -0.5;
+    let e = time_constants(&c, &[1.0; 6]).unwrap_err();
+    assert!(e.contains("DOF 5 is not asymptotically stable"), "{e}");
+}
