@@ -165,3 +165,37 @@ fn bad_inertias_and_unstable_loops_are_refused() {
     let e = time_constants(&c, &[1.0; 6]).unwrap_err();
     assert!(e.contains("DOF 5 is not asymptotically stable"), "{e}");
 }
+
+/// Without adaptation (Γᵢ = 0) s never moves and never acts: the loop is the (z₁, z₂) block,
+/// λ² + (k₁ + k₂/m)λ + (k₁k₂ + 1)/m = 0, whose slower root gives the time constant (the
+/// cubic's extra root at 0 is not one z sees).
+#[test]
+fn without_adaptation_the_loop_is_the_position_velocity_block() {
+    let m = plant_inertia(&hauv_model::VehicleParams::folaga()).unwrap();
+    let mut c = ControllerSettings::default();
+    c.fuzzy.gamma = [0.0, 1.0, 0.0, 0.0, 1.0, 0.0];
+    let tc = time_constants(&c, &m).unwrap();
+    let with = time_constants(&ControllerSettings::default(), &m).unwrap();
+    for i in 0..6 {
+        if c.fuzzy.gamma[i] == 0.0 {
+            let (b, k) = (c.k1[i] + c.k2[i] / m[i], (c.k1[i] * c.k2[i] + 1.0) / m[i]);
+            let disc = b * b - 4.0 * k;
+            // a real pair (every DOF here is overdamped) or a complex one (Re = −b/2)
+            let slow = if disc >= 0.0 {
+                (b - disc.sqrt()) / 2.0
+            } else {
+                b / 2.0
+            };
+            assert!(
+                (tc[i] - 1.0 / slow).abs() <= 1e-9 * tc[i],
+                "DOF {i}: {} vs {}",
+                tc[i],
+                1.0 / slow
+            );
+            // the adaptation's pole slows the loop down: without it z settles sooner
+            assert!(tc[i] < with[i], "DOF {i}");
+        } else {
+            assert_eq!(tc[i], with[i], "DOF {i}");
+        }
+    }
+}
