@@ -325,6 +325,18 @@ fn no_measured_run_leaves_the_statistics_empty() {
     let failed: Vec<RunResult> = all.into_iter().filter(|r| r.failure.is_some()).collect();
     let s = summarise(&failed, vec![]);
     assert_eq!((s.runs, s.measured), (2, 0));
+    assert_eq!(
+        s.headline(),
+        "0 of 2 runs: ultimate sup‖z‖ inside φ/ϱ as printed (2 failed: 1 divergence (roll), 1 interrupted)"
+    );
+    // two measured runs, one outside the printed radius: one inside
+    let some: Vec<RunResult> = runs().into_iter().filter(|r| r.index != 4).collect();
+    let h = summarise(&some, vec![]).headline();
+    assert!(
+        h.starts_with("1 of 4 runs: ultimate sup‖z‖ inside φ/ϱ as printed (2 failed: "),
+        "{h}"
+    );
+    assert!(h.contains("; 1 outside)"), "{h}");
     assert_eq!(s.tightness.printed, None);
     assert!(s.omega_star.is_empty() && s.radii.is_empty() && s.empirical.is_none());
     assert!(
