@@ -362,3 +362,73 @@ fn quantiles_are_nearest_rank() {
         dist(1, 2.0, 2.0, 2.0, 2.0)
     );
 }
+
+/// The rate rows, the chatter table and the flagged lists: runs 0 (20 Hz, chattered in roll,
+/// then diverged), 1 (50 Hz, completed but chattering in pitch, heading lost once), 4 (20 Hz,
+/// completed, clean); runs without a drawn rate are in no rate row.
+#[test]
+fn rates_chatter_and_flags_are_summarised_from_each_run() {
+    use hauv_campaign::failure::SampledLoop;
+    use hauv_sim::watch::Flag;
+    let all = runs();
+    let pick = |i: u64| all.iter().find(|r| r.index == i).unwrap().clone();
+    let loop_ = |h: f64| SampledLoop {
+        sample_time: h,
+        slope_limit: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+        slope_limit_plant: [0.5, 1.5, 2.5, 3.5, 4.5, 5.5],
+        slope_max: [0.0; 6],
+        slope_at_chatter: Some(4.25),
+    };
+    let mut r0 = pick(0);
+    r0.failure = Some("t = 40 s: diverged".into());
+    r0.failure_class = Some(FailureClass::Divergence);
+    r0.drawn = vec![("controller_rate".into(), 20.0)];
+    r0.flags = vec![Flag::Chatter { t: 30.0, dof: 3 }];
+    r0.sampled_loop = Some(loop_(0.05));
+    let mut r1 = pick(1);
+    r1.drawn = vec![("mass_scale".into(), 1.0), ("controller_rate".into(), 50.0)];
+    r1.flags = vec![
+        Flag::HeadingLoss { t: 5.0, error: 0.6 },
+        Flag::Chatter { t: 9.0, dof: 4 },
+    ];
+    r1.sampled_loop = Some(loop_(0.02));
+    let mut r4 = pick(4);
+    r4.drawn = vec![("controller_rate".into(), 20.0)];
+    let s = summarise(&[r4, r1, r0, pick(2)], vec![]);
+    assert_eq!(s.chattering, vec![1], "completed runs only");
+    assert_eq!(s.heading_lost, vec![1]);
+    let rows: Vec<(f64, usize, Vec<u64>, Vec<u64>)> = s
+        .per_rate
+        .iter()
+        .map(|r| (r.rate, r.runs, r.diverged.clone(), r.chattering.clone()))
+        .collect();
+    assert_eq!(
+        rows,
+        vec![(20.0, 2, vec![0], vec![]), (50.0, 1, vec![], vec![1])]
+    );
+    // run 4's printed tightness 0.8 is the 20 Hz row's only completed run
+    assert_eq!(s.per_rate[0].tightness_printed, dist(1, 0.8, 0.8, 0.8, 0.8));
+    let table: Vec<(u64, &str, f64, f64, f64, f64, f64, bool)> = s
+        .chatter
+        .iter()
+        .map(|c| {
+            (
+                c.run,
+                c.dof.as_str(),
+                c.rate,
+                c.onset,
+                c.gain,
+                c.limit,
+                c.limit_plant,
+                c.diverged,
+            )
+        })
+        .collect();
+    assert_eq!(
+        table,
+        vec![
+            (0, "roll", 20.0, 30.0, 4.25, 4.0, 3.5, true),
+            (1, "pitch", 50.0, 9.0, 4.25, 5.0, 4.5, false),
+        ]
+    );
+}
