@@ -408,7 +408,9 @@ fn rates_chatter_and_flags_are_summarised_from_each_run() {
     );
     // run 4's printed tightness 0.8 is the 20 Hz row's only completed run
     assert_eq!(s.per_rate[0].tightness_printed, dist(1, 0.8, 0.8, 0.8, 0.8));
-    let table: Vec<(u64, &str, f64, f64, f64, f64, f64, bool)> = s
+    // (run, DOF, rate, onset, g_F, g_lim, g_lim on the plant, diverged)
+    type Row<'a> = (u64, &'a str, f64, f64, f64, f64, f64, bool);
+    let table: Vec<Row> = s
         .chatter
         .iter()
         .map(|c| {
