@@ -207,6 +207,20 @@ pub struct RunResult {
     pub analysis_error: Option<String>,
 }
 
+impl RunResult {
+    /// The value the run drew under `name` ([`RunResult::drawn`]), if it drew one.
+    ///
+    /// # Example
+    /// ```
+    /// let (r, _) = hauv_campaign::run_one(&hauv_campaign::CampaignSpec::default(), 1, 0,
+    ///     &hauv_model::ValidParams::folaga(), &std::sync::atomic::AtomicBool::new(true));
+    /// assert!(r.drawn_value("controller_rate").is_some() && r.drawn_value("no such").is_none());
+    /// ```
+    pub fn drawn_value(&self, name: &str) -> Option<f64> {
+        self.drawn.iter().find(|(n, _)| n == name).map(|x| x.1)
+    }
+}
+
 /// The settling time after a reference change, $T_s = 3\tau^*$ with τ* the slowest
 /// closed-loop time constant of the mission's controller on this plant
 /// ([`crate::settling::slowest`]): the slowest mode is then within 5 %.

@@ -477,12 +477,7 @@ pub fn summarise(runs: &[RunResult], drift: Vec<DriftSeries>) -> CampaignSummary
     };
     let chattering = flagged(|f| matches!(f, hauv_sim::watch::Flag::Chatter { .. }));
     let heading_lost = flagged(|f| matches!(f, hauv_sim::watch::Flag::HeadingLoss { .. }));
-    let rate_of = |r: &RunResult| {
-        r.drawn
-            .iter()
-            .find(|(n, _)| n == "controller_rate")
-            .map(|x| x.1)
-    };
+    let rate_of = |r: &RunResult| r.drawn_value("controller_rate");
     let mut rates: Vec<f64> = runs.iter().filter_map(|r| rate_of(r)).collect();
     rates.sort_by(f64::total_cmp);
     rates.dedup();

@@ -102,12 +102,7 @@ fn run_indices_records_every_run_as_run_one_gives_it() {
         // the controller's inertia estimate), and it diverges at 46.7 s — recorded, with its
         // cause; run 3 draws 50 Hz (limit 7.2) and completes, its roll gain staying ≤ 2.8
         use hauv_campaign::analyse::FailureClass;
-        let rate = r
-            .drawn
-            .iter()
-            .find(|(n, _)| n == "controller_rate")
-            .unwrap()
-            .1;
+        let rate = r.drawn_value("controller_rate").unwrap();
         let l = r.sampled_loop.clone().expect("the sampled loops");
         if r.index == 5 {
             assert_eq!(rate, 20.0);

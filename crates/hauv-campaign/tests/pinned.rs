@@ -84,12 +84,7 @@ fn the_first_runs_of_seed_1_are_pinned() {
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs();
     for (i, pin) in pins.iter().enumerate() {
         let (r, _) = run_one(&spec, 1, i as u64, &p, &never);
-        let rate = r
-            .drawn
-            .iter()
-            .find(|(n, _)| n == "controller_rate")
-            .unwrap()
-            .1;
+        let rate = r.drawn_value("controller_rate").unwrap();
         assert_eq!(rate, pin.0, "run {i}");
         assert_eq!(
             (r.actuation.name(), &r.failure, &r.cause),
