@@ -17,11 +17,21 @@ pub enum Op {
     Cross,
 }
 
+/// A decimal literal's exact value $D\cdot 10^{k}$ (`digits` $= D$, `exp10` $= k$), kept
+/// where the double it parses to is another number (`0.1`): exact mode evaluates this one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Decimal {
+    /// $D$, without trailing zeros.
+    pub digits: u128,
+    /// $k$.
+    pub exp10: i64,
+}
+
 /// An expression.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Expr {
-    /// Number literal.
-    Num(f64, Pos),
+    /// Number literal: its double, and the decimal written when that is another number.
+    Num(f64, Option<Decimal>, Pos),
     /// Symbol, `let` name, or function parameter.
     Var(String, Pos),
     /// Builtin or `let` function call.
@@ -69,7 +79,7 @@ impl Expr {
     /// ```
     pub fn pos(&self) -> &Pos {
         match self {
-            Expr::Num(_, p)
+            Expr::Num(_, _, p)
             | Expr::Var(_, p)
             | Expr::Call(_, _, p)
             | Expr::Bin(_, _, _, p)
@@ -190,6 +200,14 @@ pub struct Symbol {
     pub domain: Domain,
     /// Derivatives at the sampled instant (default: like the values, centred on zero).
     pub rates: Option<Domain>,
+    /// The exact values of the domains' folded constants whose double is another number
+    /// (`0.02` is $1/50$, not its double), keyed by the double's bits: exact mode draws a
+    /// fixed entry at the number written.
+    pub exact_bounds: Vec<(u64, crate::exact::Fp)>,
+    /// A domain that fixes entries to a constant the field cannot hold (`[sqrt(2),
+    /// sqrt(2)]`, `pi`): where, and which. Exact mode then evaluates another number than
+    /// the one written, and reports a refutation as `inexact-input`.
+    pub inexact_fixed: Option<(Pos, String)>,
     /// Where.
     pub pos: Pos,
 }
@@ -236,7 +254,8 @@ impl Expr {
     /// ```
     pub fn canon(&self) -> String {
         match self {
-            Expr::Num(x, _) => format!("{x}"),
+            Expr::Num(x, None, _) => format!("{x}"),
+            Expr::Num(_, Some(d), _) => format!("{}e{}", d.digits, d.exp10),
             Expr::Var(n, _) => n.clone(),
             Expr::Call(f, a, _) => format!(
                 "{f}({})",

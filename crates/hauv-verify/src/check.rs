@@ -326,6 +326,20 @@ fn evaluate_env<'a>(env: &Env<'a, Value>, claim: &'a Claim, var: &'a Variant) ->
     }
 }
 
+/// Does the sample lie strictly inside every `assume` of the claim, by more than the failure
+/// threshold [`FAIL`] (relative)? Such a point has a neighbourhood inside the assumptions,
+/// so their set has an interior: the witness exact mode needs before it ignores them.
+pub(crate) fn strictly_inside(unit: &Unit, claim: &Claim, var: &Variant, base: &Sample) -> bool {
+    let Ok(sample) = apply_overrides(unit, base, claim.with.iter().chain(&var.with)) else {
+        return false;
+    };
+    let env = Env::new(&sample, &unit.lets);
+    claim
+        .assume
+        .iter()
+        .all(|a| score(&env, a).is_ok_and(|links| links.iter().all(|(s, _)| *s < -FAIL)))
+}
+
 pub(crate) fn failing(links: &[(f64, Status)]) -> Option<usize> {
     links.iter().position(|(_, st)| *st == Status::Fail)
 }

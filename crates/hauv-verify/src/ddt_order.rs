@@ -179,7 +179,7 @@ mod tests {
         w.order(e, &[], 0).unwrap();
         assert_eq!(w.steps.get(), 5);
         // the depth bound is inclusive: a leaf at MAX_EVAL_DEPTH is read, one below it not
-        let leaf = Expr::Num(1.0, e.pos().clone());
+        let leaf = Expr::Num(1.0, None, e.pos().clone());
         assert_eq!(walk(100).order(&leaf, &[], MAX_EVAL_DEPTH), Ok(Some(0)));
         assert_eq!(walk(100).order(&leaf, &[], MAX_EVAL_DEPTH + 1), Ok(None));
         assert_eq!(walk(100).order(e, &[], MAX_EVAL_DEPTH), Ok(None));

@@ -31,7 +31,7 @@ type R<T> = Result<T, VerifyError>;
 /// ```
 pub fn constant(e: &Expr) -> Option<f64> {
     Some(match e {
-        Expr::Num(x, _) => *x,
+        Expr::Num(x, _, _) => *x,
         Expr::Var(n, _) if n == "pi" => std::f64::consts::PI,
         Expr::Neg(a, _) => -constant(a)?,
         Expr::Bin(op, a, b, _) => {
@@ -198,7 +198,8 @@ impl<'a, M: Mat> Env<'a, M> {
         ev: &dyn Fn(&'a Expr) -> R<Rc<M>>,
     ) -> R<Rc<M>> {
         match e {
-            Expr::Num(x, _) => new(M::scalar(*x)),
+            Expr::Num(x, None, _) => new(M::scalar(*x)),
+            Expr::Num(x, Some(d), _) => new(M::from_fn(1, 1, |_| M::E::decimal(*x, *d))),
             Expr::Var(name, pos) => self.lookup(name, pos, locals, depth),
             Expr::Neg(a, _) => new(ev(a)?.neg()),
             Expr::Transpose(a, _) => new(ev(a)?.transpose()),

@@ -99,7 +99,7 @@ impl Hashing<'_> {
             return None;
         }
         let out = match e {
-            Expr::Num(x, _) => h(("num", x.to_bits())),
+            Expr::Num(x, _, _) => h(("num", x.to_bits())),
             Expr::Var(n, _) => {
                 if let Some(v) = bound.get(n) {
                     *v

@@ -20,7 +20,7 @@ math[display=block] { margin: .3rem 0 .6rem 1rem; font-size: 1.15rem; overflow-x
 pre { white-space: pre-wrap; font-size: .85rem; }
 table { border-collapse: collapse; font-size: .9rem; } td, th { border: 1px solid #ddd; padding: .2rem .5rem; text-align: left; }
 .holds, .certified { color: #116611; font-weight: 600; } .fails, .refuted-exactly { color: #aa1111; font-weight: 600; }
-.inconclusive, .undecided { color: #996600; font-weight: 600; } .not-rational, .not-applicable { color: #666; }
+.inconclusive, .undecided, .inexact-input { color: #996600; font-weight: 600; } .not-rational, .not-applicable { color: #666; }
 dl { display: grid; grid-template-columns: max-content auto; gap: .15rem .8rem; font-size: .9rem; } dt { color: #555; }
 ul.counts li { margin: .1rem 0; } code { font-size: .9em; }
 ";

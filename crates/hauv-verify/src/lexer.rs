@@ -7,8 +7,8 @@ use crate::error::{Pos, VerifyError};
 pub enum Tok {
     /// Identifier or keyword (letters, digits, `_`, `.` inside claim IDs is handled by the parser).
     Ident(String),
-    /// Number literal.
-    Num(f64),
+    /// Number literal: its double, and the decimal written when the double is not it.
+    Num(f64, Option<crate::ast::Decimal>),
     /// String literal.
     Str(String),
     /// Punctuation or operator: `+ - * / ^ ' ( ) [ ] , ; : = <= >= < > ..`.
@@ -41,6 +41,88 @@ pub struct Lexer<'a> {
     i: usize,
     line: usize,
     col: usize,
+}
+
+/// The value of a decimal literal as $D \cdot 10^{k}$ with $D$ free of trailing zeros
+/// (`(0, 0)` for zero); `None` beyond 38 significant digits or $|k| > 400$, which the
+/// lexer refuses.
+///
+/// # Example
+/// ```
+/// use hauv_verify::decimal_parts;
+/// assert_eq!(decimal_parts("0.0250"), Some((25, -3)));
+/// assert_eq!(decimal_parts("1.5e3"), Some((15, 2)));
+/// ```
+pub fn decimal_parts(s: &str) -> Option<(u128, i64)> {
+    let (mant, exp) = match s.find(['e', 'E']) {
+        Some(i) => (&s[..i], s[i + 1..].parse::<i64>().ok()?),
+        None => (s, 0),
+    };
+    let (int, frac) = mant.split_once('.').unwrap_or((mant, ""));
+    let digits: String = int.chars().chain(frac.chars()).collect();
+    let digits = digits.trim_start_matches('0');
+    let t = digits.trim_end_matches('0');
+    if t.is_empty() {
+        return Some((0, 0));
+    }
+    let k = exp
+        .checked_sub(frac.len() as i64)?
+        .checked_add((digits.len() - t.len()) as i64)?;
+    if t.len() > 38 || k.unsigned_abs() > 400 {
+        return None;
+    }
+    Some((t.parse::<u128>().ok()?, k))
+}
+
+/// Is the decimal literal `s` exactly the double `x` it was parsed to? A decimal
+/// $D\cdot 10^{k}$ is a double only when it is a binary fraction ($5^{-k}$ divides $D$ for
+/// $k < 0$) whose odd part fits the 53-bit significand; `0.5`, `2.25` and `1e3` are exact,
+/// `0.1` and `1e-3` are not.
+///
+/// # Example
+/// ```
+/// use hauv_verify::decimal_is_exact;
+/// assert!(decimal_is_exact("0.375", 0.375) && decimal_is_exact("1e3", 1000.0));
+/// assert!(!decimal_is_exact("0.1", 0.1) && !decimal_is_exact("9007199254740993", 9007199254740993.0));
+/// ```
+pub fn decimal_is_exact(s: &str, x: f64) -> bool {
+    let Some((mut d, k)) = decimal_parts(s) else {
+        return false;
+    };
+    if d == 0 {
+        return x == 0.0;
+    }
+    // value = d · 2^k · 5^k; with k < 0, 5^(−k) must divide d
+    if k < 0 {
+        for _ in 0..(-k) {
+            if d % 5 != 0 {
+                return false;
+            }
+            d /= 5;
+        }
+    } else {
+        for _ in 0..k {
+            match d.checked_mul(5) {
+                Some(v) => d = v,
+                None => return false,
+            }
+        }
+    }
+    let twos = k + d.trailing_zeros() as i64;
+    d >>= d.trailing_zeros();
+    // the double as odd · 2^e, compared with d · 2^twos (d odd)
+    if !x.is_finite() || x <= 0.0 {
+        return false;
+    }
+    let bits = x.to_bits();
+    let (biased, frac) = ((bits >> 52) & 0x7ff, bits & ((1 << 52) - 1));
+    let (m, e) = if biased == 0 {
+        (frac, -1074)
+    } else {
+        (frac | (1 << 52), biased as i64 - 1075)
+    };
+    let tz = m.trailing_zeros();
+    (m >> tz) as u128 == d && e + tz as i64 == twos
 }
 
 impl<'a> Lexer<'a> {
@@ -135,9 +217,21 @@ impl<'a> Lexer<'a> {
                         format!("number `{s}` is out of the range of f64"),
                     ));
                 }
+                // the number written, for exact mode, when the double is not it
+                let dec = if decimal_is_exact(s, x) {
+                    None
+                } else {
+                    let (digits, exp10) = decimal_parts(s).ok_or_else(|| {
+                        VerifyError::syntax(
+                            pos.clone(),
+                            format!("number `{s}` has more than 38 significant digits or an exponent beyond ±400: exact mode could not hold it"),
+                        )
+                    })?;
+                    Some(crate::ast::Decimal { digits, exp10 })
+                };
                 self.advance(j);
                 return Ok(Token {
-                    tok: Tok::Num(x),
+                    tok: Tok::Num(x, dec),
                     pos,
                 });
             } else if ch.is_alphabetic() || ch == '_' {

@@ -79,6 +79,7 @@ pub mod value;
 
 pub use check::{FAIL, MAX_REJECTED, MIN_VALID, Outcome, Settings, TOL, VariantResult};
 pub use error::{Pos, VerifyError};
+pub use lexer::{decimal_is_exact, decimal_parts};
 pub use parser::{parse_expr, parse_file};
 pub use program::{BUILTIN_FILES, Program, Unit, builtin, load_dirs, load_text, load_texts};
 pub use report::{ClaimReport, Report, run};

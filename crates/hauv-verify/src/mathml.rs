@@ -141,7 +141,7 @@ fn dotted(e: &Expr) -> Option<(usize, &str)> {
 /// ```
 pub fn expr(e: &Expr) -> Markup {
     match e {
-        Expr::Num(x, _) => html! { mn { (number(*x)) } },
+        Expr::Num(x, _, _) => html! { mn { (number(*x)) } },
         Expr::Var(n, _) => ident(n),
         Expr::Neg(a, _) => html! { mrow { mo { "−" } (at(a, 3)) } },
         Expr::Transpose(a, _) => html! { msup { (at(a, 4)) mi mathvariant="normal" { "T" } } },

@@ -21,6 +21,11 @@ pub trait Entry: Copy + std::fmt::Debug {
     fn lower(self) -> Self::T;
     /// A literal.
     fn constant(x: f64) -> Self;
+    /// A decimal literal whose double `x` is not the number written, `d`: the float path
+    /// takes the double, exact mode the number.
+    fn decimal(x: f64, _d: crate::ast::Decimal) -> Self {
+        Self::constant(x)
+    }
     /// $\pi$ (exact mode has no such element).
     fn pi() -> Self;
     /// Sum.

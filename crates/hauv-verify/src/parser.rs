@@ -11,6 +11,12 @@ struct Parser<'a> {
     cur: Token,
     /// Current recursion depth of the expression parser (bounded by [`MAX_DEPTH`]).
     nest: usize,
+    /// Constants folded since the last domain began that the field cannot hold (`sqrt`,
+    /// `pi`, `exp`), with their text.
+    inexact_folds: Vec<String>,
+    /// Constants folded since the last symbol began whose double is not their value: the
+    /// double's bits and the exact value.
+    exact_folds: Vec<(u64, crate::exact::Fp)>,
 }
 
 type R<T> = Result<T, VerifyError>;
@@ -53,6 +59,8 @@ pub fn parse_file(file: &str, text: &str) -> R<File> {
         cur: lexer.next_token()?,
         lexer,
         nest: 0,
+        inexact_folds: Vec::new(),
+        exact_folds: Vec::new(),
     };
     let mut out = File::default();
     loop {
@@ -73,6 +81,8 @@ pub fn parse_expr(file: &str, text: &str) -> R<Expr> {
         cur: lexer.next_token()?,
         lexer,
         nest: 0,
+        inexact_folds: Vec::new(),
+        exact_folds: Vec::new(),
     };
     let e = p.expr()?;
     if *p.peek() != Tok::Eof {
@@ -100,7 +110,7 @@ impl Parser<'_> {
     fn describe(t: &Tok) -> String {
         match t {
             Tok::Ident(s) => format!("`{s}`"),
-            Tok::Num(x) => format!("number {x}"),
+            Tok::Num(x, _) => format!("number {x}"),
             Tok::Str(s) => format!("string \"{s}\""),
             Tok::Sym(s) => format!("`{s}`"),
             Tok::Eof => "end of file".into(),
@@ -150,6 +160,15 @@ impl Parser<'_> {
         let (e, _) = self.unary()?;
         let x = crate::eval::constant(&e)
             .ok_or_else(|| VerifyError::syntax(pos.clone(), "expected a constant number"))?;
+        match field_fold(&e) {
+            Some(v) if crate::exact::Fp::from_f64(x) != Some(v) => {
+                self.exact_folds.push((x.to_bits(), v))
+            }
+            Some(_) => {}
+            None => self
+                .inexact_folds
+                .push(format!("{} (folded to {x})", e.canon())),
+        }
         if !x.is_finite() {
             return Err(VerifyError::invalid(
                 &pos,
@@ -178,16 +197,46 @@ impl Parser<'_> {
             varying = true;
         }
         let mut domain = Domain::Interval(-1.0, 1.0);
+        let mut inexact_fixed = None;
+        self.exact_folds.clear();
         if self.is_kw("in") {
             self.bump()?;
+            let dpos = self.pos();
+            self.inexact_folds.clear();
             domain = self.domain()?;
+            square_only(&domain, rows, cols, &dpos)?;
+            if has_fixed_entries(&domain) && !self.inexact_folds.is_empty() {
+                inexact_fixed = Some((dpos, self.inexact_folds.join(", ")));
+            }
         }
         let mut rates = None;
         if self.is_kw("rates") {
             self.bump()?;
-            rates = Some(self.domain()?);
+            let dpos = self.pos();
+            self.inexact_folds.clear();
+            let d = self.domain()?;
+            square_only(&d, rows, cols, &dpos)?;
+            if has_fixed_entries(&d) && !self.inexact_folds.is_empty() {
+                inexact_fixed.get_or_insert((dpos, self.inexact_folds.join(", ")));
+            }
+            rates = Some(d);
+        }
+        let mut exact_bounds = std::mem::take(&mut self.exact_folds);
+        exact_bounds.sort_unstable_by_key(|b| b.0);
+        exact_bounds.dedup();
+        if let Some(w) = exact_bounds.windows(2).find(|w| w[0].0 == w[1].0) {
+            // two numbers written that round to one double: the field could not tell which
+            inexact_fixed.get_or_insert((
+                pos.clone(),
+                format!(
+                    "two bounds that round to the same double {}",
+                    f64::from_bits(w[0].0)
+                ),
+            ));
         }
         Ok(Symbol {
+            exact_bounds,
+            inexact_fixed,
             name,
             rows,
             cols,
@@ -316,7 +365,7 @@ impl Parser<'_> {
             self.bump()?;
             match self.peek().clone() {
                 Tok::Ident(s) => id.push_str(&format!(".{s}")),
-                Tok::Num(x) if x.fract() == 0.0 => id.push_str(&format!(".{}", x as i64)),
+                Tok::Num(x, _) if x.fract() == 0.0 => id.push_str(&format!(".{}", x as i64)),
                 _ => return Err(self.expected("the rest of a claim ID")),
             }
             self.bump()?;
@@ -615,9 +664,9 @@ impl Parser<'_> {
     fn primary(&mut self) -> D {
         let pos = self.pos();
         match self.peek().clone() {
-            Tok::Num(x) => {
+            Tok::Num(x, dec) => {
                 self.bump()?;
-                Ok((Expr::Num(x, pos), 1))
+                Ok((Expr::Num(x, dec, pos), 1))
             }
             Tok::Ident(name) => {
                 if ITEM_KEYWORDS.contains(&name.as_str()) || CLAIM_KEYWORDS.contains(&name.as_str())
@@ -714,6 +763,57 @@ impl Parser<'_> {
     }
 }
 
+/// Does the domain fix some entries to a constant (a degenerate interval or box component,
+/// `diag(a, a)`, `spd(a, a)`)? Exact mode evaluates such an entry at the constant itself, so
+/// the constant must be the number written.
+fn has_fixed_entries(d: &Domain) -> bool {
+    match d {
+        Domain::Interval(a, b) | Domain::Diag(a, b) | Domain::Spd(a, b) => a == b,
+        Domain::Box(lo, hi) => lo.iter().zip(hi).any(|(a, b)| a == b),
+        Domain::Ball(_) | Domain::Sym(_) => false,
+    }
+}
+
+/// The exact value of a constant expression in the field: literals at the number written
+/// (a decimal as $D\cdot 10^k$), `+ − × ÷` in the field; `None` for what the field cannot
+/// hold (`pi`, `sqrt`, `exp`, a division by zero).
+fn field_fold(e: &Expr) -> Option<crate::exact::Fp> {
+    use crate::exact::Fp;
+    Some(match e {
+        Expr::Num(x, None, _) => Fp::from_f64(*x)?,
+        Expr::Num(_, Some(d), _) => Fp::from_decimal(d.digits, d.exp10),
+        Expr::Neg(a, _) => -field_fold(a)?,
+        Expr::Bin(op, a, b, _) => {
+            let (x, y) = (field_fold(a)?, field_fold(b)?);
+            match op {
+                Op::Add => x + y,
+                Op::Sub => x - y,
+                Op::Mul => x * y,
+                Op::Div => x * y.inv()?,
+                Op::Cross => return None,
+            }
+        }
+        _ => return None,
+    })
+}
+
+/// `sym` and `spd` describe square matrices: on another shape the samplers would index past
+/// the matrix (or build a different structure in each mode), so the file is rejected here.
+fn square_only(d: &Domain, rows: usize, cols: usize, pos: &Pos) -> R<()> {
+    let kind = match d {
+        Domain::Sym(_) => "sym",
+        Domain::Spd(..) => "spd",
+        _ => return Ok(()),
+    };
+    if rows == cols {
+        return Ok(());
+    }
+    Err(VerifyError::invalid(
+        pos,
+        format!("{kind}(…) needs a square matrix, found a {rows}×{cols} symbol"),
+    ))
+}
+
 fn parse_shape(s: &str, p: &mut Parser) -> R<Option<(usize, usize)>> {
     if s == "scalar" {
         return Ok(Some((1, 1)));
@@ -725,7 +825,7 @@ fn parse_shape(s: &str, p: &mut Parser) -> R<Option<(usize, usize)>> {
     };
     if let Some(rest) = s.strip_prefix("vec") {
         if rest.is_empty()
-            && let Tok::Num(x) = *p.peek()
+            && let Tok::Num(x, _) = *p.peek()
         {
             if !(x.fract() == 0.0 && (1.0..=MAX_DIM as f64).contains(&x)) {
                 return Err(VerifyError::syntax(

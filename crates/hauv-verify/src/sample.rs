@@ -48,6 +48,11 @@ pub fn draw(rng: &mut ChaCha8Rng, d: &Domain, rows: usize, cols: usize) -> Vec<f
             let rad = r * rng.random::<f64>().powf(1.0 / n as f64);
             g.iter().map(|x| x / norm * rad).collect()
         }
+        // every eigenvalue a: exactly a·I (Q·aI·Qᵀ would add rounding noise off the diagonal,
+        // which a relative residual against an exact zero reads as a failure)
+        Domain::Spd(a, b) if a == b => (0..n)
+            .map(|i| if i / cols == i % cols { *a } else { 0.0 })
+            .collect(),
         Domain::Spd(a, b) => {
             let q = random_orthogonal(rng, rows);
             let lam = DMatrix::from_diagonal(&nalgebra::DVector::from_fn(rows, |_, _| {

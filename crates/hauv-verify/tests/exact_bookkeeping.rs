@@ -135,6 +135,7 @@ fn verdicts_are_named_as_reports_print_them() {
         NotRational,
         NotApplicable,
         Undecided,
+        InexactInput,
     ];
     let names: Vec<&str> = all.iter().map(|v| v.name()).collect();
     assert_eq!(
@@ -144,11 +145,12 @@ fn verdicts_are_named_as_reports_print_them() {
             "refuted-exactly",
             "not-rational",
             "not-applicable",
-            "undecided"
+            "undecided",
+            "inexact-input"
         ]
     );
     let q: Vec<bool> = all.iter().map(|v| v.qualifies()).collect();
-    assert_eq!(q, [true, true, false, false, true]);
+    assert_eq!(q, [true, true, false, false, true, true]);
 }
 
 #[test]
@@ -197,4 +199,34 @@ fn the_bound_counts_the_denominators_degree() {
     let points = (-100.0 / per_point).ceil() as usize;
     assert_eq!(r[0].points, points.max(2));
     assert_eq!(r[0].log2_error, Some(per_point * points as f64));
+}
+
+#[test]
+fn the_printed_bound_is_rounded_towards_the_weaker_statement() {
+    // degree 3: (3/p)² = 2^-118.83 is established; "≤ 2^-119" would claim more than that
+    let r = exact(
+        "symbol a : scalar in [1, 2]\nsymbol b : scalar in [1, 2]\nsymbol c : scalar in [1, 2]\nclaim t \"t\": a * b * c = c * b * a\n",
+    );
+    assert_eq!(
+        (r[0].verdict, r[0].degree, r[0].points),
+        (ExactVerdict::Certified, 3, 2)
+    );
+    let l = r[0].log2_error.unwrap();
+    let p = 2f64.powi(61) - 1.0;
+    // the established exponent, computed apart from the checker's own formula
+    assert!((l - 2.0 * (3.0f64 / p).log2()).abs() < 1e-9, "{l}");
+    assert!(l > -119.0 && l < -118.0, "{l}");
+    assert_eq!(r[0].bound_text(), "≤ 2^-118");
+    // and at the edges: an integer exponent prints as itself, a fraction rounds up
+    let at = |l: f64| {
+        ExactResult {
+            log2_error: Some(l),
+            ..r[0].clone()
+        }
+        .bound_text()
+    };
+    assert_eq!(at(-100.0), "≤ 2^-100");
+    assert_eq!(at(-100.4), "≤ 2^-100");
+    assert_eq!(at(-100.999), "≤ 2^-100");
+    assert_eq!(at(-101.0), "≤ 2^-101");
 }

@@ -21,6 +21,8 @@ pub const MAX_POINTS: usize = 32;
 pub const TARGET_LOG2: f64 = -100.0;
 /// Most redraws (a denominator vanished at the point) per claim form.
 pub const MAX_REDRAWS: usize = 100;
+/// Float samples searched for a point strictly inside a claim's `assume` clauses.
+pub const INTERIOR_SAMPLES: usize = 256;
 
 /// The exact verdict of one form of a claim.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -37,10 +39,17 @@ pub enum ExactVerdict {
     /// Rational, but no verdict: the degree bound reaches $p$, or denominators vanished at
     /// too many points.
     Undecided,
+    /// Violated in the field, but the claim rests on an input the field cannot hold exactly:
+    /// a decimal literal that is no binary fraction (`0.1`), or a domain that fixes an entry
+    /// to an inexactly folded constant (`[sqrt(2), sqrt(2)]`). The field evaluated the
+    /// nearest double, not the number written, so the violation refutes nothing (named in
+    /// the reason); the float verdict stands.
+    InexactInput,
 }
 
 impl ExactVerdict {
-    /// `certified`, `refuted-exactly`, `not-rational`, `not-applicable`, `undecided`.
+    /// `certified`, `refuted-exactly`, `not-rational`, `not-applicable`, `undecided`,
+    /// `inexact-input`.
     ///
     /// # Example
     /// ```
@@ -53,6 +62,7 @@ impl ExactVerdict {
             ExactVerdict::NotRational => "not-rational",
             ExactVerdict::NotApplicable => "not-applicable",
             ExactVerdict::Undecided => "undecided",
+            ExactVerdict::InexactInput => "inexact-input",
         }
     }
     /// Did the claim qualify for exact mode (a rational identity)?
@@ -65,7 +75,10 @@ impl ExactVerdict {
     pub fn qualifies(self) -> bool {
         matches!(
             self,
-            ExactVerdict::Certified | ExactVerdict::RefutedExactly | ExactVerdict::Undecided
+            ExactVerdict::Certified
+                | ExactVerdict::RefutedExactly
+                | ExactVerdict::Undecided
+                | ExactVerdict::InexactInput
         )
     }
 }
@@ -105,7 +118,9 @@ impl ExactResult {
             ignored_assumptions: 0,
         }
     }
-    /// The error bound as text: `≤ 2^-123`, `0` (constant difference) or `-`.
+    /// The error bound as text: `≤ 2^-123`, `0` (constant difference) or `-`. The exponent
+    /// is rounded up, towards the weaker statement: an established $2^{-100.4}$ prints as
+    /// $\le 2^{-100}$, which is true, never as $\le 2^{-101}$, which is not established.
     ///
     /// # Example
     /// ```
@@ -123,7 +138,7 @@ impl ExactResult {
     /// ```
     pub fn bound_text(&self) -> String {
         match (self.verdict, self.log2_error) {
-            (ExactVerdict::Certified, Some(l)) => format!("≤ 2^{}", l.floor() as i64),
+            (ExactVerdict::Certified, Some(l)) => format!("≤ 2^{}", l.ceil() as i64),
             (ExactVerdict::Certified, None) => "0".into(),
             _ => "-".into(),
         }
@@ -222,6 +237,126 @@ fn evaluate_point(
     Ok(Point::Holds(degree))
 }
 
+/// Is there a float sample strictly inside the claim's assumptions (by more than the failure
+/// threshold)? Ignoring an inequality in the field is sound only when the set it describes
+/// has an interior (a rational identity that holds on an open set holds everywhere); a
+/// strict point is the witness (continuity gives it a neighbourhood). Up to
+/// [`INTERIOR_SAMPLES`] samples of the claim's domain, from a stream of their own.
+fn assumptions_have_interior(unit: &Unit, claim: &Claim, var: &Variant, seed: u64) -> bool {
+    let mut rng = rng_for(seed, &format!("interior/{}/{}", claim.id, var.name));
+    (0..INTERIOR_SAMPLES).any(|_| {
+        let base = crate::sample::draw_sample(&mut rng, &unit.symbols);
+        crate::check::strictly_inside(unit, claim, var, &base)
+    })
+}
+
+/// The inputs of a claim's form that the field cannot hold exactly: the symbols it reaches
+/// (through its relation, its overrides and every `let` on the way) whose domain fixes an
+/// entry to a constant the field has no element for (`[sqrt(2), sqrt(2)]`). Decimal
+/// literals are not among them: the field holds `0.1` as $1/10$ exactly.
+fn inexact_inputs(unit: &Unit, claim: &Claim, var: &Variant) -> Vec<String> {
+    use crate::ast::Expr;
+    let mut seen: std::collections::HashSet<&str> = std::collections::HashSet::new();
+    let mut stack: Vec<&Expr> = var.relation.terms.iter().collect();
+    for o in claim.with.iter().chain(&var.with) {
+        match o {
+            Override::Rate(n, e) => {
+                stack.push(e);
+                seen.insert(n.as_str());
+            }
+            Override::Const(n) => {
+                seen.insert(n.as_str());
+            }
+        }
+    }
+    while let Some(e) = stack.pop() {
+        match e {
+            Expr::Num(..) => {}
+            Expr::Var(n, _) | Expr::Call(n, _, _) => {
+                if seen.insert(n)
+                    && let Some(l) = unit.lets.get(n)
+                {
+                    stack.push(&l.body);
+                }
+                if let Expr::Call(_, args, _) = e {
+                    stack.extend(args);
+                }
+            }
+            Expr::Bin(_, a, b, _) => stack.extend([a.as_ref(), b.as_ref()]),
+            Expr::Neg(a, _) | Expr::Transpose(a, _) => stack.push(a),
+            Expr::Index(a, i, _) => {
+                stack.push(a);
+                stack.extend(i);
+            }
+            Expr::Matrix(rows, _) => stack.extend(rows.iter().flatten()),
+            Expr::Sum { from, to, body, .. } => {
+                stack.extend([from.as_ref(), to.as_ref(), body.as_ref()])
+            }
+        }
+    }
+    unit.symbols
+        .iter()
+        .filter(|s| seen.contains(s.name.as_str()))
+        .filter_map(|s| {
+            s.inexact_fixed
+                .as_ref()
+                .map(|(p, what)| format!("`{}` fixed by its domain at {p} to {what}", s.name))
+        })
+        .collect()
+}
+
+/// The name of a form's random stream: its claim ID and form name, and a hash of everything
+/// its value depends on as parsed — the relation, the overrides, every `let` and every
+/// symbol declaration of the file. The points are then fixed for a fixed file
+/// (reproducible), but a claim cannot be written to vanish at them: changing the claim's
+/// text changes its points (a claim built on the points of another text is refuted, see the
+/// tests).
+///
+/// # Example
+/// ```
+/// let a = hauv_verify::load_text("t.hauv", "symbol a : scalar in [1, 2]\nclaim c \"c\": a = a\n").unwrap();
+/// let b = hauv_verify::load_text("t.hauv", "symbol a : scalar in [1, 2]\nclaim c \"c\": a = a * 1\n").unwrap();
+/// use hauv_verify::exact::check::point_key;
+/// let key = |u: &hauv_verify::Unit| point_key(u, &u.claims[0], &u.claims[0].printed);
+/// assert_eq!(key(&a), key(&a.clone()));
+/// assert_ne!(key(&a), key(&b)); // same ID, same form, another text: other points
+/// ```
+pub fn point_key(unit: &Unit, claim: &Claim, var: &Variant) -> String {
+    let mut text = String::new();
+    let rel = &var.relation;
+    for (k, t) in rel.terms.iter().enumerate() {
+        if k > 0 {
+            text.push_str(&format!(" {:?} ", rel.rels[k - 1]));
+        }
+        text.push_str(&t.canon());
+    }
+    for o in claim.with.iter().chain(&var.with) {
+        text.push_str(&format!(" with {}", o.canon()));
+    }
+    let mut lets: Vec<_> = unit.lets.values().collect();
+    lets.sort_by(|a, b| a.name.cmp(&b.name));
+    for l in lets {
+        text.push_str(&format!(
+            "\nlet {}({})={}",
+            l.name,
+            l.params.join(","),
+            l.body.canon()
+        ));
+    }
+    for sy in &unit.symbols {
+        text.push_str(&format!(
+            "\nsymbol {} {}x{} {} {:?} {:?}",
+            sy.name, sy.rows, sy.cols, sy.varying, sy.domain, sy.rates
+        ));
+    }
+    format!(
+        "exact/{}/{}/{:016x}",
+        claim.id,
+        var.name,
+        crate::sample::claim_seed(0, &text)
+    )
+}
+
 /// The exact verdict of a claim's form `var` (printed, a reading, or corrected).
 ///
 /// # Example
@@ -260,7 +395,15 @@ fn check_claim_here(unit: &Unit, claim: &Claim, var: &Variant, seed: u64) -> Exa
             "an equality `assume` restricts the claim to a subvariety the field sampler cannot draw from".into(),
         );
     }
-    let mut rng = rng_for(seed, &format!("exact/{}/{}", claim.id, var.name));
+    if !claim.assume.is_empty() && !assumptions_have_interior(unit, claim, var, seed) {
+        return ExactResult::stop(
+            ExactVerdict::NotApplicable,
+            format!(
+                "the `assume` clauses hold strictly at none of {INTERIOR_SAMPLES} float samples: their set may have no interior (u*u <= 0 is the point u = 0), and the field ignores an assumption only where an open set of the reals satisfies it"
+            ),
+        );
+    }
+    let mut rng = rng_for(seed, &point_key(unit, claim, var));
     let mut res = ExactResult {
         ignored_assumptions: claim.assume.len(),
         ..ExactResult::stop(ExactVerdict::Certified, String::new())
@@ -281,13 +424,23 @@ fn check_claim_here(unit: &Unit, claim: &Claim, var: &Variant, seed: u64) -> Exa
             }
             Ok(Point::Violated(link, entry)) => {
                 res.points += 1;
-                res.verdict = ExactVerdict::RefutedExactly;
-                res.reason = Some(format!(
+                let at = format!(
                     "violated at field point {} (entry {} of link {})",
                     res.points,
                     entry + 1,
                     link + 1
-                ));
+                );
+                let inexact = inexact_inputs(unit, claim, var);
+                if inexact.is_empty() {
+                    res.verdict = ExactVerdict::RefutedExactly;
+                    res.reason = Some(at);
+                } else {
+                    res.verdict = ExactVerdict::InexactInput;
+                    res.reason = Some(format!(
+                        "{at}, but the claim rests on {}: the field evaluated the nearest double, not the number written",
+                        inexact.join("; ")
+                    ));
+                }
                 return res;
             }
             Err(VerifyError::FieldZero { pos }) => {

@@ -85,6 +85,27 @@ impl Fp {
         let v = Fp::new(m) * Fp::pow2(e);
         Some(if x < 0.0 { -v } else { v })
     }
+    /// The exact image of the decimal $D\cdot 10^{k}$ (the number a literal such as `0.1`
+    /// denotes, not its double).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::Fp;
+    /// let tenth = Fp::from_decimal(1, -1);
+    /// assert_eq!(tenth * Fp::new(10), Fp::ONE); // 1/10 exactly, unlike Fp::from_f64(0.1)
+    /// assert_ne!(Some(tenth), Fp::from_f64(0.1));
+    /// assert_eq!(Fp::from_decimal(25, 2), Fp::new(2500));
+    /// ```
+    pub fn from_decimal(digits: u128, exp10: i64) -> Fp {
+        // any u128 folds below 2p in reduce's two folds: 2^67 + 2^61, then 2^61 + 65
+        let d = Fp(reduce(digits));
+        let ten = Fp::new(10).pow(exp10.unsigned_abs());
+        if exp10 >= 0 {
+            d * ten
+        } else {
+            d * ten.inv().expect("10^k ≠ 0 in GF(p)")
+        }
+    }
     /// $x^n$ by squaring.
     ///
     /// # Example

@@ -127,6 +127,25 @@ impl FJet {
             konst: Some(x),
         }
     }
+    /// A constant given by its field value (a decimal literal's exact value): no `f64` is
+    /// known for it, and no angle ($\sin$ of a non-zero rational is not rational).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{FJet, Fp};
+    /// let tenth = FJet::exact(Fp::from_decimal(1, -1));
+    /// assert_eq!(tenth.times(FJet::constant(10.0)).value(), Fp::ONE);
+    /// assert_eq!(tenth.konst, None);
+    /// ```
+    pub fn exact(v: Fp) -> FJet {
+        FJet {
+            s: Series::constant(v),
+            trig: v
+                .is_zero()
+                .then(|| (Series::constant(Fp::ONE), Series::constant(Fp::ZERO))),
+            konst: None,
+        }
+    }
     /// A sampled entry with normalised coefficients `c` and, for its trigonometry, the circle
     /// parameter `t`.
     ///

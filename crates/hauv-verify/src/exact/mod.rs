@@ -20,10 +20,19 @@
 //! the field: a rational identity that holds on an open set of the reals holds everywhere
 //! (its numerator polynomial vanishes on an open set), so the field may ignore them. What
 //! the sampler does keep is *structure* that is not open: symmetric and diagonal matrices,
-//! entries fixed by a degenerate interval. A claim with an equality `assume` does not
-//! qualify. The bound is over the random points for this fixed prime; a false identity whose
-//! every integer coefficient is a multiple of $p$ would pass, which the dyadic constants of a
-//! transcription make implausible but not impossible.
+//! entries fixed by a degenerate interval (at the number written: a decimal `0.02` is
+//! $1/50$, `spd(a, a)` is $aI$). A claim with an equality `assume` does not qualify, nor
+//! one whose inequality `assume`s no float sample satisfies strictly (a set without
+//! interior: the open-set argument needs one). An entry fixed to a number the field cannot
+//! hold ($\sqrt 2$, $\pi$) turns a violation into [`ExactVerdict::InexactInput`].
+//!
+//! **Inputs.** Literals are the decimals written ([`Fp::from_decimal`]); a symbol's $k$-th
+//! derivative is drawn from its rates domain as in the float sampler and stored as
+//! $x^{(k)}/k!$; the points of a form hash its parsed text ([`check::point_key`]).
+//!
+//! The bound is over the random points for this fixed prime; a false identity whose every
+//! integer coefficient is a multiple of $p$ would pass (constants that alias modulo $p$, such
+//! as $2^{61} \equiv 1$, are not yet detected: issue 26, item 3).
 
 pub mod check;
 pub mod field;
@@ -65,6 +74,9 @@ impl Entry for FJet {
     }
     fn constant(x: f64) -> Self {
         FJet::constant(x)
+    }
+    fn decimal(_x: f64, d: crate::ast::Decimal) -> Self {
+        FJet::exact(crate::exact::Fp::from_decimal(d.digits, d.exp10))
     }
     fn pi() -> Self {
         fjet::not_rational("π")

@@ -1,6 +1,8 @@
 //! Random points of the field for the declared symbols: independent uniform entries, except
 //! the structure a domain imposes that is not an open condition (symmetry, a diagonal, an
 //! entry fixed by a degenerate interval), and zero derivatives for symbols that do not vary.
+//! A symbol's `k`-th derivative is drawn from its rates domain, as in the float sampler, and
+//! stored as the normalised Taylor coefficient $x^{(k)}/k!$.
 
 use super::FMat;
 use super::field::{Fp, P};
@@ -103,6 +105,11 @@ fn slots(d: &Domain, rows: usize, cols: usize) -> Vec<Slot> {
             };
             n
         ],
+        // spd(a, a): every eigenvalue a, so the matrix is a·I (what the float sampler's
+        // Q·aI·Qᵀ is, up to rounding), not a free symmetric matrix
+        Domain::Spd(a, b) if a == b => (0..n)
+            .map(|i| Slot::Fixed(if i / cols == i % cols { *a } else { 0.0 }))
+            .collect(),
         Domain::Spd(..) | Domain::Sym(..) => (0..n)
             .map(|i| {
                 let (r, c) = (i / cols, i % cols);
@@ -125,12 +132,14 @@ fn slots(d: &Domain, rows: usize, cols: usize) -> Vec<Slot> {
     }
 }
 
-/// Entries drawn from a domain, with their circle parameters.
+/// Entries drawn from a domain, with their circle parameters; a fixed entry at the number
+/// written (`exact`: the exact values of the bounds whose double is another number).
 fn draw_entries(
     rng: &mut ChaCha8Rng,
     d: &Domain,
     rows: usize,
     cols: usize,
+    exact: &[(u64, Fp)],
 ) -> Vec<(Fp, Option<Fp>)> {
     let s = slots(d, rows, cols);
     let mut out: Vec<(Fp, Option<Fp>)> = Vec::with_capacity(s.len());
@@ -138,7 +147,12 @@ fn draw_entries(
         let e = match slot {
             Slot::Free => (uniform(rng), Some(uniform(rng))),
             Slot::Fixed(x) => (
-                Fp::from_f64(x).unwrap_or(Fp::ZERO),
+                exact
+                    .iter()
+                    .find(|(bits, _)| *bits == x.to_bits())
+                    .map(|(_, v)| *v)
+                    .or(Fp::from_f64(x))
+                    .unwrap_or(Fp::ZERO),
                 (x == 0.0).then_some(Fp::ZERO),
             ),
             Slot::Mirror(j) => out[j],
@@ -166,19 +180,26 @@ fn draw_entries(
 pub fn draw_point(rng: &mut ChaCha8Rng, symbols: &[Symbol]) -> FSample {
     let mut out = HashMap::with_capacity(symbols.len());
     for s in symbols {
-        let x = draw_entries(rng, &s.domain, s.rows, s.cols);
+        let x = draw_entries(rng, &s.domain, s.rows, s.cols, &s.exact_bounds);
         let mut coeffs = vec![[Fp::ZERO; ORDER]; x.len()];
         for (c, v) in coeffs.iter_mut().zip(&x) {
             c[0] = v.0;
         }
         if s.varying {
+            // the rates domain bounds the k-th derivative x⁽ᵏ⁾ itself, as in the float
+            // sampler; the series holds x⁽ᵏ⁾/k! (a fixed rate c is ẋ = ẍ = x⃛ = c in both
+            // modes; a free entry stays uniform, scaled by a unit)
             let rd = rate_domain(s);
+            let mut factorial = Fp::ONE;
             for k in 1..ORDER {
-                for (c, v) in coeffs
-                    .iter_mut()
-                    .zip(draw_entries(rng, &rd, s.rows, s.cols))
+                factorial = factorial * Fp::new(k as u64);
+                let inv = factorial.inv().expect("k! ≠ 0 for k < p");
+                for (c, v) in
+                    coeffs
+                        .iter_mut()
+                        .zip(draw_entries(rng, &rd, s.rows, s.cols, &s.exact_bounds))
                 {
-                    c[k] = v.0;
+                    c[k] = v.0 * inv;
                 }
             }
         }

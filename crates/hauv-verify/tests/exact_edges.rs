@@ -1,0 +1,260 @@
+//! Exact mode at its edges (issue 26): each class of input that could once make a certificate
+//! lie, with the verdict it must give now — fixed non-zero rates mean the same trajectory in
+//! both modes, `sym`/`spd` only on square symbols, and points a claim cannot be written to
+//! vanish at.
+
+use hauv_verify::exact::sample::draw_point;
+use hauv_verify::exact::{ExactVerdict, Fp, P, check_program};
+use hauv_verify::sample::rng_for;
+use hauv_verify::{Program, Settings, load_text, run};
+
+/// The float verdict and the exact verdict of the printed form of the single claim of `src`.
+fn both(src: &str) -> (String, ExactVerdict) {
+    let prog = Program {
+        units: vec![load_text("e.hauv", src).unwrap_or_else(|e| panic!("{e}"))],
+    };
+    let r = run(
+        &prog,
+        &Settings {
+            samples: 200,
+            ..Default::default()
+        },
+        &[],
+    );
+    let c = &r.claims[0];
+    (c.verdict(), c.exact_printed().verdict)
+}
+
+#[test]
+fn a_fixed_rate_is_the_same_trajectory_in_both_modes() {
+    // rates [3, 3] fixes every derivative of a at 3 (ẋ = ẍ = x⃛ = 3): the float sampler's
+    // meaning. In normalised Taylor coefficients that is 3, 3/2, 3/6 — not 3, 3, 3, which
+    // would make ẍ = 6 and x⃛ = 18 in the field alone
+    let head = "symbol a : scalar varying in [1, 2] rates [3, 3]\n";
+    for (claim, holds) in [
+        ("ddt(a) = 3", true),
+        ("ddt(ddt(a)) = 3", true),
+        ("ddt(ddt(ddt(a))) = 3", true),
+        ("ddt(ddt(a)) = 6", false),
+        ("ddt(ddt(ddt(a))) = 18", false),
+        // the product rule on the fixed trajectory: (a²)'' = 2ȧ² + 2aä = 18 + 6a
+        ("ddt(ddt(a * a)) = 18 + 6 * a", true),
+    ] {
+        let (float, exact) = both(&format!("{head}claim r \"r\": {claim}\n"));
+        let want = if holds {
+            ExactVerdict::Certified
+        } else {
+            ExactVerdict::RefutedExactly
+        };
+        assert_eq!(exact, want, "{claim}: exact");
+        assert_eq!(float == "holds", holds, "{claim}: float says {float}");
+    }
+    // a box of rates with one degenerate component: that component is fixed in both modes
+    let head = "symbol v : vec2 varying in [1, 2] rates box([5, -1], [5, 1])\n";
+    let (float, exact) = both(&format!("{head}claim r \"r\": ddt(ddt(v[1])) = 5\n"));
+    assert_eq!((float.as_str(), exact), ("holds", ExactVerdict::Certified));
+}
+
+#[test]
+fn sym_and_spd_need_a_square_symbol() {
+    for (decl, col) in [
+        ("symbol A : vec3 in sym(1)", 20),
+        ("symbol A : mat2x3 in spd(1, 2)", 22),
+        ("symbol A : mat3x2 varying in [0, 1] rates sym(1)", 43),
+    ] {
+        let src = format!("symbol x : scalar in [0, 1]\n{decl}\nclaim c \"c\": x = x\n");
+        let e = load_text("shape.hauv", &src).unwrap_err().to_string();
+        assert!(
+            e.contains(&format!("shape.hauv:2:{col}")) && e.contains("needs a square matrix"),
+            "{decl}: {e}"
+        );
+    }
+    // square ones load, and keep their structure in both samplers
+    let src = "symbol A : mat3 in sym(1)\nsymbol B : mat2 in spd(1, 2)\nclaim c \"c\": A' = A\n";
+    assert!(load_text("ok.hauv", src).is_ok());
+}
+
+/// A field element written as an expression of exact f64 literals: `hi · 2³¹ + lo`, each
+/// literal below 2³¹ (exact in f64), the arithmetic done in the field.
+fn literal_for(x: Fp) -> String {
+    let r = x.raw();
+    format!("({} * 2147483648 + {})", r >> 31, r & ((1 << 31) - 1))
+}
+
+#[test]
+fn a_claim_built_to_vanish_at_its_points_is_refuted() {
+    // Before the points depended on the claim's text, they were fixed by (seed, ID, form):
+    // anyone could read them and write a false claim that vanishes there. Build that claim
+    // against the points of the old stream name: (a − r₁)(a − r₂) = 0 is false (degree 2),
+    // it vanishes at the old stream's first two points, which were all a certificate took.
+    let head = "symbol a : scalar in [1, 2]\n";
+    let decl = load_text("h.hauv", &format!("{head}claim t \"t\": a = a\n")).unwrap();
+    let mut rng = rng_for(1, "exact/t/");
+    let r1 = draw_point(&mut rng, &decl.symbols)["a"].series[0].c[0];
+    let r2 = draw_point(&mut rng, &decl.symbols)["a"].series[0].c[0];
+    assert!(r1.raw() < P && r2.raw() < P && r1 != r2);
+    let claim = format!(
+        "{head}claim t \"t\": (a - {}) * (a - {}) = 0\n",
+        literal_for(r1),
+        literal_for(r2)
+    );
+    let unit = load_text("adv.hauv", &claim).unwrap();
+    // the construction is right: at those two values the product is zero in the field
+    let at = |x: Fp| (x - r1) * (x - r2);
+    assert!(at(r1).is_zero() && at(r2).is_zero() && !at(r1 + Fp::ONE).is_zero());
+    let r = check_program(
+        &Program {
+            units: vec![unit.clone()],
+        },
+        1,
+    );
+    assert_eq!(
+        r[0].1[0].verdict,
+        ExactVerdict::RefutedExactly,
+        "{:?}",
+        r[0].1[0]
+    );
+    // and the points are still a function of the file: the same file, the same result
+    let again = check_program(&Program { units: vec![unit] }, 1);
+    assert_eq!(r, again);
+}
+
+#[test]
+fn decimal_literals_are_the_numbers_written() {
+    // 0.1 + 0.2 = 0.3 is false for doubles and true for the decimals: the field holds
+    // 1/10, 2/10, 3/10 exactly, so the true identity is certified (it was refuted when the
+    // field took the doubles), and a false one near it is still refuted
+    let head = "symbol a : scalar in [1, 2]\n";
+    let (float, exact) = both(&format!(
+        "{head}claim d \"d\": 0.1 * a + 0.2 * a = 0.3 * a\n"
+    ));
+    assert_eq!((float.as_str(), exact), ("holds", ExactVerdict::Certified));
+    let (_, exact) = both(&format!(
+        "{head}claim d \"d\": 0.1 * a + 0.2 * a = 0.30000000001 * a\n"
+    ));
+    assert_eq!(exact, ExactVerdict::RefutedExactly);
+    // a fixed entry at 0.02 is 1/50 in the field: 50 · x = 1 holds exactly as written
+    let (float, exact) = both("symbol x : scalar in [0.02, 0.02]\nclaim f \"f\": 50 * x = 1\n");
+    assert_eq!((float.as_str(), exact), ("holds", ExactVerdict::Certified));
+    let (_, exact) =
+        both("symbol v : vec2 in box([0.02, -1], [0.02, 1])\nclaim f \"f\": 50 * v[1] = 1\n");
+    assert_eq!(exact, ExactVerdict::Certified);
+    // 2⁻³ is a binary fraction: no decimal is kept for it, and it stays certified
+    let (_, exact) = both(&format!("{head}claim e \"e\": 0.125 * 8 * a = a\n"));
+    assert_eq!(exact, ExactVerdict::Certified);
+}
+
+#[test]
+fn a_fixed_entry_the_field_cannot_hold_is_inexact_input_not_a_refutation() {
+    // [sqrt(2), sqrt(2)] folds to a double; s² = 2 is true as written, and its exact
+    // refutation (the double squared is not 2) would refute nothing
+    let src = "symbol s : scalar in [sqrt(2), sqrt(2)]\nsymbol a : scalar in [1, 2]\nclaim q \"q\": s * s * a = 2 * a\n";
+    let (float, exact) = both(src);
+    assert_eq!(
+        (float.as_str(), exact),
+        ("holds", ExactVerdict::InexactInput)
+    );
+    let unit = load_text("q.hauv", src).unwrap();
+    let r = check_program(&Program { units: vec![unit] }, 1);
+    let why = r[0].1[0].reason.clone().unwrap();
+    assert!(
+        why.contains("`s` fixed by its domain at q.hauv:1:22") && why.contains("sqrt(2)"),
+        "{why}"
+    );
+    // a claim that does not reach s keeps its own verdict
+    let (_, exact) = both(&src.replace("s * s * a = 2 * a", "a * a = a + a"));
+    assert_eq!(exact, ExactVerdict::RefutedExactly);
+    // through a let, s is reached
+    let (_, exact) = both(
+        &src.replace("claim q", "let s2 = s * s\nclaim q")
+            .replace("s * s * a", "s2 * a"),
+    );
+    assert_eq!(exact, ExactVerdict::InexactInput);
+    // pi is not held either; an exact fold (1/4 + 1/4) is
+    let (_, exact) = both("symbol t : scalar in [pi, pi]\nclaim p \"p\": t + t = 2 * t + 1\n");
+    assert_eq!(exact, ExactVerdict::InexactInput);
+    let (_, exact) = both("symbol t : scalar in [(1/4 + 1/4), 0.5]\nclaim p \"p\": 2 * t = 1\n");
+    assert_eq!(exact, ExactVerdict::Certified);
+}
+
+#[test]
+fn spd_with_equal_bounds_is_a_multiple_of_the_identity() {
+    // every eigenvalue 2: the matrix is 2·I in both samplers (it was a free symmetric matrix
+    // in the field, which refuted this true claim)
+    let (float, exact) = both("symbol A : mat3 in spd(2, 2)\nclaim s \"s\": A = 2 * I(3)\n");
+    assert_eq!((float.as_str(), exact), ("holds", ExactVerdict::Certified));
+    let (_, exact) = both("symbol A : mat3 in spd(2, 3)\nclaim s \"s\": A = 2 * I(3)\n");
+    assert_eq!(exact, ExactVerdict::RefutedExactly);
+}
+
+#[test]
+fn an_assumption_without_interior_is_not_ignored() {
+    // u·u ≤ 0 is the single point u = 0: the claim u = 0 is true there, and false off it,
+    // so the field may not drop the assumption
+    let head = "symbol u : scalar in [-1, 1]\nsymbol a : scalar in [1, 2]\n";
+    let unit = load_text(
+        "i.hauv",
+        &format!("{head}claim z \"z\": u * a = 0\n  assume u * u <= 0\n"),
+    )
+    .unwrap();
+    let r = check_program(&Program { units: vec![unit] }, 1);
+    assert_eq!(r[0].1[0].verdict, ExactVerdict::NotApplicable);
+    assert!(
+        r[0].1[0].reason.as_deref().unwrap().contains("no interior"),
+        "{:?}",
+        r[0].1[0].reason
+    );
+    // an assumption with an interior is still ignored, and the identity certified
+    let unit = load_text(
+        "i.hauv",
+        &format!("{head}claim w \"w\": u * a = a * u\n  assume u * u <= 0.25\n"),
+    )
+    .unwrap();
+    let r = check_program(&Program { units: vec![unit] }, 1);
+    assert_eq!(
+        (r[0].1[0].verdict, r[0].1[0].ignored_assumptions),
+        (ExactVerdict::Certified, 1)
+    );
+}
+
+#[test]
+fn decimal_exactness_agrees_with_a_second_computation() {
+    use hauv_verify::{decimal_is_exact, decimal_parts};
+    // a second computation: in GF(p) the decimal D·10^k and the double m·2^e are the same
+    // element exactly when they are the same rational (for numbers this small, no two
+    // different ones alias modulo p = 2^61 − 1)
+    let exact_by_field = |s: &str, x: f64| -> bool {
+        let (d, k) = decimal_parts(s).unwrap();
+        Fp::from_decimal(d, k) == Fp::from_f64(x).unwrap()
+    };
+    let mut n = 0;
+    for s in [
+        "0.1",
+        "0.5",
+        "0.25",
+        "0.02",
+        "0.75",
+        "1.5",
+        "3",
+        "10",
+        "1e3",
+        "2.5e-1",
+        "0.0625",
+        "1e-3",
+        "0.3",
+        "123.456",
+        "1024",
+        "0.001953125",
+        "7.8125e-3",
+        "9007199254740992",
+        "0.2",
+    ] {
+        let x: f64 = s.parse().unwrap();
+        assert_eq!(decimal_is_exact(s, x), exact_by_field(s, x), "{s}");
+        n += decimal_is_exact(s, x) as usize;
+    }
+    assert_eq!(n, 13, "the binary fractions of the list");
+    // beyond 2^53 an odd integer is not a double
+    assert!(!decimal_is_exact("9007199254740993", 9007199254740993.0));
+    assert!(decimal_is_exact("9007199254740994", 9007199254740994.0));
+}
