@@ -54,7 +54,12 @@ const EXPECTED: &[(&str, &str, Option<&str>, &str)] = &[
     ("eq5.fossen", "holds", None, "independent"),
     ("eq5.fossen.matrix", "fails", Some("holds"), "independent"),
     ("mass.sym", "holds", None, "consistency"),
-    ("mass.rank", "inconclusive", Some("holds"), "independent"),
+    (
+        "mass.rank",
+        "fails (refuted by certificate)",
+        Some("holds"),
+        "independent",
+    ),
     ("mass.rank.null", "holds", None, "independent"),
     ("mass.total", "holds", None, "independent"),
     (
@@ -350,4 +355,39 @@ fn float_and_exact_verdicts_agree_over_the_whole_transcription() {
         .count();
     // the reviewed count (VERIFICATION.md): a change that loses certificates is noticed
     assert_eq!(certified, 29, "{}", r.summary());
+}
+
+#[test]
+fn every_witness_the_transcription_names_refutes_its_claim() {
+    // a `refuted_by` that the logic does not accept would leave a claim's verdict to the
+    // float samples while the file says it is refuted: every one must be accepted
+    let prog = builtin().unwrap();
+    let r = run(
+        &prog,
+        &Settings {
+            samples: 200,
+            ..Default::default()
+        },
+        &["mass".to_string()],
+    );
+    let named: Vec<_> = r
+        .claims
+        .iter()
+        .filter(|c| c.certificate.is_some())
+        .collect();
+    assert!(!named.is_empty());
+    for c in named {
+        let (w, res) = c.certificate.as_ref().unwrap();
+        assert!(res.is_ok(), "{} refuted_by {w}: {res:?}", c.id);
+        assert!(
+            c.fails() && c.verdict() == "fails (refuted by certificate)",
+            "{}",
+            c.id
+        );
+    }
+    // mass.rank ties on every float sample (λ_min = 0 within rounding): the certificate, not
+    // a sample, decides it
+    let m = r.claims.iter().find(|c| c.id == "mass.rank").unwrap();
+    assert_eq!(m.printed.outcome, hauv_verify::Outcome::Inconclusive);
+    assert!(m.refuted_by_certificate());
 }

@@ -164,6 +164,9 @@ pub struct Claim {
     pub uses: Vec<String>,
     /// Declared evidence level and its reason (`evidence independent "…"`).
     pub evidence: Option<(crate::evidence::Evidence, Option<String>)>,
+    /// A claim of the same file whose exact certificate contradicts this one
+    /// (`refuted_by mass.rank.null`), and where it is named; checked by [`crate::witness`].
+    pub refuted_by: Option<(String, Pos)>,
     /// Where.
     pub pos: Pos,
 }

@@ -76,6 +76,7 @@ pub mod report;
 pub mod sample;
 mod search;
 pub mod value;
+pub mod witness;
 
 pub use check::{FAIL, MAX_REJECTED, MIN_VALID, Outcome, Settings, TOL, VariantResult};
 pub use error::{Pos, VerifyError};

@@ -41,7 +41,8 @@ fn node(e: Expr, d: usize, pos: &Pos) -> D {
 }
 
 const ITEM_KEYWORDS: [&str; 3] = ["symbol", "let", "claim"];
-const CLAIM_KEYWORDS: [&str; 8] = [
+const CLAIM_KEYWORDS: [&str; 9] = [
+    "refuted_by",
     "with",
     "evidence",
     "assume",
@@ -446,6 +447,7 @@ impl Parser<'_> {
             with,
             uses: vec![],
             evidence: None,
+            refuted_by: None,
             pos,
         };
         loop {
@@ -453,7 +455,7 @@ impl Parser<'_> {
                 Tok::Ident(k) if CLAIM_KEYWORDS.contains(&k.as_str()) => k.clone(),
                 Tok::Ident(k) if ITEM_KEYWORDS.contains(&k.as_str()) => return Ok(c),
                 Tok::Eof => return Ok(c),
-                _ => return Err(self.expected("a claim clause (with, assume, reading, corrected, because, note, uses, evidence) or the next item")),
+                _ => return Err(self.expected("a claim clause (with, assume, reading, corrected, because, note, uses, evidence, refuted_by) or the next item")),
             };
             self.bump()?;
             match kw.as_str() {
@@ -499,6 +501,16 @@ impl Parser<'_> {
                         return Err(VerifyError::invalid(
                             &epos,
                             format!("claim `{}` declares its evidence twice", c.id),
+                        ));
+                    }
+                }
+                "refuted_by" => {
+                    let wpos = self.pos();
+                    let w = self.claim_id()?;
+                    if c.refuted_by.replace((w, wpos.clone())).is_some() {
+                        return Err(VerifyError::invalid(
+                            &wpos,
+                            format!("claim `{}` names two witnesses", c.id),
                         ));
                     }
                 }

@@ -126,6 +126,16 @@ fn load_text_here(file: &str, text: &str) -> Result<Unit, VerifyError> {
         claims,
     };
     for c in &unit.claims {
+        if let Some((w, wpos)) = &c.refuted_by
+            && (w == &c.id || !unit.claims.iter().any(|o| &o.id == w))
+        {
+            return Err(VerifyError::invalid(
+                wpos,
+                format!("`refuted_by {w}`: expected another claim of this file as the witness"),
+            ));
+        }
+    }
+    for c in &unit.claims {
         crate::ddt_order::check(&unit, c)?;
         probe(&unit, c)?;
     }

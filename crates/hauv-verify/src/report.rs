@@ -35,6 +35,10 @@ pub struct ClaimReport {
     pub lint: Vec<String>,
     /// Exact-mode results, one per form in the order printed, readings, corrected.
     pub exact: Vec<ExactResult>,
+    /// The witness the claim names (`refuted_by`) and what the tool made of it: `Ok` with
+    /// the evidence when the certificate refutes the claim, `Err` with the reason when it
+    /// does not ([`crate::witness::refutes`]).
+    pub certificate: Option<(String, Result<String, String>)>,
 }
 
 impl ClaimReport {
@@ -84,7 +88,30 @@ impl ClaimReport {
     /// assert!(bad.fails() && !good.fails());
     /// ```
     pub fn fails(&self) -> bool {
-        self.printed.outcome == Outcome::Fails && self.holding_reading().is_none()
+        self.refuted_by_certificate()
+            || (self.printed.outcome == Outcome::Fails && self.holding_reading().is_none())
+    }
+    /// Is the printed form refuted by a certified witness ([`crate::witness`])? Then the
+    /// claim fails whatever the float samples say (a tie cannot decide a strict inequality
+    /// that an exact null vector contradicts).
+    ///
+    /// # Example
+    /// ```
+    /// const SRC: &str = "
+    /// symbol a : scalar in [1, 2]
+    /// symbol w : vec2 in ball(1)
+    /// let A = [a, a; a, a]
+    /// claim pd \"A ≻ 0\": min_eig(A) > 0
+    ///   refuted_by pd.null
+    /// claim pd.null \"a null vector\": A * [w[1]; -w[1]] = zeros(2, 1)
+    /// ";
+    /// let prog = hauv_verify::load_texts(&[("w.hauv", SRC)]).unwrap();
+    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// assert!(report.claims[0].refuted_by_certificate() && report.claims[0].fails());
+    /// assert_eq!(report.claims[0].verdict(), "fails (refuted by certificate)");
+    /// ```
+    pub fn refuted_by_certificate(&self) -> bool {
+        matches!(&self.certificate, Some((_, Ok(_))))
     }
     /// `holds`, `fails`, `inconclusive`, or `holds-under-reading-<name>`; a claim that holds on
     /// every sample but rests on a step that fails reads `holds-on-samples-but-rests-on-<ids>`.
@@ -107,6 +134,9 @@ impl ClaimReport {
     /// assert_eq!((bad.verdict(), good.verdict()), ("fails".to_string(), "holds".to_string()));
     /// ```
     pub fn verdict(&self) -> String {
+        if self.refuted_by_certificate() {
+            return "fails (refuted by certificate)".into();
+        }
         match self.printed.outcome {
             Outcome::Holds if !self.rests_on_failing.is_empty() => format!(
                 "holds-on-samples-but-rests-on-{}",
@@ -351,6 +381,11 @@ impl ClaimReport {
         for l in &self.lint {
             parts.push(format!("lint: {l} (by construction)"));
         }
+        match &self.certificate {
+            Some((w, Ok(why))) => parts.push(format!("refuted by certificate {w}: {why}")),
+            Some((w, Err(why))) => parts.push(format!("refuted_by {w} is not a refutation: {why}")),
+            None => {}
+        }
         if let Some(b) = &self.because {
             parts.push(format!("correction: {b}"));
         }
@@ -456,6 +491,23 @@ fn run_here(prog: &Program, settings: &Settings, only: &[String]) -> Report {
                         declared: c.evidence.clone(),
                         lint: lint(unit, c),
                         exact,
+                        certificate: c.refuted_by.as_ref().map(|(w, _)| {
+                            let witness = unit
+                                .claims
+                                .iter()
+                                .find(|o| &o.id == w)
+                                .expect("the witness is checked at load");
+                            let cert = crate::exact::check_claim(
+                                unit,
+                                witness,
+                                &witness.printed,
+                                settings.seed,
+                            );
+                            (
+                                w.clone(),
+                                crate::witness::refutes(unit, c, witness, &cert, settings.seed),
+                            )
+                        }),
                     }
                 })
                 .collect()
@@ -572,11 +624,16 @@ impl Report {
                 c.exact_printed().bound_text(),
                 c.corrected_verdict().unwrap_or("-"),
                 shorten(
-                    c.printed
-                        .counterexample
-                        .as_deref()
-                        .or(c.printed.reason.as_deref())
-                        .unwrap_or(""),
+                    &match &c.certificate {
+                        Some((w, Ok(_))) =>
+                            format!("certificate: {w} (exact null vector or identity)"),
+                        _ => c
+                            .printed
+                            .counterexample
+                            .clone()
+                            .or(c.printed.reason.clone())
+                            .unwrap_or_default(),
+                    },
                     60
                 )
             ));
@@ -612,7 +669,8 @@ impl Report {
         let rests = count(&|c| c.printed.holds() && !c.rests_on_failing.is_empty());
         let reading = count(&|c| c.holding_reading().is_some());
         let fails = count(&|c| c.fails());
-        let inconclusive = count(&|c| c.printed.outcome == Outcome::Inconclusive);
+        let inconclusive =
+            count(&|c| c.printed.outcome == Outcome::Inconclusive && !c.refuted_by_certificate());
         let fixed = count(&|c| c.fails() && c.corrected.as_ref().is_some_and(|v| v.holds()));
         let indep = |f: &dyn Fn(&ClaimReport) -> bool| {
             count(&|c| f(c) && c.evidence() == Some(Evidence::Independent))
@@ -724,6 +782,11 @@ impl Report {
                         "ties": c.printed.ties,
                         "exact": exact_json(c.exact_printed()),
                         "exact_corrected": c.exact_corrected().map(exact_json),
+                        "refuted_by": c.certificate.as_ref().map(|(w, _)| w),
+                        "certificate": c.certificate.as_ref().map(|(_, r)| match r {
+                            Ok(why) => json!({"refutes": true, "evidence": why}),
+                            Err(why) => json!({"refutes": false, "reason": why}),
+                        }),
                     });
                     // no `null`s: an absent value is an absent key
                     if let Json::Object(m) = &mut o {
@@ -778,7 +841,19 @@ impl Report {
                     .map(|r| format!(" — {r}"))
                     .unwrap_or_default()
             ));
-            if c.printed.outcome == Outcome::Inconclusive {
+            if let Some((w, Ok(why))) = &c.certificate {
+                out.push_str(&format!(
+                    "- As printed: **fails (refuted by certificate)** — by `{}`: {}. (On the float samples: {}{}.)\n",
+                    md_text(w),
+                    md_text(why),
+                    c.printed.outcome.name(),
+                    c.printed
+                        .reason
+                        .as_deref()
+                        .map(|r| format!(", {r}"))
+                        .unwrap_or_default()
+                ));
+            } else if c.printed.outcome == Outcome::Inconclusive {
                 out.push_str(&format!(
                     "- As printed: **inconclusive** — {}.\n",
                     c.printed.reason.as_deref().unwrap_or("?")

@@ -204,6 +204,16 @@ fn an_assumption_without_interior_is_not_ignored() {
         "{:?}",
         r[0].1[0].reason
     );
+    // the witness must be strict by more than the failure threshold: an assumption that
+    // holds with equality at every sample (a − a ≤ 0) shows no interior point, and exact mode
+    // stays on the safe side (not-applicable) rather than take a tie for an interior
+    let unit = load_text(
+        "i.hauv",
+        &format!("{head}claim t \"t\": u * a = a * u\n  assume a - a <= 0\n"),
+    )
+    .unwrap();
+    let r = check_program(&Program { units: vec![unit] }, 1);
+    assert_eq!(r[0].1[0].verdict, ExactVerdict::NotApplicable);
     // an assumption with an interior is still ignored, and the identity certified
     let unit = load_text(
         "i.hauv",
@@ -257,4 +267,46 @@ fn decimal_exactness_agrees_with_a_second_computation() {
     // beyond 2^53 an odd integer is not a double
     assert!(!decimal_is_exact("9007199254740993", 9007199254740993.0));
     assert!(decimal_is_exact("9007199254740994", 9007199254740994.0));
+}
+
+#[test]
+fn literals_exact_mode_cannot_hold_are_refused_at_their_place() {
+    use hauv_verify::{decimal_is_exact, decimal_parts};
+    // up to 38 significant digits and |exponent| ≤ 400 a decimal is kept exactly (u128)
+    let d38 = format!("1.{}1", "0".repeat(36));
+    let d39 = format!("1.{}1", "0".repeat(37));
+    assert_eq!(decimal_parts(&d38), Some((10u128.pow(37) + 1, -37)));
+    assert_eq!(decimal_parts(&d39), None);
+    assert_eq!(decimal_parts("1e-400"), Some((1, -400)));
+    assert_eq!(decimal_parts("1e-401"), None);
+    assert_eq!(decimal_parts("5e400"), Some((5, 400)));
+    assert_eq!(decimal_parts("5e401"), None);
+    let src = |lit: &str| format!("symbol a : scalar in [1, 2]\nclaim c \"c\": {lit} * a = a\n");
+    assert!(load_text("l.hauv", &src(&d38)).is_ok());
+    assert!(load_text("l.hauv", &src("1e-400")).is_ok());
+    for lit in [d39.as_str(), "1e-401"] {
+        let e = load_text("l.hauv", &src(lit)).unwrap_err().to_string();
+        assert!(
+            e.contains("l.hauv:2:14") && e.contains("more than 38 significant digits"),
+            "{lit}: {e}"
+        );
+    }
+    // a double equal in significand but not exponent (or the reverse) is another number
+    assert!(!decimal_is_exact("1", 2.0) && !decimal_is_exact("3", 1.0));
+    assert!(decimal_is_exact("1", 1.0) && decimal_is_exact("3", 3.0));
+    // a literal that underflows to 0.0 is not its double, and no panic on the way
+    assert!(!decimal_is_exact("1e-400", 0.0));
+    // an error names what it found: a number is shown as one
+    let e = load_text(
+        "l.hauv",
+        "symbol a : scalar in [1, 2]\nclaim c \"c\": a = a 0.5\n",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("found number 0.5"), "{e}");
+    // zero, however written, is the double zero
+    for z in ["0", "0.000", "0e5", "00.0e-3"] {
+        assert!(decimal_is_exact(z, 0.0), "{z}");
+        assert!(!decimal_is_exact(z, 1.0), "{z}");
+    }
 }

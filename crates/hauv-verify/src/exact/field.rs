@@ -221,4 +221,38 @@ mod tests {
         }
         assert_eq!(Fp::from_f64(f64::NAN), None);
     }
+
+    #[test]
+    fn subnormals_map_to_their_negative_powers_of_two() {
+        // the smallest subnormal is 2^-1074 (not 2^+1074), the largest subnormal plus the
+        // smallest one is the smallest normal 2^-1022
+        let tiny = Fp::from_f64(f64::from_bits(1)).unwrap();
+        assert_eq!(tiny * Fp::pow2(1074), Fp::ONE);
+        assert_ne!(tiny, Fp::pow2(1074));
+        let largest_sub = Fp::from_f64(f64::from_bits((1 << 52) - 1)).unwrap();
+        assert_eq!(largest_sub + tiny, Fp::pow2(-1022));
+        assert_eq!(Fp::from_f64(f64::MIN_POSITIVE), Some(Fp::pow2(-1022)));
+        assert_eq!(
+            Fp::from_f64(-f64::from_bits(3)),
+            Some(-(Fp::new(3) * Fp::pow2(-1074)))
+        );
+    }
+
+    #[test]
+    fn decimals_are_their_rationals_and_any_u128_reduces() {
+        // 0.1 as 1/10 satisfies 10 · x = 1; the double 0.1 does not
+        assert_eq!(Fp::from_decimal(1, -1) * Fp::new(10), Fp::ONE);
+        assert_ne!(Fp::from_f64(0.1).unwrap() * Fp::new(10), Fp::ONE);
+        // D ≥ 2^64 (two limbs) and near 2^128: compared with the u128 remainder
+        for d in [
+            u128::MAX,
+            (1u128 << 64) + 7,
+            (P as u128) * (P as u128),
+            P as u128,
+        ] {
+            let r = (d % P as u128) as u64;
+            assert_eq!(Fp::from_decimal(d, 0).raw(), r, "{d}");
+            assert_eq!(Fp::from_decimal(d, 2), Fp::new(r) * Fp::new(100), "{d}");
+        }
+    }
 }
