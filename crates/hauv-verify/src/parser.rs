@@ -223,10 +223,14 @@ impl Parser<'_> {
             rates = Some(d);
         }
         let mut exact_bounds = std::mem::take(&mut self.exact_folds);
-        exact_bounds.sort_unstable_by_key(|b| b.0);
+        exact_bounds.sort_unstable_by_key(|b| (b.0, b.1.raw()));
         exact_bounds.dedup();
-        if let Some(w) = exact_bounds.windows(2).find(|w| w[0].0 == w[1].0) {
-            // two numbers written that round to one double: the field could not tell which
+        let fixes = has_fixed_entries(&domain) || rates.as_ref().is_some_and(has_fixed_entries);
+        if let Some(w) = exact_bounds.windows(2).find(|w| w[0].0 == w[1].0)
+            && fixes
+        {
+            // two numbers written that round to one double, and an entry fixed to it: the
+            // field could not tell which number was meant
             inexact_fixed.get_or_insert((
                 pos.clone(),
                 format!(

@@ -178,6 +178,44 @@ fn a_fixed_entry_the_field_cannot_hold_is_inexact_input_not_a_refutation() {
 }
 
 #[test]
+fn folded_bounds_are_exact_through_every_operation() {
+    // each operation of a folded bound in the field: the double of each fold is another
+    // number, the field keeps the one written
+    for (dom, claim) in [
+        ("[-(0.1), -(0.1)]", "10 * t = -1"),
+        ("[(0.3 - 0.1), (0.3 - 0.1)]", "5 * t = 1"),
+        ("[(0.1 * 3), (0.1 * 3)]", "10 * t = 3"),
+        ("[(1 / 10), (1 / 10)]", "10 * t = 1"),
+        ("[(0.7 + 0.1), (0.7 + 0.1)]", "10 * t = 8"),
+    ] {
+        let (_, exact) = both(&format!(
+            "symbol t : scalar in {dom}\nclaim f \"f\": {claim}\n"
+        ));
+        assert_eq!(exact, ExactVerdict::Certified, "{dom}: {claim}");
+    }
+    // a bound the field cannot hold matters only where it fixes an entry: an interval or a
+    // box with an interior leaves a violation refuted
+    for dom in ["[1, sqrt(2)]", "box([1, 0], [sqrt(2), 1])"] {
+        let (_, exact) = both(&format!(
+            "symbol s : vec2 in {dom}\nclaim f \"f\": s[1] = 2 * s[1]\n"
+        ));
+        assert_eq!(exact, ExactVerdict::RefutedExactly, "{dom}");
+    }
+    // several exact bounds that round to different doubles are no conflict
+    let (_, exact) =
+        both("symbol v : vec2 in box([0.1, 0.3], [0.1, 0.4])\nclaim f \"f\": v[2] = 2 * v[2]\n");
+    assert_eq!(exact, ExactVerdict::RefutedExactly);
+    let (_, exact) =
+        both("symbol v : vec2 in box([0.1, 0.3], [0.1, 0.4])\nclaim f \"f\": 10 * v[1] = 1\n");
+    assert_eq!(exact, ExactVerdict::Certified);
+    // two numbers written that are one double, fixing an entry: the field cannot tell them
+    // apart, so a violation there is inexact input
+    let (_, exact) =
+        both("symbol x : scalar in [0.1, 0.10000000000000000001]\nclaim f \"f\": x = 2 * x\n");
+    assert_eq!(exact, ExactVerdict::InexactInput);
+}
+
+#[test]
 fn spd_with_equal_bounds_is_a_multiple_of_the_identity() {
     // every eigenvalue 2: the matrix is 2·I in both samplers (it was a free symmetric matrix
     // in the field, which refuted this true claim)
@@ -304,6 +342,21 @@ fn literals_exact_mode_cannot_hold_are_refused_at_their_place() {
     .unwrap_err()
     .to_string();
     assert!(e.contains("found number 0.5"), "{e}");
+    // a claim ID's numeric parts are whole numbers (`eq5.2`), not decimals
+    assert!(
+        load_text(
+            "l.hauv",
+            "symbol a : scalar in [1, 2]\nclaim c.2 \"c\": a = a\n"
+        )
+        .is_ok()
+    );
+    let e = load_text(
+        "l.hauv",
+        "symbol a : scalar in [1, 2]\nclaim c.1.5 \"c\": a = a\n",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("the rest of a claim ID"), "{e}");
     // zero, however written, is the double zero
     for z in ["0", "0.000", "0e5", "00.0e-3"] {
         assert!(decimal_is_exact(z, 0.0), "{z}");

@@ -223,6 +223,27 @@ mod tests {
     }
 
     #[test]
+    fn residues_are_canonical_at_the_fold_edges() {
+        // reduce's folds end in [p, 2p) exactly for these inputs: the last subtraction must
+        // bring them to [0, p)
+        for (x, r) in [
+            (P, 0),
+            (2 * P, 0),
+            ((1 << 62) - 2, 0),
+            (P + 1, 1),
+            (P + 5, 5),
+            (u64::MAX, 7),
+        ] {
+            assert_eq!(Fp::new(x).raw(), r, "{x}");
+            assert_eq!(Fp::new(x).raw(), x % P, "{x}");
+        }
+        assert!(Fp::new(P).is_zero());
+        // a sum that reaches p exactly, and a product that reaches 2^61 ≡ 1
+        assert_eq!((Fp::new(P - 1) + Fp::ONE).raw(), 0);
+        assert_eq!((Fp::new(1 << 31) * Fp::new(1 << 30)).raw(), 1);
+    }
+
+    #[test]
     fn subnormals_map_to_their_negative_powers_of_two() {
         // the smallest subnormal is 2^-1074 (not 2^+1074), the largest subnormal plus the
         // smallest one is the smallest normal 2^-1022
