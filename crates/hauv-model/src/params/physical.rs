@@ -66,7 +66,9 @@ impl<T: Scalar> PhysicalParams<T> for VehicleParams {
     }
     #[inline]
     fn buoyancy(&self) -> T {
-        c(self.rho * self.g * self.volume)
+        // each factor lifted, the product taken in T: the same double in f64, and the exact
+        // product (not the rounded one) where T is exact (the checker's field)
+        c::<T>(self.rho) * c(self.g) * c(self.volume)
     }
     #[inline]
     fn m_a(&self) -> Matrix6<T> {
@@ -276,7 +278,7 @@ impl<T: Scalar> LiftedParams<T> {
             i_s: p.i_s(),
             r_b: p.r_b(),
             g: c(p.g),
-            rho_g: c(p.rho * p.g),
+            rho_g: c::<T>(p.rho) * c(p.g),
             volume: c(p.volume),
             m_a: p.m_a(),
             d_l: p.d_l(),
