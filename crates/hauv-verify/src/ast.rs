@@ -203,10 +203,10 @@ pub struct Symbol {
     pub domain: Domain,
     /// Derivatives at the sampled instant (default: like the values, centred on zero).
     pub rates: Option<Domain>,
-    /// The exact values of the domains' folded constants whose double is another number
-    /// (`0.02` is $1/50$, not its double), keyed by the double's bits: exact mode draws a
-    /// fixed entry at the number written.
-    pub exact_bounds: Vec<(u64, crate::exact::Fp)>,
+    /// The domains' constant expressions whose double is another number (`0.02` is $1/50$,
+    /// not its double), keyed by the double's bits: exact mode folds them in each point's
+    /// field ([`crate::exact::fold`]) and draws a fixed entry at the number written.
+    pub exact_bounds: Vec<(u64, Expr)>,
     /// A domain that fixes entries to a constant the field cannot hold (`[sqrt(2),
     /// sqrt(2)]`, `pi`): where, and which. Exact mode then evaluates another number than
     /// the one written, and reports a refutation as `inexact-input`.

@@ -20,7 +20,7 @@ math[display=block] { margin: .3rem 0 .6rem 1rem; font-size: 1.15rem; overflow-x
 pre { white-space: pre-wrap; font-size: .85rem; }
 table { border-collapse: collapse; font-size: .9rem; } td, th { border: 1px solid #ddd; padding: .2rem .5rem; text-align: left; }
 .holds, .certified { color: #116611; font-weight: 600; } .fails, .refuted-exactly { color: #aa1111; font-weight: 600; }
-.inconclusive, .undecided, .inexact-input { color: #996600; font-weight: 600; } .not-rational, .not-applicable { color: #666; }
+.inconclusive, .undecided, .inexact-input, .not-certifiable { color: #996600; font-weight: 600; } .not-rational, .not-applicable { color: #666; }
 dl { display: grid; grid-template-columns: max-content auto; gap: .15rem .8rem; font-size: .9rem; } dt { color: #555; }
 ul.counts li { margin: .1rem 0; } code { font-size: .9em; }
 ";
@@ -56,7 +56,7 @@ fn claim_section(c: &ClaimReport, ast: Option<&Claim>) -> Markup {
                 }
             }
             table.verdicts {
-                tr { th { "form" } th { "on float samples" } th { "residual" } th { "rejected" } th { "exact (GF(2⁶¹−1))" } th { "error bound" } th { "points" } }
+                tr { th { "form" } th { "on float samples" } th { "residual" } th { "rejected" } th { "exact (random primes)" } th { "error bound" } th { "points" } }
                 @for (f, x) in c.forms() {
                     tr {
                         td { (form_name(&f.name)) }
@@ -184,7 +184,7 @@ pub fn html(report: &Report, prog: &Program) -> String {
                         strong { "On float samples" } ": a sample fails beyond a relative residual of 1e-8; a claim "
                         em { "fails" } " if one does, is " em { "inconclusive" } " when too many samples were rejected, too few were valid, or a strict inequality tied within rounding, and "
                         em { "holds" } " otherwise. "
-                        strong { "Exact" } ": the claim is evaluated in the prime field GF(2⁶¹−1), derivatives included; an identity that holds at every field point tried is "
+                        strong { "Exact" } ": the claim is evaluated in prime fields GF(p), a fresh random prime p of [2⁶⁰, 2⁶¹) at every point, derivatives included; an identity that holds at every field point tried is "
                         em { "certified" } " with the Schwartz–Zippel bound on the chance that a false one passes; "
                         em { "refuted-exactly" } " when a point violates it; " em { "not-rational" } " when it uses an operation with no meaning in the field (named); "
                         em { "not-applicable" } " for inequalities. Domains (balls, intervals, assumptions) do not apply in the field: a rational identity that holds on an open set holds everywhere."

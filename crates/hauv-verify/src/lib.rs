@@ -30,10 +30,12 @@
 //! rests on: `independent`, `consistency`, `generic`, `by-construction`; see [`evidence`]).
 //! Verdicts are `holds`, `fails` and `inconclusive` ([`check`] has the one rule).
 //!
-//! **Exact mode** ([`exact`]): every claim is also evaluated in the prime field
-//! $\mathrm{GF}(2^{61}-1)$ — derivatives as exact Taylor series, angles as exact points of the
-//! unit circle, the model's own generic code on field elements — and a rational identity is
-//! `certified` with a Schwartz–Zippel error bound, or `refuted-exactly`. [`html::html`] renders
+//! **Exact mode** ([`exact`]): every claim is also evaluated in prime fields
+//! $\mathrm{GF}(p)$, a random prime $p \in [2^{60}, 2^{61})$ at every point — derivatives as
+//! exact Taylor series, angles as exact points of the unit circle, the model's own generic
+//! code on field elements — and a rational identity is `certified` with an error bound
+//! (Schwartz–Zippel, plus the chance that the prime divides the claim's integers), or
+//! `refuted-exactly`. [`html::html`] renders
 //! the report as one self-contained page with the equations in MathML ([`mathml`]).
 //!
 //! Sampling: each time-varying symbol gets a value in its domain and random first to third

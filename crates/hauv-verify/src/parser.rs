@@ -16,7 +16,7 @@ struct Parser<'a> {
     inexact_folds: Vec<String>,
     /// Constants folded since the last symbol began whose double is not their value: the
     /// double's bits and the exact value.
-    exact_folds: Vec<(u64, crate::exact::Fp)>,
+    exact_folds: Vec<(u64, Expr)>,
 }
 
 type R<T> = Result<T, VerifyError>;
@@ -161,9 +161,11 @@ impl Parser<'_> {
         let (e, _) = self.unary()?;
         let x = crate::eval::constant(&e)
             .ok_or_else(|| VerifyError::syntax(pos.clone(), "expected a constant number"))?;
-        match field_fold(&e) {
-            Some(v) if crate::exact::Fp::from_f64(x) != Some(v) => {
-                self.exact_folds.push((x.to_bits(), v))
+        // the reference prime's field tells whether the double is the number written (a
+        // coincidence there would need the two rationals to differ by a multiple of it)
+        match crate::exact::fold(&e) {
+            Some((v, _)) if crate::exact::Fp::from_f64(x) != Some(v) => {
+                self.exact_folds.push((x.to_bits(), e.clone()))
             }
             Some(_) => {}
             None => self
@@ -223,8 +225,10 @@ impl Parser<'_> {
             rates = Some(d);
         }
         let mut exact_bounds = std::mem::take(&mut self.exact_folds);
-        exact_bounds.sort_unstable_by_key(|b| (b.0, b.1.raw()));
-        exact_bounds.dedup();
+        let key = |b: &(u64, Expr)| (b.0, crate::exact::fold(&b.1).map(|v| v.0.raw()));
+        exact_bounds.sort_by_key(key);
+        // one value written twice (`0.1` and `1/10`): one entry
+        exact_bounds.dedup_by(|a, b| key(a) == key(b));
         let fixes = has_fixed_entries(&domain) || rates.as_ref().is_some_and(has_fixed_entries);
         if let Some(w) = exact_bounds.windows(2).find(|w| w[0].0 == w[1].0)
             && fixes
@@ -788,29 +792,6 @@ fn has_fixed_entries(d: &Domain) -> bool {
         Domain::Box(lo, hi) => lo.iter().zip(hi).any(|(a, b)| a == b),
         Domain::Ball(_) | Domain::Sym(_) => false,
     }
-}
-
-/// The exact value of a constant expression in the field: literals at the number written
-/// (a decimal as $D\cdot 10^k$), `+ − × ÷` in the field; `None` for what the field cannot
-/// hold (`pi`, `sqrt`, `exp`, a division by zero).
-fn field_fold(e: &Expr) -> Option<crate::exact::Fp> {
-    use crate::exact::Fp;
-    Some(match e {
-        Expr::Num(x, None, _) => Fp::from_f64(*x)?,
-        Expr::Num(_, Some(d), _) => Fp::from_decimal(d.digits, d.exp10),
-        Expr::Neg(a, _) => -field_fold(a)?,
-        Expr::Bin(op, a, b, _) => {
-            let (x, y) = (field_fold(a)?, field_fold(b)?);
-            match op {
-                Op::Add => x + y,
-                Op::Sub => x - y,
-                Op::Mul => x * y,
-                Op::Div => x * y.inv()?,
-                Op::Cross => return None,
-            }
-        }
-        _ => return None,
-    })
 }
 
 /// `sym` and `spd` describe square matrices: on another shape the samplers would index past

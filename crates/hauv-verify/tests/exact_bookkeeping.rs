@@ -30,34 +30,39 @@ fn power_claim(k: usize) -> String {
 
 #[test]
 fn the_error_bound_is_the_degree_over_p_per_point() {
-    // degree 2: 2/2⁶¹ = 2⁻⁶⁰ a point, 2⁻¹²⁰ after the 2 points every certificate needs
+    // every prime is at least 2^60 and the constants are small (no prime of the range divides
+    // an integer below 2^60): degree 2 gives 2/2^60 = 2^-59 a point, 2^-118 after the 2
+    // points every certificate needs
     let r = exact(
         "symbol x : vec3 in [-2, 2]\nsymbol y : vec3 in [-2, 2]\nclaim b \"b\": x' * y = y' * x\n",
     );
     assert_eq!(r[0].verdict, ExactVerdict::Certified);
     assert_eq!((r[0].degree, r[0].points, r[0].redrawn), (2, 2, 0));
-    assert_eq!(r[0].log2_error, Some(-120.0));
-    assert_eq!(r[0].bound_text(), "≤ 2^-120");
-    // degree 2⁵⁷: 2⁻⁴ a point, 25 points reach exactly 2⁻¹⁰⁰
-    let r = exact(&power_claim(57));
+    assert_eq!(r[0].log2_error, Some(-118.0));
+    assert_eq!(r[0].bound_text(), "≤ 2^-118");
+    // degree 2⁵⁶: 2⁻⁴ a point, 25 points reach exactly 2⁻¹⁰⁰
+    let r = exact(&power_claim(56));
     assert_eq!(
         (r[0].verdict, r[0].degree),
-        (ExactVerdict::Certified, 1 << 57)
+        (ExactVerdict::Certified, 1 << 56)
     );
     assert_eq!((r[0].points, r[0].log2_error), (25, Some(-100.0)));
-    // degree 2⁵⁸: 2⁻³ a point, 32 points reach only 2⁻⁹⁶
-    let r = exact(&power_claim(58));
+    // degree 2⁵⁷: 2⁻³ a point, 32 points reach only 2⁻⁹⁶
+    let r = exact(&power_claim(57));
     assert_eq!(
         (r[0].verdict, r[0].points),
         (ExactVerdict::Undecided, MAX_POINTS)
     );
     assert_eq!(r[0].log2_error, Some(-96.0));
     assert_eq!(r[0].reason.as_deref(), Some("32 points reach only 2^-96"));
-    // degree 2⁶¹ is not below p (as a float, p = 2⁶¹): no bound at all
-    let r = exact(&power_claim(61));
+    // degree 2⁶⁰ is not below the smallest prime of the range: no bound at all
+    let r = exact(&power_claim(60));
     assert_eq!((r[0].verdict, r[0].points), (ExactVerdict::Undecided, 1));
     assert!(
-        r[0].reason.as_deref().unwrap().contains("is not below p"),
+        r[0].reason
+            .as_deref()
+            .unwrap()
+            .contains("is not below the primes ≥ 2^60"),
         "{:?}",
         r[0].reason
     );
@@ -136,6 +141,7 @@ fn verdicts_are_named_as_reports_print_them() {
         NotApplicable,
         Undecided,
         InexactInput,
+        NotCertifiable,
     ];
     let names: Vec<&str> = all.iter().map(|v| v.name()).collect();
     assert_eq!(
@@ -146,11 +152,12 @@ fn verdicts_are_named_as_reports_print_them() {
             "not-rational",
             "not-applicable",
             "undecided",
-            "inexact-input"
+            "inexact-input",
+            "not-certifiable"
         ]
     );
     let q: Vec<bool> = all.iter().map(|v| v.qualifies()).collect();
-    assert_eq!(q, [true, true, false, false, true, true]);
+    assert_eq!(q, [true, true, false, false, true, true, true]);
 }
 
 #[test]
@@ -179,31 +186,33 @@ fn inequality_assumptions_are_counted_as_ignored_and_equalities_refuse_the_claim
 }
 
 /// A denominator of degree D leaves p − D field values where it does not vanish: the bound
-/// per point is degree / (p − D), visible once D is a sizeable fraction of p.
+/// per point is degree / (p − D), p ≥ 2^60, visible once D is a sizeable fraction of p.
 #[test]
 fn the_bound_counts_the_denominators_degree() {
-    let t = squarings(57) + "claim q \"q\": l57 / l57 = 1\n";
+    let t = squarings(56) + "claim q \"q\": l56 / l56 = 1\n";
     let r = exact(&t);
     assert_eq!(r[0].verdict, ExactVerdict::Certified, "{:?}", r[0].reason);
-    assert_eq!(r[0].divisor_degree, 1 << 57);
-    let p = hauv_verify::exact::P as f64;
+    // the quotient's denominator, and the circle's 1 + t² of the one entry where the prime
+    // is 1 mod 4
+    assert!((1 << 56..=(1 << 56) + 2).contains(&r[0].divisor_degree));
+    let p = 2f64.powi(60);
     let per_point = (r[0].degree as f64).log2() - (p - r[0].divisor_degree as f64).log2();
     // D = p/16 costs log2(16/15) ≈ 0.093 bits a point against the bound with D = 0:
-    // 57 − 60.907 = −3.907 instead of −4, so 26 points instead of 25
+    // 56 − 59.907 = −3.907 instead of −4, so 26 points instead of 25
     let deg = (r[0].degree as f64).log2();
     assert!(
-        per_point > deg - 61.0 && per_point < deg - 60.9,
+        per_point > deg - 60.0 && per_point < deg - 59.9,
         "{per_point}"
     );
     assert_eq!(r[0].points, 26);
     let points = (-100.0 / per_point).ceil() as usize;
     assert_eq!(r[0].points, points.max(2));
-    assert_eq!(r[0].log2_error, Some(per_point * points as f64));
+    assert!((r[0].log2_error.unwrap() - per_point * points as f64).abs() < 1e-9);
 }
 
 #[test]
 fn the_printed_bound_is_rounded_towards_the_weaker_statement() {
-    // degree 3: (3/p)² = 2^-118.83 is established; "≤ 2^-119" would claim more than that
+    // degree 3: (3/2^60)² = 2^-116.83 is established; "≤ 2^-117" would claim more than that
     let r = exact(
         "symbol a : scalar in [1, 2]\nsymbol b : scalar in [1, 2]\nsymbol c : scalar in [1, 2]\nclaim t \"t\": a * b * c = c * b * a\n",
     );
@@ -212,11 +221,11 @@ fn the_printed_bound_is_rounded_towards_the_weaker_statement() {
         (ExactVerdict::Certified, 3, 2)
     );
     let l = r[0].log2_error.unwrap();
-    let p = 2f64.powi(61) - 1.0;
+    let p = 2f64.powi(60);
     // the established exponent, computed apart from the checker's own formula
     assert!((l - 2.0 * (3.0f64 / p).log2()).abs() < 1e-9, "{l}");
-    assert!(l > -119.0 && l < -118.0, "{l}");
-    assert_eq!(r[0].bound_text(), "≤ 2^-118");
+    assert!(l > -117.0 && l < -116.0, "{l}");
+    assert_eq!(r[0].bound_text(), "≤ 2^-116");
     // and at the edges: an integer exponent prints as itself, a fraction rounds up
     let at = |l: f64| {
         ExactResult {

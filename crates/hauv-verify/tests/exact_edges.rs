@@ -363,3 +363,97 @@ fn literals_exact_mode_cannot_hold_are_refused_at_their_place() {
         assert!(!decimal_is_exact(z, 1.0), "{z}");
     }
 }
+
+#[test]
+fn constants_that_alias_modulo_one_prime_are_refuted_by_random_primes() {
+    // 2^61 ≡ 1 and 2^61 − 1 ≡ 0 modulo the reference prime 2^61 − 1: with that prime alone
+    // each claim below held at every field point (and the first certified with bound 0),
+    // though each is false over the rationals. A random prime per point refutes them all;
+    // the float path refutes the first three, and the last is a false claim below float
+    // resolution that exact mode alone sees
+    let head = "symbol x : scalar in [1, 2]\n";
+    for (claim, float) in [
+        ("pow(2, 61) = 1", "fails"),
+        ("2305843009213693952 = 1", "fails"),
+        ("x * 2305843009213693952 = x", "fails"),
+        (
+            "x + (pow(2, 61) - 1) * pow(2, -50) * pow(2, -50) * x = x",
+            "holds",
+        ),
+    ] {
+        let (f, exact) = both(&format!("{head}claim a \"a\": {claim}\n"));
+        assert_eq!(exact, ExactVerdict::RefutedExactly, "{claim}");
+        assert_eq!(f, float, "{claim}: float");
+        // the reference prime alone is fooled: the evaluation there finds no violation
+        let unit = load_text("e.hauv", &format!("{head}claim a \"a\": {claim}\n")).unwrap();
+        let e = &unit.claims[0].printed.relation.terms;
+        let (l, r) = (
+            hauv_verify::exact::fold(&e[0]),
+            hauv_verify::exact::fold(&e[1]),
+        );
+        if let (Some((l, _)), Some((r, _))) = (l, r) {
+            assert_eq!(l, r, "{claim}: equal modulo 2^61 − 1");
+        }
+    }
+    // true identities with large constants are certified, the height in the bound: 2^4096
+    // (twelve squarings of 2) is divisible by no prime but 2, and the bound allows for
+    // ⌊4096/60⌋ primes of the range
+    let mut sq = String::from("let l0 = 2\n");
+    for i in 1..=12 {
+        sq.push_str(&format!("let l{i} = l{} * l{}\n", i - 1, i - 1));
+    }
+    for claim in [
+        "pow(2, 40) = 1099511627776",
+        "x * l12 = x * l11 * l11",
+        "x + (pow(2, 40) - pow(2, 40)) * pow(2, -50) * pow(2, -50) * x = x",
+    ] {
+        let (f, exact) = both(&format!("{head}{sq}claim a \"a\": {claim}\n"));
+        assert_eq!(exact, ExactVerdict::Certified, "{claim} (float: {f})");
+    }
+    // integers so large that every prime of the range might divide them: no certificate
+    let mut t = String::from("let l0 = 3\n");
+    for i in 1..=62 {
+        t.push_str(&format!("let l{i} = l{} * l{}\n", i - 1, i - 1));
+    }
+    let unit = load_text(
+        "e.hauv",
+        &format!("{t}claim a \"a\": l62 * 2 = l62 + l62\n"),
+    )
+    .unwrap();
+    let r = check_program(&Program { units: vec![unit] }, 1);
+    assert_eq!(
+        r[0].1[0].verdict,
+        ExactVerdict::NotCertifiable,
+        "{:?}",
+        r[0].1[0].reason
+    );
+    assert!(
+        r[0].1[0].height_bits > 60.0 * 2f64.powi(54),
+        "{}",
+        r[0].1[0].height_bits
+    );
+}
+
+#[test]
+fn a_fixed_entry_keeps_the_number_it_is_fixed_to() {
+    // a symbol fixed to 2^61: the reference prime holds it as 1, and x = 1 would certify
+    let (f, exact) = both(
+        "symbol x : scalar in [2305843009213693952, 2305843009213693952]\nclaim a \"a\": x = 1\n",
+    );
+    assert_eq!((f.as_str(), exact), ("fails", ExactVerdict::RefutedExactly));
+    // fixed to a decimal: the fraction written, in each point's field
+    let (f, exact) = both("symbol x : scalar in [0.1, 0.1]\nclaim a \"a\": 10 * x = 1\n");
+    assert_eq!((f.as_str(), exact), ("holds", ExactVerdict::Certified));
+}
+
+#[test]
+fn a_model_constant_is_the_product_of_its_factors() {
+    // the restoring force's heave entry at zero attitude is B − W = ρg∇ − (m_s + ε_b)g
+    // (m = m_s + ε_b, the battery inside m_s): exact mode takes B as the exact product of
+    // the three parameters it is made of, as the claim writes it, not as their rounded
+    // f64 product
+    let src = "symbol e : vec6 in [0, 0]\nsymbol ep : vec3 in [-0.01, 0.01]\nsymbol eb : scalar in [-0.5, 0.5]\n\
+claim g3 \"heave\": grest(e, ep, eb)[3] = par(rho) * par(g) * par(volume) - (par(m_s) + eb) * par(g)\n";
+    let (f, exact) = both(src);
+    assert_eq!((f.as_str(), exact), ("holds", ExactVerdict::Certified));
+}

@@ -3,6 +3,7 @@
 
 use super::FMat;
 use super::fjet;
+use super::height::Height;
 use super::sample::{FSample, draw_point};
 use super::series::Series;
 use crate::ast::{Claim, Override, Rel, Variant};
@@ -40,16 +41,21 @@ pub enum ExactVerdict {
     /// too many points.
     Undecided,
     /// Violated in the field, but the claim rests on an input the field cannot hold exactly:
-    /// a decimal literal that is no binary fraction (`0.1`), or a domain that fixes an entry
-    /// to an inexactly folded constant (`[sqrt(2), sqrt(2)]`). The field evaluated the
+    /// a domain that fixes an entry to a constant the field has no element for
+    /// (`[sqrt(2), sqrt(2)]`, `pi`), or two numbers written that round to one double. The field evaluated the
     /// nearest double, not the number written, so the violation refutes nothing (named in
     /// the reason); the float verdict stands.
     InexactInput,
+    /// It holds at every point, but the integers behind its difference may be so large
+    /// ([`crate::exact::height`]) that a random prime of $[2^{60}, 2^{61})$ divides them with
+    /// probability near 1: a zero in the field need not be a zero. No certificate; the float
+    /// verdict stands.
+    NotCertifiable,
 }
 
 impl ExactVerdict {
     /// `certified`, `refuted-exactly`, `not-rational`, `not-applicable`, `undecided`,
-    /// `inexact-input`.
+    /// `inexact-input`, `not-certifiable`.
     ///
     /// # Example
     /// ```
@@ -63,6 +69,7 @@ impl ExactVerdict {
             ExactVerdict::NotApplicable => "not-applicable",
             ExactVerdict::Undecided => "undecided",
             ExactVerdict::InexactInput => "inexact-input",
+            ExactVerdict::NotCertifiable => "not-certifiable",
         }
     }
     /// Did the claim qualify for exact mode (a rational identity)?
@@ -79,6 +86,7 @@ impl ExactVerdict {
                 | ExactVerdict::RefutedExactly
                 | ExactVerdict::Undecided
                 | ExactVerdict::InexactInput
+                | ExactVerdict::NotCertifiable
         )
     }
 }
@@ -98,6 +106,10 @@ pub struct ExactResult {
     pub degree: u64,
     /// Degree bound of the redrawn denominators.
     pub divisor_degree: u64,
+    /// Bound on $\log_2$ of the 1-norm of the difference's integer numerator (largest over
+    /// the links, entries and points; [`crate::exact::height`]): at most $\lfloor h/60\rfloor$
+    /// primes of the range divide a non-zero integer below $2^h$.
+    pub height_bits: f64,
     /// For `certified`: $\log_2$ of the bound on the probability that a false identity passes
     /// every point; `None` when the difference is a constant (the bound is 0).
     pub log2_error: Option<f64>,
@@ -114,6 +126,7 @@ impl ExactResult {
             redrawn: 0,
             degree: 0,
             divisor_degree: 0,
+            height_bits: 0.0,
             log2_error: None,
             ignored_assumptions: 0,
         }
@@ -164,7 +177,11 @@ fn apply_overrides<'a>(
             for ser in &mut d.series {
                 let mut c = [crate::exact::Fp::ZERO; 4];
                 c[0] = ser.c[0];
-                *ser = Series::sampled(c);
+                // the value's fraction stays; zeroed rates only shrink the 1-norm
+                *ser = Series {
+                    height: ser.height,
+                    ..Series::sampled(c)
+                };
             }
         }
     }
@@ -186,6 +203,8 @@ fn apply_overrides<'a>(
                 // x0 + (N/D)τ + …: numerator max(n_x + d, n + 1), denominator d
                 ser.num = (ser.num.saturating_add(x.s.den)).max(x.s.num.saturating_add(1));
                 ser.den = ser.den.saturating_add(x.s.den);
+                // the old series plus (N/D)·τ: a sum's height (the old rate's term included)
+                ser.height = ser.height.sum(x.s.height);
             }
             FMat::status(e.pos())?;
         }
@@ -195,8 +214,8 @@ fn apply_overrides<'a>(
 
 /// What one point gave.
 enum Point {
-    /// Holds at the point, with the difference's degree bound.
-    Holds(u64),
+    /// Holds at the point, with the difference's degree bound and height.
+    Holds(u64, Height),
     /// Violated: which link and entry.
     Violated(usize, usize),
 }
@@ -218,6 +237,7 @@ fn evaluate_point(
         .map(|t| env.eval_rc(t))
         .collect::<Result<_, _>>()?;
     let mut degree = 0;
+    let mut height = Height::ZERO;
     for k in 0..var.relation.rels.len() {
         let (a, b) = (&terms[k], &terms[k + 1]);
         let (na, nb) = (a.e.len(), b.e.len());
@@ -232,9 +252,10 @@ fn evaluate_point(
                 return Ok(Point::Violated(k, i));
             }
             degree = degree.max(d.s.num);
+            height.num = height.num.max(d.s.height.num);
         }
     }
-    Ok(Point::Holds(degree))
+    Ok(Point::Holds(degree, height))
 }
 
 /// Is there a float sample strictly inside the claim's assumptions (by more than the failure
@@ -409,18 +430,26 @@ fn check_claim_here(unit: &Unit, claim: &Claim, var: &Variant, seed: u64) -> Exa
         ..ExactResult::stop(ExactVerdict::Certified, String::new())
     };
     res.reason = None;
-    let p_bits = (crate::exact::P as f64).log2();
+    let (p_min, _) = crate::exact::field::PRIME_RANGE;
+    let primes = crate::exact::field::primes_in_range_lower_bound();
     while res.points < MAX_POINTS {
         if crate::limits::should_stop() {
             break; // the caller reports the stop; the report is not used
         }
-        let mut s = draw_point(&mut rng, &unit.symbols);
-        let outcome = evaluate_point(unit, claim, var, &mut s);
-        res.divisor_degree = res.divisor_degree.max(fjet::status().divisor_degree);
+        // a fresh prime for every point, drawn after the claim is fixed: no constant of the
+        // claim can be chosen to vanish modulo it
+        let prime = crate::exact::field::random_prime(&mut rng);
+        let (outcome, status) = crate::exact::field::with_modulus(prime, || {
+            let mut s = draw_point(&mut rng, &unit.symbols);
+            let outcome = evaluate_point(unit, claim, var, &mut s);
+            (outcome, fjet::status())
+        });
+        res.divisor_degree = res.divisor_degree.max(status.divisor_degree);
         match outcome {
-            Ok(Point::Holds(d)) => {
+            Ok(Point::Holds(d, h)) => {
                 res.points += 1;
                 res.degree = res.degree.max(d);
+                res.height_bits = res.height_bits.max(h.num_bits());
             }
             Ok(Point::Violated(link, entry)) => {
                 res.points += 1;
@@ -465,25 +494,51 @@ fn check_claim_here(unit: &Unit, claim: &Claim, var: &Variant, seed: u64) -> Exa
                 );
             }
         }
-        if res.degree == 0 {
+        // one point passes a false identity only if its prime divides the content of the
+        // difference's numerator — a non-zero integer below 2^h, so divisible by at most
+        // ⌊h/60⌋ primes of the range, each drawn with probability at most 1/N — or if the
+        // point is a root of that numerator modulo the prime: d/(p − D), p ≥ 2^60
+        let aliasing = (res.height_bits / (p_min as f64).log2()).floor() / primes;
+        let room = (p_min as f64 - res.divisor_degree as f64).max(1.0);
+        let root = res.degree as f64 / room;
+        let per_point = aliasing + root;
+        if per_point == 0.0 {
+            // a constant difference with no room for aliasing: a zero is a zero
             res.log2_error = None;
             if res.points >= MIN_POINTS {
                 return res;
             }
             continue;
         }
-        // one point: d / (p − D); k points: its k-th power
-        let room = (crate::exact::P as f64 - res.divisor_degree as f64).max(1.0);
-        let per_point = (res.degree as f64).log2() - room.log2();
-        if per_point >= 0.0 {
-            res.verdict = ExactVerdict::Undecided;
-            res.reason = Some(format!(
-                "the degree bound {} is not below p ≈ 2^{p_bits:.0}",
-                res.degree
-            ));
+        if per_point >= 1.0 {
+            let (verdict, why) = if aliasing >= root {
+                (
+                    ExactVerdict::NotCertifiable,
+                    format!(
+                        "holds at {} field point(s), but the integers behind the difference may reach {}: so many primes could divide them that a random prime of [2^60, 2^61) proves nothing",
+                        res.points,
+                        if res.height_bits.is_finite() {
+                            format!("2^{:.0}", res.height_bits)
+                        } else {
+                            "beyond any bound the checker tracks".into()
+                        }
+                    ),
+                )
+            } else {
+                (
+                    ExactVerdict::Undecided,
+                    format!(
+                        "the degree bound {} is not below the primes ≥ 2^60",
+                        res.degree
+                    ),
+                )
+            };
+            res.verdict = verdict;
+            res.log2_error = None;
+            res.reason = Some(why);
             return res;
         }
-        let total = per_point * res.points as f64;
+        let total = per_point.log2() * res.points as f64;
         res.log2_error = Some(total);
         if res.points >= MIN_POINTS && total <= TARGET_LOG2 {
             return res;
@@ -516,7 +571,7 @@ fn check_claim_here(unit: &Unit, claim: &Claim, var: &Variant, seed: u64) -> Exa
 /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
 /// let r = check_program(&prog, 1);
 /// assert_eq!(r[1].0, "jacobi");
-/// assert_eq!(r[1].1[0].verdict, ExactVerdict::Certified); // an identity over GF(2⁶¹−1)
+/// assert_eq!(r[1].1[0].verdict, ExactVerdict::Certified); // an identity over the rationals, checked modulo random primes
 /// ```
 pub fn check_program(prog: &crate::program::Program, seed: u64) -> Vec<(String, Vec<ExactResult>)> {
     crate::limits::on_eval_threads(|| check_program_here(prog, seed))

@@ -8,6 +8,7 @@
 //! recorded the same way and makes the checker redraw the point.
 
 use super::field::Fp;
+use super::height::Height;
 use super::series::Series;
 use std::cell::Cell;
 
@@ -122,13 +123,15 @@ impl FJet {
             return not_rational("a non-finite constant");
         };
         FJet {
-            s: Series::constant(v),
+            s: Series::rational(v, Height::of_f64(x)),
             trig: (x == 0.0).then(|| (Series::constant(Fp::ONE), Series::constant(Fp::ZERO))),
             konst: Some(x),
         }
     }
-    /// A constant given by its field value (a decimal literal's exact value): no `f64` is
-    /// known for it, and no angle ($\sin$ of a non-zero rational is not rational).
+    /// A constant given by its field value only: no `f64` is known for it, and no angle
+    /// ($\sin$ of a non-zero rational is not rational). Its height is that of the small
+    /// integer it denotes, else unknown (a claim resting on it is never certified): give a
+    /// decimal with [`FJet::decimal`].
     ///
     /// # Example
     /// ```
@@ -136,10 +139,29 @@ impl FJet {
     /// let tenth = FJet::exact(Fp::from_decimal(1, -1));
     /// assert_eq!(tenth.times(FJet::constant(10.0)).value(), Fp::ONE);
     /// assert_eq!(tenth.konst, None);
+    /// assert_eq!(tenth.s.height, hauv_verify::exact::height::Height::UNKNOWN);
     /// ```
     pub fn exact(v: Fp) -> FJet {
+        FJet::exact_with(v, Series::constant(v).height)
+    }
+    /// The decimal $D\cdot 10^k$ exactly, with the height of that fraction.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{FJet, Fp};
+    /// let tenth = FJet::decimal(1, -1);
+    /// assert_eq!(tenth.value(), Fp::from_decimal(1, -1));
+    /// assert!(tenth.s.height.den_bits() >= 10f64.log2()); // 1/10, not the residue of 1/10
+    /// ```
+    pub fn decimal(digits: u128, exp10: i64) -> FJet {
+        FJet::exact_with(
+            Fp::from_decimal(digits, exp10),
+            Height::decimal(digits, exp10),
+        )
+    }
+    fn exact_with(v: Fp, h: Height) -> FJet {
         FJet {
-            s: Series::constant(v),
+            s: Series::rational(v, h),
             trig: v
                 .is_zero()
                 .then(|| (Series::constant(Fp::ONE), Series::constant(Fp::ZERO))),
@@ -172,7 +194,17 @@ impl FJet {
     pub fn from_series(s: Series, t: Option<Fp>) -> FJet {
         FJet {
             s,
-            trig: t.map(|t| s.trig(t)),
+            trig: t.map(|t| {
+                // the denominator 1 + t² (degree 2) joins the redrawn ones where it can vanish:
+                // −1 is a square only when p ≡ 1 (mod 4)
+                if super::field::modulus() % 4 == 1 {
+                    update(|st| st.divisor_degree = st.divisor_degree.saturating_add(2));
+                }
+                s.trig(t).unwrap_or_else(|| {
+                    update(|st| st.div_zero = true);
+                    (Series::constant(Fp::ONE), Series::constant(Fp::ZERO))
+                })
+            }),
             konst: None,
         }
     }
@@ -381,6 +413,7 @@ mod tests {
             two.times(a).sin().s.c,
             two.times(a.sin()).times(a.cos()).s.c
         );
+        // nothing recorded (the reference prime is 3 mod 4: 1 + t² never vanishes)
         assert_eq!(status(), Status::default());
         // the sine of a non-angle is recorded, not a panic
         let _ = a.times(b).sin();

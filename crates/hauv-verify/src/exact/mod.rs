@@ -1,5 +1,6 @@
-//! Exact mode: claims evaluated in the prime field $\mathrm{GF}(p)$, $p = 2^{61}-1$, with
-//! exact Taylor series for `ddt`, and a verdict with a proof-grade error bound.
+//! Exact mode: claims evaluated in prime fields $\mathrm{GF}(p)$ — a random prime
+//! $p \in [2^{60}, 2^{61})$ at every point ([`field`]) — with exact Taylor series for `ddt`,
+//! and a verdict with a proof-grade error bound.
 //!
 //! A claim *qualifies* when its relation is an equality (or a chain of them) and every
 //! operation its evaluation performs is rational: field arithmetic, transposes, blocks, `∧`,
@@ -9,12 +10,17 @@
 //! is not rational ([`fjet`]); there is no list of claims kept by hand.
 //!
 //! **Verdicts** ([`ExactVerdict`]): `certified` when the identity holds at $k$ independent
-//! uniform points of the field; by the Schwartz–Zippel lemma a false identity whose
-//! difference has numerator degree at most $d$ (the bound [`series`] computes) passes one
-//! point with probability at most $d/(p - D)$ ($D$ bounds the degree of the denominators
-//! whose zeros are redrawn), so $k$ is chosen to make $(d/(p-D))^k \le 2^{-100}$.
-//! `refuted-exactly` when some point violates it. A point where a denominator vanishes is
-//! redrawn.
+//! points, each in its own field $\mathrm{GF}(p_i)$ with $p_i$ a random prime of
+//! $[2^{60}, 2^{61})$ drawn after the claim is fixed. A false identity's difference is
+//! $a\,A/B$ with $A$, $B$ primitive integer polynomials and $a$ a non-zero integer. One point
+//! passes it only if $p_i \mid a$ — at most $\lfloor h/60\rfloor$ of the $N \ge 2^{54.1}$
+//! primes of the range divide an integer below $2^h$, the [`height`] bound — or if the point
+//! is a root of $A$ modulo $p_i$, probability at most $d/(p_i - D)$ by the Schwartz–Zippel
+//! lemma ($d$ the numerator degree bound [`series`] computes, $D$ that of the denominators
+//! whose zeros are redrawn). So $k$ is chosen to make
+//! $\big(\lfloor h/60\rfloor/N + d/(2^{60} - D)\big)^k \le 2^{-100}$. `refuted-exactly`
+//! when some point violates it (a non-zero residue is a non-zero number); `not-certifiable`
+//! when the height alone leaves no bound. A point where a denominator vanishes is redrawn.
 //!
 //! **Domains.** Inequality domains (`in ball(…)`, `[a, b]`, `assume a < b`) do not apply in
 //! the field: a rational identity that holds on an open set of the reals holds everywhere
@@ -30,18 +36,57 @@
 //! derivative is drawn from its rates domain as in the float sampler and stored as
 //! $x^{(k)}/k!$; the points of a form hash its parsed text ([`check::point_key`]).
 //!
-//! The bound is over the random points for this fixed prime; a false identity whose every
-//! integer coefficient is a multiple of $p$ would pass (constants that alias modulo $p$, such
-//! as $2^{61} \equiv 1$, are not yet detected: issue 26, item 3).
+//! **Aliasing.** One fixed prime could be defeated by the claim's constants: modulo
+//! $2^{61} - 1$, $2^{61} \equiv 1$, so `pow(2, 61) = 1` would pass every point. A random
+//! prime per point, with the height of the constants in the bound, closes that: the claim
+//! cannot be written against a prime it does not know.
 
 pub mod check;
 pub mod field;
 pub mod fjet;
+pub mod height;
 mod real_field;
 pub mod sample;
 pub mod series;
 
 pub use check::{ExactResult, ExactVerdict, check_claim, check_program};
+
+/// The exact value of a constant expression in this thread's field, with the height of its
+/// fraction: literals at the number written (a decimal as $D\cdot 10^k$), `+ − × ÷` in the
+/// field; `None` for what the field cannot hold (`pi`, `sqrt`, `exp`, a division by zero).
+///
+/// # Example
+/// ```
+/// let e = hauv_verify::parse_expr("t", "0.1 + 1/5").unwrap();
+/// let (v, h) = hauv_verify::exact::fold(&e).unwrap();
+/// assert_eq!(v * hauv_verify::exact::Fp::new(10), hauv_verify::exact::Fp::new(3));
+/// assert!(h.den_bits() >= 50f64.log2()); // 1/10 + 1/5 as (5 + 10)/50
+/// ```
+pub fn fold(e: &crate::ast::Expr) -> Option<(Fp, height::Height)> {
+    use crate::ast::{Expr, Op};
+    Some(match e {
+        Expr::Num(x, None, _) => (Fp::from_f64(*x)?, height::Height::of_f64(*x)),
+        Expr::Num(_, Some(d), _) => (
+            Fp::from_decimal(d.digits, d.exp10),
+            height::Height::decimal(d.digits, d.exp10),
+        ),
+        Expr::Neg(a, _) => {
+            let (x, h) = fold(a)?;
+            (-x, h)
+        }
+        Expr::Bin(op, a, b, _) => {
+            let ((x, hx), (y, hy)) = (fold(a)?, fold(b)?);
+            match op {
+                Op::Add => (x + y, hx.sum(hy)),
+                Op::Sub => (x - y, hx.sum(hy)),
+                Op::Mul => (x * y, hx.product(hy)),
+                Op::Div => (x * y.inv()?, hx.quotient(hy)),
+                Op::Cross => return None,
+            }
+        }
+        _ => return None,
+    })
+}
 pub use field::{Fp, P};
 pub use fjet::FJet;
 
@@ -76,7 +121,7 @@ impl Entry for FJet {
         FJet::constant(x)
     }
     fn decimal(_x: f64, d: crate::ast::Decimal) -> Self {
-        FJet::exact(crate::exact::Fp::from_decimal(d.digits, d.exp10))
+        FJet::decimal(d.digits, d.exp10)
     }
     fn pi() -> Self {
         fjet::not_rational("π")

@@ -18,7 +18,7 @@ impl std::fmt::Display for FJet {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self.konst {
             Some(x) => write!(f, "{x}"),
-            None => write!(f, "{} (mod 2^61-1)", self.s.c[0].raw()),
+            None => write!(f, "{} (mod {})", self.s.c[0].raw(), super::field::modulus()),
         }
     }
 }

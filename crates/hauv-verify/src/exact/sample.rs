@@ -5,8 +5,9 @@
 //! stored as the normalised Taylor coefficient $x^{(k)}/k!$.
 
 use super::FMat;
-use super::field::{Fp, P};
+use super::field::{Fp, modulus};
 use super::fjet::FJet;
+use super::height::Height;
 use super::series::{ORDER, Series};
 use crate::ast::{Domain, Symbol};
 use crate::sample::rate_domain;
@@ -14,7 +15,8 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use std::collections::HashMap;
 
-/// A uniform element of the field (rejection sampling on 61 bits: no bias).
+/// A uniform element of this thread's field (rejection sampling on 61 bits: no bias; the
+/// modulus is at least $2^{60}$, so at most two draws on average).
 ///
 /// # Example
 /// ```
@@ -22,9 +24,10 @@ use std::collections::HashMap;
 /// assert!(a.raw() < hauv_verify::exact::P);
 /// ```
 pub fn uniform(rng: &mut ChaCha8Rng) -> Fp {
+    let p = modulus();
     loop {
         let x = rng.random::<u64>() >> 3;
-        if x < P {
+        if x < p {
             return Fp::new(x);
         }
     }
@@ -132,6 +135,10 @@ fn slots(d: &Domain, rows: usize, cols: usize) -> Vec<Slot> {
     }
 }
 
+/// One drawn entry: its value, its circle parameter, and for a fixed entry the height of the
+/// number it is fixed to (`None`: a sampled variable).
+type Entry = (Fp, Option<Fp>, Option<Height>);
+
 /// Entries drawn from a domain, with their circle parameters; a fixed entry at the number
 /// written (`exact`: the exact values of the bounds whose double is another number).
 fn draw_entries(
@@ -139,22 +146,22 @@ fn draw_entries(
     d: &Domain,
     rows: usize,
     cols: usize,
-    exact: &[(u64, Fp)],
-) -> Vec<(Fp, Option<Fp>)> {
+    exact: &[(u64, crate::ast::Expr)],
+) -> Vec<Entry> {
     let s = slots(d, rows, cols);
-    let mut out: Vec<(Fp, Option<Fp>)> = Vec::with_capacity(s.len());
+    let mut out: Vec<Entry> = Vec::with_capacity(s.len());
     for slot in s {
         let e = match slot {
-            Slot::Free => (uniform(rng), Some(uniform(rng))),
-            Slot::Fixed(x) => (
-                exact
+            Slot::Free => (uniform(rng), Some(uniform(rng)), None),
+            Slot::Fixed(x) => {
+                let (v, h) = exact
                     .iter()
                     .find(|(bits, _)| *bits == x.to_bits())
-                    .map(|(_, v)| *v)
-                    .or(Fp::from_f64(x))
-                    .unwrap_or(Fp::ZERO),
-                (x == 0.0).then_some(Fp::ZERO),
-            ),
+                    .and_then(|(_, e)| super::fold(e))
+                    .or(Fp::from_f64(x).map(|v| (v, Height::of_f64(x))))
+                    .unwrap_or((Fp::ZERO, Height::UNKNOWN));
+                (v, (x == 0.0).then_some(Fp::ZERO), Some(h))
+            }
             Slot::Mirror(j) => out[j],
         };
         out.push(e);
@@ -182,8 +189,10 @@ pub fn draw_point(rng: &mut ChaCha8Rng, symbols: &[Symbol]) -> FSample {
     for s in symbols {
         let x = draw_entries(rng, &s.domain, s.rows, s.cols, &s.exact_bounds);
         let mut coeffs = vec![[Fp::ZERO; ORDER]; x.len()];
-        for (c, v) in coeffs.iter_mut().zip(&x) {
+        let mut heights = vec![[Height::ZERO; ORDER]; x.len()];
+        for ((c, h), v) in coeffs.iter_mut().zip(heights.iter_mut()).zip(&x) {
             c[0] = v.0;
+            h[0] = v.2.unwrap_or(Height::ZERO);
         }
         if s.varying {
             // the rates domain bounds the k-th derivative x⁽ᵏ⁾ itself, as in the float
@@ -194,12 +203,17 @@ pub fn draw_point(rng: &mut ChaCha8Rng, symbols: &[Symbol]) -> FSample {
             for k in 1..ORDER {
                 factorial = factorial * Fp::new(k as u64);
                 let inv = factorial.inv().expect("k! ≠ 0 for k < p");
-                for (c, v) in
-                    coeffs
-                        .iter_mut()
-                        .zip(draw_entries(rng, &rd, s.rows, s.cols, &s.exact_bounds))
-                {
+                // a fixed rate c is the fraction c/k!; a free one stays a variable
+                let kf = Height::integer((1..=k as u128).product());
+                for ((c, h), v) in coeffs.iter_mut().zip(heights.iter_mut()).zip(draw_entries(
+                    rng,
+                    &rd,
+                    s.rows,
+                    s.cols,
+                    &s.exact_bounds,
+                )) {
                     c[k] = v.0 * inv;
+                    h[k] = v.2.map_or(Height::ZERO, |h| h.quotient(kf));
                 }
             }
         }
@@ -209,7 +223,11 @@ pub fn draw_point(rng: &mut ChaCha8Rng, symbols: &[Symbol]) -> FSample {
             Drawn {
                 rows: s.rows,
                 cols: s.cols,
-                series: coeffs.into_iter().map(Series::sampled).collect(),
+                series: coeffs
+                    .into_iter()
+                    .zip(heights)
+                    .map(|(c, h)| Series::sampled_with(c, h))
+                    .collect(),
                 t,
             },
         );

@@ -13,7 +13,8 @@
 //! compares) is that function at $\tau = 0$, whose numerator has degree at most `num`: the
 //! bound the Schwartz–Zippel lemma needs.
 
-use super::field::Fp;
+use super::field::{Fp, modulus};
+use super::height::Height;
 
 /// Number of coefficients: value and three derivatives, like the float path.
 pub const ORDER: usize = 4;
@@ -29,6 +30,8 @@ pub struct Series {
     pub num: u64,
     /// Degree bound of the denominator.
     pub den: u64,
+    /// Bound on the size of the integers behind the value ([`Height`]).
+    pub height: Height,
 }
 
 impl Series {
@@ -41,11 +44,32 @@ impl Series {
     /// assert!(c.is_constant() && c.ddt().value() == Some(Fp::ZERO));
     /// ```
     pub fn constant(x: Fp) -> Series {
+        // a residue near 0 or near p is the small integer it denotes; any other element has
+        // no known fraction behind it (use `rational`)
+        const SMALL: u64 = 1 << 32;
+        let p = modulus();
+        let height = match x.raw() {
+            r if r < SMALL => Height::integer(r as u128),
+            r if r > p - SMALL => Height::integer((p - r) as u128),
+            _ => Height::UNKNOWN,
+        };
+        Series::rational(x, height)
+    }
+    /// A constant whose fraction has the given height (a decimal, a double).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, height::Height, series::Series};
+    /// let half = Series::rational(Fp::new(2).inv().unwrap(), Height::of_f64(0.5));
+    /// assert!(half.height.den_bits() >= 1.0 && half.is_constant());
+    /// ```
+    pub fn rational(x: Fp, height: Height) -> Series {
         Series {
             c: [x, Fp::ZERO, Fp::ZERO, Fp::ZERO],
             known: ORDER as u8,
             num: 0,
             den: 0,
+            height,
         }
     }
     /// A sampled entry: value and normalised derivative coefficients, all independent
@@ -59,12 +83,35 @@ impl Series {
     /// assert_eq!((x.value(), x.ddt().value(), x.num), (Some(Fp::new(2)), Some(Fp::new(3)), 4));
     /// ```
     pub fn sampled(c: [Fp; ORDER]) -> Series {
+        Series::sampled_with(c, [Height::ZERO; ORDER])
+    }
+    /// A sampled entry whose coefficients have the given heights: [`Height::ZERO`] for a
+    /// sampled variable, a constant's fraction for a fixed one. The series
+    /// $\sum_k (a_k/b_k)\tau^k$ is $\big(\sum_k a_k \prod_{j\ne k} b_j\,\tau^k\big)/\prod_j b_j$.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::exact::{Fp, height::Height, series::Series};
+    /// // a value fixed to 2^70 is not a small number
+    /// let h = Height::of_f64(2f64.powi(70));
+    /// let x = Series::sampled_with([Fp::pow2(70), Fp::ZERO, Fp::ZERO, Fp::ZERO], [h, Height::ZERO, Height::ZERO, Height::ZERO]);
+    /// assert!(x.height.num_bits() >= 70.0);
+    /// ```
+    pub fn sampled_with(c: [Fp; ORDER], h: [Height; ORDER]) -> Series {
         let varying = c[1..].iter().any(|x| !x.is_zero());
+        // Σ_k a_k τ^k / b_k as a sum of fractions: the sum rule gives the common denominator;
+        // an entry that does not vary is its value alone (as its degree is)
+        let height = if varying {
+            h[1..].iter().fold(h[0], |acc, hk| acc.sum(*hk))
+        } else {
+            h[0]
+        };
         Series {
             c,
             known: ORDER as u8,
             num: if varying { 4 } else { 1 },
             den: 0,
+            height,
         }
     }
     /// Is it known to be a constant (degree 0)?
@@ -112,6 +159,7 @@ impl Series {
             known: self.known.min(o.known),
             num,
             den,
+            height: self.height.sum(o.height),
         }
     }
     /// Difference.
@@ -154,6 +202,7 @@ impl Series {
             known: self.known.min(o.known),
             num: self.num.saturating_add(o.num),
             den: self.den.saturating_add(o.den),
+            height: self.height.product(o.height),
         }
     }
     /// Quotient; `None` when the divisor's value is zero (the sample must be redrawn).
@@ -179,6 +228,7 @@ impl Series {
             known: self.known.min(o.known),
             num: self.num.saturating_add(o.den),
             den: self.den.saturating_add(o.num),
+            height: self.height.quotient(o.height),
         })
     }
     /// Time derivative: $a'_k = (k+1)\,a_{k+1}$; the last coefficient is lost.
@@ -199,6 +249,7 @@ impl Series {
             known: self.known.saturating_sub(1),
             num: self.num.saturating_add(self.den),
             den: self.den.saturating_mul(2),
+            height: self.height.ddt(self.num.saturating_add(self.den)),
         }
     }
     /// Cosine and sine of a sampled angle whose value is the point
@@ -206,34 +257,40 @@ impl Series {
     /// this series' coefficients 1–3: with $\delta = \theta - \theta_0$,
     /// $\cos\theta = c_0(1 - \delta^2/2) - s_0(\delta - \delta^3/6)$ and
     /// $\sin\theta = s_0(1 - \delta^2/2) + c_0(\delta - \delta^3/6)$ to order 3, which is
-    /// what the recurrences $s' = c\,\theta'$, $c' = -s\,\theta'$ give.
+    /// what the recurrences $s' = c\,\theta'$, $c' = -s\,\theta'$ give. `None` where
+    /// $1 + t^2 = 0$ (two values of $t$ when $p \equiv 1 \pmod 4$, none otherwise): the point
+    /// is redrawn, like any vanishing denominator.
     ///
     /// # Example
     /// ```
     /// use hauv_verify::exact::{Fp, series::Series};
     /// let th = Series::sampled([Fp::ZERO, Fp::ONE, Fp::ZERO, Fp::ZERO]); // θ(t) with θ' = 1
-    /// let (c, s) = th.trig(Fp::new(3));
+    /// let (c, s) = th.trig(Fp::new(3)).unwrap();
     /// // on the unit circle, and (sin θ)' = cos θ · θ'
     /// assert_eq!(c.mul(&c).add(&s.mul(&s)).value(), Some(Fp::ONE));
     /// assert_eq!(s.ddt().value(), c.value());
     /// ```
-    pub fn trig(&self, t: Fp) -> (Series, Series) {
+    pub fn trig(&self, t: Fp) -> Option<(Series, Series)> {
         let t2 = t * t;
-        let inv = (Fp::ONE + t2).inv().expect("1 + t² ≠ 0 when p ≡ 3 (mod 4)");
+        let inv = (Fp::ONE + t2).inv()?;
+        // (1 − t²)/(1 + t²) and 2t/(1 + t²): integer coefficients of 1-norm 2 over 2
         let circle = |x: Fp| Series {
             num: 2,
             den: 2,
-            ..Series::constant(x * inv)
+            ..Series::rational(x * inv, Height::from_bits(1.0, 1.0))
         };
         let (c0, s0) = (circle(Fp::ONE - t2), circle(Fp::new(2) * t));
         let mut d = *self;
         d.c[0] = Fp::ZERO;
-        let half = Series::constant(Fp::new(2).inv().expect("2 ≠ 0"));
-        let sixth = Series::constant(Fp::new(6).inv().expect("6 ≠ 0"));
+        let half = Series::rational(Fp::new(2).inv().expect("2 ≠ 0"), Height::of_f64(0.5));
+        let sixth = Series::rational(
+            Fp::new(6).inv().expect("6 ≠ 0"),
+            Height::from_bits(0.0, 6f64.log2()),
+        );
         let d2 = d.mul(&d);
         let cd = Series::constant(Fp::ONE).sub(&d2.mul(&half));
         let sd = d.sub(&d2.mul(&d).mul(&sixth));
-        (c0.mul(&cd).sub(&s0.mul(&sd)), s0.mul(&cd).add(&c0.mul(&sd)))
+        Some((c0.mul(&cd).sub(&s0.mul(&sd)), s0.mul(&cd).add(&c0.mul(&sd))))
     }
 }
 
@@ -261,7 +318,7 @@ mod tests {
     #[test]
     fn trig_satisfies_the_circle_and_the_recurrences() {
         let th = s([0, 3, 5, 7]);
-        let (c, sn) = th.trig(Fp::new(12345));
+        let (c, sn) = th.trig(Fp::new(12345)).unwrap();
         let one = c.mul(&c).add(&sn.mul(&sn));
         assert_eq!(one.c, Series::constant(Fp::ONE).c);
         // s' = c θ', c' = −s θ' on the known coefficients
