@@ -4,7 +4,8 @@
 //! The page must load without errors and without any network resource, have one section per
 //! claim, and its MathML must be laid out by the browser: every `<math>` element is a
 //! `MathMLElement` with a non-zero box, and fractions stack (the numerator's box sits above
-//! the denominator's), which an unrendered tag soup would not do. A screenshot is written to
+//! the denominator's), which an unrendered tag soup would not do. No `<mi>` may hold a word
+//! that is not a declared display form or a function name. A screenshot is written to
 //! the test's target directory and its path printed.
 
 mod common;
@@ -94,6 +95,13 @@ const PROBE: &str = r#"<script>
     var a = f.children[0].getBoundingClientRect(), b = f.children[1].getBoundingClientRect();
     return a.bottom <= b.top + 1;
   }).length;
+  // a word in an <mi> must be a declared display form or a function name
+  out.undeclared_words = Array.prototype.slice.call(document.querySelectorAll('mi')).filter(function (e) {
+    var letters = (e.textContent.match(/\p{L}/gu) || []).length;
+    return letters > 1 && !e.closest('[data-display]') && !e.hasAttribute('data-fn');
+  }).map(function (e) { return e.textContent; });
+  out.display_forms = document.querySelectorAll('[data-display]').length;
+  out.stands_for = document.querySelectorAll('.stands-for math').length;
   out.claims = document.querySelectorAll('section.claim').length;
   out.errata = document.querySelectorAll('#errata li.erratum').length;
   out.certified = parseInt(document.querySelector('#count-certified span').textContent, 10);
@@ -152,7 +160,11 @@ fn html_report_renders_in_a_headless_browser() {
         assert!(!log.contains(bad), "browser log reports `{bad}`:\n{log}");
     }
     assert_eq!(m["claims"].as_u64().unwrap() as usize, claims.len(), "{m}");
-    let failing = claims.iter().filter(|c| c["verdict"] == "fails").count();
+    // "fails" and "fails (refuted by certificate)"
+    let failing = claims
+        .iter()
+        .filter(|c| c["verdict"].as_str().unwrap().starts_with("fails"))
+        .count();
     assert_eq!(m["errata"].as_u64().unwrap() as usize, failing, "{m}");
     let certified = claims
         .iter()
@@ -165,6 +177,11 @@ fn html_report_renders_in_a_headless_browser() {
     assert_eq!(m["empty_boxes"], 0, "{m}");
     assert!(m["fractions"].as_u64().unwrap() > 0, "{m}");
     assert_eq!(m["stacked_fractions"], m["fractions"], "{m}");
+    // the paper's symbols: no identifier is a word no one declared, the forms are used, and
+    // names that stand for an expression show it
+    assert_eq!(m["undeclared_words"].as_array().unwrap().len(), 0, "{m}");
+    assert!(m["display_forms"].as_u64().unwrap() > 100, "{m}");
+    assert!(m["stands_for"].as_u64().unwrap() > 10, "{m}");
     // the screenshot, for a person to look at
     let shot = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("verify-report.png");
     let (_, log) = browse(

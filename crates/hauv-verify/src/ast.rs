@@ -193,6 +193,8 @@ pub enum Domain {
 pub struct Symbol {
     /// Name.
     pub name: String,
+    /// How the report writes it (`display "ε̇"`): see [`crate::mathml::DisplayForm`].
+    pub display: Option<String>,
     /// Rows.
     pub rows: usize,
     /// Columns.
@@ -220,6 +222,9 @@ pub struct Symbol {
 pub struct Let {
     /// Name.
     pub name: String,
+    /// How the report writes it (`display "T_act^printed"`): see
+    /// [`crate::mathml::DisplayForm`].
+    pub display: Option<String>,
     /// Parameters (empty for a plain definition).
     pub params: Vec<String>,
     /// Definition.

@@ -5,8 +5,8 @@
 use crate::ast::Claim;
 use crate::check::Outcome;
 use crate::exact::ExactVerdict;
-use crate::mathml::relation;
-use crate::program::Program;
+use crate::mathml::{Names, relation_in, stands_for};
+use crate::program::{Program, Unit};
 use crate::report::{ClaimReport, Report};
 use maud::{DOCTYPE, Markup, PreEscaped, html};
 
@@ -15,6 +15,7 @@ body { font-family: system-ui, sans-serif; max-width: 72rem; margin: 2rem auto; 
 h1 { font-size: 1.6rem; } h2 { border-bottom: 1px solid #ccc; padding-bottom: .2rem; margin-top: 2.5rem; }
 section.claim { border: 1px solid #ddd; border-radius: 6px; padding: .6rem 1rem; margin: 1rem 0; }
 section.claim h3 { margin: .2rem 0 .4rem; font-size: 1.1rem; } .eq { color: #555; font-weight: normal; }
+.stands-for { color: #444; font-size: .9rem; margin-left: 1.5rem; }
 .form h4 { margin: .4rem 0 0; font-size: .85rem; color: #555; text-transform: uppercase; letter-spacing: .04em; }
 math[display=block] { margin: .3rem 0 .6rem 1rem; font-size: 1.15rem; overflow-x: auto; overflow-y: hidden; }
 pre { white-space: pre-wrap; font-size: .85rem; }
@@ -43,16 +44,22 @@ fn residual(x: f64) -> String {
     }
 }
 
-/// One claim's section.
-fn claim_section(c: &ClaimReport, ast: Option<&Claim>) -> Markup {
-    let forms = ast.map(crate::check::variants).unwrap_or_default();
+/// One claim's section: each form in the paper's symbols (the declared display forms of its
+/// file), and under a form whose side is only a name, what that name stands for.
+fn claim_section(c: &ClaimReport, ast: Option<(&Unit, &Claim)>) -> Markup {
+    let forms = ast.map(|a| crate::check::variants(a.1)).unwrap_or_default();
+    let names = ast.map(|a| Names::of(a.0)).unwrap_or_default();
     html! {
         section.claim id={ "claim-" (c.id) } data-verdict=(c.verdict()) data-exact=(c.exact_printed().verdict.name()) {
             h3 { code { (c.id) } " " span.eq { "— " (c.equation) } }
             @for v in &forms {
                 div.form {
                     h4 { (form_name(&v.name)) }
-                    (relation(&v.relation))
+                    (relation_in(&v.relation, &names))
+                    @let defs = stands_for(&v.relation, &names);
+                    @if !defs.is_empty() {
+                        div.stands-for { @for d in defs { (d) } }
+                    }
                 }
             }
             table.verdicts {
@@ -95,7 +102,7 @@ fn claim_section(c: &ClaimReport, ast: Option<&Claim>) -> Markup {
 
 /// The errata list: each claim that fails as printed, with its fix.
 fn errata(report: &Report, prog: &Program) -> Markup {
-    let ast = |id: &str| prog.claims().find(|(_, c)| c.id == id).map(|(_, c)| c);
+    let ast = |id: &str| prog.claims().find(|(_, c)| c.id == id);
     html! {
         section #errata {
             h2 { "Errata" }
@@ -107,12 +114,12 @@ fn errata(report: &Report, prog: &Program) -> Markup {
                         span.fails { "fails" }
                         " (residual " (residual(c.printed.residual)) ", exact: " (c.exact_printed().verdict.name()) ")"
                         @if let Some(b) = &c.because { ". Fix: " (b) }
-                        @if let (Some(v), Some(cl)) = (&c.corrected, ast(&c.id)) {
+                        @if let (Some(v), Some((unit, cl))) = (&c.corrected, ast(&c.id)) {
                             @if let Some(cv) = &cl.corrected {
                                 " Corrected form (" span class=(v.outcome.name()) { (v.outcome.name()) }
                                 @if let Some(x) = c.exact_corrected() { ", exact: " (x.verdict.name()) }
                                 "):"
-                                (relation(&cv.relation))
+                                (relation_in(&cv.relation, &Names::of(unit)))
                             }
                         }
                     }
@@ -151,7 +158,7 @@ pub fn html(report: &Report, prog: &Program) -> String {
     let fails = count(&|c| c.fails());
     let reading = count(&|c| c.holding_reading().is_some());
     let inconclusive = count(&|c| c.printed.outcome == Outcome::Inconclusive);
-    let ast = |id: &str| prog.claims().find(|(_, c)| c.id == id).map(|(_, c)| c);
+    let ast = |id: &str| prog.claims().find(|(_, c)| c.id == id);
     let page = html! {
         (DOCTYPE)
         html lang="en" {
@@ -185,9 +192,9 @@ pub fn html(report: &Report, prog: &Program) -> String {
                         em { "fails" } " if one does, is " em { "inconclusive" } " when too many samples were rejected, too few were valid, or a strict inequality tied within rounding, and "
                         em { "holds" } " otherwise. "
                         strong { "Exact" } ": the claim is evaluated in prime fields GF(p), a fresh random prime p of [2⁶⁰, 2⁶¹) at every point, derivatives included; an identity that holds at every field point tried is "
-                        em { "certified" } " with the Schwartz–Zippel bound on the chance that a false one passes; "
+                        em { "certified" } " with a bound on the chance that a false one passes (Schwartz–Zippel, plus the chance that the prime divides the claim's integers); "
                         em { "refuted-exactly" } " when a point violates it; " em { "not-rational" } " when it uses an operation with no meaning in the field (named); "
-                        em { "not-applicable" } " for inequalities. Domains (balls, intervals, assumptions) do not apply in the field: a rational identity that holds on an open set holds everywhere."
+                        em { "not-applicable" } " for inequalities; " em { "not-certifiable" } " when the claim's integers are too large for any bound. Names are set in the paper's symbols as each file declares them (" code { "display" } "); under a side that is only a name, ≔ shows what it stands for. Domains (balls, intervals, assumptions) do not apply in the field: a rational identity that holds on an open set holds everywhere."
                     }
                     p {
                         strong { "Evidence" } ": " em { "independent" } " — two different computations agree; "

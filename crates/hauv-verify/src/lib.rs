@@ -12,7 +12,8 @@
 //! symbol m   : scalar varying in [20, 40] rates [-0.02, 0.02]
 //! symbol K   : mat6 in diag(0.1, 5)           # also spd(a, b), sym(r), box([..], [..])
 //! let v_g = v + w ^ r                          # ^ (or ∧) is the cross product
-//! let Sp(x) = [0, -x[1], x[2]; x[1], 0, -x[3]; -x[2], x[3], 0]   # 1-based indices, , and ;
+//! let Sp(x) display "S^printed" = [0, -x[1], x[2]; x[1], 0, -x[3]; -x[2], x[3], 0]   # 1-based
+//! symbol epsd display "ε̇" : vec4              # how the report writes a name
 //! claim S.cross "Sec. II": Sp(x) * y = x ^ y
 //!   reading "name" with r const: …             # an alternative reading of the printed text
 //!   corrected: S(x) * y = x ^ y
@@ -27,8 +28,14 @@
 //! Claim clauses: `with x const` (x does not vary), `with ddt(x) = e` (impose a rate),
 //! `assume rel`, `reading "…": rel`, `corrected: rel`, `because "…"`, `note "…"`,
 //! `uses id, …` (the steps the argument rests on), `evidence LEVEL "why"` (what the verdict
-//! rests on: `independent`, `consistency`, `generic`, `by-construction`; see [`evidence`]).
+//! rests on: `independent`, `consistency`, `generic`, `by-construction`; see [`evidence`]),
+//! `refuted_by id` (a certified witness that contradicts the claim: [`witness`]).
 //! Verdicts are `holds`, `fails` and `inconclusive` ([`check`] has the one rule).
+//! `display "FORM"` after a symbol's or a `let`'s name is how the HTML report writes it:
+//! `BASE`, `BASE_SUB`, `BASE^SUP` or `BASE_SUB^SUP` in plain Unicode ([`mathml::DisplayForm`];
+//! `T_act^printed`, `F^*`, `ε̇`); without one a name is rendered by the conventions of
+//! [`mathml::ident`] (`eps_b` → ε_b), and a test checks that no name of the transcription
+//! comes out as a word.
 //!
 //! **Exact mode** ([`exact`]): every claim is also evaluated in prime fields
 //! $\mathrm{GF}(p)$, a random prime $p \in [2^{60}, 2^{61})$ at every point — derivatives as

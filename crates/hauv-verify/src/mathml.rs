@@ -4,9 +4,16 @@
 //! Names follow the transcriptions' conventions: `eta` → η, `eps_p` → ε with subscript p,
 //! `m1` → m with subscript 1, `ddt(x)` → ẋ (and ẍ, x⃛), `x'` → xᵀ, `a ^ b` → a ∧ b,
 //! `inv(A)` → A⁻¹, `a / b` as a fraction. Products are juxtaposed, as in the paper.
+//!
+//! A name whose rendering would be a word (`Tactprinted`, `rhs12c`) gets the form its
+//! declaration gives (`let Tactprinted display "T_act^printed" = …`, a [`DisplayForm`]),
+//! rendered inside `<mrow data-display="NAME">`; the model builtins have theirs here
+//! ([`BUILTIN_FORMS`]); other builtins are function names, marked `data-fn`. So a word in an
+//! `<mi>` is always one someone chose ([`undeclared_words`] finds the others).
 
 use crate::ast::{Expr, Op, Rel, Relation};
 use maud::{Markup, html};
+use std::collections::HashMap;
 
 /// Greek letters by their transcription names.
 const GREEK: &[(&str, &str)] = &[
@@ -51,6 +58,206 @@ fn greek(s: &str) -> &str {
         .find(|(k, _)| *k == s)
         .map(|(_, v)| *v)
         .unwrap_or(s)
+}
+
+/// A declared display form: `BASE`, `BASE_SUB`, `BASE^SUP` or `BASE_SUB^SUP`, each part
+/// plain text (Unicode: `ε̇`, `F^*`, `M_RB`, `T_act^printed`). A part of more than one letter
+/// is set upright, as a label.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DisplayForm {
+    /// The symbol.
+    pub base: String,
+    /// Its subscript.
+    pub sub: Option<String>,
+    /// Its superscript.
+    pub sup: Option<String>,
+}
+
+impl DisplayForm {
+    /// Parses a form, or says what is wrong with it.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::mathml::DisplayForm;
+    /// let f = DisplayForm::parse("T_act^printed").unwrap();
+    /// assert_eq!((f.base.as_str(), f.sub.as_deref(), f.sup.as_deref()), ("T", Some("act"), Some("printed")));
+    /// assert!(DisplayForm::parse("_x").is_err() && DisplayForm::parse("a_b_c").is_err());
+    /// ```
+    pub fn parse(s: &str) -> Result<DisplayForm, String> {
+        const MAX: usize = 64;
+        if s.chars().count() > MAX {
+            return Err(format!("longer than {MAX} characters"));
+        }
+        let (head, sup) = match s.split_once('^') {
+            Some((h, t)) => (h, Some(t)),
+            None => (s, None),
+        };
+        let (base, sub) = match head.split_once('_') {
+            Some((b, t)) => (b, Some(t)),
+            None => (head, None),
+        };
+        let bad = |p: &str| p.is_empty() || p.contains(['_', '^']) || p.trim() != p;
+        if bad(base) || sub.is_some_and(bad) || sup.is_some_and(bad) {
+            return Err(
+                "expected BASE, BASE_SUB, BASE^SUP or BASE_SUB^SUP, each part non-empty text without spaces at its ends"
+                    .into(),
+            );
+        }
+        Ok(DisplayForm {
+            base: base.into(),
+            sub: sub.map(Into::into),
+            sup: sup.map(Into::into),
+        })
+    }
+
+    /// The form as MathML, inside `<mrow data-display="name">`.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::mathml::DisplayForm;
+    /// let m = DisplayForm::parse("M_RB").unwrap().render("MRB").into_string();
+    /// assert!(m.starts_with("<mrow data-display=\"MRB\"><msub><mi>M</mi>"), "{m}");
+    /// assert!(m.contains("<mi mathvariant=\"normal\">RB</mi>"));
+    /// ```
+    pub fn render(&self, name: &str) -> Markup {
+        let part = |t: &str| {
+            let variant = (letters(t) > 1).then_some("normal");
+            html! { mi mathvariant=[variant] { (t) } }
+        };
+        let base = part(&self.base);
+        let inner = match (&self.sub, &self.sup) {
+            (None, None) => base,
+            (Some(b), None) => html! { msub { (base) (part(b)) } },
+            (None, Some(p)) => html! { msup { (base) (part(p)) } },
+            (Some(b), Some(p)) => html! { msubsup { (base) (part(b)) (part(p)) } },
+        };
+        html! { mrow data-display=(name) { (inner) } }
+    }
+}
+
+/// Letters in a text (combining marks and digits are not letters).
+fn letters(t: &str) -> usize {
+    t.chars().filter(|c| c.is_alphabetic()).count()
+}
+
+/// The model builtins as the paper writes them (`_printed` adds a superscript "printed").
+pub const BUILTIN_FORMS: &[(&str, &str)] = &[
+    ("MRB", "M_RB"),
+    ("CRB", "C_RB"),
+    ("Tact", "T"),
+    ("MA", "M_A"),
+    ("CA", "C_A"),
+    ("Dmat", "D"),
+    ("grest", "g"),
+    ("Fm", "F_m"),
+    ("Rzyx", "R_b^n"),
+    ("Tinv", "T_Θ^−1"),
+    ("Jinv", "J^−1"),
+    ("min_eig", "λ_min"),
+    ("max_eig", "λ_max"),
+    ("tau_law", "τ"),
+    ("fuzzy_Q", "Q"),
+    ("nudot_plant", "ν̇_plant"),
+];
+
+/// The display forms of a unit's names, for rendering.
+#[derive(Debug, Clone, Default)]
+pub struct Names<'a> {
+    forms: HashMap<&'a str, &'a str>,
+    lets: HashMap<&'a str, &'a crate::ast::Let>,
+}
+
+impl<'a> Names<'a> {
+    /// The declared forms of `unit`'s symbols and `let`s.
+    pub fn of(unit: &'a crate::program::Unit) -> Names<'a> {
+        let mut forms = HashMap::new();
+        for s in &unit.symbols {
+            if let Some(d) = &s.display {
+                forms.insert(s.name.as_str(), d.as_str());
+            }
+        }
+        for (n, l) in &unit.lets {
+            if let Some(d) = &l.display {
+                forms.insert(n.as_str(), d.as_str());
+            }
+        }
+        Names {
+            forms,
+            lets: unit.lets.iter().map(|(k, v)| (k.as_str(), v)).collect(),
+        }
+    }
+    /// A name: its declared form, else the conventions of [`ident`].
+    pub fn ident(&self, name: &str) -> Markup {
+        match self
+            .forms
+            .get(name)
+            .and_then(|f| DisplayForm::parse(f).ok())
+        {
+            Some(f) => f.render(name),
+            None => ident(name),
+        }
+    }
+    /// The definition `name` stands for, if it is a `let`.
+    pub fn definition(&self, name: &str) -> Option<&'a crate::ast::Let> {
+        self.lets.get(name).copied()
+    }
+    /// A called function's name: a `let` function as a name, a model builtin in its form
+    /// (with a "printed" superscript for `_printed`), any other builtin as a function name.
+    fn function(&self, f: &str) -> Markup {
+        if self.lets.contains_key(f) {
+            return self.ident(f);
+        }
+        let (stem, printed) = match f.strip_suffix("_printed") {
+            Some(s) => (s, true),
+            None => (f, false),
+        };
+        match BUILTIN_FORMS.iter().find(|(k, _)| *k == stem) {
+            Some((_, form)) => {
+                let mut d = DisplayForm::parse(form).expect("builtin forms parse");
+                if printed {
+                    d.sup = Some("printed".into());
+                }
+                d.render(f)
+            }
+            None => html! { mi data-fn=(f) { (f) } },
+        }
+    }
+}
+
+/// The words in `<mi>` elements of rendered MathML that no declaration chose: elements of more
+/// than one letter outside a `data-display` form and without `data-fn` (a function name).
+///
+/// # Example
+/// ```
+/// use hauv_verify::mathml::undeclared_words;
+/// assert_eq!(undeclared_words("<mi>x</mi><mi mathvariant=\"normal\">Fstar</mi>"), vec!["Fstar"]);
+/// assert!(undeclared_words("<mrow data-display=\"F\"><mi>F</mi></mrow><mi data-fn=\"trace\">trace</mi>").is_empty());
+/// ```
+pub fn undeclared_words(markup: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    // depth inside data-display mrows (they nest only as whole forms)
+    let mut rest = markup;
+    let mut display_depth = 0usize;
+    while let Some(i) = rest.find('<') {
+        rest = &rest[i..];
+        let end = rest.find('>').map_or(rest.len(), |e| e + 1);
+        let tag = &rest[..end];
+        if tag.starts_with("<mrow") {
+            if display_depth > 0 || tag.contains("data-display") {
+                display_depth += 1;
+            }
+        } else if tag.starts_with("</mrow") {
+            display_depth = display_depth.saturating_sub(1);
+        } else if tag.starts_with("<mi") && !tag.contains("data-fn") && display_depth == 0 {
+            let body = &rest[end..];
+            let text = &body[..body.find("</mi>").unwrap_or(body.len())];
+            if letters(text) > 1 {
+                out.push(text.to_string());
+            }
+        }
+        rest = &rest[end..];
+    }
+    out
 }
 
 /// An identifier: `base_sub`, or `base` followed by digits.
@@ -100,8 +307,8 @@ fn paren(m: Markup) -> Markup {
 }
 
 /// `e`, parenthesised if it binds more loosely than `min`.
-fn at(e: &Expr, min: u8) -> Markup {
-    let m = expr(e);
+fn at(e: &Expr, min: u8, n: &Names) -> Markup {
+    let m = expr_in(e, n);
     if prec(e) < min { paren(m) } else { m }
 }
 
@@ -140,25 +347,30 @@ fn dotted(e: &Expr) -> Option<(usize, &str)> {
 /// assert!(m.contains("∧"), "{m}"); // x ^ y is the cross product
 /// ```
 pub fn expr(e: &Expr) -> Markup {
+    expr_in(e, &Names::default())
+}
+
+/// An expression with the display forms of `names`.
+pub fn expr_in(e: &Expr, n: &Names) -> Markup {
     match e {
         Expr::Num(x, _, _) => html! { mn { (number(*x)) } },
-        Expr::Var(n, _) => ident(n),
-        Expr::Neg(a, _) => html! { mrow { mo { "−" } (at(a, 3)) } },
-        Expr::Transpose(a, _) => html! { msup { (at(a, 4)) mi mathvariant="normal" { "T" } } },
+        Expr::Var(v, _) => n.ident(v),
+        Expr::Neg(a, _) => html! { mrow { mo { "−" } (at(a, 3, n)) } },
+        Expr::Transpose(a, _) => html! { msup { (at(a, 4, n)) mi mathvariant="normal" { "T" } } },
         Expr::Bin(op, a, b, _) => match op {
-            Op::Add => html! { mrow { (at(a, 1)) mo { "+" } (at(b, 1)) } },
-            Op::Sub => html! { mrow { (at(a, 1)) mo { "−" } (at(b, 2)) } },
-            Op::Mul => html! { mrow { (at(a, 2)) mo { "\u{2062}" } (at(b, 3)) } },
-            Op::Cross => html! { mrow { (at(a, 3)) mo { "∧" } (at(b, 3)) } },
-            Op::Div => html! { mfrac { (expr(a)) (expr(b)) } },
+            Op::Add => html! { mrow { (at(a, 1, n)) mo { "+" } (at(b, 1, n)) } },
+            Op::Sub => html! { mrow { (at(a, 1, n)) mo { "−" } (at(b, 2, n)) } },
+            Op::Mul => html! { mrow { (at(a, 2, n)) mo { "\u{2062}" } (at(b, 3, n)) } },
+            Op::Cross => html! { mrow { (at(a, 3, n)) mo { "∧" } (at(b, 3, n)) } },
+            Op::Div => html! { mfrac { (expr_in(a, n)) (expr_in(b, n)) } },
         },
         Expr::Index(a, idx, _) => html! {
             msub {
-                (at(a, 4))
+                (at(a, 4, n))
                 mrow {
                     @for (k, i) in idx.iter().enumerate() {
                         @if k > 0 { mo { "," } }
-                        (expr(i))
+                        (expr_in(i, n))
                     }
                 }
             }
@@ -168,7 +380,7 @@ pub fn expr(e: &Expr) -> Markup {
                 mo { "[" }
                 mtable {
                     @for r in rows {
-                        mtr { @for x in r { mtd { (expr(x)) } } }
+                        mtr { @for x in r { mtd { (expr_in(x, n)) } } }
                     }
                 }
                 mo { "]" }
@@ -184,45 +396,45 @@ pub fn expr(e: &Expr) -> Markup {
             mrow {
                 munderover {
                     mo { "∑" }
-                    mrow { (ident(var)) mo { "=" } (expr(from)) }
-                    (expr(to))
+                    mrow { (n.ident(var)) mo { "=" } (expr_in(from, n)) }
+                    (expr_in(to, n))
                 }
-                (at(body, 2))
+                (at(body, 2, n))
             }
         },
-        Expr::Call(f, args, _) => call(f, args, e),
+        Expr::Call(f, args, _) => call(f, args, e, n),
     }
 }
 
-fn call(f: &str, args: &[Expr], whole: &Expr) -> Markup {
+fn call(f: &str, args: &[Expr], whole: &Expr, n: &Names) -> Markup {
     let one = args.len() == 1;
     match f {
         "ddt" if one => match dotted(whole) {
-            Some((k, n)) => {
+            Some((k, v)) => {
                 let accent = ["", "˙", "¨", "⃛"][k];
-                html! { mover accent="true" { (ident(n)) mo { (accent) } } }
+                html! { mover accent="true" { (n.ident(v)) mo { (accent) } } }
             }
             None => html! {
-                mrow { mfrac { mi { "d" } mrow { mi { "d" } mi { "t" } } } (paren(expr(&args[0]))) }
+                mrow { mfrac { mi { "d" } mrow { mi { "d" } mi { "t" } } } (paren(expr_in(&args[0], n))) }
             },
         },
-        "inv" if one => html! { msup { (at(&args[0], 4)) mrow { mo { "−" } mn { "1" } } } },
-        "sqrt" if one => html! { msqrt { (expr(&args[0])) } },
-        "abs" if one => html! { mrow { mo { "|" } (expr(&args[0])) mo { "|" } } },
-        "norm" if one => html! { mrow { mo { "‖" } (expr(&args[0])) mo { "‖" } } },
-        "pow" if args.len() == 2 => html! { msup { (at(&args[0], 4)) (expr(&args[1])) } },
-        "I" if one => html! { msub { mi { "I" } (expr(&args[0])) } },
-        "par" if one => expr(&args[0]),
+        "inv" if one => html! { msup { (at(&args[0], 4, n)) mrow { mo { "−" } mn { "1" } } } },
+        "sqrt" if one => html! { msqrt { (expr_in(&args[0], n)) } },
+        "abs" if one => html! { mrow { mo { "|" } (expr_in(&args[0], n)) mo { "|" } } },
+        "norm" if one => html! { mrow { mo { "‖" } (expr_in(&args[0], n)) mo { "‖" } } },
+        "pow" if args.len() == 2 => html! { msup { (at(&args[0], 4, n)) (expr(&args[1])) } },
+        "I" if one => html! { msub { mi { "I" } (expr_in(&args[0], n)) } },
+        "par" if one => expr_in(&args[0], n),
         "cross" if args.len() == 2 => {
-            html! { mrow { (at(&args[0], 3)) mo { "∧" } (at(&args[1], 3)) } }
+            html! { mrow { (at(&args[0], 3, n)) mo { "∧" } (at(&args[1], 3, n)) } }
         }
         _ => html! {
             mrow {
-                (ident(f))
+                (n.function(f))
                 mo { "(" }
                 @for (k, a) in args.iter().enumerate() {
                     @if k > 0 { mo { "," } }
-                    (expr(a))
+                    (expr_in(a, n))
                 }
                 mo { ")" }
             }
@@ -256,17 +468,61 @@ fn rel(r: Rel) -> &'static str {
 /// assert!(m.starts_with("<math") && m.contains("<mo>=</mo>"));
 /// ```
 pub fn relation(r: &Relation) -> Markup {
+    relation_in(r, &Names::default())
+}
+
+/// A relation as a block `<math>` element, with the display forms of `names`.
+pub fn relation_in(r: &Relation, n: &Names) -> Markup {
     html! {
         math display="block" {
             mrow {
-                (expr(&r.terms[0]))
+                (expr_in(&r.terms[0], n))
                 @for (k, t) in r.terms[1..].iter().enumerate() {
                     mo { (rel(r.rels[k])) }
-                    (expr(t))
+                    (expr_in(t, n))
                 }
             }
         }
     }
+}
+
+/// What the terms of a relation that are only a name stand for, one level down: for each
+/// side that is a `let` (or a call of a `let` function), `NAME ≔ definition` as a block
+/// `<math>`.
+pub fn stands_for(r: &Relation, n: &Names) -> Vec<Markup> {
+    let mut seen = Vec::new();
+    let mut out = Vec::new();
+    for t in &r.terms {
+        let (name, lhs) = match t {
+            Expr::Var(v, _) => (v.as_str(), None),
+            Expr::Call(f, _, _) => (f.as_str(), Some(f.as_str())),
+            _ => continue,
+        };
+        let Some(def) = n.definition(name) else {
+            continue;
+        };
+        if seen.contains(&name) {
+            continue;
+        }
+        seen.push(name);
+        let head = match lhs {
+            None => n.ident(name),
+            Some(f) => html! {
+                mrow {
+                    (n.ident(f)) mo { "(" }
+                    @for (k, p) in def.params.iter().enumerate() {
+                        @if k > 0 { mo { "," } }
+                        (n.ident(p))
+                    }
+                    mo { ")" }
+                }
+            },
+        };
+        out.push(html! {
+            math display="block" { mrow { (head) mo { "≔" } (expr_in(&def.body, n)) } }
+        });
+    }
+    out
 }
 
 #[cfg(test)]

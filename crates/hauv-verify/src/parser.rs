@@ -185,6 +185,7 @@ impl Parser<'_> {
         let pos = self.pos();
         self.bump()?; // symbol
         let name = self.ident()?;
+        let display = self.display()?;
         self.eat_sym(":")?;
         let spos = self.pos();
         let shape = self.ident()?;
@@ -244,6 +245,7 @@ impl Parser<'_> {
             ));
         }
         Ok(Symbol {
+            display,
             exact_bounds,
             inexact_fixed,
             name,
@@ -358,14 +360,29 @@ impl Parser<'_> {
             }
             self.eat_sym(")")?;
         }
+        let display = self.display()?;
         self.eat_sym("=")?;
         let body = self.expr()?;
         Ok(Let {
+            display,
             name,
             params,
             body,
             pos,
         })
+    }
+
+    /// An optional `display "FORM"` clause: how the report writes the name.
+    fn display(&mut self) -> R<Option<String>> {
+        if !self.is_kw("display") {
+            return Ok(None);
+        }
+        self.bump()?;
+        let pos = self.pos();
+        let form = self.string()?;
+        crate::mathml::DisplayForm::parse(&form)
+            .map_err(|why| VerifyError::invalid(&pos, format!("display form {form:?}: {why}")))?;
+        Ok(Some(form))
     }
 
     fn claim_id(&mut self) -> R<String> {

@@ -1,0 +1,99 @@
+//! The HTML report in the paper's symbols (issue 26): every word the page sets in an `<mi>`
+//! was chosen by a declaration (a `display` form, a model builtin's form, a function name),
+//! a name that only stands for an expression shows that expression, and a malformed form is
+//! refused at its place.
+
+use hauv_verify::mathml::{DisplayForm, undeclared_words};
+use hauv_verify::{Settings, builtin, html, load_text, run};
+
+#[test]
+fn no_word_in_the_transcriptions_report_lacks_a_declared_form() {
+    let prog = builtin().unwrap();
+    let report = run(
+        &prog,
+        &Settings {
+            samples: 50,
+            ..Default::default()
+        },
+        &[],
+    );
+    let page = html::html(&report, &prog);
+    let mut words = undeclared_words(&page);
+    words.sort();
+    words.dedup();
+    assert!(
+        words.is_empty(),
+        "{} identifier(s) rendered as words without a display form: {}",
+        words.len(),
+        words.join(" ")
+    );
+    // the forms are used: a few of the paper's symbols, as declared
+    for name in ["Tact_printed", "MRB_printed", "Fstar", "epsd", "rhs12c"] {
+        assert!(
+            page.contains(&format!("data-display=\"{name}\"")),
+            "{name} is not rendered in its form"
+        );
+    }
+}
+
+#[test]
+fn a_form_renders_as_declared_and_a_name_shows_what_it_stands_for() {
+    const SRC: &str = "
+symbol x display \"ξ_0\" : vec3 in [-1, 1]
+let Fstar display \"F^*\" = x + x
+let rhs12c(d) display \"R_12^c\" = d * x
+claim c \"c\": Fstar = rhs12c(2)
+";
+    let unit = load_text("d.hauv", SRC).unwrap();
+    let prog = hauv_verify::Program { units: vec![unit] };
+    let report = run(
+        &prog,
+        &Settings {
+            samples: 50,
+            ..Default::default()
+        },
+        &[],
+    );
+    let page = html::html(&report, &prog);
+    assert!(
+        undeclared_words(&page).is_empty(),
+        "{:?}",
+        undeclared_words(&page)
+    );
+    // F* as a superscript, the subscripted ξ, and both definitions one level down
+    assert!(page.contains("<mrow data-display=\"Fstar\"><msup><mi>F</mi><mi>*</mi></msup></mrow>"));
+    assert!(page.contains("<mrow data-display=\"x\"><msub><mi>ξ</mi><mi>0</mi></msub></mrow>"));
+    assert_eq!(page.matches("<mo>≔</mo>").count(), 2, "{page}");
+    // and without the forms the same page has words
+    let bare = SRC
+        .replace(" display \"F^*\"", "")
+        .replace(" display \"R_12^c\"", "");
+    let prog = hauv_verify::Program {
+        units: vec![load_text("d.hauv", &bare).unwrap()],
+    };
+    let report = run(
+        &prog,
+        &Settings {
+            samples: 50,
+            ..Default::default()
+        },
+        &[],
+    );
+    let mut w = undeclared_words(&html::html(&report, &prog));
+    w.sort();
+    w.dedup();
+    assert_eq!(w, ["Fstar", "rhs12c"]);
+}
+
+#[test]
+fn malformed_forms_are_refused_at_their_place() {
+    for (form, col) in [("_x", 18), ("a_b_c", 18), ("a^", 18), ("", 18)] {
+        let src = format!("symbol x display {form:?} : scalar in [0, 1]\n");
+        let e = load_text("m.hauv", &src).unwrap_err().to_string();
+        assert!(
+            e.contains(&format!("m.hauv:1:{col}")) && e.contains("display form"),
+            "{form}: {e}"
+        );
+    }
+    assert!(DisplayForm::parse("ε̇").is_ok() && DisplayForm::parse(&"x".repeat(65)).is_err());
+}
