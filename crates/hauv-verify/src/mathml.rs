@@ -545,4 +545,70 @@ mod tests {
         assert!(render("x'").contains("<mi mathvariant=\"normal\">T</mi>"));
         assert!(render("inv(M) * 0.5").contains("<mn>0.5</mn>"));
     }
+
+    #[test]
+    fn display_forms_parse_and_render_each_shape() {
+        // the length limit is 64 characters, inclusive
+        assert!(DisplayForm::parse(&"x".repeat(64)).is_ok());
+        assert!(DisplayForm::parse(&"x".repeat(65)).is_err());
+        for bad in [" a", "a ", "a_ b", "a^b ", "a^b^c", "a__b", "^a"] {
+            assert!(DisplayForm::parse(bad).is_err(), "{bad:?}");
+        }
+        let r = |f: &str| DisplayForm::parse(f).unwrap().render("n").into_string();
+        assert_eq!(r("x"), "<mrow data-display=\"n\"><mi>x</mi></mrow>");
+        assert_eq!(
+            r("Ab"),
+            "<mrow data-display=\"n\"><mi mathvariant=\"normal\">Ab</mi></mrow>"
+        );
+        assert_eq!(
+            r("T_act^printed"),
+            "<mrow data-display=\"n\"><msubsup><mi>T</mi><mi mathvariant=\"normal\">act</mi><mi mathvariant=\"normal\">printed</mi></msubsup></mrow>"
+        );
+        // a combining dot is no letter: ε̇ is one letter, set italic like any symbol
+        assert_eq!(r("ε̇"), "<mrow data-display=\"n\"><mi>ε̇</mi></mrow>");
+        assert_eq!(letters("ε̇12"), 1);
+    }
+
+    #[test]
+    fn undeclared_words_look_inside_and_after_declared_forms() {
+        // a word inside a declared form (even in a nested mrow) is declared; after the form
+        // closes, the next word is not
+        let m = "<mrow data-display=\"a\"><mrow><mi>ab</mi></mrow><mi>cd</mi></mrow><mi>ef</mi>\
+                 <mrow><mi>gh</mi></mrow><mi data-fn=\"tr\">tr</mi><mi>x</mi><mi>x1</mi>";
+        assert_eq!(undeclared_words(m), vec!["ef", "gh"]);
+        // an unclosed tag at the end is not a panic
+        assert_eq!(undeclared_words("<mi>ab"), vec!["ab"]);
+        assert!(undeclared_words("<mi").is_empty());
+    }
+
+    #[test]
+    fn names_use_declared_forms_and_builtins_theirs() {
+        let unit = crate::load_text(
+            "n.hauv",
+            "symbol q display \"q_0\" : vec3 in [-1, 1]\nlet Ab display \"A^b\" = q + q\nlet two(u) = u + u\nclaim c \"c\": Ab = Ab = two(q)\n",
+        )
+        .unwrap();
+        let n = Names::of(&unit);
+        assert!(n.ident("q").into_string().contains("data-display=\"q\""));
+        assert!(n.ident("Ab").into_string().contains("<msup>"));
+        assert_eq!(n.ident("eps_b").into_string(), ident("eps_b").into_string());
+        assert!(n.definition("Ab").is_some() && n.definition("q").is_none());
+        let f = |name: &str| n.function(name).into_string();
+        assert!(f("MRB_printed").contains("<mi mathvariant=\"normal\">printed</mi>"));
+        assert!(f("MRB").contains("data-display=\"MRB\"") && !f("MRB").contains("printed"));
+        assert_eq!(f("trace"), "<mi data-fn=\"trace\">trace</mi>");
+        assert!(f("two").contains("<mi mathvariant=\"normal\">two</mi>"));
+        // a chain names a definition once, with its parameters
+        let r = &unit.claims[0].printed.relation;
+        let defs: Vec<String> = stands_for(r, &n)
+            .into_iter()
+            .map(|m| m.into_string())
+            .collect();
+        assert_eq!(defs.len(), 2, "{defs:?}");
+        assert!(
+            defs[1].contains("<mo>(</mo><mi>u</mi><mo>)</mo></mrow><mo>≔</mo>"),
+            "{}",
+            defs[1]
+        );
+    }
 }

@@ -457,3 +457,36 @@ claim g3 \"heave\": grest(e, ep, eb)[3] = par(rho) * par(g) * par(volume) - (par
     let (f, exact) = both(src);
     assert_eq!((f.as_str(), exact), ("holds", ExactVerdict::Certified));
 }
+
+#[test]
+fn heights_reach_the_json_and_the_summary() {
+    // 1024x − 1024x: the bound is ‖1024x‖ + ‖1024x‖ = 2^11, printed rounded up to 0.01 bit;
+    // a saturated height has no number (the key is absent) and is counted as not certifiable
+    let mut t = String::from("symbol x : scalar in [1, 2]\nlet l0 = 3\n");
+    for i in 1..=62 {
+        t.push_str(&format!("let l{i} = l{} * l{}\n", i - 1, i - 1));
+    }
+    t.push_str("claim a \"a\": 1024 * x = x * 1024\nclaim b \"b\": l62 * 2 = l62 + l62\n");
+    let prog = Program {
+        units: vec![load_text("h.hauv", &t).unwrap()],
+    };
+    let r = run(
+        &prog,
+        &Settings {
+            samples: 100,
+            ..Default::default()
+        },
+        &[],
+    );
+    let j = r.json();
+    let exact = |i: usize| j[i]["exact"].clone();
+    assert_eq!(exact(0)["verdict"], "certified");
+    assert_eq!(exact(0)["log2_height_bound"], 11.01, "{}", exact(0));
+    assert_eq!(exact(1)["verdict"], "not-certifiable");
+    assert!(exact(1).get("log2_height_bound").is_none(), "{}", exact(1));
+    assert!(
+        r.summary().contains("0 inexact input, 1 not certifiable;"),
+        "{}",
+        r.summary()
+    );
+}

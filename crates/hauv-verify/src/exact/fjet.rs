@@ -437,4 +437,32 @@ mod tests {
         );
         assert_eq!(third.times(FJet::constant(3.0)).s.c[0], Fp::ONE);
     }
+
+    #[test]
+    fn the_circle_denominator_is_redrawn_only_where_it_vanishes() {
+        use crate::exact::field::with_modulus;
+        // modulo 13, 5² = 25 ≡ −1: the circle parameter 5 has no point on the circle
+        with_modulus(13, || {
+            reset();
+            let _ = FJet::sampled([Fp::ONE, Fp::ZERO, Fp::ZERO, Fp::ZERO], Fp::new(5));
+            let st = status();
+            assert!(st.div_zero && st.divisor_degree == 2, "{st:?}");
+            reset();
+            let _ = FJet::sampled([Fp::ONE, Fp::ZERO, Fp::ZERO, Fp::ZERO], Fp::new(4));
+            assert_eq!(
+                status(),
+                Status {
+                    divisor_degree: 2,
+                    ..Status::default()
+                }
+            );
+        });
+        // modulo 7 ≡ 3 (mod 4), −1 is no square: nothing to redraw, nothing counted
+        with_modulus(7, || {
+            reset();
+            let _ = FJet::sampled([Fp::ONE, Fp::ZERO, Fp::ZERO, Fp::ZERO], Fp::new(5));
+            assert_eq!(status(), Status::default());
+        });
+        reset();
+    }
 }

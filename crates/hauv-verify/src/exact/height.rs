@@ -274,4 +274,46 @@ mod tests {
         }
         assert_eq!(h.num_bits(), f64::INFINITY);
     }
+
+    #[test]
+    fn bounds_are_rounded_up_and_saturate() {
+        // never below the number of bits, at any exact power of two
+        for k in [0u32, 1, 3, 10, 52, 61, 100] {
+            let h = Height::integer(1u128 << k.min(127));
+            assert!(
+                h.num_bits() >= k as f64 && h.num_bits() < k as f64 + 1e-3,
+                "{k}"
+            );
+            let f = Height::from_bits(k as f64, k as f64);
+            assert!(f.num_bits() >= k as f64 && f.den_bits() >= k as f64, "{k}");
+        }
+        assert_eq!(Height::from_bits(1e30, 0.0).num, u64::MAX);
+        assert_eq!(Height::from_bits(f64::NAN, 0.0).num, u64::MAX);
+        assert_eq!(Height::from_bits(-5.0, 0.0), Height::from_bits(0.0, 0.0));
+        // one unit above the ceiling
+        assert_eq!(Height::from_bits(1.0, 0.0).num, 65536 + 1);
+        // a sum's bound with one side saturated is saturated
+        assert_eq!(Height::UNKNOWN.sum(Height::ZERO).num, u64::MAX);
+        assert_eq!(Height::ZERO.sum(Height::UNKNOWN).num, u64::MAX);
+        // the decimal 10^k as 10^k / 1, and 10^-k as 1 / 10^k
+        let d = Height::decimal(1, 3);
+        assert!(d.num_bits() >= 1000f64.log2() && d.den_bits() < 1e-3);
+        let d = Height::decimal(7, -3);
+        assert!(d.num_bits() >= 7f64.log2() && d.num_bits() < 7f64.log2() + 1e-3);
+        assert!(d.den_bits() >= 1000f64.log2() && d.den_bits() < 1000f64.log2() + 1e-3);
+        // a double with trailing zero bits: 6.0 = 3·2 as 6/1, 0.75 = 3/4
+        let h = Height::of_f64(6.0);
+        assert!(h.num_bits() >= 6f64.log2() && h.num_bits() < 6f64.log2() + 1e-3);
+        let h = Height::of_f64(0.75);
+        assert!(h.num_bits() < 3f64.log2() + 1e-3 && (h.den_bits() - 2.0).abs() < 1e-3);
+        // the derivative's degree factor: a constant (degree 0) scales by 1, degree 4 by 4
+        let x = Height::from_bits(3.0, 1.0);
+        assert!((x.ddt(0).num_bits() - 4.0).abs() < 1e-3);
+        assert!(
+            (x.ddt(4).num_bits() - 6.0).abs() < 1e-3 && (x.ddt(4).den_bits() - 2.0).abs() < 1e-3
+        );
+        // a quotient swaps: (N1/D1)/(N2/D2) = N1 D2 / (D1 N2)
+        let q = Height::from_bits(1.0, 2.0).quotient(Height::from_bits(3.0, 5.0));
+        assert!((q.num_bits() - 6.0).abs() < 1e-3 && (q.den_bits() - 5.0).abs() < 1e-3);
+    }
 }

@@ -336,4 +336,32 @@ mod tests {
         assert_eq!((q.add(&a).num, q.add(&a).den), (5, 1));
         assert_eq!((q.ddt().num, q.ddt().den), (5, 2));
     }
+
+    #[test]
+    fn constants_know_their_height_only_when_small() {
+        use crate::exact::height::Height;
+        assert_eq!(Series::constant(Fp::new(5)).height, Height::integer(5));
+        assert_eq!(Series::constant(-Fp::new(5)).height, Height::integer(5));
+        let below = (1u64 << 32) - 1;
+        assert_eq!(
+            Series::constant(Fp::new(below)).height,
+            Height::integer(below as u128)
+        );
+        assert_eq!(
+            Series::constant(-Fp::new(below)).height,
+            Height::integer(below as u128)
+        );
+        assert_eq!(Series::constant(Fp::new(1 << 32)).height, Height::UNKNOWN);
+        assert_eq!(Series::constant(-Fp::new(1 << 32)).height, Height::UNKNOWN);
+        // a time-constant sampled entry is its value alone; a varying one the sum of four
+        let h = [Height::from_bits(3.0, 0.0); 4];
+        let still = Series::sampled_with([Fp::ONE, Fp::ZERO, Fp::ZERO, Fp::ZERO], h);
+        assert_eq!(still.height, h[0]);
+        let moving = Series::sampled_with([Fp::ONE; 4], h);
+        assert!(
+            (moving.height.num_bits() - 5.0).abs() < 1e-3,
+            "{:?}",
+            moving.height
+        );
+    }
 }
