@@ -269,14 +269,19 @@ impl ClaimReport {
     pub fn disagreements(&self) -> Vec<String> {
         self.forms()
             .filter_map(|(f, x)| {
-                let name = if f.name.is_empty() { "printed" } else { &f.name };
+                let name = if f.name.is_empty() {
+                    "printed"
+                } else {
+                    &f.name
+                };
                 match (f.outcome, x.verdict) {
                     (o, ExactVerdict::Certified) if o != Outcome::Holds => Some(format!(
                         "{name}: certified exactly but {} on the float samples",
                         o.name()
                     )),
                     (Outcome::Holds, ExactVerdict::RefutedExactly) => Some(format!(
-                        "{name}: holds on the float samples but is refuted exactly (a difference below the float path's resolution)"
+                        "{name}: holds on the float samples but is refuted exactly ({})",
+                        below_float(f.residual)
                     )),
                     (Outcome::Fails, v) if v.qualifies() && v != ExactVerdict::RefutedExactly => {
                         Some(format!(
@@ -542,6 +547,20 @@ fn sci(x: f64) -> String {
 }
 
 /// A residual for JSON: the number, or `None` when there is none (no valid sample).
+/// Why the float path passed what exact mode refutes, from the largest residual it saw.
+fn below_float(residual: f64) -> String {
+    use crate::check::{FAIL, TOL};
+    if residual.is_finite() && residual <= TOL {
+        "a difference below the float path's resolution: every residual within 1024 ε".into()
+    } else if residual.is_finite() {
+        format!(
+            "a difference the float path saw as marginal: residual {residual:.1e}, below its failure threshold {FAIL:e}"
+        )
+    } else {
+        "no valid float sample measured the difference".into()
+    }
+}
+
 fn residual_json(v: &VariantResult) -> Json {
     if v.residual.is_finite() {
         json!(v.residual)

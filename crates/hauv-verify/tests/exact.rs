@@ -96,6 +96,11 @@ fn what_is_not_rational_is_named() {
         ("norm(x) * norm(x) = x' * x", "norm"),
         ("sin(a * a) = sin(a * a)", "not an angle"),
         ("Dmat(eta) * eta = Dmat(eta) * eta", "abs"),
+        ("pow(a, 0.5) * pow(a, 0.5) = a", "non-integer exponent"),
+        ("2 * pi * a = pi * a + pi * a", "π"),
+        ("sin(a / 2) = sin(a / 2)", "not an angle"),
+        // hauv-control's own fuzzy rules on field elements: they compare before the Gaussians
+        ("fuzzy_Q(a) = fuzzy_Q(a)", "an order comparison"),
     ] {
         let (v, why, _) = exact(body);
         assert_eq!(v, ExactVerdict::NotRational, "{body}");

@@ -490,3 +490,35 @@ fn heights_reach_the_json_and_the_summary() {
         r.summary()
     );
 }
+
+#[test]
+fn a_disagreement_says_which_float_limit_hid_the_difference() {
+    // 1e-15 relative is within 1024 ε (the float path's resolution); 1e-11 is above it but
+    // below the failure threshold 1e-8 (marginal): exact mode refutes both, and the
+    // disagreement names the limit each one fell under
+    let head = "symbol x : vec3 in [-2, 2]\nsymbol y : vec3 in [-2, 2]\n";
+    for (k, want) in [
+        ("1e-15", "below the float path's resolution"),
+        ("1e-11", "marginal: residual"),
+    ] {
+        let src = format!("{head}claim p \"p\": (1 + {k}) * (x ^ y) = x ^ y\n");
+        let prog = Program {
+            units: vec![load_text("e.hauv", &src).unwrap()],
+        };
+        let r = run(
+            &prog,
+            &Settings {
+                samples: 200,
+                ..Default::default()
+            },
+            &[],
+        );
+        let c = &r.claims[0];
+        assert_eq!(
+            (c.verdict().as_str(), c.exact_printed().verdict),
+            ("holds", ExactVerdict::RefutedExactly)
+        );
+        let d = c.disagreements().join("; ");
+        assert!(d.contains(want), "{k}: {d}");
+    }
+}
