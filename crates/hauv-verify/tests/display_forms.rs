@@ -6,18 +6,22 @@
 use hauv_verify::mathml::{DisplayForm, undeclared_words};
 use hauv_verify::{Settings, builtin, html, load_text, run};
 
-#[test]
-fn no_word_in_the_transcriptions_report_lacks_a_declared_form() {
-    let prog = builtin().unwrap();
+/// The HTML page of `prog` (50 float samples a claim: the page, not the verdicts, is tested).
+fn page(prog: &hauv_verify::Program) -> String {
     let report = run(
-        &prog,
+        prog,
         &Settings {
             samples: 50,
             ..Default::default()
         },
         &[],
     );
-    let page = html::html(&report, &prog);
+    html::html(&report, prog)
+}
+
+#[test]
+fn no_word_in_the_transcriptions_report_lacks_a_declared_form() {
+    let page = page(&builtin().unwrap());
     let mut words = undeclared_words(&page);
     words.sort();
     words.dedup();
@@ -45,16 +49,7 @@ let rhs12c(d) display \"R_12^c\" = d * x
 claim c \"c\": Fstar = rhs12c(2)
 ";
     let unit = load_text("d.hauv", SRC).unwrap();
-    let prog = hauv_verify::Program { units: vec![unit] };
-    let report = run(
-        &prog,
-        &Settings {
-            samples: 50,
-            ..Default::default()
-        },
-        &[],
-    );
-    let page = html::html(&report, &prog);
+    let page = page(&hauv_verify::Program { units: vec![unit] });
     assert!(
         undeclared_words(&page).is_empty(),
         "{:?}",
@@ -68,18 +63,9 @@ claim c \"c\": Fstar = rhs12c(2)
     let bare = SRC
         .replace(" display \"F^*\"", "")
         .replace(" display \"R_12^c\"", "");
-    let prog = hauv_verify::Program {
+    let mut w = undeclared_words(&self::page(&hauv_verify::Program {
         units: vec![load_text("d.hauv", &bare).unwrap()],
-    };
-    let report = run(
-        &prog,
-        &Settings {
-            samples: 50,
-            ..Default::default()
-        },
-        &[],
-    );
-    let mut w = undeclared_words(&html::html(&report, &prog));
+    }));
     w.sort();
     w.dedup();
     assert_eq!(w, ["Fstar", "rhs12c"]);

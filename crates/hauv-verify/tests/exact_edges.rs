@@ -8,6 +8,15 @@ use hauv_verify::exact::{ExactVerdict, Fp, P, check_program};
 use hauv_verify::sample::rng_for;
 use hauv_verify::{Program, Settings, load_text, run};
 
+/// `let l0 = base`, `let lk = l(k−1) * l(k−1)` up to `ln`: base^(2^n).
+fn tower(base: u32, n: usize) -> String {
+    let mut t = format!("let l0 = {base}\n");
+    for i in 1..=n {
+        t.push_str(&format!("let l{i} = l{} * l{}\n", i - 1, i - 1));
+    }
+    t
+}
+
 /// The float verdict and the exact verdict of the printed form of the single claim of `src`.
 fn both(src: &str) -> (String, ExactVerdict) {
     let prog = Program {
@@ -398,10 +407,7 @@ fn constants_that_alias_modulo_one_prime_are_refuted_by_random_primes() {
     // true identities with large constants are certified, the height in the bound: 2^4096
     // (twelve squarings of 2) is divisible by no prime but 2, and the bound allows for
     // ⌊4096/60⌋ primes of the range
-    let mut sq = String::from("let l0 = 2\n");
-    for i in 1..=12 {
-        sq.push_str(&format!("let l{i} = l{} * l{}\n", i - 1, i - 1));
-    }
+    let sq = tower(2, 12);
     for claim in [
         "pow(2, 40) = 1099511627776",
         "x * l12 = x * l11 * l11",
@@ -411,10 +417,7 @@ fn constants_that_alias_modulo_one_prime_are_refuted_by_random_primes() {
         assert_eq!(exact, ExactVerdict::Certified, "{claim} (float: {f})");
     }
     // integers so large that every prime of the range might divide them: no certificate
-    let mut t = String::from("let l0 = 3\n");
-    for i in 1..=62 {
-        t.push_str(&format!("let l{i} = l{} * l{}\n", i - 1, i - 1));
-    }
+    let t = tower(3, 62);
     let unit = load_text(
         "e.hauv",
         &format!("{t}claim a \"a\": l62 * 2 = l62 + l62\n"),
@@ -462,10 +465,7 @@ claim g3 \"heave\": grest(e, ep, eb)[3] = par(rho) * par(g) * par(volume) - (par
 fn heights_reach_the_json_and_the_summary() {
     // 1024x − 1024x: the bound is ‖1024x‖ + ‖1024x‖ = 2^11, printed rounded up to 0.01 bit;
     // a saturated height has no number (the key is absent) and is counted as not certifiable
-    let mut t = String::from("symbol x : scalar in [1, 2]\nlet l0 = 3\n");
-    for i in 1..=62 {
-        t.push_str(&format!("let l{i} = l{} * l{}\n", i - 1, i - 1));
-    }
+    let mut t = format!("symbol x : scalar in [1, 2]\n{}", tower(3, 62));
     t.push_str("claim a \"a\": 1024 * x = x * 1024\nclaim b \"b\": l62 * 2 = l62 + l62\n");
     let prog = Program {
         units: vec![load_text("h.hauv", &t).unwrap()],

@@ -129,6 +129,27 @@ pub fn primes_in_range_lower_bound() -> f64 {
     b / b.ln() - 1.25506 * a / a.ln()
 }
 
+/// $|x| = m\,2^e$ for a finite `f64` (the integer mantissa and the exponent of its bits;
+/// $m = 0$ for zero).
+///
+/// # Example
+/// ```
+/// use hauv_verify::exact::field::dyadic;
+/// assert_eq!(dyadic(-0.75), (3 << 51, -53)); // 0.75 = (3·2^51)·2^-53
+/// assert_eq!(dyadic(f64::from_bits(1)), (1, -1074)); // the smallest subnormal
+/// ```
+pub fn dyadic(x: f64) -> (u64, i64) {
+    let bits = x.to_bits();
+    let exp = ((bits >> 52) & 0x7ff) as i64;
+    let frac = bits & ((1 << 52) - 1);
+    // normal: (2^52 + frac) 2^(exp − 1075); subnormal: frac 2^(−1074)
+    if exp == 0 {
+        (frac, -1074)
+    } else {
+        (frac | (1 << 52), exp - 1075)
+    }
+}
+
 /// An element of $\mathrm{GF}(p)$ for this thread's [`modulus`], kept reduced in $[0, p)$.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub struct Fp(u64);
@@ -202,15 +223,7 @@ impl Fp {
         if x == 0.0 {
             return Some(Fp::ZERO);
         }
-        let bits = x.to_bits();
-        let exp = ((bits >> 52) & 0x7ff) as i64;
-        let frac = bits & ((1 << 52) - 1);
-        // normal: (2^52 + frac) 2^(exp − 1075); subnormal: frac 2^(−1074)
-        let (m, e) = if exp == 0 {
-            (frac, -1074)
-        } else {
-            (frac | (1 << 52), exp - 1075)
-        };
+        let (m, e) = dyadic(x);
         let v = Fp::new(m) * Fp::pow2(e);
         Some(if x < 0.0 { -v } else { v })
     }

@@ -132,14 +132,7 @@ impl Height {
         if x == 0.0 {
             return Height::ZERO;
         }
-        let bits = x.to_bits();
-        let exp = ((bits >> 52) & 0x7ff) as i64;
-        let frac = bits & ((1 << 52) - 1);
-        let (m, e) = if exp == 0 {
-            (frac, -1074)
-        } else {
-            (frac | (1 << 52), exp - 1075)
-        };
+        let (m, e) = super::field::dyadic(x);
         let tz = m.trailing_zeros() as i64;
         let (m, e) = (m >> tz, e + tz);
         let mb = (m as f64).log2();
