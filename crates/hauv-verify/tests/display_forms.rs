@@ -83,3 +83,42 @@ fn malformed_forms_are_refused_at_their_place() {
     }
     assert!(DisplayForm::parse("ε̇").is_ok() && DisplayForm::parse(&"x".repeat(65)).is_err());
 }
+
+#[test]
+fn errata_and_sections_show_each_claims_own_forms() {
+    // two claims that fail as printed, each with a corrected form in its own symbols: the
+    // errata list both, each with its own corrected form, and each section its own forms
+    const SRC: &str = "
+symbol p display \"π_1\" : scalar in [1, 2]
+symbol q display \"κ_2\" : scalar in [1, 2]
+claim a \"first\": p + p = p
+  corrected: p + p = 2 * p
+claim b \"second\": q * q = q
+  corrected: q * q = pow(q, 2)
+";
+    let page = page(&hauv_verify::Program {
+        units: vec![load_text("e.hauv", SRC).unwrap()],
+    });
+    let errata = &page[page.find("id=\"errata\"").unwrap()..page.find("id=\"claims\"").unwrap()];
+    let items: Vec<&str> = errata.split("<li class=\"erratum\">").skip(1).collect();
+    assert_eq!(items.len(), 2, "{errata}");
+    let (ea, eb) = (items[0], items[1]);
+    assert!(
+        ea.contains("#claim-a") && ea.contains("π") && !ea.contains("κ"),
+        "{ea}"
+    );
+    assert!(
+        eb.contains("#claim-b") && eb.contains("κ") && !eb.contains("π"),
+        "{eb}"
+    );
+    assert!(
+        ea.contains("Corrected form") && eb.contains("<msup>"),
+        "{eb}"
+    );
+    let section = |id: &str| {
+        let s = &page[page.find(&format!("id=\"claim-{id}\"")).unwrap()..];
+        &s[..s.find("</section>").unwrap()]
+    };
+    assert!(section("a").contains("π") && !section("a").contains("κ"));
+    assert!(section("b").contains("κ") && !section("b").contains("π"));
+}
