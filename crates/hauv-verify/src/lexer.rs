@@ -84,6 +84,8 @@ pub fn decimal_parts(s: &str) -> Option<(u128, i64)> {
 /// use hauv_verify::decimal_is_exact;
 /// assert!(decimal_is_exact("0.375", 0.375) && decimal_is_exact("1e3", 1000.0));
 /// assert!(!decimal_is_exact("0.1", 0.1) && !decimal_is_exact("9007199254740993", 9007199254740993.0));
+/// // the double must be the number: not its negative, not an infinity
+/// assert!(!decimal_is_exact("5", -5.0) && !decimal_is_exact("5", f64::INFINITY));
 /// ```
 pub fn decimal_is_exact(s: &str, x: f64) -> bool {
     let Some((mut d, k)) = decimal_parts(s) else {
@@ -114,13 +116,7 @@ pub fn decimal_is_exact(s: &str, x: f64) -> bool {
     if !x.is_finite() || x <= 0.0 {
         return false;
     }
-    let bits = x.to_bits();
-    let (biased, frac) = ((bits >> 52) & 0x7ff, bits & ((1 << 52) - 1));
-    let (m, e) = if biased == 0 {
-        (frac, -1074)
-    } else {
-        (frac | (1 << 52), biased as i64 - 1075)
-    };
+    let (m, e) = crate::exact::field::dyadic(x);
     let tz = m.trailing_zeros();
     (m >> tz) as u128 == d && e + tz as i64 == twos
 }
