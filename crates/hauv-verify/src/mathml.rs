@@ -611,4 +611,41 @@ mod tests {
             defs[1]
         );
     }
+
+    #[test]
+    fn builtins_with_a_notation_render_it_only_at_their_arity() {
+        for (src, has) in [
+            (
+                "inv(M)",
+                "<msup><mi>M</mi><mrow><mo>−</mo><mn>1</mn></mrow></msup>",
+            ),
+            ("sqrt(a)", "<msqrt><mi>a</mi></msqrt>"),
+            ("abs(a)", "<mo>|</mo><mi>a</mi><mo>|</mo>"),
+            ("norm(a)", "<mo>‖</mo><mi>a</mi><mo>‖</mo>"),
+            ("pow(a, 3)", "<msup><mi>a</mi><mn>3</mn></msup>"),
+            ("I(3)", "<msub><mi>I</mi><mn>3</mn></msub>"),
+            ("cross(a, b)", "<mi>a</mi><mo>∧</mo><mi>b</mi>"),
+        ] {
+            assert!(render(src).contains(has), "{src}: {}", render(src));
+        }
+        assert_eq!(render("par(m_s)"), render("m_s"));
+        // at another arity they are plain function names
+        for src in [
+            "inv(M, N)",
+            "sqrt(a, b)",
+            "abs(a, b)",
+            "norm(a, b)",
+            "pow(a)",
+            "I(3, 4)",
+            "par(a, b)",
+            "cross(a)",
+            "ddt(a, b)",
+        ] {
+            let r = render(src);
+            assert!(
+                r.contains("data-fn=") && r.contains("<mo>(</mo>"),
+                "{src}: {r}"
+            );
+        }
+    }
 }

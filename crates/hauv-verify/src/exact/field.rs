@@ -480,8 +480,11 @@ mod tests {
         for n in 0..5000u64 {
             assert_eq!(is_prime(n), trial(n), "{n}");
         }
-        // strong pseudoprimes to several small bases, and primes near the range's ends
+        // strong pseudoprimes to several small bases, a Carmichael number with no factor among
+        // the bases (43·127·211: a Fermat test alone would call it prime), and primes near the
+        // range's ends
         for n in [
+            1_152_271,
             3_215_031_751u64,
             2_152_302_898_747,
             3_474_749_660_383,
