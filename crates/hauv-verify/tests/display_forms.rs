@@ -95,11 +95,44 @@ claim a \"first\": p + p = p
   corrected: p + p = 2 * p
 claim b \"second\": q * q = q
   corrected: q * q = pow(q, 2)
+claim c \"third\": p * q = q * p
 ";
     let page = page(&hauv_verify::Program {
         units: vec![load_text("e.hauv", SRC).unwrap()],
     });
     let errata = &page[page.find("id=\"errata\"").unwrap()..page.find("id=\"claims\"").unwrap()];
+    // the summary's counts: 1 certified, 2 refuted, 1 holding, 2 failing, 0 inconclusive
+    let count = |id: &str| {
+        let s = &page[page.find(&format!("id=\"count-{id}\">")).unwrap()..];
+        let li = &s[s.find('>').unwrap() + 1..s.find("</li>").unwrap()];
+        // the item's text without its tags, and the number it starts with
+        let mut text = String::new();
+        let mut in_tag = false;
+        for ch in li.chars() {
+            match ch {
+                '<' => in_tag = true,
+                '>' => in_tag = false,
+                _ if !in_tag => text.push(ch),
+                _ => {}
+            }
+        }
+        let digits: String = text.chars().take_while(char::is_ascii_digit).collect();
+        digits
+            .parse::<usize>()
+            .unwrap_or_else(|_| panic!("{id}: {li}"))
+    };
+    assert_eq!(
+        [
+            "claims",
+            "certified",
+            "refuted",
+            "holds",
+            "fails",
+            "inconclusive"
+        ]
+        .map(count),
+        [3, 1, 2, 1, 2, 0]
+    );
     let items: Vec<&str> = errata.split("<li class=\"erratum\">").skip(1).collect();
     assert_eq!(items.len(), 2, "{errata}");
     let (ea, eb) = (items[0], items[1]);
