@@ -3,7 +3,6 @@
 
 use super::FMat;
 use super::fjet;
-use super::height::Height;
 use super::sample::{FSample, draw_point};
 use super::series::Series;
 use crate::ast::{Claim, Override, Rel, Variant};
@@ -214,8 +213,8 @@ fn apply_overrides<'a>(
 
 /// What one point gave.
 enum Point {
-    /// Holds at the point, with the difference's degree bound and height.
-    Holds(u64, Height),
+    /// Holds at the point, with the difference's degree bound and the bits of its height.
+    Holds(u64, f64),
     /// Violated: which link and entry.
     Violated(usize, usize),
 }
@@ -237,7 +236,7 @@ fn evaluate_point(
         .map(|t| env.eval_rc(t))
         .collect::<Result<_, _>>()?;
     let mut degree = 0;
-    let mut height = Height::ZERO;
+    let mut height_bits: f64 = 0.0;
     for k in 0..var.relation.rels.len() {
         let (a, b) = (&terms[k], &terms[k + 1]);
         let (na, nb) = (a.e.len(), b.e.len());
@@ -252,10 +251,10 @@ fn evaluate_point(
                 return Ok(Point::Violated(k, i));
             }
             degree = degree.max(d.s.num);
-            height.num = height.num.max(d.s.height.num);
+            height_bits = height_bits.max(d.s.height.num_bits());
         }
     }
-    Ok(Point::Holds(degree, height))
+    Ok(Point::Holds(degree, height_bits))
 }
 
 /// Is there a float sample strictly inside the claim's assumptions (by more than the failure
@@ -276,48 +275,21 @@ fn assumptions_have_interior(unit: &Unit, claim: &Claim, var: &Variant, seed: u6
 /// entry to a constant the field has no element for (`[sqrt(2), sqrt(2)]`). Decimal
 /// literals are not among them: the field holds `0.1` as $1/10$ exactly.
 fn inexact_inputs(unit: &Unit, claim: &Claim, var: &Variant) -> Vec<String> {
-    use crate::ast::Expr;
-    let mut seen: std::collections::HashSet<&str> = std::collections::HashSet::new();
-    let mut stack: Vec<&Expr> = var.relation.terms.iter().collect();
+    let mut exprs: Vec<&crate::ast::Expr> = var.relation.terms.iter().collect();
+    let mut names: Vec<String> = Vec::new();
     for o in claim.with.iter().chain(&var.with) {
         match o {
             Override::Rate(n, e) => {
-                stack.push(e);
-                seen.insert(n.as_str());
+                exprs.push(e);
+                names.push(n.clone());
             }
-            Override::Const(n) => {
-                seen.insert(n.as_str());
-            }
+            Override::Const(n) => names.push(n.clone()),
         }
     }
-    while let Some(e) = stack.pop() {
-        match e {
-            Expr::Num(..) => {}
-            Expr::Var(n, _) | Expr::Call(n, _, _) => {
-                if seen.insert(n)
-                    && let Some(l) = unit.lets.get(n)
-                {
-                    stack.push(&l.body);
-                }
-                if let Expr::Call(_, args, _) = e {
-                    stack.extend(args);
-                }
-            }
-            Expr::Bin(_, a, b, _) => stack.extend([a.as_ref(), b.as_ref()]),
-            Expr::Neg(a, _) | Expr::Transpose(a, _) => stack.push(a),
-            Expr::Index(a, i, _) => {
-                stack.push(a);
-                stack.extend(i);
-            }
-            Expr::Matrix(rows, _) => stack.extend(rows.iter().flatten()),
-            Expr::Sum { from, to, body, .. } => {
-                stack.extend([from.as_ref(), to.as_ref(), body.as_ref()])
-            }
-        }
-    }
+    names.extend(crate::program::symbols_used(unit, &exprs));
     unit.symbols
         .iter()
-        .filter(|s| seen.contains(s.name.as_str()))
+        .filter(|s| names.contains(&s.name))
         .filter_map(|s| {
             s.inexact_fixed
                 .as_ref()
@@ -449,7 +421,7 @@ fn check_claim_here(unit: &Unit, claim: &Claim, var: &Variant, seed: u64) -> Exa
             Ok(Point::Holds(d, h)) => {
                 res.points += 1;
                 res.degree = res.degree.max(d);
-                res.height_bits = res.height_bits.max(h.num_bits());
+                res.height_bits = res.height_bits.max(h);
             }
             Ok(Point::Violated(link, entry)) => {
                 res.points += 1;
