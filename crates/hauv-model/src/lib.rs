@@ -55,6 +55,7 @@ mod restoring;
 mod rigid_body;
 mod scalar;
 pub mod sensitivity;
+mod service;
 mod trim;
 
 pub use actuator::{EpsCommand, servo_acceleration, servo_acceleration_of, servo_axis};
@@ -95,4 +96,8 @@ pub use rigid_body::{
     neglected_dynamics_as_printed, printed, rigid_body,
 };
 pub use scalar::{Scalar, c};
+pub use service::{
+    DOF_NAMES, IDEAL_SERVICES, Reach, SERVICE_THRESHOLD, Service, dof_services, reach,
+    restoring_gradient,
+};
 pub use trim::{LimitUse, Trim, TrimError, TrimSpec, trim};

@@ -310,7 +310,7 @@ impl VehicleParams {
         put(
             "tau_max",
             estimated(
-                "surge 20 N (> surge drag 18.6 N at 2 m/s), sway 8 N and yaw 4 N·m from the lateral pump pair; heave, roll, pitch not actuated by thrusters",
+                "the jets' reach: surge 20 N (the stern jet forward; > surge drag 18.6 N at 2 m/s), sway 8 N and yaw 5.6 N·m (2 × 4 N × 0.7 m) from the lateral pump pair; heave, roll, pitch not actuated by thrusters",
             ),
         );
         put(
@@ -341,7 +341,7 @@ impl VehicleParams {
             m_a,
             d_l,
             d_q,
-            tau_max: [20.0, 8.0, 0.0, 0.0, 0.0, 4.0],
+            tau_max: [20.0, 8.0, 0.0, 0.0, 0.0, 5.6],
             jets: crate::folaga_jets(length),
             provenance: prov,
         }
