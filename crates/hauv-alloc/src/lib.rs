@@ -67,5 +67,7 @@ pub mod fallback;
 mod qp;
 mod settings;
 
-pub use qp::{AllocError, AllocInput, AllocStatus, Allocation, Allocator, NV, Problem};
+pub use qp::{
+    AllocError, AllocInput, AllocStatus, Allocation, Allocator, CLAMP_FLAG, NV, Problem, Solve,
+};
 pub use settings::{AllocSettings, MAX_TIME, MAX_WEIGHT, MIN_PENALTY};

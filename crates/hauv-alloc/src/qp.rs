@@ -8,11 +8,10 @@ use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
 use hauv_model::{
-    ConfigMatrix, EpsCommand, Epsilon, N_JETS, VehicleParams, configuration_matrix,
-    restoring_forces,
+    ConfigMatrix, EpsCommand, Epsilon, N_JETS, Service, VehicleParams, configuration_matrix,
+    dof_services, reach, restoring_gradient,
 };
 use nalgebra::{SMatrix, SVector, Vector6};
-use num_dual::Dual64;
 use thiserror::Error;
 
 /// Decision variables: the jet thrusts and the two ε-rates.
@@ -50,9 +49,17 @@ pub enum AllocStatus {
     Solved,
     /// clarabel: `AlmostSolved` (reduced accuracy, used, counted).
     AlmostSolved,
+    /// clarabel said `Solved` or `AlmostSolved`, but its iterate lay more than
+    /// [`CLAMP_FLAG`] outside the box: used, clamped into it, and flagged.
+    Clamped,
     /// Clipped weighted least squares, because clarabel returned this status.
     Fallback(SolverStatus),
 }
+
+/// Largest distance (in scaled variables, fractions of a limit) of clarabel's iterate outside
+/// the box that is taken as the interior-point method's rounding: 10⁻⁶, a hundred times its
+/// 10⁻⁸ feasibility tolerance. Beyond it the sample is [`AllocStatus::Clamped`] and flagged.
+pub const CLAMP_FLAG: f64 = 1e-6;
 
 impl AllocStatus {
     /// `Solved` or `AlmostSolved`.
@@ -90,7 +97,21 @@ impl AllocStatus {
     /// assert_eq!(a.allocate(&input).status.is_flagged(), false);
     /// ```
     pub fn is_flagged(&self) -> bool {
-        matches!(self, AllocStatus::Fallback(_))
+        matches!(self, AllocStatus::Fallback(_) | AllocStatus::Clamped)
+    }
+    /// The status's name, as records and summaries print it.
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(hauv_alloc::AllocStatus::AlmostSolved.name(), "almost-solved");
+    /// ```
+    pub fn name(&self) -> &'static str {
+        match self {
+            AllocStatus::Solved => "solved",
+            AllocStatus::AlmostSolved => "almost-solved",
+            AllocStatus::Clamped => "clamped",
+            AllocStatus::Fallback(_) => "fallback",
+        }
     }
 }
 
@@ -109,7 +130,31 @@ pub struct Allocation {
     pub reference: Vector6<f64>,
     /// $B u - G H r$: the force the allocation plans, the ε part at the horizon.
     pub planned: Vector6<f64>,
+    /// The part of $\tau_d$ the actuators cannot deliver *now or at their limits*, per DOF —
+    /// what the controller's anti-windup reads: in a fast DOF the unmet part when it exceeds
+    /// 1 % of the jets' reach there (the thrust penalty leaves ≈ 10⁻³ of a demand unmet by
+    /// design); in a slow DOF the gap $\tau_{ref} - (Bu - GHr)$ when the ε-rate that serves it
+    /// is pinned at a bound of its box (rate limit, or tank or travel at the horizon) on the
+    /// side the gap needs — a rate inside its box is the loop's lag, not a shortfall; in a
+    /// passive DOF all of $\tau_d$. Zero elsewhere.
+    pub shortfall: Vector6<f64>,
+    /// Distance of clarabel's raw iterate outside the box before it was clamped into it
+    /// (scaled variables; 0 for the fallback, whose solution is clipped by construction).
+    pub box_excess: f64,
     /// Solver outcome.
+    pub status: AllocStatus,
+    /// clarabel iterations.
+    pub iterations: u32,
+}
+
+/// One solve ([`Allocator::solve_raw`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Solve {
+    /// The scaled solution, inside the box.
+    pub x: SVector<f64, NV>,
+    /// How far clarabel's iterate lay outside the box before the clamp (0 for the fallback).
+    pub box_excess: f64,
+    /// The outcome.
     pub status: AllocStatus,
     /// clarabel iterations.
     pub iterations: u32,
@@ -127,6 +172,12 @@ pub struct Allocator {
     solver: DefaultSolver<f64>,
     u_prev: [f64; N_JETS],
     tau_filtered: Option<Vector6<f64>>,
+    /// How each DOF is served ([`dof_services`]).
+    services: [Service; 6],
+    /// The jets' reach per DOF (sum over the jets) \[N, N·m\].
+    jet_reach: [f64; 6],
+    /// The penalty $\lambda_{r,k}$ of each ε-rate (battery, ballast).
+    eps_penalties: [f64; 2],
     /// Reused buffers of the data updates (no allocation per sample).
     buf_p: Vec<f64>,
     buf_q: Vec<f64>,
@@ -261,6 +312,21 @@ impl Allocator {
             .map_err(|e| AllocError::Solver(format!("{e:?}")))?;
         let solver = DefaultSolver::new(&upper_csc(&p0), &q0, &box_csc(), &b0, &cones, st)
             .map_err(|e| AllocError::Solver(format!("{e:?}")))?;
+        let r = reach(params);
+        let jet_reach = std::array::from_fn(|i| r.jets.row(i).sum());
+        // λ_r,k = eps_penalty × the largest weighted authority of rate k at the horizon,
+        // max_i w_i (|G_ik| r̄_k H)²: each rate is penalised against what it can do
+        let eps_penalties = std::array::from_fn(|k| {
+            let a = (0..6)
+                .map(|i| settings.weights[i] * (r.eps[(i, k)] * settings.horizon).powi(2))
+                .fold(0.0, f64::max);
+            let l = if a > 0.0 {
+                settings.eps_penalty * a
+            } else {
+                settings.eps_penalty
+            };
+            l.clamp(crate::MIN_PENALTY, crate::MAX_WEIGHT)
+        });
         Ok(Allocator {
             params: params.clone(),
             settings,
@@ -270,10 +336,47 @@ impl Allocator {
             solver,
             u_prev: [0.0; N_JETS],
             tau_filtered: None,
+            services: dof_services(params),
+            jet_reach,
+            eps_penalties,
             buf_p: Vec::with_capacity(NV * (NV + 1) / 2),
             buf_q: vec![0.0; NV],
             buf_b: vec![0.0; NC],
         })
+    }
+
+    /// How the actuators serve each DOF ([`hauv_model::dof_services`]): the controller reads it.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_alloc::{AllocSettings, Allocator};
+    /// use hauv_model::Service;
+    /// let a = Allocator::new(&hauv_model::VehicleParams::folaga(), AllocSettings::default(), 0.05).unwrap();
+    /// assert_eq!(a.services()[3], Service::Passive); // roll
+    /// ```
+    pub fn services(&self) -> [Service; 6] {
+        self.services
+    }
+
+    /// The penalty $\lambda_{r,k}$ of each ε-rate (battery, ballast): `eps_penalty` times the
+    /// rate's largest weighted authority at the horizon, $\max_i w_i(|G_{ik}|\bar r_k H)^2$ at
+    /// the level, neutral attitude — so that each rate closes its force gap at the same fraction
+    /// per horizon, whatever its reach.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_alloc::{AllocSettings, Allocator};
+    /// let p = hauv_model::VehicleParams::folaga();
+    /// let s = AllocSettings::default();
+    /// let a = Allocator::new(&p, s, 0.05).unwrap();
+    /// let [battery, ballast] = a.eps_penalties();
+    /// // the ballast against its heave reach (w₃ = 1): g·ṁ_max·H = 1.96 N
+    /// let heave = (p.g * p.eps_b_rate_max * s.horizon).powi(2);
+    /// assert!((ballast - s.eps_penalty * heave).abs() < 1e-12);
+    /// assert!(battery < ballast / 20.0); // the battery's pitch reach is far smaller
+    /// ```
+    pub fn eps_penalties(&self) -> [f64; 2] {
+        self.eps_penalties
     }
 
     /// The configuration matrix $B$.
@@ -335,21 +438,7 @@ impl Allocator {
     /// assert!((g[(2, 1)] + p.g).abs() < 1e-12);
     /// ```
     pub fn restoring_gradient(&self, eta: &Vector6<f64>, eps: &Epsilon<f64>) -> SMatrix<f64, 6, 2> {
-        let eta_d = eta.map(Dual64::from);
-        let mut g = SMatrix::<f64, 6, 2>::zeros();
-        for k in 0..2 {
-            let mut e = Epsilon::new(eps.p.map(Dual64::from), Dual64::from(eps.b));
-            if k == 0 {
-                e.p.x.eps = 1.0;
-            } else {
-                e.b.eps = 1.0;
-            }
-            let gk = restoring_forces(&self.params, &eta_d, &e);
-            for i in 0..6 {
-                g[(i, k)] = gk[i].eps;
-            }
-        }
-        g
+        restoring_gradient(&self.params, eta, eps)
     }
 
     /// The QP of this sample (advances the low-pass filter of the slow demand).
@@ -401,7 +490,7 @@ impl Allocator {
             reg[j] = if j < N_JETS {
                 s.thrust_penalty
             } else {
-                s.eps_penalty
+                self.eps_penalties[j - N_JETS]
             };
         }
         let at_w = a.transpose() * w;
@@ -465,6 +554,30 @@ impl Allocator {
     /// assert!((0..hauv_alloc::NV).all(|i| x[i] >= pr.lo[i] - 1e-8 && x[i] <= pr.hi[i] + 1e-8));
     /// ```
     pub fn solve(&mut self, pr: &Problem) -> (SVector<f64, NV>, AllocStatus, u32) {
+        let s = self.solve_raw(pr);
+        (s.x, s.status, s.iterations)
+    }
+
+    /// [`Allocator::solve`], with the distance of clarabel's raw iterate outside the box
+    /// before the clamp ([`Solve::box_excess`]); a solve whose iterate lay more than
+    /// [`CLAMP_FLAG`] outside is [`AllocStatus::Clamped`].
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// use hauv_model::{Epsilon, VehicleParams};
+    /// use nalgebra::Vector6;
+    /// let p = VehicleParams::folaga();
+    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
+    /// // 500 N of surge: the stern jet's slew bound is active
+    /// let pr = a.problem(&AllocInput { tau_d: Vector6::new(500.0, 0.0, 0.0, 0.0, 0.0, 0.0), eta, eps });
+    /// let s = a.solve_raw(&pr);
+    /// assert!(s.status.is_solved() && s.box_excess <= 1e-7);
+    /// ```
+    pub fn solve_raw(&mut self, pr: &Problem) -> Solve {
         for i in 0..NV {
             self.buf_b[i] = pr.hi[i];
             self.buf_b[NV + i] = -pr.lo[i];
@@ -475,11 +588,12 @@ impl Allocator {
             && self.solver.update_q(&self.buf_q).is_ok()
             && self.solver.update_b(&self.buf_b).is_ok();
         if !ok {
-            return (
-                clipped_wls(pr),
-                AllocStatus::Fallback(SolverStatus::NumericalError),
-                0,
-            );
+            return Solve {
+                x: clipped_wls(pr),
+                box_excess: 0.0,
+                status: AllocStatus::Fallback(SolverStatus::NumericalError),
+                iterations: 0,
+            };
         }
         self.solver.solve();
         let sol = &self.solver.solution;
@@ -493,13 +607,29 @@ impl Allocator {
             }
             other => AllocStatus::Fallback(other),
         };
-        let x = if status.is_solved() {
-            // interior-point iterates sit inside the box up to the tolerance: clamp the last ulps
-            x.zip_zip_map(&pr.lo, &pr.hi, |v, l, h| v.clamp(l, h))
+        if !status.is_solved() {
+            return Solve {
+                x: clipped_wls(pr),
+                box_excess: 0.0,
+                status,
+                iterations: sol.iterations,
+            };
+        }
+        let box_excess = (0..NV)
+            .map(|i| (pr.lo[i] - x[i]).max(x[i] - pr.hi[i]).max(0.0))
+            .fold(0.0, f64::max);
+        let status = if box_excess > CLAMP_FLAG {
+            AllocStatus::Clamped
         } else {
-            clipped_wls(pr)
+            status
         };
-        (x, status, sol.iterations)
+        Solve {
+            // interior-point iterates sit inside the box up to the tolerance: clamp the last ulps
+            x: x.zip_zip_map(&pr.lo, &pr.hi, |v, l, h| v.clamp(l, h)),
+            box_excess,
+            status,
+            iterations: sol.iterations,
+        }
     }
 
     /// The KKT data of the last clarabel solve: duals $z$ and slacks $s$ of the box rows
@@ -548,13 +678,21 @@ impl Allocator {
     /// ```
     pub fn allocate(&mut self, input: &AllocInput) -> Allocation {
         let pr = self.problem(input);
-        let (x, status, iterations) = self.solve(&pr);
+        let Solve {
+            x,
+            box_excess,
+            status,
+            iterations,
+        } = self.solve_raw(&pr);
         let mut thrust = [0.0; N_JETS];
         for (j, t) in thrust.iter_mut().enumerate() {
             *t = x[j] * self.scale[j];
         }
         self.u_prev = thrust;
         let achieved = self.b * SVector::<f64, N_JETS>::from(thrust);
+        let unmet = input.tau_d - achieved;
+        let planned = pr.a * x;
+        let shortfall = self.shortfall(&pr, &x, &unmet, &planned);
         Allocation {
             thrust,
             eps_rate: EpsCommand {
@@ -562,12 +700,51 @@ impl Allocator {
                 b_rate: x[N_JETS + 1] * self.scale[N_JETS + 1],
             },
             achieved,
-            unmet: input.tau_d - achieved,
+            unmet,
             reference: pr.reference,
-            planned: pr.a * x,
+            planned,
+            shortfall,
+            box_excess,
             status,
             iterations,
         }
+    }
+
+    /// [`Allocation::shortfall`] of a solved sample.
+    fn shortfall(
+        &self,
+        pr: &Problem,
+        x: &SVector<f64, NV>,
+        unmet: &Vector6<f64>,
+        planned: &Vector6<f64>,
+    ) -> Vector6<f64> {
+        Vector6::from_fn(|i, _| match self.services[i] {
+            Service::Passive => unmet[i],
+            Service::Fast => {
+                if unmet[i].abs() > 0.01 * self.jet_reach[i] {
+                    unmet[i]
+                } else {
+                    0.0
+                }
+            }
+            Service::Slow => {
+                let gap = pr.reference[i] - planned[i];
+                let row = (N_JETS..NV).map(|k| pr.a[(i, k)].abs()).fold(0.0, f64::max);
+                // can any ε-rate with a say in this DOF still move the way the gap needs?
+                let free = (N_JETS..NV).any(|k| {
+                    let a = pr.a[(i, k)];
+                    if a.abs() <= hauv_model::SERVICE_THRESHOLD * row {
+                        return false;
+                    }
+                    if gap * a > 0.0 {
+                        x[k] < pr.hi[k] - CLAMP_FLAG
+                    } else {
+                        x[k] > pr.lo[k] + CLAMP_FLAG
+                    }
+                });
+                if free { 0.0 } else { gap }
+            }
+        })
     }
 
     /// Restarts the slew and filter states (e.g. at the start of a run).

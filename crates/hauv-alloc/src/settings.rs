@@ -16,16 +16,30 @@ pub struct AllocSettings {
     /// Penalty on normalised thrust $\lambda_u$: 10⁻³, small against a unit force error, enough
     /// to make the Hessian positive definite.
     pub thrust_penalty: f64,
-    /// Penalty on normalised ε-rate $\lambda_r$: 1, an ε-rate at its limit costs as much as a
-    /// unit weighted force error. Measured on `sampling-real`: 10⁻² makes the pump chatter
-    /// (17 kg of water pumped, a ±0.3 m depth limit cycle while sampling), 1 pumps 2.4 kg and
-    /// holds the station within 0.011 m RMS, 10 lets the ascent lag (0.9 m RMS).
+    /// Penalty on normalised ε-rate, *relative to each rate's authority*: rate $k$ costs
+    /// $\lambda_{r,k} = $ `eps_penalty` $\cdot \max_i w_i(|G_{ik}|\bar r_k H)^2$
+    /// ([`crate::Allocator::eps_penalties`]), so that a rate alone on its DOF closes the force
+    /// gap by the fraction $1/(1 + $ `eps_penalty`$)$ per horizon, whatever its reach. 0.26 keeps
+    /// the ballast's absolute penalty where it was tuned (1 against its heave authority
+    /// $(g\,\dot m_{max} H)^2 = 3.85$ N²; measured on `sampling-real` then: 10⁻² made the pump
+    /// chatter, 17 kg of water pumped and a ±0.3 m depth limit cycle; 1 pumped 2.4 kg; 10 let the
+    /// ascent lag, 0.9 m RMS). One absolute penalty for both rates left the battery's pitch
+    /// authority $w_5(m_p g\,\dot x_{max} H)^2 = 0.038$ some 26× below its penalty: the pitch
+    /// channel then closed in minutes.
     pub eps_penalty: f64,
-    /// Horizon $H$ over which an ε-rate closes the force gap \[s\]: 10 s, the time the pump needs
-    /// to change the heave force by 2 N (0.2 kg of water); shorter chases noise at the rate limit.
+    /// Horizon $H$ over which an ε-rate closes the force gap \[s\]: 3 s. With the penalties
+    /// scaled to authority the gap closes by $1/(1+$`eps_penalty`$)$ per horizon, an effective
+    /// time constant $H(1 + $`eps_penalty`$) \approx 3.8$ s until a rate limit binds (the pump's
+    /// 0.2 N/s, the battery's 0.06 N·m/s). Measured on `sampling-real` with a 2-h hold (T_f =
+    /// 0.1 s): H = 10 s left a heave–pitch oscillation of ±0.1 m and ±5° growing through the hold;
+    /// 5 s: 0.4 mm RMS while sampling and 1.2° of pitch in the ascent; 3 s: 0.4 mm and 0.4°, 1.1 kg
+    /// pumped in 2.4 h; 2 s: no better and more water pumped (1.3 kg).
     pub horizon: f64,
-    /// Time constant $T_f$ of the low-pass filter on the slow demand \[s\]: 2 s, above the
-    /// controller's velocity loop (≈ 1–2 s) so the ε-actuators see its low-frequency part.
+    /// Time constant $T_f$ of the low-pass filter on the slow demand \[s\]: 0.1 s, five control
+    /// samples at 50 Hz — it only takes the sample-to-sample jitter out of what the ε-rates
+    /// chase. Measured: 2 s (the value before) put 2 s of extra lag into a loop already lagged by
+    /// the force servo, and the heave–pitch loop limit-cycled on a 2-h hold (37.6 kg of water
+    /// pumped, ±0.18 m, ±7°); 1 s: 0.056 m RMS; 0.5 s: 2.5 mm; 0.1 s: 0.4 mm.
     pub filter_time: f64,
     /// Iteration cap of clarabel: 50 (a solve here takes 7–12) — the only budget of a solve.
     /// There is no wall-clock cap: a 50 ms one (one control sample) was hit when a loaded
@@ -40,9 +54,9 @@ impl Default for AllocSettings {
             weights: [1.0 / 400.0, 1.0 / 64.0, 1.0, 0.0, 0.1, 1.0 / 31.36],
             slow: [false, false, true, true, true, false],
             thrust_penalty: 1e-3,
-            eps_penalty: 1.0,
-            horizon: 10.0,
-            filter_time: 2.0,
+            eps_penalty: 0.26,
+            horizon: 3.0,
+            filter_time: 0.1,
             max_iter: 50,
         }
     }

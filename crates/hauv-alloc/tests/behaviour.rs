@@ -245,8 +245,11 @@ fn settings_are_validated_naming_the_field() {
     assert!(Allocator::new(&VehicleParams::folaga(), AllocSettings::default(), 0.0).is_err());
 }
 
-/// The QP's data are the documented objective: P = 2(AᵀWA + diag(λ_u, λ_u, λ_u, λ_r, λ_r)),
-/// q = −2AᵀWτ_ref, with the thrust penalty on the three jets and the ε penalty on the two rates.
+/// The QP's data are the documented objective: P = 2(AᵀWA + diag(λ_u, λ_u, λ_u, λ_r,p, λ_r,b)),
+/// q = −2AᵀWτ_ref, with the thrust penalty on the three jets and each ε-rate's penalty scaled
+/// to its authority, here worked out from the physics by hand: level and neutral, the battery
+/// pitches with its weight m_p·g per metre, the ballast heaves with g per kg (and pitches with
+/// g·x_b, which weighs less: w₅(g x_b)² = 0.1·(0.6 g)² < w₃ g²).
 #[test]
 fn qp_data_are_the_documented_objective() {
     let p = VehicleParams::folaga();
@@ -254,12 +257,19 @@ fn qp_data_are_the_documented_objective() {
     let mut a = alloc(&p);
     let pr = a.problem(&input(&p, [1.0, 0.5, 0.8, 0.1, -0.4, 0.2], 0.6, 0.01));
     let w = nalgebra::SMatrix::<f64, 6, 6>::from_diagonal(&Vector6::from(s.weights));
+    let h = s.horizon;
+    let battery = s.eps_penalty * s.weights[4] * (p.m_p * p.g * p.eps_p_rate_max * h).powi(2);
+    let ballast = s.eps_penalty * s.weights[2] * (p.g * p.eps_b_rate_max * h).powi(2);
+    assert!(s.weights[4] * (p.r_b[0] * p.g).powi(2) < s.weights[2] * p.g.powi(2));
+    let [lp, lb] = a.eps_penalties();
+    assert!((lp - battery).abs() <= 1e-12 * battery, "{lp} vs {battery}");
+    assert!((lb - ballast).abs() <= 1e-12 * ballast, "{lb} vs {ballast}");
     let lam = SVector::<f64, NV>::from([
         s.thrust_penalty,
         s.thrust_penalty,
         s.thrust_penalty,
-        s.eps_penalty,
-        s.eps_penalty,
+        battery,
+        ballast,
     ]);
     let p_expect =
         (pr.a.transpose() * w * pr.a + nalgebra::SMatrix::<f64, NV, NV>::from_diagonal(&lam)) * 2.0;

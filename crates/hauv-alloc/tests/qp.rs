@@ -1,7 +1,7 @@
 //! The allocation QP: KKT conditions of clarabel's answer, agreement with an independent exact
 //! solver (enumeration of active sets), bounds never violated, and the fallback.
 
-use hauv_alloc::{AllocInput, AllocSettings, Allocator, NV, Problem};
+use hauv_alloc::{AllocInput, AllocSettings, AllocStatus, Allocator, NV, Problem};
 use hauv_model::{Epsilon, PlantState, VehicleParams};
 use nalgebra::{DMatrix, DVector, SVector, Vector3, Vector6};
 use proptest::prelude::*;
@@ -81,7 +81,9 @@ proptest! {
 
     /// Stationarity, primal and dual feasibility and complementarity of clarabel's solution,
     /// to 1e-6 of the problem's scale (clarabel's default gap and feasibility tolerances are
-    /// 1e-8 relative), and the returned point never outside its bounds.
+    /// 1e-8 relative); clarabel's *raw* iterate within 1e-7 of the box before any clamp (ten
+    /// times its feasibility tolerance on bounds of order 1 in scaled units), so the sample is
+    /// not flagged `Clamped`; and the returned point never outside its bounds.
     #[test]
     fn kkt_conditions_hold_and_bounds_are_never_violated(
         t1 in tau(), t2 in tau(),
@@ -94,8 +96,10 @@ proptest! {
         alloc.allocate(&input(&p, t1, att, sx, sb));
         let inp = input(&p, t2, att, sx, sb);
         let pr = alloc.problem(&inp);
-        let (x, status, _) = alloc.solve(&pr);
-        prop_assert!(status.is_solved(), "{status:?}");
+        let sol = alloc.solve_raw(&pr);
+        let (x, status) = (sol.x, sol.status);
+        prop_assert!(status == AllocStatus::Solved, "{status:?}");
+        prop_assert!(sol.box_excess <= 1e-7, "raw iterate {} outside the box", sol.box_excess);
         let (z, s) = alloc.last_duals();
         let scale = 1.0 + pr.q.amax() + pr.p.amax();
         // stationarity: P x + q + [I; −I]ᵀ z = 0
