@@ -8,10 +8,11 @@ pub const MAX_RULES: usize = 64;
 use crate::eps_loops::{EpsLoopSettings, Pi};
 use crate::fuzzy::FuzzySettings;
 use crate::reference::RefPoint;
+use crate::windup::{Held, adaptation_allowed, integral_increment};
 use hauv_model::mass_matrix_rate;
 use hauv_model::{
-    EpsCommand, Epsilon, ModelError, ModelForm, ModelTerms, Scalar, VehicleParams, c,
-    kinematics_with_rates, model_terms,
+    EpsCommand, Epsilon, IDEAL_SERVICES, ModelError, ModelForm, ModelTerms, Scalar, Service,
+    VehicleParams, c, jacobian, jacobian_inverse, kinematics_with_rates, model_terms,
 };
 use nalgebra::{Matrix6, Vector6};
 use serde::{Deserialize, Serialize};
@@ -196,10 +197,17 @@ pub struct ControlOutput {
     pub alpha_dot: Vector6<f64>,
     /// The fuzzy compensation $\mathcal F$.
     pub fuzzy: Vector6<f64>,
-    /// $V_1 = \tfrac12 z_1^Tz_1$.
+    /// Which DOF the Lyapunov bookkeeping covers: the actuated ones ([`Controller::services`]);
+    /// every sum below, $V_1$, $V_2$ and the right-hand sides run over them only.
+    pub actuated: [bool; 6],
+    /// $V_1 = \tfrac12 z_1^Tz_1$ over the actuated DOF.
     pub v1: f64,
-    /// $\tfrac12 z_2^T M z_2$ (the $\tilde\beta$ part of Eq. 10 needs the unknown $\beta^*$).
+    /// $\tfrac12 z_2^T M z_2$ over the actuated DOF (the $\tilde\beta$ part of Eq. 10 needs
+    /// the unknown $\beta^*$).
     pub v2: f64,
+    /// $\tfrac12\|z_{1,p}\|^2 + \tfrac12 z_{2,p}^TM_{pp}z_{2,p}$ over the passive DOF: their
+    /// internal dynamics, outside the argument (zero when every DOF is actuated).
+    pub v_internal: f64,
     /// Right-hand side of Eq. 9: $-z_1^TK_1z_1 + z_1^TJz_2$.
     pub rhs9: f64,
     /// $z_1^TK_1z_1$.
@@ -235,7 +243,52 @@ impl ControlOutput {
     /// assert!(out.rhs12(&out.fuzzy) <= out.z1_j_z2.abs());
     /// ```
     pub fn rhs12(&self, d: &Vector6<f64>) -> f64 {
-        -self.z2_k2_z2 + self.z2.dot(&(self.fuzzy - d)) - self.z1_j_z2
+        -self.z2_k2_z2 + self.z2_actuated().dot(&(self.fuzzy - d)) - self.z1_j_z2
+    }
+    /// $z_1$ over the actuated DOF (zero in the passive ones).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
+    /// use hauv_model::{Epsilon, ValidParams, dof_services};
+    /// use nalgebra::Vector6;
+    /// let p = ValidParams::folaga();
+    /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone())
+    ///     .with_services(dof_services(&p));
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let r = RefPoint { eta, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
+    /// eta[3] = 0.1; // rolled: roll is passive on the Fòlaga
+    /// let m = Measurement { eta, nu: Vector6::zeros(), eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero() };
+    /// let out = ctl.compute(&r, &m).unwrap();
+    /// assert_eq!(out.z1[3], 0.1);
+    /// assert_eq!(out.z1_actuated()[3], 0.0);
+    /// assert_eq!(out.v1, 0.0);
+    /// assert!(out.v_internal > 0.0);
+    /// ```
+    pub fn z1_actuated(&self) -> Vector6<f64> {
+        Vector6::from_fn(|i, _| if self.actuated[i] { self.z1[i] } else { 0.0 })
+    }
+    /// $z_2$ over the actuated DOF (zero in the passive ones).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
+    /// use hauv_model::{Epsilon, ValidParams};
+    /// use nalgebra::Vector6;
+    /// let p = ValidParams::folaga();
+    /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone());
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let r = RefPoint { eta, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
+    /// let mut nu = Vector6::zeros();
+    /// nu[3] = 0.2;
+    /// let m = Measurement { eta, nu, eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero() };
+    /// let out = ctl.compute(&r, &m).unwrap();
+    /// assert_eq!(out.z2_actuated(), out.z2); // the paper's idealisation: all six actuated
+    /// ```
+    pub fn z2_actuated(&self) -> Vector6<f64> {
+        Vector6::from_fn(|i, _| if self.actuated[i] { self.z2[i] } else { 0.0 })
     }
     /// Right-hand side of Eq. 15: $-z_2^TK_2z_2 + \sum_i|z_{2i}|\omega_i - z_1^TJz_2$.
     ///
@@ -256,7 +309,7 @@ impl ControlOutput {
     /// assert_eq!(out.rhs15(&omega), -out.z2_k2_z2 - out.z1_j_z2);
     /// ```
     pub fn rhs15(&self, omega: &Vector6<f64>) -> f64 {
-        -self.z2_k2_z2 + self.z2.abs().dot(omega) - self.z1_j_z2
+        -self.z2_k2_z2 + self.z2_actuated().abs().dot(omega) - self.z1_j_z2
     }
     /// Right-hand side of Eq. 16: $\|z\|(\varphi - \varrho\|z\|)$ with $\varphi = 6\max_i\omega_i$.
     ///
@@ -277,8 +330,13 @@ impl ControlOutput {
     /// assert!(out.rhs16(&Vector6::zeros()) < 0.0);
     /// ```
     pub fn rhs16(&self, omega: &Vector6<f64>) -> f64 {
-        let z = self.z1.norm().hypot(self.z2.norm());
-        z * (6.0 * omega.max() - self.rho * z)
+        let z = self.z1_actuated().norm().hypot(self.z2_actuated().norm());
+        let w = (0..6)
+            .filter(|i| self.actuated[*i])
+            .map(|i| omega[i])
+            .fold(0.0, f64::max);
+        let n = self.actuated.iter().filter(|a| **a).count() as f64;
+        z * (n * w - self.rho * z)
     }
 }
 
@@ -294,6 +352,8 @@ pub struct ControllerState {
     pub pi_depth: Pi,
     /// Pitch PI.
     pub pi_pitch: Pi,
+    /// What the anti-windup held at the last [`Controller::advance_with`].
+    pub held: Held,
 }
 
 /// The adaptive backstepping controller with its own model parameters.
@@ -305,6 +365,10 @@ pub struct Controller {
     pub params: VehicleParams,
     /// State.
     pub state: ControllerState,
+    /// How the vehicle's actuators serve each DOF: [`IDEAL_SERVICES`] (all six, the paper's
+    /// idealisation) unless set by [`Controller::with_services`]. Passive DOF get no integral
+    /// action, no adaptation and no place in the Lyapunov bookkeeping ([`crate::windup`]).
+    pub services: [Service; 6],
 }
 
 /// Wraps an angle to $(-\pi, \pi]$ by a constant shift of $2\pi k$ (derivatives pass
@@ -388,8 +452,26 @@ impl Controller {
                 beta: vec![0.0; 6 * l],
                 pi_depth: Pi::default(),
                 pi_pitch: Pi::default(),
+                held: Held::default(),
             },
+            services: IDEAL_SERVICES,
         }
+    }
+
+    /// The controller for a vehicle whose actuators serve the DOF as `services` says
+    /// ([`hauv_model::dof_services`] derives it from the actuation set).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::{Controller, ControllerSettings};
+    /// use hauv_model::{VehicleParams, dof_services, Service};
+    /// let p = VehicleParams::folaga();
+    /// let ctl = Controller::new(ControllerSettings::default(), p.clone()).with_services(dof_services(&p));
+    /// assert_eq!(ctl.services[3], Service::Passive);
+    /// ```
+    pub fn with_services(mut self, services: [Service; 6]) -> Self {
+        self.services = services;
+        self
     }
 
     /// The control law of Sec. IV, on any [`Scalar`] (no state change):
@@ -527,6 +609,12 @@ impl Controller {
             self.state
                 .pi_pitch
                 .output(e_pitch, el.kp_pitch, el.ki_pitch, p.eps_p_rate_max);
+        let act: [bool; 6] = std::array::from_fn(|i| self.services[i].is_actuated());
+        let mask = |v: &Vector6<f64>, keep: bool| {
+            Vector6::from_fn(|i, _| if act[i] == keep { v[i] } else { 0.0 })
+        };
+        let (z1a, z2a) = (mask(&z1, true), mask(&z2, true));
+        let (z1p, z2p) = (mask(&z1, false), mask(&z2, false));
         Ok(ControlOutput {
             tau: law.tau,
             // nose up needs the battery aft: the pitch loop's sign is negative
@@ -541,12 +629,14 @@ impl Controller {
             alpha: law.alpha,
             alpha_dot: law.alpha_dot,
             fuzzy: law.fuzzy,
-            v1: 0.5 * z1.dot(&z1),
-            v2: 0.5 * (z2.transpose() * law.mass * z2)[0],
-            rhs9: -z1.dot(&k1.component_mul(&z1)) + z1.dot(&(j * z2)),
-            z1_k1_z1: z1.dot(&k1.component_mul(&z1)),
-            z2_k2_z2: z2.dot(&k2.component_mul(&z2)),
-            z1_j_z2: z1.dot(&(j * z2)),
+            actuated: act,
+            v1: 0.5 * z1a.dot(&z1a),
+            v2: 0.5 * (z2a.transpose() * law.mass * z2a)[0],
+            v_internal: 0.5 * z1p.dot(&z1p) + 0.5 * (z2p.transpose() * law.mass * z2p)[0],
+            rhs9: -z1a.dot(&k1.component_mul(&z1a)) + z1a.dot(&(j * z2a)),
+            z1_k1_z1: z1a.dot(&k1.component_mul(&z1a)),
+            z2_k2_z2: z2a.dot(&k2.component_mul(&z2a)),
+            z1_j_z2: z1a.dot(&(j * z2a)),
             rho: s.rho(),
             eps_saturated: (sat_b, sat_p),
         })
@@ -631,12 +721,79 @@ impl Controller {
     /// assert_eq!(ctl.state.integral[0], -1.0 * ctl.settings.sample_time); // ∫η̃ by one step
     /// ```
     pub fn advance(&mut self, out: &ControlOutput, r: &RefPoint, m: &Measurement) {
+        self.advance_with(out, r, m, &Vector6::zeros());
+    }
+
+    /// [`Controller::advance`] with the allocation's shortfall (the part of $\tau_d$ the
+    /// actuators cannot deliver, per DOF): conditional integration of $\int\tilde\eta$ and
+    /// $\beta$ ([`crate::windup`]). With every DOF actuated and no shortfall it is
+    /// [`Controller::advance`], bit for bit.
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
+    /// use hauv_model::{Epsilon, VehicleParams, dof_services};
+    /// use nalgebra::Vector6;
+    /// let p = VehicleParams::folaga();
+    /// let mut ctl = Controller::new(ControllerSettings::default(), p.clone())
+    ///     .with_services(dof_services(&p));
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let r = RefPoint { eta, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
+    /// eta[3] = 0.05; // rolled: nothing can act on roll
+    /// let m = Measurement { eta, nu: Vector6::zeros(), eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero() };
+    /// let out = ctl.compute(&r, &m).unwrap();
+    /// let short = Vector6::new(0.0, 0.0, 0.0, out.tau[3], 0.0, 0.0);
+    /// ctl.advance_with(&out, &r, &m, &short);
+    /// assert_eq!(ctl.state.integral[3], 0.0); // no integral action on a passive DOF
+    /// assert!(ctl.state.held.beta[3]);
+    /// ```
+    pub fn advance_with(
+        &mut self,
+        out: &ControlOutput,
+        r: &RefPoint,
+        m: &Measurement,
+        shortfall: &Vector6<f64>,
+    ) {
         let s = &self.settings;
         let dt = s.sample_time;
-        self.state.integral += out.eta_tilde * dt;
+        let ideal = self.services == IDEAL_SERVICES && shortfall.iter().all(|x| *x == 0.0);
+        let mut held = Held::default();
+        if ideal {
+            self.state.integral += out.eta_tilde * dt;
+        } else {
+            // J(η) is finite where compute() succeeded on this η
+            let j = jacobian(&m.eta).unwrap_or_else(|_| nalgebra::Matrix6::identity());
+            let j_inv = jacobian_inverse(&m.eta).unwrap_or_else(|_| nalgebra::Matrix6::identity());
+            let (d, h) = integral_increment(
+                &self.services,
+                shortfall,
+                &j,
+                &j_inv,
+                &Vector6::from(s.k1),
+                &Vector6::from(s.k2),
+                &Vector6::from(s.kappa),
+                &out.eta_tilde,
+                dt,
+            );
+            self.state.integral += d;
+            held.integral = h;
+        }
+        let allowed = if ideal {
+            [true; 6]
+        } else {
+            adaptation_allowed(&self.services, shortfall, &out.z2)
+        };
         let l = s.fuzzy.rules();
         let mut q = vec![0.0; l];
-        for i in 0..6 {
+        for (i, ok) in allowed.into_iter().enumerate() {
+            if !ok {
+                held.beta[i] = true;
+                if !self.services[i].is_actuated() {
+                    self.state.beta[i * l..(i + 1) * l].fill(0.0);
+                }
+                continue;
+            }
             s.fuzzy.q(out.z2[i], &mut q);
             for (b, qj) in self.state.beta[i * l..(i + 1) * l].iter_mut().zip(&q) {
                 *b -= dt * s.fuzzy.gamma[i] * (qj * out.z2[i] + s.fuzzy.sigma_mod * *b);
@@ -661,5 +818,6 @@ impl Controller {
             p.eps_p_rate_max,
             dt,
         );
+        self.state.held = held;
     }
 }

@@ -10,6 +10,7 @@ mod backstepping;
 mod eps_loops;
 mod fuzzy;
 mod reference;
+pub mod windup;
 
 pub use backstepping::{
     ControlOutput, Controller, ControllerSettings, ControllerState, Law, LawInput, MAX_GAIN,
@@ -18,3 +19,4 @@ pub use backstepping::{
 pub use eps_loops::{EpsLoopSettings, Pi};
 pub use fuzzy::FuzzySettings;
 pub use reference::{RefPoint, Reference, SigmoidLeg, TAIL};
+pub use windup::{Held, adaptation_allowed, integral_increment};

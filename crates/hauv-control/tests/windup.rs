@@ -1,0 +1,145 @@
+//! Anti-windup (conditional integration, `windup.rs`) checked by what it must achieve, on the
+//! backstepping law itself: an integral or adaptation step never moves the demand τ further
+//! into a DOF's shortfall, nothing integrates in a passive DOF, and with every DOF actuated and
+//! nothing short the paper's update is kept bit for bit.
+
+use hauv_control::{Controller, ControllerSettings, LawInput, Measurement, RefPoint};
+use hauv_model::{Epsilon, IDEAL_SERVICES, Service, VehicleParams, dof_services};
+use nalgebra::Vector6;
+use proptest::prelude::*;
+
+fn setup(
+    eta: [f64; 6],
+    eta_d: [f64; 6],
+    integral: [f64; 6],
+) -> (Controller, RefPoint, Measurement) {
+    let p = VehicleParams::folaga();
+    let mut ctl = Controller::new(ControllerSettings::default(), p.clone());
+    ctl.state.integral = Vector6::from(integral);
+    let mut eta = Vector6::from(eta);
+    eta[2] += 5.0;
+    let mut ed = Vector6::from(eta_d);
+    ed[2] += 5.0;
+    let r = RefPoint {
+        eta: ed,
+        eta_dot: Vector6::zeros(),
+        eta_ddot: Vector6::zeros(),
+    };
+    let m = Measurement {
+        eta,
+        nu: Vector6::zeros(),
+        eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()),
+        eps_dot: Epsilon::zero(),
+    };
+    (ctl, r, m)
+}
+
+/// τ of the law at the measurement with the controller's current state.
+fn tau(ctl: &Controller, r: &RefPoint, m: &Measurement) -> Vector6<f64> {
+    ctl.law(&LawInput {
+        eta_d: r.eta,
+        eta_d_dot: r.eta_dot,
+        eta_d_ddot: r.eta_ddot,
+        eta: m.eta,
+        nu: m.nu,
+        eps: m.eps,
+        eps_dot: m.eps_dot,
+        integral: ctl.state.integral,
+        beta: &ctl.state.beta,
+    })
+    .unwrap()
+    .tau
+}
+
+fn shortfall() -> impl Strategy<Value = [f64; 6]> {
+    // each DOF short in either direction or not at all
+    prop::array::uniform6(prop_oneof![Just(0.0), Just(1.0), Just(-1.0)])
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// At rest (ν = 0) with β = 0, τ depends on ∫η̃ only through z₁ and α, so the change of τ
+    /// over one step of the integral is computed by the law itself, independently of the
+    /// windup's first-order map A: in every short, actuated DOF i it never has the sign of the
+    /// shortfall sᵢ (up to rounding: 10⁻¹² of τ's size). The Fòlaga's passive roll gets no
+    /// integral in its body-frame component.
+    #[test]
+    fn an_integral_step_never_pushes_a_short_dof_further(
+        eta in prop::array::uniform6(-0.6f64..0.6),
+        eta_d in prop::array::uniform6(-2.0f64..2.0),
+        integral in prop::array::uniform6(-50.0f64..50.0),
+        s in shortfall(),
+    ) {
+        let p = VehicleParams::folaga();
+        let (ctl, r, m) = setup(eta, eta_d, integral);
+        let mut ctl = ctl.with_services(dof_services(&p));
+        let out = ctl.compute(&r, &m).unwrap();
+        let before = tau(&ctl, &r, &m);
+        let s = Vector6::from(s);
+        let int0 = ctl.state.integral;
+        ctl.advance_with(&out, &r, &m, &s);
+        let after = tau(&ctl, &r, &m);
+        let d_tau = after - before;
+        let tol = 1e-12 * (1.0 + before.amax());
+        for i in 0..6 {
+            if ctl.services[i].is_actuated() && s[i] != 0.0 {
+                prop_assert!(s[i] * d_tau[i] <= tol,
+                    "DOF {i}: Δτ = {} pushes the shortfall {} (held {:?})", d_tau[i], s[i], ctl.state.held);
+            }
+        }
+        // roll (passive): the body-frame roll component of the increment is zero,
+        // (J⁻¹ Δ∫)₄ = 0
+        let j_inv = hauv_model::jacobian_inverse(&m.eta).unwrap();
+        let body = j_inv * (ctl.state.integral - int0);
+        prop_assert!(body[3].abs() <= 1e-12 * (1.0 + body.amax()), "roll integrated: {}", body[3]);
+    }
+
+    /// Adaptation: the step of F = Q(z₂)ᵀβ never has the sign of a DOF's shortfall, and a
+    /// passive DOF's β stays zero.
+    #[test]
+    fn an_adaptation_step_never_pushes_a_short_dof_further(
+        eta in prop::array::uniform6(-0.3f64..0.3),
+        eta_d in prop::array::uniform6(-0.5f64..0.5),
+        s in shortfall(),
+    ) {
+        let p = VehicleParams::folaga();
+        let (ctl, r, m) = setup(eta, eta_d, [0.0; 6]);
+        let mut ctl = ctl.with_services(dof_services(&p));
+        let out = ctl.compute(&r, &m).unwrap();
+        let s = Vector6::from(s);
+        ctl.advance_with(&out, &r, &m, &s);
+        // F after the step, at the same z₂
+        let l = ctl.settings.fuzzy.rules();
+        let mut q = vec![0.0; l];
+        for i in 0..6 {
+            ctl.settings.fuzzy.q(out.z2[i], &mut q);
+            let f: f64 = q.iter().zip(&ctl.state.beta[i * l..(i + 1) * l]).map(|(a, b)| a * b).sum();
+            if s[i] != 0.0 {
+                prop_assert!(s[i] * f <= 0.0, "DOF {i}: F = {f} pushes the shortfall {}", s[i]);
+            }
+            if ctl.services[i] == Service::Passive {
+                prop_assert!(ctl.state.beta[i * l..(i + 1) * l].iter().all(|b| *b == 0.0));
+            }
+        }
+    }
+
+    /// All six actuated and nothing short: `advance_with` is the paper's `advance`, bit for bit
+    /// (every `paper`-mode result is unchanged by the anti-windup).
+    #[test]
+    fn with_nothing_short_the_update_is_the_papers(
+        eta in prop::array::uniform6(-0.6f64..0.6),
+        eta_d in prop::array::uniform6(-2.0f64..2.0),
+        integral in prop::array::uniform6(-50.0f64..50.0),
+    ) {
+        let (a, r, m) = setup(eta, eta_d, integral);
+        assert_eq!(a.services, IDEAL_SERVICES);
+        let mut b = a.clone();
+        let mut a = a;
+        let out = a.compute(&r, &m).unwrap();
+        a.advance(&out, &r, &m);
+        b.advance_with(&out, &r, &m, &Vector6::zeros());
+        prop_assert_eq!(&a.state, &b.state);
+        prop_assert!(a.state.held.integral.iter().chain(&a.state.held.beta).all(|h| !h));
+    }
+}
