@@ -318,8 +318,11 @@ fn first_null_path(v: &serde_json::Value, at: &str) -> Option<String> {
     }
 }
 
+/// $\|z\|$ over the DOF the Lyapunov argument covers: the actuated ones (all six in the
+/// `paper` and `ideal` modes; the passive roll of the Fòlaga's real actuators is internal
+/// dynamics, outside the claim).
 fn znorm(r: &Record) -> f64 {
-    (r.z1.norm_squared() + r.z2.norm_squared()).sqrt()
+    r.z_actuated().norm()
 }
 
 /// Whether a record is in the settled part of a phase: from $T_s$ after the phase's
@@ -392,7 +395,9 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
     let mut beta_star = vec![0.0; 6 * l];
     let mut q = vec![0.0; n * l];
     let mut d = vec![0.0; n];
-    for i in 0..6 {
+    let act: [bool; 6] = std::array::from_fn(|i| run.services[i].is_actuated());
+    let n_act = act.iter().filter(|a| **a).count();
+    for i in (0..6).filter(|i| act[*i]) {
         for (k, (_, r)) in settled.iter().enumerate() {
             fz.q(r.z2[i], &mut q[k * l..(k + 1) * l]);
             d[k] = r.d[i];
@@ -407,12 +412,20 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
         beta_star[i * l..(i + 1) * l].copy_from_slice(&cheb.beta);
     }
     let c = &mission.controller;
-    let rho = c.rho();
-    let rho1 = c.k1.iter().copied().fold(f64::INFINITY, f64::min);
-    let rho2 = c.k2.iter().copied().fold(f64::INFINITY, f64::min);
+    // ϱ and φ over the actuated DOF (ω* = 0 in the passive ones, whose gains are not part of
+    // the argument): with all six actuated, Eq. 16's ϱ = min λ(K₁, K₂) and φ = 6 max ωᵢ
+    let over_act = |k: &[f64; 6]| {
+        (0..6)
+            .filter(|i| act[*i])
+            .map(|i| k[i])
+            .fold(f64::INFINITY, f64::min)
+    };
+    let rho1 = over_act(&c.k1);
+    let rho2 = over_act(&c.k2);
+    let rho = rho1.min(rho2);
     let wmax = omega_star.iter().copied().fold(0.0, f64::max);
-    let phi_printed = 6.0 * wmax;
-    let phi_sqrt6 = 6f64.sqrt() * wmax;
+    let phi_printed = n_act as f64 * wmax;
+    let phi_sqrt6 = (n_act as f64).sqrt() * wmax;
     let phi_l2 = omega_star.iter().map(|w| w * w).sum::<f64>().sqrt();
     // the controller's M̂ (V₂ = ½z₂ᵀM̂z₂) at the corners of the ε range flown
     let est = mission.controller_estimates(params);
@@ -446,9 +459,9 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
         .iter()
         .filter(|r| in_hold_after(r, &run.phases, ULTIMATE_AFTER * tau_star, t_end))
     {
+        let z = r.z_actuated();
         for (j, e) in empirical_component.iter_mut().enumerate() {
-            let z = if j < 6 { r.z1[j] } else { r.z2[j - 6] };
-            *e = e.max(z.abs());
+            *e = e.max(z[j].abs());
         }
     }
     let scaled = (0..12)
@@ -485,6 +498,7 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
     };
     let rhs15 = |r: &Record| {
         (0..6)
+            .filter(|i| act[*i])
             .map(|i| {
                 -c.k1[i] * r.z1[i] * r.z1[i] - c.k2[i] * r.z2[i] * r.z2[i]
                     + omega_star[i] * r.z2[i].abs()

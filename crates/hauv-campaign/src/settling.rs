@@ -114,7 +114,9 @@ pub fn plant_inertia(p: &VehicleParams) -> Result<[f64; 6], String> {
 }
 
 /// The slowest closed-loop time constant $\tau^*$ of a mission's controller on a plant \[s\],
-/// and the DOF (0-based) it belongs to.
+/// and the DOF (0-based) it belongs to, over the DOF the mission's actuation serves. For the
+/// slow DOF (heave, pitch through ballast and battery) the linearisation leaves out the force
+/// servo's lag of the allocation, $\approx H(1 + \lambda_r) = 3.8$ s, short against τ*.
 ///
 /// # Example
 /// ```
@@ -125,6 +127,17 @@ pub fn plant_inertia(p: &VehicleParams) -> Result<[f64; 6], String> {
 /// ```
 pub fn slowest(mission: &hauv_sim::Mission, plant: &VehicleParams) -> Result<(f64, usize), String> {
     let tc = time_constants(&mission.controller, &plant_inertia(plant)?)?;
-    let dof = (0..6).fold(0, |k, i| if tc[i] > tc[k] { i } else { k });
+    // with the real actuators the passive DOF (the Fòlaga's roll) has no integral action and
+    // no adaptation and is outside the argument: the settling of z is that of the others
+    let services = match mission.actuation {
+        hauv_sim::Actuation::Allocation => hauv_model::dof_services(plant),
+        _ => hauv_model::IDEAL_SERVICES,
+    };
+    let act: Vec<usize> = (0..6).filter(|i| services[*i].is_actuated()).collect();
+    let first = *act.first().ok_or("no DOF is actuated")?;
+    let dof = act
+        .iter()
+        .copied()
+        .fold(first, |k, i| if tc[i] > tc[k] { i } else { k });
     Ok((tc[dof], dof))
 }

@@ -201,7 +201,8 @@ fn html(
                 }
                 h2 { "Summary" }
                 table {
-                    tr { th { "phase" } th { "time [s]" } th { "RMS pos. error [m]" } th { "max [m]" } th { "final [m]" } th { "max |z₁|" } th { "max |z₂|" } th { "samples" } }
+                    tr { th { "phase" } th { "time [s]" } th { "RMS pos. error [m]" } th { "max [m]" } th { "final [m]" } th { "max |z₁|" } th { "max |z₂|" }
+                         th { "RMS roll / pitch / yaw error [°]" } th { "max |θ| [°]" } th { "max ‖z‖ actuated" } th { "max ‖z‖ internal" } th { "samples" } }
                     @for p in &metrics.phases {
                         tr {
                             td { (p.name) @if !p.complete { " (run stopped inside this phase)" } }
@@ -211,6 +212,10 @@ fn html(
                             td { (f(p.final_position_error, 3)) }
                             td { (f(p.max_z1, 3)) }
                             td { (f(p.max_z2, 4)) }
+                            td { (f(p.rms_attitude_error[0].to_degrees(), 2)) " / " (f(p.rms_attitude_error[1].to_degrees(), 2)) " / " (f(p.rms_attitude_error[2].to_degrees(), 2)) }
+                            td { (f(p.max_pitch.to_degrees(), 2)) }
+                            td { (f(p.max_z_actuated, 4)) }
+                            td { (f(p.max_z_internal, 4)) }
                             td { (p.samples) }
                         }
                     }
@@ -218,7 +223,7 @@ fn html(
                         tr {
                             td { (p.name) }
                             td { (f(p.start, 0)) "–" (f(p.end, 0)) }
-                            td colspan="6" { "not reached: the run stopped before this phase" }
+                            td colspan="10" { "not reached: the run stopped before this phase" }
                         }
                     }
                 }
@@ -230,6 +235,14 @@ fn html(
                     " m; ε_b ∈ [" (f(metrics.eps_b_range[0], 3)) ", " (f(metrics.eps_b_range[1], 3)) "] kg, ε_p ∈ ["
                     (f(metrics.eps_p_range[0], 4)) ", " (f(metrics.eps_p_range[1], 4)) "] m. Actuation: "
                     (run.actuation.name())
+                    "; DOF served: "
+                    @for (i, s) in metrics.services.iter().enumerate() {
+                        @if i > 0 { ", " }
+                        (hauv_model::DOF_NAMES[i]) " " (s.name())
+                    }
+                    @if metrics.services.iter().any(|s| !s.is_actuated()) {
+                        " (passive DOF are internal dynamics: no integral action, no adaptation, outside V and ‖z‖ actuated)"
+                    }
                     @if run.actuation == hauv_sim::Actuation::Allocation {
                         "; allocation samples flagged (fallback): " (metrics.flagged_samples)
                         ", solved at reduced accuracy: " (metrics.almost_solved_samples)

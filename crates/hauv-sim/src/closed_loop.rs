@@ -82,6 +82,8 @@ pub struct Run {
     /// Early signs of trouble seen at the controller rate ([`crate::watch`]): chatter of a
     /// velocity error, a lost heading.
     pub flags: Vec<crate::watch::Flag>,
+    /// How the actuators served each DOF ([`hauv_control::Controller::services`]).
+    pub services: [hauv_model::Service; 6],
 }
 
 fn show(x: &PlantState) -> String {
@@ -142,10 +144,19 @@ impl ClosedLoop {
         let plant = Plant::new(params.clone())
             .with_current(mission.current)
             .with_neglected_dynamics(mission.neglected_dynamics);
-        let controller = Controller::new(
+        let allocator = (mission.actuation == Actuation::Allocation).then(|| {
+            Allocator::new(params, mission.allocation, mission.controller.sample_time)
+                .expect("validated settings and sample time")
+        });
+        // the controller knows which DOF the vehicle can push: all six in the paper's
+        // idealisation, the rows of [B | G] with the real actuators
+        let mut controller = Controller::new(
             mission.controller.clone(),
             mission.controller_estimates(params),
         );
+        if let Some(a) = &allocator {
+            controller = controller.with_services(a.services());
+        }
         let (reference, phases) = mission.reference();
         let mut state = PlantState::at_rest(params);
         // start on the reference: η_d(0) is within 0.25 % of each leg from `start` (TAIL)
@@ -160,10 +171,7 @@ impl ClosedLoop {
             t: 0.0,
             adaptive_steps: 0,
             max_adaptive_steps: Limits::default().max_steps as usize,
-            allocator: (mission.actuation == Actuation::Allocation).then(|| {
-                Allocator::new(params, mission.allocation, mission.controller.sample_time)
-                    .expect("validated settings and sample time")
-            }),
+            allocator,
             flagged_samples: 0,
             almost_solved_samples: 0,
             watch: crate::watch::Watch::default(),
@@ -247,7 +255,7 @@ impl ClosedLoop {
         if let Some(al) = &alloc {
             self.tally(al.status);
         }
-        let record = if record {
+        let mut record = if record {
             let dx = self
                 .plant
                 .derivative(&self.state, &u)
@@ -271,7 +279,10 @@ impl ClosedLoop {
             if let Some(al) = &alloc {
                 rec.thrust = al.thrust;
                 rec.unmet = al.unmet;
+                rec.shortfall = al.shortfall;
                 rec.flagged = al.status.is_flagged();
+                rec.almost_solved = al.status == AllocStatus::AlmostSolved;
+                rec.box_excess = al.box_excess;
             }
             Some(rec)
         } else {
@@ -319,7 +330,14 @@ impl ClosedLoop {
                 }
             }
         };
-        self.controller.advance(&out, &r, &m);
+        match &alloc {
+            Some(al) => self.controller.advance_with(&out, &r, &m, &al.shortfall),
+            None => self.controller.advance(&out, &r, &m),
+        }
+        if let Some(rec) = &mut record {
+            rec.held_integral = self.controller.state.held.integral;
+            rec.held_beta = self.controller.state.held.beta;
+        }
         let next = PlantState::from_vector(&x1);
         let diverged = if !x1.iter().all(|v| v.is_finite()) {
             Some("non-finite state".to_string())
@@ -409,6 +427,7 @@ pub fn simulate_with(
             flagged_samples: 0,
             almost_solved_samples: 0,
             flags: Vec::new(),
+            services: cl.controller.services,
         };
     }
     let ts = mission.controller.sample_time;
@@ -452,6 +471,7 @@ pub fn simulate_with(
         flagged_samples: cl.flagged_samples,
         almost_solved_samples: cl.almost_solved_samples,
         flags: cl.watch.flags,
+        services: cl.controller.services,
     }
 }
 

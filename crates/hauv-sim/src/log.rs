@@ -39,10 +39,16 @@ pub struct Record {
     pub fuzzy: Vector6<f64>,
     /// The disturbance the controller's model sees, $\tau - (\hat M\dot\nu + \hat C\nu + \hat D\nu + \hat g + \hat T\dot\epsilon)$.
     pub d: Vector6<f64>,
-    /// $V_1$.
+    /// Which DOF an actuator serves (the Lyapunov bookkeeping's: $V_1$, $V_2$ and the
+    /// right-hand sides run over them; all six in the `paper` and `ideal` modes).
+    pub actuated: [bool; 6],
+    /// $V_1$ over the actuated DOF.
     pub v1: f64,
-    /// $\tfrac12 z_2^T\hat M z_2$.
+    /// $\tfrac12 z_2^T\hat M z_2$ over the actuated DOF.
     pub v2: f64,
+    /// The passive DOF's share, internal dynamics outside the argument
+    /// ([`hauv_control::ControlOutput::v_internal`]).
+    pub v_internal: f64,
     /// Right-hand side of Eq. 9.
     pub rhs9: f64,
     /// Right-hand side of Eq. 12 without the $\tilde\beta$ term (which needs the unknown $\beta^*$).
@@ -64,8 +70,20 @@ pub struct Record {
     pub eps_cmd: [f64; 2],
     /// $\tau_d - B u$ (`allocation` only; zero otherwise).
     pub unmet: Vector6<f64>,
-    /// The allocation fell back to clipped least squares at this sample.
+    /// The part of $\tau_d$ the actuators could not deliver, as the anti-windup read it
+    /// ([`hauv_alloc::Allocation::shortfall`]; zero outside `allocation`).
+    pub shortfall: Vector6<f64>,
+    /// The allocation fell back to clipped least squares, or clarabel's iterate had to be
+    /// clamped into the box by more than 10⁻⁶, at this sample.
     pub flagged: bool,
+    /// clarabel solved this sample at reduced accuracy (`AlmostSolved`, used).
+    pub almost_solved: bool,
+    /// How far clarabel's raw iterate lay outside the box (scaled units; 0 outside `allocation`).
+    pub box_excess: f64,
+    /// Integral components the anti-windup held at this sample (earth frame).
+    pub held_integral: [bool; 6],
+    /// DOF whose consequents β the anti-windup held (passive DOF included).
+    pub held_beta: [bool; 6],
 }
 
 impl Record {
@@ -98,8 +116,10 @@ impl Record {
             tau: o.tau,
             fuzzy: o.fuzzy,
             d: *d,
+            actuated: o.actuated,
             v1: o.v1,
             v2: o.v2,
+            v_internal: o.v_internal,
             rhs9: o.rhs9,
             rhs12: o.rhs12(d),
             rhs15: o.rhs15(&omega),
@@ -110,8 +130,54 @@ impl Record {
             thrust: [0.0; 3],
             eps_cmd: [o.eps_cmd.p_rate, o.eps_cmd.b_rate],
             unmet: Vector6::zeros(),
+            shortfall: Vector6::zeros(),
             flagged: false,
+            almost_solved: false,
+            box_excess: 0.0,
+            held_integral: [false; 6],
+            held_beta: [false; 6],
         }
+    }
+
+    /// $(z_1, z_2)$ over the actuated DOF, stacked: the $z$ the Lyapunov argument covers
+    /// (the passive DOF's entries zero).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_sim::{ClosedLoop, Mission};
+    /// let mut cl = ClosedLoop::new(&Mission::sampling_real(), &hauv_model::ValidParams::folaga());
+    /// let mut rec = cl.step(true).unwrap().unwrap();
+    /// rec.z1[3] = 1.0; // roll: passive on the Fòlaga
+    /// assert_eq!(rec.z_actuated()[3], 0.0);
+    /// ```
+    pub fn z_actuated(&self) -> nalgebra::SVector<f64, 12> {
+        nalgebra::SVector::<f64, 12>::from_fn(|j, _| {
+            let (v, i) = if j < 6 {
+                (&self.z1, j)
+            } else {
+                (&self.z2, j - 6)
+            };
+            if self.actuated[i] { v[i] } else { 0.0 }
+        })
+    }
+    /// $(z_1, z_2)$ over the passive DOF, stacked (zero when every DOF is actuated).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_sim::{ClosedLoop, Mission};
+    /// let mut cl = ClosedLoop::new(&Mission::sampling(), &hauv_model::ValidParams::folaga());
+    /// let rec = cl.step(true).unwrap().unwrap();
+    /// assert_eq!(rec.z_internal().norm(), 0.0); // the paper's mode: all six actuated
+    /// ```
+    pub fn z_internal(&self) -> nalgebra::SVector<f64, 12> {
+        nalgebra::SVector::<f64, 12>::from_fn(|j, _| {
+            let (v, i) = if j < 6 {
+                (&self.z1, j)
+            } else {
+                (&self.z2, j - 6)
+            };
+            if self.actuated[i] { 0.0 } else { v[i] }
+        })
     }
 }
 
@@ -142,6 +208,7 @@ impl Record {
             &self.d,
             &self.tau_applied,
             &self.unmet,
+            &self.shortfall,
         ];
         vecs.iter().all(|v| v.iter().all(|x| x.is_finite()))
             && self.beta.iter().all(|x| x.is_finite())
@@ -158,6 +225,8 @@ impl Record {
                 self.eps_b_dot,
                 self.v1,
                 self.v2,
+                self.v_internal,
+                self.box_excess,
                 self.rhs9,
                 self.rhs12,
                 self.rhs15,

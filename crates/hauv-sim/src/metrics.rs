@@ -22,6 +22,20 @@ pub struct PhaseMetrics {
     pub max_z1: f64,
     /// Largest $|z_2|$.
     pub max_z2: f64,
+    /// RMS of the attitude errors $\tilde\phi, \tilde\theta, \tilde\psi$ \[rad\].
+    pub rms_attitude_error: [f64; 3],
+    /// Largest $|\tilde\phi|, |\tilde\theta|, |\tilde\psi|$ \[rad\].
+    pub max_attitude_error: [f64; 3],
+    /// Largest $|\theta|$, the pitch itself \[rad\].
+    pub max_pitch: f64,
+    /// Largest $\|z\|$ over the actuated DOF, the $z$ the Lyapunov argument covers.
+    pub max_z_actuated: f64,
+    /// Largest $\|z\|$ over the passive DOF (internal dynamics; 0 when all are actuated).
+    pub max_z_internal: f64,
+    /// Largest $V_1 + V_2$ over the actuated DOF.
+    pub max_v_actuated: f64,
+    /// Largest share of the passive DOF ([`crate::Record::v_internal`]).
+    pub max_v_internal: f64,
     /// Logged samples inside the window.
     pub samples: usize,
     /// Whether the run covered the whole window (false when it stopped inside the phase).
@@ -50,6 +64,9 @@ pub struct Metrics {
     pub max_z1: f64,
     /// Largest $|z_2|$ overall.
     pub max_z2: f64,
+    /// How the actuators serve each DOF in this run (all `fast` in the `paper` and `ideal`
+    /// modes: the idealisation).
+    pub services: [hauv_model::Service; 6],
     /// Time any thruster-actuated DOF asked for more than its limit \[s\] (τ is still applied
     /// ideally, as in the paper).
     pub thruster_saturation_time: f64,
@@ -140,6 +157,31 @@ pub fn metrics(run: &Run, params: &hauv_model::VehicleParams) -> Metrics {
             final_position_error: pos(last),
             max_z1: inside.iter().map(|r| r.z1.amax()).fold(0.0, f64::max),
             max_z2: inside.iter().map(|r| r.z2.amax()).fold(0.0, f64::max),
+            rms_attitude_error: std::array::from_fn(|k| {
+                (inside
+                    .iter()
+                    .map(|r| r.eta_tilde[3 + k].powi(2))
+                    .sum::<f64>()
+                    / n)
+                    .sqrt()
+            }),
+            max_attitude_error: std::array::from_fn(|k| {
+                inside
+                    .iter()
+                    .map(|r| r.eta_tilde[3 + k].abs())
+                    .fold(0.0, f64::max)
+            }),
+            max_pitch: inside.iter().map(|r| r.eta[4].abs()).fold(0.0, f64::max),
+            max_z_actuated: inside
+                .iter()
+                .map(|r| r.z_actuated().norm())
+                .fold(0.0, f64::max),
+            max_z_internal: inside
+                .iter()
+                .map(|r| r.z_internal().norm())
+                .fold(0.0, f64::max),
+            max_v_actuated: inside.iter().map(|r| r.v1 + r.v2).fold(0.0, f64::max),
+            max_v_internal: inside.iter().map(|r| r.v_internal).fold(0.0, f64::max),
             samples: inside.len(),
             complete: run.failure.is_none() || t_end + dt > w.end,
         });
@@ -159,6 +201,7 @@ pub fn metrics(run: &Run, params: &hauv_model::VehicleParams) -> Metrics {
         phases_not_reached,
         max_z1: fold(&|r| r.z1.amax()),
         max_z2: fold(&|r| r.z2.amax()),
+        services: run.services,
         thruster_saturation_time: sum(&|r| if r.saturated { 1.0 } else { 0.0 }),
         ballast_saturation_time: sum(&|r| if r.eps_saturated.0 { 1.0 } else { 0.0 }),
         battery_saturation_time: sum(&|r| if r.eps_saturated.1 { 1.0 } else { 0.0 }),

@@ -44,6 +44,8 @@ fn record(
     (r.eps_b, r.eps_b_dot, r.eps_p, r.eps_p_dot) = eps;
     r.unmet = v6(unmet);
     r.thrust = thrust;
+    // the Fòlaga with its real actuators: roll passive
+    r.actuated = [true, true, true, false, true, true];
     r
 }
 
@@ -122,6 +124,7 @@ fn run(failure: Option<SimError>, n: usize) -> (Run, VehicleParams) {
         flagged_samples: 7,
         almost_solved_samples: 2,
         flags: vec![crate::watch::Flag::HeadingLoss { t: 3.0, error: 0.7 }],
+        services: hauv_model::dof_services(&p),
     };
     (run, (*p).clone())
 }
@@ -130,7 +133,7 @@ fn run(failure: Option<SimError>, n: usize) -> (Run, VehicleParams) {
 fn the_integrals_and_extremes_of_a_log_are_its_left_point_sums() {
     let (r, p) = run(None, 3);
     // the Fòlaga's thrusters act in surge, sway and yaw (τ_max > 0)
-    assert_eq!(p.tau_max, [20.0, 8.0, 0.0, 0.0, 0.0, 4.0]);
+    assert_eq!(p.tau_max, [20.0, 8.0, 0.0, 0.0, 0.0, 5.6]);
     let m = metrics(&r, &p);
     assert_eq!(m.phases.len(), 2);
     assert_eq!(m.phases_not_reached.len(), 1);
@@ -227,4 +230,42 @@ fn a_single_record_has_no_interval_to_integrate() {
         (0.0, 0.0, 0.0)
     );
     assert_eq!(m.max_z2, 0.2);
+}
+
+/// Attitude errors, pitch and the split of z and V between actuated and passive DOF, per
+/// phase, worked out by hand: the records' z₁ lies in sway (actuated), their z₂ in roll
+/// (passive on the Fòlaga), so ‖z‖ actuated is |z₁,₂| and internal |z₂,₄|.
+#[test]
+fn attitude_errors_and_the_actuated_and_internal_parts_of_z_are_per_phase() {
+    let (mut r, p) = run(None, 3);
+    let att = [[0.1, -0.2, 0.3], [0.0, 0.4, -0.1], [-0.3, 0.0, 0.2]];
+    for (rec, a) in r.log.records.iter_mut().zip(att) {
+        for (k, x) in a.iter().enumerate() {
+            rec.eta_tilde[3 + k] = *x;
+        }
+        rec.eta[4] = 2.0 * a[1];
+        rec.v1 = a[0].abs();
+        rec.v2 = a[1].abs();
+        rec.v_internal = a[2].abs();
+    }
+    let m = metrics(&r, &p);
+    use hauv_model::Service::*;
+    assert_eq!(m.services, [Fast, Fast, Slow, Passive, Slow, Fast]);
+    let (a, b) = (&m.phases[0], &m.phases[1]);
+    // phase A holds the first record alone, B the other two
+    assert_eq!(a.max_attitude_error, [0.1, 0.2, 0.3]);
+    assert!((0..3).all(|k| close(a.rms_attitude_error[k], att[0][k].abs())));
+    assert!(close(a.max_pitch, 0.4));
+    assert_eq!(b.max_attitude_error, [0.3, 0.4, 0.2]);
+    let rms = |x: f64, y: f64| ((x * x + y * y) / 2.0).sqrt();
+    assert!(close(b.rms_attitude_error[0], rms(0.0, 0.3)));
+    assert!(close(b.rms_attitude_error[1], rms(0.4, 0.0)));
+    assert!(close(b.rms_attitude_error[2], rms(0.1, 0.2)));
+    assert!(close(b.max_pitch, 0.8));
+    // z: records (0.1, 0.2), (0.3, 0.05), (0, 0) in (sway z₁, roll z₂)
+    assert_eq!((a.max_z_actuated, a.max_z_internal), (0.1, 0.2));
+    assert_eq!((b.max_z_actuated, b.max_z_internal), (0.3, 0.05));
+    assert_eq!((a.max_v_internal, b.max_v_internal), (0.3, 0.2));
+    // V₁ + V₂ = |φ̃| + |θ̃| by construction: 0.3; then max(0.4, 0.3)
+    assert!(close(a.max_v_actuated, 0.3) && close(b.max_v_actuated, 0.4));
 }

@@ -171,6 +171,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let written = out.commit().map_err(report_error)?;
     let m = hauv_sim::metrics(&run, &params);
     let mut text = format!("{}: {:.0} s simulated\n", mission.name, m.simulated);
+    let passive: Vec<&str> = (0..6)
+        .filter(|i| !m.services[*i].is_actuated())
+        .map(|i| hauv_model::DOF_NAMES[i])
+        .collect();
     for p in &m.phases {
         text.push_str(&format!(
             "  {:<10} RMS position error {:.3} m, final {:.3} m, max |z2| {:.3}{}\n",
@@ -180,6 +184,27 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             p.max_z2,
             if p.complete { "" } else { " (stopped inside)" }
         ));
+        let deg = |x: f64| x.to_degrees();
+        text.push_str(&format!(
+            "  {:<10} attitude error RMS roll {:.2}°, pitch {:.2}°, yaw {:.2}° (max {:.2}°, {:.2}°, {:.2}°), max |θ| {:.2}°\n",
+            "",
+            deg(p.rms_attitude_error[0]),
+            deg(p.rms_attitude_error[1]),
+            deg(p.rms_attitude_error[2]),
+            deg(p.max_attitude_error[0]),
+            deg(p.max_attitude_error[1]),
+            deg(p.max_attitude_error[2]),
+            deg(p.max_pitch),
+        ));
+        if !passive.is_empty() {
+            text.push_str(&format!(
+                "  {:<10} max ‖z‖ actuated {:.3}, internal ({}) {:.3}\n",
+                "",
+                p.max_z_actuated,
+                passive.join(", "),
+                p.max_z_internal
+            ));
+        }
     }
     for p in &m.phases_not_reached {
         text.push_str(&format!("  {:<10} not reached\n", p.name));
