@@ -225,6 +225,53 @@ fn a_current_beyond_the_jets_does_not_wind_up_the_integral() {
     assert!(int_y < 0.01 * err, "∫ỹ = {int_y} against ∫|ỹ| = {err}");
 }
 
+/// The paper's job with the real actuators (`sampling-pitched`): the paper's station (361 m,
+/// 30 m deep) at 0.5 m/s — below the 0.575 m/s the closed loop holds (`transit_sweep`) — four
+/// minutes of sampling, and the paper's 0.25 m/s ascent flown along the hull at 30° of pitch.
+/// Measured: transit 0.153 m RMS, station 0.4 mm, ascent 0.019 m with the pitch within 0.1° of
+/// its 30°, the vertical speed at its 0.25 m/s peak; asserted with room.
+#[test]
+fn the_papers_job_flown_as_a_pitched_ascent_tracks() {
+    let params = ValidParams::folaga();
+    let mission = Mission::sampling_pitched();
+    assert_eq!(mission.actuation, Actuation::Allocation);
+    let run = simulate(&mission, &params, &mut |_| {});
+    assert!(run.failure.is_none(), "{:?}", run.failure);
+    let m = metrics(&run, &params);
+    let phase = |n: &str| m.phases.iter().find(|p| p.name == n).unwrap();
+    assert!(
+        phase("transit").rms_position_error < 0.3,
+        "{:?}",
+        phase("transit")
+    );
+    assert!(
+        phase("sampling").rms_position_error < 0.01,
+        "{:?}",
+        phase("sampling")
+    );
+    let ascent = phase("ascent");
+    assert!(ascent.rms_position_error < 0.1, "{ascent:?}");
+    assert!(
+        ascent.max_attitude_error[1] < 1f64.to_radians(),
+        "{ascent:?}"
+    );
+    assert!((ascent.max_pitch - 30f64.to_radians()).abs() < 1f64.to_radians());
+    // the climb: the paper's 0.25 m/s of ascent rate, reached
+    let w = run.phases.iter().find(|p| p.name == "ascent").unwrap();
+    let rate = run
+        .log
+        .records
+        .windows(2)
+        .filter(|p| p[0].t >= w.start && p[1].t <= w.end)
+        .map(|p| -(p[1].eta[2] - p[0].eta[2]) / (p[1].t - p[0].t))
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!((rate - 0.25).abs() < 0.02, "peak climb rate {rate} m/s");
+    // depth in the water all the way, station at the paper's 30 m
+    assert!(run.log.records.iter().all(|r| r.eta[2] > 0.0));
+    assert_eq!(mission.phases[1].to[2], 30.0);
+    assert_eq!(m.flagged_samples, 0);
+}
+
 #[test]
 fn ideal_mode_freezes_eps() {
     let params = ValidParams::folaga();

@@ -18,7 +18,7 @@
 //! $r = (\dot x_p, \dot\epsilon_b)$,
 //!
 //! $$ \min_{u, r}\ \big\|W^{1/2}\big(B u - G H r - \tau_{ref}\big)\big\|^2
-//!    + \lambda_u \sum_j (u_j/\bar u_j)^2 + \lambda_r \sum_k (r_k/\bar r_k)^2 $$
+//!    + \lambda_u \sum_j (u_j/\bar u_j)^2 + \sum_k \lambda_{r,k} (r_k/\bar r_k)^2 $$
 //!
 //! subject to
 //!
@@ -31,7 +31,12 @@
 //! $\bar\tau_d$ (time constant $T_f$) in the slow ones (heave, roll, pitch by default): the
 //! ε-subsystem follows the low-frequency part of $\tau_3, \tau_5$ and closes the force gap
 //! with time constant $H$ (a proportional servo on the force), the jets take the fast part of
-//! surge, sway and yaw. The weights $W$ are per DOF; the penalties are on normalised effort.
+//! surge, sway and yaw. The weights $W$ are per DOF; the penalties are on normalised effort, each
+//! ε-rate's scaled to its own authority, $\lambda_{r,k} = \lambda_r \max_i w_i(|G_{ik}|\bar r_k H)^2$
+//! ([`Allocator::eps_penalties`]), so that the ballast's heave channel and the battery's pitch
+//! channel both close a force step in $H(1 + \lambda_r) \approx 3.8$ s (`tests/step_response.rs`;
+//! one absolute penalty gave 11 s and 269 s). [`Allocation::shortfall`] tells the controller
+//! which DOF are short of actuation, for its anti-windup.
 //! The bounds keep the thrust within its range and slew rate and ε within tank and travel at
 //! the horizon. Variables are scaled by $\bar u_j$, $\bar r_k$ so the QP is well conditioned.
 //!

@@ -96,9 +96,49 @@ fn real_actuators_write_the_allocation_figures_and_the_mode_comparison() {
     assert!(html.contains("Actuation modes on this mission") && html.contains("unmet RMS heave"));
     let csv = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
     let header = csv.lines().next().unwrap();
-    for col in ["tau_applied3", "thrust1", "eps_b_cmd", "unmet5", "flagged"] {
+    for col in [
+        "tau_applied3",
+        "thrust1",
+        "eps_b_cmd",
+        "unmet5",
+        "flagged",
+        "shortfall3",
+        "V_internal",
+    ] {
         assert!(header.split(',').any(|h| h == col), "column {col}");
     }
+    // the controller knows roll is passive: its β is held at every sample, and the summary,
+    // run.json and report.html say so and report attitude per phase
+    let cols: Vec<&str> = header.split(',').collect();
+    let k = cols
+        .iter()
+        .position(|h| *h == "held_beta4")
+        .expect("held_beta4");
+    let cell = |l: &str| l.split(',').nth(k).and_then(|x| x.parse::<f64>().ok());
+    assert!(
+        csv.lines().skip(1).all(|l| cell(l) == Some(1.0)),
+        "{:?}",
+        csv.lines().nth(1).map(cell)
+    );
+    assert!(
+        out.contains("attitude error RMS roll") && out.contains("internal (roll)"),
+        "{out}"
+    );
+    assert_eq!(run["metrics"]["services"][3], "passive");
+    assert_eq!(run["metrics"]["services"][2], "slow");
+    let sampling = &run["metrics"]["phases"][1];
+    assert!(sampling["max_pitch"].as_f64().unwrap() < 0.02, "{sampling}");
+    assert!(sampling["max_z_internal"].as_f64().unwrap() > 0.0);
+    assert!(
+        html.contains("max |θ| [°]") && html.contains("roll passive"),
+        "report.html"
+    );
+    // the envelope, computed from the plant: the heave–pitch boundary and the ballast's ascent
+    let u = run["envelope"]["heave_pitch_boundary"].as_f64().unwrap();
+    assert!((u - 0.65).abs() < 0.01, "{u}");
+    let w = run["envelope"]["broadside_ascent_limit"].as_f64().unwrap();
+    assert!(w > 0.1 && w < 0.15, "{w}");
+    assert!(html.contains("envelope with its real actuators") && html.contains("sampling-pitched"));
     // a mode that does not exist is bad input
     let (code, _, err) = hauv(&["simulate", "--actuation", "magic", "--out", d]);
     assert_eq!(code, 2, "{err}");

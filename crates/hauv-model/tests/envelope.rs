@@ -1,47 +1,64 @@
 //! The real vehicle's envelope in level flight: where the coupled heave–pitch mode of the
-//! linearised plant (the jets, ballast and battery as inputs, open loop) loses stability.
+//! linearised plant (the jets, ballast and battery as inputs, open loop) loses stability, and
+//! the ascent the ballast alone holds.
 
-use hauv_model::{Actuation, Plant, TrimSpec, ValidParams, linearize, modes, trim};
-
-/// The largest real part among the oscillatory modes dominated by heave and pitch (z, w, θ,
-/// q) of level flight at `u` m/s.
-fn heave_pitch_growth(plant: &Plant, u: f64) -> f64 {
-    let t = trim(plant, &TrimSpec::level(u), Actuation::Real).expect("level trim");
-    let lin = linearize(plant, &t.state, &t.input, Actuation::Real).expect("linearisation");
-    let m = modes(&lin).expect("modes");
-    m.modes
-        .iter()
-        .filter(|md| md.im.abs() > 1e-6)
-        .filter(|md| {
-            md.dominant
-                .iter()
-                .any(|d| ["z", "w", "theta", "q"].contains(d))
-        })
-        .map(|md| md.re)
-        .fold(f64::NEG_INFINITY, f64::max)
-}
+use hauv_model::{
+    Plant, ValidParams, broadside_ascent_limit, heave_pitch_boundary, heave_pitch_growth,
+};
 
 /// Sweeping `linearize` over trim speeds locates the sign change of the heave–pitch mode's
 /// real part: stable at 0.5 m/s (the oscillation the metacentric height gives), unstable in an
 /// oscillation at 1 m/s (λ ≈ 0.25 ± 0.11i). Bisection to 5 mm/s puts the boundary at
-/// ≈ 0.65 m/s — above the 0.45 m/s where the Munk moment alone beats W·BG with the flight path
-/// frozen, because free heave relieves the angle of attack.
+/// 0.650 m/s — above the 0.45 m/s where the Munk moment alone beats W·BG with the flight path
+/// frozen, because free heave relieves the angle of attack. A coarse sweep at 0.05 m/s steps,
+/// independent of the bisection, brackets the same crossing.
 #[test]
 fn the_coupled_heave_pitch_mode_loses_stability_near_0_65_m_s() {
     let plant = Plant::new(ValidParams::folaga());
-    assert!(heave_pitch_growth(&plant, 0.5) < 0.0);
-    let at1 = heave_pitch_growth(&plant, 1.0);
+    assert!(heave_pitch_growth(&plant, 0.5).unwrap() < 0.0);
+    let at1 = heave_pitch_growth(&plant, 1.0).unwrap();
     assert!(at1 > 0.2 && at1 < 0.3, "Re λ at 1 m/s = {at1}");
-    let (mut lo, mut hi) = (0.5, 1.0);
-    while hi - lo > 0.005 {
-        let mid = 0.5 * (lo + hi);
-        if heave_pitch_growth(&plant, mid) < 0.0 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let u = 0.5 * (lo + hi);
+    let u = heave_pitch_boundary(&plant, 0.3, 1.0, 0.005).unwrap();
     println!("heave–pitch mode unstable above {u:.3} m/s");
     assert!((0.6..0.7).contains(&u), "boundary at {u} m/s");
+    let grid: Vec<f64> = (6..=20).map(|k| 0.05 * k as f64).collect();
+    let first_unstable = grid
+        .iter()
+        .find(|v| heave_pitch_growth(&plant, **v).unwrap() >= 0.0)
+        .unwrap();
+    assert!(
+        u <= *first_unstable && u > first_unstable - 0.05 - 0.005,
+        "{u} vs the sweep's first unstable speed {first_unstable}"
+    );
+    // a bracket with no sign change is an error, not a number
+    assert!(heave_pitch_boundary(&plant, 0.3, 0.5, 0.005).is_err());
+    assert!(heave_pitch_boundary(&plant, 0.7, 1.0, 0.005).is_err());
+    assert!(heave_pitch_boundary(&plant, 1.0, 0.5, 0.005).is_err());
+}
+
+/// The broadside ascent the ballast holds: the lift of an emptied tank from neutral,
+/// g·ε_b,0 = 4.9 N, against the heave drag — by the closed form and by bisection on the drag
+/// curve, independently.
+#[test]
+fn a_broadside_ascent_holds_about_0_12_m_s() {
+    let p = ValidParams::folaga();
+    let w = broadside_ascent_limit(&p).unwrap();
+    let lift = p.g * p.eps_b_neutral();
+    let drag = |w: f64| p.d_l[2] * w + p.d_q[2] * w * w;
+    let (mut a, mut b) = (0.0, 10.0);
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        if drag(m) < lift { a = m } else { b = m }
+    }
+    assert!((w - a).abs() < 1e-9, "{w} vs {a}");
+    assert!(w > 0.1 && w < 0.15, "{w}");
+    println!("broadside ascent limit {w:.3} m/s");
+    let mut q = (*p).clone();
+    q.d_l[2] = 0.0;
+    q.d_q[2] = 0.0;
+    assert_eq!(
+        broadside_ascent_limit(&q),
+        None,
+        "no heave drag: no finite limit"
+    );
 }

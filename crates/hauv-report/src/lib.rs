@@ -16,4 +16,6 @@ pub use atomic_file::{
     FileId, MAX_SYMLINK_HOPS, check_distinct, check_not_inside, write_file_atomic,
 };
 pub use output_dir::{OutputDir, StagedFiles, cleanup_on_exit};
-pub use writers::{ModeComparison, ReportError, first_null, fmt_f64, timeseries_csv, write_run};
+pub use writers::{
+    Envelope, ModeComparison, ReportError, envelope, first_null, fmt_f64, timeseries_csv, write_run,
+};

@@ -137,6 +137,10 @@ pub fn timeseries_csv(run: &Run) -> Result<String, ReportError> {
     header.extend(["thrust1", "thrust2", "thrust3", "eps_p_cmd", "eps_b_cmd"].map(String::from));
     header.extend(six("unmet"));
     header.push("flagged".into());
+    header.extend(["V_internal", "almost_solved", "box_excess"].map(String::from));
+    header.extend(six("shortfall"));
+    header.extend(six("held_integral"));
+    header.extend(six("held_beta"));
     w.write_record(&header).expect("in-memory");
     for r in &run.log.records {
         let mut row: Vec<f64> = vec![r.t];
@@ -151,6 +155,10 @@ pub fn timeseries_csv(run: &Run) -> Result<String, ReportError> {
         row.extend(r.thrust.iter().chain(&r.eps_cmd));
         row.extend(r.unmet.iter());
         row.push(if r.flagged { 1.0 } else { 0.0 });
+        let bit = |b: bool| if b { 1.0 } else { 0.0 };
+        row.extend([r.v_internal, bit(r.almost_solved), r.box_excess]);
+        row.extend(r.shortfall.iter());
+        row.extend(r.held_integral.map(bit).iter().chain(&r.held_beta.map(bit)));
         if let Some(k) = row.iter().position(|x| !x.is_finite()) {
             return Err(ReportError::NonFinite {
                 file: "timeseries.csv".into(),
@@ -173,12 +181,47 @@ fn f(x: f64, d: usize) -> String {
 /// report.html: built with maud, which escapes every interpolated string (mission and phase
 /// names come from the user's file); only the SVG figures, which plotters generated and
 /// escaped itself, are inserted as markup.
+/// The plant's envelope with its real actuators, for report.html and run.json.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Envelope {
+    /// Level-flight speed above which the open-loop heave–pitch mode grows
+    /// ([`hauv_model::heave_pitch_boundary`], 0.3–1 m/s to 5 mm/s) \[m/s\], or why it was
+    /// not found.
+    pub heave_pitch_boundary: Result<f64, String>,
+    /// Fastest broadside ascent the ballast alone holds ([`hauv_model::broadside_ascent_limit`])
+    /// \[m/s\]; `None` without heave damping.
+    pub broadside_ascent_limit: Option<f64>,
+}
+
+/// [`Envelope`] of a plant.
+///
+/// # Example
+/// ```
+/// let e = hauv_report::envelope(&hauv_model::VehicleParams::folaga());
+/// assert!((e.heave_pitch_boundary.unwrap() - 0.65).abs() < 0.01);
+/// assert!(e.broadside_ascent_limit.unwrap() < 0.25); // the paper's ascent rate, out of reach broadside
+/// ```
+pub fn envelope(params: &VehicleParams) -> Envelope {
+    let boundary = params
+        .clone()
+        .validated("the plant")
+        .map_err(|e| e.to_string())
+        .and_then(|p| {
+            hauv_model::heave_pitch_boundary(&hauv_model::Plant::new(p), 0.3, 1.0, 0.005)
+        });
+    Envelope {
+        heave_pitch_boundary: boundary,
+        broadside_ascent_limit: hauv_model::broadside_ascent_limit(params),
+    }
+}
+
 fn html(
     run: &Run,
     metrics: &Metrics,
     figures: &[(&str, String)],
     mission: &Mission,
     comparison: &[ModeComparison],
+    envelope: &Envelope,
 ) -> String {
     use maud::{DOCTYPE, PreEscaped, html};
     let page = html! {
@@ -248,6 +291,21 @@ fn html(
                         ", solved at reduced accuracy: " (metrics.almost_solved_samples)
                     }
                     "."
+                }
+                h2 { "The vehicle's envelope with its real actuators" }
+                p {
+                    "Level flight: the open-loop heave–pitch mode (jets, ballast and battery as inputs) "
+                    @match &envelope.heave_pitch_boundary {
+                        Ok(u) => { "loses stability above " (f(*u, 3)) " m/s (trim and linearisation swept, bisected to 5 mm/s)" }
+                        Err(e) => { "has no stability boundary between 0.3 and 1 m/s here: " (e) }
+                    }
+                    "; for the Fòlaga the closed loop holds a transit up to 0.575 m/s (position error < 1 m, |θ| < 10°: "
+                    code { "cargo run --release -p hauv-sim --example transit_sweep" } "). "
+                    @if let Some(w) = envelope.broadside_ascent_limit {
+                        "Ascent: the ballast alone lifts a level, broadside hull at most " (f(w, 3)) " m/s; "
+                    }
+                    "the paper's 0.25 m/s is flown as a powered climb along the hull's axis at 30° of pitch (the built-in "
+                    code { "sampling-pitched" } " mission)."
                 }
                 @if !comparison.is_empty() {
                     h2 { "Actuation modes on this mission" }
@@ -358,6 +416,7 @@ pub fn write_run(
         name: "figures".into(),
         msg,
     })?;
+    let env = envelope(params);
     let mut summary = json!({
         "mission": mission,
         "parameters": params,
@@ -371,6 +430,7 @@ pub fn write_run(
         "final_state": { "eta": run.final_state.eta.as_slice(), "nu": run.final_state.nu.as_slice(), "eps_p": run.final_state.eps.p.as_slice(), "eps_b": run.final_state.eps.b },
         "actuation": run.actuation,
         "comparison": comparison,
+        "envelope": {},
         "status": match &run.failure {
             None => "completed",
             Some(hauv_sim::SimError::Interrupted { .. }) => "interrupted",
@@ -379,6 +439,13 @@ pub fn write_run(
     });
     if let Some(e) = &run.failure {
         summary["failure"] = json!(e.to_string());
+    }
+    match &env.heave_pitch_boundary {
+        Ok(u) => summary["envelope"]["heave_pitch_boundary"] = json!(u),
+        Err(e) => summary["envelope"]["heave_pitch_boundary_error"] = json!(e),
+    }
+    if let Some(w) = env.broadside_ascent_limit {
+        summary["envelope"]["broadside_ascent_limit"] = json!(w);
     }
     if let Some(field) = first_null(&summary) {
         return Err(ReportError::NonFinite {
@@ -397,7 +464,7 @@ pub fn write_run(
     }
     out.write(
         "report.html",
-        &html(run, &metrics, &figures, mission, comparison),
+        &html(run, &metrics, &figures, mission, comparison, &env),
     )?;
     Ok(())
 }

@@ -16,9 +16,15 @@ use std::collections::BTreeMap;
 pub struct Phase {
     /// Name, used in the metrics (e.g. `transit`, `sampling`, `resurface`).
     pub name: String,
-    /// Target `[x north, y east, z down, ψ]` in m and rad (roll and pitch targets are 0).
+    /// Target `[x north, y east, z down, ψ]` in m and rad (the roll target is 0; the pitch
+    /// target is `pitch`).
     #[serde(deserialize_with = "hauv_model::exact::array")]
     pub to: [f64; 4],
+    /// Pitch target θ \[rad\], nose up positive (NED/FRD), 0 when absent: a pitched path
+    /// — a climb or dive along the hull's axis — instead of a level one. At most
+    /// [`MAX_PITCH_TARGET`]; it moves at ≤ `w_max` like the heading.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub pitch: f64,
     /// Speed bound along the path \[m/s\].
     pub v_max: f64,
     /// Bound on the heading rate \[rad/s\].
@@ -29,6 +35,15 @@ pub struct Phase {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub why: Option<String>,
 }
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
+/// Largest pitch target a phase may ask \[rad\]: 45°, well inside the kinematics' 60° guard
+/// (a climb along the hull at 45° already needs W·BG·sin 45° ≈ 4.3 N·m of battery moment, all
+/// but the whole ±4.4 N·m of the Fòlaga's travel).
+pub const MAX_PITCH_TARGET: f64 = std::f64::consts::FRAC_PI_4;
 
 /// Multiplicative errors of the controller's parameter estimates (1 = exact).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -299,7 +314,28 @@ impl Mission {
         .expect("the built-in mission parses")
     }
 
-    /// A built-in mission by name: `sampling` (Sec. V, the paper's) or `sampling-real`.
+    /// The paper's job done with the real actuators (`missions/sampling-pitched.json`): the
+    /// paper's station (361 m away, 30 m deep) reached at the fastest transit the closed loop
+    /// holds with margin, the same four minutes of sampling, and the paper's 0.25 m/s ascent
+    /// flown as a powered climb along the hull's axis at 30° of pitch instead of a level,
+    /// broadside one the ballast cannot give; `actuation: allocation`.
+    ///
+    /// # Example
+    /// ```
+    /// let m = hauv_sim::Mission::sampling_pitched();
+    /// assert_eq!(m.actuation, hauv_sim::Actuation::Allocation);
+    /// assert!(m.phases.iter().any(|p| p.pitch > 0.0)); // a pitched climb
+    /// ```
+    pub fn sampling_pitched() -> Self {
+        from_json_str(
+            include_str!("../missions/sampling-pitched.json"),
+            "built-in mission sampling-pitched",
+        )
+        .expect("the built-in mission parses")
+    }
+
+    /// A built-in mission by name: `sampling` (Sec. V, the paper's), `sampling-real` or
+    /// `sampling-pitched`.
     ///
     /// # Example
     /// ```
@@ -310,6 +346,7 @@ impl Mission {
         match name {
             "sampling" => Some(Self::sampling()),
             "sampling-real" => Some(Self::sampling_real()),
+            "sampling-pitched" => Some(Self::sampling_pitched()),
             _ => None,
         }
     }
@@ -362,6 +399,17 @@ impl Mission {
                     format!(
                         "expected a heading within ±{MAX_ANGLE:.0} rad, found {}",
                         fmt_num(p.to[3])
+                    ),
+                ));
+            }
+            if !(p.pitch.is_finite() && p.pitch.abs() <= MAX_PITCH_TARGET) {
+                return Err(bad(
+                    src,
+                    &f("pitch"),
+                    format!(
+                        "expected a pitch target within ±{} rad (45°), found {}",
+                        fmt_num(MAX_PITCH_TARGET),
+                        fmt_num(p.pitch)
                     ),
                 ));
             }
@@ -516,7 +564,7 @@ impl Mission {
         let mut legs = Vec::new();
         let mut windows = Vec::new();
         for p in &self.phases {
-            let to = [p.to[0], p.to[1], p.to[2], 0.0, 0.0, p.to[3]];
+            let to = [p.to[0], p.to[1], p.to[2], 0.0, p.pitch, p.to[3]];
             let leg = SigmoidLeg::between(&from, &to, t, p.v_max, p.w_max);
             let arrive = leg.t_end();
             windows.push(PhaseWindow {

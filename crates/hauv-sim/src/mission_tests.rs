@@ -78,6 +78,21 @@ fn each_phase_has_a_target_in_the_water_and_positive_bounded_rates() {
         }
     }
     ok(|m| m.phases[0].hold = 0.0);
+    // a pitched path: up to ±45°, nose up or down, and the reference carries it
+    ok(|m| m.phases[2].pitch = MAX_PITCH_TARGET);
+    ok(|m| m.phases[2].pitch = -MAX_PITCH_TARGET);
+    for bad in [
+        beyond(MAX_PITCH_TARGET),
+        -beyond(MAX_PITCH_TARGET),
+        f64::NAN,
+    ] {
+        named("phases[2].pitch", |m| m.phases[2].pitch = bad);
+    }
+    let mut m = Mission::sampling();
+    m.phases[1].pitch = 0.3;
+    let (r, w) = m.reference();
+    assert!((r.at(w[1].arrive + 1.0).eta[4] - 0.3).abs() < 1e-3);
+    assert!(r.at(0.0).eta[4].abs() < 1e-100); // the sigmoid's far tail
     named("phases[2].hold", |m| m.phases[2].hold = -1e-12);
     named("phases[2].hold", |m| m.phases[2].hold = f64::INFINITY);
 }
@@ -189,9 +204,17 @@ fn the_built_in_missions_are_found_by_name() {
         Mission::builtin("sampling-real"),
         Some(Mission::sampling_real())
     );
+    assert_eq!(
+        Mission::builtin("sampling-pitched"),
+        Some(Mission::sampling_pitched())
+    );
     assert_ne!(Mission::sampling(), Mission::sampling_real());
     assert_eq!(Mission::builtin("Sampling"), None);
-    for m in [Mission::sampling(), Mission::sampling_real()] {
+    for m in [
+        Mission::sampling(),
+        Mission::sampling_real(),
+        Mission::sampling_pitched(),
+    ] {
         m.validated("built-in")
             .expect("a built-in mission is valid");
     }

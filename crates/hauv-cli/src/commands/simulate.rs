@@ -11,8 +11,9 @@ pub struct Args {
     /// Mission file (JSON); default: the built-in mission named by --builtin.
     #[arg(long, conflicts_with = "builtin")]
     mission: Option<PathBuf>,
-    /// Built-in mission: `sampling` (the paper's Sec. V) or `sampling-real` (what the real
-    /// actuators can fly; actuation `allocation`).
+    /// Built-in mission: `sampling` (the paper's Sec. V), `sampling-real` (what the real
+    /// actuators can fly; actuation `allocation`) or `sampling-pitched` (the paper's station
+    /// and ascent rate with the real actuators: a pitched, powered climb).
     #[arg(long, default_value = "sampling")]
     builtin: String,
     /// Plant parameter file (JSON); default: the built-in Fòlaga set.
@@ -109,7 +110,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         None => (
             Mission::builtin(&args.builtin).ok_or_else(|| {
                 CliError::Input(format!(
-                    "--builtin: expected sampling or sampling-real, found `{}`",
+                    "--builtin: expected sampling, sampling-real or sampling-pitched, found `{}`",
                     args.builtin
                 ))
             })?,
