@@ -151,14 +151,7 @@ impl Record {
     /// assert_eq!(rec.z_actuated()[3], 0.0);
     /// ```
     pub fn z_actuated(&self) -> nalgebra::SVector<f64, 12> {
-        nalgebra::SVector::<f64, 12>::from_fn(|j, _| {
-            let (v, i) = if j < 6 {
-                (&self.z1, j)
-            } else {
-                (&self.z2, j - 6)
-            };
-            if self.actuated[i] { v[i] } else { 0.0 }
-        })
+        self.z_where(true)
     }
     /// $(z_1, z_2)$ over the passive DOF, stacked (zero when every DOF is actuated).
     ///
@@ -170,13 +163,22 @@ impl Record {
     /// assert_eq!(rec.z_internal().norm(), 0.0); // the paper's mode: all six actuated
     /// ```
     pub fn z_internal(&self) -> nalgebra::SVector<f64, 12> {
+        self.z_where(false)
+    }
+
+    /// $(z_1, z_2)$ stacked, kept where the DOF's `actuated` flag equals `actuated`.
+    fn z_where(&self, actuated: bool) -> nalgebra::SVector<f64, 12> {
         nalgebra::SVector::<f64, 12>::from_fn(|j, _| {
             let (v, i) = if j < 6 {
                 (&self.z1, j)
             } else {
                 (&self.z2, j - 6)
             };
-            if self.actuated[i] { 0.0 } else { v[i] }
+            if self.actuated[i] == actuated {
+                v[i]
+            } else {
+                0.0
+            }
         })
     }
 }
