@@ -281,3 +281,60 @@ fn qp_data_are_the_documented_objective() {
     );
     assert!((pr.q - q_expect).amax() <= 1e-12 * q_expect.amax().max(1.0));
 }
+
+/// The shortfall the controller's anti-windup reads. Fast DOF: the unmet part counts only
+/// beyond 1 % of the jets' reach there (surge: 0.2 N of 20 N): from rest the stern jet slews
+/// 1 N in a 50-ms sample, so 1.15 N leaves 0.15 N unmet (not short) and 1.25 N leaves 0.25 N
+/// (short, by exactly the unmet part). Passive roll: all of its demand.
+#[test]
+fn a_fast_dof_is_short_only_beyond_one_percent_of_its_reach() {
+    let p = VehicleParams::folaga();
+    for (demand, short) in [(1.15, false), (1.25, true)] {
+        let mut a = alloc(&p);
+        let al = a.allocate(&input(
+            &p,
+            [demand, 0.0, 0.0, 0.3, 0.0, 0.0],
+            p.eps_b_neutral(),
+            0.0,
+        ));
+        assert!(
+            (al.unmet[0] - (demand - 1.0)).abs() < 1e-3,
+            "{:?}",
+            al.unmet
+        );
+        if short {
+            assert_eq!(al.shortfall[0], al.unmet[0]);
+        } else {
+            assert_eq!(al.shortfall[0], 0.0, "{:?}", al.shortfall);
+        }
+        assert_eq!(
+            al.shortfall[3], 0.3,
+            "roll is passive: all of its demand is short"
+        );
+        assert_eq!(al.shortfall[1], 0.0);
+    }
+}
+
+/// Slow DOF: short only when no ε-rate with a say in it can still move the way the gap needs.
+/// Mid-tank, a small downward demand is the servo's lag, not a shortfall; with the tank full
+/// the same demand (fill more) is short by the gap τ_ref − planned, and an upward one (empty)
+/// is not.
+#[test]
+fn a_slow_dof_is_short_only_when_its_rates_are_pinned() {
+    let p = VehicleParams::folaga();
+    let demand = |t3: f64, eps_b: f64| {
+        let mut a = alloc(&p);
+        a.allocate(&input(&p, [0.0, 0.0, t3, 0.0, 0.0, 0.0], eps_b, 0.0))
+    };
+    let mid = demand(0.5, p.eps_b_neutral());
+    assert!(mid.eps_rate.b_rate > 0.0);
+    assert_eq!(mid.shortfall[2], 0.0, "{:?}", mid.shortfall);
+    let full = demand(0.5, p.eps_b_max);
+    assert_eq!(full.eps_rate.b_rate, 0.0, "nothing left to fill");
+    let gap = full.reference[2] - full.planned[2];
+    assert!(gap > 0.4, "{gap}");
+    assert_eq!(full.shortfall[2], gap);
+    let up = demand(-0.5, p.eps_b_max);
+    assert!(up.eps_rate.b_rate < 0.0);
+    assert_eq!(up.shortfall[2], 0.0, "{:?}", up.shortfall);
+}
