@@ -139,9 +139,18 @@ proptest! {
         prop_assert!(status.is_solved());
         let exact = enumerate(&pr);
         let (fx, fe) = (pr.objective(&x), pr.objective(&exact));
-        // interior-point accuracy: objective to 1e-7 of its scale, the point to 1e-4 (scaled units)
+        // interior-point accuracy: the objective to 1e-7 of its scale (clarabel's 1e-8 gap)
         prop_assert!((fx - fe).abs() <= 1e-7 * (1.0 + fe.abs()), "objective {fx} vs {fe}");
-        prop_assert!((x - exact).amax() <= 1e-4, "{x} vs {exact}");
+        // and the point as far as the objective determines it: at the constrained minimiser
+        // e, f(x) − f(e) ≥ ½ (x − e)ᵀP(x − e) for any feasible x, so the P-weighted distance is
+        // bounded by the objective's error (up to 1e-12 of rounding). An absolute bound on the
+        // point would be wrong where P is flat: the battery's Hessian entry is ≈ 1/300 of the
+        // jets' (its penalty scaled to its small authority), and there 1e-8 of objective
+        // leaves 1.5e-3 of battery rate undetermined (seen: the regression file's last case).
+        let d = x - exact;
+        let pd = 0.5 * (d.transpose() * pr.p * d)[0];
+        prop_assert!(pd <= (fx - fe) + 1e-12 * (1.0 + fe.abs()),
+            "½ dᵀPd = {pd} > f(x) − f(e) = {}: {x} vs {exact}", fx - fe);
     }
 }
 
