@@ -9,7 +9,7 @@ use hauv_model::{
 /// Sweeping `linearize` over trim speeds locates the sign change of the heave–pitch mode's
 /// real part: stable at 0.5 m/s (the oscillation the metacentric height gives), unstable in an
 /// oscillation at 1 m/s (λ ≈ 0.25 ± 0.11i). Bisection to 5 mm/s puts the boundary at
-/// 0.650 m/s — above the 0.45 m/s where the Munk moment alone beats W·BG with the flight path
+/// 0.651 m/s — above the 0.45 m/s where the Munk moment alone beats W·BG with the flight path
 /// frozen, because free heave relieves the angle of attack. A coarse sweep at 0.05 m/s steps,
 /// independent of the bisection, brackets the same crossing.
 #[test]
