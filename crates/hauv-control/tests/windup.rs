@@ -70,10 +70,13 @@ proptest! {
         eta_d in prop::array::uniform6(-2.0f64..2.0),
         integral in prop::array::uniform6(-50.0f64..50.0),
         s in shortfall(),
+        real in any::<bool>(),
     ) {
         let p = VehicleParams::folaga();
         let (ctl, r, m) = setup(eta, eta_d, integral);
-        let mut ctl = ctl.with_services(dof_services(&p));
+        // the Fòlaga's real services, or a vehicle with every DOF served (still short at times)
+        let services = if real { dof_services(&p) } else { IDEAL_SERVICES };
+        let mut ctl = ctl.with_services(services);
         let out = ctl.compute(&r, &m).unwrap();
         let before = tau(&ctl, &r, &m);
         let s = Vector6::from(s);
@@ -90,9 +93,11 @@ proptest! {
         }
         // roll (passive): the body-frame roll component of the increment is zero,
         // (J⁻¹ Δ∫)₄ = 0
-        let j_inv = hauv_model::jacobian_inverse(&m.eta).unwrap();
-        let body = j_inv * (ctl.state.integral - int0);
-        prop_assert!(body[3].abs() <= 1e-12 * (1.0 + body.amax()), "roll integrated: {}", body[3]);
+        if real {
+            let j_inv = hauv_model::jacobian_inverse(&m.eta).unwrap();
+            let body = j_inv * (ctl.state.integral - int0);
+            prop_assert!(body[3].abs() <= 1e-12 * (1.0 + body.amax()), "roll integrated: {}", body[3]);
+        }
     }
 
     /// Adaptation: the step of F = Q(z₂)ᵀβ never has the sign of a DOF's shortfall, and a
@@ -102,10 +107,12 @@ proptest! {
         eta in prop::array::uniform6(-0.3f64..0.3),
         eta_d in prop::array::uniform6(-0.5f64..0.5),
         s in shortfall(),
+        real in any::<bool>(),
     ) {
         let p = VehicleParams::folaga();
         let (ctl, r, m) = setup(eta, eta_d, [0.0; 6]);
-        let mut ctl = ctl.with_services(dof_services(&p));
+        let services = if real { dof_services(&p) } else { IDEAL_SERVICES };
+        let mut ctl = ctl.with_services(services);
         let out = ctl.compute(&r, &m).unwrap();
         let s = Vector6::from(s);
         ctl.advance_with(&out, &r, &m, &s);
@@ -142,4 +149,65 @@ proptest! {
         prop_assert_eq!(&a.state, &b.state);
         prop_assert!(a.state.held.integral.iter().chain(&a.state.held.beta).all(|h| !h));
     }
+}
+
+/// Nothing short and roll passive (the Fòlaga's services): the shortcut for the paper's case
+/// must not be taken — roll still gets no integral and its β is reset — while the β of the
+/// other DOF adapt from where they were (not reset), and a held, actuated DOF keeps its β.
+#[test]
+fn a_passive_dof_is_left_out_even_when_nothing_is_short() {
+    let p = VehicleParams::folaga();
+    let (ctl, r, m) = setup([0.1, -0.2, 0.3, 0.05, -0.04, 0.2], [0.0; 6], [1.0; 6]);
+    let mut ctl = ctl.with_services(dof_services(&p));
+    ctl.state.beta.iter_mut().for_each(|b| *b = 1.0);
+    let out = ctl.compute(&r, &m).unwrap();
+    let int0 = ctl.state.integral;
+    ctl.advance_with(&out, &r, &m, &Vector6::zeros());
+    let j_inv = hauv_model::jacobian_inverse(&m.eta).unwrap();
+    let body = j_inv * (ctl.state.integral - int0);
+    assert!(body[3].abs() < 1e-15, "roll integrated: {body}");
+    assert!(body[0].abs() > 1e-4, "surge integrates: {body}");
+    let l = ctl.settings.fuzzy.rules();
+    assert!(
+        ctl.state.beta[3 * l..4 * l].iter().all(|b| *b == 0.0),
+        "{:?}",
+        ctl.state.beta
+    );
+    for i in [0, 1, 2, 4, 5] {
+        let b = &ctl.state.beta[i * l..(i + 1) * l];
+        assert!(
+            b.iter().all(|x| (x - 1.0).abs() < 0.1 && *x != 0.0),
+            "DOF {i}: {b:?}"
+        );
+    }
+    // a held, actuated DOF keeps its β exactly
+    let mut short = Vector6::zeros();
+    short[0] = out.z2[0].signum() * -1.0; // the adaptation would push F₁ that way: held
+    let before = ctl.state.beta.clone();
+    let out = ctl.compute(&r, &m).unwrap();
+    ctl.advance_with(&out, &r, &m, &short);
+    assert!(ctl.state.held.beta[0]);
+    assert_eq!(&ctl.state.beta[..l], &before[..l]);
+}
+
+/// The passive DOF's share of the bookkeeping, computed independently: with roll passive,
+/// V_internal = ½ z₁,₄² + ½ M₄₄ z₂,₄² (M of the controller's model), and V₁, V₂ leave roll out.
+#[test]
+fn the_internal_share_is_the_passive_dofs_quadratic_form() {
+    let p = VehicleParams::folaga();
+    let (ctl, r, mut m) = setup([0.1, -0.2, 0.3, 0.05, -0.04, 0.2], [0.0; 6], [1.0; 6]);
+    m.nu = Vector6::new(0.2, -0.1, 0.05, 0.3, -0.2, 0.1);
+    let ctl = ctl.with_services(dof_services(&p));
+    let out = ctl.compute(&r, &m).unwrap();
+    let t = hauv_model::model_terms(&ctl.params, ctl.settings.form, &m.eta, &m.nu, &m.eps).unwrap();
+    let mm = t.mass_matrix();
+    let v_int = 0.5 * out.z1[3].powi(2) + 0.5 * mm[(3, 3)] * out.z2[3].powi(2);
+    assert!(
+        (out.v_internal - v_int).abs() <= 1e-14 * v_int.max(1.0),
+        "{} vs {v_int}",
+        out.v_internal
+    );
+    let mut z1a = out.z1;
+    z1a[3] = 0.0;
+    assert!((out.v1 - 0.5 * z1a.norm_squared()).abs() <= 1e-15);
 }
