@@ -182,7 +182,7 @@ fn a_passive_dof_is_left_out_even_when_nothing_is_short() {
     }
     // a held, actuated DOF keeps its β exactly
     let mut short = Vector6::zeros();
-    short[0] = out.z2[0].signum() * -1.0; // the adaptation would push F₁ that way: held
+    short[0] = -out.z2[0].signum(); // the adaptation would push F₁ that way: held
     let before = ctl.state.beta.clone();
     let out = ctl.compute(&r, &m).unwrap();
     ctl.advance_with(&out, &r, &m, &short);
