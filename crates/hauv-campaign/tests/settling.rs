@@ -199,3 +199,20 @@ fn without_adaptation_the_loop_is_the_position_velocity_block() {
         }
     }
 }
+
+/// With the real actuators the passive roll is outside the argument, so its loop does not set
+/// τ*: a roll loop made the slowest (K₁ = 0.002) is τ* in the paper's mode and ignored in
+/// `allocation`, where the slowest served DOF (sway) sets it.
+#[test]
+fn a_passive_dof_does_not_set_the_settling_time_with_the_real_actuators() {
+    let p = hauv_model::VehicleParams::folaga();
+    let mut m = hauv_sim::Mission::sampling();
+    m.controller.k1[3] = 0.002;
+    let (tau_paper, dof_paper) = slowest(&m, &p).unwrap();
+    assert_eq!(dof_paper, 3, "roll is the slowest loop: {tau_paper} s");
+    assert!(tau_paper > 200.0);
+    m.actuation = hauv_sim::Actuation::Allocation;
+    let (tau, dof) = slowest(&m, &p).unwrap();
+    assert_eq!(dof, 1, "sway, not the passive roll");
+    assert!((tau - 96.088).abs() < 1e-3, "{tau}");
+}
