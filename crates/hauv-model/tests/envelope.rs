@@ -61,4 +61,17 @@ fn a_broadside_ascent_holds_about_0_12_m_s() {
         None,
         "no heave drag: no finite limit"
     );
+    // linear drag alone: the lift over d_l, not the quadratic formula's 0/0
+    let mut lin = (*p).clone();
+    lin.d_q[2] = 0.0;
+    let w_lin = broadside_ascent_limit(&lin).unwrap();
+    assert!((w_lin - lift / p.d_l[2]).abs() < 1e-12 * w_lin, "{w_lin}");
+    // quadratic drag alone: √(lift / d_q)
+    let mut quad = (*p).clone();
+    quad.d_l[2] = 0.0;
+    let w_quad = broadside_ascent_limit(&quad).unwrap();
+    assert!(
+        (w_quad - (lift / p.d_q[2]).sqrt()).abs() < 1e-12 * w_quad,
+        "{w_quad}"
+    );
 }
