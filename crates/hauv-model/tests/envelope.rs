@@ -34,6 +34,22 @@ fn the_coupled_heave_pitch_mode_loses_stability_near_0_65_m_s() {
     assert!(heave_pitch_boundary(&plant, 0.3, 0.5, 0.005).is_err());
     assert!(heave_pitch_boundary(&plant, 0.7, 1.0, 0.005).is_err());
     assert!(heave_pitch_boundary(&plant, 1.0, 0.5, 0.005).is_err());
+    // a bracket or tolerance that is not one is refused before any trim, naming what it expected
+    for (lo, hi, tol) in [
+        (f64::NAN, 1.0, 0.005),
+        (0.3, f64::INFINITY, 0.005),
+        (-0.1, 1.0, 0.005),
+        (0.5, 0.5, 0.005),
+        (0.3, 1.0, 0.0),
+        (0.3, 1.0, -1.0),
+        (0.3, 1.0, f64::NAN),
+    ] {
+        let e = heave_pitch_boundary(&plant, lo, hi, tol).unwrap_err();
+        assert!(
+            e.starts_with("expected 0 ≤ lo < hi and tol > 0"),
+            "({lo}, {hi}, {tol}): {e}"
+        );
+    }
 }
 
 /// The broadside ascent the ballast holds: the lift of an emptied tank from neutral,
