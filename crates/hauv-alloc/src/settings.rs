@@ -37,9 +37,11 @@ pub struct AllocSettings {
     pub horizon: f64,
     /// Time constant $T_f$ of the low-pass filter on the slow demand \[s\]: 0.1 s, five control
     /// samples at 50 Hz — it only takes the sample-to-sample jitter out of what the ε-rates
-    /// chase. Measured: 2 s (the value before) put 2 s of extra lag into a loop already lagged by
-    /// the force servo, and the heave–pitch loop limit-cycled on a 2-h hold (37.6 kg of water
-    /// pumped, ±0.18 m, ±7°); 1 s: 0.056 m RMS; 0.5 s: 2.5 mm; 0.1 s: 0.4 mm.
+    /// chase. Measured on `sampling-real` with a 2-h hold and the present controller: with all
+    /// the settings before (T_f = 2 s, H = 10 s, one ε penalty) the heave–pitch loop limit-cycled
+    /// (37.6 kg of water pumped, ±0.18 m, ±7°; 18.5 kg with the controller before, which wound up
+    /// roll instead); with the penalties scaled and H = 10 s, T_f = 1 s: 0.056 m RMS while
+    /// sampling, 0.5 s: 2.5 mm; with H = 5 s, 0.1 s: 0.4 mm.
     pub filter_time: f64,
     /// Iteration cap of clarabel: 50 (a solve here takes 7–12) — the only budget of a solve.
     /// There is no wall-clock cap: a 50 ms one (one control sample) was hit when a loaded
