@@ -111,3 +111,26 @@ fn tau_max_is_the_reach_of_the_jets() {
         );
     }
 }
+
+/// The threshold is relative, 10⁻⁹ of the largest reach of each kind: a lateral jet tilted
+/// by 10⁻⁸ out of its plane (4·10⁻⁸ N of heave against 2·10⁻⁸ N) makes heave fast, one tilted
+/// by 10⁻⁹ (4·10⁻⁹ N) does not; a ballast tank 4 nm off the centre line (7.8·10⁻¹⁰ N·m/s of roll
+/// against 2.0·10⁻¹⁰) makes roll slow, one 0.25 nm off does not. Rounding-level reach is no
+/// actuator; anything above it is classed, however weak — the reach itself is reported.
+#[test]
+fn the_service_threshold_is_one_part_in_a_billion_of_the_largest_reach() {
+    let tilted = |dz: f64| {
+        let mut p = VehicleParams::folaga();
+        p.jets[1].direction = [0.0, 1.0, dz];
+        dof_services(&p)[2]
+    };
+    assert_eq!(tilted(1e-8), Service::Fast);
+    assert_eq!(tilted(1e-9), Service::Slow);
+    let offset = |y: f64| {
+        let mut p = VehicleParams::folaga();
+        p.r_b[1] = y;
+        dof_services(&p)[3]
+    };
+    assert_eq!(offset(4e-9), Service::Slow);
+    assert_eq!(offset(2.5e-10), Service::Passive);
+}
