@@ -71,8 +71,10 @@
 pub mod fallback;
 mod qp;
 mod settings;
+mod shortfall;
 
 pub use qp::{
     AllocError, AllocInput, AllocStatus, Allocation, Allocator, CLAMP_FLAG, NV, Problem, Solve,
 };
 pub use settings::{AllocSettings, MAX_TIME, MAX_WEIGHT, MIN_PENALTY};
+pub use shortfall::FAST_SHORT_FRACTION;

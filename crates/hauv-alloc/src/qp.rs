@@ -3,6 +3,7 @@
 
 use crate::fallback::clipped_wls;
 use crate::settings::AllocSettings;
+use crate::shortfall::{self, Rate};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
@@ -132,7 +133,7 @@ pub struct Allocation {
     pub planned: Vector6<f64>,
     /// The part of $\tau_d$ the actuators cannot deliver *now or at their limits*, per DOF —
     /// what the controller's anti-windup reads: in a fast DOF the unmet part when it exceeds
-    /// 1 % of the jets' reach there (the thrust penalty leaves ≈ 10⁻³ of a demand unmet by
+    /// [`FAST_SHORT_FRACTION`](crate::FAST_SHORT_FRACTION) (1 %) of the jets' reach there (the thrust penalty leaves ≈ 10⁻³ of a demand unmet by
     /// design); in a slow DOF the gap $\tau_{ref} - (Bu - GHr)$ when the ε-rate that serves it
     /// is pinned at a bound of its box (rate limit, or tank or travel at the horizon) on the
     /// side the gap needs — a rate inside its box is the loop's lag, not a shortfall; in a
@@ -720,29 +721,18 @@ impl Allocator {
     ) -> Vector6<f64> {
         Vector6::from_fn(|i, _| match self.services[i] {
             Service::Passive => unmet[i],
-            Service::Fast => {
-                if unmet[i].abs() > 0.01 * self.jet_reach[i] {
-                    unmet[i]
-                } else {
-                    0.0
-                }
-            }
+            Service::Fast => shortfall::fast(unmet[i], self.jet_reach[i]),
             Service::Slow => {
-                let gap = pr.reference[i] - planned[i];
-                let row = (N_JETS..NV).map(|k| pr.a[(i, k)].abs()).fold(0.0, f64::max);
-                // can any ε-rate with a say in this DOF still move the way the gap needs?
-                let free = (N_JETS..NV).any(|k| {
-                    let a = pr.a[(i, k)];
-                    if a.abs() <= hauv_model::SERVICE_THRESHOLD * row {
-                        return false;
-                    }
-                    if gap * a > 0.0 {
-                        x[k] < pr.hi[k] - CLAMP_FLAG
-                    } else {
-                        x[k] > pr.lo[k] + CLAMP_FLAG
+                let rates: [Rate; NV - N_JETS] = std::array::from_fn(|r| {
+                    let k = N_JETS + r;
+                    Rate {
+                        a: pr.a[(i, k)],
+                        x: x[k],
+                        lo: pr.lo[k],
+                        hi: pr.hi[k],
                     }
                 });
-                if free { 0.0 } else { gap }
+                shortfall::slow(pr.reference[i] - planned[i], &rates)
             }
         })
     }

@@ -338,3 +338,32 @@ fn a_slow_dof_is_short_only_when_its_rates_are_pinned() {
     assert!(up.eps_rate.b_rate < 0.0);
     assert_eq!(up.shortfall[2], 0.0, "{:?}", up.shortfall);
 }
+
+/// A demand far beyond what the pump can plan over the horizon pins its rate at the rate
+/// limit (mid-tank, so neither tank bound is near): the DOF is short by the gap between the
+/// reference and the planned force, which the ballast does move (planned ≠ 0), either way.
+#[test]
+fn a_slow_dof_at_its_rate_limit_is_short_by_the_gap() {
+    let p = VehicleParams::folaga();
+    for t3 in [50.0, -50.0] {
+        let mut a = alloc(&p);
+        let al = a.allocate(&input(
+            &p,
+            [0.0, 0.0, t3, 0.0, 0.0, 0.0],
+            p.eps_b_neutral(),
+            0.0,
+        ));
+        // the rate limit, up to clarabel's interior-point rounding (10⁻⁸ relative)
+        let r = al.eps_rate.b_rate.abs();
+        assert!(
+            (r - p.eps_b_rate_max).abs() <= 1e-6 * p.eps_b_rate_max,
+            "{r} vs {}",
+            p.eps_b_rate_max
+        );
+        assert!(al.planned[2].abs() > 0.1, "{:?}", al.planned);
+        assert_eq!(al.planned[2].signum(), t3.signum());
+        let gap = al.reference[2] - al.planned[2];
+        assert_eq!(al.shortfall[2], gap);
+        assert!(gap.abs() > 40.0 && gap.signum() == t3.signum(), "{gap}");
+    }
+}
