@@ -23,13 +23,31 @@ use nalgebra::SVector;
 /// assert!((0..hauv_alloc::NV).all(|i| x[i] >= pr.lo[i] && x[i] <= pr.hi[i])); // inside the box
 /// ```
 pub fn clipped_wls(pr: &Problem) -> SVector<f64, NV> {
-    let zero = SVector::<f64, NV>::zeros().zip_zip_map(&pr.lo, &pr.hi, |v, l, h| v.clamp(l, h));
-    let Some(ch) = pr.p.cholesky() else {
-        return zero;
-    };
-    let x = ch.solve(&(-pr.q));
-    if !x.iter().all(|v| v.is_finite()) {
-        return zero;
-    }
+    let x = unconstrained_minimiser(pr).unwrap_or_else(SVector::zeros);
     x.zip_zip_map(&pr.lo, &pr.hi, |v, l, h| v.clamp(l, h))
+}
+
+/// The minimiser of the objective without its box, $\tilde x^\star = -P^{-1} q$, by a
+/// Cholesky solve; `None` when $P$ is not numerically positive definite or the solve is not
+/// finite. When it lies inside the box it is the QP's solution (the KKT conditions hold with
+/// zero multipliers), which is how [`Allocator::solve_raw`](crate::Allocator::solve_raw)
+/// skips clarabel.
+///
+/// # Example
+/// ```
+/// use hauv_alloc::{AllocInput, AllocSettings, Allocator, fallback::unconstrained_minimiser};
+/// use hauv_model::{Epsilon, VehicleParams};
+/// use nalgebra::Vector6;
+/// let p = VehicleParams::folaga();
+/// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
+/// let mut eta = Vector6::zeros();
+/// eta[2] = 5.0;
+/// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
+/// let pr = a.problem(&AllocInput { tau_d: Vector6::new(0.5, 0.0, 0.0, 0.0, 0.0, 0.1), eta, eps });
+/// let x = unconstrained_minimiser(&pr).unwrap();
+/// assert!((pr.p * x + pr.q).amax() < 1e-12); // the gradient vanishes
+/// ```
+pub fn unconstrained_minimiser(pr: &Problem) -> Option<SVector<f64, NV>> {
+    let x = pr.p.cholesky()?.solve(&(-pr.q));
+    x.iter().all(|v| v.is_finite()).then_some(x)
 }

@@ -1,7 +1,7 @@
 //! The allocation QP (see the crate docs for the formulation), solved by clarabel with the
 //! solver reused between samples.
 
-use crate::fallback::clipped_wls;
+use crate::fallback::{clipped_wls, unconstrained_minimiser};
 use crate::settings::AllocSettings;
 use crate::shortfall::{self, Rate};
 use clarabel::algebra::CscMatrix;
@@ -46,6 +46,9 @@ pub struct AllocInput {
 /// How a sample was solved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AllocStatus {
+    /// No bound active: the objective's unconstrained minimiser lies inside the box, so it is
+    /// the solution (KKT with zero multipliers), computed in closed form without clarabel.
+    Interior,
     /// clarabel: `Solved`.
     Solved,
     /// clarabel: `AlmostSolved` (reduced accuracy, used, counted).
@@ -63,7 +66,7 @@ pub enum AllocStatus {
 pub const CLAMP_FLAG: f64 = 1e-6;
 
 impl AllocStatus {
-    /// `Solved` or `AlmostSolved`.
+    /// `Interior`, `Solved`, `AlmostSolved` or `Clamped`: not a fallback.
     ///
     /// # Example
     /// ```
@@ -108,6 +111,7 @@ impl AllocStatus {
     /// ```
     pub fn name(&self) -> &'static str {
         match self {
+            AllocStatus::Interior => "interior",
             AllocStatus::Solved => "solved",
             AllocStatus::AlmostSolved => "almost-solved",
             AllocStatus::Clamped => "clamped",
@@ -144,7 +148,7 @@ pub struct Allocation {
     pub box_excess: f64,
     /// Solver outcome.
     pub status: AllocStatus,
-    /// clarabel iterations.
+    /// clarabel iterations (0 when it was not called).
     pub iterations: u32,
 }
 
@@ -157,7 +161,7 @@ pub struct Solve {
     pub box_excess: f64,
     /// The outcome.
     pub status: AllocStatus,
-    /// clarabel iterations.
+    /// clarabel iterations (0 when it was not called).
     pub iterations: u32,
 }
 
@@ -179,6 +183,9 @@ pub struct Allocator {
     jet_reach: [f64; 6],
     /// The penalty $\lambda_{r,k}$ of each ε-rate (battery, ballast).
     eps_penalties: [f64; 2],
+    /// The box slacks $s = b - A\tilde x$ of the last solve when it was [`AllocStatus::Interior`]
+    /// (its multipliers are zero); `None` when clarabel solved it.
+    interior_slacks: Option<[f64; NC]>,
     /// Reused buffers of the data updates (no allocation per sample).
     buf_p: Vec<f64>,
     buf_q: Vec<f64>,
@@ -337,6 +344,7 @@ impl Allocator {
             solver,
             u_prev: [0.0; N_JETS],
             tau_filtered: None,
+            interior_slacks: None,
             services: dof_services(params),
             jet_reach,
             eps_penalties,
@@ -535,8 +543,9 @@ impl Allocator {
         }
     }
 
-    /// Solves a problem with the reused clarabel solver: returns the scaled solution, the
-    /// status and the iterations (the fallback's solution when clarabel does not solve it).
+    /// Solves a problem: in closed form when no bound is active ([`AllocStatus::Interior`]),
+    /// else with the reused clarabel solver. Returns the scaled solution, the status and
+    /// clarabel's iterations (the fallback's solution when clarabel does not solve it).
     ///
     /// # Example
     /// ```
@@ -579,6 +588,47 @@ impl Allocator {
     /// assert!(s.status.is_solved() && s.box_excess <= 1e-7);
     /// ```
     pub fn solve_raw(&mut self, pr: &Problem) -> Solve {
+        if let Some(x) = unconstrained_minimiser(pr)
+            && (0..NV).all(|i| pr.lo[i] <= x[i] && x[i] <= pr.hi[i])
+        {
+            let mut s = [0.0; NC];
+            for i in 0..NV {
+                s[i] = pr.hi[i] - x[i];
+                s[NV + i] = x[i] - pr.lo[i];
+            }
+            self.interior_slacks = Some(s);
+            return Solve {
+                x,
+                box_excess: 0.0,
+                status: AllocStatus::Interior,
+                iterations: 0,
+            };
+        }
+        self.solve_clarabel(pr)
+    }
+
+    /// [`Allocator::solve_raw`] without the closed-form shortcut: always clarabel (for
+    /// comparisons and benchmarks).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_alloc::{AllocInput, AllocSettings, AllocStatus, Allocator};
+    /// use hauv_model::{Epsilon, VehicleParams};
+    /// use nalgebra::Vector6;
+    /// let p = VehicleParams::folaga();
+    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
+    /// let mut eta = Vector6::zeros();
+    /// eta[2] = 5.0;
+    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
+    /// // a small demand: no bound is active, and both paths give the minimiser
+    /// let pr = a.problem(&AllocInput { tau_d: Vector6::new(0.5, 0.0, 0.0, 0.0, 0.0, 0.1), eta, eps });
+    /// let closed = a.solve_raw(&pr);
+    /// let ipm = a.solve_clarabel(&pr);
+    /// assert_eq!((closed.status, ipm.status), (AllocStatus::Interior, AllocStatus::Solved));
+    /// assert!((closed.x - ipm.x).amax() < 1e-6);
+    /// ```
+    pub fn solve_clarabel(&mut self, pr: &Problem) -> Solve {
+        self.interior_slacks = None;
         for i in 0..NV {
             self.buf_b[i] = pr.hi[i];
             self.buf_b[NV + i] = -pr.lo[i];
@@ -633,8 +683,9 @@ impl Allocator {
         }
     }
 
-    /// The KKT data of the last clarabel solve: duals $z$ and slacks $s$ of the box rows
-    /// (upper bounds first, then lower).
+    /// The KKT data of the last solve: duals $z$ and slacks $s$ of the box rows (upper bounds
+    /// first, then lower) — clarabel's, or for an [`AllocStatus::Interior`] solve zero
+    /// multipliers and the distances to the bounds.
     ///
     /// # Example
     /// ```
@@ -653,6 +704,9 @@ impl Allocator {
     /// assert_eq!(y.len(), s.len());
     /// ```
     pub fn last_duals(&self) -> (Vec<f64>, Vec<f64>) {
+        if let Some(s) = self.interior_slacks {
+            return (vec![0.0; NC], s.to_vec());
+        }
         (
             self.solver.solution.z.clone(),
             self.solver.solution.s.clone(),

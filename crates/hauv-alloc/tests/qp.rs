@@ -1,5 +1,6 @@
-//! The allocation QP: KKT conditions of clarabel's answer, agreement with an independent exact
-//! solver (enumeration of active sets), bounds never violated, and the fallback.
+//! The allocation QP: KKT conditions of its answer, agreement with an independent exact
+//! solver (enumeration of active sets), the closed-form interior solve against clarabel,
+//! bounds never violated, and the fallback.
 
 use hauv_alloc::{AllocInput, AllocSettings, AllocStatus, Allocator, NV, Problem};
 use hauv_model::{Epsilon, PlantState, VehicleParams};
@@ -98,7 +99,7 @@ proptest! {
         let pr = alloc.problem(&inp);
         let sol = alloc.solve_raw(&pr);
         let (x, status) = (sol.x, sol.status);
-        prop_assert!(status == AllocStatus::Solved, "{status:?}");
+        prop_assert!(matches!(status, AllocStatus::Solved | AllocStatus::Interior), "{status:?}");
         prop_assert!(sol.box_excess <= 1e-7, "raw iterate {} outside the box", sol.box_excess);
         let (z, s) = alloc.last_duals();
         let scale = 1.0 + pr.q.amax() + pr.p.amax();
@@ -152,6 +153,61 @@ proptest! {
         prop_assert!(pd <= (fx - fe) + 1e-12 * (1.0 + fe.abs()),
             "½ dᵀPd = {pd} > f(x) − f(e) = {}: {x} vs {exact}", fx - fe);
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// The closed form is taken exactly when no bound is active, and then it is the minimiser
+    /// clarabel finds. Demands a few newtons from a first sample's, so that the slew bounds are
+    /// active in some cases and not in others. When the sample is `Interior`, clarabel's point
+    /// is no better (its objective ≥ the closed form's, up to 1e-12 of rounding) and lies
+    /// within the P-norm its objective error allows; when it is not, the exact minimiser
+    /// (enumeration) has a bound active, within 1e-9 (its linear solves' rounding on scaled
+    /// variables of order 1).
+    #[test]
+    fn the_closed_form_is_used_exactly_when_no_bound_is_active(
+        t0 in prop::array::uniform6(-3.0f64..3.0),
+        dt in prop::array::uniform6(-2.0f64..2.0),
+        att in prop::array::uniform3(-0.3f64..0.3),
+        sx in 0.0f64..1.0, sb in 0.0f64..1.0,
+    ) {
+        let p = VehicleParams::folaga();
+        let mut alloc = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
+        alloc.allocate(&input(&p, t0, att, sx, sb));
+        let t: [f64; 6] = std::array::from_fn(|i| t0[i] + dt[i]);
+        let pr = alloc.problem(&input(&p, t, att, sx, sb));
+        let closed = alloc.solve_raw(&pr);
+        let ipm = alloc.solve_clarabel(&pr);
+        prop_assert!(ipm.status.is_solved(), "{:?}", ipm.status);
+        if closed.status == AllocStatus::Interior {
+            prop_assert_eq!(closed.iterations, 0);
+            let (fc, fi) = (pr.objective(&closed.x), pr.objective(&ipm.x));
+            let round = 1e-12 * (1.0 + fc.abs());
+            prop_assert!(fc <= fi + round, "closed form {fc} worse than clarabel {fi}");
+            let d = ipm.x - closed.x;
+            let pd = 0.5 * (d.transpose() * pr.p * d)[0];
+            prop_assert!(pd <= (fi - fc) + round, "½ dᵀPd = {pd} > {}", fi - fc);
+        } else {
+            let e = enumerate(&pr);
+            let active = (0..NV).any(|i| e[i] - pr.lo[i] <= 1e-9 || pr.hi[i] - e[i] <= 1e-9);
+            prop_assert!(active, "clarabel called with no bound active: {e}");
+        }
+    }
+}
+
+/// Both paths occur on the draws above (so the proptest tests each): a 0.5-N change of the
+/// surge demand is within the stern jet's 1-N slew per sample, a 5-N change is not.
+#[test]
+fn small_changes_are_interior_and_large_ones_are_not() {
+    let p = VehicleParams::folaga();
+    let status = |t: [f64; 6]| {
+        let mut alloc = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
+        alloc.allocate(&input(&p, [0.8, 0.0, 0.0, 0.0, 0.0, 0.0], [0.0; 3], 0.5, 0.5));
+        alloc.allocate(&input(&p, t, [0.0; 3], 0.5, 0.5)).status
+    };
+    assert_eq!(status([1.3, 0.0, 0.0, 0.0, 0.0, 0.0]), AllocStatus::Interior);
+    assert_eq!(status([5.8, 0.0, 0.0, 0.0, 0.0, 0.0]), AllocStatus::Solved);
 }
 
 #[test]

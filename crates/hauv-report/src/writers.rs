@@ -289,6 +289,7 @@ fn html(
                     @if run.actuation == hauv_sim::Actuation::Allocation {
                         "; allocation samples flagged (fallback): " (metrics.flagged_samples)
                         ", solved at reduced accuracy: " (metrics.almost_solved_samples)
+                        ", with no bound active (closed form): " (metrics.interior_samples)
                     }
                     "."
                 }

@@ -79,6 +79,9 @@ pub struct Run {
     pub flagged_samples: usize,
     /// Allocation samples solved at reduced accuracy.
     pub almost_solved_samples: usize,
+    /// Allocation samples with no bound active, solved in closed form
+    /// ([`AllocStatus::Interior`]).
+    pub interior_samples: usize,
     /// Early signs of trouble seen at the controller rate ([`crate::watch`]): chatter of a
     /// velocity error, a lost heading.
     pub flags: Vec<crate::watch::Flag>,
@@ -123,6 +126,8 @@ pub struct ClosedLoop {
     pub flagged_samples: usize,
     /// Allocation samples clarabel solved at reduced accuracy (`AlmostSolved`).
     pub almost_solved_samples: usize,
+    /// Allocation samples with no bound active, solved in closed form (`Interior`).
+    pub interior_samples: usize,
     /// Watches every sample for chatter and heading loss.
     pub watch: crate::watch::Watch,
 }
@@ -174,6 +179,7 @@ impl ClosedLoop {
             allocator,
             flagged_samples: 0,
             almost_solved_samples: 0,
+            interior_samples: 0,
             watch: crate::watch::Watch::default(),
         }
     }
@@ -187,12 +193,15 @@ impl ClosedLoop {
         }
     }
 
-    /// Counts an allocation sample by its status: a fallback, or a solve at reduced accuracy.
+    /// Counts an allocation sample by its status: a fallback, a solve at reduced accuracy, or
+    /// one in closed form.
     fn tally(&mut self, status: AllocStatus) {
         if status.is_flagged() {
             self.flagged_samples += 1;
         } else if status == AllocStatus::AlmostSolved {
             self.almost_solved_samples += 1;
+        } else if status == AllocStatus::Interior {
+            self.interior_samples += 1;
         }
     }
 
@@ -426,6 +435,7 @@ pub fn simulate_with(
             actuation: mission.actuation,
             flagged_samples: 0,
             almost_solved_samples: 0,
+            interior_samples: 0,
             flags: Vec::new(),
             services: cl.controller.services,
         };
@@ -470,6 +480,7 @@ pub fn simulate_with(
         actuation: mission.actuation,
         flagged_samples: cl.flagged_samples,
         almost_solved_samples: cl.almost_solved_samples,
+        interior_samples: cl.interior_samples,
         flags: cl.watch.flags,
         services: cl.controller.services,
     }
@@ -491,7 +502,9 @@ mod tests {
         );
         for s in [
             AllocStatus::Solved,
+            AllocStatus::Interior,
             AllocStatus::AlmostSolved,
+            AllocStatus::Clamped,
             AllocStatus::Fallback(SolverStatus::MaxIterations),
             AllocStatus::AlmostSolved,
             AllocStatus::Fallback(SolverStatus::NumericalError),
@@ -499,6 +512,9 @@ mod tests {
         ] {
             cl.tally(s);
         }
-        assert_eq!((cl.flagged_samples, cl.almost_solved_samples), (3, 2));
+        assert_eq!(
+            (cl.flagged_samples, cl.almost_solved_samples, cl.interior_samples),
+            (4, 2, 1)
+        );
     }
 }

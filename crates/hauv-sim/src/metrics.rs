@@ -102,6 +102,8 @@ pub struct Metrics {
     pub flagged_samples: usize,
     /// Allocation samples clarabel solved at reduced accuracy.
     pub almost_solved_samples: usize,
+    /// Allocation samples with no bound active, solved in closed form without clarabel.
+    pub interior_samples: usize,
     /// Jet energy $\int \sum_j |u_j|\,|v_j|\,dt$ with $v_j$ the body velocity along jet $j$
     /// (`allocation` only; the useful mechanical work, pump losses not modelled) \[J\].
     pub jet_energy: f64,
@@ -227,6 +229,7 @@ pub fn metrics(run: &Run, params: &hauv_model::VehicleParams) -> Metrics {
         }),
         flagged_samples: run.flagged_samples,
         almost_solved_samples: run.almost_solved_samples,
+        interior_samples: run.interior_samples,
         // each jet's thrust times the speed of its nozzle along its direction, d·(v + ω ∧ r)
         jet_energy: sum(&|r| {
             let v = nalgebra::Vector3::new(r.nu[0], r.nu[1], r.nu[2]);

@@ -213,6 +213,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let samples = (run.t_end / mission.controller.sample_time)
         .round()
         .max(1.0) as usize;
+    if run.actuation == hauv_sim::Actuation::Allocation {
+        text.push_str(&format!(
+            "  allocation: {} of {samples} samples with no bound active (closed form), the rest by clarabel\n",
+            run.interior_samples
+        ));
+    }
     if run.flagged_samples > 0 || run.almost_solved_samples > 0 {
         text.push_str(&format!(
             "  allocation: {} of {samples} samples fell back to clipped least squares (flagged), {} solved at reduced accuracy\n",
