@@ -291,12 +291,18 @@ fn ideal_mode_freezes_eps() {
     assert!(m.phases[1].max_position_error < 0.05, "{:?}", m.phases[1]);
 }
 
-/// The run's counts of fallback samples: with clarabel allowed one iteration every sample of
-/// the real mission falls back (flagged in its record, and counted once), with the default 50
-/// none does and none is solved at reduced accuracy. 40 samples (2 s) of the real mission.
+/// The run's counts of fallback samples: with clarabel allowed one iteration, and jets that
+/// slew 0.01 N/s (a slew bound active at every sample, so none is solved in closed form),
+/// every sample of the real mission falls back (flagged in its record, and counted once);
+/// with the default 50 none does and none is solved at reduced accuracy. 40 samples of the
+/// real mission.
 #[test]
 fn fallback_samples_are_counted_once_each() {
-    let params = ValidParams::folaga();
+    let mut p = hauv_model::VehicleParams::folaga();
+    for j in &mut p.jets {
+        j.slew_rate = 0.01;
+    }
+    let params = p.validated("slow jets").unwrap();
     for max_iter in [1, 50] {
         let mut mission = Mission::sampling_real();
         mission.allocation.max_iter = max_iter;
@@ -313,5 +319,6 @@ fn fallback_samples_are_counted_once_each() {
             "max_iter {max_iter}"
         );
         assert_eq!(cl.almost_solved_samples, 0, "max_iter {max_iter}");
+        assert_eq!(cl.interior_samples, 0, "max_iter {max_iter}");
     }
 }

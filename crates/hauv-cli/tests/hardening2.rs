@@ -585,16 +585,24 @@ fn absurd_finite_values_are_refused_and_fallbacks_are_reported() {
             &[&format!("allocation.{field}")],
         );
     }
-    // one clarabel iteration: every sample falls back
+    // one clarabel iteration, and jets that slew 0.01 N/s (their slew bound active at every
+    // sample, so that none is solved in closed form): every sample falls back
     let m = json_edit(real, &dir, "m.json", |v| {
         v["allocation"]["max_iter"] = 1.into();
         v["phases"].as_array_mut().unwrap().truncate(1);
         v["phases"][0]["hold"] = 0.0.into();
     });
+    let slow = json_edit(&params, &dir, "slow.json", |v| {
+        for j in v["jets"].as_array_mut().unwrap() {
+            j["slew_rate"] = 0.01.into();
+        }
+    });
     let (code, out, err) = hauv(&[
         "simulate",
         "--mission",
         s(&m),
+        "--params",
+        s(&slow),
         "--out",
         s(&dir.join("r")),
         "--no-compare",

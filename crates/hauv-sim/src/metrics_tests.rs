@@ -123,6 +123,7 @@ fn run(failure: Option<SimError>, n: usize) -> (Run, VehicleParams) {
         actuation: crate::Actuation::Allocation,
         flagged_samples: 7,
         almost_solved_samples: 2,
+        interior_samples: 5,
         flags: vec![crate::watch::Flag::HeadingLoss { t: 3.0, error: 0.7 }],
         services: hauv_model::dof_services(&p),
     };
@@ -182,7 +183,14 @@ fn the_integrals_and_extremes_of_a_log_are_its_left_point_sums() {
         (m.simulated, m.actuation),
         (11.5, crate::Actuation::Allocation)
     );
-    assert_eq!((m.flagged_samples, m.almost_solved_samples), (7, 2));
+    assert_eq!(
+        (
+            m.flagged_samples,
+            m.almost_solved_samples,
+            m.interior_samples
+        ),
+        (7, 2, 5)
+    );
     assert_eq!(
         m.flags,
         vec![crate::watch::Flag::HeadingLoss { t: 3.0, error: 0.7 }]
