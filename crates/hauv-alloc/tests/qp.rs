@@ -203,10 +203,19 @@ fn small_changes_are_interior_and_large_ones_are_not() {
     let p = VehicleParams::folaga();
     let status = |t: [f64; 6]| {
         let mut alloc = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
-        alloc.allocate(&input(&p, [0.8, 0.0, 0.0, 0.0, 0.0, 0.0], [0.0; 3], 0.5, 0.5));
+        alloc.allocate(&input(
+            &p,
+            [0.8, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0; 3],
+            0.5,
+            0.5,
+        ));
         alloc.allocate(&input(&p, t, [0.0; 3], 0.5, 0.5)).status
     };
-    assert_eq!(status([1.3, 0.0, 0.0, 0.0, 0.0, 0.0]), AllocStatus::Interior);
+    assert_eq!(
+        status([1.3, 0.0, 0.0, 0.0, 0.0, 0.0]),
+        AllocStatus::Interior
+    );
     assert_eq!(status([5.8, 0.0, 0.0, 0.0, 0.0, 0.0]), AllocStatus::Solved);
 }
 

@@ -5,9 +5,9 @@
 //! states, not one state's).
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use hauv_alloc::{AllocInput, Allocator};
 use hauv_control::Measurement;
 use hauv_model::{PlantInput, ValidParams};
-use hauv_alloc::{AllocInput, Allocator};
 use hauv_sim::{ClosedLoop, Mission, integrators::rk4_step, simulate};
 use std::hint::black_box;
 use std::time::Duration;

@@ -513,7 +513,11 @@ mod tests {
             cl.tally(s);
         }
         assert_eq!(
-            (cl.flagged_samples, cl.almost_solved_samples, cl.interior_samples),
+            (
+                cl.flagged_samples,
+                cl.almost_solved_samples,
+                cl.interior_samples
+            ),
             (4, 2, 1)
         );
     }
