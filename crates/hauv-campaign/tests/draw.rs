@@ -158,7 +158,7 @@ fn a_range_is_drawn_across_it() {
 /// replayable later. The first 16 runs of seed 1 under the default spec, which law each flies
 /// (1: −½Ṁz₂ compensated) and with which actuation (R: allocation onto the jets, I: ideal τ),
 /// as drawn when this test was written. A change here must be deliberate (and said in the
-/// README): it re-deals every published campaign.
+/// docs/campaign.md): it re-deals every published campaign.
 #[test]
 fn a_seed_draws_the_same_missions_in_every_version() {
     let spec = CampaignSpec::default();

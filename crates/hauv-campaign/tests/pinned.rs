@@ -1,6 +1,6 @@
 //! The first runs of the built-in campaign (seed 1), pinned: what each drew, how it ended,
 //! and its measurements. A change to the drawing, the simulation or the analysis that moves
-//! any of them fails here and must be said (README, report) — the published campaign's
+//! any of them fails here and must be said (docs/campaign.md, report) — the published campaign's
 //! numbers are these runs' numbers. Floats agree to 1e-9 relative: the runs are deterministic
 //! for a given build; the margin allows a different compiler's contraction of a few products.
 

@@ -438,7 +438,7 @@ fn a_spec_that_draws_invalid_missions_is_refused() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// Class 8: exit codes as the README says — an --out that is a file is 3 (and the campaign
+/// Class 8: exit codes as docs/exit-codes.md says — an --out that is a file is 3 (and the campaign
 /// does not suggest --resume for it); SLURM_ARRAY_TASK_ID without the count is bad input.
 #[test]
 fn exit_codes_for_outputs_that_are_files_and_half_slurm_environments() {

@@ -114,7 +114,7 @@ fn pendulum_frequencies_at_rest_match_the_closed_form() {
             "{name}: closed form {w} rad/s, nearest mode off by {found:e}"
         );
     }
-    // the Fòlaga's own damping: the pitch mode is at 0.71 rad/s, ζ ≈ 0.5 (README)
+    // the Fòlaga's own damping: the pitch mode is at 0.71 rad/s, ζ ≈ 0.5 (docs/model.md)
     let (p, plant) = folaga();
     let lin = linearize(&plant, &PlantState::at_rest(&p), &[0.0; 5], Actuation::Real).unwrap();
     let pitch = modes(&lin)

@@ -327,7 +327,7 @@ fn scaled_unknowns(p: &Plant, t: &Trim) -> [f64; 8] {
 /// The 45° glide is a one-parameter family (rank 7 of 8 unknowns), parameterised here by its
 /// speed: a glide trim with the speed given is isolated (7 unknowns), solved on its own and
 /// re-checked by the f64 plant. The member reported from the documented guess (at the path
-/// angle, 0.3 m/s, neutral + 10 % of the tank) is the README's — and it is not the family's
+/// angle, 0.3 m/s, neutral + 10 % of the tank) is docs/model.md's — and it is not the family's
 /// nearest member to that guess: a glide 0.01 m/s faster is closer in the scaled norm
 /// (a counterexample to a "nearest" claim the docs used to make).
 #[test]
@@ -337,7 +337,7 @@ fn the_glide_reported_is_the_readmes_member_of_its_family() {
     let g = -45f64.to_radians();
     let t = trim(&p, &TrimSpec::glide(g), Actuation::Real).unwrap();
     check_equilibrium(&p, &t);
-    // the README's figures, to the digits printed there
+    // docs/model.md's figures, to the digits printed there
     assert_eq!((t.rank, t.unknowns), (7, 8));
     assert!((t.speed - 0.227).abs() < 5e-4, "U = {}", t.speed);
     assert!((t.state.eta[4].to_degrees() + 35.008).abs() < 5e-4);
@@ -376,7 +376,7 @@ fn the_glide_reported_is_the_readmes_member_of_its_family() {
 
 /// Newton's iteration counts from the documented initial guess. Hover is the guess itself;
 /// level flight starts at the right surge speed (two steps settle the pitch and ballast);
-/// the glide needs 7 (the README's count). These pin the solver's path: a change in the
+/// the glide needs 7 (docs/model.md's count). These pin the solver's path: a change in the
 /// guess, the step or the line search shows here.
 #[test]
 fn newton_iterations_from_the_documented_guess() {

@@ -9,7 +9,7 @@ pub mod verify;
 
 use thiserror::Error;
 
-/// Why a command failed. Each kind has its own exit code (README, "Exit codes").
+/// Why a command failed. Each kind has its own exit code (docs/exit-codes.md).
 #[derive(Debug, Error)]
 pub enum CliError {
     /// A run or computation failed (numerical failure, a result that is not finite): exit 1.
