@@ -40,7 +40,11 @@
 //! The bounds keep the thrust within its range and slew rate and ε within tank and travel at
 //! the horizon. Variables are scaled by $\bar u_j$, $\bar r_k$ so the QP is well conditioned.
 //!
-//! The QP has 5 variables and 10 box constraints; it is solved by **clarabel** with the solver
+//! The QP has 5 variables and 10 box constraints. When its unconstrained minimiser
+//! $-P^{-1}q$ (one 5 × 5 Cholesky solve) lies inside the box it is the solution — the KKT
+//! conditions hold with zero multipliers — and no solver is called
+//! ([`AllocStatus::Interior`]); on the built-in `sampling-real` mission that is every sample.
+//! Otherwise it is solved by **clarabel** with the solver
 //! built once and its data updated every sample (`update_P`, `update_q`, `update_b`; presolve
 //! and structural-zero dropping off so that updates are allowed), with an iteration and time
 //! cap. `Solved` is used as is; `AlmostSolved` is used and counted; any other status
