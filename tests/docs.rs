@@ -11,10 +11,15 @@ fn root() -> PathBuf {
 
 fn pages() -> Vec<PathBuf> {
     let r = root();
-    let mut v: Vec<PathBuf> = ["README.md", "ARCHITECTURE.md", "CONTRIBUTING.md", "VERIFICATION.md"]
-        .iter()
-        .map(|f| r.join(f))
-        .collect();
+    let mut v: Vec<PathBuf> = [
+        "README.md",
+        "ARCHITECTURE.md",
+        "CONTRIBUTING.md",
+        "VERIFICATION.md",
+    ]
+    .iter()
+    .map(|f| r.join(f))
+    .collect();
     for e in std::fs::read_dir(r.join("docs")).expect("docs/ exists") {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "md") {
@@ -81,7 +86,11 @@ fn named_paths(text: &str) -> Vec<String> {
     code.split(|c: char| c.is_whitespace() || "()[],;:'\"=".contains(c))
         .map(|t| t.trim_end_matches(['.', '`']))
         .filter(|t| TOP.iter().any(|d| t.starts_with(d)))
-        .filter(|t| !["CRATE", "…", "*", "{", "<", "NAME", "$"].iter().any(|p| t.contains(p)))
+        .filter(|t| {
+            !["CRATE", "…", "*", "{", "<", "NAME", "$"]
+                .iter()
+                .any(|p| t.contains(p))
+        })
         .map(str::to_string)
         .collect()
 }

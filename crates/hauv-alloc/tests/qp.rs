@@ -109,6 +109,12 @@ proptest! {
             grad[i] += z[i] - z[NV + i];
         }
         prop_assert!(grad.amax() <= 1e-6 * scale, "stationarity {}", grad.amax());
+        // primal feasibility as an equation, [I; −I] x + s = [hi; −lo]: to clarabel's 1e-8
+        // feasibility tolerance plus the clamp of its iterate (≤ 1e-7, asserted above)
+        for i in 0..NV {
+            prop_assert!((x[i] + s[i] - pr.hi[i]).abs() <= 1e-6, "upper slack {i}");
+            prop_assert!((s[NV + i] - x[i] + pr.lo[i]).abs() <= 1e-6, "lower slack {i}");
+        }
         for i in 0..2 * NV {
             prop_assert!(z[i] >= -1e-9 && s[i] >= -1e-9, "dual/primal feasibility");
             prop_assert!((z[i] * s[i]).abs() <= 1e-6 * scale, "complementarity {}", z[i] * s[i]);
@@ -180,6 +186,14 @@ proptest! {
         let closed = alloc.solve_raw(&pr);
         let ipm = alloc.solve_clarabel(&pr);
         prop_assert!(ipm.status.is_solved(), "{:?}", ipm.status);
+        // the duals are the last solve's: clarabel's now, whatever came before
+        let (z, _) = alloc.last_duals();
+        let mut grad = pr.p * ipm.x + pr.q;
+        for i in 0..NV {
+            grad[i] += z[i] - z[NV + i];
+        }
+        let scale = 1.0 + pr.q.amax() + pr.p.amax();
+        prop_assert!(grad.amax() <= 1e-6 * scale, "stationarity {}", grad.amax());
         if closed.status == AllocStatus::Interior {
             prop_assert_eq!(closed.iterations, 0);
             let (fc, fi) = (pr.objective(&closed.x), pr.objective(&ipm.x));

@@ -14,6 +14,10 @@ fn writes_every_output_and_refuses_to_clobber() {
         out.contains("sampling") && out.contains("RMS position error"),
         "{out}"
     );
+    assert!(
+        !out.contains("allocation:"),
+        "the paper's mode allocates nothing: {out}"
+    );
     for f in [
         "run.json",
         "timeseries.csv",
@@ -85,6 +89,13 @@ fn real_actuators_write_the_allocation_figures_and_the_mode_comparison() {
     let run: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
     assert_eq!(run["actuation"], "allocation");
+    // how many samples were solved in closed form, in the summary and in run.json alike
+    let interior = run["metrics"]["interior_samples"].as_u64().unwrap();
+    assert!(interior > 1000, "{interior}");
+    assert!(
+        out.contains(&format!("allocation: {interior} of ")),
+        "{out}"
+    );
     let modes: Vec<&str> = run["comparison"]
         .as_array()
         .unwrap()
