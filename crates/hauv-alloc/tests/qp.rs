@@ -184,6 +184,16 @@ proptest! {
         let t: [f64; 6] = std::array::from_fn(|i| t0[i] + dt[i]);
         let pr = alloc.problem(&input(&p, t, att, sx, sb));
         let closed = alloc.solve_raw(&pr);
+        if closed.status == AllocStatus::Interior {
+            // its KKT data: zero multipliers, and the slacks of [I; −I] x + s = [hi; −lo]
+            // (exact up to one rounding of the subtraction: 1e-12 on bounds of order 1)
+            let (z, s) = alloc.last_duals();
+            prop_assert!(z.iter().all(|&v| v == 0.0), "{z:?}");
+            for i in 0..NV {
+                prop_assert!((closed.x[i] + s[i] - pr.hi[i]).abs() <= 1e-12, "upper slack {i}");
+                prop_assert!((s[NV + i] - closed.x[i] + pr.lo[i]).abs() <= 1e-12, "lower slack {i}");
+            }
+        }
         let ipm = alloc.solve_clarabel(&pr);
         prop_assert!(ipm.status.is_solved(), "{:?}", ipm.status);
         // the duals are the last solve's: clarabel's now, whatever came before
