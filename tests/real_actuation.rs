@@ -307,11 +307,13 @@ fn fallback_samples_are_counted_once_each() {
         let mut mission = Mission::sampling_real();
         mission.allocation.max_iter = max_iter;
         let mut cl = ClosedLoop::new(&mission, &params);
-        let mut flagged = 0;
+        let (mut flagged, mut almost) = (0, 0);
         for _ in 0..40 {
             let rec = cl.step(true).unwrap().expect("recorded");
             flagged += usize::from(rec.flagged);
+            almost += usize::from(rec.almost_solved);
         }
+        assert_eq!(almost, cl.almost_solved_samples, "max_iter {max_iter}");
         assert_eq!(cl.flagged_samples, flagged, "max_iter {max_iter}");
         assert_eq!(
             flagged,
