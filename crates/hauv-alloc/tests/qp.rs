@@ -165,23 +165,27 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
 
     /// The closed form is taken exactly when no bound is active, and then it is the minimiser
-    /// clarabel finds. Demands a few newtons from a first sample's, so that the slew bounds are
-    /// active in some cases and not in others. When the sample is `Interior`, clarabel's point
+    /// clarabel finds. A small first sample, then demands that move by up to each DOF's reach
+    /// in one sample, so that a bound is active in some cases and not in others (measured: a
+    /// quarter of the cases are interior). When the sample is `Interior`, clarabel's point
     /// is no better (its objective ≥ the closed form's, up to 1e-12 of rounding) and lies
     /// within the P-norm its objective error allows; when it is not, the exact minimiser
     /// (enumeration) has a bound active, within 1e-9 (its linear solves' rounding on scaled
     /// variables of order 1).
     #[test]
     fn the_closed_form_is_used_exactly_when_no_bound_is_active(
-        t0 in prop::array::uniform6(-3.0f64..3.0),
-        dt in prop::array::uniform6(-2.0f64..2.0),
+        t0 in prop::array::uniform6(-0.3f64..0.3),
+        dt in prop::array::uniform6(-1.0f64..1.0),
         att in prop::array::uniform3(-0.3f64..0.3),
         sx in 0.0f64..1.0, sb in 0.0f64..1.0,
     ) {
         let p = VehicleParams::folaga();
         let mut alloc = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
         alloc.allocate(&input(&p, t0, att, sx, sb));
-        let t: [f64; 6] = std::array::from_fn(|i| t0[i] + dt[i]);
+        // the jets' DOF change by up to their slew per sample, heave and pitch by up to the
+        // ε-rates' reach over the horizon (≈ 0.6 N, 0.4 N·m): both paths are common
+        let reach = [1.5, 1.0, 0.6, 0.3, 0.4, 0.6];
+        let t: [f64; 6] = std::array::from_fn(|i| t0[i] + dt[i] * reach[i]);
         let pr = alloc.problem(&input(&p, t, att, sx, sb));
         let closed = alloc.solve_raw(&pr);
         if closed.status == AllocStatus::Interior {
