@@ -95,7 +95,12 @@ fn named_paths(text: &str) -> Vec<String> {
         .collect()
 }
 
-/// `--example NAME` and `-p PKG --bench NAME` in the pages' commands.
+/// A placeholder in a command (`NAME`, `PKG`): capitals only.
+fn placeholder(w: &str) -> bool {
+    !w.is_empty() && w.chars().all(|c| c.is_ascii_uppercase() || c == '_')
+}
+
+/// `--example NAME` and `-p PKG --bench NAME` in the pages' commands (placeholders skipped).
 fn targets(text: &str) -> (Vec<String>, Vec<(String, String)>) {
     let (mut examples, mut benches) = (Vec::new(), Vec::new());
     for line in text.lines() {
@@ -106,11 +111,15 @@ fn targets(text: &str) -> (Vec<String>, Vec<(String, String)>) {
             .map(|p| p[1].trim_matches('`').to_string());
         for p in w.windows(2) {
             let name = p[1].trim_matches(|c: char| c == '`' || c == ')' || c == ',' || c == ':');
+            if placeholder(name) {
+                continue;
+            }
             if p[0] == "--example" {
                 examples.push(name.to_string());
             }
             if p[0] == "--bench"
                 && let Some(pkg) = &pkg
+                && !placeholder(pkg)
             {
                 benches.push((pkg.clone(), name.to_string()));
             }
@@ -195,9 +204,13 @@ fn every_link_path_example_and_bench_the_docs_name_exists() {
 fn the_reference_scanner_finds_links_paths_and_targets() {
     let text = "see [a](docs/a.md#x) and [b](https://x.org), `crates/hauv-model/src/lib.rs`\n\
                 ```sh\ncargo run --release -p hauv-sim --example station_keeping\n\
-                cargo bench -p hauv-alloc --bench allocation\nls crates/CRATE/tests/\n```\n";
+                cargo bench -p hauv-alloc --bench allocation\nls crates/CRATE/tests/\n\
+                scripts/bench-compare OLD NEW -p PKG --bench NAME\n```\n";
     assert_eq!(links(text), ["docs/a.md#x", "https://x.org"]);
-    assert_eq!(named_paths(text), ["crates/hauv-model/src/lib.rs"]);
+    assert_eq!(
+        named_paths(text),
+        ["crates/hauv-model/src/lib.rs", "scripts/bench-compare"]
+    );
     let (e, b) = targets(text);
     assert_eq!(e, ["station_keeping"]);
     assert_eq!(b, [("hauv-alloc".to_string(), "allocation".to_string())]);
