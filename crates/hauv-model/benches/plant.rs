@@ -1,32 +1,12 @@
 //! Benchmark: the complete plant's derivative at a typical cruising state (target ≤ 300 ns).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use hauv_model::{EpsCommand, Plant, PlantInput, PlantState, SeaCurrent, VehicleParams};
+use hauv_model::SeaCurrent;
 use nalgebra::Vector6;
 use std::hint::black_box;
 
-fn typical() -> (Plant, PlantState, PlantInput) {
-    let p = VehicleParams::folaga();
-    let plant = Plant::new(p.clone().validated("test").unwrap()).with_current(SeaCurrent::Force {
-        f_w: [2.0, 0.5, 0.0],
-        angles_w: [0.0, 0.0, 0.8],
-    });
-    let mut x = PlantState::at_rest(&p);
-    x.eta = Vector6::new(120.0, 40.0, 25.0, 0.02, -0.08, 0.6);
-    x.nu = Vector6::new(1.2, 0.05, -0.03, 0.01, 0.02, -0.015);
-    x.eps.p.x = 0.012;
-    x.eps.b = 0.62;
-    x.eps_dot.p.x = 0.0005;
-    x.eps_dot.b = 0.015;
-    let u = PlantInput {
-        tau: Vector6::new(15.0, 0.5, 0.0, 0.0, 0.0, 0.2),
-        eps_cmd: EpsCommand {
-            p_rate: 0.0007,
-            b_rate: 0.02,
-        },
-    };
-    (plant, x, u)
-}
+mod fixtures;
+use fixtures::typical;
 
 fn bench(c: &mut Criterion) {
     let (plant, x, u) = typical();

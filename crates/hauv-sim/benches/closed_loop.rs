@@ -5,55 +5,23 @@
 //! states, not one state's).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use hauv_alloc::{AllocInput, Allocator};
-use hauv_control::Measurement;
-use hauv_model::{PlantInput, ValidParams};
-use hauv_sim::{ClosedLoop, Mission, integrators::rk4_step, simulate};
+use hauv_alloc::Allocator;
+use hauv_model::ValidParams;
+use hauv_sim::{Mission, simulate};
 use std::hint::black_box;
 use std::time::Duration;
+
+mod fixtures;
 
 fn bench(c: &mut Criterion) {
     let mission = Mission::sampling();
     let params = ValidParams::folaga();
     // a state in mid-transit
-    let mut cl = ClosedLoop::new(&mission, &params);
-    for _ in 0..10_000 {
-        cl.step(false).unwrap();
-    }
-    let t = cl.t;
-    let x = cl.state;
-    let r = cl.reference.at(t);
-    let m = Measurement {
-        eta: x.eta,
-        nu: x.nu,
-        eps: x.eps,
-        eps_dot: x.eps_dot,
-    };
-    let h = mission.sim.dt;
-    c.bench_function("closed_loop_rk4_step", |b| {
-        b.iter(|| {
-            let out = cl.controller.compute(black_box(&r), black_box(&m)).unwrap();
-            let u = PlantInput {
-                tau: out.tau,
-                eps_cmd: out.eps_cmd,
-            };
-            let f = |y: &nalgebra::SVector<f64, 20>| cl.plant.rhs(y, &u);
-            rk4_step(&f, &black_box(x.to_vector()), h).unwrap()
-        })
-    });
+    let mid = fixtures::MidTransit::new(&mission, &params);
+    c.bench_function("closed_loop_rk4_step", |b| b.iter(|| mid.rk4_sample()));
     // the allocator's inputs at every control sample of sampling-real, as the loop built them
     let real = hauv_sim::Mission::sampling_real();
-    let mut cl = ClosedLoop::new(&real, &params);
-    let mut inputs = Vec::new();
-    while cl.t < real.duration() {
-        let (eta, eps) = (cl.state.eta, cl.state.eps);
-        let rec = cl.step(true).unwrap().unwrap();
-        inputs.push(AllocInput {
-            tau_d: rec.tau,
-            eta,
-            eps,
-        });
-    }
+    let inputs = fixtures::allocation_inputs(&real, &params, usize::MAX);
     let ts = real.controller.sample_time;
     let mut alloc = Allocator::new(&params, real.allocation, ts).unwrap();
     let mut k = 0;

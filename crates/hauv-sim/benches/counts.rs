@@ -17,35 +17,21 @@
 //!   steps), no logging.
 
 use hauv_alloc::{AllocInput, AllocSettings, Allocator};
-use hauv_control::Measurement;
-use hauv_model::{EpsCommand, Plant, PlantInput, PlantState, SeaCurrent, ValidParams};
-use hauv_sim::{ClosedLoop, Mission, integrators::rk4_step};
-use nalgebra::Vector6;
+use hauv_model::ValidParams;
+use hauv_sim::{ClosedLoop, Mission};
 use std::hint::black_box;
+
+#[path = "../../hauv-alloc/benches/fixtures/mod.rs"]
+mod alloc_fixtures;
+mod fixtures;
+#[path = "../../hauv-model/benches/fixtures/mod.rs"]
+mod plant_fixtures;
 
 /// Iterations above which the count is refused (the kernels are meant for ≤ 10⁵).
 const MAX_ITERATIONS: u64 = 10_000_000;
 
 fn plant(n: u64) {
-    let p = ValidParams::folaga();
-    let plant = Plant::new(p.clone()).with_current(SeaCurrent::Force {
-        f_w: [2.0, 0.5, 0.0],
-        angles_w: [0.0, 0.0, 0.8],
-    });
-    let mut x = PlantState::at_rest(&p);
-    x.eta = Vector6::new(120.0, 40.0, 25.0, 0.02, -0.08, 0.6);
-    x.nu = Vector6::new(1.2, 0.05, -0.03, 0.01, 0.02, -0.015);
-    x.eps.p.x = 0.012;
-    x.eps.b = 0.62;
-    x.eps_dot.p.x = 0.0005;
-    x.eps_dot.b = 0.015;
-    let u = PlantInput {
-        tau: Vector6::new(15.0, 0.5, 0.0, 0.0, 0.0, 0.2),
-        eps_cmd: EpsCommand {
-            p_rate: 0.0007,
-            b_rate: 0.02,
-        },
-    };
+    let (plant, x, u) = plant_fixtures::typical();
     let xv = x.to_vector();
     for _ in 0..n {
         black_box(plant.rhs(black_box(&xv), black_box(&u)).unwrap());
@@ -53,46 +39,21 @@ fn plant(n: u64) {
 }
 
 fn rk4(n: u64) {
-    let mission = Mission::sampling();
-    let params = ValidParams::folaga();
-    let mut cl = ClosedLoop::new(&mission, &params);
-    for _ in 0..10_000 {
-        cl.step(false).unwrap();
-    }
-    let x = cl.state;
-    let r = cl.reference.at(cl.t);
-    let m = Measurement {
-        eta: x.eta,
-        nu: x.nu,
-        eps: x.eps,
-        eps_dot: x.eps_dot,
-    };
-    let h = mission.sim.dt;
+    let mid = fixtures::MidTransit::new(&Mission::sampling(), &ValidParams::folaga());
     for _ in 0..n {
-        let out = cl.controller.compute(black_box(&r), black_box(&m)).unwrap();
-        let u = PlantInput {
-            tau: out.tau,
-            eps_cmd: out.eps_cmd,
-        };
-        let f = |y: &nalgebra::SVector<f64, 20>| cl.plant.rhs(y, &u);
-        black_box(rk4_step(&f, &black_box(x.to_vector()), h).unwrap());
+        black_box(mid.rk4_sample());
     }
 }
 
 fn allocation_active(n: u64) {
     let p = ValidParams::folaga();
     let mut alloc = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
-    let mut x = PlantState::at_rest(&p);
-    x.eta = Vector6::new(10.0, 5.0, 8.0, 0.01, 0.03, 0.6);
-    x.eps.b = 0.56;
-    x.eps.p.x = 0.004;
+    let (eta, eps) = alloc_fixtures::typical_state(&p);
     for k in 0..n {
-        let s = (k % 17) as f64 * 0.05;
-        let tau_d = Vector6::new(2.0 + s, -2.4 + s, 0.6 - s, 0.05, -0.3 + s, 0.02);
         black_box(alloc.allocate(&AllocInput {
-            tau_d,
-            eta: x.eta,
-            eps: x.eps,
+            tau_d: alloc_fixtures::typical_demand(k),
+            eta,
+            eps,
         }));
     }
 }
@@ -100,18 +61,7 @@ fn allocation_active(n: u64) {
 fn allocation_replay(n: u64) {
     let real = Mission::sampling_real();
     let params = ValidParams::folaga();
-    let mut cl = ClosedLoop::new(&real, &params);
-    let inputs: Vec<AllocInput> = (0..3000)
-        .map(|_| {
-            let (eta, eps) = (cl.state.eta, cl.state.eps);
-            let rec = cl.step(true).unwrap().unwrap();
-            AllocInput {
-                tau_d: rec.tau,
-                eta,
-                eps,
-            }
-        })
-        .collect();
+    let inputs = fixtures::allocation_inputs(&real, &params, 3000);
     let ts = real.controller.sample_time;
     let mut alloc = Allocator::new(&params, real.allocation, ts).unwrap();
     for k in 0..n as usize {
