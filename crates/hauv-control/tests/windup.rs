@@ -211,3 +211,171 @@ fn the_internal_share_is_the_passive_dofs_quadratic_form() {
     z1a[3] = 0.0;
     assert!((out.v1 - 0.5 * z1a.norm_squared()).abs() <= 1e-15);
 }
+
+/// The increment itself, with nothing short: η̃·h exactly when every DOF is served; with roll
+/// passive, the body-frame increment J⁻¹d is (J⁻¹η̃)ᵢ·h in the served DOF and 0 in roll (to
+/// 10⁻¹² of its size: two 6×6 products).
+#[test]
+fn the_unheld_increment_is_the_error_times_the_step() {
+    let p = VehicleParams::folaga();
+    let s = ControllerSettings::default();
+    let (k1, k2, kappa) = (
+        Vector6::from(s.k1),
+        Vector6::from(s.k2),
+        Vector6::from(s.kappa),
+    );
+    let eta = Vector6::new(3.0, -2.0, 5.0, 0.2, -0.3, 0.9);
+    let j = hauv_model::jacobian(&eta).unwrap();
+    let j_inv = hauv_model::jacobian_inverse(&eta).unwrap();
+    let e = Vector6::new(0.3, -0.2, 0.1, 0.04, -0.05, 0.2);
+    let h = 0.02;
+    let zero = Vector6::zeros();
+    let (d, held) = hauv_control::integral_increment(
+        &IDEAL_SERVICES,
+        &zero,
+        &j,
+        &j_inv,
+        &k1,
+        &k2,
+        &kappa,
+        &e,
+        h,
+    );
+    assert_eq!(d, e * h);
+    assert_eq!(held, [false; 6]);
+    let services = dof_services(&p);
+    let (d, held) =
+        hauv_control::integral_increment(&services, &zero, &j, &j_inv, &k1, &k2, &kappa, &e, h);
+    assert_eq!(held, [false; 6]);
+    let body = j_inv * d;
+    let want = j_inv * e * h;
+    for i in 0..6 {
+        let expect = if services[i].is_actuated() {
+            want[i]
+        } else {
+            0.0
+        };
+        assert!(
+            (body[i] - expect).abs() <= 1e-12 * want.amax(),
+            "DOF {i}: {} vs {expect}",
+            body[i]
+        );
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// What is held is exactly what would push: with the first-order map ∂τ/∂∫η̃ taken from the
+    /// law itself by a difference of τ along each component of the integral (exact at ν = 0,
+    /// β = 0, where τ is affine in ∫η̃), a component is held if and only if some served, short
+    /// DOF i has sᵢ·(∂τᵢ/∂∫_c)·d_c > 0 — not more (a passive DOF's shortfall holds nothing) —
+    /// and what is not held is the unheld increment, unchanged.
+    #[test]
+    fn exactly_the_components_that_push_are_held(
+        eta in prop::array::uniform6(-0.6f64..0.6),
+        eta_d in prop::array::uniform6(-2.0f64..2.0),
+        s in shortfall(),
+        real in any::<bool>(),
+    ) {
+        let p = VehicleParams::folaga();
+        let (ctl, r, m) = setup(eta, eta_d, [0.0; 6]);
+        let services = if real { dof_services(&p) } else { IDEAL_SERVICES };
+        let ctl = ctl.with_services(services);
+        let set = &ctl.settings;
+        let (k1, k2, kappa) = (Vector6::from(set.k1), Vector6::from(set.k2), Vector6::from(set.kappa));
+        let j = hauv_model::jacobian(&m.eta).unwrap();
+        let j_inv = hauv_model::jacobian_inverse(&m.eta).unwrap();
+        let e = m.eta - r.eta;
+        let h = set.sample_time;
+        let s = Vector6::from(s);
+        let (d0, _) = hauv_control::integral_increment(
+            &services, &Vector6::zeros(), &j, &j_inv, &k1, &k2, &kappa, &e, h);
+        let (d, held) = hauv_control::integral_increment(
+            &services, &s, &j, &j_inv, &k1, &k2, &kappa, &e, h);
+        // ∂τ/∂∫ by differences of the law (a unit step: τ is affine in ∫η̃ here)
+        let base = tau(&ctl, &r, &m);
+        let mut a = nalgebra::Matrix6::zeros();
+        for c in 0..6 {
+            let mut k = ctl.clone();
+            k.state.integral[c] += 1.0;
+            a.set_column(c, &(tau(&k, &r, &m) - base));
+        }
+        for c in 0..6 {
+            let col = a.column(c).amax();
+            // decisions within rounding of the difference (10⁻⁹ of the column) are not tested
+            let ambiguous = (0..6).any(|i| {
+                let rel = a[(i, c)].abs() / col.max(f64::MIN_POSITIVE);
+                (1e-12..1e-6).contains(&rel)
+            });
+            prop_assume!(!ambiguous);
+            let pushes = (0..6).any(|i| {
+                services[i].is_actuated()
+                    && s[i] != 0.0
+                    && a[(i, c)].abs() > 1e-6 * col
+                    && s[i] * a[(i, c)] * d0[c] > 0.0
+            });
+            prop_assert_eq!(held[c], pushes, "component {}: A col {:?}, d0 {}, s {:?}", c, a.column(c), d0[c], s);
+            prop_assert_eq!(d[c], if pushes { 0.0 } else { d0[c] });
+        }
+    }
+}
+
+/// An error component of exactly zero moves nothing and is not reported as held, even in a
+/// short DOF; and a shortfall in the passive DOF alone holds nothing.
+#[test]
+fn a_zero_step_or_a_passive_shortfall_holds_nothing() {
+    let p = VehicleParams::folaga();
+    let s = ControllerSettings::default();
+    let (k1, k2, kappa) = (
+        Vector6::from(s.k1),
+        Vector6::from(s.k2),
+        Vector6::from(s.kappa),
+    );
+    let eta = Vector6::new(0.0, 0.0, 5.0, 0.0, 0.0, 0.0);
+    let j = hauv_model::jacobian(&eta).unwrap();
+    let j_inv = hauv_model::jacobian_inverse(&eta).unwrap();
+    let h = 0.02;
+    // surge short both ways, no surge error: nothing to hold
+    for sign in [1.0, -1.0] {
+        let mut short = Vector6::zeros();
+        short[0] = sign;
+        let e = Vector6::new(0.0, 0.1, 0.0, 0.0, 0.0, 0.0);
+        let (d, held) = hauv_control::integral_increment(
+            &IDEAL_SERVICES,
+            &short,
+            &j,
+            &j_inv,
+            &k1,
+            &k2,
+            &kappa,
+            &e,
+            h,
+        );
+        assert!(!held[0], "{held:?}");
+        assert_eq!(d[0], 0.0);
+    }
+    // only roll (passive) is short, in either direction: every served component integrates
+    let services = dof_services(&p);
+    let e = Vector6::new(0.3, -0.2, 0.1, 0.04, -0.05, 0.2);
+    let (free, _) = hauv_control::integral_increment(
+        &services,
+        &Vector6::zeros(),
+        &j,
+        &j_inv,
+        &k1,
+        &k2,
+        &kappa,
+        &e,
+        h,
+    );
+    for sign in [1.0, -1.0] {
+        let mut short = Vector6::zeros();
+        short[3] = sign;
+        let (d, held) = hauv_control::integral_increment(
+            &services, &short, &j, &j_inv, &k1, &k2, &kappa, &e, h,
+        );
+        assert_eq!(held, [false; 6], "a passive shortfall held {held:?}");
+        assert_eq!(d, free);
+    }
+}
