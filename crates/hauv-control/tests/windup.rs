@@ -270,16 +270,27 @@ proptest! {
     /// law itself by a difference of τ along each component of the integral (exact at ν = 0,
     /// β = 0, where τ is affine in ∫η̃), a component is held if and only if some served, short
     /// DOF i has sᵢ·(∂τᵢ/∂∫_c)·d_c > 0 — not more (a passive DOF's shortfall holds nothing) —
-    /// and what is not held is the unheld increment, unchanged.
+    /// and what is not held is the unheld increment, unchanged. Random gains K₁, K₂, κ and
+    /// headings.
     #[test]
     fn exactly_the_components_that_push_are_held(
         eta in prop::array::uniform6(-0.6f64..0.6),
+        heading in -3.1f64..3.1,
         eta_d in prop::array::uniform6(-2.0f64..2.0),
         s in shortfall(),
         real in any::<bool>(),
+        k1 in prop::array::uniform6(0.05f64..5.0),
+        k2 in prop::array::uniform6(0.05f64..5.0),
+        kappa in prop::array::uniform6(prop_oneof![Just(0.0), Just(0.01), 0.1f64..2.0]),
     ) {
         let p = VehicleParams::folaga();
-        let (ctl, r, m) = setup(eta, eta_d, [0.0; 6]);
+        // any heading: beyond ±90° the rotation's diagonal turns negative, where the sum
+        // Jᵀ + K₂J⁻¹K₁ is decided by the gains
+        let mut eta = eta;
+        eta[5] = heading;
+        let (mut ctl, r, m) = setup(eta, eta_d, [0.0; 6]);
+        // gains of every size, and DOF without integral action (κ = 0: nothing to hold there)
+        (ctl.settings.k1, ctl.settings.k2, ctl.settings.kappa) = (k1, k2, kappa);
         let services = if real { dof_services(&p) } else { IDEAL_SERVICES };
         let ctl = ctl.with_services(services);
         let set = &ctl.settings;
