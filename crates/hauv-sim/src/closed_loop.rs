@@ -1,14 +1,14 @@
 //! The closed loop of Sec. V: reference → controller (at its sample time, zero-order hold) →
-//! ideal actuation → complete plant with current and $F_m$ → log.
+//! [`Actuator`] (ideal, or the real actuators) → complete plant with current and $F_m$ → log.
 
 use crate::actuation::Actuation;
+use crate::actuator::Actuator;
 use crate::integrators::{StepError, Tolerances, dopri, rk4_step};
 use crate::limits::Limits;
 use crate::log::{Log, Record};
 use crate::mission::{Integrator, Mission, PhaseWindow};
-use hauv_alloc::{AllocInput, AllocStatus, Allocator};
-use hauv_control::{Controller, Measurement, Reference};
-use hauv_model::EpsCommand;
+use hauv_alloc::{AllocStatus, Allocation};
+use hauv_control::{ControlOutput, Controller, Measurement, RefPoint, Reference};
 use hauv_model::{ModelError, Plant, PlantInput, PlantState, STATE_DIM, ValidParams};
 use nalgebra::SVector;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -120,8 +120,8 @@ pub struct ClosedLoop {
     pub adaptive_steps: usize,
     /// Most adaptive step attempts allowed over the run ([`Limits::max_steps`]).
     pub max_adaptive_steps: usize,
-    /// The allocator (`allocation` mode only).
-    pub allocator: Option<Allocator>,
+    /// How τ reaches the plant, with the allocator in `allocation` mode.
+    pub actuator: Actuator,
     /// Allocation samples that fell back to clipped least squares (flagged).
     pub flagged_samples: usize,
     /// Allocation samples clarabel solved at reduced accuracy (`AlmostSolved`).
@@ -149,18 +149,15 @@ impl ClosedLoop {
         let plant = Plant::new(params.clone())
             .with_current(mission.current)
             .with_neglected_dynamics(mission.neglected_dynamics);
-        let allocator = (mission.actuation == Actuation::Allocation).then(|| {
-            Allocator::new(params, mission.allocation, mission.controller.sample_time)
-                .expect("validated settings and sample time")
-        });
+        let actuator = Actuator::new(mission, params);
         // the controller knows which DOF the vehicle can push: all six in the paper's
         // idealisation, the rows of [B | G] with the real actuators
         let mut controller = Controller::new(
             mission.controller.clone(),
             mission.controller_estimates(params),
         );
-        if let Some(a) = &allocator {
-            controller = controller.with_services(a.services());
+        if let Some(services) = actuator.services() {
+            controller = controller.with_services(services);
         }
         let (reference, phases) = mission.reference();
         let mut state = PlantState::at_rest(params);
@@ -176,7 +173,7 @@ impl ClosedLoop {
             t: 0.0,
             adaptive_steps: 0,
             max_adaptive_steps: Limits::default().max_steps as usize,
-            allocator,
+            actuator,
             flagged_samples: 0,
             almost_solved_samples: 0,
             interior_samples: 0,
@@ -221,95 +218,100 @@ impl ClosedLoop {
     /// ```
     pub fn step(&mut self, record: bool) -> Result<Option<Record>, SimError> {
         let t = self.t;
-        let fail = |x: &PlantState, e: ModelError| SimError::Model {
-            t,
-            state: show(x),
-            source: e,
-        };
         let r = self.reference.at(t);
         let m = self.measurement();
-        let out = self
-            .controller
-            .compute(&r, &m)
-            .map_err(|e| fail(&self.state, e))?;
+        let out = self.controller.compute(&r, &m).map_err(|e| self.fail(e))?;
         self.watch.observe(t, &out.z2, out.eta_tilde[5]);
-        let (u, alloc) = match (&mut self.allocator, self.mission.actuation) {
-            (Some(a), Actuation::Allocation) => {
-                let al = a.allocate(&AllocInput {
-                    tau_d: out.tau,
-                    eta: m.eta,
-                    eps: m.eps,
-                });
-                let u = PlantInput {
-                    tau: al.achieved,
-                    eps_cmd: al.eps_rate,
-                };
-                (u, Some(al))
-            }
-            (_, Actuation::Ideal) => (
-                PlantInput {
-                    tau: out.tau,
-                    eps_cmd: EpsCommand::default(),
-                },
-                None,
-            ),
-            _ => (
-                PlantInput {
-                    tau: out.tau,
-                    eps_cmd: out.eps_cmd,
-                },
-                None,
-            ),
-        };
+        let (u, alloc) = self.actuator.actuate(&out, &m);
         if let Some(al) = &alloc {
             self.tally(al.status);
         }
         let mut record = if record {
-            let dx = self
-                .plant
-                .derivative(&self.state, &u)
-                .map_err(|e| fail(&self.state, e))?;
-            let d_seen = out.tau
-                - self
-                    .controller
-                    .model_force(&m, &dx.nu_dot)
-                    .map_err(|e| fail(&self.state, e))?;
-            let mut rec = Record::new(
-                t,
-                &r,
-                &self.state,
-                &out,
-                &self.controller.state.beta,
-                &d_seen,
-                &self.plant.params().tau_max,
-            );
-            rec.tau_applied = u.tau;
-            rec.eps_cmd = [u.eps_cmd.p_rate, u.eps_cmd.b_rate];
-            if let Some(al) = &alloc {
-                rec.thrust = al.thrust;
-                rec.unmet = al.unmet;
-                rec.shortfall = al.shortfall;
-                rec.flagged = al.status.is_flagged();
-                rec.almost_solved = al.status == AllocStatus::AlmostSolved;
-                rec.box_excess = al.box_excess;
-            }
-            Some(rec)
+            Some(self.record(&r, &m, &out, &u, alloc.as_ref())?)
         } else {
             None
         };
-        let ts = self.controller.settings.sample_time;
+        let x1 = self.integrate(&u)?;
+        match &alloc {
+            Some(al) => self.controller.advance_with(&out, &r, &m, &al.shortfall),
+            None => self.controller.advance(&out, &r, &m),
+        }
+        if let Some(rec) = &mut record {
+            rec.held_integral = self.controller.state.held.integral;
+            rec.held_beta = self.controller.state.held.beta;
+        }
+        self.check_divergence(&x1, record.as_ref())?;
+        self.state = PlantState::from_vector(&x1);
+        self.t = t + self.controller.settings.sample_time;
+        Ok(record)
+    }
+
+    /// A model failure at the current time and state.
+    fn fail(&self, e: ModelError) -> SimError {
+        SimError::Model {
+            t: self.t,
+            state: show(&self.state),
+            source: e,
+        }
+    }
+
+    /// The record of the sample's start: the plant's derivative under the input, the
+    /// disturbance the controller's model sees, and what the allocation did.
+    fn record(
+        &self,
+        r: &RefPoint,
+        m: &Measurement,
+        out: &ControlOutput,
+        u: &PlantInput,
+        alloc: Option<&Allocation>,
+    ) -> Result<Record, SimError> {
+        let dx = self
+            .plant
+            .derivative(&self.state, u)
+            .map_err(|e| self.fail(e))?;
+        let d_seen = out.tau
+            - self
+                .controller
+                .model_force(m, &dx.nu_dot)
+                .map_err(|e| self.fail(e))?;
+        let mut rec = Record::new(
+            self.t,
+            r,
+            &self.state,
+            out,
+            &self.controller.state.beta,
+            &d_seen,
+            &self.plant.params().tau_max,
+        );
+        rec.tau_applied = u.tau;
+        rec.eps_cmd = [u.eps_cmd.p_rate, u.eps_cmd.b_rate];
+        if let Some(al) = alloc {
+            rec.thrust = al.thrust;
+            rec.unmet = al.unmet;
+            rec.shortfall = al.shortfall;
+            rec.flagged = al.status.is_flagged();
+            rec.almost_solved = al.status == AllocStatus::AlmostSolved;
+            rec.box_excess = al.box_excess;
+        }
+        Ok(rec)
+    }
+
+    /// The plant's state at the end of the sample, the input held: `n` RK4 steps of at most
+    /// `sim.dt`, or the adaptive Dormand–Prince within the run's step budget.
+    fn integrate(&mut self, u: &PlantInput) -> Result<SVector<f64, STATE_DIM>, SimError> {
+        let (t, ts) = (self.t, self.controller.settings.sample_time);
         let plant = &self.plant;
-        let f = |x: &SVector<f64, STATE_DIM>| plant.rhs(x, &u);
+        let f = |x: &SVector<f64, STATE_DIM>| plant.rhs(x, u);
         let x0 = self.state.to_vector();
-        let x1 = match self.mission.sim.integrator {
+        match self.mission.sim.integrator {
             Integrator::Rk4 => {
                 let n = (ts / self.mission.sim.dt).round() as usize;
                 let h = ts / n as f64;
                 let mut x = x0;
                 for _ in 0..n {
-                    x = rk4_step(&f, &x, h).map_err(|e| fail(&self.state, e))?;
+                    x = rk4_step(&f, &x, h).map_err(|e| self.fail(e))?;
                 }
-                x
+                Ok(x)
             }
             Integrator::Dopri => {
                 let tol = Tolerances {
@@ -321,33 +323,32 @@ impl ClosedLoop {
                 match dopri(&f, &x0, t, t + ts, tol, &mut h) {
                     Ok((x, n)) => {
                         self.adaptive_steps += n;
-                        x
+                        Ok(x)
                     }
-                    Err(StepError::TooManySteps { t }) => {
-                        return Err(SimError::LimitExceeded(format!(
-                            "t = {t:.3} s: the adaptive integrator needs more than {} steps (--max-steps); loosen sim.rtol / sim.atol",
-                            self.max_adaptive_steps
-                        )));
-                    }
-                    Err(StepError::Rhs(e)) => return Err(fail(&self.state, e)),
-                    Err(StepError::StepTooSmall { t }) => {
-                        return Err(SimError::StepTooSmall {
-                            t,
-                            state: show(&self.state),
-                        });
-                    }
+                    Err(StepError::TooManySteps { t }) => Err(SimError::LimitExceeded(format!(
+                        "t = {t:.3} s: the adaptive integrator needs more than {} steps (--max-steps); loosen sim.rtol / sim.atol",
+                        self.max_adaptive_steps
+                    ))),
+                    Err(StepError::Rhs(e)) => Err(self.fail(e)),
+                    Err(StepError::StepTooSmall { t }) => Err(SimError::StepTooSmall {
+                        t,
+                        state: show(&self.state),
+                    }),
                 }
             }
-        };
-        match &alloc {
-            Some(al) => self.controller.advance_with(&out, &r, &m, &al.shortfall),
-            None => self.controller.advance(&out, &r, &m),
         }
-        if let Some(rec) = &mut record {
-            rec.held_integral = self.controller.state.held.integral;
-            rec.held_beta = self.controller.state.held.beta;
-        }
-        let next = PlantState::from_vector(&x1);
+    }
+
+    /// Divergence at the end of the sample (a non-finite state, a speed or angular rate
+    /// beyond 20 m/s or rad/s) or a non-finite logged quantity: the error names the sample
+    /// and keeps the last finite state, the one at its start.
+    fn check_divergence(
+        &self,
+        x1: &SVector<f64, STATE_DIM>,
+        record: Option<&Record>,
+    ) -> Result<(), SimError> {
+        let (t, ts) = (self.t, self.controller.settings.sample_time);
+        let next = PlantState::from_vector(x1);
         let diverged = if !x1.iter().all(|v| v.is_finite()) {
             Some("non-finite state".to_string())
         } else if next.nu.fixed_rows::<3>(0).norm() > 20.0 {
@@ -370,7 +371,7 @@ impl ClosedLoop {
                 state: show(&self.state),
             });
         }
-        if let Some(rec) = &record
+        if let Some(rec) = record
             && !rec.is_finite()
         {
             return Err(SimError::Diverged {
@@ -379,9 +380,7 @@ impl ClosedLoop {
                 state: show(&self.state),
             });
         }
-        self.state = next;
-        self.t = t + ts;
-        Ok(record)
+        Ok(())
     }
 }
 

@@ -7,6 +7,7 @@
 #![allow(confusable_idents)]
 
 mod actuation;
+mod actuator;
 mod closed_loop;
 pub mod integrators;
 mod limits;
@@ -16,11 +17,13 @@ mod mission;
 pub mod watch;
 
 pub use actuation::Actuation;
+pub use actuator::Actuator;
 pub use closed_loop::{ClosedLoop, Run, SimError, simulate, simulate_with};
 pub use limits::Limits;
 pub use log::{Log, Record};
 pub use metrics::{Metrics, PhaseMetrics, PhaseNotReached, metrics};
 pub use mission::{
-    Integrator, MAX_CURRENT_FORCE, MAX_CURRENT_SPEED, MAX_MODEL_SCALE, MIN_MODEL_SCALE, Mission,
-    MissionError, PUBLISHED_TOP_SPEED, ParamScale, Phase, PhaseWindow, SimSettings,
+    Integrator, MAX_CURRENT_FORCE, MAX_CURRENT_SPEED, MAX_MODEL_SCALE, MAX_PITCH_TARGET,
+    MIN_MODEL_SCALE, Mission, MissionError, PUBLISHED_TOP_SPEED, ParamScale, Phase, PhaseWindow,
+    SimSettings,
 };
