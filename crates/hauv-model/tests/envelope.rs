@@ -91,3 +91,35 @@ fn a_broadside_ascent_holds_about_0_12_m_s() {
         "{w_quad}"
     );
 }
+
+/// The bisection stops at the first bracket no wider than `tol` and returns its midpoint:
+/// brackets halve from [lo, hi], so that bracket is the dyadic cell of width
+/// (hi − lo)/2ᵏ ≤ tol (the first such k) holding the boundary — located here once to 10⁻¹⁰ —
+/// and the answer is that cell's midpoint (to 10⁻¹², a few roundings of the halving). The
+/// growth changes sign across the returned cell, checked at its ends. Brackets whose first
+/// midpoint is far from the boundary, and a boundary at least 10⁻⁶ from every expected
+/// midpoint (so a bisection that went on, or one that stopped early, is seen).
+#[test]
+fn the_bisection_stops_at_the_first_bracket_within_tol() {
+    let plant = Plant::new(ValidParams::folaga());
+    let exact = heave_pitch_boundary(&plant, 0.3, 1.0, 1e-10).unwrap();
+    for (lo, hi, tol) in [(0.3, 1.0, 0.005), (0.45, 1.0, 0.02), (0.5, 0.9, 0.001)] {
+        let mut w = hi - lo;
+        while w > tol {
+            w /= 2.0;
+        }
+        let j = ((exact - lo) / w).floor();
+        let expected = lo + (j + 0.5) * w;
+        assert!(
+            (expected - exact).abs() > 1e-6,
+            "the case does not discriminate"
+        );
+        let u = heave_pitch_boundary(&plant, lo, hi, tol).unwrap();
+        assert!(
+            (u - expected).abs() <= 1e-12,
+            "[{lo}, {hi}] to {tol}: {u}, expected the cell midpoint {expected}"
+        );
+        assert!(heave_pitch_growth(&plant, u - w / 2.0).unwrap() < 0.0);
+        assert!(heave_pitch_growth(&plant, u + w / 2.0).unwrap() >= 0.0);
+    }
+}
