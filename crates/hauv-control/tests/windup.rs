@@ -212,40 +212,66 @@ fn the_internal_share_is_the_passive_dofs_quadratic_form() {
     assert!((out.v1 - 0.5 * z1a.norm_squared()).abs() <= 1e-15);
 }
 
+/// The default gains and J(η), J⁻¹(η) at an attitude: the arguments of `integral_increment`
+/// that the direct tests hold fixed.
+struct Increment {
+    k1: Vector6<f64>,
+    k2: Vector6<f64>,
+    kappa: Vector6<f64>,
+    j: nalgebra::Matrix6<f64>,
+    j_inv: nalgebra::Matrix6<f64>,
+}
+
+impl Increment {
+    fn at(eta: &Vector6<f64>) -> Self {
+        let s = ControllerSettings::default();
+        Increment {
+            k1: Vector6::from(s.k1),
+            k2: Vector6::from(s.k2),
+            kappa: Vector6::from(s.kappa),
+            j: hauv_model::jacobian(eta).unwrap(),
+            j_inv: hauv_model::jacobian_inverse(eta).unwrap(),
+        }
+    }
+
+    fn of(
+        &self,
+        services: &[Service; 6],
+        short: &Vector6<f64>,
+        e: &Vector6<f64>,
+        h: f64,
+    ) -> (Vector6<f64>, [bool; 6]) {
+        hauv_control::integral_increment(
+            services,
+            short,
+            &self.j,
+            &self.j_inv,
+            &self.k1,
+            &self.k2,
+            &self.kappa,
+            e,
+            h,
+        )
+    }
+}
+
 /// The increment itself, with nothing short: η̃·h exactly when every DOF is served; with roll
 /// passive, the body-frame increment J⁻¹d is (J⁻¹η̃)ᵢ·h in the served DOF and 0 in roll (to
 /// 10⁻¹² of its size: two 6×6 products).
 #[test]
 fn the_unheld_increment_is_the_error_times_the_step() {
     let p = VehicleParams::folaga();
-    let s = ControllerSettings::default();
-    let (k1, k2, kappa) = (
-        Vector6::from(s.k1),
-        Vector6::from(s.k2),
-        Vector6::from(s.kappa),
-    );
     let eta = Vector6::new(3.0, -2.0, 5.0, 0.2, -0.3, 0.9);
-    let j = hauv_model::jacobian(&eta).unwrap();
-    let j_inv = hauv_model::jacobian_inverse(&eta).unwrap();
+    let inc = Increment::at(&eta);
+    let j_inv = inc.j_inv;
     let e = Vector6::new(0.3, -0.2, 0.1, 0.04, -0.05, 0.2);
     let h = 0.02;
     let zero = Vector6::zeros();
-    let (d, held) = hauv_control::integral_increment(
-        &IDEAL_SERVICES,
-        &zero,
-        &j,
-        &j_inv,
-        &k1,
-        &k2,
-        &kappa,
-        &e,
-        h,
-    );
+    let (d, held) = inc.of(&IDEAL_SERVICES, &zero, &e, h);
     assert_eq!(d, e * h);
     assert_eq!(held, [false; 6]);
     let services = dof_services(&p);
-    let (d, held) =
-        hauv_control::integral_increment(&services, &zero, &j, &j_inv, &k1, &k2, &kappa, &e, h);
+    let (d, held) = inc.of(&services, &zero, &e, h);
     assert_eq!(held, [false; 6]);
     let body = j_inv * d;
     let want = j_inv * e * h;
@@ -337,55 +363,25 @@ proptest! {
 #[test]
 fn a_zero_step_or_a_passive_shortfall_holds_nothing() {
     let p = VehicleParams::folaga();
-    let s = ControllerSettings::default();
-    let (k1, k2, kappa) = (
-        Vector6::from(s.k1),
-        Vector6::from(s.k2),
-        Vector6::from(s.kappa),
-    );
-    let eta = Vector6::new(0.0, 0.0, 5.0, 0.0, 0.0, 0.0);
-    let j = hauv_model::jacobian(&eta).unwrap();
-    let j_inv = hauv_model::jacobian_inverse(&eta).unwrap();
+    let inc = Increment::at(&Vector6::new(0.0, 0.0, 5.0, 0.0, 0.0, 0.0));
     let h = 0.02;
     // surge short both ways, no surge error: nothing to hold
     for sign in [1.0, -1.0] {
         let mut short = Vector6::zeros();
         short[0] = sign;
         let e = Vector6::new(0.0, 0.1, 0.0, 0.0, 0.0, 0.0);
-        let (d, held) = hauv_control::integral_increment(
-            &IDEAL_SERVICES,
-            &short,
-            &j,
-            &j_inv,
-            &k1,
-            &k2,
-            &kappa,
-            &e,
-            h,
-        );
+        let (d, held) = inc.of(&IDEAL_SERVICES, &short, &e, h);
         assert!(!held[0], "{held:?}");
         assert_eq!(d[0], 0.0);
     }
     // only roll (passive) is short, in either direction: every served component integrates
     let services = dof_services(&p);
     let e = Vector6::new(0.3, -0.2, 0.1, 0.04, -0.05, 0.2);
-    let (free, _) = hauv_control::integral_increment(
-        &services,
-        &Vector6::zeros(),
-        &j,
-        &j_inv,
-        &k1,
-        &k2,
-        &kappa,
-        &e,
-        h,
-    );
+    let (free, _) = inc.of(&services, &Vector6::zeros(), &e, h);
     for sign in [1.0, -1.0] {
         let mut short = Vector6::zeros();
         short[3] = sign;
-        let (d, held) = hauv_control::integral_increment(
-            &services, &short, &j, &j_inv, &k1, &k2, &kappa, &e, h,
-        );
+        let (d, held) = inc.of(&services, &short, &e, h);
         assert_eq!(held, [false; 6], "a passive shortfall held {held:?}");
         assert_eq!(d, free);
     }
