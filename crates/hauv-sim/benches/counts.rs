@@ -96,9 +96,18 @@ fn main() {
                 std::process::exit(2);
             }
         },
-        _ => {
+        // no argument, or the `--bench` that `cargo bench` passes: nothing to count here
+        [] => {
             eprintln!("{usage}");
             return;
+        }
+        [flag] if flag == "--bench" => {
+            eprintln!("{usage}");
+            return;
+        }
+        _ => {
+            eprintln!("counts: expected a kernel and an iteration count; {usage}");
+            std::process::exit(2);
         }
     };
     match kernel {
