@@ -40,6 +40,7 @@ mod admissible;
 mod current;
 mod envelope;
 mod error;
+pub mod frames;
 mod hydro;
 pub mod identify;
 mod input;

@@ -538,3 +538,48 @@ fn hull_size_and_jet_thrust_are_bounded() {
         assert_eq!(invalid_field(beyond), format!("jets[{j}].{which}"));
     }
 }
+
+/// Every parameter (all indices, valid or not) reads back from its printed name exactly when
+/// it is valid; a few malformed names are refused.
+#[test]
+fn parameter_names_read_back() {
+    use hauv_model::Parameter;
+    let mut all = vec![Parameter::MS, Parameter::MP, Parameter::Volume];
+    for i in 0..7 {
+        all.extend([
+            Parameter::Lambda(i),
+            Parameter::RB(i),
+            Parameter::DL(i),
+            Parameter::DQ(i),
+        ]);
+        for j in 0..7 {
+            all.extend([Parameter::IS(i, j), Parameter::MA(i, j)]);
+        }
+    }
+    let mut valid = 0;
+    for p in all {
+        let back = p.to_string().parse::<Parameter>();
+        if p.is_valid() {
+            valid += 1;
+            assert_eq!(back, Ok(p), "{p}");
+        } else {
+            assert!(back.is_err(), "{p} is out of range: {back:?}");
+        }
+    }
+    // 3 scalars, Λ and r_b 3 each, D_l and D_q 6 each, I_s 9, M_A 36
+    assert_eq!(valid, 3 + 3 + 3 + 6 + 6 + 9 + 36);
+    for bad in [
+        "",
+        "m_s[0]",
+        "Lambda",
+        "Lambda[]",
+        "Lambda[x]",
+        "M_A[1]",
+        "M_A[1][2][3]",
+        "D_l[0",
+        "d_l[0]",
+        "I_s[0]2]",
+    ] {
+        assert!(bad.parse::<Parameter>().is_err(), "`{bad}` was accepted");
+    }
+}

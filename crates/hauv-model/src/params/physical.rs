@@ -231,6 +231,51 @@ impl fmt::Display for Parameter {
     }
 }
 
+/// Reads the names [`Parameter`]'s `Display` writes (`m_s`, `Lambda[1]`, `I_s[0][2]`, `M_A[4][4]`,
+/// `D_q[0]`, …); an index out of range or an unknown name is an error saying what is expected.
+///
+/// # Example
+/// ```
+/// use hauv_model::Parameter;
+/// assert_eq!("M_A[4][2]".parse::<Parameter>(), Ok(Parameter::MA(4, 2)));
+/// assert!("M_A[6][0]".parse::<Parameter>().is_err());
+/// ```
+impl std::str::FromStr for Parameter {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let expected = || {
+            format!(
+                "expected m_s, m_p, volume, Lambda[i], r_b[i] (i < 3), I_s[i][j] (i, j < 3), M_A[i][j] (i, j < 6), D_l[i] or D_q[i] (i < 6), found `{s}`"
+            )
+        };
+        let (name, rest) = s.split_once('[').map_or((s, ""), |(n, r)| (n, r));
+        let mut idx = Vec::new();
+        if !rest.is_empty() {
+            for part in format!("[{rest}").split_inclusive(']') {
+                let i = part
+                    .strip_prefix('[')
+                    .and_then(|p| p.strip_suffix(']'))
+                    .and_then(|p| p.parse::<usize>().ok())
+                    .ok_or_else(expected)?;
+                idx.push(i);
+            }
+        }
+        let p = match (name, idx.as_slice()) {
+            ("m_s", []) => Parameter::MS,
+            ("m_p", []) => Parameter::MP,
+            ("volume", []) => Parameter::Volume,
+            ("Lambda", [i]) => Parameter::Lambda(*i),
+            ("r_b", [i]) => Parameter::RB(*i),
+            ("I_s", [i, j]) => Parameter::IS(*i, *j),
+            ("M_A", [i, j]) => Parameter::MA(*i, *j),
+            ("D_l", [i]) => Parameter::DL(*i),
+            ("D_q", [i]) => Parameter::DQ(*i),
+            _ => return Err(expected()),
+        };
+        if p.is_valid() { Ok(p) } else { Err(expected()) }
+    }
+}
+
 /// The physical parameters of a [`VehicleParams`] carried in the scalar `T`, so that each can
 /// be seeded with a derivative direction.
 ///
