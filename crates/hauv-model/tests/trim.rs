@@ -398,3 +398,77 @@ fn newton_iterations_from_the_documented_guess() {
         }
     }
 }
+
+/// `Trim::to_json` (what `hauv trim --json` writes and Python's `hauv.trim()` returns) says
+/// what the trim holds: each field against the struct, the angles in degrees, `unique` from the
+/// rank and the unknowns.
+#[test]
+fn the_json_of_a_trim_is_the_trim() {
+    let plant = plant();
+    for (spec, unique) in [
+        (
+            TrimSpec::level(1.2).with_turn_rate(0.03).with_depth(12.0),
+            false,
+        ),
+        (TrimSpec::glide(-0.8), false), // no Fòlaga trim is unique: the ε family (docs/model.md)
+    ] {
+        let t = trim(&plant, &spec, Actuation::Real).unwrap();
+        assert_eq!(
+            t.rank == t.unknowns,
+            unique,
+            "{spec:?}: rank {} of {}",
+            t.rank,
+            t.unknowns
+        );
+        let j = t.to_json();
+        assert_eq!(j["actuation"], "real");
+        assert_eq!(j["speed"], t.speed);
+        assert_eq!(j["flight_path_deg"], spec.flight_path.to_degrees());
+        assert_eq!(j["turn_rate_deg"], spec.turn_rate.to_degrees());
+        assert_eq!(j["depth"], spec.depth);
+        assert_eq!(j["thrusters"], spec.thrusters);
+        let nums = |k: &str| -> Vec<f64> {
+            j[k].as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .collect()
+        };
+        assert_eq!(nums("eta"), t.state.eta.as_slice());
+        assert_eq!(nums("nu"), t.state.nu.as_slice());
+        assert_eq!(nums("eps_p"), t.state.eps.p.as_slice());
+        assert_eq!(j["eps_b"], t.state.eps.b);
+        let inputs = j["inputs"].as_array().unwrap();
+        assert_eq!(inputs.len(), 5);
+        for ((v, name), value) in inputs
+            .iter()
+            .zip(Actuation::Real.input_names())
+            .zip(&t.input)
+        {
+            assert_eq!(v["name"], name);
+            assert_eq!(v["value"], *value);
+        }
+        let limits = j["limits"].as_array().unwrap();
+        assert_eq!(limits.len(), t.limits.len());
+        for (v, l) in limits.iter().zip(&t.limits) {
+            assert_eq!(
+                (&v["name"], &v["value"], &v["lo"]),
+                (
+                    &serde_json::json!(l.name),
+                    &serde_json::json!(l.value),
+                    &serde_json::json!(l.lo)
+                )
+            );
+            assert_eq!(
+                (&v["hi"], &v["excess"]),
+                (&serde_json::json!(l.hi), &serde_json::json!(l.excess))
+            );
+        }
+        assert_eq!(j["reachable"], t.reachable());
+        assert_eq!(j["residual"], t.residual);
+        assert_eq!(j["iterations"], t.iterations);
+        assert_eq!(j["unknowns"], t.unknowns);
+        assert_eq!(j["rank"], t.rank);
+        assert_eq!(j["unique"], unique);
+    }
+}

@@ -1,7 +1,7 @@
 //! `hauv linearize [trim options] [--json FILE]`: A, B and the modes at a trim (default: at
 //! rest, neutral).
 
-use super::trim::{SpecArgs, trim_json};
+use super::trim::SpecArgs;
 use super::{CliError, print_stdout};
 use hauv_model::{Modes, linearize, modes};
 use serde_json::json;
@@ -62,7 +62,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 .collect()
         };
         let v = json!({
-            "trim": trim_json(&t),
+            "trim": t.to_json(),
             "states": hauv_model::STATE_NAMES,
             "inputs": t.actuation.input_names(),
             "A": rows(20, 20, &|i, j| lin.a[(i, j)]),

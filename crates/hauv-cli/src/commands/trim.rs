@@ -3,7 +3,6 @@
 
 use super::{CliError, load_params, print_stdout};
 use hauv_model::{Actuation, Plant, Trim, TrimError, TrimSpec};
-use serde_json::{Value, json};
 use std::path::PathBuf;
 
 /// Which inputs the vehicle has.
@@ -100,34 +99,6 @@ impl SpecArgs {
     }
 }
 
-/// The trim as JSON.
-pub fn trim_json(t: &Trim) -> Value {
-    let s = &t.state;
-    json!({
-        "actuation": t.actuation.name(),
-        "speed": t.speed,
-        "flight_path_deg": t.spec.flight_path.to_degrees(),
-        "turn_rate_deg": t.spec.turn_rate.to_degrees(),
-        "depth": t.spec.depth,
-        "thrusters": t.spec.thrusters,
-        "eta": s.eta.as_slice(),
-        "nu": s.nu.as_slice(),
-        "eps_p": s.eps.p.as_slice(),
-        "eps_b": s.eps.b,
-        "inputs": t.actuation.input_names().iter().zip(&t.input)
-            .map(|(n, v)| json!({"name": n, "value": v})).collect::<Vec<_>>(),
-        "limits": t.limits.iter().map(|l| json!({
-            "name": l.name, "value": l.value, "lo": l.lo, "hi": l.hi, "excess": l.excess,
-        })).collect::<Vec<_>>(),
-        "reachable": t.reachable(),
-        "residual": t.residual,
-        "iterations": t.iterations,
-        "unknowns": t.unknowns,
-        "rank": t.rank,
-        "unique": t.rank == t.unknowns,
-    })
-}
-
 /// The trim as a table.
 pub fn trim_table(t: &Trim) -> String {
     let s = &t.state;
@@ -194,7 +165,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     )?;
     let (_, t) = args.spec.solve()?;
     if let Some(p) = &args.json {
-        let text = serde_json::to_string_pretty(&trim_json(&t))
+        let text = serde_json::to_string_pretty(&t.to_json())
             .map_err(|e| CliError::Output(e.to_string()))?;
         hauv_report::write_file_atomic(p, &text).map_err(|e| CliError::Output(e.to_string()))?;
     }

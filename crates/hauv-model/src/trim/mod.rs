@@ -187,6 +187,45 @@ pub struct Trim {
 }
 
 impl Trim {
+    /// The trim as JSON: what `hauv trim --json` writes and Python's `hauv.trim()` returns
+    /// (angles in degrees, the inputs and limits by name).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::{Actuation, Plant, TrimSpec, ValidParams, trim};
+    /// let t = trim(&Plant::new(ValidParams::folaga()), &TrimSpec::level(1.0), Actuation::Real).unwrap();
+    /// let j = t.to_json();
+    /// assert_eq!(j["speed"], 1.0);
+    /// assert_eq!(j["inputs"].as_array().unwrap().len(), 5);
+    /// ```
+    pub fn to_json(&self) -> serde_json::Value {
+        let t = self;
+        let s = &t.state;
+        serde_json::json!({
+            "actuation": t.actuation.name(),
+            "speed": t.speed,
+            "flight_path_deg": t.spec.flight_path.to_degrees(),
+            "turn_rate_deg": t.spec.turn_rate.to_degrees(),
+            "depth": t.spec.depth,
+            "thrusters": t.spec.thrusters,
+            "eta": s.eta.as_slice(),
+            "nu": s.nu.as_slice(),
+            "eps_p": s.eps.p.as_slice(),
+            "eps_b": s.eps.b,
+            "inputs": t.actuation.input_names().iter().zip(&t.input)
+                .map(|(n, v)| serde_json::json!({"name": n, "value": v})).collect::<Vec<_>>(),
+            "limits": t.limits.iter().map(|l| serde_json::json!({
+                "name": l.name, "value": l.value, "lo": l.lo, "hi": l.hi, "excess": l.excess,
+            })).collect::<Vec<_>>(),
+            "reachable": t.reachable(),
+            "residual": t.residual,
+            "iterations": t.iterations,
+            "unknowns": t.unknowns,
+            "rank": t.rank,
+            "unique": t.rank == t.unknowns,
+        })
+    }
+
     /// Is every actuator within its range?
     ///
     /// # Example
