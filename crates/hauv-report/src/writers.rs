@@ -110,62 +110,17 @@ pub fn fmt_f64(x: f64) -> String {
 /// ```
 pub fn timeseries_csv(run: &Run) -> Result<String, ReportError> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    let l = run
-        .log
-        .records
-        .first()
-        .map(|r| r.beta.len() / 6)
-        .unwrap_or(0);
-    let six = |p: &str| -> Vec<String> { (1..=6).map(|i| format!("{p}{i}")).collect() };
-    let mut header: Vec<String> = vec!["t".into()];
-    for p in ["eta", "eta_d", "nu"] {
-        header.extend(six(p));
-    }
-    header.extend(["eps_p", "eps_b", "eps_p_dot", "eps_b_dot"].map(String::from));
-    header.extend(six("z1_"));
-    header.extend(six("z2_"));
-    for i in 1..=6 {
-        for j in 1..=l {
-            header.push(format!("beta{i}_{j}"));
-        }
-    }
-    header.extend(six("tau"));
-    header.extend(["V1", "V2", "V", "rhs9", "rhs12", "rhs15", "rhs16"].map(String::from));
-    header.extend(six("d"));
-    header.extend(six("F"));
-    header.extend(six("tau_applied"));
-    header.extend(["thrust1", "thrust2", "thrust3", "eps_p_cmd", "eps_b_cmd"].map(String::from));
-    header.extend(six("unmet"));
-    header.push("flagged".into());
-    header.extend(["V_internal", "almost_solved", "box_excess"].map(String::from));
-    header.extend(six("shortfall"));
-    header.extend(six("held_integral"));
-    header.extend(six("held_beta"));
+    let header = run.log.column_names();
     w.write_record(&header).expect("in-memory");
     for r in &run.log.records {
-        let mut row: Vec<f64> = vec![r.t];
-        row.extend(r.eta.iter().chain(r.eta_d.iter()).chain(r.nu.iter()));
-        row.extend([r.eps_p, r.eps_b, r.eps_p_dot, r.eps_b_dot]);
-        row.extend(r.z1.iter().chain(r.z2.iter()));
-        row.extend(&r.beta);
-        row.extend(r.tau.iter());
-        row.extend([r.v1, r.v2, r.v1 + r.v2, r.rhs9, r.rhs12, r.rhs15, r.rhs16]);
-        row.extend(r.d.iter().chain(r.fuzzy.iter()));
-        row.extend(r.tau_applied.iter());
-        row.extend(r.thrust.iter().chain(&r.eps_cmd));
-        row.extend(r.unmet.iter());
-        row.push(if r.flagged { 1.0 } else { 0.0 });
-        let bit = |b: bool| if b { 1.0 } else { 0.0 };
-        row.extend([r.v_internal, bit(r.almost_solved), r.box_excess]);
-        row.extend(r.shortfall.iter());
-        row.extend(r.held_integral.map(bit).iter().chain(&r.held_beta.map(bit)));
+        let row = r.values();
         if let Some(k) = row.iter().position(|x| !x.is_finite()) {
             return Err(ReportError::NonFinite {
                 file: "timeseries.csv".into(),
                 field: format!("{} at t = {}", header[k], fmt_f64(r.t)),
             });
         }
-        w.write_record(row.iter().map(|x| fmt_f64(*x + 0.0)))
+        w.write_record(row.iter().map(|x| fmt_f64(*x)))
             .expect("in-memory");
     }
     Ok(String::from_utf8(w.into_inner().expect("in-memory")).expect("utf-8"))

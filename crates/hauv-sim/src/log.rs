@@ -246,9 +246,183 @@ pub struct Log {
     pub records: Vec<Record>,
 }
 
+impl Log {
+    /// The columns of the time series, in the order of [`Record::values`]: the header of
+    /// `timeseries.csv` and the keys of the Python package's `simulate()["timeseries"]`.
+    /// `beta{i}_{j}` (rule `j` of DOF `i`) takes the rule count of the first record.
+    ///
+    /// # Example
+    /// ```
+    /// let run = hauv_sim::simulate(&hauv_sim::Mission::sampling(), &hauv_model::ValidParams::folaga(), &mut |_| {});
+    /// let names = run.log.column_names();
+    /// assert_eq!(names[0], "t");
+    /// assert_eq!(names.len(), run.log.records[0].values().len());
+    /// ```
+    pub fn column_names(&self) -> Vec<String> {
+        let l = self.records.first().map(|r| r.beta.len() / 6).unwrap_or(0);
+        let six = |p: &str| -> Vec<String> { (1..=6).map(|i| format!("{p}{i}")).collect() };
+        let mut header: Vec<String> = vec!["t".into()];
+        for p in ["eta", "eta_d", "nu"] {
+            header.extend(six(p));
+        }
+        header.extend(["eps_p", "eps_b", "eps_p_dot", "eps_b_dot"].map(String::from));
+        header.extend(six("z1_"));
+        header.extend(six("z2_"));
+        for i in 1..=6 {
+            for j in 1..=l {
+                header.push(format!("beta{i}_{j}"));
+            }
+        }
+        header.extend(six("tau"));
+        header.extend(["V1", "V2", "V", "rhs9", "rhs12", "rhs15", "rhs16"].map(String::from));
+        header.extend(six("d"));
+        header.extend(six("F"));
+        header.extend(six("tau_applied"));
+        header
+            .extend(["thrust1", "thrust2", "thrust3", "eps_p_cmd", "eps_b_cmd"].map(String::from));
+        header.extend(six("unmet"));
+        header.push("flagged".into());
+        header.extend(["V_internal", "almost_solved", "box_excess"].map(String::from));
+        header.extend(six("shortfall"));
+        header.extend(six("held_integral"));
+        header.extend(six("held_beta"));
+        header
+    }
+}
+
+impl Record {
+    /// The record's numbers in the order of [`Log::column_names`], flags as 0 or 1 and −0
+    /// written as 0.
+    ///
+    /// # Example
+    /// ```
+    /// let run = hauv_sim::simulate(&hauv_sim::Mission::sampling(), &hauv_model::ValidParams::folaga(), &mut |_| {});
+    /// let r = &run.log.records[1];
+    /// assert_eq!(r.values()[0], r.t);
+    /// ```
+    pub fn values(&self) -> Vec<f64> {
+        let r = self;
+        let bit = |b: bool| if b { 1.0 } else { 0.0 };
+        let mut row: Vec<f64> = vec![r.t];
+        row.extend(r.eta.iter().chain(r.eta_d.iter()).chain(r.nu.iter()));
+        row.extend([r.eps_p, r.eps_b, r.eps_p_dot, r.eps_b_dot]);
+        row.extend(r.z1.iter().chain(r.z2.iter()));
+        row.extend(&r.beta);
+        row.extend(r.tau.iter());
+        row.extend([r.v1, r.v2, r.v1 + r.v2, r.rhs9, r.rhs12, r.rhs15, r.rhs16]);
+        row.extend(r.d.iter().chain(r.fuzzy.iter()));
+        row.extend(r.tau_applied.iter());
+        row.extend(r.thrust.iter().chain(&r.eps_cmd));
+        row.extend(r.unmet.iter());
+        row.push(bit(r.flagged));
+        row.extend([r.v_internal, bit(r.almost_solved), r.box_excess]);
+        row.extend(r.shortfall.iter());
+        row.extend(r.held_integral.map(bit).iter().chain(&r.held_beta.map(bit)));
+        for x in &mut row {
+            *x += 0.0; // −0 → 0
+        }
+        row
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use crate::{ClosedLoop, Mission};
+
+    /// Each column of [`super::Log::column_names`] holds the field its name says (read here
+    /// field by field, not through `values`), flags as 0/1, −0 as +0; the row is as long as
+    /// the header for every record.
+    #[test]
+    fn each_column_holds_the_field_it_names() {
+        let mut cl = ClosedLoop::new(&Mission::sampling(), &hauv_model::ValidParams::folaga());
+        let mut log = super::Log::default();
+        for _ in 0..40 {
+            if let Some(r) = cl.step(true).unwrap() {
+                log.records.push(r);
+            }
+        }
+        let mut r = log.records.last().unwrap().clone();
+        r.flagged = true;
+        r.held_beta[4] = true;
+        r.eta_d[1] = -0.0;
+        r.v1 = 0.25;
+        r.v2 = 0.5;
+        log.records.push(r.clone());
+        let names = log.column_names();
+        let l = r.beta.len() / 6;
+        assert!(l > 1, "more than one rule per DOF");
+        assert_eq!(
+            names.len(),
+            1 + 18 + 4 + 12 + 6 * l + 6 + 7 + 12 + 6 + 5 + 6 + 1 + 3 + 18
+        );
+        for rec in &log.records {
+            assert_eq!(rec.values().len(), names.len());
+        }
+        let v = r.values();
+        let bit = |b: bool| f64::from(u8::from(b));
+        let mut want = std::collections::HashMap::new();
+        want.insert("t".to_string(), r.t);
+        for i in 0..6 {
+            let k = i + 1;
+            for (p, x) in [
+                ("eta", r.eta[i]),
+                ("eta_d", r.eta_d[i]),
+                ("nu", r.nu[i]),
+                ("z1_", r.z1[i]),
+                ("z2_", r.z2[i]),
+                ("tau", r.tau[i]),
+                ("d", r.d[i]),
+                ("F", r.fuzzy[i]),
+                ("tau_applied", r.tau_applied[i]),
+                ("unmet", r.unmet[i]),
+                ("shortfall", r.shortfall[i]),
+                ("held_integral", bit(r.held_integral[i])),
+                ("held_beta", bit(r.held_beta[i])),
+            ] {
+                want.insert(format!("{p}{k}"), x);
+            }
+            for j in 0..l {
+                want.insert(format!("beta{k}_{}", j + 1), r.beta[i * l + j]);
+            }
+        }
+        for (n, x) in [
+            ("eps_p", r.eps_p),
+            ("eps_b", r.eps_b),
+            ("eps_p_dot", r.eps_p_dot),
+            ("eps_b_dot", r.eps_b_dot),
+            ("V1", 0.25),
+            ("V2", 0.5),
+            ("V", 0.75),
+            ("rhs9", r.rhs9),
+            ("rhs12", r.rhs12),
+            ("rhs15", r.rhs15),
+            ("rhs16", r.rhs16),
+            ("thrust1", r.thrust[0]),
+            ("thrust2", r.thrust[1]),
+            ("thrust3", r.thrust[2]),
+            ("eps_p_cmd", r.eps_cmd[0]),
+            ("eps_b_cmd", r.eps_cmd[1]),
+            ("flagged", 1.0),
+            ("V_internal", r.v_internal),
+            ("almost_solved", bit(r.almost_solved)),
+            ("box_excess", r.box_excess),
+        ] {
+            want.insert(n.to_string(), x);
+        }
+        assert_eq!(want.len(), names.len(), "every column named once");
+        for (n, x) in names.iter().zip(&v) {
+            assert_eq!(x.to_bits(), (want[n] + 0.0).to_bits(), "column {n}");
+        }
+        assert_eq!(want["held_beta5"], 1.0);
+        let k = names.iter().position(|n| n == "eta_d2").unwrap();
+        assert!(v[k] == 0.0 && v[k].is_sign_positive(), "−0 is written as 0");
+        assert!(
+            super::Log::default()
+                .column_names()
+                .iter()
+                .all(|n| !n.starts_with("beta"))
+        );
+    }
 
     /// A record is finite until any one of its numbers is not: one from each group of
     /// fields (vectors, β, thrusts, ε commands, scalars), each spoiled alone.
