@@ -2,8 +2,10 @@
 //!
 //! Measured (`cargo bench -p hauv-model --bench plant`): in isolation nalgebra's `Cholesky`
 //! and this routine both take ~57 ns on a 6×6, but inside [`crate::Plant::derivative`] the
-//! generic factorisation costs ~100 ns more (plant ≈ 320 ns with it, ≈ 225 ns with this), which
-//! is the margin of the 300 ns budget. Tested against nalgebra's `Cholesky` in
+//! generic factorisation costs ~100 ns more (plant ≈ 320 ns with it, ≈ 225 ns with this).
+//! Written with constant trip counts (the triangle as a condition) the factorisation unrolls
+//! into straight-line code: 846 → 470 instructions a solve under callgrind (2026-12-22), the
+//! same operations in the same order, so the same bits. Tested against nalgebra's `Cholesky` in
 //! `tests/structure.rs` (this crate's). Everywhere else the crate uses nalgebra.
 
 use nalgebra::{Matrix6, Vector6};
@@ -28,10 +30,15 @@ pub fn spd_solve6(m: &Matrix6<f64>, b: &Vector6<f64>) -> Option<Vector6<f64>> {
     let mut l = [[0.0f64; 6]; 6]; // unit lower triangular; the strictly lower part is used
     let mut d = [0.0f64; 6];
     let mut inv_d = [0.0f64; 6];
+    // Every loop runs over the whole 0..6 with the triangle as a condition, so that all trip
+    // counts are constants and the compiler unrolls the factorisation into straight-line
+    // code; the operations and their order are those of the textbook triangular loops.
     for j in 0..6 {
         let mut dj = a[j * 6 + j];
-        for k in 0..j {
-            dj -= l[j][k] * l[j][k] * d[k];
+        for k in 0..6 {
+            if k < j {
+                dj -= l[j][k] * l[j][k] * d[k];
+            }
         }
         // NaN fails `is_finite`; zero and negative pivots mean M is not positive definite
         if !dj.is_finite() || dj <= 0.0 {
@@ -39,27 +46,35 @@ pub fn spd_solve6(m: &Matrix6<f64>, b: &Vector6<f64>) -> Option<Vector6<f64>> {
         }
         d[j] = dj;
         inv_d[j] = 1.0 / dj;
-        for i in (j + 1)..6 {
-            let mut s = a[j * 6 + i];
-            for k in 0..j {
-                s -= l[i][k] * l[j][k] * d[k];
+        for i in 0..6 {
+            if i > j {
+                let mut s = a[j * 6 + i];
+                for k in 0..6 {
+                    if k < j {
+                        s -= l[i][k] * l[j][k] * d[k];
+                    }
+                }
+                l[i][j] = s * inv_d[j];
             }
-            l[i][j] = s * inv_d[j];
         }
     }
     let mut y = [0.0f64; 6];
     for i in 0..6 {
         let mut s = b[i];
-        for k in 0..i {
-            s -= l[i][k] * y[k];
+        for k in 0..6 {
+            if k < i {
+                s -= l[i][k] * y[k];
+            }
         }
         y[i] = s;
     }
     let mut x = [0.0f64; 6];
     for i in (0..6).rev() {
         let mut s = y[i] * inv_d[i];
-        for k in (i + 1)..6 {
-            s -= l[k][i] * x[k];
+        for k in 0..6 {
+            if k > i {
+                s -= l[k][i] * x[k];
+            }
         }
         x[i] = s;
     }

@@ -8,7 +8,7 @@ use crate::kinematics::rotation_and_jacobian;
 use crate::linalg::spd_solve6;
 use crate::mass::{Epsilon, mass_distribution};
 use crate::model::not_positive_definite;
-use crate::params::{PhysicalParams, ValidParams, VehicleParams};
+use crate::params::{CachedParams, PhysicalParams, ValidParams, VehicleParams};
 use crate::restoring::restoring_forces_from;
 use crate::rigid_body::{ModelForm, corrected, neglected_dynamics, rigid_body};
 use crate::scalar::{Scalar, c};
@@ -197,6 +197,8 @@ pub(crate) struct Balance<T: Scalar> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plant {
     params: ValidParams,
+    /// `params` as the f64 path reads them (derived from `params`, rebuilt with it)
+    cached: CachedParams,
     form: ModelForm,
     current: SeaCurrent,
     neglected: bool,
@@ -218,6 +220,7 @@ impl Plant {
     /// ```
     pub fn new(params: ValidParams) -> Self {
         Plant {
+            cached: CachedParams::from(&*params),
             params,
             form: ModelForm::Corrected,
             current: SeaCurrent::None,
@@ -252,6 +255,7 @@ impl Plant {
     /// ```
     pub fn with_params(&self, params: ValidParams) -> Self {
         Plant {
+            cached: CachedParams::from(&*params),
             params,
             ..self.clone()
         }
@@ -380,7 +384,7 @@ impl Plant {
         }
         let eps_ddot = servo_acceleration(p, &x.eps, &x.eps_dot, &u.eps_cmd);
         let (nu_dot, d, j) = self.acceleration_with(
-            &self.params,
+            &self.cached,
             &x.eta,
             &x.nu,
             &x.eps,
@@ -389,8 +393,11 @@ impl Plant {
             &u.tau,
             spd_solve6,
         )?;
+        // J(η) is block diagonal: the two 3×3 products, not the 6×6 one
+        let v = j.fixed_view::<3, 3>(0, 0) * x.nu.fixed_rows::<3>(0);
+        let w = j.fixed_view::<3, 3>(3, 3) * x.nu.fixed_rows::<3>(3);
         Ok(PlantDerivative {
-            eta_dot: j * x.nu,
+            eta_dot: Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z),
             nu_dot,
             eps_dot: x.eps_dot,
             eps_ddot,
@@ -528,6 +535,7 @@ impl Plant {
     /// The body of [`Plant::acceleration`], with the 6×6 SPD solve passed in (the `f64` path
     /// uses [`spd_solve6`]); also returns $J(\eta)$.
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn acceleration_with<T: Scalar>(
         &self,
         p: &impl PhysicalParams<T>,
@@ -558,6 +566,7 @@ impl Plant {
     /// linearisation differentiates each block of variables through the terms that depend on
     /// it ([`crate::linearize`]), and its test checks the result against the whole balance.
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     pub(crate) fn balance_terms<T: Scalar>(
         &self,
         p: &impl PhysicalParams<T>,

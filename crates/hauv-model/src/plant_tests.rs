@@ -90,3 +90,116 @@ fn each_term_alone_adds_up_to_the_whole_balance() {
         }
     }
 }
+
+/// A parameter set whose entries differ (so a field read in place of another, or a wrong
+/// index, shows): the Fòlaga with each symmetric pair of `M_A` and `I_s` moved apart (the
+/// validation requires both symmetric).
+fn distinct_params() -> crate::VehicleParams {
+    let mut p = crate::VehicleParams::folaga();
+    for r in 0..6 {
+        for c in 0..6 {
+            p.m_a[r][c] += 0.01 * (7 * r.min(c) + r.max(c)) as f64;
+        }
+    }
+    for r in 0..3 {
+        for c in 0..3 {
+            p.i_s[r][c] += 1e-3 * (4 * r.min(c) + r.max(c)) as f64;
+        }
+    }
+    p.lambda = [0.011, -0.007, 0.62];
+    p.r_b = [0.13, 0.002, -0.004];
+    p.d_l = [1.1, 2.2, 3.3, 0.44, 0.55, 0.66];
+    p.d_q = [7.0, 8.0, 9.0, 0.1, 0.2, 0.3];
+    p
+}
+
+#[test]
+fn cached_params_read_as_the_vehicle_params() {
+    // the f64 path's cache against VehicleParams' own impl, accessor by accessor, bit for bit
+    // (a consistency check: both read the same struct; what it guards is the layout)
+    type Read<'a> = &'a dyn Fn(&dyn PhysicalParams<f64>) -> Vec<f64>;
+    let v = distinct_params();
+    let cached = CachedParams::from(&v);
+    let bits = |x: f64| x.to_bits();
+    let p64 = |f: Read<'_>| {
+        (
+            f(&v).iter().map(|x| bits(*x)).collect::<Vec<_>>(),
+            f(&cached).iter().map(|x| bits(*x)).collect::<Vec<_>>(),
+        )
+    };
+    let cases: [(&str, Read<'_>); 10] = [
+        ("m_s", &|p| vec![p.m_s()]),
+        ("m_p", &|p| vec![p.m_p()]),
+        ("lambda", &|p| p.lambda().as_slice().to_vec()),
+        ("i_s", &|p| p.i_s().as_slice().to_vec()),
+        ("r_b", &|p| p.r_b().as_slice().to_vec()),
+        ("g", &|p| vec![p.g()]),
+        ("buoyancy", &|p| vec![p.buoyancy()]),
+        ("m_a", &|p| p.m_a().as_slice().to_vec()),
+        ("d_l", &|p| p.d_l().as_slice().to_vec()),
+        ("d_q", &|p| p.d_q().as_slice().to_vec()),
+    ];
+    for (name, f) in cases {
+        let (a, b) = p64(f);
+        assert_eq!(a, b, "{name}");
+    }
+    // and the values are the struct's, in nalgebra's (row, column) order
+    assert_eq!(cached.m_a()[(1, 4)], v.m_a[1][4]);
+    assert_eq!(cached.i_s()[(2, 0)], v.i_s[2][0]);
+    assert_eq!(cached.buoyancy(), v.rho * v.g * v.volume);
+}
+
+#[test]
+fn the_f64_path_is_the_generic_balance_bit_for_bit() {
+    // Plant::derivative (cached parameters, inlined balance, unrolled LDLᵀ, block-diagonal J ν)
+    // against the generic balance on the plant's own VehicleParams, solved by the same
+    // spd_solve6, with J ν as the full 6×6 product: equal to the last bit (up to the sign of a
+    // zero), over the three currents, both forms and a perturbed state
+    let p = distinct_params().validated("test").unwrap();
+    let mut x = crate::PlantState::at_rest(&p);
+    x.eta = Vector6::new(3.0, -2.0, 7.0, 0.12, -0.31, 2.4);
+    x.nu = Vector6::new(1.1, -0.2, 0.15, 0.03, -0.04, 0.05);
+    x.eps.p.x += 0.01;
+    x.eps.b += 0.04;
+    x.eps_dot = Epsilon::new(Vector3::new(0.0006, 0.0, 0.0), 0.012);
+    let u = crate::PlantInput {
+        tau: Vector6::new(12.0, 0.4, -0.3, 0.02, 0.5, -0.1),
+        eps_cmd: crate::EpsCommand {
+            p_rate: -0.0007,
+            b_rate: 0.015,
+        },
+    };
+    for current in [
+        SeaCurrent::None,
+        SeaCurrent::Force {
+            f_w: [2.0, -1.0, 0.5],
+            angles_w: [0.0, 0.1, 0.7],
+        },
+        SeaCurrent::RelativeVelocity {
+            v_n: [0.3, -0.2, 0.1],
+        },
+    ] {
+        for form in [crate::ModelForm::Corrected, crate::ModelForm::AsPrinted] {
+            let plant = Plant::new(p.clone()).with_current(current).with_form(form);
+            let fast = plant.derivative(&x, &u).unwrap();
+            let eps_ddot = servo_acceleration(&p, &x.eps, &x.eps_dot, &u.eps_cmd);
+            let b = plant
+                .balance_terms(
+                    &*p,
+                    &x.eta,
+                    &x.nu,
+                    &x.eps,
+                    &x.eps_dot,
+                    &eps_ddot,
+                    Terms::ALL,
+                )
+                .unwrap();
+            let nu_dot = spd_solve6(&b.m.unwrap(), &(u.tau + b.rhs)).unwrap();
+            let eta_dot = b.j.unwrap() * x.nu;
+            assert_eq!(fast.nu_dot, nu_dot, "{current:?} {form:?}");
+            assert_eq!(fast.d, b.d, "{current:?} {form:?}");
+            assert_eq!(fast.eta_dot, eta_dot, "{current:?} {form:?}");
+            assert_eq!(fast.eps_ddot, eps_ddot);
+        }
+    }
+}

@@ -10,6 +10,7 @@ use std::collections::BTreeMap;
 mod physical;
 mod validation;
 
+pub(crate) use physical::CachedParams;
 pub use physical::{LiftedParams, Parameter, PhysicalParams};
 pub use validation::{MAX_HULL_LENGTH, MAX_JET_THRUST};
 

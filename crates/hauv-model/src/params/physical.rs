@@ -84,6 +84,85 @@ impl<T: Scalar> PhysicalParams<T> for VehicleParams {
     }
 }
 
+/// The `f64` values of [`PhysicalParams`] laid out as the dynamics read them (column-major
+/// nalgebra matrices, $B$ multiplied out), built once per [`crate::Plant`] so that the
+/// simulation's hot path does not transpose $M_A$ and $I_s$ from their row-major JSON arrays
+/// at every evaluation. Every accessor returns the value [`VehicleParams`]' own impl computes,
+/// bit for bit (`cached_params_read_as_the_vehicle_params` checks each one).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct CachedParams {
+    m_s: f64,
+    m_p: f64,
+    lambda: Vector3<f64>,
+    i_s: Matrix3<f64>,
+    r_b: Vector3<f64>,
+    g: f64,
+    buoyancy: f64,
+    m_a: Matrix6<f64>,
+    d_l: Vector6<f64>,
+    d_q: Vector6<f64>,
+}
+
+impl From<&VehicleParams> for CachedParams {
+    fn from(p: &VehicleParams) -> Self {
+        CachedParams {
+            m_s: PhysicalParams::<f64>::m_s(p),
+            m_p: PhysicalParams::<f64>::m_p(p),
+            lambda: PhysicalParams::<f64>::lambda(p),
+            i_s: PhysicalParams::<f64>::i_s(p),
+            r_b: PhysicalParams::<f64>::r_b(p),
+            g: PhysicalParams::<f64>::g(p),
+            buoyancy: PhysicalParams::<f64>::buoyancy(p),
+            m_a: PhysicalParams::<f64>::m_a(p),
+            d_l: PhysicalParams::<f64>::d_l(p),
+            d_q: PhysicalParams::<f64>::d_q(p),
+        }
+    }
+}
+
+impl PhysicalParams<f64> for CachedParams {
+    #[inline(always)]
+    fn m_s(&self) -> f64 {
+        self.m_s
+    }
+    #[inline(always)]
+    fn m_p(&self) -> f64 {
+        self.m_p
+    }
+    #[inline(always)]
+    fn lambda(&self) -> Vector3<f64> {
+        self.lambda
+    }
+    #[inline(always)]
+    fn i_s(&self) -> Matrix3<f64> {
+        self.i_s
+    }
+    #[inline(always)]
+    fn r_b(&self) -> Vector3<f64> {
+        self.r_b
+    }
+    #[inline(always)]
+    fn g(&self) -> f64 {
+        self.g
+    }
+    #[inline(always)]
+    fn buoyancy(&self) -> f64 {
+        self.buoyancy
+    }
+    #[inline(always)]
+    fn m_a(&self) -> Matrix6<f64> {
+        self.m_a
+    }
+    #[inline(always)]
+    fn d_l(&self) -> Vector6<f64> {
+        self.d_l
+    }
+    #[inline(always)]
+    fn d_q(&self) -> Vector6<f64> {
+        self.d_q
+    }
+}
+
 /// Validated parameters read exactly as the [`VehicleParams`] they hold.
 impl<T: Scalar> PhysicalParams<T> for ValidParams {
     fn m_s(&self) -> T {
