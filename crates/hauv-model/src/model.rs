@@ -1,12 +1,12 @@
 //! The control-oriented model of Eq. 6–7, assembled term by term.
 
 use crate::error::ModelError;
-use crate::hydro::{coriolis_added_mass, damping};
-use crate::kinematics::jacobian;
+use crate::hydro::{coriolis_added_mass, coriolis_from_mass, damping};
+use crate::kinematics::rotation_and_jacobian;
 use crate::mass::{Epsilon, MassDistribution, mass_distribution};
 use crate::params::PhysicalParams;
-use crate::restoring::restoring_forces;
-use crate::rigid_body::{ModelForm, RigidBody, rigid_body};
+use crate::restoring::restoring_forces_from;
+use crate::rigid_body::{ModelForm, RigidBody, corrected, rigid_body};
 use crate::scalar::Scalar;
 use nalgebra::{Cholesky, Matrix6, Vector6};
 
@@ -121,16 +121,30 @@ pub fn model_terms<T: Scalar>(
     nu: &Vector6<T>,
     eps: &Epsilon<T>,
 ) -> Result<ModelTerms<T>, ModelError> {
-    let j = jacobian(eta)?;
+    // R(η) with J(η), and the mass distribution, each computed once and shared by the terms
+    // that read them (the same values `rigid_body` and `restoring_forces` compute on their own)
+    let (r, j) = rotation_and_jacobian(eta)?;
+    let mass = mass_distribution(p, eps);
+    let rigid = match form {
+        ModelForm::Corrected => {
+            let m_rb = corrected::mass_matrix_from(&mass);
+            RigidBody {
+                m_rb,
+                c_rb: coriolis_from_mass(&m_rb, nu),
+                t: corrected::actuation(p, nu, eps),
+            }
+        }
+        ModelForm::AsPrinted => rigid_body(p, form, nu, eps),
+    };
     let m_a = p.m_a();
     Ok(ModelTerms {
-        rigid: rigid_body(p, form, nu, eps),
+        rigid,
         c_a: coriolis_added_mass(&m_a, nu),
         m_a,
         d: damping(p, nu),
-        g: restoring_forces(p, eta, eps),
+        g: restoring_forces_from(p, &r, &mass),
         j,
-        mass: mass_distribution(p, eps),
+        mass,
     })
 }
 
