@@ -203,3 +203,20 @@ fn the_f64_path_is_the_generic_balance_bit_for_bit() {
         }
     }
 }
+
+#[test]
+fn with_params_evaluates_the_new_parameters() {
+    // the f64 path reads a cache of the parameters: a plant rebuilt with other parameters must
+    // evaluate those (a stale cache would fly the old vehicle under the new one's name)
+    let old = Plant::new(ValidParams::folaga());
+    let new = distinct_params().validated("test").unwrap();
+    let rebuilt = old.with_params(new.clone());
+    let fresh = Plant::new(new.clone());
+    let mut x = crate::PlantState::at_rest(&new);
+    x.nu = Vector6::new(1.0, 0.1, -0.05, 0.02, 0.03, -0.04);
+    let u = crate::PlantInput::default();
+    let a = rebuilt.derivative(&x, &u).unwrap();
+    let b = fresh.derivative(&x, &u).unwrap();
+    assert_eq!(a.nu_dot, b.nu_dot);
+    assert_ne!(old.derivative(&x, &u).unwrap().nu_dot, b.nu_dot);
+}
