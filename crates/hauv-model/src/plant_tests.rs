@@ -16,6 +16,20 @@ fn only(k: usize) -> Terms {
     }
 }
 
+/// The three kinds of sea current, each with a direction off every axis.
+fn currents() -> [SeaCurrent; 3] {
+    [
+        SeaCurrent::None,
+        SeaCurrent::Force {
+            f_w: [2.0, -1.0, 0.5],
+            angles_w: [0.0, 0.1, 0.7],
+        },
+        SeaCurrent::RelativeVelocity {
+            v_n: [0.3, -0.2, 0.1],
+        },
+    ]
+}
+
 #[test]
 fn each_term_alone_adds_up_to_the_whole_balance() {
     let p = ValidParams::folaga();
@@ -28,16 +42,7 @@ fn each_term_alone_adds_up_to_the_whole_balance() {
     );
     let eps_dot = Epsilon::new(Vector3::new(0.002, 0.0, 0.0), 0.01);
     let eps_ddot = Epsilon::new(Vector3::new(-0.001, 0.0, 0.0), 0.003);
-    let currents = [
-        SeaCurrent::None,
-        SeaCurrent::Force {
-            f_w: [2.0, -1.0, 0.5],
-            angles_w: [0.0, 0.1, 0.7],
-        },
-        SeaCurrent::RelativeVelocity {
-            v_n: [0.3, -0.2, 0.1],
-        },
-    ];
+    let currents = currents();
     for form in [ModelForm::Corrected, ModelForm::AsPrinted] {
         for cur in currents {
             for neglected in [false, true] {
@@ -154,7 +159,7 @@ fn the_f64_path_is_the_generic_balance_bit_for_bit() {
     // Plant::derivative (cached parameters, inlined balance, unrolled LDLᵀ, block-diagonal J ν)
     // against the generic balance on the plant's own VehicleParams, solved by the same
     // spd_solve6, with J ν as the full 6×6 product: equal to the last bit (up to the sign of a
-    // zero), over the three currents, both forms and a perturbed state
+    // zero), over the three currents, both forms, with and without F_m, at a perturbed state
     let p = distinct_params().validated("test").unwrap();
     let mut x = crate::PlantState::at_rest(&p);
     x.eta = Vector6::new(3.0, -2.0, 7.0, 0.12, -0.31, 2.4);
@@ -169,18 +174,17 @@ fn the_f64_path_is_the_generic_balance_bit_for_bit() {
             b_rate: 0.015,
         },
     };
-    for current in [
-        SeaCurrent::None,
-        SeaCurrent::Force {
-            f_w: [2.0, -1.0, 0.5],
-            angles_w: [0.0, 0.1, 0.7],
-        },
-        SeaCurrent::RelativeVelocity {
-            v_n: [0.3, -0.2, 0.1],
-        },
-    ] {
-        for form in [crate::ModelForm::Corrected, crate::ModelForm::AsPrinted] {
-            let plant = Plant::new(p.clone()).with_current(current).with_form(form);
+    for current in currents() {
+        for (form, neglected) in [
+            (crate::ModelForm::Corrected, true),
+            (crate::ModelForm::Corrected, false),
+            (crate::ModelForm::AsPrinted, true),
+            (crate::ModelForm::AsPrinted, false),
+        ] {
+            let plant = Plant::new(p.clone())
+                .with_current(current)
+                .with_form(form)
+                .with_neglected_dynamics(neglected);
             let fast = plant.derivative(&x, &u).unwrap();
             let eps_ddot = servo_acceleration(&p, &x.eps, &x.eps_dot, &u.eps_cmd);
             let b = plant
