@@ -208,31 +208,36 @@ impl PyPlant {
         let us = self.inputs(py, u, Some(n))?;
         let m = self.actuation.inputs();
         let p = self.plant.params();
-        let states: Vec<PlantState> = (0..n)
-            .map(|i| {
-                state_of(
-                    py,
-                    p,
-                    &xs[i * STATE_DIM..(i + 1) * STATE_DIM],
-                    &format!("x[{i}]"),
-                )
-            })
-            .collect::<PyResult<_>>()?;
-        let out: Result<Vec<f64>, (usize, hauv_model::ModelError)> = py.detach(|| {
+        let row = |i: usize| &xs[i * STATE_DIM..(i + 1) * STATE_DIM];
+        let input = |i: usize| self.input(&us[i * m..(i + 1) * m]);
+        // Each row is checked and evaluated in the parallel part (no label is formatted, no
+        // Python object made); on any failure the rows are scanned again in order, so the
+        // error names the first bad row whatever the thread count.
+        let out: Option<Vec<f64>> = py.detach(|| {
             let mut out = vec![0.0; n * STATE_DIM];
             out.par_chunks_mut(STATE_DIM)
                 .enumerate()
                 .try_for_each(|(i, o)| {
-                    let dx = self
-                        .plant
-                        .derivative(&states[i], &self.input(&us[i * m..(i + 1) * m]))
-                        .map_err(|e| (i, e))?;
+                    let s = PlantState::from_vector(&SVector::from_column_slice(row(i)));
+                    check_state(p, &s, "x").ok()?;
+                    let dx = self.plant.derivative(&s, &input(i)).ok()?;
                     o.copy_from_slice(dx.to_vector().as_slice());
-                    Ok(())
+                    Some(())
                 })?;
-            Ok(out)
+            Some(out)
         });
-        let out = out.map_err(|(i, e)| model_err(py, &format!("x[{i}]"), e))?;
+        let Some(out) = out else {
+            for i in 0..n {
+                let s = state_of(py, p, row(i), &format!("x[{i}]"))?;
+                self.plant
+                    .derivative(&s, &input(i))
+                    .map_err(|e| model_err(py, &format!("x[{i}]"), e))?;
+            }
+            // the two passes evaluate the same pure functions: not reached
+            return Err(pyo3::exceptions::PyRuntimeError::new_err(
+                "a row failed in the parallel pass and none in the serial one",
+            ));
+        };
         array2(py, n, STATE_DIM, out)
     }
 

@@ -75,6 +75,18 @@ def test_non_admissible_states():
     assert e.value.field == "eps_b"
 
 
+def test_a_batch_names_its_first_bad_row_whatever_the_threads():
+    # rows are checked in parallel; the error must still name the first bad one, the same on
+    # every call (the later bad row is in another thread's share of the batch)
+    batch = np.tile(X, (50_000, 1))
+    batch[40_000] = hauv.state(eta=[0, 0, -5, 0, 0, 0])
+    batch[1234] = hauv.state(eta=[0, 0, -7, 0, 0, 0])
+    for _ in range(3):
+        with pytest.raises(hauv.StateError) as e:
+            P.derivative(batch)
+        assert e.value.field == "eta[2]" and "x[1234]" in str(e.value)
+
+
 def test_parameters():
     with pytest.raises(hauv.ParamError) as e:
         hauv.Params({"m_p": -1.0})
