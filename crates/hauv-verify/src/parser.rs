@@ -266,7 +266,8 @@ impl Parser<'_> {
             self.eat_sym(",")?;
             let b = self.constant()?;
             self.eat_sym("]")?;
-            if a.is_nan() || b.is_nan() || a > b {
+            // `constant` returns finite numbers only, so `a > b` is the whole emptiness test
+            if a > b {
                 return Err(VerifyError::invalid(
                     &pos,
                     format!("empty interval [{a}, {b}]"),
@@ -281,12 +282,7 @@ impl Parser<'_> {
                 let lo = self.const_list()?;
                 self.eat_sym(",")?;
                 let hi = self.const_list()?;
-                if lo.len() != hi.len()
-                    || lo
-                        .iter()
-                        .zip(&hi)
-                        .any(|(a, b)| a.is_nan() || b.is_nan() || a > b)
-                {
+                if lo.len() != hi.len() || lo.iter().zip(&hi).any(|(a, b)| a > b) {
                     return Err(VerifyError::invalid(
                         &pos,
                         "box needs two lists of equal length with lo ≤ hi",
@@ -312,7 +308,7 @@ impl Parser<'_> {
                 let a = self.constant()?;
                 self.eat_sym(",")?;
                 let b = self.constant()?;
-                if a.is_nan() || b.is_nan() || a > b || (kind == "spd" && a <= 0.0) {
+                if a > b || (kind == "spd" && a <= 0.0) {
                     return Err(VerifyError::invalid(
                         &pos,
                         format!("bad bounds {a}, {b} for {kind}"),
