@@ -3,7 +3,7 @@
 //!
 //! Run with `cargo run --release --example trim_and_modes`.
 
-use hauv_model::{Actuation, Plant, TrimSpec, linearize, modes, trim};
+use hauv_model::{InputSet, Plant, TrimSpec, linearize, modes, trim};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let plant = Plant::new(hauv_model::ValidParams::folaga());
@@ -15,7 +15,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("glide −45°", TrimSpec::glide(-45f64.to_radians())),
     ];
     for (name, spec) in cases {
-        let t = trim(&plant, &spec, Actuation::Real)?;
+        let t = trim(&plant, &spec, InputSet::Jets)?;
         println!(
             "{name}: U = {:.3} m/s, θ = {:.2}°, ε_b = {:.3} kg, ε_p,x = {:+.1} mm, thrusts {:?} N, {}",
             t.speed,
@@ -32,7 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 "a limit binds"
             }
         );
-        let lin = linearize(&plant, &t.state, &t.input, Actuation::Real)?;
+        let lin = linearize(&plant, &t.state, &t.input, InputSet::Jets)?;
         let m = modes(&lin)?;
         for md in m
             .modes

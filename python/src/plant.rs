@@ -6,7 +6,7 @@ use crate::convert::{
 };
 use crate::params::Params;
 use hauv_model::{
-    Actuation, ModelForm, Parameter, PlantInput, PlantState, STATE_DIM, STATE_NAMES, SeaCurrent,
+    InputSet, ModelForm, Parameter, PlantInput, PlantState, STATE_DIM, STATE_NAMES, SeaCurrent,
     ValidParams, check_state, configuration_matrix, model_terms as terms_at, sensitivity,
     solve_nu_dot,
 };
@@ -28,10 +28,10 @@ pub fn form_of(py: Python<'_>, form: &str) -> PyResult<ModelForm> {
     })
 }
 
-pub fn actuation_of(py: Python<'_>, a: &str) -> PyResult<Actuation> {
+pub fn actuation_of(py: Python<'_>, a: &str) -> PyResult<InputSet> {
     match a {
-        "ideal" => Ok(Actuation::Ideal),
-        "real" => Ok(Actuation::Real),
+        "ideal" => Ok(InputSet::Tau),
+        "real" => Ok(InputSet::Jets),
         _ => Err(input_err(
             py,
             "actuation",
@@ -70,7 +70,7 @@ pub fn state_of(py: Python<'_>, p: &ValidParams, x: &[f64], what: &str) -> PyRes
 #[pyclass(frozen, module = "hauv._native", name = "Plant")]
 pub struct PyPlant {
     plant: hauv_model::Plant,
-    actuation: Actuation,
+    actuation: InputSet,
     b: Matrix6x3<f64>,
 }
 
@@ -78,7 +78,7 @@ impl PyPlant {
     fn input(&self, u: &[f64]) -> PlantInput {
         let m = self.actuation.inputs();
         // `actuation_of` makes only these two
-        let tau = if self.actuation == Actuation::Real {
+        let tau = if self.actuation == InputSet::Jets {
             self.b * Vector3::new(u[0], u[1], u[2])
         } else {
             Vector6::from_column_slice(&u[..6])

@@ -5,14 +5,14 @@ use hauv_model::fmt_num;
 
 /// Most fuzzy rules per DOF accepted (the rule base is evaluated every sample; the paper uses 3).
 pub const MAX_RULES: usize = 64;
-use crate::eps_loops::{EpsLoopSettings, Pi};
+use crate::eps_loops::{EpsLoopSettings, PiLoop};
 use crate::fuzzy::FuzzySettings;
 use crate::reference::RefPoint;
 use crate::windup::{Held, adaptation_allowed, integral_increment};
 use hauv_model::mass_matrix_rate;
 use hauv_model::{
     EpsCommand, Epsilon, IDEAL_SERVICES, ModelError, ModelForm, ModelTerms, Scalar, Service,
-    VehicleParams, c, jacobian, jacobian_inverse, kinematics_with_rates, model_terms,
+    VehicleParams, jacobian, jacobian_inverse, kinematics_with_rates, lift, model_terms,
 };
 use nalgebra::{Matrix6, Vector6};
 use serde::{Deserialize, Serialize};
@@ -22,13 +22,13 @@ use serde::{Deserialize, Serialize};
 #[serde(deny_unknown_fields)]
 pub struct ControllerSettings {
     /// Diagonal of $K_1 \succ 0$.
-    #[serde(deserialize_with = "hauv_model::exact::array")]
+    #[serde(deserialize_with = "hauv_model::fixed_len::array")]
     pub k1: [f64; 6],
     /// Diagonal of $K_2 \succ 0$.
-    #[serde(deserialize_with = "hauv_model::exact::array")]
+    #[serde(deserialize_with = "hauv_model::fixed_len::array")]
     pub k2: [f64; 6],
     /// Diagonal of the integral gain $\kappa \succ 0$.
-    #[serde(deserialize_with = "hauv_model::exact::array")]
+    #[serde(deserialize_with = "hauv_model::fixed_len::array")]
     pub kappa: [f64; 6],
     /// Sample period of the controller \[s\] (zero-order hold in between).
     pub sample_time: f64,
@@ -349,9 +349,9 @@ pub struct ControllerState {
     /// $\beta_i \in \mathbb R^L$ for each DOF, row-major (6 × L).
     pub beta: Vec<f64>,
     /// Depth PI.
-    pub pi_depth: Pi,
+    pub pi_depth: PiLoop,
     /// Pitch PI.
-    pub pi_pitch: Pi,
+    pub pi_pitch: PiLoop,
     /// What the anti-windup held at the last [`Controller::advance_with`].
     pub held: Held,
 }
@@ -378,7 +378,7 @@ fn wrap<T: Scalar>(a: T) -> T {
     let x: f64 = nalgebra::try_convert(a).unwrap_or(f64::NAN);
     let w = (x + PI).rem_euclid(TAU) - PI;
     let w = if w <= -PI { w + TAU } else { w };
-    if w == x { a } else { a + c::<T>(w - x) }
+    if w == x { a } else { a + lift::<T>(w - x) }
 }
 
 /// Everything the law of Sec. IV reads, on any [`Scalar`]: the reference, the measurement and
@@ -450,8 +450,8 @@ impl Controller {
             state: ControllerState {
                 integral: Vector6::zeros(),
                 beta: vec![0.0; 6 * l],
-                pi_depth: Pi::default(),
-                pi_pitch: Pi::default(),
+                pi_depth: PiLoop::default(),
+                pi_pitch: PiLoop::default(),
                 held: Held::default(),
             },
             services: IDEAL_SERVICES,
@@ -513,8 +513,8 @@ impl Controller {
                 found: x.beta.len(),
             });
         }
-        let lift = |a: &[f64; 6]| Vector6::from_fn(|i, _| c::<T>(a[i]));
-        let (k1, k2, kappa) = (lift(&s.k1), lift(&s.k2), lift(&s.kappa));
+        let lift6 = |a: &[f64; 6]| Vector6::from_fn(|i, _| lift::<T>(a[i]));
+        let (k1, k2, kappa) = (lift6(&s.k1), lift6(&s.k2), lift6(&s.kappa));
         let terms: ModelTerms<T> = model_terms(&self.params, s.form, &x.eta, &x.nu, &x.eps)?;
         let (j, j_inv, j_inv_dot) = kinematics_with_rates(&x.eta, &x.nu)?;
         let mut et = x.eta - x.eta_d;
@@ -528,12 +528,12 @@ impl Controller {
             * (x.eta_d_ddot - k1.component_mul(&z1_dot) - kappa.component_mul(&et_dot))
             + j_inv_dot * inner;
         let z2 = x.nu - alpha;
-        let mut q = vec![c::<T>(0.0); l];
+        let mut q = vec![lift::<T>(0.0); l];
         let fuzzy = Vector6::from_fn(|i, _| {
             s.fuzzy.q(z2[i], &mut q);
             q.iter()
                 .zip(&x.beta[i * l..(i + 1) * l])
-                .fold(c::<T>(0.0), |acc, (a, b)| acc + *a * *b)
+                .fold(lift::<T>(0.0), |acc, (a, b)| acc + *a * *b)
         });
         let mm = terms.mass_matrix();
         let cc = terms.coriolis();
@@ -546,7 +546,7 @@ impl Controller {
             - k2.component_mul(&z2)
             - j.transpose() * z1;
         if s.mdot_compensation {
-            tau -= mass_matrix_rate(&self.params, s.form, &x.eps, &x.eps_dot) * z2 * c::<T>(0.5);
+            tau -= mass_matrix_rate(&self.params, s.form, &x.eps, &x.eps_dot) * z2 * lift::<T>(0.5);
         }
         Ok(Law {
             tau,

@@ -28,21 +28,22 @@ impl Default for EpsLoopSettings {
     }
 }
 
-/// One PI with output clamp and conditional integration (the integrator stops while the
-/// output is saturated in the direction the error pushes it).
+/// One PI loop of the ε-subsystem (the paper's Sec. V applies "a PI control" to ε_p and ε_b),
+/// with output clamp and conditional integration (the integrator stops while the output is
+/// saturated in the direction the error pushes it).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Pi {
+pub struct PiLoop {
     /// Integral of the error.
     pub integral: f64,
 }
 
-impl Pi {
+impl PiLoop {
     /// Output for error `e`, clamped to `[-limit, limit]`; returns (output, saturated).
     ///
     /// # Example
     /// ```
-    /// use hauv_control::Pi;
-    /// let pi = Pi { integral: 2.0 };
+    /// use hauv_control::PiLoop;
+    /// let pi = PiLoop { integral: 2.0 };
     /// assert_eq!(pi.output(0.5, 0.1, 0.01, 1.0), (0.1 * 0.5 + 0.01 * 2.0, false));
     /// assert_eq!(pi.output(50.0, 0.1, 0.01, 1.0), (1.0, true)); // clamped
     /// ```
@@ -54,8 +55,8 @@ impl Pi {
     ///
     /// # Example
     /// ```
-    /// use hauv_control::Pi;
-    /// let mut pi = Pi::default();
+    /// use hauv_control::PiLoop;
+    /// let mut pi = PiLoop::default();
     /// pi.advance(0.5, 0.1, 0.01, 1.0, 0.05);
     /// assert_eq!(pi.integral, 0.025);
     /// pi.advance(50.0, 0.1, 0.01, 1.0, 0.05); // saturated and pushing out: no wind-up

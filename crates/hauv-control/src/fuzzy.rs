@@ -1,7 +1,7 @@
 //! The Gaussian fuzzy compensator of Sec. IV: $\mathcal F_i = Q(z_{2i})^T\beta_i$ and its
 //! adaptation law (Eq. 14).
 
-use hauv_model::{Scalar, c};
+use hauv_model::{Scalar, lift};
 use serde::{Deserialize, Serialize};
 
 /// Settings of the fuzzy system (the same rules for every DOF).
@@ -13,7 +13,7 @@ pub struct FuzzySettings {
     /// Rule widths $\sigma_j$ (same length as `xi`, positive).
     pub sigma: Vec<f64>,
     /// Adaptation gain $\Gamma$ per DOF; the paper's Eq. 14 has $\Gamma = 1$.
-    #[serde(deserialize_with = "hauv_model::exact::array")]
+    #[serde(deserialize_with = "hauv_model::fixed_len::array")]
     pub gamma: [f64; 6],
     /// σ-modification $\dot\beta_i = -\Gamma(Q z_{2i} + \sigma_m\beta_i)$; 0 (off) is the paper's law.
     #[serde(default)]
@@ -62,7 +62,7 @@ impl FuzzySettings {
     /// ```
     pub fn q<T: Scalar>(&self, z: T, q: &mut [T]) {
         for ((qj, x), s) in q.iter_mut().zip(&self.xi).zip(&self.sigma) {
-            let u = (z - c::<T>(*x)) / c::<T>(*s);
+            let u = (z - lift::<T>(*x)) / lift::<T>(*s);
             *qj = u * u;
         }
         // shift by the smallest exponent: same ratios, no underflow
@@ -70,7 +70,7 @@ impl FuzzySettings {
             .iter()
             .skip(1)
             .fold(q[0], |m, e| if *e < m { *e } else { m });
-        let mut sum = c::<T>(0.0);
+        let mut sum = lift::<T>(0.0);
         for qj in q.iter_mut() {
             *qj = (-(*qj - emin)).exp();
             sum += *qj;

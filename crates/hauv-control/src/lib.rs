@@ -16,7 +16,7 @@ pub use backstepping::{
     ControlOutput, Controller, ControllerSettings, ControllerState, Law, LawInput, MAX_GAIN,
     MAX_RULES, MIN_GAIN, Measurement,
 };
-pub use eps_loops::{EpsLoopSettings, Pi};
+pub use eps_loops::{EpsLoopSettings, PiLoop};
 pub use fuzzy::FuzzySettings;
 pub use reference::{RefPoint, Reference, SigmoidLeg, TAIL};
 pub use windup::{Held, adaptation_allowed, integral_increment};

@@ -7,7 +7,7 @@
 
 use hauv_control::{
     ControlOutput, Controller, ControllerSettings, EpsLoopSettings, FuzzySettings, LawInput,
-    Measurement, Pi, RefPoint,
+    Measurement, PiLoop, RefPoint,
 };
 use hauv_model::{Epsilon, ModelForm, Plant, VehicleParams, jacobian, model_terms};
 use nalgebra::{Matrix6, Vector3, Vector6};
@@ -478,8 +478,8 @@ fn eps_loops_command_the_servos_with_the_documented_signs() {
         ki_pitch: 0.0003,
     };
     let mut ctl = Controller::new(s.clone(), p.clone());
-    ctl.state.pi_depth = Pi { integral: 1.5 };
-    ctl.state.pi_pitch = Pi { integral: -2.0 };
+    ctl.state.pi_depth = PiLoop { integral: 1.5 };
+    ctl.state.pi_pitch = PiLoop { integral: -2.0 };
     let (mut r, mut m) = rest_point();
     m.eta[2] = 5.2;
     m.eta[4] = -0.05;
@@ -515,22 +515,22 @@ fn eps_loops_command_the_servos_with_the_documented_signs() {
 
 #[test]
 fn pi_saturates_strictly_beyond_the_limit_and_stops_integrating_outwards() {
-    let pi = Pi { integral: 0.0 };
+    let pi = PiLoop { integral: 0.0 };
     assert_eq!(pi.output(1.0, 0.5, 1.0, 0.5), (0.5, false), "at the limit");
     assert_eq!(pi.output(1.0, 0.6, 1.0, 0.5), (0.5, true));
     assert_eq!(pi.output(-1.0, 0.6, 1.0, 0.5), (-0.5, true));
-    let pi = Pi { integral: 2.0 };
+    let pi = PiLoop { integral: 2.0 };
     assert_eq!(pi.output(0.1, 1.0, 0.1, 1.0), (0.1 + 0.2, false));
     // saturated high and the error pushing higher: hold
-    let mut held = Pi { integral: 10.0 };
+    let mut held = PiLoop { integral: 10.0 };
     held.advance(0.5, 1.0, 1.0, 1.0, 0.1);
     assert_eq!(held.integral, 10.0);
     // saturated high but the error pulling back: integrate
-    let mut back = Pi { integral: 10.0 };
+    let mut back = PiLoop { integral: 10.0 };
     back.advance(-0.5, 1.0, 1.0, 1.0, 0.1);
     assert_eq!(back.integral, 10.0 - 0.05);
     // not saturated: integrate
-    let mut free = Pi { integral: 0.0 };
+    let mut free = PiLoop { integral: 0.0 };
     free.advance(0.5, 1.0, 1.0, 1.0, 0.1);
     assert_eq!(free.integral, 0.05);
 }

@@ -1,6 +1,6 @@
 //! References, fuzzy rules and PI loops on random inputs.
 
-use hauv_control::{FuzzySettings, Pi, Reference, SigmoidLeg};
+use hauv_control::{FuzzySettings, PiLoop, Reference, SigmoidLeg};
 use proptest::prelude::*;
 
 fn leg() -> impl Strategy<Value = (SigmoidLeg, [f64; 6])> {
@@ -61,7 +61,7 @@ proptest! {
 
     #[test]
     fn pi_output_is_clamped_and_does_not_wind_up(e in -100.0f64..100.0) {
-        let mut pi = Pi::default();
+        let mut pi = PiLoop::default();
         for _ in 0..1000 {
             pi.advance(e, 1.0, 0.1, 0.02, 0.05);
         }

@@ -2,7 +2,7 @@
 
 use crate::mass::Epsilon;
 use crate::params::VehicleParams;
-use crate::scalar::{Scalar, c};
+use crate::scalar::{Scalar, lift};
 use nalgebra::Vector3;
 
 /// Commanded rates of the ε-subsystem: battery speed along $x$ \[m/s\] and ballast mass rate
@@ -33,11 +33,11 @@ pub struct EpsCommand {
 /// assert_eq!(servo_axis(1.0, 0.0, 0.02, 0.02, -1.0, 1.0, 2.0), 0.0);
 /// ```
 pub fn servo_axis<T: Scalar>(x: T, x_dot: T, u: T, rate_max: f64, lo: f64, hi: f64, tau: f64) -> T {
-    let k = c::<T>(1.0 / (4.0 * tau));
-    let upper = c::<T>(rate_max).min(k * (c::<T>(hi) - x));
-    let lower = c::<T>(-rate_max).max(-k * (x - c::<T>(lo)));
+    let k = lift::<T>(1.0 / (4.0 * tau));
+    let upper = lift::<T>(rate_max).min(k * (lift::<T>(hi) - x));
+    let lower = lift::<T>(-rate_max).max(-k * (x - lift::<T>(lo)));
     let u_sat = u.max(lower).min(upper);
-    (u_sat - x_dot) / c::<T>(tau)
+    (u_sat - x_dot) / lift::<T>(tau)
 }
 
 /// $\ddot\epsilon$ of both servos; the battery moves along the surge axis only.
@@ -103,8 +103,8 @@ pub fn servo_acceleration_of<T: Scalar>(
     Epsilon::new(
         Vector3::new(
             ax,
-            -eps_dot.p.y / c::<T>(p.tau_servo_p),
-            -eps_dot.p.z / c::<T>(p.tau_servo_p),
+            -eps_dot.p.y / lift::<T>(p.tau_servo_p),
+            -eps_dot.p.z / lift::<T>(p.tau_servo_p),
         ),
         ab,
     )

@@ -1,7 +1,7 @@
 //! Sea current (Eq. 18), as a force or as a relative velocity.
 
 use crate::kinematics::rotation_body_to_ned;
-use crate::scalar::{Scalar, c};
+use crate::scalar::{Scalar, lift};
 use nalgebra::{Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
@@ -16,17 +16,17 @@ pub enum SeaCurrent {
     /// $f_c^b = R_n^b R_w^n f_c^w$, applied at the COG (Eq. 20).
     Force {
         /// $f_c^w$: the force the current exerts on the vehicle, in frame $w$ \[N\].
-        #[serde(deserialize_with = "crate::input::exact::array")]
+        #[serde(deserialize_with = "crate::input::fixed_len::array")]
         f_w: [f64; 3],
         /// ZYX Euler angles $(\phi, \theta, \psi)$ of frame $w$ relative to NED \[rad\].
-        #[serde(deserialize_with = "crate::input::exact::array")]
+        #[serde(deserialize_with = "crate::input::fixed_len::array")]
         angles_w: [f64; 3],
     },
     /// Fossen's relative-velocity model: added mass, added-mass Coriolis and damping act on
     /// $\nu_r = \nu - (R_n^b v_c^n, 0)$, for a current $v_c^n$ constant in NED.
     RelativeVelocity {
         /// Current velocity in NED \[m/s\].
-        #[serde(deserialize_with = "crate::input::exact::array")]
+        #[serde(deserialize_with = "crate::input::fixed_len::array")]
         v_n: [f64; 3],
     },
 }
@@ -82,7 +82,7 @@ impl SeaCurrent {
 /// assert!((f.x - 1.0).abs() < 1e-15 && f.y.abs() < 1e-15);
 /// ```
 pub fn current_force_body<T: Scalar>(current: &SeaCurrent, eta: &Vector6<T>) -> Vector3<T> {
-    rotation_body_to_ned(eta).transpose() * current.force_ned().map(c::<T>)
+    rotation_body_to_ned(eta).transpose() * current.force_ned().map(lift::<T>)
 }
 
 /// The wrench $F_c = (f, r_g \wedge f)$ of Eq. 20 for a body-frame force $f$.
@@ -136,5 +136,5 @@ pub fn current_wrench<T: Scalar>(
 /// assert!((current_velocity_body(&c, &eta).x + 0.3).abs() < 1e-15);
 /// ```
 pub fn current_velocity_body<T: Scalar>(current: &SeaCurrent, eta: &Vector6<T>) -> Vector3<T> {
-    rotation_body_to_ned(eta).transpose() * current.velocity_ned().map(c::<T>)
+    rotation_body_to_ned(eta).transpose() * current.velocity_ned().map(lift::<T>)
 }

@@ -3,7 +3,7 @@
 //! [`crate::linearize`] with the real actuators as inputs), and the fastest broadside ascent
 //! the ballast alone can hold.
 
-use crate::linearize::{Actuation, linearize};
+use crate::linearize::{InputSet, linearize};
 use crate::modes::modes;
 use crate::plant::Plant;
 use crate::trim::{TrimSpec, trim};
@@ -21,9 +21,9 @@ use crate::trim::{TrimSpec, trim};
 /// assert!(heave_pitch_growth(&plant, 1.0).unwrap() > 0.2); // λ ≈ 0.25 ± 0.11i at 1 m/s
 /// ```
 pub fn heave_pitch_growth(plant: &Plant, speed: f64) -> Result<f64, String> {
-    let t = trim(plant, &TrimSpec::level(speed), Actuation::Real)
+    let t = trim(plant, &TrimSpec::level(speed), InputSet::Jets)
         .map_err(|e| format!("level trim at {speed} m/s: {e}"))?;
-    let lin = linearize(plant, &t.state, &t.input, Actuation::Real)
+    let lin = linearize(plant, &t.state, &t.input, InputSet::Jets)
         .map_err(|e| format!("linearisation at {speed} m/s: {e}"))?;
     let m = modes(&lin).map_err(|e| format!("modes at {speed} m/s: {e}"))?;
     Ok(m.modes

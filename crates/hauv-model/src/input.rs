@@ -114,13 +114,13 @@ fn strip_position(msg: &str) -> String {
 /// is too short or too long ("invalid length 7, expected an array of length 6"); serde's own
 /// `[T; N]` reports an over-long array as "trailing characters".
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Exact<T, const N: usize>(pub [T; N]);
+pub struct FixedLen<T, const N: usize>(pub [T; N]);
 
-impl<'de, T: Deserialize<'de>, const N: usize> Deserialize<'de> for Exact<T, N> {
+impl<'de, T: Deserialize<'de>, const N: usize> Deserialize<'de> for FixedLen<T, N> {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         struct V<T, const N: usize>(std::marker::PhantomData<T>);
         impl<'de, T: Deserialize<'de>, const N: usize> Visitor<'de> for V<T, N> {
-            type Value = Exact<T, N>;
+            type Value = FixedLen<T, N>;
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
                 write!(f, "an array of length {N}")
             }
@@ -140,7 +140,7 @@ impl<'de, T: Deserialize<'de>, const N: usize> Deserialize<'de> for Exact<T, N> 
                     return Err(de::Error::invalid_length(n, &self));
                 }
                 match items.try_into() {
-                    Ok(a) => Ok(Exact(a)),
+                    Ok(a) => Ok(FixedLen(a)),
                     Err(_) => Err(de::Error::invalid_length(N, &self)),
                 }
             }
@@ -149,9 +149,9 @@ impl<'de, T: Deserialize<'de>, const N: usize> Deserialize<'de> for Exact<T, N> 
     }
 }
 
-/// `#[serde(deserialize_with = "hauv_model::exact::array")]` for `[f64; N]` fields.
-pub mod exact {
-    use super::Exact;
+/// `#[serde(deserialize_with = "hauv_model::fixed_len::array")]` for `[f64; N]` fields.
+pub mod fixed_len {
+    use super::FixedLen;
     use serde::{Deserialize, Deserializer};
 
     /// An `[f64; N]` of exactly `N` numbers.
@@ -160,7 +160,7 @@ pub mod exact {
     /// ```
     /// #[derive(serde::Deserialize)]
     /// struct S {
-    ///     #[serde(deserialize_with = "hauv_model::exact::array")]
+    ///     #[serde(deserialize_with = "hauv_model::fixed_len::array")]
     ///     v: [f64; 3],
     /// }
     /// let s: S = serde_json::from_str(r#"{"v": [1, 2, 3]}"#).unwrap();
@@ -168,7 +168,7 @@ pub mod exact {
     /// assert!(serde_json::from_str::<S>(r#"{"v": [1, 2]}"#).is_err()); // exactly three
     /// ```
     pub fn array<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<[f64; N], D::Error> {
-        Ok(Exact::<f64, N>::deserialize(d)?.0)
+        Ok(FixedLen::<f64, N>::deserialize(d)?.0)
     }
 
     /// An optional `[f64; N]` (use with `#[serde(default)]`).
@@ -177,7 +177,7 @@ pub mod exact {
     /// ```
     /// #[derive(serde::Deserialize)]
     /// struct S {
-    ///     #[serde(default, deserialize_with = "hauv_model::exact::option_array")]
+    ///     #[serde(default, deserialize_with = "hauv_model::fixed_len::option_array")]
     ///     v: Option<[f64; 2]>,
     /// }
     /// assert_eq!(serde_json::from_str::<S>("{}").unwrap().v, None);
@@ -186,7 +186,7 @@ pub mod exact {
     pub fn option_array<'de, D: Deserializer<'de>, const N: usize>(
         d: D,
     ) -> Result<Option<[f64; N]>, D::Error> {
-        Ok(Option::<Exact<f64, N>>::deserialize(d)?.map(|e| e.0))
+        Ok(Option::<FixedLen<f64, N>>::deserialize(d)?.map(|e| e.0))
     }
 
     /// An `[[f64; C]; R]` matrix given as `R` rows of exactly `C` numbers.
@@ -195,7 +195,7 @@ pub mod exact {
     /// ```
     /// #[derive(serde::Deserialize)]
     /// struct S {
-    ///     #[serde(deserialize_with = "hauv_model::exact::matrix")]
+    ///     #[serde(deserialize_with = "hauv_model::fixed_len::matrix")]
     ///     m: [[f64; 2]; 2],
     /// }
     /// let s: S = serde_json::from_str(r#"{"m": [[1, 0], [0, 1]]}"#).unwrap();
@@ -205,7 +205,9 @@ pub mod exact {
     pub fn matrix<'de, D: Deserializer<'de>, const R: usize, const C: usize>(
         d: D,
     ) -> Result<[[f64; C]; R], D::Error> {
-        Ok(Exact::<Exact<f64, C>, R>::deserialize(d)?.0.map(|r| r.0))
+        Ok(FixedLen::<FixedLen<f64, C>, R>::deserialize(d)?
+            .0
+            .map(|r| r.0))
     }
 }
 

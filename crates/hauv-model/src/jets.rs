@@ -23,10 +23,10 @@ pub struct JetPump {
     /// Name (`stern`, `fore`, `aft`).
     pub name: String,
     /// Nozzle position in the body frame \[m\].
-    #[serde(deserialize_with = "crate::input::exact::array")]
+    #[serde(deserialize_with = "crate::input::fixed_len::array")]
     pub position: [f64; 3],
     /// Unit direction of positive thrust in the body frame.
-    #[serde(deserialize_with = "crate::input::exact::array")]
+    #[serde(deserialize_with = "crate::input::fixed_len::array")]
     pub direction: [f64; 3],
     /// Least thrust \[N\] (negative: the pump is reversible; 0: it pushes one way only).
     pub thrust_min: f64,

@@ -74,7 +74,7 @@ pub use hydro::{
     damping_force, damping_jacobian, lamb_k_factors,
 };
 pub use input::{
-    Exact, MAX_INPUT_BYTES, exact, fmt_num, from_json_file, from_json_str, read_text_bounded,
+    FixedLen, MAX_INPUT_BYTES, fixed_len, fmt_num, from_json_file, from_json_str, read_text_bounded,
 };
 pub use jets::{ConfigMatrix, JetPump, N_JETS, configuration_matrix, folaga_jets};
 pub use kinematics::{
@@ -82,7 +82,7 @@ pub use kinematics::{
     kinematics_with_rates, rotation_and_jacobian, rotation_body_to_ned, skew, skew_as_printed,
 };
 pub use linalg::spd_solve6;
-pub use linearize::{Actuation, Linearization, STATE_NAMES, linearize, state_derivative_with};
+pub use linearize::{InputSet, Linearization, STATE_NAMES, linearize, state_derivative_with};
 pub use mass::{
     Epsilon, MassDistribution, cog_acceleration, cog_rate, cog_rate_map, mass_distribution, upsilon,
 };
@@ -98,7 +98,7 @@ pub use rigid_body::{
     ModelForm, RigidBody, corrected, mass_matrix_rate, neglected_dynamics,
     neglected_dynamics_as_printed, printed, rigid_body,
 };
-pub use scalar::{Scalar, c};
+pub use scalar::{Scalar, lift};
 pub use service::{
     DOF_NAMES, IDEAL_SERVICES, Reach, SERVICE_THRESHOLD, Service, dof_services, reach,
     restoring_gradient,

@@ -14,7 +14,7 @@
 //! against that evaluation over both forms, every current, $F_m$ on and off and both
 //! actuations.
 //!
-//! The inputs depend on the [`Actuation`]: the paper's idealised 6-DOF $\tau$ plus the two
+//! The inputs depend on the [`InputSet`]: the paper's idealised 6-DOF $\tau$ plus the two
 //! ε rate commands, or what the Fòlaga really has — the three jet pumps' thrusts ($\tau = B_j f$,
 //! [`crate::configuration_matrix`]) plus the two ε rate commands.
 
@@ -26,62 +26,65 @@ use crate::rigid_body::ModelForm;
 use nalgebra::{Const, DMatrix, SMatrix, SVector, Vector6};
 use num_dual::{Derivative, DualSVec64};
 
-/// Which inputs the linearisation (and the trim) uses.
+/// Which inputs the linearisation (and the trim) uses: the input vector $u$ of
+/// $\dot x = f(x, u)$. (A run's actuation *mode* — how the controller's demand reaches the
+/// plant — is `hauv_sim::Actuation`, another thing.)
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]
-pub enum Actuation {
+pub enum InputSet {
     /// The paper's idealisation: any $\tau \in \mathbb{R}^6$, plus the ε rate commands (8 inputs).
-    Ideal,
+    Tau,
     /// The vehicle's actuators: three jet-pump thrusts, plus the ε rate commands (5 inputs).
     #[default]
-    Real,
+    Jets,
 }
 
-impl Actuation {
+impl InputSet {
     /// Number of inputs.
     ///
     /// # Example
     /// ```
-    /// use hauv_model::Actuation;
-    /// assert_eq!((Actuation::Ideal.inputs(), Actuation::Real.inputs()), (8, 5));
+    /// use hauv_model::InputSet;
+    /// assert_eq!((InputSet::Tau.inputs(), InputSet::Jets.inputs()), (8, 5));
     /// ```
     pub fn inputs(self) -> usize {
         match self {
-            Actuation::Ideal => 8,
-            Actuation::Real => N_JETS + 2,
+            InputSet::Tau => 8,
+            InputSet::Jets => N_JETS + 2,
         }
     }
     /// Input names, in order.
     ///
     /// # Example
     /// ```
-    /// use hauv_model::Actuation;
-    /// assert_eq!(Actuation::Real.input_names()[0], "thrust_stern");
-    /// assert_eq!(Actuation::Ideal.input_names().len(), Actuation::Ideal.inputs());
+    /// use hauv_model::InputSet;
+    /// assert_eq!(InputSet::Jets.input_names()[0], "thrust_stern");
+    /// assert_eq!(InputSet::Tau.input_names().len(), InputSet::Tau.inputs());
     /// ```
     pub fn input_names(self) -> Vec<&'static str> {
         let tail = ["eps_p_rate_cmd", "eps_b_rate_cmd"];
         match self {
-            Actuation::Ideal => ["tau_X", "tau_Y", "tau_Z", "tau_K", "tau_M", "tau_N"]
+            InputSet::Tau => ["tau_X", "tau_Y", "tau_Z", "tau_K", "tau_M", "tau_N"]
                 .into_iter()
                 .chain(tail)
                 .collect(),
-            Actuation::Real => ["thrust_stern", "thrust_fore", "thrust_aft"]
+            InputSet::Jets => ["thrust_stern", "thrust_fore", "thrust_aft"]
                 .into_iter()
                 .chain(tail)
                 .collect(),
         }
     }
-    /// `ideal` or `real`.
+    /// The name in JSON, on the command line (`--actuation`) and in the Python package:
+    /// `ideal` ([`InputSet::Tau`]) or `real` ([`InputSet::Jets`]), kept as published.
     ///
     /// # Example
     /// ```
-    /// assert_eq!(hauv_model::Actuation::default().name(), "real");
+    /// assert_eq!(hauv_model::InputSet::default().name(), "real");
     /// ```
     pub fn name(self) -> &'static str {
         match self {
-            Actuation::Ideal => "ideal",
-            Actuation::Real => "real",
+            InputSet::Tau => "ideal",
+            InputSet::Jets => "real",
         }
     }
 }
@@ -120,15 +123,15 @@ pub struct Linearization {
     /// $B = \partial f / \partial u$, 20 × (number of inputs).
     pub b: DMatrix<f64>,
     /// The inputs' meaning.
-    pub actuation: Actuation,
+    pub actuation: InputSet,
 }
 
 /// The generalised force of an input vector: $\tau$ itself, or $B_j f$ for the jets.
-fn tau_of<T: crate::Scalar>(plant: &Plant, actuation: Actuation, u: &[T]) -> Vector6<T> {
+fn tau_of<T: crate::Scalar>(plant: &Plant, actuation: InputSet, u: &[T]) -> Vector6<T> {
     match actuation {
-        Actuation::Ideal => Vector6::from_fn(|i, _| u[i]),
-        Actuation::Real => {
-            let b = configuration_matrix(&plant.params().jets).map(crate::c::<T>);
+        InputSet::Tau => Vector6::from_fn(|i, _| u[i]),
+        InputSet::Jets => {
+            let b = configuration_matrix(&plant.params().jets).map(crate::lift::<T>);
             b * nalgebra::Vector3::new(u[0], u[1], u[2])
         }
     }
@@ -138,18 +141,18 @@ fn tau_of<T: crate::Scalar>(plant: &Plant, actuation: Actuation, u: &[T]) -> Vec
 ///
 /// # Example
 /// ```
-/// use hauv_model::{Actuation, Plant, PlantState, ValidParams, state_derivative_with};
+/// use hauv_model::{InputSet, Plant, PlantState, ValidParams, state_derivative_with};
 /// let p = ValidParams::folaga();
 /// let plant = Plant::new(p.clone());
 /// let x = PlantState::at_rest(&p).to_vector();
 /// // 10 N from the stern jet: surge acceleration, and the same as τ = (10, 0, …) ideally
-/// let real = state_derivative_with(&plant, Actuation::Real, &x, &[10.0, 0.0, 0.0, 0.0, 0.0]).unwrap();
-/// let ideal = state_derivative_with(&plant, Actuation::Ideal, &x, &[10.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]).unwrap();
+/// let real = state_derivative_with(&plant, InputSet::Jets, &x, &[10.0, 0.0, 0.0, 0.0, 0.0]).unwrap();
+/// let ideal = state_derivative_with(&plant, InputSet::Tau, &x, &[10.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]).unwrap();
 /// assert!(real[6] > 0.0 && (real - ideal).norm() < 1e-12);
 /// ```
 pub fn state_derivative_with<T: crate::Scalar>(
     plant: &Plant,
-    actuation: Actuation,
+    actuation: InputSet,
     x: &SVector<T, STATE_DIM>,
     u: &[T],
 ) -> Result<SVector<T, STATE_DIM>, ModelError> {
@@ -291,7 +294,7 @@ struct VelocityBlocks {
 /// law. Positions enter nothing (the current is uniform), so their columns are exactly zero.
 fn jacobians(
     plant: &Plant,
-    actuation: Actuation,
+    actuation: InputSet,
     x0: &SVector<f64, STATE_DIM>,
     u0: &[f64],
 ) -> Result<Linearization, ModelError> {
@@ -404,10 +407,10 @@ fn jacobians(
     tail += chain;
     let mut force_u = DMatrix::<f64>::zeros(6, m);
     match actuation {
-        Actuation::Ideal => force_u
+        InputSet::Tau => force_u
             .view_mut((0, 0), (6, 6))
             .copy_from(&nalgebra::Matrix6::identity()),
-        Actuation::Real => force_u
+        InputSet::Jets => force_u
             .view_mut((0, 0), (6, N_JETS))
             .copy_from(&configuration_matrix(&plant.params().jets)),
     }
@@ -458,11 +461,11 @@ fn jacobians(
 ///
 /// # Example
 /// ```
-/// use hauv_model::{Actuation, Plant, PlantState, VehicleParams, linearize};
+/// use hauv_model::{InputSet, Plant, PlantState, VehicleParams, linearize};
 /// let p = hauv_model::ValidParams::folaga();
 /// let plant = Plant::new(p.clone());
 /// let x = PlantState::at_rest(&p);
-/// let lin = linearize(&plant, &x, &[0.0; 5], Actuation::Real).unwrap();
+/// let lin = linearize(&plant, &x, &[0.0; 5], InputSet::Jets).unwrap();
 /// // at rest the heave velocity w is not restored: ∂ẇ/∂z = 0 at neutral buoyancy
 /// assert!(lin.a[(8, 2)].abs() < 1e-9);
 /// assert!(lin.f0.norm() < 1e-9); // rest is an equilibrium
@@ -471,7 +474,7 @@ pub fn linearize(
     plant: &Plant,
     x: &PlantState,
     u: &[f64],
-    actuation: Actuation,
+    actuation: InputSet,
 ) -> Result<Linearization, ModelError> {
     if u.len() != actuation.inputs() {
         return Err(ModelError::Shape {

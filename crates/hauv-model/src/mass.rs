@@ -3,7 +3,7 @@
 
 use crate::kinematics::skew;
 use crate::params::PhysicalParams;
-use crate::scalar::{Scalar, c};
+use crate::scalar::{Scalar, lift};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 
 /// The internal-mass state $\epsilon = (\epsilon_p^b, \epsilon_b)$, or its rate
@@ -42,7 +42,7 @@ impl<T: Scalar> Epsilon<T> {
     pub fn zero() -> Self {
         Epsilon {
             p: Vector3::zeros(),
-            b: c(0.0),
+            b: lift(0.0),
         }
     }
     /// Stacked as the 4-vector $(\epsilon_p, \epsilon_b)$ that $T(\nu,\epsilon)$ multiplies.
@@ -145,7 +145,7 @@ pub fn cog_rate_map<T: Scalar>(p: &impl PhysicalParams<T>, eps: &Epsilon<T>) -> 
     let md = mass_distribution(p, eps);
     let k = p.m_p() / md.m;
     let d = (p.r_b() - md.r_g) / md.m;
-    let (z, o) = (c::<T>(0.0), c::<T>(1.0));
+    let (z, o) = (lift::<T>(0.0), lift::<T>(1.0));
     Matrix4::new(k, z, z, d.x, z, k, z, d.y, z, z, k, d.z, z, z, z, o)
 }
 

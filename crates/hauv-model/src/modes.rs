@@ -65,9 +65,9 @@ fn faer_mat(a: &nalgebra::DMatrix<f64>) -> faer::Mat<f64> {
 ///
 /// # Example
 /// ```
-/// use hauv_model::{Actuation, Plant, PlantState, VehicleParams, linearize, modes};
+/// use hauv_model::{InputSet, Plant, PlantState, VehicleParams, linearize, modes};
 /// let p = hauv_model::ValidParams::folaga();
-/// let lin = linearize(&Plant::new(p.clone()), &PlantState::at_rest(&p), &[0.0; 5], Actuation::Real).unwrap();
+/// let lin = linearize(&Plant::new(p.clone()), &PlantState::at_rest(&p), &[0.0; 5], InputSet::Jets).unwrap();
 /// let m = modes(&lin).unwrap();
 /// // the pitch pendulum: a damped oscillation in θ
 /// assert!(m.modes.iter().any(|x| x.natural_frequency.is_some() && x.dominant.contains(&"theta")));
@@ -144,7 +144,7 @@ pub fn modes(lin: &Linearization) -> Result<Modes, ModesError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::linearize::Actuation;
+    use crate::linearize::InputSet;
 
     /// A diagonal A with one entry of magnitude 100 (the scale) and a pair `gap` apart.
     fn diagonal(gap: f64) -> Linearization {
@@ -159,7 +159,7 @@ mod tests {
             f0: nalgebra::SVector::zeros(),
             a,
             b: nalgebra::DMatrix::from_fn(STATE_DIM, 1, |i, _| if i == 1 { 1.0 } else { 0.0 }),
-            actuation: Actuation::Real,
+            actuation: InputSet::Jets,
         }
     }
 
@@ -188,7 +188,7 @@ mod tests {
             b: nalgebra::DMatrix::from_fn(STATE_DIM, actuated.len(), |i, j| {
                 if i == actuated[j] { 1.0 } else { 0.0 }
             }),
-            actuation: Actuation::Real,
+            actuation: InputSet::Jets,
         }
     }
 

@@ -11,7 +11,7 @@ use crate::model::not_positive_definite;
 use crate::params::{CachedParams, PhysicalParams, ValidParams, VehicleParams};
 use crate::restoring::restoring_forces_from;
 use crate::rigid_body::{ModelForm, corrected, neglected_dynamics, rigid_body};
-use crate::scalar::{Scalar, c};
+use crate::scalar::{Scalar, lift};
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
 
 /// Length of the flat plant state vector: $\eta$ (6), $\nu$ (6), $\epsilon_p$ (3),
@@ -630,8 +630,8 @@ impl Plant {
             let m_a = p.m_a();
             let hydro = coriolis_force(&m_a, nu) + damping_force(p, nu);
             if relative {
-                let v_c = r.transpose() * self.current_velocity_ned.map(c::<T>);
-                let zero = c::<T>(0.0);
+                let v_c = r.transpose() * self.current_velocity_ned.map(lift::<T>);
+                let zero = lift::<T>(0.0);
                 let nu_r = nu - Vector6::new(v_c.x, v_c.y, v_c.z, zero, zero, zero);
                 let wc = Vector3::new(nu[3], nu[4], nu[5]).cross(&v_c);
                 d += coriolis_force(&m_a, &nu_r)
@@ -646,7 +646,7 @@ impl Plant {
         }
         if let Some(md) = md.as_ref().filter(|_| terms.restoring) {
             d -= wrench_at(
-                &(r.transpose() * self.current_force_ned.map(c::<T>)),
+                &(r.transpose() * self.current_force_ned.map(lift::<T>)),
                 &md.r_g,
             );
             rhs -= restoring_forces_from(p, &r, md);

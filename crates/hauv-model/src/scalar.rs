@@ -19,11 +19,11 @@ impl<T: RealField + Copy> Scalar for T {}
 /// # Example
 /// ```
 /// use num_dual::Dual64;
-/// let k: Dual64 = hauv_model::c(2.5);
+/// let k: Dual64 = hauv_model::lift(2.5);
 /// assert_eq!((k.re, k.eps), (2.5, 0.0)); // a constant: zero derivative
-/// assert_eq!(hauv_model::c::<f64>(2.5), 2.5);
+/// assert_eq!(hauv_model::lift::<f64>(2.5), 2.5);
 /// ```
 #[inline(always)]
-pub fn c<T: Scalar>(x: f64) -> T {
+pub fn lift<T: Scalar>(x: f64) -> T {
     nalgebra::convert(x)
 }

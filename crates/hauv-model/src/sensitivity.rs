@@ -15,7 +15,7 @@ use crate::error::ModelError;
 use crate::linearize::gradient;
 use crate::params::{LiftedParams, Parameter};
 use crate::plant::{Plant, PlantInput, PlantState, STATE_DIM};
-use crate::scalar::c;
+use crate::scalar::lift;
 use nalgebra::{Const, DMatrix, SVector, Vector6};
 use num_dual::{Derivative, DualSVec64};
 
@@ -200,7 +200,7 @@ pub fn trajectory(
     states.push(x0.to_vector());
     let mut sens: Vec<DMatrix<f64>> = Vec::with_capacity((n + 1).min(4096));
     sens.push(DMatrix::zeros(STATE_DIM, params.len()));
-    let (h, half, sixth) = (c::<D>(dt), c::<D>(dt / 2.0), c::<D>(dt / 6.0));
+    let (h, half, sixth) = (lift::<D>(dt), lift::<D>(dt / 2.0), lift::<D>(dt / 6.0));
     for (ci, chunk) in params.chunks(CHUNK).enumerate() {
         let lp = seeded(plant, chunk);
         let mut x: SVector<D, STATE_DIM> = x0.to_vector().map(D::from_re);
@@ -219,7 +219,7 @@ pub fn trajectory(
             let k2 = f(&(x + k1 * half))?;
             let k3 = f(&(x + k2 * half))?;
             let k4 = f(&(x + k3 * h))?;
-            x += (k1 + (k2 + k3) * c::<D>(2.0) + k4) * sixth;
+            x += (k1 + (k2 + k3) * lift::<D>(2.0) + k4) * sixth;
             if ci == 0 {
                 states.push(x.map(|v| v.re));
                 sens.push(DMatrix::zeros(STATE_DIM, params.len()));

@@ -1,7 +1,7 @@
 //! Linearisation and modes of the complete plant against closed forms and finite differences.
 
 use hauv_model::{
-    Actuation, ModelForm, Plant, PlantInput, PlantState, SeaCurrent, VehicleParams, linearize,
+    InputSet, ModelForm, Plant, PlantInput, PlantState, SeaCurrent, VehicleParams, linearize,
     mass_distribution, modes, rigid_body,
 };
 use nalgebra::Vector6;
@@ -29,7 +29,7 @@ fn a_and_b_match_central_differences_of_the_f64_plant() {
     x.eps_dot.p.x = 1e-4;
     x.eps_dot.b = 2e-3;
     let u = [6.0, 0.5, -0.3, 1e-4, 1e-3];
-    let lin = linearize(&plant, &x, &u, Actuation::Real).unwrap();
+    let lin = linearize(&plant, &x, &u, InputSet::Jets).unwrap();
     let f = |x: &PlantState, u: &[f64]| {
         let b = hauv_model::configuration_matrix(&p.jets);
         let tau = b * nalgebra::Vector3::new(u[0], u[1], u[2]);
@@ -100,7 +100,7 @@ fn pendulum_frequencies_at_rest_match_the_closed_form() {
         let ir = m_rb[(rot_dof, rot_dof)] + m_a[(rot_dof, rot_dof)];
         (k * ml / (ml * ir - (m * zg).powi(2))).sqrt()
     };
-    let lin = linearize(&plant, &x, &[0.0; 5], Actuation::Real).unwrap();
+    let lin = linearize(&plant, &x, &[0.0; 5], InputSet::Jets).unwrap();
     let ms = modes(&lin).unwrap();
     for (name, w) in [("roll", omega(1, 3)), ("pitch", omega(0, 4))] {
         let found = ms
@@ -116,7 +116,7 @@ fn pendulum_frequencies_at_rest_match_the_closed_form() {
     }
     // the Fòlaga's own damping: the pitch mode is at 0.71 rad/s, ζ ≈ 0.5 (docs/model.md)
     let (p, plant) = folaga();
-    let lin = linearize(&plant, &PlantState::at_rest(&p), &[0.0; 5], Actuation::Real).unwrap();
+    let lin = linearize(&plant, &PlantState::at_rest(&p), &[0.0; 5], InputSet::Jets).unwrap();
     let pitch = modes(&lin)
         .unwrap()
         .modes
@@ -137,7 +137,7 @@ fn pendulum_frequencies_at_rest_match_the_closed_form() {
 fn heave_has_no_stiffness_and_surge_decays_with_mass_over_damping() {
     let (p, plant) = folaga();
     let x = PlantState::at_rest(&p);
-    let lin = linearize(&plant, &x, &[0.0; 5], Actuation::Real).unwrap();
+    let lin = linearize(&plant, &x, &[0.0; 5], InputSet::Jets).unwrap();
     // nothing depends on depth: the column of z is exactly zero (a zero eigenvalue, e_z)
     assert!(lin.a.column(2).iter().all(|v| *v == 0.0));
     let ms = modes(&lin).unwrap();
@@ -167,8 +167,8 @@ fn controllability_with_the_real_and_the_ideal_actuators() {
     let (p, plant) = folaga();
     let x = PlantState::at_rest(&p);
     for (act, u) in [
-        (Actuation::Real, vec![0.0; 5]),
-        (Actuation::Ideal, vec![0.0; 8]),
+        (InputSet::Jets, vec![0.0; 5]),
+        (InputSet::Tau, vec![0.0; 8]),
     ] {
         let lin = linearize(&plant, &x, &u, act).unwrap();
         assert_eq!(lin.b.ncols(), act.inputs());
@@ -176,8 +176,8 @@ fn controllability_with_the_real_and_the_ideal_actuators() {
         assert_eq!(ms.controllable_rank, 16, "{act:?}: {:?}", ms.modes);
     }
     // a wrong input length is an error, not a panic
-    assert!(linearize(&plant, &x, &[0.0; 4], Actuation::Real).is_err());
-    assert!(linearize(&plant, &x, &[f64::NAN; 5], Actuation::Real).is_err());
+    assert!(linearize(&plant, &x, &[0.0; 4], InputSet::Jets).is_err());
+    assert!(linearize(&plant, &x, &[f64::NAN; 5], InputSet::Jets).is_err());
 }
 
 #[test]
@@ -185,7 +185,7 @@ fn inputs_of_the_wrong_size_or_not_finite_are_named_errors() {
     use hauv_model::{ModelError, state_derivative_with};
     let (p, plant) = folaga();
     let x = PlantState::at_rest(&p);
-    for (act, n) in [(Actuation::Real, 5), (Actuation::Ideal, 8)] {
+    for (act, n) in [(InputSet::Jets, 5), (InputSet::Tau, 8)] {
         for bad in [n - 1, n + 1] {
             assert_eq!(
                 linearize(&plant, &x, &vec![0.0; bad], act),
@@ -221,7 +221,7 @@ fn inputs_of_the_wrong_size_or_not_finite_are_named_errors() {
 /// differences above are the independent one).
 fn whole_plant_jacobian(
     plant: &Plant,
-    act: Actuation,
+    act: InputSet,
     x0: &nalgebra::SVector<f64, 20>,
     u0: &[f64],
 ) -> (nalgebra::SVector<f64, 20>, nalgebra::DMatrix<f64>) {
@@ -267,7 +267,7 @@ proptest::proptest! {
             SeaCurrent::Force { f_w: [0.8, -0.5, 0.2], angles_w: [0.1, 0.2, -0.3] },
             SeaCurrent::RelativeVelocity { v_n: [0.2, -0.1, 0.05] },
         ][(config / 2) % 3];
-        let act = [Actuation::Real, Actuation::Ideal][(config / 6) % 2];
+        let act = [InputSet::Jets, InputSet::Tau][(config / 6) % 2];
         let plant = Plant::new(p.clone().validated("test").unwrap())
             .with_form(form)
             .with_current(current)
@@ -311,7 +311,7 @@ proptest::proptest! {
 #[test]
 fn inputs_are_named_in_the_order_of_b() {
     assert_eq!(
-        Actuation::Real.input_names(),
+        InputSet::Jets.input_names(),
         [
             "thrust_stern",
             "thrust_fore",
@@ -321,7 +321,7 @@ fn inputs_are_named_in_the_order_of_b() {
         ]
     );
     assert_eq!(
-        Actuation::Ideal.input_names(),
+        InputSet::Tau.input_names(),
         [
             "tau_X",
             "tau_Y",
@@ -333,11 +333,11 @@ fn inputs_are_named_in_the_order_of_b() {
             "eps_b_rate_cmd"
         ]
     );
-    for a in [Actuation::Real, Actuation::Ideal] {
+    for a in [InputSet::Jets, InputSet::Tau] {
         assert_eq!(a.input_names().len(), a.inputs());
     }
     assert_eq!(
-        (Actuation::Real.name(), Actuation::Ideal.name()),
+        (InputSet::Jets.name(), InputSet::Tau.name()),
         ("real", "ideal")
     );
 }

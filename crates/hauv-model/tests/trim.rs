@@ -3,7 +3,7 @@
 //! state and inputs has ν̇ = 0, and the kinematics give the asked velocity.
 
 use hauv_model::{
-    Actuation, EpsCommand, Plant, PlantInput, Trim, TrimError, TrimSpec, configuration_matrix,
+    EpsCommand, InputSet, Plant, PlantInput, Trim, TrimError, TrimSpec, configuration_matrix,
     damping_force, trim,
 };
 use nalgebra::{Vector3, Vector6};
@@ -15,7 +15,7 @@ fn plant() -> Plant {
 /// ν̇ and η̇ of the f64 plant at the trim.
 fn check_equilibrium(plant: &Plant, t: &Trim) -> (Vector6<f64>, Vector6<f64>) {
     let tau = match t.actuation {
-        Actuation::Real => {
+        InputSet::Jets => {
             configuration_matrix(&plant.params().jets)
                 * Vector3::new(t.input[0], t.input[1], t.input[2])
         }
@@ -38,7 +38,7 @@ fn check_equilibrium(plant: &Plant, t: &Trim) -> (Vector6<f64>, Vector6<f64>) {
 #[test]
 fn neutral_hover_is_the_state_at_rest() {
     let p = plant();
-    let t = trim(&p, &TrimSpec::level(0.0), Actuation::Real).unwrap();
+    let t = trim(&p, &TrimSpec::level(0.0), InputSet::Jets).unwrap();
     check_equilibrium(&p, &t);
     assert!(t.reachable());
     assert!(t.input.iter().all(|u| u.abs() < 1e-12), "{:?}", t.input);
@@ -50,7 +50,7 @@ fn neutral_hover_is_the_state_at_rest() {
 fn level_flight_thrust_balances_the_drag() {
     let p = plant();
     for speed in [0.5, 1.0, 1.5] {
-        let t = trim(&p, &TrimSpec::level(speed), Actuation::Real).unwrap();
+        let t = trim(&p, &TrimSpec::level(speed), InputSet::Jets).unwrap();
         let (_, eta_dot) = check_equilibrium(&p, &t);
         assert!((eta_dot[0] - speed).abs() < 1e-9 && eta_dot[2].abs() < 1e-9);
         assert!(t.reachable(), "{speed}: {:?}", t.binding());
@@ -74,7 +74,7 @@ fn a_steady_turn_has_the_asked_rate() {
     let t = trim(
         &p,
         &TrimSpec::level(1.0).with_turn_rate(0.05),
-        Actuation::Real,
+        InputSet::Jets,
     )
     .unwrap();
     let (_, eta_dot) = check_equilibrium(&p, &t);
@@ -89,7 +89,7 @@ fn the_hull_glides_steeply_on_ballast_and_battery_alone() {
     // descent is an equilibrium with the thrusters off; 30° is shallower than the hull can
     // glide (only the trivial zero-speed solution), and 60° needs the battery beyond its travel
     let p = plant();
-    let t = trim(&p, &TrimSpec::glide(-45f64.to_radians()), Actuation::Real).unwrap();
+    let t = trim(&p, &TrimSpec::glide(-45f64.to_radians()), InputSet::Jets).unwrap();
     let (_, eta_dot) = check_equilibrium(&p, &t);
     assert!(t.input.iter().all(|u| *u == 0.0));
     let gamma = (-eta_dot[2]).atan2(eta_dot[0]).to_degrees();
@@ -97,11 +97,11 @@ fn the_hull_glides_steeply_on_ballast_and_battery_alone() {
     assert!(t.speed > 0.1 && t.state.eps.b > p.params().eps_b_neutral());
     assert!(t.state.eta[4] < 0.0, "nose down");
     assert!(t.reachable(), "{:?}", t.binding());
-    match trim(&p, &TrimSpec::glide(-30f64.to_radians()), Actuation::Real) {
+    match trim(&p, &TrimSpec::glide(-30f64.to_radians()), InputSet::Jets) {
         Err(TrimError::NoGlide { .. }) | Err(TrimError::NoTrim { .. }) => {}
         other => panic!("a 30° glide: {other:?}"),
     }
-    let steep = trim(&p, &TrimSpec::glide(-60f64.to_radians()), Actuation::Real).unwrap();
+    let steep = trim(&p, &TrimSpec::glide(-60f64.to_radians()), InputSet::Jets).unwrap();
     check_equilibrium(&p, &steep);
     assert!(!steep.reachable());
     let b = steep.binding();
@@ -113,36 +113,36 @@ fn the_hull_glides_steeply_on_ballast_and_battery_alone() {
 #[test]
 fn ideal_actuation_and_bad_specifications() {
     let p = plant();
-    let t = trim(&p, &TrimSpec::level(1.0), Actuation::Ideal).unwrap();
+    let t = trim(&p, &TrimSpec::level(1.0), InputSet::Tau).unwrap();
     check_equilibrium(&p, &t);
     assert_eq!(t.input.len(), 8);
     let mut bad = TrimSpec::level(1.0);
     bad.flight_path = f64::NAN;
     assert!(matches!(
-        trim(&p, &bad, Actuation::Real),
+        trim(&p, &bad, InputSet::Jets),
         Err(TrimError::Spec(_))
     ));
     bad.flight_path = 2.0;
     assert!(matches!(
-        trim(&p, &bad, Actuation::Real),
+        trim(&p, &bad, InputSet::Jets),
         Err(TrimError::Spec(_))
     ));
     assert!(matches!(
         trim(
             &p,
             &TrimSpec::level(1.0).with_turn_rate(1e306),
-            Actuation::Real
+            InputSet::Jets
         ),
         Err(TrimError::Spec(_))
     ));
     // exactly at the admissible rate the specification is accepted (Newton may still fail)
     let at_bound = TrimSpec::level(1.0).with_turn_rate(hauv_model::MAX_ANGULAR_RATE);
     assert!(!matches!(
-        trim(&p, &at_bound, Actuation::Real),
+        trim(&p, &at_bound, InputSet::Jets),
         Err(TrimError::Spec(_))
     ));
     assert!(matches!(
-        trim(&p, &TrimSpec::level(-1.0), Actuation::Real),
+        trim(&p, &TrimSpec::level(-1.0), InputSet::Jets),
         Err(TrimError::Spec(_))
     ));
 }
@@ -158,12 +158,12 @@ fn every_layout_of_unknowns_trims() {
     let mut glide_on = glide;
     glide_on.thrusters = true;
     let cases = [
-        (hover_off, Actuation::Real, 7, 0),
-        (glide, Actuation::Real, 8, 0),
-        (TrimSpec::level(1.0), Actuation::Real, 10, 3),
-        (glide_on, Actuation::Real, 11, 3),
-        (TrimSpec::level(1.0), Actuation::Ideal, 13, 6),
-        (glide_on, Actuation::Ideal, 14, 6),
+        (hover_off, InputSet::Jets, 7, 0),
+        (glide, InputSet::Jets, 8, 0),
+        (TrimSpec::level(1.0), InputSet::Jets, 10, 3),
+        (glide_on, InputSet::Jets, 11, 3),
+        (TrimSpec::level(1.0), InputSet::Tau, 13, 6),
+        (glide_on, InputSet::Tau, 14, 6),
     ];
     // (the spec, the actuation, unknowns, thrust inputs solved for)
     for (spec, act, unknowns, thrusts) in cases {
@@ -182,11 +182,11 @@ fn every_layout_of_unknowns_trims() {
         assert_eq!(t.limits.len(), 2 + thrusts);
         for (k, l) in t.limits[2..].iter().enumerate() {
             match act {
-                Actuation::Real => assert!(l.lo < 0.0 && l.hi > 0.0, "{l:?}"),
+                InputSet::Jets => assert!(l.lo < 0.0 && l.hi > 0.0, "{l:?}"),
                 _ => assert!(l.hi == p.params().tau_max[k] && l.lo == -l.hi, "{l:?}"),
             }
         }
-        if act == Actuation::Real {
+        if act == InputSet::Jets {
             assert!(t.reachable(), "{unknowns}: {:?}", t.binding());
         }
     }
@@ -196,7 +196,7 @@ fn every_layout_of_unknowns_trims() {
     // the f64 plant), not wherever full steps would have thrown it
     let mut off = TrimSpec::level(1.0);
     off.thrusters = false;
-    let Err(TrimError::NoTrim { residual, .. }) = trim(&p, &off, Actuation::Real) else {
+    let Err(TrimError::NoTrim { residual, .. }) = trim(&p, &off, InputSet::Jets) else {
         panic!("level flight with the thrusters off is no trim")
     };
     let mut guess = hauv_model::PlantState::at_rest(p.params());
@@ -214,7 +214,7 @@ fn every_layout_of_unknowns_trims() {
 #[test]
 fn specification_bounds_at_their_edges() {
     let p = plant();
-    let spec_err = |s: &TrimSpec| matches!(trim(&p, s, Actuation::Real), Err(TrimError::Spec(_)));
+    let spec_err = |s: &TrimSpec| matches!(trim(&p, s, InputSet::Jets), Err(TrimError::Spec(_)));
     let mut s = TrimSpec::level(1.0);
     s.flight_path = std::f64::consts::FRAC_PI_2;
     assert!(spec_err(&s), "90° is not a flight path");
@@ -249,7 +249,7 @@ fn a_trim_flies_along_its_heading() {
     for psi in [60f64.to_radians(), -135f64.to_radians()] {
         let mut s = TrimSpec::level(1.0);
         s.heading = psi;
-        let t = trim(&p, &s, Actuation::Real).unwrap();
+        let t = trim(&p, &s, InputSet::Jets).unwrap();
         let (_, eta_dot) = check_equilibrium(&p, &t);
         // Newton's 1e-10 on the velocity residual
         assert!((eta_dot[0] - psi.cos()).abs() < 1e-9, "{psi}: {eta_dot:?}");
@@ -257,7 +257,7 @@ fn a_trim_flies_along_its_heading() {
         assert!(eta_dot[2].abs() < 1e-9 && (t.state.eta[5] - psi).abs() < 1e-15);
         let mut g = TrimSpec::glide(-45f64.to_radians());
         g.heading = psi;
-        let t = trim(&p, &g, Actuation::Real).unwrap();
+        let t = trim(&p, &g, InputSet::Jets).unwrap();
         let (_, eta_dot) = check_equilibrium(&p, &t);
         let horizontal = eta_dot[0] * psi.cos() + eta_dot[1] * psi.sin();
         let across = -eta_dot[0] * psi.sin() + eta_dot[1] * psi.cos();
@@ -285,11 +285,11 @@ fn a_trim_in_the_vertical_plane_is_port_starboard_symmetric() {
         TrimSpec::glide(-45f64.to_radians()),
         glide_on,
     ] {
-        for act in [Actuation::Real, Actuation::Ideal] {
+        for act in [InputSet::Jets, InputSet::Tau] {
             let t = trim(&p, &spec, act).unwrap_or_else(|e| panic!("{spec:?} {act:?}: {e}"));
             check_equilibrium(&p, &t);
             let lateral: &[usize] = match act {
-                Actuation::Real => &[1, 2],
+                InputSet::Jets => &[1, 2],
                 _ => &[1, 3, 5],
             };
             // Newton's stopping level 1e-10; the symmetric part of each step is exact, so
@@ -335,7 +335,7 @@ fn the_glide_reported_is_the_readmes_member_of_its_family() {
     let p = plant();
     let q = p.params();
     let g = -45f64.to_radians();
-    let t = trim(&p, &TrimSpec::glide(g), Actuation::Real).unwrap();
+    let t = trim(&p, &TrimSpec::glide(g), InputSet::Jets).unwrap();
     check_equilibrium(&p, &t);
     // docs/model.md's figures, to the digits printed there
     assert_eq!((t.rank, t.unknowns), (7, 8));
@@ -359,7 +359,7 @@ fn the_glide_reported_is_the_readmes_member_of_its_family() {
     let member = |u: f64| {
         let mut s = TrimSpec::glide(g);
         s.speed = Some(u);
-        let m = trim(&p, &s, Actuation::Real).unwrap();
+        let m = trim(&p, &s, InputSet::Jets).unwrap();
         check_equilibrium(&p, &m);
         assert_eq!(m.rank, 7, "an isolated member");
         m
@@ -390,7 +390,7 @@ fn newton_iterations_from_the_documented_guess() {
         (TrimSpec::glide(-60f64.to_radians()), 7),
     ];
     for (spec, iterations) in cases {
-        for act in [Actuation::Real, Actuation::Ideal] {
+        for act in [InputSet::Jets, InputSet::Tau] {
             let t = trim(&p, &spec, act).unwrap();
             assert_eq!(t.iterations, iterations, "{spec:?} {act:?}");
             // converged means Newton's tolerance, 1e-10
@@ -412,7 +412,7 @@ fn the_json_of_a_trim_is_the_trim() {
         ),
         (TrimSpec::glide(-0.8), false), // no Fòlaga trim is unique: the ε family (docs/model.md)
     ] {
-        let t = trim(&plant, &spec, Actuation::Real).unwrap();
+        let t = trim(&plant, &spec, InputSet::Jets).unwrap();
         assert_eq!(
             t.rank == t.unknowns,
             unique,
@@ -442,7 +442,7 @@ fn the_json_of_a_trim_is_the_trim() {
         assert_eq!(inputs.len(), 5);
         for ((v, name), value) in inputs
             .iter()
-            .zip(Actuation::Real.input_names())
+            .zip(InputSet::Jets.input_names())
             .zip(&t.input)
         {
             assert_eq!(v["name"], name);

@@ -18,7 +18,7 @@ pub struct Phase {
     pub name: String,
     /// Target `[x north, y east, z down, ψ]` in m and rad (the roll target is 0; the pitch
     /// target is `pitch`).
-    #[serde(deserialize_with = "hauv_model::exact::array")]
+    #[serde(deserialize_with = "hauv_model::fixed_len::array")]
     pub to: [f64; 4],
     /// Pitch target θ \[rad\], nose up positive (NED/FRD), 0 when absent: a pitched path
     /// — a climb or dive along the hull's axis — instead of a level one. At most
@@ -64,7 +64,7 @@ pub struct ParamScale {
     #[serde(rename = "D_q")]
     pub d_q: f64,
     /// Error of the controller's COG estimate \[m\] (0 = exact): $\hat\Lambda = \Lambda + m\,\delta$.
-    #[serde(default, deserialize_with = "hauv_model::exact::array")]
+    #[serde(default, deserialize_with = "hauv_model::fixed_len::array")]
     pub cog_offset: [f64; 3],
     /// Why.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -109,7 +109,7 @@ pub struct Mission {
     /// Name.
     pub name: String,
     /// Initial $\eta$ of the vehicle (at rest, trimmed).
-    #[serde(deserialize_with = "hauv_model::exact::array")]
+    #[serde(deserialize_with = "hauv_model::fixed_len::array")]
     pub start: [f64; 6],
     /// Phases in order.
     pub phases: Vec<Phase>,

@@ -26,17 +26,17 @@ pub struct Args {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct StateFile {
-    #[serde(deserialize_with = "hauv_model::exact::array")]
+    #[serde(deserialize_with = "hauv_model::fixed_len::array")]
     eta: [f64; 6],
-    #[serde(deserialize_with = "hauv_model::exact::array")]
+    #[serde(deserialize_with = "hauv_model::fixed_len::array")]
     nu: [f64; 6],
-    #[serde(deserialize_with = "hauv_model::exact::array")]
+    #[serde(deserialize_with = "hauv_model::fixed_len::array")]
     eps_p: [f64; 3],
     eps_b: f64,
-    #[serde(deserialize_with = "hauv_model::exact::array")]
+    #[serde(deserialize_with = "hauv_model::fixed_len::array")]
     eps_p_dot: [f64; 3],
     eps_b_dot: f64,
-    #[serde(default, deserialize_with = "hauv_model::exact::option_array")]
+    #[serde(default, deserialize_with = "hauv_model::fixed_len::option_array")]
     tau: Option<[f64; 6]>,
 }
 

@@ -2,7 +2,7 @@
 //! [--depth Z] [--thrusters-off] [--actuation real|ideal] [--params FILE] [--json FILE]`
 
 use super::{CliError, load_params, print_stdout};
-use hauv_model::{Actuation, Plant, Trim, TrimError, TrimSpec};
+use hauv_model::{InputSet, Plant, Trim, TrimError, TrimSpec};
 use std::path::PathBuf;
 
 /// Which inputs the vehicle has.
@@ -14,11 +14,11 @@ pub enum ActuationArg {
     Ideal,
 }
 
-impl From<ActuationArg> for Actuation {
+impl From<ActuationArg> for InputSet {
     fn from(a: ActuationArg) -> Self {
         match a {
-            ActuationArg::Real => Actuation::Real,
-            ActuationArg::Ideal => Actuation::Ideal,
+            ActuationArg::Real => InputSet::Jets,
+            ActuationArg::Ideal => InputSet::Tau,
         }
     }
 }

@@ -1,7 +1,7 @@
 //! Frames: the rotation $R_b^n$ (ZYX Euler angles) and the kinematic map $J(\eta)$ of Eq. 7.
 
 use crate::error::ModelError;
-use crate::scalar::{Scalar, c};
+use crate::scalar::{Scalar, lift};
 use nalgebra::{Matrix3, Matrix6, Vector6};
 
 /// Smallest $|\cos\theta|$ accepted by [`jacobian`] and [`jacobian_inverse`].
@@ -86,7 +86,7 @@ pub fn rotation_and_jacobian<T: Scalar>(
 
 /// Euler-angle rate map $T_\Theta$ with $\dot\Theta = T_\Theta(\Theta)\,\omega^b$.
 fn euler_rate_map<T: Scalar>(sphi: T, cphi: T, tth: T, cth: T) -> Matrix3<T> {
-    let (z, o) = (c::<T>(0.0), c::<T>(1.0));
+    let (z, o) = (lift::<T>(0.0), lift::<T>(1.0));
     Matrix3::new(
         o,
         sphi * tth,
@@ -146,7 +146,7 @@ pub fn jacobian_inverse<T: Scalar>(eta: &Vector6<T>) -> Result<Matrix6<T>, Model
     let cth = check_pitch(eta)?;
     let (sphi, cphi) = eta[3].sin_cos();
     let sth = eta[4].sin();
-    let (z, o) = (c::<T>(0.0), c::<T>(1.0));
+    let (z, o) = (lift::<T>(0.0), lift::<T>(1.0));
     let mut j = Matrix6::zeros();
     j.fixed_view_mut::<3, 3>(0, 0)
         .copy_from(&rotation_body_to_ned(eta).transpose());
@@ -219,7 +219,7 @@ pub fn kinematics_with_rates<T: Scalar>(
     let (spsi, cpsi) = eta[5].sin_cos();
     let r = rotation_from_trig(sphi, cphi, sth, cth, spsi, cpsi);
     let t_theta = euler_rate_map(sphi, cphi, sth / cth, cth);
-    let (z, o) = (c::<T>(0.0), c::<T>(1.0));
+    let (z, o) = (lift::<T>(0.0), lift::<T>(1.0));
     let t_inv = Matrix3::new(o, z, -sth, z, cphi, sphi * cth, z, -sphi, cphi * cth);
     let w = nalgebra::Vector3::new(nu[3], nu[4], nu[5]);
     let theta_dot = t_theta * w;

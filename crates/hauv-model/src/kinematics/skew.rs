@@ -1,6 +1,6 @@
 //! The cross-product operator $S(\cdot)$ of Section II.
 
-use crate::scalar::{Scalar, c};
+use crate::scalar::{Scalar, lift};
 use nalgebra::{Matrix3, Vector3};
 
 /// The cross-product matrix: $S(x)\,y = x \wedge y$ (Section II).
@@ -20,7 +20,7 @@ use nalgebra::{Matrix3, Vector3};
 /// ```
 #[inline]
 pub fn skew<T: Scalar>(x: &Vector3<T>) -> Matrix3<T> {
-    let z = c::<T>(0.0);
+    let z = lift::<T>(0.0);
     Matrix3::new(z, -x.z, x.y, x.z, z, -x.x, -x.y, x.x, z)
 }
 
@@ -43,6 +43,6 @@ pub fn skew<T: Scalar>(x: &Vector3<T>) -> Matrix3<T> {
 /// assert_eq!(s, -s.transpose()); // though it is skew-symmetric
 /// ```
 pub fn skew_as_printed<T: Scalar>(x: &Vector3<T>) -> Matrix3<T> {
-    let z = c::<T>(0.0);
+    let z = lift::<T>(0.0);
     Matrix3::new(z, -x.x, x.y, x.x, z, -x.z, -x.y, x.z, z)
 }

@@ -58,23 +58,23 @@ pub struct VehicleParams {
     pub m_s: f64,
     /// Static first moment of mass $\Lambda$ about the COB, battery and water excluded \[kg·m\].
     #[serde(rename = "Lambda")]
-    #[serde(deserialize_with = "crate::input::exact::array")]
+    #[serde(deserialize_with = "crate::input::fixed_len::array")]
     pub lambda: [f64; 3],
     /// Static inertia about the COB, $I_s$ \[kg·m²\]: hull about $o$ plus the battery's own
     /// (centroidal, constant) inertia. The battery's and the water's parallel-axis terms are
     /// added by the model as they move.
     #[serde(rename = "I_s")]
-    #[serde(deserialize_with = "crate::input::exact::matrix")]
+    #[serde(deserialize_with = "crate::input::fixed_len::matrix")]
     pub i_s: [[f64; 3]; 3],
     /// Battery-pack mass $m_p$ \[kg\].
     pub m_p: f64,
     /// Battery position at mid-travel, $\epsilon_p$ for zero stroke \[m\]; only $x$ moves.
-    #[serde(deserialize_with = "crate::input::exact::array")]
+    #[serde(deserialize_with = "crate::input::fixed_len::array")]
     pub eps_p_mid: [f64; 3],
     /// Half stroke of the battery along the surge axis \[m\]: $x_p \in$ mid $\pm$ travel.
     pub eps_p_travel: f64,
     /// Position of the ballast tank $r_b$ \[m\].
-    #[serde(deserialize_with = "crate::input::exact::array")]
+    #[serde(deserialize_with = "crate::input::fixed_len::array")]
     pub r_b: [f64; 3],
     /// Ballast tank capacity: $0 \le \epsilon_b \le$ `eps_b_max` \[kg of water\].
     pub eps_b_max: f64,
@@ -88,19 +88,19 @@ pub struct VehicleParams {
     pub tau_servo_p: f64,
     /// Added-mass matrix $M_A$ (rows), symmetric positive semidefinite \[kg, kg·m, kg·m²\].
     #[serde(rename = "M_A")]
-    #[serde(deserialize_with = "crate::input::exact::matrix")]
+    #[serde(deserialize_with = "crate::input::fixed_len::matrix")]
     pub m_a: [[f64; 6]; 6],
     /// Linear damping, the diagonal of $D_l$ \[N·s/m, N·m·s/rad\].
     #[serde(rename = "D_l")]
-    #[serde(deserialize_with = "crate::input::exact::array")]
+    #[serde(deserialize_with = "crate::input::fixed_len::array")]
     pub d_l: [f64; 6],
     /// Quadratic damping coefficients $d_{q,i}$, $D_q = \mathrm{diag}(d_{q,i}|\nu_i|)$.
     #[serde(rename = "D_q")]
-    #[serde(deserialize_with = "crate::input::exact::array")]
+    #[serde(deserialize_with = "crate::input::fixed_len::array")]
     pub d_q: [f64; 6],
     /// Limits of the generalised force $|\tau_i|$ the thrusters can produce \[N, N·m\]; a zero
     /// entry means "not actuated" (the Fòlaga has no heave, roll or pitch thruster).
-    #[serde(deserialize_with = "crate::input::exact::array")]
+    #[serde(deserialize_with = "crate::input::fixed_len::array")]
     pub tau_max: [f64; 6],
     /// The jet pumps (stern, fore lateral, aft lateral): what actually produces thrust in the
     /// `allocation` actuation mode; see [`crate::folaga_jets`]. A parameter file without

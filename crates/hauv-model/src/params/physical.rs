@@ -8,7 +8,7 @@
 //! through the *same* model code ([`crate::sensitivity`]).
 
 use crate::params::{ValidParams, VehicleParams};
-use crate::scalar::{Scalar, c};
+use crate::scalar::{Scalar, lift};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use std::fmt;
 
@@ -42,45 +42,45 @@ pub trait PhysicalParams<T: Scalar> {
 impl<T: Scalar> PhysicalParams<T> for VehicleParams {
     #[inline]
     fn m_s(&self) -> T {
-        c(self.m_s)
+        lift(self.m_s)
     }
     #[inline]
     fn m_p(&self) -> T {
-        c(self.m_p)
+        lift(self.m_p)
     }
     #[inline]
     fn lambda(&self) -> Vector3<T> {
-        Vector3::from(self.lambda).map(c::<T>)
+        Vector3::from(self.lambda).map(lift::<T>)
     }
     #[inline]
     fn i_s(&self) -> Matrix3<T> {
-        Matrix3::from_fn(|r, col| c::<T>(self.i_s[r][col]))
+        Matrix3::from_fn(|r, col| lift::<T>(self.i_s[r][col]))
     }
     #[inline]
     fn r_b(&self) -> Vector3<T> {
-        Vector3::from(self.r_b).map(c::<T>)
+        Vector3::from(self.r_b).map(lift::<T>)
     }
     #[inline]
     fn g(&self) -> T {
-        c(self.g)
+        lift(self.g)
     }
     #[inline]
     fn buoyancy(&self) -> T {
         // each factor lifted, the product taken in T: the same double in f64, and the exact
         // product (not the rounded one) where T is exact (the checker's field)
-        c::<T>(self.rho) * c(self.g) * c(self.volume)
+        lift::<T>(self.rho) * lift(self.g) * lift(self.volume)
     }
     #[inline]
     fn m_a(&self) -> Matrix6<T> {
-        Matrix6::from_fn(|r, col| c::<T>(self.m_a[r][col]))
+        Matrix6::from_fn(|r, col| lift::<T>(self.m_a[r][col]))
     }
     #[inline]
     fn d_l(&self) -> Vector6<T> {
-        Vector6::from(self.d_l).map(c::<T>)
+        Vector6::from(self.d_l).map(lift::<T>)
     }
     #[inline]
     fn d_q(&self) -> Vector6<T> {
-        Vector6::from(self.d_q).map(c::<T>)
+        Vector6::from(self.d_q).map(lift::<T>)
     }
 }
 
@@ -401,9 +401,9 @@ impl<T: Scalar> LiftedParams<T> {
             lambda: p.lambda(),
             i_s: p.i_s(),
             r_b: p.r_b(),
-            g: c(p.g),
-            rho_g: c::<T>(p.rho) * c(p.g),
-            volume: c(p.volume),
+            g: lift(p.g),
+            rho_g: lift::<T>(p.rho) * lift(p.g),
+            volume: lift(p.volume),
             m_a: p.m_a(),
             d_l: p.d_l(),
             d_q: p.d_q(),

@@ -34,7 +34,7 @@ use crate::hydro::coriolis_from_mass;
 use crate::kinematics::skew;
 use crate::mass::{Epsilon, MassDistribution, mass_distribution};
 use crate::params::PhysicalParams;
-use crate::scalar::{Scalar, c};
+use crate::scalar::{Scalar, lift};
 use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 
 /// $M_{RB}(\epsilon) = \begin{pmatrix} mI & -S(c) \\ S(c) & I_o(\epsilon)\end{pmatrix}$,
@@ -124,7 +124,7 @@ pub fn actuation<T: Scalar>(
 ) -> SMatrix<T, 6, 4> {
     let v = Vector3::new(nu[0], nu[1], nu[2]);
     let w = Vector3::new(nu[3], nu[4], nu[5]);
-    let sw = skew(&w) * (p.m_p() * c::<T>(2.0));
+    let sw = skew(&w) * (p.m_p() * lift::<T>(2.0));
     let sb = skew(&p.r_b());
     let mut t = SMatrix::<T, 6, 4>::zeros();
     t.fixed_view_mut::<3, 3>(0, 0).copy_from(&sw);
@@ -163,7 +163,7 @@ pub fn actuation_force<T: Scalar>(
     let w = Vector3::new(nu[3], nu[4], nu[5]);
     let r_b = p.r_b();
     let u_b = v + w.cross(&r_b);
-    let cor = w.cross(&eps_dot.p) * (p.m_p() * c::<T>(2.0));
+    let cor = w.cross(&eps_dot.p) * (p.m_p() * lift::<T>(2.0));
     let f = u_b * eps_dot.b + cor;
     let m = r_b.cross(&u_b) * eps_dot.b + eps.p.cross(&cor);
     Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z)

@@ -25,10 +25,10 @@ mod newton;
 
 use crate::error::ModelError;
 use crate::jets::N_JETS;
-use crate::linearize::{Actuation, state_derivative_with};
+use crate::linearize::{InputSet, state_derivative_with};
 use crate::mass::Epsilon;
 use crate::plant::{Plant, PlantState, STATE_DIM};
-use crate::scalar::{Scalar, c};
+use crate::scalar::{Scalar, lift};
 use nalgebra::{SVector, Vector3, Vector6};
 
 /// A steady motion to trim for.
@@ -89,9 +89,9 @@ impl TrimSpec {
     ///
     /// # Example
     /// ```
-    /// use hauv_model::{Actuation, Plant, TrimSpec, ValidParams, trim};
+    /// use hauv_model::{InputSet, Plant, TrimSpec, ValidParams, trim};
     /// let plant = Plant::new(ValidParams::folaga());
-    /// let t = trim(&plant, &TrimSpec::level(1.0).with_turn_rate(0.05), Actuation::Real).unwrap();
+    /// let t = trim(&plant, &TrimSpec::level(1.0).with_turn_rate(0.05), InputSet::Jets).unwrap();
     /// assert!((t.state.nu[5] - 0.05).abs() < 1e-6 && t.residual < 1e-9);
     /// ```
     pub fn with_turn_rate(mut self, r: f64) -> Self {
@@ -165,10 +165,10 @@ pub struct Trim {
     /// The specification.
     pub spec: TrimSpec,
     /// The inputs' meaning.
-    pub actuation: Actuation,
+    pub actuation: InputSet,
     /// The equilibrium state.
     pub state: PlantState,
-    /// The inputs, in [`Actuation::input_names`] order (ε commands 0).
+    /// The inputs, in [`InputSet::input_names`] order (ε commands 0).
     pub input: Vec<f64>,
     /// Speed along the path \[m/s\] (given, or found for a glide).
     pub speed: f64,
@@ -192,8 +192,8 @@ impl Trim {
     ///
     /// # Example
     /// ```
-    /// use hauv_model::{Actuation, Plant, TrimSpec, ValidParams, trim};
-    /// let t = trim(&Plant::new(ValidParams::folaga()), &TrimSpec::level(1.0), Actuation::Real).unwrap();
+    /// use hauv_model::{InputSet, Plant, TrimSpec, ValidParams, trim};
+    /// let t = trim(&Plant::new(ValidParams::folaga()), &TrimSpec::level(1.0), InputSet::Jets).unwrap();
     /// let j = t.to_json();
     /// assert_eq!(j["speed"], 1.0);
     /// assert_eq!(j["inputs"].as_array().unwrap().len(), 5);
@@ -230,9 +230,9 @@ impl Trim {
     ///
     /// # Example
     /// ```
-    /// use hauv_model::{Actuation, Plant, TrimSpec, ValidParams, trim};
+    /// use hauv_model::{InputSet, Plant, TrimSpec, ValidParams, trim};
     /// let plant = Plant::new(ValidParams::folaga());
-    /// assert!(trim(&plant, &TrimSpec::level(1.0), Actuation::Real).unwrap().reachable());
+    /// assert!(trim(&plant, &TrimSpec::level(1.0), InputSet::Jets).unwrap().reachable());
     /// ```
     pub fn reachable(&self) -> bool {
         self.limits.iter().all(|l| l.excess == 0.0)
@@ -241,10 +241,10 @@ impl Trim {
     ///
     /// # Example
     /// ```
-    /// use hauv_model::{Actuation, Plant, TrimSpec, ValidParams, trim};
+    /// use hauv_model::{InputSet, Plant, TrimSpec, ValidParams, trim};
     /// let plant = Plant::new(ValidParams::folaga());
     /// // a 60° glide needs the battery further forward than it travels
-    /// let t = trim(&plant, &TrimSpec::glide(-60f64.to_radians()), Actuation::Real).unwrap();
+    /// let t = trim(&plant, &TrimSpec::glide(-60f64.to_radians()), InputSet::Jets).unwrap();
     /// assert!(!t.reachable());
     /// assert!(t.binding().iter().any(|l| l.name == "eps_p_x" && l.excess > 0.0));
     /// ```
@@ -273,7 +273,7 @@ struct Problem<'a> {
     plant: &'a Plant,
     spec: &'a TrimSpec,
     lay: Layout,
-    actuation: Actuation,
+    actuation: InputSet,
 }
 
 impl Problem<'_> {
@@ -281,12 +281,20 @@ impl Problem<'_> {
     fn unpack<T: Scalar>(&self, z: &[T]) -> Result<(SVector<T, STATE_DIM>, Vec<T>, T), ModelError> {
         let (spec, lay, actuation) = (self.spec, &self.lay, self.actuation);
         let p = self.plant.params();
-        let eta = Vector6::new(c(0.0), c(0.0), c(spec.depth), z[0], z[1], c(spec.heading));
+        let eta = Vector6::new(
+            lift(0.0),
+            lift(0.0),
+            lift(spec.depth),
+            z[0],
+            z[1],
+            lift(spec.heading),
+        );
         let tinv = crate::kinematics::jacobian_inverse(&eta)?;
-        let omega = tinv.fixed_view::<3, 3>(3, 3) * Vector3::new(c(0.0), c(0.0), c(spec.turn_rate));
+        let omega = tinv.fixed_view::<3, 3>(3, 3)
+            * Vector3::new(lift(0.0), lift(0.0), lift(spec.turn_rate));
         let nu = Vector6::new(z[2], z[3], z[4], omega.x, omega.y, omega.z);
         let eps = Epsilon::new(
-            Vector3::new(z[6], c(p.eps_p_mid[1]), c(p.eps_p_mid[2])),
+            Vector3::new(z[6], lift(p.eps_p_mid[1]), lift(p.eps_p_mid[2])),
             z[5],
         );
         let mut x = SVector::<T, STATE_DIM>::zeros();
@@ -297,10 +305,10 @@ impl Problem<'_> {
         let speed = if lay.speed_free {
             z[7]
         } else {
-            c(spec.speed.unwrap_or(0.0))
+            lift(spec.speed.unwrap_or(0.0))
         };
         let first = 7 + lay.speed_free as usize;
-        let mut u: Vec<T> = vec![c(0.0); actuation.inputs()];
+        let mut u: Vec<T> = vec![lift(0.0); actuation.inputs()];
         u[..lay.inputs].copy_from_slice(&z[first..first + lay.inputs]);
         Ok((x, u, speed))
     }
@@ -310,10 +318,10 @@ impl Problem<'_> {
         let spec = self.spec;
         let (x, u, speed) = self.unpack(z)?;
         let f = state_derivative_with(self.plant, self.actuation, &x, &u)?;
-        let (s, co) = (c::<T>(spec.heading.sin()), c::<T>(spec.heading.cos()));
+        let (s, co) = (lift::<T>(spec.heading.sin()), lift::<T>(spec.heading.cos()));
         let (sg, cg) = (
-            c::<T>(spec.flight_path.sin()),
-            c::<T>(spec.flight_path.cos()),
+            lift::<T>(spec.flight_path.sin()),
+            lift::<T>(spec.flight_path.cos()),
         );
         Ok([
             f[6],
@@ -359,14 +367,14 @@ impl Problem<'_> {
 ///
 /// # Example
 /// ```
-/// use hauv_model::{Actuation, Plant, TrimSpec, VehicleParams, trim};
+/// use hauv_model::{InputSet, Plant, TrimSpec, VehicleParams, trim};
 /// let plant = Plant::new(hauv_model::ValidParams::folaga());
-/// let t = trim(&plant, &TrimSpec::level(1.0), Actuation::Real).unwrap();
+/// let t = trim(&plant, &TrimSpec::level(1.0), InputSet::Jets).unwrap();
 /// assert!(t.residual < 1e-9 && t.reachable());
 /// assert!((t.state.nu[0] - 1.0).abs() < 1e-6); // ≈ 1 m/s surge (level within 0.01°)
 /// assert!(t.input[0] > 0.0);                  // the stern jet pushes against the drag
 /// ```
-pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: Actuation) -> Result<Trim, TrimError> {
+pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: InputSet) -> Result<Trim, TrimError> {
     let p = plant.params();
     let vals = [
         spec.flight_path,
@@ -401,8 +409,8 @@ pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: Actuation) -> Result<Trim
     }
     let inputs = if spec.thrusters {
         match actuation {
-            Actuation::Ideal => 6,
-            Actuation::Real => N_JETS,
+            InputSet::Tau => 6,
+            InputSet::Jets => N_JETS,
         }
     } else {
         0
@@ -422,8 +430,8 @@ pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: Actuation) -> Result<Trim
     let (x_lo, x_hi) = p.eps_p_x_range();
     let z0 = initial_guess(p, spec, n);
     let thrust_scale = |k: usize| match actuation {
-        Actuation::Real => p.jets[k].thrust_max.abs().max(1.0),
-        Actuation::Ideal => p.tau_max[k].max(1.0),
+        InputSet::Jets => p.jets[k].thrust_max.abs().max(1.0),
+        InputSet::Tau => p.tau_max[k].max(1.0),
     };
     let mut scale = vec![
         1.0,
@@ -461,8 +469,8 @@ pub fn trim(plant: &Plant, spec: &TrimSpec, actuation: Actuation) -> Result<Trim
     let names = actuation.input_names();
     for (k, name) in names.iter().take(inputs).enumerate() {
         let (lo, hi) = match actuation {
-            Actuation::Real => (p.jets[k].thrust_min, p.jets[k].thrust_max),
-            Actuation::Ideal => (-p.tau_max[k], p.tau_max[k]),
+            InputSet::Jets => (p.jets[k].thrust_min, p.jets[k].thrust_max),
+            InputSet::Tau => (-p.tau_max[k], p.tau_max[k]),
         };
         limits.push(limit(name, u[k], lo, hi));
     }
