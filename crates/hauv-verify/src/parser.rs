@@ -760,7 +760,6 @@ impl Parser<'_> {
                 self.bump()?;
                 let (e0, mut d) = self.expr_d()?;
                 let mut rows = vec![vec![e0]];
-                let mut count = 1usize;
                 loop {
                     let more = if self.is_sym(",") {
                         self.bump()?;
@@ -775,10 +774,10 @@ impl Parser<'_> {
                     if !more {
                         break;
                     }
-                    count += 1;
                     // each entry is at least one column: a row of more entries is too wide
+                    // (at most MAX_DIM rows of at most MAX_DIM entries bounds the whole literal)
                     let row = rows.last().map_or(0, Vec::len);
-                    if rows.len() > MAX_DIM || row >= MAX_DIM || count > MAX_DIM * MAX_DIM {
+                    if rows.len() > MAX_DIM || row >= MAX_DIM {
                         return Err(VerifyError::invalid(
                             &pos,
                             format!("matrix literal larger than {MAX_DIM} × {MAX_DIM}"),

@@ -3,7 +3,7 @@
 //! default domain of a symbol, and empty domains.
 
 use hauv_verify::ast::{Domain, Expr};
-use hauv_verify::limits::MAX_DEPTH;
+use hauv_verify::limits::{MAX_DEPTH, MAX_DIM};
 use hauv_verify::{parse_expr, parse_file};
 
 /// The depth of an expression tree, a leaf counting one: computed from the tree itself.
@@ -81,4 +81,134 @@ fn an_empty_domain_is_refused_with_its_bounds() {
     // a diagonal may hold zero and negative entries; an interval may be a point
     parse_file("edge.hauv", "symbol x : mat2 in diag(-1, 0)").unwrap();
     parse_file("edge.hauv", "symbol x : scalar in [1, 1]").unwrap();
+}
+
+/// Every nesting construct obeys one rule: a leaf is one level and each wrapping adds one, so
+/// a leaf wrapped `MAX_DEPTH − 1` times in any one construct parses and once more is refused.
+/// (Parentheses build no tree node, so this counts wrappings rather than walking the tree.)
+#[test]
+fn every_construct_nests_to_exactly_the_depth_limit() {
+    let n = MAX_DEPTH - 1;
+    let wrap =
+        |open: &str, close: &str, k: usize| format!("{}x{}", open.repeat(k), close.repeat(k));
+    let constructs: [(&str, Box<dyn Fn(usize) -> String>); 9] = [
+        ("parentheses", Box::new(|k| wrap("(", ")", k))),
+        ("negation", Box::new(|k| wrap("-", "", k))),
+        ("transpose", Box::new(|k| wrap("", "'", k))),
+        ("call", Box::new(|k| wrap("f(", ")", k))),
+        ("index", Box::new(|k| wrap("y[", "]", k))),
+        ("trailing index", Box::new(|k| wrap("", "[1]", k))),
+        ("matrix", Box::new(|k| wrap("[", "]", k))),
+        ("cross", Box::new(|k| wrap("y ^ (", ")", k))),
+        ("sum", Box::new(|k| wrap("sum(i = 1..2, ", ")", k))),
+    ];
+    for (name, build) in &constructs {
+        assert!(
+            parse_expr("edge.hauv", &build(n)).is_ok(),
+            "{name}: {n} wrappings are within the limit"
+        );
+        assert!(too_deep(&build(n + 1)), "{name}: {} wrappings", n + 1);
+    }
+}
+
+/// The nesting count is of one expression: negations spread over many claims (each one level
+/// deep) never add up to the limit.
+#[test]
+fn nesting_does_not_accumulate_across_expressions() {
+    let mut text = String::from("symbol x : scalar\n");
+    for k in 0..3 * MAX_DEPTH {
+        text.push_str(&format!("claim c{k} \"negation\": -x = -(x)\n"));
+    }
+    let f = parse_file("edge.hauv", &text).expect("shallow claims");
+    assert_eq!(f.claims.len(), 3 * MAX_DEPTH);
+}
+
+/// A keyword is not a variable: it cannot stand where an expression is expected.
+#[test]
+fn a_keyword_is_not_an_expression() {
+    for k in [
+        "symbol", "let", "claim", "with", "because", "evidence", "uses",
+    ] {
+        let err = parse_expr("edge.hauv", &format!("x + {k}"))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("expected an expression"), "{k}: {err}");
+    }
+}
+
+const CLAIM: &str = "symbol x : scalar\nclaim c \"x\": x = x\n";
+
+/// The clauses after a claim's relation each land in their own field; an unknown word there
+/// is told the clause keywords.
+#[test]
+fn claim_clauses_land_in_their_fields() {
+    let f = parse_file(
+        "edge.hauv",
+        &format!("{CLAIM}with x const\nbecause \"it is x\"\nevidence consistency \"same code\""),
+    )
+    .unwrap();
+    let c = &f.claims[0];
+    assert_eq!(c.with.len(), 1, "the `with` clause");
+    assert_eq!(c.because.as_deref(), Some("it is x"));
+    assert!(c.evidence.is_some());
+
+    let err = parse_file("edge.hauv", &format!("{CLAIM}becuase \"typo\""))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("a claim clause"), "{err}");
+}
+
+/// `by-construction` is lexed as three tokens and glued back; a bare `by` is an unknown level.
+#[test]
+fn evidence_by_alone_is_an_unknown_level() {
+    let f = parse_file("edge.hauv", &format!("{CLAIM}evidence by-construction")).unwrap();
+    assert_eq!(
+        f.claims[0].evidence.as_ref().unwrap().0.name(),
+        "by-construction"
+    );
+    let err = parse_file("edge.hauv", &format!("{CLAIM}evidence by \"why\""))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("evidence level `by`"), "{err}");
+}
+
+/// A matrix literal of exactly `MAX_DIM` × `MAX_DIM` parses; one more row or column does not.
+#[test]
+fn a_matrix_literal_of_the_largest_size_parses() {
+    let lit = |rows: usize, cols: usize| {
+        let row = vec!["1"; cols].join(", ");
+        format!("[{}]", vec![row; rows].join("; "))
+    };
+    match parse_expr("edge.hauv", &lit(MAX_DIM, MAX_DIM)).expect("the largest literal") {
+        Expr::Matrix(rows, _) => {
+            assert_eq!(rows.len(), MAX_DIM);
+            assert!(rows.iter().all(|r| r.len() == MAX_DIM));
+        }
+        e => panic!("not a matrix: {e:?}"),
+    }
+    for (r, c) in [(MAX_DIM + 1, 1), (1, MAX_DIM + 1), (MAX_DIM + 1, MAX_DIM)] {
+        let err = parse_expr("edge.hauv", &lit(r, c)).unwrap_err().to_string();
+        assert!(err.contains("matrix literal larger than"), "{r}×{c}: {err}");
+    }
+}
+
+/// `vec N` with a separate number: whole numbers from 1 to `MAX_DIM` only.
+#[test]
+fn a_vector_length_is_a_whole_number_in_range() {
+    let f = parse_file("edge.hauv", "symbol v : vec 3").unwrap();
+    assert_eq!((f.symbols[0].rows, f.symbols[0].cols), (3, 1));
+    let top = format!("symbol v : vec {MAX_DIM}");
+    assert_eq!(
+        parse_file("edge.hauv", &top).unwrap().symbols[0].rows,
+        MAX_DIM
+    );
+    for bad in ["2.5".to_string(), "0".into(), format!("{}", MAX_DIM + 1)] {
+        let err = parse_file("edge.hauv", &format!("symbol v : vec {bad}"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("a vector length must be a whole number"),
+            "{bad}: {err}"
+        );
+    }
 }
