@@ -212,3 +212,36 @@ fn a_vector_length_is_a_whole_number_in_range() {
         );
     }
 }
+
+/// Each operator and construct is one level above its deepest operand: around an operand one
+/// level under the limit (a chain of transposes) it parses, around an operand at the limit it
+/// is refused. (Wrapping alone cannot show this where parentheses are needed, as for `^`.)
+#[test]
+fn each_operator_is_one_level_above_its_deepest_operand() {
+    let operand = |depth: usize| format!("x{}", "'".repeat(depth - 1));
+    let templates = [
+        "-#",
+        "y ^ #",
+        "# ^ y",
+        "y + #",
+        "# - y",
+        "y * #",
+        "# / y",
+        "#'",
+        "f(y, #)",
+        "[y, #]",
+        "[y; #]",
+        "#[1]",
+        "y[#]",
+        "y[1, #]",
+        "sum(i = 1..2, #)",
+        "sum(i = 1..#, y)",
+    ];
+    for t in templates {
+        let below = t.replace('#', &operand(MAX_DEPTH - 1));
+        let at = t.replace('#', &operand(MAX_DEPTH));
+        let e = parse_expr("edge.hauv", &below).unwrap_or_else(|e| panic!("{t}: {e}"));
+        assert_eq!(depth(&e), MAX_DEPTH, "{t}");
+        assert!(too_deep(&at), "{t}");
+    }
+}
