@@ -9,7 +9,9 @@ use hauv_control::{
     ControlOutput, Controller, ControllerSettings, EpsLoopSettings, FuzzySettings, LawInput,
     Measurement, PiLoop, RefPoint,
 };
-use hauv_model::{Epsilon, ModelForm, Plant, VehicleParams, jacobian, model_terms};
+use hauv_model::{
+    Epsilon, ModelForm, Motion, Plant, PlantState, VehicleParams, jacobian, model_terms,
+};
 use nalgebra::{Matrix6, Vector3, Vector6};
 use num_dual::Dual64;
 use proptest::prelude::*;
@@ -198,7 +200,18 @@ proptest! {
         let law = ctl.law(&x).unwrap();
         let plant = Plant::new(p.clone().validated("test").unwrap()).with_neglected_dynamics(false);
         let (nu_dot, d) = plant
-            .acceleration(&x.eta, &x.nu, &x.eps, &x.eps_dot, &Epsilon::zero(), &law.tau)
+            .acceleration(
+                &Motion {
+                    state: PlantState {
+                        eta: x.eta,
+                        nu: x.nu,
+                        eps: x.eps,
+                        eps_dot: x.eps_dot,
+                    },
+                    eps_ddot: Epsilon::zero(),
+                },
+                &law.tau,
+            )
             .unwrap();
         prop_assert_eq!(d, Vector6::zeros());
         let t = model_terms(&p, ModelForm::Corrected, &x.eta, &x.nu, &x.eps).unwrap();
@@ -309,7 +322,18 @@ fn model_force_inverts_the_plant() {
     let tau = vec6([5.0, -1.0, 2.0, 0.1, -0.4, 0.3]);
     let plant = Plant::new(p.validated("test").unwrap()).with_neglected_dynamics(false);
     let (nu_dot, _) = plant
-        .acceleration(&eta, &nu, &eps, &eps_dot, &Epsilon::zero(), &tau)
+        .acceleration(
+            &Motion {
+                state: PlantState {
+                    eta,
+                    nu,
+                    eps,
+                    eps_dot,
+                },
+                eps_ddot: Epsilon::zero(),
+            },
+            &tau,
+        )
         .unwrap();
     let m = Measurement {
         eta,

@@ -92,7 +92,7 @@ pub use params::{
     FIELD_NAMES, LiftedParams, MAX_HULL_LENGTH, MAX_JET_THRUST, Parameter, PhysicalParams,
     Provenance, ValidParams, VehicleParams,
 };
-pub use plant::{Plant, PlantDerivative, PlantInput, PlantState, STATE_DIM};
+pub use plant::{Motion, Plant, PlantDerivative, PlantInput, PlantState, STATE_DIM};
 pub use restoring::{restoring_forces, restoring_forces_from};
 pub use rigid_body::{
     ModelForm, RigidBody, corrected, mass_matrix_rate, neglected_dynamics,

@@ -212,18 +212,11 @@ fn balance_block<const N: usize>(
             DualSVec64::<N>::from_re(z[i])
         }
     });
-    let eta: Vector6<DualSVec64<N>> = d.fixed_rows::<6>(0).into_owned();
-    let nu: Vector6<DualSVec64<N>> = d.fixed_rows::<6>(6).into_owned();
-    let eps = |k: usize| Epsilon::new(d.fixed_rows::<3>(k).into_owned(), d[k + 3]);
-    let b = plant.balance_terms(
-        plant.params(),
-        &eta,
-        &nu,
-        &eps(12),
-        &eps(16),
-        &eps(20),
-        terms,
-    )?;
+    // the balance's inputs: the state's layout (its first 20), then ε̈
+    let state = PlantState::from_vector(&d.fixed_rows::<STATE_DIM>(0).into_owned());
+    let eps_ddot = Epsilon::new(d.fixed_rows::<3>(20).into_owned(), d[23]);
+    let nu = state.nu;
+    let b = plant.balance_terms(plant.params(), &state, &eps_ddot, terms)?;
     let force = match b.m {
         Some(m) => b.rhs - m * nu_dot0.map(DualSVec64::<N>::from_re),
         None => b.rhs,
@@ -318,15 +311,7 @@ fn jacobians(
     };
     let eps_ddot =
         crate::actuator::servo_acceleration_of(plant.params(), &x.eps, &x.eps_dot, p_rate, b_rate);
-    let b0 = plant.balance_terms(
-        plant.params(),
-        &x.eta,
-        &x.nu,
-        &x.eps,
-        &x.eps_dot,
-        &eps_ddot,
-        Terms::ALL,
-    )?;
+    let b0 = plant.balance_terms(plant.params(), &x, &eps_ddot, Terms::ALL)?;
     let (Some(m0), Some(j0)) = (b0.m, b0.j) else {
         unreachable!("Terms::ALL forms M and J")
     };
@@ -442,12 +427,13 @@ fn jacobians(
             what: "Jacobian of the plant",
         });
     }
-    let mut f0 = SVector::<f64, STATE_DIM>::zeros();
-    f0.fixed_rows_mut::<6>(0).copy_from(&(j0 * x.nu));
-    f0.fixed_rows_mut::<6>(6).copy_from(&nu_dot0);
-    f0.fixed_rows_mut::<4>(12)
-        .copy_from(&x0.fixed_rows::<4>(16));
-    f0.fixed_rows_mut::<4>(16).copy_from(&eps_ddot4);
+    let f0 = PlantState {
+        eta: j0 * x.nu,
+        nu: nu_dot0,
+        eps: x.eps_dot,
+        eps_dot: eps_ddot,
+    }
+    .to_vector();
     Ok(Linearization {
         f0,
         a,

@@ -18,20 +18,32 @@ use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
 /// $\epsilon_b$ (1), $\dot\epsilon_p$ (3), $\dot\epsilon_b$ (1).
 pub const STATE_DIM: usize = 20;
 
-/// The plant state $(\eta, \nu, \epsilon, \dot\epsilon)$.
+/// The plant state $(\eta, \nu, \epsilon, \dot\epsilon)$, on `f64` or on any [`Scalar`] (dual
+/// numbers for exact derivatives): the one place the flat layout of [`STATE_DIM`] is written
+/// ([`PlantState::to_vector`]) and read ([`PlantState::from_vector`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PlantState {
+pub struct PlantState<T: Scalar = f64> {
     /// Position and Euler angles in NED, $\eta = (x, y, z, \phi, \theta, \psi)$.
-    pub eta: Vector6<f64>,
+    pub eta: Vector6<T>,
     /// Body velocities $\nu = (v_o^b, \omega^b)$.
-    pub nu: Vector6<f64>,
+    pub nu: Vector6<T>,
     /// Internal masses $\epsilon$.
-    pub eps: Epsilon<f64>,
+    pub eps: Epsilon<T>,
     /// Their rates $\dot\epsilon$.
-    pub eps_dot: Epsilon<f64>,
+    pub eps_dot: Epsilon<T>,
 }
 
-impl PlantState {
+/// The motion the force balance of Eq. 6 needs: the state and the internal masses'
+/// acceleration $\ddot\epsilon$ (from the servos, or given).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Motion<T: Scalar = f64> {
+    /// $(\eta, \nu, \epsilon, \dot\epsilon)$.
+    pub state: PlantState<T>,
+    /// $\ddot\epsilon$.
+    pub eps_ddot: Epsilon<T>,
+}
+
+impl<T: Scalar> PlantState<T> {
     /// Flattens to the layout of [`STATE_DIM`].
     ///
     /// # Example
@@ -43,8 +55,8 @@ impl PlantState {
     /// assert_eq!((v.len(), v[6]), (20, 1.2));
     /// assert_eq!(PlantState::from_vector(&v), x);
     /// ```
-    pub fn to_vector(&self) -> SVector<f64, STATE_DIM> {
-        let mut x = SVector::<f64, STATE_DIM>::zeros();
+    pub fn to_vector(&self) -> SVector<T, STATE_DIM> {
+        let mut x = SVector::<T, STATE_DIM>::zeros();
         x.fixed_rows_mut::<6>(0).copy_from(&self.eta);
         x.fixed_rows_mut::<6>(6).copy_from(&self.nu);
         x.fixed_rows_mut::<3>(12).copy_from(&self.eps.p);
@@ -64,7 +76,7 @@ impl PlantState {
     /// let x = PlantState::from_vector(&v);
     /// assert_eq!((x.eta[2], x.eps.b), (10.0, 0.5));
     /// ```
-    pub fn from_vector(x: &SVector<f64, STATE_DIM>) -> Self {
+    pub fn from_vector(x: &SVector<T, STATE_DIM>) -> Self {
         PlantState {
             eta: x.fixed_rows::<6>(0).into_owned(),
             nu: x.fixed_rows::<6>(6).into_owned(),
@@ -72,6 +84,9 @@ impl PlantState {
             eps_dot: Epsilon::new(x.fixed_rows::<3>(16).into_owned(), x[19]),
         }
     }
+}
+
+impl PlantState {
     /// Vehicle at rest at the surface, level, battery at mid-travel, tank at neutral buoyancy.
     ///
     /// # Example
@@ -383,16 +398,8 @@ impl Plant {
             });
         }
         let eps_ddot = servo_acceleration(p, &x.eps, &x.eps_dot, &u.eps_cmd);
-        let (nu_dot, d, j) = self.acceleration_with(
-            &self.cached,
-            &x.eta,
-            &x.nu,
-            &x.eps,
-            &x.eps_dot,
-            &eps_ddot,
-            &u.tau,
-            spd_solve6,
-        )?;
+        let (nu_dot, d, j) =
+            self.acceleration_with(&self.cached, x, &eps_ddot, &u.tau, spd_solve6)?;
         // J(η) is block diagonal: the two 3×3 products, not the 6×6 one
         let v = j.fixed_view::<3, 3>(0, 0) * x.nu.fixed_rows::<3>(0);
         let w = j.fixed_view::<3, 3>(3, 3) * x.nu.fixed_rows::<3>(3);
@@ -413,32 +420,24 @@ impl Plant {
     ///
     /// # Example
     /// ```
-    /// use hauv_model::{Epsilon, Plant, PlantState, VehicleParams};
+    /// use hauv_model::{Epsilon, Motion, Plant, PlantState};
     /// use nalgebra::Vector6;
     /// let p = hauv_model::ValidParams::folaga();
-    /// let x = PlantState::at_rest(&p);
+    /// let state = PlantState::at_rest(&p);
     /// let (nu_dot, d) = Plant::new(p)
-    ///     .acceleration(&x.eta, &x.nu, &x.eps, &x.eps_dot, &Epsilon::zero(), &Vector6::zeros())
+    ///     .acceleration(&Motion { state, eps_ddot: Epsilon::zero() }, &Vector6::zeros())
     ///     .unwrap();
     /// assert!(nu_dot.norm() < 1e-9 && d.norm() < 1e-12);
     /// ```
-    #[allow(clippy::too_many_arguments)]
     pub fn acceleration<T: Scalar>(
         &self,
-        eta: &Vector6<T>,
-        nu: &Vector6<T>,
-        eps: &Epsilon<T>,
-        eps_dot: &Epsilon<T>,
-        eps_ddot: &Epsilon<T>,
+        motion: &Motion<T>,
         tau: &Vector6<T>,
     ) -> Result<(Vector6<T>, Vector6<T>), ModelError> {
         let (nu_dot, d, _) = self.acceleration_with(
             &self.params,
-            eta,
-            nu,
-            eps,
-            eps_dot,
-            eps_ddot,
+            &motion.state,
+            &motion.eps_ddot,
             tau,
             cholesky_solve,
         )?;
@@ -506,48 +505,39 @@ impl Plant {
         p_rate: T,
         b_rate: T,
     ) -> Result<SVector<T, STATE_DIM>, ModelError> {
-        let eta: Vector6<T> = x.fixed_rows::<6>(0).into_owned();
-        let nu: Vector6<T> = x.fixed_rows::<6>(6).into_owned();
-        let eps = Epsilon::new(x.fixed_rows::<3>(12).into_owned(), x[15]);
-        let eps_dot = Epsilon::new(x.fixed_rows::<3>(16).into_owned(), x[19]);
-        let eps_ddot =
-            crate::actuator::servo_acceleration_of(&self.params, &eps, &eps_dot, p_rate, b_rate);
-        let (nu_dot, _, j) = self.acceleration_with(
-            params,
-            &eta,
-            &nu,
-            &eps,
-            &eps_dot,
-            &eps_ddot,
-            tau,
-            cholesky_solve,
-        )?;
-        let mut dx = SVector::<T, STATE_DIM>::zeros();
-        dx.fixed_rows_mut::<6>(0).copy_from(&(j * nu));
-        dx.fixed_rows_mut::<6>(6).copy_from(&nu_dot);
-        dx.fixed_rows_mut::<3>(12).copy_from(&eps_dot.p);
-        dx[15] = eps_dot.b;
-        dx.fixed_rows_mut::<3>(16).copy_from(&eps_ddot.p);
-        dx[19] = eps_ddot.b;
-        Ok(dx)
+        let state = PlantState::from_vector(x);
+        let eps_ddot = crate::actuator::servo_acceleration_of(
+            &self.params,
+            &state.eps,
+            &state.eps_dot,
+            p_rate,
+            b_rate,
+        );
+        let (nu_dot, _, j) =
+            self.acceleration_with(params, &state, &eps_ddot, tau, cholesky_solve)?;
+        // the derivative in the state's own layout: (η̇, ν̇, ε̇, ε̈)
+        Ok(PlantState {
+            eta: j * state.nu,
+            nu: nu_dot,
+            eps: state.eps_dot,
+            eps_dot: eps_ddot,
+        }
+        .to_vector())
     }
 
     /// The body of [`Plant::acceleration`], with the 6×6 SPD solve passed in (the `f64` path
     /// uses [`spd_solve6`]); also returns $J(\eta)$.
-    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn acceleration_with<T: Scalar>(
         &self,
         p: &impl PhysicalParams<T>,
-        eta: &Vector6<T>,
-        nu: &Vector6<T>,
-        eps: &Epsilon<T>,
-        eps_dot: &Epsilon<T>,
+        state: &PlantState<T>,
         eps_ddot: &Epsilon<T>,
         tau: &Vector6<T>,
         solve: impl Fn(&Matrix6<T>, &Vector6<T>) -> Option<Vector6<T>>,
     ) -> Result<Accel<T>, ModelError> {
-        let b = self.balance_terms(p, eta, nu, eps, eps_dot, eps_ddot, Terms::ALL)?;
+        let eps = &state.eps;
+        let b = self.balance_terms(p, state, eps_ddot, Terms::ALL)?;
         let (Some(m), Some(j)) = (b.m, b.j) else {
             unreachable!("Terms::ALL forms M and J")
         };
@@ -565,18 +555,20 @@ impl Plant {
     /// (the others, and $d$, left at zero); [`Terms::ALL`] for the whole plant. The
     /// linearisation differentiates each block of variables through the terms that depend on
     /// it ([`crate::linearize`]), and its test checks the result against the whole balance.
-    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     pub(crate) fn balance_terms<T: Scalar>(
         &self,
         p: &impl PhysicalParams<T>,
-        eta: &Vector6<T>,
-        nu: &Vector6<T>,
-        eps: &Epsilon<T>,
-        eps_dot: &Epsilon<T>,
+        state: &PlantState<T>,
         eps_ddot: &Epsilon<T>,
         terms: Terms,
     ) -> Result<Balance<T>, ModelError> {
+        let PlantState {
+            eta,
+            nu,
+            eps,
+            eps_dot,
+        } = state;
         let relative = matches!(self.current, SeaCurrent::RelativeVelocity { .. });
         // what each term needs: R(η) and J(η) only for the attitude's terms (the f64 path, and
         // with it the pitch guard, always asks for them), the mass distribution for M, g, F_c

@@ -50,9 +50,15 @@ fn each_term_alone_adds_up_to_the_whole_balance() {
                     .with_form(form)
                     .with_current(cur)
                     .with_neglected_dynamics(neglected);
+                let state = PlantState {
+                    eta,
+                    nu,
+                    eps,
+                    eps_dot,
+                };
                 let bal = |t: Terms| {
                     plant
-                        .balance_terms(&plant.params, &eta, &nu, &eps, &eps_dot, &eps_ddot, t)
+                        .balance_terms(&plant.params, &state, &eps_ddot, t)
                         .unwrap()
                 };
                 let all = bal(Terms::ALL);
@@ -187,17 +193,7 @@ fn the_f64_path_is_the_generic_balance_bit_for_bit() {
                 .with_neglected_dynamics(neglected);
             let fast = plant.derivative(&x, &u).unwrap();
             let eps_ddot = servo_acceleration(&p, &x.eps, &x.eps_dot, &u.eps_cmd);
-            let b = plant
-                .balance_terms(
-                    &*p,
-                    &x.eta,
-                    &x.nu,
-                    &x.eps,
-                    &x.eps_dot,
-                    &eps_ddot,
-                    Terms::ALL,
-                )
-                .unwrap();
+            let b = plant.balance_terms(&*p, &x, &eps_ddot, Terms::ALL).unwrap();
             let nu_dot = spd_solve6(&b.m.unwrap(), &(u.tau + b.rhs)).unwrap();
             let eta_dot = b.j.unwrap() * x.nu;
             assert_eq!(fast.nu_dot, nu_dot, "{current:?} {form:?}");

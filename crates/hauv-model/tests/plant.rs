@@ -190,7 +190,7 @@ fn state_vector_round_trip() {
 
 mod generic_acceleration {
     use super::common;
-    use hauv_model::{EpsCommand, Epsilon, Plant, PlantInput, PlantState, SeaCurrent};
+    use hauv_model::{EpsCommand, Epsilon, Motion, Plant, PlantInput, PlantState, SeaCurrent};
     use nalgebra::{Vector3, Vector6};
     use num_dual::Dual64;
     use proptest::prelude::*;
@@ -210,7 +210,7 @@ mod generic_acceleration {
             let x = PlantState { eta, nu, eps: common::eps_in(&p, sx, sb), eps_dot: Epsilon::new(Vector3::new(3e-4, 0.0, 0.0), -0.01) };
             let u = PlantInput { tau: Vector6::from(tau), eps_cmd: EpsCommand { p_rate: 5e-4, b_rate: 0.01 } };
             let dx = plant.derivative(&x, &u).unwrap();
-            let (nu_dot, d) = plant.acceleration(&x.eta, &x.nu, &x.eps, &x.eps_dot, &dx.eps_ddot, &u.tau).unwrap();
+            let (nu_dot, d) = plant.acceleration(&Motion { state: x, eps_ddot: dx.eps_ddot }, &u.tau).unwrap();
             let scale = nu_dot.amax().max(1.0);
             // the same system solved by LDLᵀ and by Cholesky: rounding × cond(M) ≲ 10² × 1e-14
             prop_assert!((nu_dot - dx.nu_dot).amax() <= 1e-12 * scale);
@@ -220,9 +220,10 @@ mod generic_acceleration {
             let lift = |v: &Vector6<f64>| v.map(Dual64::from);
             let liftq = |e: &Epsilon<f64>| Epsilon::new(e.p.map(Dual64::from), Dual64::from(e.b));
             let nu_d = Vector6::from_fn(|i, _| Dual64::new(nu[i], dir[i]));
-            let (acc, _) = plant.acceleration(&lift(&eta), &nu_d, &liftq(&x.eps), &liftq(&x.eps_dot), &liftq(&dx.eps_ddot), &lift(&u.tau)).unwrap();
+            let state = PlantState { eta: lift(&eta), nu: nu_d, eps: liftq(&x.eps), eps_dot: liftq(&x.eps_dot) };
+            let (acc, _) = plant.acceleration(&Motion { state, eps_ddot: liftq(&dx.eps_ddot) }, &lift(&u.tau)).unwrap();
             let h = 1e-6;
-            let f = |s: f64| plant.acceleration(&eta, &(nu + dir * s), &x.eps, &x.eps_dot, &dx.eps_ddot, &u.tau).unwrap().0;
+            let f = |s: f64| plant.acceleration(&Motion { state: PlantState { nu: nu + dir * s, ..x }, eps_ddot: dx.eps_ddot }, &u.tau).unwrap().0;
             let fd = (f(h) - f(-h)) / (2.0 * h);
             // central difference: O(h²) truncation plus rounding/h ≈ 1e-10 relative
             prop_assert!((acc.map(|a| a.eps) - fd).amax() <= 1e-6 * fd.amax().max(1.0), "{:e}", (acc.map(|a| a.eps) - fd).amax());

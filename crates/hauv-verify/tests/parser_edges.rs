@@ -91,7 +91,8 @@ fn every_construct_nests_to_exactly_the_depth_limit() {
     let n = MAX_DEPTH - 1;
     let wrap =
         |open: &str, close: &str, k: usize| format!("{}x{}", open.repeat(k), close.repeat(k));
-    let constructs: [(&str, Box<dyn Fn(usize) -> String>); 9] = [
+    type Build<'a> = Box<dyn Fn(usize) -> String + 'a>;
+    let constructs: [(&str, Build<'_>); 9] = [
         ("parentheses", Box::new(|k| wrap("(", ")", k))),
         ("negation", Box::new(|k| wrap("-", "", k))),
         ("transpose", Box::new(|k| wrap("", "'", k))),

@@ -297,11 +297,15 @@ impl Problem<'_> {
             Vector3::new(z[6], lift(p.eps_p_mid[1]), lift(p.eps_p_mid[2])),
             z[5],
         );
-        let mut x = SVector::<T, STATE_DIM>::zeros();
-        x.fixed_rows_mut::<6>(0).copy_from(&eta);
-        x.fixed_rows_mut::<6>(6).copy_from(&nu);
-        x.fixed_rows_mut::<3>(12).copy_from(&eps.p);
-        x[15] = eps.b;
+        // a steady state: ε at rest
+        let zero = lift::<T>(0.0);
+        let x = crate::PlantState {
+            eta,
+            nu,
+            eps,
+            eps_dot: Epsilon::new(Vector3::from_element(zero), zero),
+        }
+        .to_vector();
         let speed = if lay.speed_free {
             z[7]
         } else {

@@ -126,15 +126,17 @@ pub(super) fn call<M: Mat>(name: &str, args: &[M], pos: &Pos) -> R<M> {
             want_shape(name, &args[0], Shape(6, 1), pos)?;
             want_shape(name, &args[1], Shape(6, 1), pos)?;
             want_shape(name, &args[8], Shape(6, 1), pos)?;
+            let motion = hauv_model::Motion {
+                state: hauv_model::PlantState {
+                    eta: v6(&args[0]),
+                    nu: v6(&args[1]),
+                    eps: eps_of(args, 2, pos, name)?,
+                    eps_dot: eps_of(args, 4, pos, name)?,
+                },
+                eps_ddot: eps_of(args, 6, pos, name)?,
+            };
             let (nu_dot, _) = plant()
-                .acceleration(
-                    &v6(&args[0]),
-                    &v6(&args[1]),
-                    &eps_of(args, 2, pos, name)?,
-                    &eps_of(args, 4, pos, name)?,
-                    &eps_of(args, 6, pos, name)?,
-                    &v6(&args[8]),
-                )
+                .acceleration(&motion, &v6(&args[8]))
                 .map_err(|e| model_err(pos, e))?;
             Ok(M::from_model(&nu_dot))
         }
