@@ -139,3 +139,65 @@ fn bad_parameter_files_name_the_field() {
         &[&f, "3:", "unknown field `mass`"],
     );
 }
+
+/// Every matrix `hauv model` prints is the library's, entry for entry (serde_json prints the
+/// shortest round-trip decimal, so equality is exact), and a negative zero is printed as 0:
+/// at a level attitude R(η) holds −0 entries (−sin ψ cos φ = −0), the output none.
+#[test]
+fn every_matrix_is_the_librarys_and_no_negative_zero_is_printed() {
+    use hauv_model::{Epsilon, ModelForm, VehicleParams, model_terms};
+    use nalgebra::{Matrix6, Vector3, Vector6};
+    let state = temp(
+        "level.json",
+        r#"{"eta": [0, 0, 5, 0, 0, 0], "nu": [1.2, 0, 0, 0, 0, 0], "eps_p": [0.012, 0, 0.02],
+            "eps_b": 0.62, "eps_p_dot": [0, 0, 0], "eps_b_dot": 0}"#,
+    );
+    let p = VehicleParams::folaga();
+    let eta = Vector6::new(0.0, 0.0, 5.0, 0.0, 0.0, 0.0);
+    let nu = Vector6::new(1.2, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let eps = Epsilon::new(Vector3::new(0.012, 0.0, 0.02), 0.62);
+    let t = model_terms(&p, ModelForm::Corrected, &eta, &nu, &eps).unwrap();
+    assert!(
+        t.j.iter()
+            .any(|x: &f64| *x == 0.0 && f64::is_sign_negative(*x)),
+        "the library's J holds a −0 here (else this test could not see one printed)"
+    );
+    let (code, out, err) = hauv(&["model", "--state", &state]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    // the model's terms (the echoed parameter set is printed as given)
+    for key in [
+        "M_RB", "C_RB", "T", "M_A", "C_A", "D", "J", "M", "g", "r_g", "nu_dot",
+    ] {
+        let text = v[key].to_string();
+        let negative_zero = text
+            .split(|c: char| "[], ".contains(c))
+            .any(|w| w == "-0.0" || w == "-0");
+        assert!(!negative_zero, "{key}: {text}");
+    }
+    let same = |key: &str, m: &Matrix6<f64>| {
+        let got = matrix(&v[key], 6, 6);
+        for (i, row) in got.iter().enumerate() {
+            for (j, x) in row.iter().enumerate() {
+                assert_eq!(*x, m[(i, j)], "{key}[{i}][{j}]");
+            }
+        }
+    };
+    for (key, m) in [
+        ("M_RB", t.rigid.m_rb),
+        ("C_RB", t.rigid.c_rb),
+        ("M_A", t.m_a),
+        ("C_A", t.c_a),
+        ("D", t.d),
+        ("J", t.j),
+        ("M", t.mass_matrix()),
+    ] {
+        same(key, &m);
+    }
+    let tt = matrix(&v["T"], 6, 4);
+    for (i, row) in tt.iter().enumerate() {
+        for (j, x) in row.iter().enumerate() {
+            assert_eq!(*x, t.rigid.t[(i, j)], "T[{i}][{j}]");
+        }
+    }
+}

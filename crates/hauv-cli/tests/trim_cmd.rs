@@ -64,6 +64,32 @@ fn linearize_prints_the_modes_and_writes_a_and_b() {
         .unwrap();
     assert!((pitch - 0.713).abs() < 0.002, "{pitch}");
     assert!(!std::fs::read_to_string(&json).unwrap().contains("null"));
+    // the modes table: ω_n to 4 decimals, ζ to 3, τ to 2, "-" where a mode has none
+    let modes: Vec<&str> = out
+        .lines()
+        .skip_while(|l| !l.contains("Re λ"))
+        .skip(1)
+        .take_while(|l| !l.starts_with("controllable"))
+        .collect();
+    let row = modes
+        .iter()
+        .find(|l| l.contains("0.7129"))
+        .expect("the pitch pendulum's row");
+    assert!(row.contains("0.500"), "{row}");
+    let surge = modes
+        .iter()
+        .find(|l| l.contains("20.00"))
+        .expect("the 20 s surge mode");
+    assert_eq!(
+        surge.split_whitespace().filter(|w| *w == "-").count(),
+        2,
+        "{surge}"
+    );
+    // A as computed (surge damps itself: ∂u̇/∂u < 0), a negative zero written as 0
+    assert!(v["A"][6][6].as_f64().unwrap() < 0.0);
+    let a = v["A"].to_string();
+    let negative_zero = a.split(|c: char| "[], ".contains(c)).any(|w| w == "-0.0");
+    assert!(!negative_zero, "a −0 printed in A: {a}");
     // ideal actuation has 8 inputs
     let (code, _, _) = hauv(&[
         "linearize",
