@@ -150,3 +150,82 @@ fn builtin_names_are_those_of_the_signatures() {
         assert!(is_builtin(head), "{sig}");
     }
 }
+
+/// The model builtins are the library's functions, each form the one its name says: evaluated
+/// through the language at a random sample and compared with hauv-model called directly.
+#[test]
+fn model_builtins_are_the_librarys_functions_in_the_form_named() {
+    use hauv_model::{ModelForm, jacobian, jacobian_inverse, rigid_body};
+    use hauv_verify::eval::Env;
+    use hauv_verify::sample::{draw_sample, rng_for};
+    use nalgebra::{Vector3, Vector6};
+    const SRC: &str = "symbol eta : vec6 in [-0.4, 0.4]
+symbol nu : vec6 in [-1, 1]
+symbol ep : vec3 in [-0.02, 0.02]
+symbol eb : scalar in [0.3, 0.7]
+claim t \"a placeholder\": eb = eb
+";
+    let unit = hauv_verify::load_text("b.hauv", SRC).unwrap();
+    let s = draw_sample(&mut rng_for(3, "model builtins"), &unit.symbols);
+    let eval = |src: &str| {
+        let e = hauv_verify::parse_expr("b.hauv", src).unwrap();
+        let env: Env<'_, Value> = Env::new(&s, &unit.lets);
+        env.eval(&e).unwrap().re()
+    };
+    let eta = Vector6::from_column_slice(&s["eta"].re());
+    let nu = Vector6::from_column_slice(&s["nu"].re());
+    let eps = hauv_model::Epsilon::new(Vector3::from_column_slice(&s["ep"].re()), s["eb"].re()[0]);
+    // the language's matrices are read row by row
+    let rows = |m: &nalgebra::DMatrix<f64>| -> Vec<f64> { m.transpose().iter().copied().collect() };
+    let dm = |m: nalgebra::Matrix6<f64>| nalgebra::DMatrix::from_iterator(6, 6, m.iter().copied());
+    assert_eq!(eval("J(eta)"), rows(&dm(jacobian(&eta).unwrap())));
+    assert_eq!(
+        eval("Jinv(eta)"),
+        rows(&dm(jacobian_inverse(&eta).unwrap()))
+    );
+    assert_ne!(
+        eval("J(eta)"),
+        eval("Jinv(eta)"),
+        "J and J⁻¹ differ at this attitude"
+    );
+    let crb = |form| dm(rigid_body(params(), form, &nu, &eps).c_rb);
+    assert_eq!(eval("CRB(nu, ep, eb)"), rows(&crb(ModelForm::Corrected)));
+    assert_eq!(
+        eval("CRB_printed(nu, ep, eb)"),
+        rows(&crb(ModelForm::AsPrinted))
+    );
+    assert_ne!(
+        eval("CRB(nu, ep, eb)"),
+        eval("CRB_printed(nu, ep, eb)"),
+        "the two forms differ here (else the names could be swapped unseen)"
+    );
+}
+
+/// `tau_law`'s flags are scalars that are 0 or 1; anything else is refused by name.
+#[test]
+fn tau_law_flags_are_zero_or_one_scalars() {
+    let pos = Pos {
+        file: "t".into(),
+        line: 1,
+        col: 1,
+    };
+    let unit = hauv_verify::load_text("t.hauv", "symbol a : scalar\nclaim t \"p\": a = a").unwrap();
+    let s =
+        hauv_verify::sample::draw_sample(&mut hauv_verify::sample::rng_for(1, "t"), &unit.symbols);
+    let val = |src: &str| {
+        let e = hauv_verify::parse_expr("t", src).unwrap();
+        let env: hauv_verify::eval::Env<'_, Value> = hauv_verify::eval::Env::new(&s, &unit.lets);
+        env.eval(&e).unwrap()
+    };
+    for first in ["0.5", "[0; 0]", "2"] {
+        let mut args = vec![val(first)];
+        args.extend((1..16).map(|_| val("0")));
+        let err = hauv_verify::builtins::call::<Value>("tau_law", &args, &pos)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("argument 1") && err.contains("must be 0 or 1"),
+            "{first}: {err}"
+        );
+    }
+}
