@@ -229,3 +229,81 @@ fn tau_law_flags_are_zero_or_one_scalars() {
         );
     }
 }
+
+/// `tau_law` is hauv-control's law with the gains, form and compensation it is given: through
+/// the language at a random sample (gains drawn away from the defaults) against the
+/// controller called directly, for the four (form, comp) flags — which give four different τ.
+#[test]
+fn tau_law_is_the_controllers_law_with_the_settings_given() {
+    use hauv_control::{Controller, ControllerSettings, LawInput};
+    use hauv_model::{Epsilon, ModelForm};
+    use hauv_verify::eval::Env;
+    use hauv_verify::sample::{draw_sample, rng_for};
+    use nalgebra::{Vector3, Vector6};
+    const SRC: &str = "symbol eta : vec6 in [-0.3, 0.3]
+symbol nu : vec6 in [-0.5, 0.5]
+symbol eps_p : vec3 in [-0.01, 0.01]
+symbol eps_b : scalar in [0.4, 0.6]
+symbol epsd_p : vec3 in [-0.001, 0.001]
+symbol epsd_b : scalar in [-0.01, 0.01]
+symbol zeta : vec6 in [-0.1, 0.1]
+symbol etad : vec6 in [-0.3, 0.3]
+symbol etad_dot : vec6 in [-0.1, 0.1]
+symbol etad_ddot : vec6 in [-0.01, 0.01]
+symbol Beta : mat6x3 in [0, 0]
+symbol K1 : mat6 in diag(0.5, 2)
+symbol K2 : mat6 in diag(0.5, 2)
+symbol kappa : mat6 in diag(0.1, 1)
+claim t \"a placeholder\": eps_b = eps_b
+";
+    let unit = hauv_verify::load_text("law.hauv", SRC).unwrap();
+    let s = draw_sample(&mut rng_for(5, "tau_law"), &unit.symbols);
+    let re = |k: &str| s[k].re();
+    let v6 = |k: &str| Vector6::from_column_slice(&re(k));
+    let eps = |p: &str, b: &str| Epsilon::new(Vector3::from_column_slice(&re(p)), re(b)[0]);
+    let diag = |k: &str| -> [f64; 6] { std::array::from_fn(|i| re(k)[7 * i]) };
+    let mut seen: Vec<Vec<f64>> = Vec::new();
+    for (f, form) in [(0, ModelForm::AsPrinted), (1, ModelForm::Corrected)] {
+        for comp in [false, true] {
+            let src = format!(
+                "tau_law({f}, {}, eta, nu, eps_p, eps_b, epsd_p, epsd_b, zeta, etad, etad_dot, etad_ddot, Beta, K1, K2, kappa)",
+                comp as u8
+            );
+            let e = hauv_verify::parse_expr("law.hauv", &src).unwrap();
+            let got = Env::<'_, Value>::new(&s, &unit.lets).eval(&e).unwrap().re();
+            let mut settings = ControllerSettings {
+                k1: diag("K1"),
+                k2: diag("K2"),
+                kappa: diag("kappa"),
+                form,
+                mdot_compensation: comp,
+                ..Default::default()
+            };
+            settings.fuzzy.gamma = [1.0; 6];
+            let beta = vec![0.0; re("Beta").len()];
+            let want = Controller::new(settings, params().clone())
+                .law(&LawInput {
+                    eta_d: v6("etad"),
+                    eta_d_dot: v6("etad_dot"),
+                    eta_d_ddot: v6("etad_ddot"),
+                    eta: v6("eta"),
+                    nu: v6("nu"),
+                    eps: eps("eps_p", "eps_b"),
+                    eps_dot: eps("epsd_p", "epsd_b"),
+                    integral: v6("zeta"),
+                    beta: &beta,
+                })
+                .unwrap()
+                .tau;
+            assert_eq!(got, want.as_slice(), "form {f}, comp {comp}");
+            assert!(
+                !seen.contains(&got),
+                "form {f}, comp {comp}: the same τ as another"
+            );
+            seen.push(got);
+        }
+    }
+    // the gains drawn are not the defaults (else dropping one could not be seen)
+    let d = ControllerSettings::default();
+    assert!(diag("K1") != d.k1 && diag("K2") != d.k2 && diag("kappa") != d.kappa);
+}
