@@ -151,27 +151,34 @@ fn builtin_names_are_those_of_the_signatures() {
     }
 }
 
+/// A unit of `src` (symbols and a placeholder claim) and one sample of its symbols.
+fn sampled(src: &str, id: &str) -> (hauv_verify::Unit, hauv_verify::sample::Sample) {
+    let text = format!("{src}\nclaim placeholder \"a unit needs a claim\": 1 = 1\n");
+    let unit = hauv_verify::load_text("b.hauv", &text).unwrap();
+    let rng = &mut hauv_verify::sample::rng_for(3, id);
+    let s = hauv_verify::sample::draw_sample(rng, &unit.symbols);
+    (unit, s)
+}
+
+/// The value of the expression `src` at the sample `s`.
+fn value_at(unit: &hauv_verify::Unit, s: &hauv_verify::sample::Sample, src: &str) -> Value {
+    let e = hauv_verify::parse_expr("b.hauv", src).unwrap();
+    let env: hauv_verify::eval::Env<'_, Value> = hauv_verify::eval::Env::new(s, &unit.lets);
+    env.eval(&e).unwrap()
+}
+
 /// The model builtins are the library's functions, each form the one its name says: evaluated
 /// through the language at a random sample and compared with hauv-model called directly.
 #[test]
 fn model_builtins_are_the_librarys_functions_in_the_form_named() {
     use hauv_model::{ModelForm, jacobian, jacobian_inverse, rigid_body};
-    use hauv_verify::eval::Env;
-    use hauv_verify::sample::{draw_sample, rng_for};
     use nalgebra::{Vector3, Vector6};
-    const SRC: &str = "symbol eta : vec6 in [-0.4, 0.4]
-symbol nu : vec6 in [-1, 1]
-symbol ep : vec3 in [-0.02, 0.02]
-symbol eb : scalar in [0.3, 0.7]
-claim t \"a placeholder\": eb = eb
-";
-    let unit = hauv_verify::load_text("b.hauv", SRC).unwrap();
-    let s = draw_sample(&mut rng_for(3, "model builtins"), &unit.symbols);
-    let eval = |src: &str| {
-        let e = hauv_verify::parse_expr("b.hauv", src).unwrap();
-        let env: Env<'_, Value> = Env::new(&s, &unit.lets);
-        env.eval(&e).unwrap().re()
-    };
+    let (unit, s) = sampled(
+        "symbol eta : vec6 in [-0.4, 0.4]\nsymbol nu : vec6 in [-1, 1]
+symbol ep : vec3 in [-0.02, 0.02]\nsymbol eb : scalar in [0.3, 0.7]",
+        "model builtins",
+    );
+    let eval = |src: &str| value_at(&unit, &s, src).re();
     let eta = Vector6::from_column_slice(&s["eta"].re());
     let nu = Vector6::from_column_slice(&s["nu"].re());
     let eps = hauv_model::Epsilon::new(Vector3::from_column_slice(&s["ep"].re()), s["eb"].re()[0]);
@@ -209,14 +216,8 @@ fn tau_law_flags_are_zero_or_one_scalars() {
         line: 1,
         col: 1,
     };
-    let unit = hauv_verify::load_text("t.hauv", "symbol a : scalar\nclaim t \"p\": a = a").unwrap();
-    let s =
-        hauv_verify::sample::draw_sample(&mut hauv_verify::sample::rng_for(1, "t"), &unit.symbols);
-    let val = |src: &str| {
-        let e = hauv_verify::parse_expr("t", src).unwrap();
-        let env: hauv_verify::eval::Env<'_, Value> = hauv_verify::eval::Env::new(&s, &unit.lets);
-        env.eval(&e).unwrap()
-    };
+    let (unit, s) = sampled("symbol a : scalar", "tau_law flags");
+    let val = |src: &str| value_at(&unit, &s, src);
     for first in ["0.5", "[0; 0]", "2"] {
         let mut args = vec![val(first)];
         args.extend((1..16).map(|_| val("0")));
@@ -237,27 +238,17 @@ fn tau_law_flags_are_zero_or_one_scalars() {
 fn tau_law_is_the_controllers_law_with_the_settings_given() {
     use hauv_control::{Controller, ControllerSettings, LawInput};
     use hauv_model::{Epsilon, ModelForm};
-    use hauv_verify::eval::Env;
-    use hauv_verify::sample::{draw_sample, rng_for};
     use nalgebra::{Vector3, Vector6};
-    const SRC: &str = "symbol eta : vec6 in [-0.3, 0.3]
-symbol nu : vec6 in [-0.5, 0.5]
-symbol eps_p : vec3 in [-0.01, 0.01]
-symbol eps_b : scalar in [0.4, 0.6]
-symbol epsd_p : vec3 in [-0.001, 0.001]
-symbol epsd_b : scalar in [-0.01, 0.01]
-symbol zeta : vec6 in [-0.1, 0.1]
-symbol etad : vec6 in [-0.3, 0.3]
-symbol etad_dot : vec6 in [-0.1, 0.1]
-symbol etad_ddot : vec6 in [-0.01, 0.01]
-symbol Beta : mat6x3 in [0, 0]
-symbol K1 : mat6 in diag(0.5, 2)
-symbol K2 : mat6 in diag(0.5, 2)
-symbol kappa : mat6 in diag(0.1, 1)
-claim t \"a placeholder\": eps_b = eps_b
-";
-    let unit = hauv_verify::load_text("law.hauv", SRC).unwrap();
-    let s = draw_sample(&mut rng_for(5, "tau_law"), &unit.symbols);
+    let (unit, s) = sampled(
+        "symbol eta : vec6 in [-0.3, 0.3]\nsymbol nu : vec6 in [-0.5, 0.5]
+symbol eps_p : vec3 in [-0.01, 0.01]\nsymbol eps_b : scalar in [0.4, 0.6]
+symbol epsd_p : vec3 in [-0.001, 0.001]\nsymbol epsd_b : scalar in [-0.01, 0.01]
+symbol zeta : vec6 in [-0.1, 0.1]\nsymbol etad : vec6 in [-0.3, 0.3]
+symbol etad_dot : vec6 in [-0.1, 0.1]\nsymbol etad_ddot : vec6 in [-0.01, 0.01]
+symbol Beta : mat6x3 in [0, 0]\nsymbol K1 : mat6 in diag(0.5, 2)
+symbol K2 : mat6 in diag(0.5, 2)\nsymbol kappa : mat6 in diag(0.1, 1)",
+        "tau_law",
+    );
     let re = |k: &str| s[k].re();
     let v6 = |k: &str| Vector6::from_column_slice(&re(k));
     let eps = |p: &str, b: &str| Epsilon::new(Vector3::from_column_slice(&re(p)), re(b)[0]);
@@ -269,8 +260,7 @@ claim t \"a placeholder\": eps_b = eps_b
                 "tau_law({f}, {}, eta, nu, eps_p, eps_b, epsd_p, epsd_b, zeta, etad, etad_dot, etad_ddot, Beta, K1, K2, kappa)",
                 comp as u8
             );
-            let e = hauv_verify::parse_expr("law.hauv", &src).unwrap();
-            let got = Env::<'_, Value>::new(&s, &unit.lets).eval(&e).unwrap().re();
+            let got = value_at(&unit, &s, &src).re();
             let mut settings = ControllerSettings {
                 k1: diag("K1"),
                 k2: diag("K2"),
@@ -295,9 +285,21 @@ claim t \"a placeholder\": eps_b = eps_b
                 })
                 .unwrap()
                 .tau;
-            assert_eq!(got, want.as_slice(), "form {f}, comp {comp}");
+            // the language evaluates on Taylor jets, whose arithmetic rounds in another order
+            // than f64's: a few hundred operations on forces of ~10 N, so 1e-12 × magnitude
+            let dist = |a: &[f64], b: &[f64]| {
+                a.iter()
+                    .zip(b)
+                    .map(|(x, y)| (x - y).abs())
+                    .fold(0.0, f64::max)
+            };
+            let tol = 1e-12 * want.amax().max(1.0);
             assert!(
-                !seen.contains(&got),
+                dist(&got, want.as_slice()) <= tol,
+                "form {f}, comp {comp}: {got:?} vs {want:?}"
+            );
+            assert!(
+                seen.iter().all(|o| dist(o, &got) > 1e3 * tol),
                 "form {f}, comp {comp}: the same τ as another"
             );
             seen.push(got);
