@@ -32,6 +32,17 @@ fn the_checkers_plant_is_the_folaga_varied_as_documented() {
     // the rest is the Fòlaga's
     assert_eq!((p.m_p, p.rho, p.g, p.volume), (c.m_p, c.rho, c.g, c.volume));
     assert_eq!((p.r_b, p.eps_b_max), (c.r_b, c.eps_b_max));
+    // and the plant `nudot_plant` flies: these parameters, F_m on, the documented current
+    let plant = hauv_verify::builtins::plant();
+    assert_eq!(plant.params(), p);
+    assert!(plant.neglected_dynamics());
+    assert_eq!(plant.form(), hauv_model::ModelForm::Corrected);
+    assert_eq!(
+        *plant.current(),
+        hauv_model::SeaCurrent::RelativeVelocity {
+            v_n: [0.15, -0.1, 0.05]
+        }
+    );
 }
 
 #[test]
