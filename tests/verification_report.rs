@@ -11,7 +11,8 @@ fn committed_report_is_current() {
             ..Default::default()
         },
         &[],
-    );
+    )
+    .with_quasi_static_gap();
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/VERIFICATION.md");
     let committed = std::fs::read_to_string(path).unwrap();
     assert!(

@@ -424,8 +424,10 @@ pub struct Report {
     pub settings: Settings,
     /// Claims in load order.
     pub claims: Vec<ClaimReport>,
-    /// The quasi-static gap of Eq. 2–5 against the exact model, by actuator rate.
-    pub gap: Vec<GapRow>,
+    /// The quasi-static gap of Eq. 2–5 against the exact model, by actuator rate: a finding
+    /// about the Fòlaga's model, not about the claims checked, so [`run`] leaves it out and
+    /// [`Report::with_quasi_static_gap`] adds it (the CLI does for the built-in transcriptions).
+    pub gap: Option<Vec<GapRow>>,
     /// The run stopped before every sample was checked ([`crate::limits::should_stop`]: a
     /// signal, or the run's work budget): its verdicts are not a report of the claims.
     pub cut_short: bool,
@@ -531,8 +533,28 @@ fn run_here(prog: &Program, settings: &Settings, only: &[String]) -> Report {
     Report {
         settings: *settings,
         claims,
-        gap: quasi_static_gap(settings.seed, 400),
+        gap: None,
         cut_short: crate::limits::should_stop(),
+    }
+}
+
+impl Report {
+    /// The report with the quasi-static gap of Eq. 2–5 ([`crate::gap`]) at 400 random states
+    /// drawn from the report's seed: the last section of [`Report::markdown`].
+    ///
+    /// # Example
+    /// ```
+    /// let prog = hauv_verify::load_text("t.hauv", "symbol x : scalar\nclaim c \"x\": x = x").unwrap();
+    /// let p = hauv_verify::Program { units: vec![prog] };
+    /// let r = hauv_verify::run(&p, &hauv_verify::Settings { samples: 60, ..Default::default() }, &[]);
+    /// assert!(r.gap.is_none() && !r.markdown().contains("quasi-static gap"));
+    /// let r = r.with_quasi_static_gap();
+    /// assert_eq!(r.gap.as_ref().map(Vec::len), Some(hauv_verify::gap::quasi_static_gap(1, 400).len()));
+    /// assert!(r.markdown().contains("## The quasi-static gap"));
+    /// ```
+    pub fn with_quasi_static_gap(mut self) -> Self {
+        self.gap = Some(quasi_static_gap(self.settings.seed, 400));
+        self
     }
 }
 
@@ -966,8 +988,11 @@ impl Report {
         out.truncate(out.len() - "```\n".len());
         out.push_str(&format!("{fence}\n{table}{fence}\n\n"));
         out.push_str(&self.errata());
+        let Some(gap) = &self.gap else {
+            return out;
+        };
         out.push_str("## The quasi-static gap\n\nEq. 2–5 keep only the quasi-static ε̇ terms. Against the exact rigid body of hull + battery + ballast water (`hauv-model`'s corrected form, proven against the momentum rate), the ε̇-dependent force differs by the amounts below, at random states (|v| ≤ 2 m/s, |ω| ≤ 0.5 rad/s) and actuator rates as a fraction of Fòlaga's limits (0.0007 m/s, 0.020 kg/s):\n\n| rate / limit | max \\|ṙ_g\\| [m/s] | max \\|(T_printed − T_exact) ε̇\\| force [N] | moment [N·m] | max \\|T_exact ε̇\\| [N] |\n|---:|---:|---:|---:|---:|\n");
-        for r in &self.gap {
+        for r in gap {
             out.push_str(&format!(
                 "| {} | {:.2e} | {:.2e} | {:.2e} | {:.2e} |\n",
                 r.fraction, r.rg_dot, r.gap_force, r.gap_moment, r.exact_force

@@ -115,6 +115,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         search_steps: args.search_steps,
     };
     let report = hauv_verify::run(&prog, &settings, &args.only);
+    // the quasi-static gap is about the Fòlaga's model, so it joins the built-in report only
+    let report = if args.dirs.is_empty() {
+        report.with_quasi_static_gap()
+    } else {
+        report
+    };
     if crate::signals::stopped() {
         return Err(CliError::Interrupted(
             "interrupted: no verdict is written".into(),
