@@ -320,3 +320,35 @@ symbol K2 : mat6 in diag(0.5, 2)\nsymbol kappa : mat6 in diag(0.1, 1)",
     let d = ControllerSettings::default();
     assert!(diag("K1") != d.k1 && diag("K2") != d.k2 && diag("kappa") != d.kappa);
 }
+
+/// `blkdiag` builds up to the 64 × 64 limit in each direction and refuses one more in either.
+#[test]
+fn blkdiag_is_bounded_in_each_direction_at_the_limit() {
+    use hauv_verify::limits::MAX_DIM;
+    let (unit, s) = sampled("symbol a : scalar", "blkdiag");
+    let eval = |src: &str| {
+        let e = hauv_verify::parse_expr("b.hauv", src).unwrap();
+        let env: hauv_verify::eval::Env<'_, Value> = hauv_verify::eval::Env::new(&s, &unit.lets);
+        env.eval(&e).map(|v| v.re().len())
+    };
+    let (n, h) = (MAX_DIM, MAX_DIM / 2);
+    assert_eq!(
+        eval(&format!("blkdiag(zeros({h}, {h}), zeros({h}, {h}))")).unwrap(),
+        n * n
+    );
+    assert_eq!(
+        eval(&format!("blkdiag(zeros({}, 1), zeros(1, 1))", n - 1)).unwrap(),
+        n * 2
+    );
+    for src in [
+        format!("blkdiag(zeros({}, {h}), zeros({h}, {h}))", h + 1),
+        format!("blkdiag(zeros({n}, 1), zeros(1, 1))"),
+        format!("blkdiag(zeros(1, {n}), zeros(1, 1))"),
+    ] {
+        let err = eval(&src).unwrap_err().to_string();
+        assert!(
+            err.contains(&format!("exceeds the limit of {n} × {n}")),
+            "{src}: {err}"
+        );
+    }
+}
