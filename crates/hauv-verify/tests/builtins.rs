@@ -352,3 +352,63 @@ fn blkdiag_is_bounded_in_each_direction_at_the_limit() {
         );
     }
 }
+
+/// The elementary builtins compute what their names say, at a random sample against f64 and
+/// nalgebra (one rounding each, so 4 ε × magnitude), and `dot` refuses what is not two vectors
+/// of one length.
+#[test]
+fn elementary_builtins_are_their_functions() {
+    let (unit, s) = sampled(
+        "symbol a : scalar in [-1, 1]\nsymbol b : scalar in [0.5, 3]
+symbol u : vec3 in [-2, 2]\nsymbol w : vec3 in [-2, 2]\nsymbol M : mat3 in [-1, 1]",
+        "elementary",
+    );
+    let eval = |src: &str| value_at(&unit, &s, src).re();
+    let re = |k: &str| s[k].re();
+    let close = |got: Vec<f64>, want: Vec<f64>, what: &str| {
+        assert_eq!(got.len(), want.len(), "{what}");
+        for (g, w) in got.iter().zip(&want) {
+            assert!(
+                (g - w).abs() <= 4.0 * f64::EPSILON * w.abs().max(1.0),
+                "{what}: {got:?} vs {want:?}"
+            );
+        }
+    };
+    let (a, b) = (re("a")[0], re("b")[0]);
+    close(eval("tan(a)"), vec![a.tan()], "tan");
+    close(eval("ln(b)"), vec![b.ln()], "ln");
+    let (u, w) = (
+        nalgebra::Vector3::from_column_slice(&re("u")),
+        nalgebra::Vector3::from_column_slice(&re("w")),
+    );
+    close(
+        eval("cross(u, w)"),
+        u.cross(&w).as_slice().to_vec(),
+        "cross",
+    );
+    close(
+        eval("diag(u)"),
+        vec![u[0], 0.0, 0.0, 0.0, u[1], 0.0, 0.0, 0.0, u[2]],
+        "diag",
+    );
+    let m = re("M");
+    close(eval("trace(M)"), vec![m[0] + m[4] + m[8]], "trace");
+    close(eval("norm(u)"), vec![u.norm()], "norm");
+    let mut bd = vec![0.0; 16];
+    for i in 0..3 {
+        for j in 0..3 {
+            bd[4 * i + j] = m[3 * i + j];
+        }
+    }
+    bd[15] = a;
+    close(eval("blkdiag(M, a)"), bd, "blkdiag");
+    for bad in ["dot(M, M)", "dot(u, [1; 2])"] {
+        let e = hauv_verify::parse_expr("b.hauv", bad).unwrap();
+        let env: hauv_verify::eval::Env<'_, Value> = hauv_verify::eval::Env::new(&s, &unit.lets);
+        let err = env.eval(&e).unwrap_err().to_string();
+        assert!(
+            err.contains("dot (two vectors of one length)"),
+            "{bad}: {err}"
+        );
+    }
+}
