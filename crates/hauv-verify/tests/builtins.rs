@@ -173,9 +173,18 @@ fn sampled(src: &str, id: &str) -> (hauv_verify::Unit, hauv_verify::sample::Samp
 
 /// The value of the expression `src` at the sample `s`.
 fn value_at(unit: &hauv_verify::Unit, s: &hauv_verify::sample::Sample, src: &str) -> Value {
+    try_value_at(unit, s, src).unwrap()
+}
+
+/// [`value_at`], or the evaluation's error as text.
+fn try_value_at(
+    unit: &hauv_verify::Unit,
+    s: &hauv_verify::sample::Sample,
+    src: &str,
+) -> Result<Value, String> {
     let e = hauv_verify::parse_expr("b.hauv", src).unwrap();
     let env: hauv_verify::eval::Env<'_, Value> = hauv_verify::eval::Env::new(s, &unit.lets);
-    env.eval(&e).unwrap()
+    env.eval(&e).map_err(|e| e.to_string())
 }
 
 /// The model builtins are the library's functions, each form the one its name says: evaluated
@@ -326,11 +335,7 @@ symbol K2 : mat6 in diag(0.5, 2)\nsymbol kappa : mat6 in diag(0.1, 1)",
 fn blkdiag_is_bounded_in_each_direction_at_the_limit() {
     use hauv_verify::limits::MAX_DIM;
     let (unit, s) = sampled("symbol a : scalar", "blkdiag");
-    let eval = |src: &str| {
-        let e = hauv_verify::parse_expr("b.hauv", src).unwrap();
-        let env: hauv_verify::eval::Env<'_, Value> = hauv_verify::eval::Env::new(&s, &unit.lets);
-        env.eval(&e).map(|v| v.re().len())
-    };
+    let eval = |src: &str| try_value_at(&unit, &s, src).map(|v| v.re().len());
     let (n, h) = (MAX_DIM, MAX_DIM / 2);
     assert_eq!(
         eval(&format!("blkdiag(zeros({h}, {h}), zeros({h}, {h}))")).unwrap(),
@@ -403,9 +408,7 @@ symbol u : vec3 in [-2, 2]\nsymbol w : vec3 in [-2, 2]\nsymbol M : mat3 in [-1, 
     bd[15] = a;
     close(eval("blkdiag(M, a)"), bd, "blkdiag");
     for bad in ["dot(M, M)", "dot(u, [1; 2])"] {
-        let e = hauv_verify::parse_expr("b.hauv", bad).unwrap();
-        let env: hauv_verify::eval::Env<'_, Value> = hauv_verify::eval::Env::new(&s, &unit.lets);
-        let err = env.eval(&e).unwrap_err().to_string();
+        let err = try_value_at(&unit, &s, bad).unwrap_err();
         assert!(
             err.contains("dot (two vectors of one length)"),
             "{bad}: {err}"
