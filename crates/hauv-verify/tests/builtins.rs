@@ -415,3 +415,42 @@ symbol u : vec3 in [-2, 2]\nsymbol w : vec3 in [-2, 2]\nsymbol M : mat3 in [-1, 
         );
     }
 }
+
+/// Each entrywise function's magnitude is the first-order bound the tolerance rests on,
+/// $|f(x)| + |f'(x)|\,\mathrm{mag}(x)$ (a sampled symbol's magnitude is its absolute value),
+/// with $f'$ written here from calculus, not from the builtin's table; and `norm` of a matrix
+/// is its Frobenius norm (for a vector the entry count's product and quotient agree).
+#[test]
+fn entrywise_magnitudes_carry_the_derivative_and_norm_takes_every_entry() {
+    let (unit, s) = sampled(
+        "symbol a : scalar in [-1, 1]\nsymbol b : scalar in [0.5, 3]\nsymbol M : mat3 in [-1, 1]",
+        "magnitudes",
+    );
+    let (a, b) = (s["a"].re()[0], s["b"].re()[0]);
+    let cases: [(&str, f64, f64, f64); 6] = [
+        ("sqrt(b)", b, b.sqrt(), 0.5 / b.sqrt()),
+        ("exp(a)", a, a.exp(), a.exp()),
+        ("sin(a)", a, a.sin(), a.cos()),
+        ("cos(a)", a, a.cos(), -a.sin()),
+        ("tan(a)", a, a.tan(), 1.0 / a.cos().powi(2)),
+        ("ln(b)", b, b.ln(), 1.0 / b),
+    ];
+    for (src, x, f, df) in cases {
+        let v = value_at(&unit, &s, src);
+        let want = f.abs() + df.abs() * x.abs();
+        // a handful of roundings in each of the two computations
+        assert!(
+            (v.mag[0].re - want).abs() <= 8.0 * f64::EPSILON * want,
+            "{src}: magnitude {} vs {want}",
+            v.mag[0].re
+        );
+    }
+    let m = s["M"].re();
+    let frobenius = m.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let got = value_at(&unit, &s, "norm(M)").re()[0];
+    // nine squares summed in another order: a few ε of the result
+    assert!(
+        (got - frobenius).abs() <= 8.0 * f64::EPSILON * frobenius,
+        "norm(M) = {got}, Frobenius {frobenius}"
+    );
+}
