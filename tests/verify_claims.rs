@@ -199,16 +199,16 @@ fn every_claim_has_its_reviewed_verdict() {
     );
     for (c, (id, verdict, corrected, evidence)) in r.claims.iter().zip(EXPECTED) {
         assert_eq!(c.id, *id);
-        assert_eq!(c.verdict(), *verdict, "{id}: {}", c.full_note());
+        assert_eq!(c.verdict().to_string(), *verdict, "{id}: {}", c.full_note());
         assert_eq!(c.corrected_verdict(), *corrected, "{id}");
         assert_eq!(c.evidence_name(), *evidence, "{id}");
         // an inconclusive verdict always says why
-        if c.printed.outcome == hauv_verify::Outcome::Inconclusive {
-            assert!(c.printed.reason.is_some(), "{id}");
+        if c.printed.float.outcome == hauv_verify::Outcome::Inconclusive {
+            assert!(c.printed.float.reason.is_some(), "{id}");
         }
         // every failing claim has a counterexample, and a fix: a corrected form or a reading
-        if c.printed.outcome == hauv_verify::Outcome::Fails {
-            assert!(c.printed.counterexample.is_some(), "{id}");
+        if c.printed.float.outcome == hauv_verify::Outcome::Fails {
+            assert!(c.printed.float.counterexample.is_some(), "{id}");
             assert!(
                 c.corrected.as_ref().is_some_and(|v| v.holds()) || c.holding_reading().is_some(),
                 "{id} fails as printed with neither a corrected form nor a reading that holds"
@@ -264,7 +264,7 @@ fn section_iv_needs_the_compensation_exactly_when_eps_moves() {
     );
     let get = |id: &str| r.claims.iter().find(|c| c.id == id).unwrap();
     let nocomp = get("cl.eq12.nocomp");
-    assert_eq!(nocomp.printed.outcome, hauv_verify::Outcome::Fails);
+    assert_eq!(nocomp.printed.float.outcome, hauv_verify::Outcome::Fails);
     assert!(
         nocomp.readings[0].holds(),
         "ε constant: {:?}",
@@ -272,19 +272,19 @@ fn section_iv_needs_the_compensation_exactly_when_eps_moves() {
     );
     assert!(nocomp.corrected.as_ref().unwrap().holds());
     let fast = get("cl.eq12.fast");
-    assert_eq!(fast.printed.outcome, hauv_verify::Outcome::Fails);
+    assert_eq!(fast.printed.float.outcome, hauv_verify::Outcome::Fails);
     assert!(
-        fast.printed.residual > nocomp.printed.residual,
+        fast.printed.float.residual > nocomp.printed.float.residual,
         "the gap grows with ε̇"
     );
     assert!(fast.corrected.as_ref().unwrap().holds());
     // the paper's law on the printed model fails even with ε still (its C is not skew)
     let paper = get("cl.eq12");
-    assert_eq!(paper.printed.outcome, hauv_verify::Outcome::Fails);
+    assert_eq!(paper.printed.float.outcome, hauv_verify::Outcome::Fails);
     assert!(!paper.readings[0].holds());
     for c in &r.claims {
         assert_eq!(c.evidence_name(), "independent", "{}", c.id);
-        assert_eq!(c.printed.rejected, 0, "{}", c.id);
+        assert_eq!(c.printed.float.rejected, 0, "{}", c.id);
     }
 }
 
@@ -300,15 +300,14 @@ fn float_and_exact_verdicts_agree_over_the_whole_transcription() {
             c.id,
             c.disagreements()
         );
-        for (f, x) in c.forms() {
+        for hauv_verify::FormResult {
+            form,
+            float: f,
+            exact: x,
+        } in c.forms()
+        {
             if x.verdict == hauv_verify::exact::ExactVerdict::Certified {
-                assert_eq!(
-                    f.outcome,
-                    hauv_verify::Outcome::Holds,
-                    "{} {}",
-                    c.id,
-                    f.name
-                );
+                assert_eq!(f.outcome, hauv_verify::Outcome::Holds, "{} {}", c.id, form);
                 // the bound the summary promises: at most 2^-100 per form
                 assert!(x.log2_error.is_none_or(|l| l <= -100.0), "{}", c.id);
             }
@@ -321,7 +320,7 @@ fn float_and_exact_verdicts_agree_over_the_whole_transcription() {
         .iter()
         .filter(|c| c.location.starts_with("derivations/"))
     {
-        for (f, x) in c.forms() {
+        for hauv_verify::FormResult { form, exact: x, .. } in c.forms() {
             if x.verdict == hauv_verify::exact::ExactVerdict::NotApplicable {
                 assert!(
                     x.reason
@@ -329,7 +328,7 @@ fn float_and_exact_verdicts_agree_over_the_whole_transcription() {
                         .is_some_and(|s| s.contains("inequality")),
                     "{} {}: {:?}",
                     c.id,
-                    f.name,
+                    form,
                     x.reason
                 );
             } else {
@@ -341,7 +340,7 @@ fn float_and_exact_verdicts_agree_over_the_whole_transcription() {
                     ),
                     "{} {}: {} ({:?})",
                     c.id,
-                    f.name,
+                    form,
                     x.verdict.name(),
                     x.reason
                 );
@@ -351,7 +350,7 @@ fn float_and_exact_verdicts_agree_over_the_whole_transcription() {
     let certified = r
         .claims
         .iter()
-        .filter(|c| c.exact_printed().verdict == hauv_verify::exact::ExactVerdict::Certified)
+        .filter(|c| c.printed.exact.verdict == hauv_verify::exact::ExactVerdict::Certified)
         .count();
     // the reviewed count (VERIFICATION.md): a change that loses certificates is noticed
     assert_eq!(certified, 29, "{}", r.summary());
@@ -380,7 +379,7 @@ fn every_witness_the_transcription_names_refutes_its_claim() {
         let (w, res) = c.certificate.as_ref().unwrap();
         assert!(res.is_ok(), "{} refuted_by {w}: {res:?}", c.id);
         assert!(
-            c.fails() && c.verdict() == "fails (refuted by certificate)",
+            c.fails() && c.verdict() == hauv_verify::Verdict::RefutedByCertificate,
             "{}",
             c.id
         );
@@ -388,6 +387,6 @@ fn every_witness_the_transcription_names_refutes_its_claim() {
     // mass.rank ties on every float sample (λ_min = 0 within rounding): the certificate, not
     // a sample, decides it
     let m = r.claims.iter().find(|c| c.id == "mass.rank").unwrap();
-    assert_eq!(m.printed.outcome, hauv_verify::Outcome::Inconclusive);
+    assert_eq!(m.printed.float.outcome, hauv_verify::Outcome::Inconclusive);
     assert!(m.refuted_by_certificate());
 }

@@ -129,8 +129,8 @@ pub enum Override {
 /// corrected form.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Variant {
-    /// Reading name (empty for the printed form).
-    pub name: String,
+    /// Which form: printed, a reading (by its name), or corrected.
+    pub form: crate::verdict::Form,
     /// Overrides for this variant.
     pub with: Vec<Override>,
     /// The relation.

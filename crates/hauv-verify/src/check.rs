@@ -99,11 +99,10 @@ pub(crate) enum Status {
     Fail,
 }
 
-/// Result of checking one variant (printed, a reading, or corrected) of a claim.
+/// The float check of one form (printed, a reading, or corrected) of a claim; its
+/// [`crate::verdict::FormResult`] pairs it with the form and exact mode's result.
 #[derive(Debug, Clone, PartialEq)]
-pub struct VariantResult {
-    /// Reading name ("" for printed, "corrected" for the corrected form).
-    pub name: String,
+pub struct FloatResult {
     /// The verdict.
     pub outcome: Outcome,
     /// Why it is inconclusive (or, for `fails`/`holds`, `None`).
@@ -129,7 +128,7 @@ pub struct VariantResult {
     pub ties: usize,
 }
 
-impl VariantResult {
+impl FloatResult {
     /// Did it hold?
     ///
     /// # Example
@@ -354,16 +353,15 @@ pub(crate) fn objective(links: &[(f64, Status)]) -> f64 {
 /// Running results of one variant over a chunk of samples.
 #[derive(Clone)]
 struct Acc {
-    res: VariantResult,
+    res: FloatResult,
     best: Vec<(f64, Sample)>,
     fail: Option<(usize, Sample)>,
 }
 
 impl Acc {
-    fn new(name: &str) -> Self {
+    fn new() -> Self {
         Acc {
-            res: VariantResult {
-                name: name.to_string(),
+            res: FloatResult {
                 outcome: Outcome::Holds,
                 reason: None,
                 residual: f64::NEG_INFINITY,
@@ -475,12 +473,12 @@ const CHUNKS: usize = 16;
 /// let r = hauv_verify::check::check_unit(&unit, &claims, &hauv_verify::Settings { samples: 100, ..Default::default() });
 /// assert!(r.iter().all(|forms| forms[0].holds()));
 /// ```
-pub fn check_unit(unit: &Unit, claims: &[&Claim], set: &Settings) -> Vec<Vec<VariantResult>> {
+pub fn check_unit(unit: &Unit, claims: &[&Claim], set: &Settings) -> Vec<Vec<FloatResult>> {
     crate::limits::on_eval_threads(|| check_unit_here(unit, claims, set))
 }
 
 /// The body of [`check_unit`], on the evaluation threads.
-fn check_unit_here(unit: &Unit, claims: &[&Claim], set: &Settings) -> Vec<Vec<VariantResult>> {
+fn check_unit_here(unit: &Unit, claims: &[&Claim], set: &Settings) -> Vec<Vec<FloatResult>> {
     use rayon::prelude::*;
     let jobs: Vec<(usize, &Claim, &Variant)> = claims
         .iter()
@@ -510,7 +508,7 @@ fn check_unit_here(unit: &Unit, claims: &[&Claim], set: &Settings) -> Vec<Vec<Va
     let accs: Vec<Acc> = (0..CHUNKS)
         .into_par_iter()
         .map(|chunk| {
-            let mut accs: Vec<Acc> = jobs.iter().map(|(_, _, v)| Acc::new(&v.name)).collect();
+            let mut accs: Vec<Acc> = jobs.iter().map(|_| Acc::new()).collect();
             let mut rng = rng_for(set.seed, &format!("{}#{chunk}", unit.file));
             let n = per_chunk.min(set.samples.saturating_sub(chunk * per_chunk));
             for _ in 0..n {
@@ -546,12 +544,12 @@ fn check_unit_here(unit: &Unit, claims: &[&Claim], set: &Settings) -> Vec<Vec<Va
         })
         .reduce_with(|a, b| a.into_iter().zip(b).map(|(x, y)| x.merge(y)).collect())
         .unwrap_or_default();
-    let finished: Vec<VariantResult> = jobs
+    let finished: Vec<FloatResult> = jobs
         .par_iter()
         .zip(accs)
         .map(|(&(_, c, v), acc)| finish(unit, c, v, acc, set))
         .collect();
-    let mut out: Vec<Vec<VariantResult>> = vec![Vec::new(); claims.len()];
+    let mut out: Vec<Vec<FloatResult>> = vec![Vec::new(); claims.len()];
     for ((ci, _, _), r) in jobs.iter().zip(finished) {
         out[*ci].push(r);
     }
@@ -559,13 +557,13 @@ fn check_unit_here(unit: &Unit, claims: &[&Claim], set: &Settings) -> Vec<Vec<Va
 }
 
 /// Local search (inequalities), minimisation and description of a failure.
-fn finish(unit: &Unit, claim: &Claim, var: &Variant, acc: Acc, set: &Settings) -> VariantResult {
+fn finish(unit: &Unit, claim: &Claim, var: &Variant, acc: Acc, set: &Settings) -> FloatResult {
     let Acc {
         mut res,
         best,
         mut fail,
     } = acc;
-    let mut rng = rng_for(set.seed, &format!("{}/{}", claim.id, var.name));
+    let mut rng = rng_for(set.seed, &format!("{}/{}", claim.id, var.form.seed_key()));
     let is_ineq = var.relation.rels.iter().any(|r| *r != Rel::Eq);
     if fail.is_none() && is_ineq {
         for (_, start) in best {
@@ -609,8 +607,8 @@ fn finish(unit: &Unit, claim: &Claim, var: &Variant, acc: Acc, set: &Settings) -
 }
 
 /// Why a result without a failing sample cannot be called `holds` (see the module docs).
-fn inconclusive_reason(r: &VariantResult, asked: usize) -> Option<String> {
-    let why = |r: &VariantResult| {
+fn inconclusive_reason(r: &FloatResult, asked: usize) -> Option<String> {
+    let why = |r: &FloatResult| {
         r.rejection
             .as_deref()
             .map(|m| format!(" (first: {m})"))

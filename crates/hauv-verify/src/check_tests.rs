@@ -12,7 +12,7 @@ fn scored(obj: f64) -> Eval {
 #[test]
 fn the_four_best_inequality_samples_are_kept_best_first() {
     let objs = [0.1, 0.5, 0.2, 0.9, 0.3, 0.7, 0.05, 0.6];
-    let mut acc = Acc::new("");
+    let mut acc = Acc::new();
     for &o in &objs {
         acc.record(scored(o), &Sample::new(), true);
     }
@@ -21,13 +21,13 @@ fn the_four_best_inequality_samples_are_kept_best_first() {
     assert_eq!(acc.res.evaluated, objs.len());
     assert_eq!(acc.res.residual, 0.9);
     // an equality is never searched, so nothing is kept for it
-    let mut eq = Acc::new("");
+    let mut eq = Acc::new();
     for &o in &objs {
         eq.record(scored(o), &Sample::new(), false);
     }
     assert!(eq.best.is_empty());
     // merging two chunks keeps the four best of both
-    let mut other = Acc::new("");
+    let mut other = Acc::new();
     for o in [0.95, 0.65, 0.0] {
         other.record(scored(o), &Sample::new(), true);
     }

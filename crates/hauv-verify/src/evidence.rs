@@ -230,11 +230,7 @@ pub fn lint(unit: &Unit, claim: &Claim) -> Vec<String> {
     crate::check::variants(claim)
         .into_iter()
         .flat_map(|v| {
-            let form = if v.name.is_empty() {
-                "printed".to_string()
-            } else {
-                v.name.clone()
-            };
+            let form = v.form.to_string();
             let n = v.relation.rels.len();
             identical_links(unit, &v.relation)
                 .into_iter()

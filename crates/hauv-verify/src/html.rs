@@ -8,6 +8,7 @@ use crate::exact::ExactVerdict;
 use crate::mathml::{Names, relation_in, stands_for};
 use crate::program::{Program, Unit};
 use crate::report::{ClaimReport, Report};
+use crate::verdict::{Form, FormResult};
 use maud::{DOCTYPE, Markup, PreEscaped, html};
 
 const STYLE: &str = "
@@ -26,13 +27,11 @@ dl { display: grid; grid-template-columns: max-content auto; gap: .15rem .8rem; 
 ul.counts li { margin: .1rem 0; } code { font-size: .9em; }
 ";
 
-fn form_name(name: &str) -> String {
-    if name.is_empty() {
-        "as printed".into()
-    } else if name == "corrected" {
-        "corrected".into()
-    } else {
-        format!("reading “{name}”")
+fn form_name(form: &Form) -> String {
+    match form {
+        Form::Printed => "as printed".into(),
+        Form::Corrected => "corrected".into(),
+        Form::Reading(name) => format!("reading “{name}”"),
     }
 }
 
@@ -50,11 +49,11 @@ fn claim_section(c: &ClaimReport, ast: Option<(&Unit, &Claim)>) -> Markup {
     let forms = ast.map(|a| crate::check::variants(a.1)).unwrap_or_default();
     let names = ast.map(|a| Names::of(a.0)).unwrap_or_default();
     html! {
-        section.claim id={ "claim-" (c.id) } data-verdict=(c.verdict()) data-exact=(c.exact_printed().verdict.name()) {
+        section.claim id={ "claim-" (c.id) } data-verdict=(c.verdict()) data-exact=(c.printed.exact.verdict.name()) {
             h3 { code { (c.id) } " " span.eq { "— " (c.equation) } }
             @for v in &forms {
                 div.form {
-                    h4 { (form_name(&v.name)) }
+                    h4 { (form_name(&v.form)) }
                     (relation_in(&v.relation, &names))
                     @let defs = stands_for(&v.relation, &names);
                     @if !defs.is_empty() {
@@ -64,9 +63,9 @@ fn claim_section(c: &ClaimReport, ast: Option<(&Unit, &Claim)>) -> Markup {
             }
             table.verdicts {
                 tr { th { "form" } th { "on float samples" } th { "residual" } th { "rejected" } th { "exact (random primes)" } th { "error bound" } th { "points" } }
-                @for (f, x) in c.forms() {
+                @for FormResult { form, float: f, exact: x } in c.forms() {
                     tr {
-                        td { (form_name(&f.name)) }
+                        td { (form_name(form)) }
                         td { span class=(f.outcome.name()) { (f.outcome.name()) } }
                         td { (residual(f.residual)) }
                         td { (f.rejected) }
@@ -77,17 +76,17 @@ fn claim_section(c: &ClaimReport, ast: Option<(&Unit, &Claim)>) -> Markup {
                 }
             }
             dl {
-                dt { "verdict" } dd { span class=(c.printed.outcome.name()) { (c.verdict()) } }
+                dt { "verdict" } dd { span class=(c.printed.float.outcome.name()) { (c.verdict()) } }
                 dt { "evidence" } dd {
                     (c.evidence_name())
                     @if let Some(r) = c.declared.as_ref().and_then(|d| d.1.as_ref()) { " — " (r) }
                 }
-                @if let Some(ce) = &c.printed.counterexample {
+                @if let Some(ce) = &c.printed.float.counterexample {
                     dt { "counterexample (printed form)" } dd { code { (ce) } }
                 }
-                @for (f, x) in c.forms() {
-                    @if let Some(r) = &x.reason {
-                        dt { "exact, " (form_name(&f.name)) } dd { (r) }
+                @for f in c.forms() {
+                    @if let Some(r) = &f.exact.reason {
+                        dt { "exact, " (form_name(&f.form)) } dd { (r) }
                     }
                 }
                 @let note = c.full_note();
@@ -112,12 +111,12 @@ fn errata(report: &Report, prog: &Program) -> Markup {
                     li.erratum {
                         a href={ "#claim-" (c.id) } { code { (c.id) } } " — " (c.equation) ": "
                         span.fails { "fails" }
-                        " (residual " (residual(c.printed.residual)) ", exact: " (c.exact_printed().verdict.name()) ")"
+                        " (residual " (residual(c.printed.float.residual)) ", exact: " (c.printed.exact.verdict.name()) ")"
                         @if let Some(b) = &c.because { ". Fix: " (b) }
                         @if let (Some(v), Some((unit, cl))) = (&c.corrected, ast(&c.id)) {
                             @if let Some(cv) = &cl.corrected {
-                                " Corrected form (" span class=(v.outcome.name()) { (v.outcome.name()) }
-                                @if let Some(x) = c.exact_corrected() { ", exact: " (x.verdict.name()) }
+                                " Corrected form (" span class=(v.float.outcome.name()) { (v.float.outcome.name()) }
+                                ", exact: " (v.exact.verdict.name())
                                 "):"
                                 (relation_in(&cv.relation, &Names::of(unit)))
                             }
@@ -152,12 +151,12 @@ fn errata(report: &Report, prog: &Program) -> Markup {
 /// ```
 pub fn html(report: &Report, prog: &Program) -> String {
     let count = |f: &dyn Fn(&ClaimReport) -> bool| report.claims.iter().filter(|c| f(c)).count();
-    let certified = count(&|c| c.exact_printed().verdict == ExactVerdict::Certified);
-    let refuted = count(&|c| c.exact_printed().verdict == ExactVerdict::RefutedExactly);
-    let holds = count(&|c| c.printed.outcome == Outcome::Holds);
+    let certified = count(&|c| c.printed.exact.verdict == ExactVerdict::Certified);
+    let refuted = count(&|c| c.printed.exact.verdict == ExactVerdict::RefutedExactly);
+    let holds = count(&|c| c.printed.float.outcome == Outcome::Holds);
     let fails = count(&|c| c.fails());
     let reading = count(&|c| c.holding_reading().is_some());
-    let inconclusive = count(&|c| c.printed.outcome == Outcome::Inconclusive);
+    let inconclusive = count(&|c| c.printed.float.outcome == Outcome::Inconclusive);
     let ast = |id: &str| prog.claims().find(|(_, c)| c.id == id);
     let page = html! {
         (DOCTYPE)

@@ -60,8 +60,9 @@
 //! ").unwrap();
 //! let prog = hauv_verify::Program { units: vec![unit] };
 //! let report = hauv_verify::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
-//! assert_eq!(report.claims[0].verdict(), "holds");
-//! assert_eq!(report.claims[1].verdict(), "fails");
+//! use hauv_verify::Verdict;
+//! assert_eq!(report.claims[0].verdict(), Verdict::Holds);
+//! assert_eq!(report.claims[1].verdict(), Verdict::Fails);
 //! ```
 #![warn(missing_docs)]
 
@@ -85,11 +86,13 @@ pub mod report;
 pub mod sample;
 mod search;
 pub mod value;
+pub mod verdict;
 pub mod witness;
 
-pub use check::{FAIL, MAX_REJECTED, MIN_VALID, Outcome, Settings, TOL, VariantResult};
+pub use check::{FAIL, FloatResult, MAX_REJECTED, MIN_VALID, Outcome, Settings, TOL};
 pub use error::{Pos, VerifyError};
 pub use lexer::{decimal_is_exact, decimal_parts};
 pub use parser::{parse_expr, parse_file};
 pub use program::{BUILTIN_FILES, Program, Unit, builtin, load_dirs, load_text, load_texts};
 pub use report::{ClaimReport, Report, run};
+pub use verdict::{Form, FormResult, Verdict};

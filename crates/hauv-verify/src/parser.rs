@@ -4,6 +4,7 @@ use crate::ast::*;
 use crate::error::{Pos, VerifyError};
 use crate::lexer::{Lexer, Tok, Token};
 use crate::limits::{MAX_DEPTH, MAX_DIM};
+use crate::verdict::Form;
 
 struct Parser<'a> {
     lexer: Lexer<'a>,
@@ -420,7 +421,7 @@ impl Parser<'_> {
         }
     }
 
-    fn variant(&mut self, name: String) -> R<Variant> {
+    fn variant(&mut self, form: Form) -> R<Variant> {
         let pos = self.pos();
         let mut with = Vec::new();
         if self.is_kw("with") {
@@ -430,7 +431,7 @@ impl Parser<'_> {
         self.eat_sym(":")?;
         let relation = self.relation()?;
         Ok(Variant {
-            name,
+            form,
             with,
             relation,
             pos,
@@ -451,7 +452,7 @@ impl Parser<'_> {
         let ppos = self.pos();
         self.eat_sym(":")?;
         let printed = Variant {
-            name: String::new(),
+            form: Form::Printed,
             with: vec![],
             relation: self.relation()?,
             pos: ppos,
@@ -484,10 +485,10 @@ impl Parser<'_> {
                 "assume" => c.assume.push(self.relation()?),
                 "reading" => {
                     let name = self.string()?;
-                    c.readings.push(self.variant(name)?);
+                    c.readings.push(self.variant(Form::Reading(name))?);
                 }
                 "corrected" => {
-                    let v = self.variant("corrected".into())?;
+                    let v = self.variant(Form::Corrected)?;
                     if c.corrected.replace(v).is_some() {
                         return Err(VerifyError::invalid(
                             &c.pos,

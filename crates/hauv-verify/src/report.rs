@@ -1,10 +1,11 @@
 //! The verification report: per-claim verdicts, as a table, JSON and an errata section.
 
-use crate::check::{Outcome, Settings, VariantResult, check_unit};
+use crate::check::{FloatResult, Outcome, Settings, check_unit};
 use crate::evidence::{Evidence, effective, lint};
 use crate::exact::{ExactResult, ExactVerdict};
 use crate::gap::{GapRow, quasi_static_gap};
 use crate::program::Program;
+use crate::verdict::{Form, FormResult, Verdict};
 use rayon::prelude::*;
 use serde_json::{Value as Json, json};
 
@@ -18,11 +19,11 @@ pub struct ClaimReport {
     /// Where it is transcribed (file:line).
     pub location: String,
     /// As printed.
-    pub printed: VariantResult,
+    pub printed: FormResult,
     /// Alternative readings.
-    pub readings: Vec<VariantResult>,
+    pub readings: Vec<FormResult>,
     /// Corrected form.
-    pub corrected: Option<VariantResult>,
+    pub corrected: Option<FormResult>,
     /// Reason for the correction.
     pub because: Option<String>,
     /// Transcription note.
@@ -33,8 +34,6 @@ pub struct ClaimReport {
     pub declared: Option<(Evidence, Option<String>)>,
     /// The lint's findings (forms whose sides are identical after expanding `let`s).
     pub lint: Vec<String>,
-    /// Exact-mode results, one per form in the order printed, readings, corrected.
-    pub exact: Vec<ExactResult>,
     /// The witness the claim names (`refuted_by`) and what the tool made of it: `Ok` with
     /// the evidence when the certificate refutes the claim, `Err` with the reason when it
     /// does not ([`crate::witness::refutes`]).
@@ -61,8 +60,8 @@ impl ClaimReport {
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
     /// assert!(bad.holding_reading().is_none()); // no alternative reading saves it
     /// ```
-    pub fn holding_reading(&self) -> Option<&VariantResult> {
-        if self.printed.outcome == Outcome::Fails {
+    pub fn holding_reading(&self) -> Option<&FormResult> {
+        if self.printed.float.outcome == Outcome::Fails {
             self.readings.iter().find(|r| r.holds())
         } else {
             None
@@ -88,8 +87,7 @@ impl ClaimReport {
     /// assert!(bad.fails() && !good.fails());
     /// ```
     pub fn fails(&self) -> bool {
-        self.refuted_by_certificate()
-            || (self.printed.outcome == Outcome::Fails && self.holding_reading().is_none())
+        self.verdict().fails()
     }
     /// Is the printed form refuted by a certified witness ([`crate::witness`])? Then the
     /// claim fails whatever the float samples say (a tie cannot decide a strict inequality
@@ -108,13 +106,14 @@ impl ClaimReport {
     /// let prog = hauv_verify::load_texts(&[("w.hauv", SRC)]).unwrap();
     /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
     /// assert!(report.claims[0].refuted_by_certificate() && report.claims[0].fails());
-    /// assert_eq!(report.claims[0].verdict(), "fails (refuted by certificate)");
+    /// assert_eq!(report.claims[0].verdict().to_string(), "fails (refuted by certificate)");
     /// ```
     pub fn refuted_by_certificate(&self) -> bool {
         matches!(&self.certificate, Some((_, Ok(_))))
     }
-    /// `holds`, `fails`, `inconclusive`, or `holds-under-reading-<name>`; a claim that holds on
-    /// every sample but rests on a step that fails reads `holds-on-samples-but-rests-on-<ids>`.
+    /// What the printed form's checks establish ([`Verdict`]): a certified witness refutes
+    /// it whatever the samples say; a failure that a reading repairs holds under that
+    /// reading; a pass whose argument uses a failing step rests on it.
     ///
     /// # Example
     /// ```
@@ -131,22 +130,22 @@ impl ClaimReport {
     /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
     /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
-    /// assert_eq!((bad.verdict(), good.verdict()), ("fails".to_string(), "holds".to_string()));
+    /// use hauv_verify::Verdict;
+    /// assert_eq!((bad.verdict(), good.verdict()), (Verdict::Fails, Verdict::Holds));
     /// ```
-    pub fn verdict(&self) -> String {
+    pub fn verdict(&self) -> Verdict {
         if self.refuted_by_certificate() {
-            return "fails (refuted by certificate)".into();
+            return Verdict::RefutedByCertificate;
         }
-        match self.printed.outcome {
-            Outcome::Holds if !self.rests_on_failing.is_empty() => format!(
-                "holds-on-samples-but-rests-on-{}",
-                self.rests_on_failing.join(",")
-            ),
-            Outcome::Holds => "holds".into(),
-            Outcome::Inconclusive => "inconclusive".into(),
+        match self.printed.float.outcome {
+            Outcome::Holds if !self.rests_on_failing.is_empty() => {
+                Verdict::RestsOnFailing(self.rests_on_failing.clone())
+            }
+            Outcome::Holds => Verdict::Holds,
+            Outcome::Inconclusive => Verdict::Inconclusive,
             Outcome::Fails => match self.holding_reading() {
-                Some(r) => format!("holds-under-reading-{}", r.name),
-                None => "fails".into(),
+                Some(r) => Verdict::HoldsUnderReading(r.form.to_string()),
+                None => Verdict::Fails,
             },
         }
     }
@@ -171,54 +170,7 @@ impl ClaimReport {
     /// assert_eq!(good.corrected_verdict(), None);
     /// ```
     pub fn corrected_verdict(&self) -> Option<&'static str> {
-        self.corrected.as_ref().map(|c| c.outcome.name())
-    }
-    /// The exact result of the printed form.
-    ///
-    /// # Example
-    /// ```
-    /// const SRC: &str = "
-    /// symbol x : vec3 in [-2, 2]
-    /// symbol y : vec3 in [-2, 2]
-    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
-    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
-    ///   evidence independent \"the printed matrix against the cross product\"
-    ///   corrected: S(x) * y = x ^ y
-    ///   because \"the printed matrix swaps x1 and x3\"
-    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
-    /// ";
-    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
-    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
-    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
-    /// use hauv_verify::exact::ExactVerdict;
-    /// assert_eq!(bad.exact_printed().verdict, ExactVerdict::RefutedExactly);
-    /// assert_eq!(good.exact_printed().verdict, ExactVerdict::Certified);
-    /// ```
-    pub fn exact_printed(&self) -> &ExactResult {
-        &self.exact[0]
-    }
-    /// The exact result of the corrected form, if there is one.
-    ///
-    /// # Example
-    /// ```
-    /// const SRC: &str = "
-    /// symbol x : vec3 in [-2, 2]
-    /// symbol y : vec3 in [-2, 2]
-    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
-    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
-    ///   evidence independent \"the printed matrix against the cross product\"
-    ///   corrected: S(x) * y = x ^ y
-    ///   because \"the printed matrix swaps x1 and x3\"
-    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
-    /// ";
-    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
-    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
-    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
-    /// use hauv_verify::exact::ExactVerdict;
-    /// assert_eq!(bad.exact_corrected().unwrap().verdict, ExactVerdict::Certified);
-    /// ```
-    pub fn exact_corrected(&self) -> Option<&ExactResult> {
-        self.corrected.as_ref().and(self.exact.last())
+        self.corrected.as_ref().map(|c| c.float.outcome.name())
     }
     /// The forms with their float and exact results (printed, readings, corrected).
     ///
@@ -238,12 +190,16 @@ impl ClaimReport {
     /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
     /// assert_eq!(bad.forms().count(), 2); // printed and corrected
+    /// use hauv_verify::{Form, exact::ExactVerdict};
+    /// let corrected = bad.forms().last().unwrap();
+    /// assert_eq!(corrected.form, Form::Corrected);
+    /// assert_eq!(corrected.exact.verdict, ExactVerdict::Certified);
+    /// assert_eq!(bad.printed.exact.verdict, ExactVerdict::RefutedExactly);
     /// ```
-    pub fn forms(&self) -> impl Iterator<Item = (&VariantResult, &ExactResult)> {
+    pub fn forms(&self) -> impl Iterator<Item = &FormResult> {
         std::iter::once(&self.printed)
             .chain(&self.readings)
             .chain(&self.corrected)
-            .zip(&self.exact)
     }
     /// Where the float and exact verdicts disagree: a `certified` form that does not hold on
     /// the float samples, a form that holds on them but is `refuted-exactly`, or one that fails
@@ -268,30 +224,34 @@ impl ClaimReport {
     /// ```
     pub fn disagreements(&self) -> Vec<String> {
         self.forms()
-            .filter_map(|(f, x)| {
-                let name = if f.name.is_empty() {
-                    "printed"
-                } else {
-                    &f.name
-                };
-                match (f.outcome, x.verdict) {
-                    (o, ExactVerdict::Certified) if o != Outcome::Holds => Some(format!(
-                        "{name}: certified exactly but {} on the float samples",
-                        o.name()
-                    )),
-                    (Outcome::Holds, ExactVerdict::RefutedExactly) => Some(format!(
-                        "{name}: holds on the float samples but is refuted exactly ({})",
-                        below_float(f.residual)
-                    )),
-                    (Outcome::Fails, v) if v.qualifies() && v != ExactVerdict::RefutedExactly => {
-                        Some(format!(
-                            "{name}: fails on the float samples but is {} exactly",
-                            v.name()
-                        ))
+            .filter_map(
+                |FormResult {
+                     form,
+                     float: f,
+                     exact: x,
+                 }| {
+                    let name = form;
+                    match (f.outcome, x.verdict) {
+                        (o, ExactVerdict::Certified) if o != Outcome::Holds => Some(format!(
+                            "{name}: certified exactly but {} on the float samples",
+                            o.name()
+                        )),
+                        (Outcome::Holds, ExactVerdict::RefutedExactly) => Some(format!(
+                            "{name}: holds on the float samples but is refuted exactly ({})",
+                            below_float(f.residual)
+                        )),
+                        (Outcome::Fails, v)
+                            if v.qualifies() && v != ExactVerdict::RefutedExactly =>
+                        {
+                            Some(format!(
+                                "{name}: fails on the float samples but is {} exactly",
+                                v.name()
+                            ))
+                        }
+                        _ => None,
                     }
-                    _ => None,
-                }
-            })
+                },
+            )
             .collect()
     }
     /// The evidence level the verdict rests on: the declared one, or `by-construction` when
@@ -366,21 +326,11 @@ impl ClaimReport {
             parts.push(n.clone());
         }
         for r in &self.readings {
-            parts.push(format!("reading '{}': {}", r.name, r.outcome.name()));
+            parts.push(format!("reading '{}': {}", r.form, r.float.outcome.name()));
         }
-        for v in std::iter::once(&self.printed)
-            .chain(&self.readings)
-            .chain(&self.corrected)
-        {
-            if let Some(why) = &v.reason {
-                parts.push(format!(
-                    "{} form inconclusive: {why}",
-                    if v.name.is_empty() {
-                        "printed"
-                    } else {
-                        &v.name
-                    }
-                ));
+        for v in self.forms() {
+            if let Some(why) = &v.float.reason {
+                parts.push(format!("{} form inconclusive: {why}", v.form));
             }
         }
         for l in &self.lint {
@@ -401,15 +351,10 @@ impl ClaimReport {
             ));
         }
         for v in std::iter::once(&self.printed).chain(&self.corrected) {
-            if v.marginal > 0 {
+            if v.float.marginal > 0 {
                 parts.push(format!(
                     "{} sample(s) of the {} form above the rounding estimate but below 1e-8",
-                    v.marginal,
-                    if v.name.is_empty() {
-                        "printed"
-                    } else {
-                        &v.name
-                    }
+                    v.float.marginal, v.form
                 ));
             }
         }
@@ -478,26 +423,33 @@ fn run_here(prog: &Program, settings: &Settings, only: &[String]) -> Report {
             claims
                 .iter()
                 .zip(results)
-                .map(|(c, mut r)| {
-                    let exact = crate::check::variants(c)
-                        .into_iter()
-                        .map(|v| crate::exact::check_claim(unit, c, v, settings.seed))
-                        .collect();
-                    let corrected = if c.corrected.is_some() { r.pop() } else { None };
-                    let printed = r.remove(0);
+                .map(|(c, floats)| {
+                    // check_unit's results come in the order of `variants`: each float result
+                    // is paired with its form here, once, and with exact mode's result
+                    let mut forms =
+                        crate::check::variants(c)
+                            .into_iter()
+                            .zip(floats)
+                            .map(|(v, float)| FormResult {
+                                form: v.form.clone(),
+                                float,
+                                exact: crate::exact::check_claim(unit, c, v, settings.seed),
+                            });
+                    let printed = forms.next().expect("every claim has a printed form");
+                    let mut readings: Vec<FormResult> = forms.collect();
+                    let corrected = readings.pop_if(|f| f.form == Form::Corrected);
                     ClaimReport {
                         id: c.id.clone(),
                         equation: c.equation.clone(),
                         location: format!("{}:{}", c.pos.file, c.pos.line),
                         printed,
-                        readings: r,
+                        readings,
                         corrected,
                         because: c.because.clone(),
                         note: c.note.clone(),
                         rests_on_failing: c.uses.clone(),
                         declared: c.evidence.clone(),
                         lint: lint(unit, c),
-                        exact,
                         certificate: c.refuted_by.as_ref().map(|(w, _)| {
                             let witness = unit
                                 .claims
@@ -583,7 +535,7 @@ fn below_float(residual: f64) -> String {
     }
 }
 
-fn residual_json(v: &VariantResult) -> Json {
+fn residual_json(v: &FloatResult) -> Json {
     if v.residual.is_finite() {
         json!(v.residual)
     } else {
@@ -659,12 +611,12 @@ impl Report {
                 "{:<20} {:<16} {:<34} {:>9} {:>5}  {:<15}  {:<16} {:>8}  {:<12}  {}\n",
                 c.id,
                 shorten(&c.equation, 16),
-                shorten(&c.verdict(), 34),
-                sci(c.printed.residual),
-                c.printed.rejected,
+                shorten(&c.verdict().to_string(), 34),
+                sci(c.printed.float.residual),
+                c.printed.float.rejected,
                 c.evidence_name(),
-                c.exact_printed().verdict.name(),
-                c.exact_printed().bound_text(),
+                c.printed.exact.verdict.name(),
+                c.printed.exact.bound_text(),
                 c.corrected_verdict().unwrap_or("-"),
                 shorten(
                     &match &c.certificate {
@@ -672,9 +624,10 @@ impl Report {
                             format!("certificate: {w} (exact null vector or identity)"),
                         _ => c
                             .printed
+                            .float
                             .counterexample
                             .clone()
-                            .or(c.printed.reason.clone())
+                            .or(c.printed.float.reason.clone())
                             .unwrap_or_default(),
                     },
                     60
@@ -708,12 +661,13 @@ impl Report {
     pub fn summary(&self) -> String {
         let n = self.claims.len();
         let count = |f: &dyn Fn(&ClaimReport) -> bool| self.claims.iter().filter(|c| f(c)).count();
-        let holds = count(&|c| c.verdict() == "holds");
+        let holds = count(&|c| c.verdict() == Verdict::Holds);
         let rests = count(&|c| c.printed.holds() && !c.rests_on_failing.is_empty());
         let reading = count(&|c| c.holding_reading().is_some());
         let fails = count(&|c| c.fails());
-        let inconclusive =
-            count(&|c| c.printed.outcome == Outcome::Inconclusive && !c.refuted_by_certificate());
+        let inconclusive = count(&|c| {
+            c.printed.float.outcome == Outcome::Inconclusive && !c.refuted_by_certificate()
+        });
         let fixed = count(&|c| c.fails() && c.corrected.as_ref().is_some_and(|v| v.holds()));
         let indep = |f: &dyn Fn(&ClaimReport) -> bool| {
             count(&|c| f(c) && c.evidence() == Some(Evidence::Independent))
@@ -732,18 +686,18 @@ impl Report {
             )))
             .collect();
         let lints = count(&|c| !c.lint.is_empty());
-        let exact = |v: ExactVerdict| count(&|c| c.exact_printed().verdict == v);
+        let exact = |v: ExactVerdict| count(&|c| c.printed.exact.verdict == v);
         let worst = self
             .claims
             .iter()
-            .flat_map(|c| c.exact.iter())
+            .flat_map(|c| c.forms().map(|f| &f.exact))
             .filter(|x| x.verdict == ExactVerdict::Certified)
             .filter_map(|x| x.log2_error)
             .fold(f64::NEG_INFINITY, f64::max);
         let certified_forms = self
             .claims
             .iter()
-            .flat_map(|c| c.exact.iter())
+            .flat_map(|c| c.forms().map(|f| &f.exact))
             .filter(|x| x.verdict == ExactVerdict::Certified)
             .count();
         let overall = if certified_forms == 0 || worst == f64::NEG_INFINITY {
@@ -763,7 +717,7 @@ impl Report {
             self.settings.samples,
             self.settings.seed,
             by_level.join(", "),
-            indep(&|c| c.verdict() == "holds"),
+            indep(&|c| c.verdict() == Verdict::Holds),
             indep(&|c| c.fails()),
             exact(ExactVerdict::Certified),
             exact(ExactVerdict::RefutedExactly),
@@ -803,29 +757,29 @@ impl Report {
                     let mut o = json!({
                         "id": c.id,
                         "equation": c.equation,
-                        "printed": c.printed.outcome.name(),
-                        "verdict": c.verdict(),
+                        "printed": c.printed.float.outcome.name(),
+                        "verdict": c.verdict().to_string(),
                         "evidence": c.evidence_name(),
                         "declared_evidence": c.declared.as_ref().map(|d| d.0.name()),
                         "evidence_reason": c.declared.as_ref().and_then(|d| d.1.clone()),
                         "lint": c.lint,
-                        "residual": residual_json(&c.printed),
-                        "counterexample": c.printed.counterexample,
-                        "failing_link": c.printed.link,
-                        "inconclusive_reason": c.printed.reason,
+                        "residual": residual_json(&c.printed.float),
+                        "counterexample": c.printed.float.counterexample,
+                        "failing_link": c.printed.float.link,
+                        "inconclusive_reason": c.printed.float.reason,
                         "corrected": c.corrected_verdict(),
-                        "corrected_residual": c.corrected.as_ref().map(residual_json),
-                        "corrected_reason": c.corrected.as_ref().and_then(|v| v.reason.clone()),
-                        "reading": c.holding_reading().map(|r| r.name.clone()).or_else(|| c.note.clone()),
+                        "corrected_residual": c.corrected.as_ref().map(|v| residual_json(&v.float)),
+                        "corrected_reason": c.corrected.as_ref().and_then(|v| v.float.reason.clone()),
+                        "reading": c.holding_reading().map(|r| r.form.to_string()).or_else(|| c.note.clone()),
                         "note": c.full_note(),
                         "location": c.location,
-                        "samples": c.printed.evaluated,
-                        "rejected": c.printed.rejected,
-                        "rejection": c.printed.rejection,
-                        "excluded": c.printed.excluded,
-                        "ties": c.printed.ties,
-                        "exact": exact_json(c.exact_printed()),
-                        "exact_corrected": c.exact_corrected().map(exact_json),
+                        "samples": c.printed.float.evaluated,
+                        "rejected": c.printed.float.rejected,
+                        "rejection": c.printed.float.rejection,
+                        "excluded": c.printed.float.excluded,
+                        "ties": c.printed.float.ties,
+                        "exact": exact_json(&c.printed.exact),
+                        "exact_corrected": c.corrected.as_ref().map(|v| exact_json(&v.exact)),
                         "refuted_by": c.certificate.as_ref().map(|(w, _)| w),
                         "certificate": c.certificate.as_ref().map(|(_, r)| match r {
                             Ok(why) => json!({"refutes": true, "evidence": why}),
@@ -890,17 +844,18 @@ impl Report {
                     "- As printed: **fails (refuted by certificate)** — by `{}`: {}. (On the float samples: {}{}.)\n",
                     md_text(w),
                     md_text(why),
-                    c.printed.outcome.name(),
+                    c.printed.float.outcome.name(),
                     c.printed
+                        .float
                         .reason
                         .as_deref()
                         .map(|r| format!(", {r}"))
                         .unwrap_or_default()
                 ));
-            } else if c.printed.outcome == Outcome::Inconclusive {
+            } else if c.printed.float.outcome == Outcome::Inconclusive {
                 out.push_str(&format!(
                     "- As printed: **inconclusive** — {}.\n",
-                    c.printed.reason.as_deref().unwrap_or("?")
+                    c.printed.float.reason.as_deref().unwrap_or("?")
                 ));
             } else if c.printed.holds() {
                 out.push_str(&format!(
@@ -910,15 +865,16 @@ impl Report {
             } else {
                 out.push_str(&format!(
                     "- As printed: **fails** (relative residual {}{}), e.g. at {}.\n",
-                    sci(c.printed.residual),
+                    sci(c.printed.float.residual),
                     c.printed
+                        .float
                         .link
                         .map(|k| format!(", step {} of the chain", k + 1))
                         .unwrap_or_default(),
-                    c.printed.counterexample.as_deref().unwrap_or("?")
+                    c.printed.float.counterexample.as_deref().unwrap_or("?")
                 ));
             }
-            let x = c.exact_printed();
+            let x = &c.printed.exact;
             if x.verdict.qualifies() {
                 out.push_str(&format!(
                     "- Exact (random primes): **{}**{}.\n",
@@ -932,14 +888,14 @@ impl Report {
             if let Some(r) = c.holding_reading() {
                 out.push_str(&format!(
                     "- Holds under the reading *{}*.\n",
-                    md_text(&r.name)
+                    md_text(&r.form.to_string())
                 ));
             }
             match (&c.corrected, &c.because) {
                 (Some(v), b) => out.push_str(&format!(
                     "- Corrected form: **{}**{}{}.\n",
-                    v.outcome.name(),
-                    c.exact_corrected()
+                    v.float.outcome.name(),
+                    Some(&v.exact)
                         .filter(|x| x.verdict == ExactVerdict::Certified)
                         .map(|x| format!(", certified exactly (error bound {})", x.bound_text()))
                         .unwrap_or_default(),

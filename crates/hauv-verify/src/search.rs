@@ -1,7 +1,7 @@
 //! Searching for violations (hill climbing for inequalities) and minimising counterexamples.
 
 use crate::ast::{Claim, Variant};
-use crate::check::{Eval, VariantResult, evaluate, failing, objective};
+use crate::check::{Eval, FloatResult, evaluate, failing, objective};
 use crate::program::Unit;
 use crate::sample::{Sample, contains, rate_domain};
 use crate::value::{Jet, Value};
@@ -18,7 +18,7 @@ pub(crate) fn climb(
     start: Sample,
     steps: usize,
     rng: &mut ChaCha8Rng,
-    res: &mut VariantResult,
+    res: &mut FloatResult,
 ) -> Option<(usize, Sample)> {
     let mut cur = start;
     let mut cur_obj = match evaluate(unit, claim, var, &cur) {

@@ -102,7 +102,7 @@ proptest! {
         let (l, r, rhs, _) = identity(i, k);
         let body = format!("{l} {r} {rhs}");
         let c = check(&body, 60, seed);
-        prop_assert!(c.printed.holds(), "{body}: residual {:e} at {:?}", c.printed.residual, c.printed.counterexample);
+        prop_assert!(c.printed.holds(), "{body}: residual {:e} at {:?}", c.printed.float.residual, c.printed.float.counterexample);
     }
 
     #[test]
@@ -118,8 +118,8 @@ proptest! {
             _ => format!("{l} {r} {rhs} + 5"),
         };
         let c = check(&perturbed, 300, seed);
-        prop_assert!(!c.printed.holds(), "{perturbed} should fail (residual {:e})", c.printed.residual);
-        prop_assert!(c.printed.counterexample.is_some());
+        prop_assert!(!c.printed.holds(), "{perturbed} should fail (residual {:e})", c.printed.float.residual);
+        prop_assert!(c.printed.float.counterexample.is_some());
     }
 }
 
@@ -310,5 +310,5 @@ fn deep_let_chains_evaluate_on_worker_threads_or_fail_cleanly() {
         .unwrap()
         .join()
         .unwrap();
-    assert_eq!(report.claims[0].verdict(), "holds");
+    assert_eq!(report.claims[0].verdict(), hauv_verify::Verdict::Holds);
 }

@@ -149,8 +149,8 @@ fn the_float_path_cannot_see_what_exact_mode_refutes() {
         &[],
     );
     let c = &r.claims[0];
-    assert_eq!(c.verdict(), "holds");
-    assert_eq!(c.exact_printed().verdict, ExactVerdict::RefutedExactly);
+    assert_eq!(c.verdict(), hauv_verify::Verdict::Holds);
+    assert_eq!(c.printed.exact.verdict, ExactVerdict::RefutedExactly);
     assert_eq!(c.disagreements().len(), 1, "{:?}", c.disagreements());
     assert!(
         r.summary().contains("disagree on 1 claim"),

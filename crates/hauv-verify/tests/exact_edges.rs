@@ -31,7 +31,7 @@ fn both(src: &str) -> (String, ExactVerdict) {
         &[],
     );
     let c = &r.claims[0];
-    (c.verdict(), c.exact_printed().verdict)
+    (c.verdict().to_string(), c.printed.exact.verdict)
 }
 
 #[test]
@@ -515,8 +515,8 @@ fn a_disagreement_says_which_float_limit_hid_the_difference() {
         );
         let c = &r.claims[0];
         assert_eq!(
-            (c.verdict().as_str(), c.exact_printed().verdict),
-            ("holds", ExactVerdict::RefutedExactly)
+            (c.verdict(), c.printed.exact.verdict),
+            (hauv_verify::Verdict::Holds, ExactVerdict::RefutedExactly)
         );
         let d = c.disagreements().join("; ");
         assert!(d.contains(want), "{k}: {d}");

@@ -4,7 +4,7 @@
 //! their own `with` overrides, and the local search that finds a violation random samples
 //! miss. Each expectation is worked out by hand from the claim.
 
-use hauv_verify::{Outcome, Program, Settings, VariantResult, load_text, run};
+use hauv_verify::{FloatResult, Outcome, Program, Settings, load_text, run};
 
 fn check(header: &str, claims: &str, samples: usize) -> Vec<hauv_verify::ClaimReport> {
     let unit =
@@ -17,10 +17,11 @@ fn check(header: &str, claims: &str, samples: usize) -> Vec<hauv_verify::ClaimRe
     run(&Program { units: vec![unit] }, &settings, &[]).claims
 }
 
-fn printed(header: &str, claim: &str, samples: usize) -> VariantResult {
+fn printed(header: &str, claim: &str, samples: usize) -> FloatResult {
     check(header, &format!("claim t \"t\": {claim}\n"), samples)
         .remove(0)
         .printed
+        .float
 }
 
 const A: &str = "symbol a : scalar varying in [1, 2]";
@@ -126,10 +127,15 @@ fn readings_are_evaluated_with_their_own_overrides() {
     let hdr = format!("{X}\nlet n2(v) = v' * v");
     let claims = "claim c \"the rate of |x|²\": ddt(n2(x)) = 2 * x' * ddt(x)\n  reading \"x at rest\" with x const: ddt(n2(x)) = 0\n";
     let c = check(&hdr, claims, 64).remove(0);
-    assert_eq!(c.printed.outcome, Outcome::Holds);
+    assert_eq!(c.printed.float.outcome, Outcome::Holds);
     assert_eq!(c.readings.len(), 1);
     // only with its override does the reading hold (ddt(x) = 0 there)
-    assert_eq!(c.readings[0].outcome, Outcome::Holds, "{:?}", c.readings[0]);
+    assert_eq!(
+        c.readings[0].float.outcome,
+        Outcome::Holds,
+        "{:?}",
+        c.readings[0]
+    );
     let without = printed(&hdr, "ddt(n2(x)) = 0", 64);
     assert_eq!(without.outcome, Outcome::Fails);
 }

@@ -30,22 +30,29 @@ const A: &str = "symbol a : scalar varying in [1, 2]";
 fn nan_everywhere_is_inconclusive_not_fails() {
     for claim in ["sqrt(-a) = 0", "(a - a) / (a - a) = 1"] {
         let c = one(A, claim);
-        assert_eq!(c.printed.outcome, Outcome::Inconclusive, "{claim}");
-        assert_eq!(c.verdict(), "inconclusive", "{claim}");
-        let why = c.printed.reason.as_deref().unwrap();
+        assert_eq!(c.printed.float.outcome, Outcome::Inconclusive, "{claim}");
+        assert_eq!(c.verdict(), hauv_verify::Verdict::Inconclusive, "{claim}");
+        let why = c.printed.float.reason.as_deref().unwrap();
         assert!(why.contains("every sample was rejected"), "{claim}: {why}");
         assert!(why.contains("NaN"), "{claim}: {why}");
-        assert_eq!(c.printed.evaluated, 0);
-        assert_eq!(c.printed.rejected, 400);
-        assert!(c.printed.counterexample.is_none(), "{claim}");
+        assert_eq!(c.printed.float.evaluated, 0);
+        assert_eq!(c.printed.float.rejected, 400);
+        assert!(c.printed.float.counterexample.is_none(), "{claim}");
     }
 }
 
 #[test]
 fn overflow_is_rejected_and_the_residual_stays_finite() {
     let c = one(A, "a * 1e300 * 1e300 = a");
-    assert_eq!(c.printed.outcome, Outcome::Inconclusive);
-    assert!(c.printed.reason.as_deref().unwrap().contains("overflow"));
+    assert_eq!(c.printed.float.outcome, Outcome::Inconclusive);
+    assert!(
+        c.printed
+            .float
+            .reason
+            .as_deref()
+            .unwrap()
+            .contains("overflow")
+    );
     // no residual at all rather than an infinite one, and no null in JSON
     let r = report(&format!("{A}\nclaim t \"x\": a * 1e300 * 1e300 = a\n"), 100);
     let j = r.json();
@@ -62,33 +69,40 @@ fn a_stated_fraction_of_rejections_makes_it_inconclusive() {
         "symbol a : scalar varying in [-1, 1]",
         "sqrt(a) * sqrt(a) = a",
     );
-    assert_eq!(c.printed.outcome, Outcome::Inconclusive);
-    let frac = c.printed.rejected as f64 / (c.printed.rejected + c.printed.evaluated) as f64;
+    assert_eq!(c.printed.float.outcome, Outcome::Inconclusive);
+    let frac = c.printed.float.rejected as f64
+        / (c.printed.float.rejected + c.printed.float.evaluated) as f64;
     assert!(frac > MAX_REJECTED, "{frac}");
     assert!(
         c.printed
+            .float
             .reason
             .as_deref()
             .unwrap()
             .contains("more than 10 %"),
         "{:?}",
-        c.printed.reason
+        c.printed.float.reason
     );
     // a few rejections (≈ 0.5 %) are reported but do not change the verdict
     let c = one(
         "symbol a : scalar varying in [-0.01, 2]",
         "sqrt(a) * sqrt(a) = a",
     );
-    assert_eq!(c.printed.outcome, Outcome::Holds, "{:?}", c.printed.reason);
-    assert!(c.printed.rejected > 0);
-    assert_eq!(c.printed.reason, None);
+    assert_eq!(
+        c.printed.float.outcome,
+        Outcome::Holds,
+        "{:?}",
+        c.printed.float.reason
+    );
+    assert!(c.printed.float.rejected > 0);
+    assert_eq!(c.printed.float.reason, None);
     // a real failure wins over rejections: the counterexample is definitive
     let c = one(
         "symbol a : scalar varying in [-1, 1]",
         "sqrt(a) * sqrt(a) = 2 * a",
     );
-    assert_eq!(c.printed.outcome, Outcome::Fails);
-    assert!(c.printed.counterexample.is_some());
+    assert_eq!(c.printed.float.outcome, Outcome::Fails);
+    assert!(c.printed.float.counterexample.is_some());
 }
 
 #[test]
@@ -97,14 +111,24 @@ fn assumptions_exclude_samples_without_rejecting_them() {
         "symbol a : scalar varying in [-1, 1]",
         "sqrt(a) * sqrt(a) = a\n  assume a > 0",
     );
-    assert_eq!(c.printed.outcome, Outcome::Holds, "{:?}", c.printed.reason);
-    assert_eq!(c.printed.rejected, 0);
-    assert!(c.printed.excluded > 100, "{}", c.printed.excluded);
+    assert_eq!(
+        c.printed.float.outcome,
+        Outcome::Holds,
+        "{:?}",
+        c.printed.float.reason
+    );
+    assert_eq!(c.printed.float.rejected, 0);
+    assert!(
+        c.printed.float.excluded > 100,
+        "{}",
+        c.printed.float.excluded
+    );
     // an assumption nothing satisfies: inconclusive, and it says so
     let c = one(A, "a = 2 * a\n  assume a > 5");
-    assert_eq!(c.printed.outcome, Outcome::Inconclusive);
+    assert_eq!(c.printed.float.outcome, Outcome::Inconclusive);
     assert!(
         c.printed
+            .float
             .reason
             .as_deref()
             .unwrap()
@@ -116,10 +140,11 @@ fn assumptions_exclude_samples_without_rejecting_them() {
 fn one_rule_for_strict_inequalities() {
     // a tie within rounding cannot establish `<`, and cannot refute it either
     let c = one(A, "a - a < 0");
-    assert_eq!(c.printed.outcome, Outcome::Inconclusive);
-    assert!(c.printed.ties >= 400, "{} ties", c.printed.ties); // every random sample ties
+    assert_eq!(c.printed.float.outcome, Outcome::Inconclusive);
+    assert!(c.printed.float.ties >= 400, "{} ties", c.printed.float.ties); // every random sample ties
     assert!(
         c.printed
+            .float
             .reason
             .as_deref()
             .unwrap()
@@ -127,12 +152,12 @@ fn one_rule_for_strict_inequalities() {
     );
     // beyond the failure threshold it fails, as any relation does
     let c = one(A, "a < 0");
-    assert_eq!(c.printed.outcome, Outcome::Fails);
-    assert!(c.printed.residual > FAIL);
+    assert_eq!(c.printed.float.outcome, Outcome::Fails);
+    assert!(c.printed.float.residual > FAIL);
     // clearly true: holds
-    assert_eq!(one(A, "0 < a").printed.outcome, Outcome::Holds);
+    assert_eq!(one(A, "0 < a").printed.float.outcome, Outcome::Holds);
     // the non-strict form of the tie holds
-    assert_eq!(one(A, "a - a <= 0").printed.outcome, Outcome::Holds);
+    assert_eq!(one(A, "a - a <= 0").printed.float.outcome, Outcome::Holds);
 }
 
 #[test]
@@ -207,7 +232,7 @@ fn a_corrected_forms_verdict_is_named_for_its_outcome() {
         ("sqrt(-a) = 0", "inconclusive", Outcome::Inconclusive),
     ] {
         let c = one(A, &format!("a * a = a\n  corrected: {corrected}"));
-        assert_eq!(c.corrected.as_ref().map(|f| f.outcome), Some(outcome));
+        assert_eq!(c.corrected.as_ref().map(|f| f.float.outcome), Some(outcome));
         assert_eq!(c.corrected_verdict(), Some(name), "{corrected}");
         assert_eq!(outcome.name(), name);
     }

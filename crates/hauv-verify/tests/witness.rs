@@ -26,7 +26,10 @@ fn cert(body: &str) -> (Option<Result<String, String>>, String) {
         &[],
     );
     let c = r.claims.iter().find(|c| c.id == "c").unwrap();
-    (c.certificate.clone().map(|(_, r)| r), c.verdict())
+    (
+        c.certificate.clone().map(|(_, r)| r),
+        c.verdict().to_string(),
+    )
 }
 
 fn refuted(body: &str) -> String {

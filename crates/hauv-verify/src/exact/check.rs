@@ -263,7 +263,10 @@ fn evaluate_point(
 /// strict point is the witness (continuity gives it a neighbourhood). Up to
 /// [`INTERIOR_SAMPLES`] samples of the claim's domain, from a stream of their own.
 fn assumptions_have_interior(unit: &Unit, claim: &Claim, var: &Variant, seed: u64) -> bool {
-    let mut rng = rng_for(seed, &format!("interior/{}/{}", claim.id, var.name));
+    let mut rng = rng_for(
+        seed,
+        &format!("interior/{}/{}", claim.id, var.form.seed_key()),
+    );
     (0..INTERIOR_SAMPLES).any(|_| {
         let base = crate::sample::draw_sample(&mut rng, &unit.symbols);
         crate::check::strictly_inside(unit, claim, var, &base)
@@ -345,7 +348,7 @@ pub fn point_key(unit: &Unit, claim: &Claim, var: &Variant) -> String {
     format!(
         "exact/{}/{}/{:016x}",
         claim.id,
-        var.name,
+        var.form.seed_key(),
         crate::sample::claim_seed(0, &text)
     )
 }
