@@ -454,3 +454,39 @@ fn entrywise_magnitudes_carry_the_derivative_and_norm_takes_every_entry() {
         "norm(M) = {got}, Frobenius {frobenius}"
     );
 }
+
+/// The builtins that select or reduce entries compute what they say on a matrix that is not
+/// a vector (where a wrong entry count or index can hide): `sumall`, `row`, `col` (and the
+/// index bounds 1 … n on both sides), `min_eig` / `max_eig` of a symmetric matrix against
+/// nalgebra's eigenvalues, `maxentry` / `minentry` against the largest and smallest entry.
+#[test]
+fn selecting_and_reducing_builtins_take_the_entries_they_name() {
+    let (unit, s) = sampled("symbol M : mat3 in [-1, 1]", "selecting");
+    let eval = |src: &str| value_at(&unit, &s, src).re();
+    let m = s["M"].re(); // row-major
+    let close = |got: f64, want: f64, what: &str| {
+        // a sum of nine terms, or an eigenvalue of a 3 × 3 matrix of unit size: a few ε
+        assert!((got - want).abs() <= 16.0 * f64::EPSILON, "{what}: {got} vs {want}");
+    };
+    close(eval("sumall(M)")[0], m.iter().sum(), "sumall");
+    for k in 1..=3 {
+        assert_eq!(eval(&format!("row(M, {k})")), m[3 * (k - 1)..3 * k].to_vec(), "row {k}");
+        let col: Vec<f64> = (0..3).map(|r| m[3 * r + k - 1]).collect();
+        assert_eq!(eval(&format!("col(M, {k})")), col, "col {k}");
+    }
+    for bad in ["row(M, 0)", "row(M, 4)", "col(M, 0)", "col(M, 4)"] {
+        let err = try_value_at(&unit, &s, bad).unwrap_err();
+        let (name, k) = (&bad[..3], &bad[7..8]);
+        assert!(err.contains(&format!("{name} {k} of a 3×3 matrix")), "{bad}: {err}");
+    }
+    let a = nalgebra::Matrix3::from_row_slice(&m);
+    let e = (a + a.transpose()).symmetric_eigenvalues();
+    close(eval("min_eig(M + M')")[0], e.min(), "min_eig");
+    close(eval("max_eig(M + M')")[0], e.max(), "max_eig");
+    let (hi, lo) = (
+        m.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+        m.iter().cloned().fold(f64::INFINITY, f64::min),
+    );
+    assert_eq!(eval("maxentry(M)")[0], hi);
+    assert_eq!(eval("minentry(M)")[0], lo);
+}
