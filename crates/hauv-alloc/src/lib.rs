@@ -72,6 +72,8 @@
 //! ```
 #![warn(missing_docs)]
 
+#[doc(hidden)]
+pub mod doc_fixture;
 pub mod fallback;
 mod qp;
 mod settings;

@@ -70,15 +70,11 @@ impl AllocStatus {
     ///
     /// # Example
     /// ```
-    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
-    /// use hauv_model::{Epsilon, VehicleParams};
-    /// use nalgebra::Vector6;
-    /// let p = VehicleParams::folaga();
-    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
-    /// let mut eta = Vector6::zeros();
-    /// eta[2] = 5.0;
-    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
-    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// # use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// # use hauv_model::{Epsilon, VehicleParams};
+    /// # use nalgebra::Vector6;
+    /// # let (p, mut a, input) = hauv_alloc::doc_fixture::surge_and_yaw_at_5_m();
+    /// # let (eta, eps) = (input.eta, input.eps);
     /// let al = a.allocate(&input);
     /// assert!(al.status.is_solved() && !al.status.is_flagged());
     /// ```
@@ -89,15 +85,11 @@ impl AllocStatus {
     ///
     /// # Example
     /// ```
-    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
-    /// use hauv_model::{Epsilon, VehicleParams};
-    /// use nalgebra::Vector6;
-    /// let p = VehicleParams::folaga();
-    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
-    /// let mut eta = Vector6::zeros();
-    /// eta[2] = 5.0;
-    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
-    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// # use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// # use hauv_model::{Epsilon, VehicleParams};
+    /// # use nalgebra::Vector6;
+    /// # let (p, mut a, input) = hauv_alloc::doc_fixture::surge_and_yaw_at_5_m();
+    /// # let (eta, eps) = (input.eta, input.eps);
     /// assert_eq!(a.allocate(&input).status.is_flagged(), false);
     /// ```
     pub fn is_flagged(&self) -> bool {
@@ -257,15 +249,11 @@ impl Problem {
     ///
     /// # Example
     /// ```
-    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
-    /// use hauv_model::{Epsilon, VehicleParams};
-    /// use nalgebra::Vector6;
-    /// let p = VehicleParams::folaga();
-    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
-    /// let mut eta = Vector6::zeros();
-    /// eta[2] = 5.0;
-    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
-    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// # use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// # use hauv_model::{Epsilon, VehicleParams};
+    /// # use nalgebra::Vector6;
+    /// # let (p, mut a, input) = hauv_alloc::doc_fixture::surge_and_yaw_at_5_m();
+    /// # let (eta, eps) = (input.eta, input.eps);
     /// let pr = a.problem(&input);
     /// let (x, _, _) = a.solve(&pr);
     /// let zero = nalgebra::SVector::<f64, { hauv_alloc::NV }>::zeros();
@@ -392,15 +380,11 @@ impl Allocator {
     ///
     /// # Example
     /// ```
-    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
-    /// use hauv_model::{Epsilon, VehicleParams};
-    /// use nalgebra::Vector6;
-    /// let p = VehicleParams::folaga();
-    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
-    /// let mut eta = Vector6::zeros();
-    /// eta[2] = 5.0;
-    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
-    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// # use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// # use hauv_model::{Epsilon, VehicleParams};
+    /// # use nalgebra::Vector6;
+    /// # let (p, mut a, input) = hauv_alloc::doc_fixture::surge_and_yaw_at_5_m();
+    /// # let (eta, eps) = (input.eta, input.eps);
     /// let b = a.config_matrix();
     /// assert_eq!((b.nrows(), b.ncols()), (6, 3)); // three jets
     /// ```
@@ -412,15 +396,11 @@ impl Allocator {
     ///
     /// # Example
     /// ```
-    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
-    /// use hauv_model::{Epsilon, VehicleParams};
-    /// use nalgebra::Vector6;
-    /// let p = VehicleParams::folaga();
-    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
-    /// let mut eta = Vector6::zeros();
-    /// eta[2] = 5.0;
-    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
-    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// # use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// # use hauv_model::{Epsilon, VehicleParams};
+    /// # use nalgebra::Vector6;
+    /// # let (p, mut a, input) = hauv_alloc::doc_fixture::surge_and_yaw_at_5_m();
+    /// # let (eta, eps) = (input.eta, input.eps);
     /// let al = a.allocate(&input);
     /// assert_eq!(a.last_thrust(), al.thrust);
     /// ```
@@ -432,15 +412,11 @@ impl Allocator {
     ///
     /// # Example
     /// ```
-    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
-    /// use hauv_model::{Epsilon, VehicleParams};
-    /// use nalgebra::Vector6;
-    /// let p = VehicleParams::folaga();
-    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
-    /// let mut eta = Vector6::zeros();
-    /// eta[2] = 5.0;
-    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
-    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// # use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// # use hauv_model::{Epsilon, VehicleParams};
+    /// # use nalgebra::Vector6;
+    /// # let (p, mut a, input) = hauv_alloc::doc_fixture::surge_and_yaw_at_5_m();
+    /// # let (eta, eps) = (input.eta, input.eps);
     /// let g = a.restoring_gradient(&eta, &eps);
     /// // more water makes the vehicle heavier: g sits on the left of Eq. 6, so its heave
     /// // entry falls by the weight per kg, −g
@@ -454,15 +430,11 @@ impl Allocator {
     ///
     /// # Example
     /// ```
-    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
-    /// use hauv_model::{Epsilon, VehicleParams};
-    /// use nalgebra::Vector6;
-    /// let p = VehicleParams::folaga();
-    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
-    /// let mut eta = Vector6::zeros();
-    /// eta[2] = 5.0;
-    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
-    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// # use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// # use hauv_model::{Epsilon, VehicleParams};
+    /// # use nalgebra::Vector6;
+    /// # let (p, mut a, input) = hauv_alloc::doc_fixture::surge_and_yaw_at_5_m();
+    /// # let (eta, eps) = (input.eta, input.eps);
     /// let pr = a.problem(&input);
     /// assert!(pr.p.cholesky().is_some()); // a strictly convex QP
     /// assert!((0..hauv_alloc::NV).all(|i| pr.lo[i] <= pr.hi[i]));
@@ -549,15 +521,11 @@ impl Allocator {
     ///
     /// # Example
     /// ```
-    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
-    /// use hauv_model::{Epsilon, VehicleParams};
-    /// use nalgebra::Vector6;
-    /// let p = VehicleParams::folaga();
-    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
-    /// let mut eta = Vector6::zeros();
-    /// eta[2] = 5.0;
-    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
-    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// # use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// # use hauv_model::{Epsilon, VehicleParams};
+    /// # use nalgebra::Vector6;
+    /// # let (p, mut a, input) = hauv_alloc::doc_fixture::surge_and_yaw_at_5_m();
+    /// # let (eta, eps) = (input.eta, input.eps);
     /// let pr = a.problem(&input);
     /// let (x, status, iters) = a.solve(&pr);
     /// assert!(status.is_solved() && iters > 0);
@@ -689,15 +657,11 @@ impl Allocator {
     ///
     /// # Example
     /// ```
-    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
-    /// use hauv_model::{Epsilon, VehicleParams};
-    /// use nalgebra::Vector6;
-    /// let p = VehicleParams::folaga();
-    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
-    /// let mut eta = Vector6::zeros();
-    /// eta[2] = 5.0;
-    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
-    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// # use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// # use hauv_model::{Epsilon, VehicleParams};
+    /// # use nalgebra::Vector6;
+    /// # let (p, mut a, input) = hauv_alloc::doc_fixture::surge_and_yaw_at_5_m();
+    /// # let (eta, eps) = (input.eta, input.eps);
     /// let pr = a.problem(&input);
     /// a.solve(&pr);
     /// let (y, s) = a.last_duals();
@@ -795,15 +759,11 @@ impl Allocator {
     ///
     /// # Example
     /// ```
-    /// use hauv_alloc::{AllocInput, AllocSettings, Allocator};
-    /// use hauv_model::{Epsilon, VehicleParams};
-    /// use nalgebra::Vector6;
-    /// let p = VehicleParams::folaga();
-    /// let mut a = Allocator::new(&p, AllocSettings::default(), 0.05).unwrap();
-    /// let mut eta = Vector6::zeros();
-    /// eta[2] = 5.0;
-    /// let eps = Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral());
-    /// let input = AllocInput { tau_d: Vector6::new(4.0, 0.0, 0.0, 0.0, 0.0, 0.5), eta, eps };
+    /// # use hauv_alloc::{AllocInput, AllocSettings, Allocator};
+    /// # use hauv_model::{Epsilon, VehicleParams};
+    /// # use nalgebra::Vector6;
+    /// # let (p, mut a, input) = hauv_alloc::doc_fixture::surge_and_yaw_at_5_m();
+    /// # let (eta, eps) = (input.eta, input.eps);
     /// a.allocate(&input);
     /// a.reset();
     /// assert_eq!(a.last_thrust(), [0.0; 3]);

@@ -228,16 +228,12 @@ impl ControlOutput {
     ///
     /// # Example
     /// ```
-    /// use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
-    /// use hauv_model::{Epsilon, ValidParams};
-    /// use nalgebra::Vector6;
-    /// let p = ValidParams::folaga();
+    /// # use nalgebra::Vector6;
+    /// # let p = hauv_model::ValidParams::folaga();
+    /// # let (r, mut m) = hauv_control::doc_fixture::hold_at_5_m(&p);
+    /// use hauv_control::{Controller, ControllerSettings};
     /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone());
-    /// let mut eta = Vector6::zeros();
-    /// eta[2] = 5.0;
-    /// let r = RefPoint { eta, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
-    /// eta[0] = -1.0; // a metre behind the reference
-    /// let m = Measurement { eta, nu: Vector6::zeros(), eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero() };
+    /// m.eta[0] = -1.0; // a metre behind the reference
     /// let out = ctl.compute(&r, &m).unwrap();
     /// // with the disturbance the fuzzy system compensates exactly, Eq. 12 reduces to Eq. 9's form
     /// assert!(out.rhs12(&out.fuzzy) <= out.z1_j_z2.abs());
@@ -273,17 +269,12 @@ impl ControlOutput {
     ///
     /// # Example
     /// ```
-    /// use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
-    /// use hauv_model::{Epsilon, ValidParams};
-    /// use nalgebra::Vector6;
-    /// let p = ValidParams::folaga();
+    /// # use nalgebra::Vector6;
+    /// # let p = hauv_model::ValidParams::folaga();
+    /// # let (r, mut m) = hauv_control::doc_fixture::hold_at_5_m(&p);
+    /// use hauv_control::{Controller, ControllerSettings};
     /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone());
-    /// let mut eta = Vector6::zeros();
-    /// eta[2] = 5.0;
-    /// let r = RefPoint { eta, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
-    /// let mut nu = Vector6::zeros();
-    /// nu[3] = 0.2;
-    /// let m = Measurement { eta, nu, eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero() };
+    /// m.nu[3] = 0.2; // rolling
     /// let out = ctl.compute(&r, &m).unwrap();
     /// assert_eq!(out.z2_actuated(), out.z2); // the paper's idealisation: all six actuated
     /// ```
@@ -294,16 +285,12 @@ impl ControlOutput {
     ///
     /// # Example
     /// ```
-    /// use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
-    /// use hauv_model::{Epsilon, ValidParams};
-    /// use nalgebra::Vector6;
-    /// let p = ValidParams::folaga();
+    /// # use nalgebra::Vector6;
+    /// # let p = hauv_model::ValidParams::folaga();
+    /// # let (r, mut m) = hauv_control::doc_fixture::hold_at_5_m(&p);
+    /// use hauv_control::{Controller, ControllerSettings};
     /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone());
-    /// let mut eta = Vector6::zeros();
-    /// eta[2] = 5.0;
-    /// let r = RefPoint { eta, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
-    /// eta[0] = -1.0; // a metre behind the reference
-    /// let m = Measurement { eta, nu: Vector6::zeros(), eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero() };
+    /// m.eta[0] = -1.0; // a metre behind the reference
     /// let out = ctl.compute(&r, &m).unwrap();
     /// let omega = Vector6::from_element(0.0);
     /// assert_eq!(out.rhs15(&omega), -out.z2_k2_z2 - out.z1_j_z2);
@@ -315,16 +302,12 @@ impl ControlOutput {
     ///
     /// # Example
     /// ```
-    /// use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
-    /// use hauv_model::{Epsilon, ValidParams};
-    /// use nalgebra::Vector6;
-    /// let p = ValidParams::folaga();
+    /// # use nalgebra::Vector6;
+    /// # let p = hauv_model::ValidParams::folaga();
+    /// # let (r, mut m) = hauv_control::doc_fixture::hold_at_5_m(&p);
+    /// use hauv_control::{Controller, ControllerSettings};
     /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone());
-    /// let mut eta = Vector6::zeros();
-    /// eta[2] = 5.0;
-    /// let r = RefPoint { eta, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
-    /// eta[0] = -1.0; // a metre behind the reference
-    /// let m = Measurement { eta, nu: Vector6::zeros(), eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero() };
+    /// m.eta[0] = -1.0; // a metre behind the reference
     /// let out = ctl.compute(&r, &m).unwrap();
     /// // no disturbance bound (φ = 0): V̇ ≤ −ϱ‖z‖² < 0 away from z = 0
     /// assert!(out.rhs16(&Vector6::zeros()) < 0.0);
@@ -567,16 +550,12 @@ impl Controller {
     ///
     /// # Example
     /// ```
-    /// use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
-    /// use hauv_model::{Epsilon, ValidParams};
-    /// use nalgebra::Vector6;
-    /// let p = ValidParams::folaga();
+    /// # use nalgebra::Vector6;
+    /// # let p = hauv_model::ValidParams::folaga();
+    /// # let (r, mut m) = hauv_control::doc_fixture::hold_at_5_m(&p);
+    /// use hauv_control::{Controller, ControllerSettings};
     /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone());
-    /// let mut eta = Vector6::zeros();
-    /// eta[2] = 5.0;
-    /// let r = RefPoint { eta, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
-    /// eta[0] = -1.0; // a metre behind the reference
-    /// let m = Measurement { eta, nu: Vector6::zeros(), eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero() };
+    /// m.eta[0] = -1.0; // a metre behind the reference
     /// let out = ctl.compute(&r, &m).unwrap();
     /// assert!(out.tau[0] > 0.0); // push forward, towards the reference
     /// assert_eq!(out.eta_tilde[0], -1.0);
@@ -647,19 +626,15 @@ impl Controller {
     ///
     /// # Example
     /// ```
-    /// use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
-    /// use hauv_model::{Epsilon, ValidParams};
-    /// use nalgebra::Vector6;
-    /// let p = ValidParams::folaga();
+    /// # use nalgebra::Vector6;
+    /// # let p = hauv_model::ValidParams::folaga();
+    /// # let (r, mut m) = hauv_control::doc_fixture::hold_at_5_m(&p);
+    /// use hauv_control::{Controller, ControllerSettings};
     /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone());
-    /// let mut eta = Vector6::zeros();
-    /// eta[2] = 5.0;
-    /// let r = RefPoint { eta, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
-    /// eta[0] = -1.0; // a metre behind the reference
-    /// let m = Measurement { eta, nu: Vector6::zeros(), eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero() };
+    /// m.eta[0] = -1.0; // a metre behind the reference
     /// let out = ctl.compute(&r, &m).unwrap();
     /// let mut pumping = m;
-    /// pumping.eps_dot = Epsilon::new(nalgebra::Vector3::zeros(), 0.02);
+    /// pumping.eps_dot = hauv_model::Epsilon::new(nalgebra::Vector3::zeros(), 0.02);
     /// assert!((ctl.mass_matrix_rate(&pumping)[(0, 0)] - 0.02).abs() < 1e-15); // ṁ = ε̇_b
     /// assert_eq!(ctl.mass_matrix_rate(&m).norm(), 0.0);
     /// ```
@@ -672,16 +647,12 @@ impl Controller {
     ///
     /// # Example
     /// ```
-    /// use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
-    /// use hauv_model::{Epsilon, ValidParams};
-    /// use nalgebra::Vector6;
-    /// let p = ValidParams::folaga();
+    /// # use nalgebra::Vector6;
+    /// # let p = hauv_model::ValidParams::folaga();
+    /// # let (r, mut m) = hauv_control::doc_fixture::hold_at_5_m(&p);
+    /// use hauv_control::{Controller, ControllerSettings};
     /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone());
-    /// let mut eta = Vector6::zeros();
-    /// eta[2] = 5.0;
-    /// let r = RefPoint { eta, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
-    /// eta[0] = -1.0; // a metre behind the reference
-    /// let m = Measurement { eta, nu: Vector6::zeros(), eps: Epsilon::new(p.eps_p_mid.into(), p.eps_b_neutral()), eps_dot: Epsilon::zero() };
+    /// m.eta[0] = -1.0; // a metre behind the reference
     /// let out = ctl.compute(&r, &m).unwrap();
     /// // at rest and trimmed, the model needs no force to stay
     /// assert!(ctl.model_force(&m, &Vector6::zeros()).unwrap().norm() < 1e-9);

@@ -7,6 +7,8 @@
 #![warn(missing_docs)]
 
 mod backstepping;
+#[doc(hidden)]
+pub mod doc_fixture;
 mod eps_loops;
 mod fuzzy;
 mod reference;

@@ -70,6 +70,8 @@ pub mod ast;
 pub mod builtins;
 pub mod check;
 mod ddt_order;
+#[doc(hidden)]
+pub mod doc_fixture;
 mod error;
 pub mod eval;
 pub mod evidence;

@@ -45,18 +45,7 @@ impl ClaimReport {
     ///
     /// # Example
     /// ```
-    /// const SRC: &str = "
-    /// symbol x : vec3 in [-2, 2]
-    /// symbol y : vec3 in [-2, 2]
-    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
-    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
-    ///   evidence independent \"the printed matrix against the cross product\"
-    ///   corrected: S(x) * y = x ^ y
-    ///   because \"the printed matrix swaps x1 and x3\"
-    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
-    /// ";
-    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
-    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
     /// assert!(bad.holding_reading().is_none()); // no alternative reading saves it
     /// ```
@@ -71,18 +60,7 @@ impl ClaimReport {
     ///
     /// # Example
     /// ```
-    /// const SRC: &str = "
-    /// symbol x : vec3 in [-2, 2]
-    /// symbol y : vec3 in [-2, 2]
-    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
-    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
-    ///   evidence independent \"the printed matrix against the cross product\"
-    ///   corrected: S(x) * y = x ^ y
-    ///   because \"the printed matrix swaps x1 and x3\"
-    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
-    /// ";
-    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
-    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
     /// assert!(bad.fails() && !good.fails());
     /// ```
@@ -117,18 +95,7 @@ impl ClaimReport {
     ///
     /// # Example
     /// ```
-    /// const SRC: &str = "
-    /// symbol x : vec3 in [-2, 2]
-    /// symbol y : vec3 in [-2, 2]
-    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
-    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
-    ///   evidence independent \"the printed matrix against the cross product\"
-    ///   corrected: S(x) * y = x ^ y
-    ///   because \"the printed matrix swaps x1 and x3\"
-    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
-    /// ";
-    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
-    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
     /// use hauv_verify::Verdict;
     /// assert_eq!((bad.verdict(), good.verdict()), (Verdict::Fails, Verdict::Holds));
@@ -153,18 +120,7 @@ impl ClaimReport {
     ///
     /// # Example
     /// ```
-    /// const SRC: &str = "
-    /// symbol x : vec3 in [-2, 2]
-    /// symbol y : vec3 in [-2, 2]
-    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
-    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
-    ///   evidence independent \"the printed matrix against the cross product\"
-    ///   corrected: S(x) * y = x ^ y
-    ///   because \"the printed matrix swaps x1 and x3\"
-    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
-    /// ";
-    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
-    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
     /// assert_eq!(bad.corrected_verdict(), Some("holds")); // the fix holds
     /// assert_eq!(good.corrected_verdict(), None);
@@ -176,18 +132,7 @@ impl ClaimReport {
     ///
     /// # Example
     /// ```
-    /// const SRC: &str = "
-    /// symbol x : vec3 in [-2, 2]
-    /// symbol y : vec3 in [-2, 2]
-    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
-    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
-    ///   evidence independent \"the printed matrix against the cross product\"
-    ///   corrected: S(x) * y = x ^ y
-    ///   because \"the printed matrix swaps x1 and x3\"
-    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
-    /// ";
-    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
-    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
     /// assert_eq!(bad.forms().count(), 2); // printed and corrected
     /// use hauv_verify::{Form, exact::ExactVerdict};
@@ -207,18 +152,7 @@ impl ClaimReport {
     ///
     /// # Example
     /// ```
-    /// const SRC: &str = "
-    /// symbol x : vec3 in [-2, 2]
-    /// symbol y : vec3 in [-2, 2]
-    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
-    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
-    ///   evidence independent \"the printed matrix against the cross product\"
-    ///   corrected: S(x) * y = x ^ y
-    ///   because \"the printed matrix swaps x1 and x3\"
-    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
-    /// ";
-    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
-    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
     /// assert!(bad.disagreements().is_empty() && good.disagreements().is_empty());
     /// ```
@@ -259,18 +193,7 @@ impl ClaimReport {
     ///
     /// # Example
     /// ```
-    /// const SRC: &str = "
-    /// symbol x : vec3 in [-2, 2]
-    /// symbol y : vec3 in [-2, 2]
-    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
-    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
-    ///   evidence independent \"the printed matrix against the cross product\"
-    ///   corrected: S(x) * y = x ^ y
-    ///   because \"the printed matrix swaps x1 and x3\"
-    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
-    /// ";
-    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
-    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
     /// use hauv_verify::evidence::Evidence;
     /// assert_eq!(bad.evidence(), Some(Evidence::Independent));
@@ -283,18 +206,7 @@ impl ClaimReport {
     ///
     /// # Example
     /// ```
-    /// const SRC: &str = "
-    /// symbol x : vec3 in [-2, 2]
-    /// symbol y : vec3 in [-2, 2]
-    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
-    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
-    ///   evidence independent \"the printed matrix against the cross product\"
-    ///   corrected: S(x) * y = x ^ y
-    ///   because \"the printed matrix swaps x1 and x3\"
-    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
-    /// ";
-    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
-    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
     /// assert_eq!((bad.evidence_name(), good.evidence_name()), ("independent", "undeclared"));
     /// ```
@@ -305,18 +217,7 @@ impl ClaimReport {
     ///
     /// # Example
     /// ```
-    /// const SRC: &str = "
-    /// symbol x : vec3 in [-2, 2]
-    /// symbol y : vec3 in [-2, 2]
-    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
-    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
-    ///   evidence independent \"the printed matrix against the cross product\"
-    ///   corrected: S(x) * y = x ^ y
-    ///   because \"the printed matrix swaps x1 and x3\"
-    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
-    /// ";
-    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
-    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
     /// assert!(bad.full_note().contains("swaps x1 and x3"));
     /// ```
@@ -576,18 +477,7 @@ impl Report {
     ///
     /// # Example
     /// ```
-    /// const SRC: &str = "
-    /// symbol x : vec3 in [-2, 2]
-    /// symbol y : vec3 in [-2, 2]
-    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
-    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
-    ///   evidence independent \"the printed matrix against the cross product\"
-    ///   corrected: S(x) * y = x ^ y
-    ///   because \"the printed matrix swaps x1 and x3\"
-    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
-    /// ";
-    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
-    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
     /// let t = report.table();
     /// assert!(t.contains("S.cross") && t.contains("jacobi"));
@@ -643,18 +533,7 @@ impl Report {
     ///
     /// # Example
     /// ```
-    /// const SRC: &str = "
-    /// symbol x : vec3 in [-2, 2]
-    /// symbol y : vec3 in [-2, 2]
-    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
-    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
-    ///   evidence independent \"the printed matrix against the cross product\"
-    ///   corrected: S(x) * y = x ^ y
-    ///   because \"the printed matrix swaps x1 and x3\"
-    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
-    /// ";
-    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
-    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
     /// assert!(report.summary().contains("2 claims"), "{}", report.summary());
     /// ```
@@ -733,18 +612,7 @@ impl Report {
     ///
     /// # Example
     /// ```
-    /// const SRC: &str = "
-    /// symbol x : vec3 in [-2, 2]
-    /// symbol y : vec3 in [-2, 2]
-    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
-    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
-    ///   evidence independent \"the printed matrix against the cross product\"
-    ///   corrected: S(x) * y = x ^ y
-    ///   because \"the printed matrix swaps x1 and x3\"
-    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
-    /// ";
-    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
-    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
     /// let j = report.json();
     /// assert_eq!(j.as_array().unwrap().len(), 2);
@@ -800,18 +668,7 @@ impl Report {
     ///
     /// # Example
     /// ```
-    /// const SRC: &str = "
-    /// symbol x : vec3 in [-2, 2]
-    /// symbol y : vec3 in [-2, 2]
-    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
-    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
-    ///   evidence independent \"the printed matrix against the cross product\"
-    ///   corrected: S(x) * y = x ^ y
-    ///   because \"the printed matrix swaps x1 and x3\"
-    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
-    /// ";
-    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
-    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
     /// let e = report.errata();
     /// assert!(e.contains("S.cross") && !e.contains("jacobi")); // only what fails as printed
@@ -917,18 +774,7 @@ impl Report {
     ///
     /// # Example
     /// ```
-    /// const SRC: &str = "
-    /// symbol x : vec3 in [-2, 2]
-    /// symbol y : vec3 in [-2, 2]
-    /// let Sp(a) = [0, -a[1], a[2]; a[1], 0, -a[3]; -a[2], a[3], 0]
-    /// claim S.cross \"x∧y = S(x)y\": Sp(x) * y = x ^ y
-    ///   evidence independent \"the printed matrix against the cross product\"
-    ///   corrected: S(x) * y = x ^ y
-    ///   because \"the printed matrix swaps x1 and x3\"
-    /// claim jacobi \"a triple product\": x ^ (y ^ x) = (x' * x) * y - (x' * y) * x
-    /// ";
-    /// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
-    /// let report = hauv_verify::report::run(&prog, &hauv_verify::Settings { samples: 200, ..Default::default() }, &[]);
+    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
     /// assert!(report.markdown().starts_with('#'));
     /// ```
