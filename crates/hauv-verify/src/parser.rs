@@ -484,7 +484,23 @@ impl Parser<'_> {
                 "with" => c.with.extend(self.overrides()?),
                 "assume" => c.assume.push(self.relation()?),
                 "reading" => {
+                    let npos = self.pos();
                     let name = self.string()?;
+                    // a reading's name labels its verdict and seeds its samples: one that is
+                    // empty, names another form, or repeats a reading would be read as that one
+                    let taken = c
+                        .readings
+                        .iter()
+                        .any(|r| r.form == Form::Reading(name.clone()));
+                    if name.trim().is_empty() || name == "printed" || name == "corrected" || taken {
+                        return Err(VerifyError::invalid(
+                            &npos,
+                            format!(
+                                "claim `{}`: expected a reading name that is not empty, not `printed` or `corrected`, and not used by another reading of the claim, found \"{name}\"",
+                                c.id
+                            ),
+                        ));
+                    }
                     c.readings.push(self.variant(Form::Reading(name))?);
                 }
                 "corrected" => {

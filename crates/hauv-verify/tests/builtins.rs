@@ -466,18 +466,28 @@ fn selecting_and_reducing_builtins_take_the_entries_they_name() {
     let m = s["M"].re(); // row-major
     let close = |got: f64, want: f64, what: &str| {
         // a sum of nine terms, or an eigenvalue of a 3 × 3 matrix of unit size: a few ε
-        assert!((got - want).abs() <= 16.0 * f64::EPSILON, "{what}: {got} vs {want}");
+        assert!(
+            (got - want).abs() <= 16.0 * f64::EPSILON,
+            "{what}: {got} vs {want}"
+        );
     };
     close(eval("sumall(M)")[0], m.iter().sum(), "sumall");
     for k in 1..=3 {
-        assert_eq!(eval(&format!("row(M, {k})")), m[3 * (k - 1)..3 * k].to_vec(), "row {k}");
+        assert_eq!(
+            eval(&format!("row(M, {k})")),
+            m[3 * (k - 1)..3 * k].to_vec(),
+            "row {k}"
+        );
         let col: Vec<f64> = (0..3).map(|r| m[3 * r + k - 1]).collect();
         assert_eq!(eval(&format!("col(M, {k})")), col, "col {k}");
     }
     for bad in ["row(M, 0)", "row(M, 4)", "col(M, 0)", "col(M, 4)"] {
         let err = try_value_at(&unit, &s, bad).unwrap_err();
         let (name, k) = (&bad[..3], &bad[7..8]);
-        assert!(err.contains(&format!("{name} {k} of a 3×3 matrix")), "{bad}: {err}");
+        assert!(
+            err.contains(&format!("{name} {k} of a 3×3 matrix")),
+            "{bad}: {err}"
+        );
     }
     let a = nalgebra::Matrix3::from_row_slice(&m);
     let e = (a + a.transpose()).symmetric_eigenvalues();

@@ -246,3 +246,40 @@ fn each_operator_is_one_level_above_its_deepest_operand() {
         assert!(too_deep(&at), "{t}");
     }
 }
+
+/// A reading's name labels its verdict (`holds-under-reading-…`) and keys its samples' seed:
+/// an empty one, `printed`, `corrected` or a name used twice in a claim is refused where it
+/// is written, and any other name (a repeat in another claim included) is accepted.
+#[test]
+fn reading_names_are_distinct_from_each_other_and_from_the_other_forms() {
+    let claim = |id: &str, readings: &[&str]| {
+        let mut c = format!("claim {id} \"t\": x = x\n");
+        for r in readings {
+            c.push_str(&format!("  reading \"{r}\": x = x\n"));
+        }
+        c
+    };
+    let src = |body: String| format!("symbol x : scalar\n{body}");
+    for (readings, bad) in [
+        (vec![""], ""),
+        (vec!["  "], "  "),
+        (vec!["printed"], "printed"),
+        (vec!["corrected"], "corrected"),
+        (vec!["a", "b", "a"], "a"),
+    ] {
+        let text = src(claim("c", &readings));
+        let err = hauv_verify::load_text("r.hauv", &text)
+            .unwrap_err()
+            .to_string();
+        let line = 2 + readings.len();
+        assert!(
+            err.starts_with(&format!("r.hauv:{line}:"))
+                && err.contains(&format!("found \"{bad}\"")),
+            "{readings:?}: {err}"
+        );
+    }
+    let ok = src(claim("c", &["a", "b"]) + &claim("d", &["a"]));
+    let unit = hauv_verify::load_text("r.hauv", &ok).unwrap();
+    assert_eq!(unit.claims[0].readings.len(), 2);
+    assert_eq!(unit.claims[1].readings.len(), 1);
+}
