@@ -500,3 +500,18 @@ fn selecting_and_reducing_builtins_take_the_entries_they_name() {
     assert_eq!(eval("maxentry(M)")[0], hi);
     assert_eq!(eval("minentry(M)")[0], lo);
 }
+
+/// At a tie, `maxentry` and `minentry` take the first of the equal entries, derivatives
+/// included (the value is the same either way; which entry's derivatives are taken is the
+/// documented choice at a point where the extremum is not differentiable): `a` is fixed at 1
+/// with rate 2, so `[a; 1]` ties at 1 with the rates 2 and 0.
+#[test]
+fn extreme_entries_take_the_first_of_equal_ones() {
+    let (unit, s) = sampled("symbol a : scalar varying in [1, 1] rates [2, 2]", "ties");
+    assert_eq!(s["a"].re(), vec![1.0]);
+    for f in ["maxentry", "minentry"] {
+        let first = value_at(&unit, &s, &format!("ddt({f}([a; 1]))")).re()[0];
+        let last = value_at(&unit, &s, &format!("ddt({f}([1; a]))")).re()[0];
+        assert_eq!((first, last), (2.0, 0.0), "{f}");
+    }
+}

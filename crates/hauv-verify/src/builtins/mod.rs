@@ -103,7 +103,10 @@ pub const BUILTINS: &[(&str, &str)] = &[
         "min_eig(A), max_eig(A)",
         "extreme eigenvalues of a symmetric matrix (value only: no ddt)",
     ),
-    ("maxentry(x), minentry(x)", "largest / smallest entry"),
+    (
+        "maxentry(x), minentry(x)",
+        "largest / smallest entry (the first of equal ones)",
+    ),
     (
         "Rzyx(Theta)",
         "rotation body→NED from ZYX Euler angles (3-vector)",
