@@ -92,7 +92,9 @@ def rzyx(phi, theta, psi):
 def test_frame_maps_are_involutions_preserving_norm_and_cross(a, b):
     for f in (hauv.frames.world_ned_to_enu, hauv.frames.body_frd_to_flu):
         assert np.array_equal(f(f(a)), a)
-        assert np.linalg.norm(f(a)) == np.linalg.norm(a)
+        # a signed permutation keeps the magnitudes, exactly (so the norm: comparing two
+        # np.linalg.norm results instead would compare two summation orders' rounding)
+        assert np.array_equal(np.sort(np.abs(f(a))), np.sort(np.abs(a)))
         # signed permutations: exact
         assert np.array_equal(f(np.cross(a, b)), np.cross(f(a), f(b)))
     nu = np.concatenate([a, b])
