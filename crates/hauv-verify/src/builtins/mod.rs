@@ -8,71 +8,13 @@ use crate::error::{Pos, VerifyError};
 use crate::limits::MAX_DIM;
 use crate::matrix::{Entry, Mat};
 use crate::value::Shape;
-use hauv_model::VehicleParams;
 use nalgebra::{ComplexField, DMatrix};
-use std::sync::OnceLock;
 
 mod model;
 
+pub use model::{parameter, params, plant, plant_params};
+
 type R<T> = Result<T, VerifyError>;
-
-/// The parameter set model builtins use.
-///
-/// # Example
-/// ```
-/// assert_eq!(hauv_verify::builtins::params().m_p, 9.0); // the Fòlaga
-/// ```
-pub fn params() -> &'static VehicleParams {
-    static P: OnceLock<VehicleParams> = OnceLock::new();
-    P.get_or_init(VehicleParams::folaga)
-}
-
-/// The parameters of the *plant* that `nudot_plant` simulates: the Fòlaga, deliberately unlike
-/// the controller's model (which is [`params`]): hull 0.2 kg lighter, COG 5 mm aft and 3 mm low,
-/// inertia +8 %, added mass +15 %, linear damping +30 %, quadratic damping −20 %.
-///
-/// # Example
-/// ```
-/// let (p, c) = (hauv_verify::builtins::plant_params(), hauv_verify::builtins::params());
-/// assert!((p.d_l[0] / c.d_l[0] - 1.3).abs() < 1e-12); // the plant's damping is 30 % more
-/// ```
-pub fn plant_params() -> &'static hauv_model::ValidParams {
-    static P: OnceLock<hauv_model::ValidParams> = OnceLock::new();
-    P.get_or_init(|| {
-        let mut p = VehicleParams::folaga();
-        p.lambda = [
-            p.lambda[0] - 0.005 * p.m_s,
-            p.lambda[1],
-            p.lambda[2] + 0.003 * p.m_s,
-        ];
-        p.m_s -= 0.2;
-        p.i_s = p.i_s.map(|r| r.map(|x| x * 1.08));
-        p.m_a = p.m_a.map(|r| r.map(|x| x * 1.15));
-        p.d_l = p.d_l.map(|x| x * 1.3);
-        p.d_q = p.d_q.map(|x| x * 0.8);
-        p.validated("the checker's plant parameters")
-            .expect("a valid variation of the Fòlaga")
-    })
-}
-
-/// The plant `nudot_plant` evaluates: [`plant_params`], corrected form, neglected dynamics on,
-/// a current of (0.15, −0.1, 0.05) m/s in NED as a relative velocity.
-///
-/// # Example
-/// ```
-/// use hauv_model::SeaCurrent;
-/// assert!(matches!(hauv_verify::builtins::plant().current(), SeaCurrent::RelativeVelocity { .. }));
-/// ```
-pub fn plant() -> &'static hauv_model::Plant {
-    static P: OnceLock<hauv_model::Plant> = OnceLock::new();
-    P.get_or_init(|| {
-        hauv_model::Plant::new(plant_params().clone())
-            .with_current(hauv_model::SeaCurrent::RelativeVelocity {
-                v_n: [0.15, -0.1, 0.05],
-            })
-            .with_neglected_dynamics(true)
-    })
-}
 
 /// Every builtin with its signature, for error messages and documentation.
 pub const BUILTINS: &[(&str, &str)] = &[
@@ -235,44 +177,6 @@ fn number<M: Mat>(name: &str, v: &M, what: &str, pos: &Pos) -> R<f64> {
 fn float_only<'v, M: Mat>(name: &str, v: &'v M, pos: &Pos) -> R<&'v crate::value::Value> {
     v.as_float()
         .ok_or_else(|| crate::exact::not_rational_error(pos, name))
-}
-
-/// A Fòlaga parameter as a constant value.
-///
-/// # Example
-/// ```
-/// let pos = hauv_verify::Pos { file: "doc".into(), line: 1, col: 1 };
-/// use hauv_verify::{builtins::parameter, value::Value};
-/// let m_p: Value = parameter("m_p", &pos).unwrap();
-/// assert_eq!(m_p.re(), vec![9.0]);
-/// assert!(parameter::<Value>("m_q", &pos).is_err()); // no such parameter: an error at the place
-/// ```
-pub fn parameter<M: Mat>(name: &str, pos: &Pos) -> R<M> {
-    let p = params();
-    let s = |x: f64| M::scalar(x);
-    let v = |x: [f64; 3]| M::from_fn(3, 1, |i| M::E::constant(x[i]));
-    Ok(match name {
-        "m_s" => s(p.m_s),
-        "m_p" => s(p.m_p),
-        "eps_b_max" => s(p.eps_b_max),
-        "rho" => s(p.rho),
-        "g" => s(p.g),
-        "volume" => s(p.volume),
-        "eps_p_travel" => s(p.eps_p_travel),
-        "eps_b_rate_max" => s(p.eps_b_rate_max),
-        "eps_p_rate_max" => s(p.eps_p_rate_max),
-        "r_b" => v(p.r_b),
-        "Lambda" => v(p.lambda),
-        "eps_p_mid" => v(p.eps_p_mid),
-        "I_s" => M::from_fn(3, 3, |i| M::E::constant(p.i_s[i / 3][i % 3])),
-        _ => {
-            return Err(VerifyError::Unknown {
-                pos: pos.clone(),
-                what: "parameter",
-                name: name.into(),
-            });
-        }
-    })
 }
 
 /// A matrix dimension argument: a whole number from 1 to [`MAX_DIM`].
