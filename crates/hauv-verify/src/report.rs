@@ -536,6 +536,7 @@ impl Report {
     /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
     /// let (bad, good) = (&report.claims[0], &report.claims[1]);
     /// assert!(report.summary().contains("2 claims"), "{}", report.summary());
+    /// assert!(report.summary().contains("200 samples each, seed 1"));
     /// ```
     pub fn summary(&self) -> String {
         let n = self.claims.len();
