@@ -522,3 +522,30 @@ fn a_disagreement_says_which_float_limit_hid_the_difference() {
         assert!(d.contains(want), "{k}: {d}");
     }
 }
+
+/// The zero that stands in for a non-rational result means nothing: no constant a number
+/// argument could read (an index, an exponent) and no angle `sin`/`cos` could take exactly
+/// (the constant 0 is both, so a stand-in built from it must clear both).
+#[test]
+fn a_stand_in_for_a_non_rational_result_is_no_number_and_no_angle() {
+    use hauv_verify::exact::{FJet, fjet};
+    fjet::reset();
+    let z = fjet::not_rational("abs");
+    assert_eq!((z.konst, z.trig.is_some()), (None, false));
+    let zero = FJet::zero();
+    assert_eq!((zero.konst, zero.trig.is_some()), (Some(0.0), true));
+    fjet::reset();
+}
+
+/// A negated literal is its negative where a number is read from it: `pow(a, -2)·a² = 1` is
+/// certified exactly and `pow(a, -2) = a²` refuted (were the sign lost, the other way round).
+#[test]
+fn a_negated_literal_is_its_negative_where_a_number_is_read() {
+    use hauv_verify::exact::FJet;
+    assert_eq!(FJet::constant(2.0).negated().konst, Some(-2.0));
+    let head = "symbol a : scalar varying in [1, 2]\n";
+    let one = both(&format!("{head}claim c \"t\": pow(a, -2) * a * a = 1\n"));
+    assert_eq!(one, ("holds".to_string(), ExactVerdict::Certified));
+    let sq = both(&format!("{head}claim c \"t\": pow(a, -2) = a * a\n"));
+    assert_eq!(sq, ("fails".to_string(), ExactVerdict::RefutedExactly));
+}
