@@ -549,3 +549,50 @@ fn a_negated_literal_is_its_negative_where_a_number_is_read() {
     let sq = both(&format!("{head}claim c \"t\": pow(a, -2) = a * a\n"));
     assert_eq!(sq, ("fails".to_string(), ExactVerdict::RefutedExactly));
 }
+
+/// Constants computed from literals stay numbers exactly where their value is exact: an
+/// exponent `2 * 3` or `6 / 3` is 6 or 2 (a wrong product or quotient would no longer match
+/// its field value and stop being a number: the claim would be `not-rational`), and a
+/// negative multiple of an angle keeps its sign, sin(−2a) = −2 sin a cos a.
+#[test]
+fn exponents_from_products_and_quotients_and_negative_angle_multiples_are_exact() {
+    let head = "symbol a : scalar varying in [1, 2]\n";
+    for claim in [
+        "pow(a, 2 * 3) = a * a * a * a * a * a",
+        "pow(a, 6 / 3) = a * a",
+        "sin(-2 * a) = -2 * sin(a) * cos(a)",
+        "cos(-3 * a) = cos(3 * a)",
+    ] {
+        let got = both(&format!("{head}claim c \"t\": {claim}\n"));
+        assert_eq!(
+            got,
+            ("holds".to_string(), ExactVerdict::Certified),
+            "{claim}"
+        );
+    }
+    let odd = both(&format!("{head}claim c \"t\": sin(-2 * a) = sin(2 * a)\n"));
+    assert_eq!(odd, ("fails".to_string(), ExactVerdict::RefutedExactly));
+}
+
+/// A zeroth power is the constant 1 with nothing else to its name: `pow(a, 0)·a = a` is
+/// certified with the degree, divisor degree and height bound of `1·a = a` (an inversion of
+/// the 1 on the way would leave the verdict but add to the bookkeeping a bound is computed
+/// from).
+#[test]
+fn a_zeroth_power_carries_no_bookkeeping() {
+    let exact = |claim: &str| {
+        let src = format!("symbol a : scalar varying in [1, 2]\nclaim c \"t\": {claim}\n");
+        let prog = Program {
+            units: vec![load_text("e.hauv", &src).unwrap()],
+        };
+        let settings = Settings {
+            samples: 60,
+            ..Default::default()
+        };
+        let x = run(&prog, &settings, &[]).claims[0].printed.exact.clone();
+        assert_eq!(x.verdict, ExactVerdict::Certified, "{claim}");
+        (x.degree, x.divisor_degree, x.height_bits)
+    };
+    let plain = exact("1 * a = a");
+    assert_eq!(exact("pow(a, 0) * a = a"), plain);
+}
