@@ -596,3 +596,30 @@ fn a_zeroth_power_carries_no_bookkeeping() {
     let plain = exact("1 * a = a");
     assert_eq!(exact("pow(a, 0) * a = a"), plain);
 }
+
+/// The field's random elements cover it: over 4000 draws every residue mod 8 occurs and both
+/// halves of [0, p) are hit in proportion (a wrong shift of the 64 random bits would leave
+/// only multiples of 8, or only the low part), each within 5 σ of the uniform count.
+#[test]
+fn uniform_field_elements_cover_the_field() {
+    use hauv_verify::exact::{P, sample::uniform};
+    let rng = &mut rng_for(7, "uniform");
+    let n = 4000;
+    let mut residues = [0usize; 8];
+    let mut high = 0;
+    for _ in 0..n {
+        let x = uniform(rng).raw();
+        assert!(x < P);
+        residues[(x % 8) as usize] += 1;
+        high += usize::from(x >= P / 2);
+    }
+    let within = |count: usize, p: f64| {
+        let (mean, sd) = (n as f64 * p, (n as f64 * p * (1.0 - p)).sqrt());
+        (count as f64 - mean).abs() <= 5.0 * sd
+    };
+    assert!(
+        residues.iter().all(|&c| within(c, 1.0 / 8.0)),
+        "{residues:?}"
+    );
+    assert!(within(high, 0.5), "{high} of {n} in the upper half");
+}
