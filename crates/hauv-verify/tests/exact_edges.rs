@@ -623,3 +623,20 @@ fn uniform_field_elements_cover_the_field() {
     );
     assert!(within(high, 0.5), "{high} of {n} in the upper half");
 }
+
+/// An entry a box fixes (its bounds equal) is that constant in the field too, whichever entry
+/// it is: `x[2] = 1` and `x[3] = 2` are certified, and a free entry beside them is not fixed.
+#[test]
+fn a_box_fixes_the_entry_whose_bounds_are_equal() {
+    let head = "symbol x : vec3 in box([0, 1, 0], [1, 1, 1])\nsymbol y : vec3 in box([0, 0, 2], [1, 1, 2])\n";
+    for claim in ["x[2] = 1", "y[3] = 2"] {
+        let got = both(&format!("{head}claim c \"t\": {claim}\n"));
+        assert_eq!(
+            got,
+            ("holds".to_string(), ExactVerdict::Certified),
+            "{claim}"
+        );
+    }
+    let free = both(&format!("{head}claim c \"t\": x[1] = 0\n"));
+    assert_eq!(free, ("fails".to_string(), ExactVerdict::RefutedExactly));
+}
