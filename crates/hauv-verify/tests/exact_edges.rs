@@ -640,3 +640,22 @@ fn a_box_fixes_the_entry_whose_bounds_are_equal() {
     let free = both(&format!("{head}claim c \"t\": x[1] = 0\n"));
     assert_eq!(free, ("fails".to_string(), ExactVerdict::RefutedExactly));
 }
+
+/// A `diag` domain frees exactly the diagonal in the field: each diagonal entry is free (a
+/// claim that one vanishes is refuted exactly, as on the floats) and every other entry is 0.
+#[test]
+fn a_diag_domain_frees_the_diagonal_and_nothing_else() {
+    let head = "symbol D : mat3 in diag(1, 2)\n";
+    for k in 1..=3 {
+        let got = both(&format!("{head}claim c \"t\": D[{k},{k}] = 0\n"));
+        assert_eq!(
+            got,
+            ("fails".to_string(), ExactVerdict::RefutedExactly),
+            "D[{k},{k}]"
+        );
+    }
+    let off = both(&format!(
+        "{head}claim c \"t\": D[1,2] + D[2,1] + D[1,3] + D[3,1] + D[2,3] + D[3,2] = 0\n"
+    ));
+    assert_eq!(off, ("holds".to_string(), ExactVerdict::Certified));
+}
