@@ -155,3 +155,36 @@ claim c \"third\": p * q = q * p
     assert!(section("a").contains("π") && !section("a").contains("κ"));
     assert!(section("b").contains("κ") && !section("b").contains("π"));
 }
+
+/// Each form of a claim is headed by what it is — as printed, the reading by its name, the
+/// corrected form — over its equation and in the verdict table's rows, in that order.
+#[test]
+fn each_form_is_headed_by_what_it_is() {
+    let src = "symbol x : vec3 in [-2, 2]
+claim c \"t\": x + x = 3 * x
+  reading \"doubled\": x + x = 2 * x
+  corrected: 2 * x = x + x
+";
+    let prog = hauv_verify::Program {
+        units: vec![load_text("f.hauv", src).unwrap()],
+    };
+    let p = page(&prog);
+    let heads: Vec<usize> = [
+        "<h4>as printed</h4>",
+        "<h4>reading “doubled”</h4>",
+        "<h4>corrected</h4>",
+    ]
+    .iter()
+    .map(|h| p.find(h).unwrap_or_else(|| panic!("no {h}")))
+    .collect();
+    assert!(heads.windows(2).all(|w| w[0] < w[1]), "{heads:?}");
+    let rows: Vec<usize> = [
+        "<td>as printed</td>",
+        "<td>reading “doubled”</td>",
+        "<td>corrected</td>",
+    ]
+    .iter()
+    .map(|r| p.find(r).unwrap_or_else(|| panic!("no row {r}")))
+    .collect();
+    assert!(rows.windows(2).all(|w| w[0] < w[1]), "{rows:?}");
+}
