@@ -237,3 +237,48 @@ fn a_corrected_forms_verdict_is_named_for_its_outcome() {
         assert_eq!(outcome.name(), name);
     }
 }
+
+/// The claim verdicts that are more than the printed form's outcome: a failing form that a
+/// reading repairs holds under that reading (and does not fail), a form that holds but uses a
+/// failing step rests on it (and is not counted as holding), and a failure no reading
+/// repairs fails.
+#[test]
+fn readings_and_failing_steps_name_the_verdict() {
+    use hauv_verify::Verdict;
+    let src = "symbol x : vec3 in [-2, 2]
+claim read \"t\": x + x = 3 * x
+  reading \"doubled\": x + x = 2 * x
+claim base \"t\": x = 2 * x
+claim top \"t\": x = x
+  uses base
+claim free \"t\": x = x
+  uses read
+";
+    let prog = Program {
+        units: vec![load_text("v.hauv", src).unwrap()],
+    };
+    let settings = Settings {
+        samples: 100,
+        ..Default::default()
+    };
+    let r = run(&prog, &settings, &[]);
+    let v: Vec<Verdict> = r.claims.iter().map(|c| c.verdict()).collect();
+    assert_eq!(
+        v,
+        vec![
+            Verdict::HoldsUnderReading("doubled".into()),
+            Verdict::Fails,
+            Verdict::RestsOnFailing(vec!["base".into()]),
+            Verdict::Holds, // `read` does not fail: it holds under a reading
+        ]
+    );
+    assert!(!r.claims[0].fails() && r.claims[1].fails());
+    assert_eq!(
+        r.claims[0]
+            .holding_reading()
+            .map(|f| f.form.to_string())
+            .as_deref(),
+        Some("doubled")
+    );
+    assert!(r.summary().starts_with("4 claims: 1 hold as printed, 1 hold under another reading, 1 hold on the samples but rest on a failing step, 1 fail as printed"), "{}", r.summary());
+}
