@@ -659,3 +659,34 @@ fn a_diag_domain_frees_the_diagonal_and_nothing_else() {
     ));
     assert_eq!(off, ("holds".to_string(), ExactVerdict::Certified));
 }
+
+/// Float and exact verdicts that disagree are named: an identity whose assumption leaves too
+/// few valid float samples is inconclusive there but certified exactly (the assumption has
+/// an interior), and `disagreements` says so.
+#[test]
+fn an_identity_certified_exactly_but_inconclusive_on_floats_is_a_disagreement() {
+    let src = "symbol a : scalar in [1, 2]
+claim c \"t\": a + a = 2 * a
+  assume a > 1.9
+";
+    let prog = Program {
+        units: vec![load_text("d.hauv", src).unwrap()],
+    };
+    let settings = Settings {
+        samples: 200,
+        ..Default::default()
+    };
+    let r = run(&prog, &settings, &[]);
+    let c = &r.claims[0];
+    assert_eq!(
+        (c.verdict().to_string(), c.printed.exact.verdict),
+        ("inconclusive".to_string(), ExactVerdict::Certified),
+        "{:?}",
+        c.printed.float.reason
+    );
+    let d = c.disagreements();
+    assert_eq!(
+        d,
+        vec!["printed: certified exactly but inconclusive on the float samples".to_string()]
+    );
+}
