@@ -282,3 +282,31 @@ claim free \"t\": x = x
     );
     assert!(r.summary().starts_with("4 claims: 1 hold as printed, 1 hold under another reading, 1 hold on the samples but rest on a failing step, 1 fail as printed"), "{}", r.summary());
 }
+
+/// A claim's note counts the samples above the rounding estimate but below the failure
+/// threshold, and only when there are some: `a = a·(1 + 10⁻¹²)` (relative residual ≈ 5·10⁻¹³,
+/// above 1024 ε, below 10⁻⁸) holds with every sample marginal; `a + a = 2a` has no note.
+#[test]
+fn marginal_samples_are_noted_when_there_are_some() {
+    let src = "symbol a : scalar in [1, 2]
+claim near \"t\": a = a * (1 + 0.000000000001)
+claim exact \"t\": a + a = 2 * a
+";
+    let prog = Program {
+        units: vec![load_text("m.hauv", src).unwrap()],
+    };
+    let settings = Settings {
+        samples: 100,
+        ..Default::default()
+    };
+    let r = run(&prog, &settings, &[]);
+    let (near, exact) = (&r.claims[0], &r.claims[1]);
+    assert_eq!(near.printed.float.outcome, Outcome::Holds);
+    assert_eq!(near.printed.float.marginal, 100);
+    assert_eq!(
+        near.full_note(),
+        "100 sample(s) of the printed form above the rounding estimate but below 1e-8"
+    );
+    assert_eq!(exact.printed.float.marginal, 0);
+    assert_eq!(exact.full_note(), "");
+}
