@@ -254,14 +254,7 @@ claim top \"t\": x = x
 claim free \"t\": x = x
   uses read
 ";
-    let prog = Program {
-        units: vec![load_text("v.hauv", src).unwrap()],
-    };
-    let settings = Settings {
-        samples: 100,
-        ..Default::default()
-    };
-    let r = run(&prog, &settings, &[]);
+    let r = report(src, 100);
     let v: Vec<Verdict> = r.claims.iter().map(|c| c.verdict()).collect();
     assert_eq!(
         v,
@@ -292,14 +285,7 @@ fn marginal_samples_are_noted_when_there_are_some() {
 claim near \"t\": a = a * (1 + 0.000000000001)
 claim exact \"t\": a + a = 2 * a
 ";
-    let prog = Program {
-        units: vec![load_text("m.hauv", src).unwrap()],
-    };
-    let settings = Settings {
-        samples: 100,
-        ..Default::default()
-    };
-    let r = run(&prog, &settings, &[]);
+    let r = report(src, 100);
     let (near, exact) = (&r.claims[0], &r.claims[1]);
     assert_eq!(near.printed.float.outcome, Outcome::Holds);
     assert_eq!(near.printed.float.marginal, 100);
