@@ -241,7 +241,7 @@ fn a_corrected_forms_verdict_is_named_for_its_outcome() {
 /// The claim verdicts that are more than the printed form's outcome: a failing form that a
 /// reading repairs holds under that reading (and does not fail), a form that holds but uses a
 /// failing step rests on it (and is not counted as holding), and a failure no reading
-/// repairs fails.
+/// repairs fails; a claim no sample can reach is inconclusive. The summary counts each.
 #[test]
 fn readings_and_failing_steps_name_the_verdict() {
     use hauv_verify::Verdict;
@@ -253,6 +253,8 @@ claim top \"t\": x = x
   uses base
 claim free \"t\": x = x
   uses read
+claim none \"t\": x = x
+  assume x[1] > 3
 ";
     let r = report(src, 100);
     let v: Vec<Verdict> = r.claims.iter().map(|c| c.verdict()).collect();
@@ -262,7 +264,8 @@ claim free \"t\": x = x
             Verdict::HoldsUnderReading("doubled".into()),
             Verdict::Fails,
             Verdict::RestsOnFailing(vec!["base".into()]),
-            Verdict::Holds, // `read` does not fail: it holds under a reading
+            Verdict::Holds,        // `read` does not fail: it holds under a reading
+            Verdict::Inconclusive, // no sample satisfies the assumption
         ]
     );
     assert!(!r.claims[0].fails() && r.claims[1].fails());
@@ -273,7 +276,7 @@ claim free \"t\": x = x
             .as_deref(),
         Some("doubled")
     );
-    assert!(r.summary().starts_with("4 claims: 1 hold as printed, 1 hold under another reading, 1 hold on the samples but rest on a failing step, 1 fail as printed"), "{}", r.summary());
+    assert!(r.summary().starts_with("5 claims: 1 hold as printed, 1 hold under another reading, 1 hold on the samples but rest on a failing step, 1 fail as printed (0 of those have a corrected form that holds), 1 inconclusive;"), "{}", r.summary());
 }
 
 /// A claim's note counts the samples above the rounding estimate but below the failure
