@@ -169,22 +169,15 @@ claim c \"t\": x + x = 3 * x
         units: vec![load_text("f.hauv", src).unwrap()],
     };
     let p = page(&prog);
-    let heads: Vec<usize> = [
-        "<h4>as printed</h4>",
-        "<h4>reading “doubled”</h4>",
-        "<h4>corrected</h4>",
-    ]
-    .iter()
-    .map(|h| p.find(h).unwrap_or_else(|| panic!("no {h}")))
-    .collect();
-    assert!(heads.windows(2).all(|w| w[0] < w[1]), "{heads:?}");
-    let rows: Vec<usize> = [
-        "<td>as printed</td>",
-        "<td>reading “doubled”</td>",
-        "<td>corrected</td>",
-    ]
-    .iter()
-    .map(|r| p.find(r).unwrap_or_else(|| panic!("no row {r}")))
-    .collect();
-    assert!(rows.windows(2).all(|w| w[0] < w[1]), "{rows:?}");
+    // the headings over the equations, then the rows of the verdict table
+    for (open, close) in [("<h4>", "</h4>"), ("<td>", "</td>")] {
+        let at: Vec<usize> = ["as printed", "reading “doubled”", "corrected"]
+            .iter()
+            .map(|f| {
+                let tag = format!("{open}{f}{close}");
+                p.find(&tag).unwrap_or_else(|| panic!("no {tag}"))
+            })
+            .collect();
+        assert!(at.windows(2).all(|w| w[0] < w[1]), "{open}: {at:?}");
+    }
 }

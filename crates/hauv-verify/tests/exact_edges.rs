@@ -19,19 +19,20 @@ fn tower(base: u32, n: usize) -> String {
 
 /// The float verdict and the exact verdict of the printed form of the single claim of `src`.
 fn both(src: &str) -> (String, ExactVerdict) {
+    let c = first_claim(src, 200);
+    (c.verdict().to_string(), c.printed.exact.verdict)
+}
+
+/// The report of the first claim of `src`, checked at `samples` float samples.
+fn first_claim(src: &str, samples: usize) -> hauv_verify::ClaimReport {
     let prog = Program {
         units: vec![load_text("e.hauv", src).unwrap_or_else(|e| panic!("{e}"))],
     };
-    let r = run(
-        &prog,
-        &Settings {
-            samples: 200,
-            ..Default::default()
-        },
-        &[],
-    );
-    let c = &r.claims[0];
-    (c.verdict().to_string(), c.printed.exact.verdict)
+    let settings = Settings {
+        samples,
+        ..Default::default()
+    };
+    run(&prog, &settings, &[]).claims.remove(0)
 }
 
 #[test]
@@ -582,14 +583,7 @@ fn exponents_from_products_and_quotients_and_negative_angle_multiples_are_exact(
 fn a_zeroth_power_carries_no_bookkeeping() {
     let exact = |claim: &str| {
         let src = format!("symbol a : scalar varying in [1, 2]\nclaim c \"t\": {claim}\n");
-        let prog = Program {
-            units: vec![load_text("e.hauv", &src).unwrap()],
-        };
-        let settings = Settings {
-            samples: 60,
-            ..Default::default()
-        };
-        let x = run(&prog, &settings, &[]).claims[0].printed.exact.clone();
+        let x = first_claim(&src, 60).printed.exact;
         assert_eq!(x.verdict, ExactVerdict::Certified, "{claim}");
         (x.degree, x.divisor_degree, x.height_bits)
     };
@@ -669,15 +663,7 @@ fn an_identity_certified_exactly_but_inconclusive_on_floats_is_a_disagreement() 
 claim c \"t\": a + a = 2 * a
   assume a > 1.9
 ";
-    let prog = Program {
-        units: vec![load_text("d.hauv", src).unwrap()],
-    };
-    let settings = Settings {
-        samples: 200,
-        ..Default::default()
-    };
-    let r = run(&prog, &settings, &[]);
-    let c = &r.claims[0];
+    let c = first_claim(src, 200);
     assert_eq!(
         (c.verdict().to_string(), c.printed.exact.verdict),
         ("inconclusive".to_string(), ExactVerdict::Certified),
