@@ -160,11 +160,10 @@ impl ClaimReport {
         self.forms()
             .filter_map(
                 |FormResult {
-                     form,
+                     form: name,
                      float: f,
                      exact: x,
                  }| {
-                    let name = form;
                     match (f.outcome, x.verdict) {
                         (o, ExactVerdict::Certified) if o != Outcome::Holds => Some(format!(
                             "{name}: certified exactly but {} on the float samples",
