@@ -33,6 +33,10 @@
 //!
 //! The campaign also flies three long station keepings ([`campaign::drift_runs`]) to show
 //! whether $\beta$ drifts without the robust modifications.
+//!
+//! **On disk** ([`store`]): a campaign directory's `spec.json`, `runs.jsonl` ([`runs`]) and
+//! `drift.json`; resuming one and merging the shards of a Slurm array are library calls
+//! ([`store::resume`], [`store::merge_shards`]), so a driver does not need the `hauv` binary.
 #![warn(missing_docs)]
 
 pub mod analyse;
@@ -44,6 +48,7 @@ pub mod radii;
 pub mod runs;
 pub mod settling;
 pub mod spec;
+pub mod store;
 pub mod summary;
 
 pub use analyse::{RunResult, RunStats, analyse, settling_time};

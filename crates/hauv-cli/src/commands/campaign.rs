@@ -2,7 +2,8 @@
 //! [--resume]` and `hauv campaign merge DIR… --out DIR`.
 
 use super::CliError;
-use hauv_campaign::{CampaignSpec, Owner, RunResult, RunsWriter, Shard, read_runs_of, summarise};
+use hauv_campaign::store::{self, ShardSpec, StoreError};
+use hauv_campaign::{CampaignSpec, RunResult, RunsWriter, Shard, read_runs_of, summarise};
 use hauv_report::write_file_atomic;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -57,13 +58,6 @@ enum Sub {
     },
 }
 
-/// What spec.json records: the resolved spec and the shard.
-#[derive(serde::Serialize, serde::Deserialize, PartialEq)]
-struct Resolved {
-    spec: CampaignSpec,
-    shard: Shard,
-}
-
 fn io(p: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
     move |e| CliError::Output(format!("{}: {e}", p.display()))
 }
@@ -71,6 +65,15 @@ fn io(p: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
 /// An input file that cannot be read is the user's input: exit 2.
 fn input_io(p: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
     move |e| CliError::Input(format!("{}: {e}", p.display()))
+}
+
+impl From<StoreError> for CliError {
+    fn from(e: StoreError) -> Self {
+        match e {
+            StoreError::Input(m) => CliError::Input(m),
+            StoreError::Output(m) => CliError::Output(m),
+        }
+    }
 }
 
 fn report(e: hauv_report::ReportError) -> CliError {
@@ -144,60 +147,39 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         )));
     }
     let shard = shard_of(args)?;
-    let resolved = Resolved {
+    let resolved = ShardSpec {
         spec: spec.clone(),
         shard,
     };
     let out = &args.out;
-    let runs_path = out.join("runs.jsonl");
+    let runs_path = out.join(store::RUNS_FILE);
     let mut done: Vec<RunResult> = Vec::new();
     if args.resume {
-        let prev: Resolved = hauv_model::from_json_file(&out.join("spec.json"))?;
-        if prev != resolved {
-            return Err(CliError::Input(format!(
-                "{}: --resume with a different spec, seed, run count or shard than the campaign there",
-                out.display()
-            )));
+        let resumed = store::resume(out, &resolved, &mut |e| {
+            eprintln!(
+                "hauv: warning: {}: {e} (the run is redone)",
+                runs_path.display()
+            )
+        })?;
+        let read = resumed.read;
+        if resumed.compacted {
+            eprintln!(
+                "hauv: {}: rewritten with the {} good line(s) ({} unreadable, {} repeated removed)",
+                runs_path.display(),
+                read.runs.len(),
+                read.bad_lines,
+                read.duplicates
+            );
         }
-        if runs_path.exists() {
-            let owner = Owner {
-                runs: spec.runs as u64,
-                shard,
-            };
-            let read = read_runs_of(&runs_path, Some(owner)).map_err(input_io(&runs_path))?;
-            for e in &read.errors {
-                eprintln!(
-                    "hauv: warning: {}: {e} (the run is redone)",
-                    runs_path.display()
-                );
-            }
-            // one good line per run from now on: a bad line is reported once, and no number
-            // of them can hide the runs appended after
-            if read.bad_lines > 0 || read.duplicates > 0 {
-                hauv_campaign::runs::compact(&runs_path, &read.runs).map_err(io(&runs_path))?;
-                eprintln!(
-                    "hauv: {}: rewritten with the {} good line(s) ({} unreadable, {} repeated removed)",
-                    runs_path.display(),
-                    read.runs.len(),
-                    read.bad_lines,
-                    read.duplicates
-                );
-            }
-            done = read.runs;
-        }
+        done = read.runs;
     } else {
         claim(out, "pass --resume to continue it, or choose another --out")?;
-        write_file_atomic(
-            &out.join("spec.json"),
-            &serde_json::to_string_pretty(&resolved).expect("serialisable"),
-        )
-        .map_err(|e| CliError::Output(e.to_string()))?;
+        write_file_atomic(&out.join(store::SPEC_FILE), &resolved.to_json())
+            .map_err(|e| CliError::Output(e.to_string()))?;
     }
     let finished: std::collections::BTreeSet<u64> = done.iter().map(|r| r.index).collect();
-    let todo: Vec<u64> = (0..spec.runs as u64)
-        .filter(|i| shard.owns(*i) && !finished.contains(i))
-        .collect();
-    let total = (0..spec.runs as u64).filter(|i| shard.owns(*i)).count() as u64;
+    let todo: Vec<u64> = resolved.owned().filter(|i| !finished.contains(i)).collect();
+    let total = resolved.owned().count() as u64;
     let writer = Mutex::new(RunsWriter::open(&runs_path).map_err(io(&runs_path))?);
     let failed_write = Mutex::new(None::<String>);
     let finished = std::sync::atomic::AtomicUsize::new(0);
@@ -261,11 +243,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }
         d
     };
-    let owner = Owner {
-        runs: spec.runs as u64,
-        shard,
-    };
-    let read = read_runs_of(&runs_path, Some(owner)).map_err(input_io(&runs_path))?;
+    let read = read_runs_of(&runs_path, Some(resolved.owner())).map_err(input_io(&runs_path))?;
     for e in &read.errors {
         eprintln!("hauv: warning: {}: {e} (left out)", runs_path.display());
     }
@@ -273,12 +251,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if !drift.is_empty() {
         staged
             .write(
-                "drift.json",
+                store::DRIFT_FILE,
                 &serde_json::to_string_pretty(&drift).expect("serialisable"),
             )
             .map_err(report)?;
     }
-    let missing = missing_runs(&read.runs, spec.runs as u64, shard);
+    let missing = store::missing_runs(&read.runs, spec.runs as u64, shard);
     let summary = finish(
         &mut staged,
         &spec,
@@ -290,14 +268,6 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     )?;
     staged.commit().map_err(report)?;
     super::print_stdout(&headline(&summary, out))
-}
-
-/// The runs of `shard` (of a campaign of `runs`) with no result.
-fn missing_runs(have: &[RunResult], runs: u64, shard: Shard) -> Vec<u64> {
-    let have: std::collections::BTreeSet<u64> = have.iter().map(|r| r.index).collect();
-    (0..runs)
-        .filter(|i| shard.owns(*i) && !have.contains(i))
-        .collect()
 }
 
 /// What the command prints when it is done: the summary's headline (every run counted).
@@ -353,20 +323,7 @@ fn finish(
         &hauv_report::campaign::campaign_html(&summary, &figures, spec.seed),
     )?;
     // the resolved mission of every run the report names, for `hauv simulate --mission`
-    let mut named: Vec<u64> = summary
-        .exceeds_printed
-        .iter()
-        .chain(&summary.never_inside)
-        .chain(&summary.eq16_violating_paper_law)
-        .chain(&summary.eq16_violating_mdot_law)
-        .chain(&summary.failed)
-        .chain(&summary.exceeds_level)
-        .chain(&summary.unanalysable)
-        .copied()
-        .collect();
-    named.sort_unstable();
-    named.dedup();
-    for i in named.iter().take(1000) {
+    for i in &store::replayed_runs(&summary) {
         if crate::signals::stopped() {
             return Err(interrupted());
         }
@@ -400,50 +357,6 @@ impl Sink for hauv_report::OutputDir {
     }
 }
 
-/// A drift.json as a campaign writes it: three series of finite numbers within what a
-/// station keeping can produce (t within a day, ‖β‖ and the error below 10¹²), so that a
-/// hand-edited file cannot blow up the figure's axes.
-fn read_drift(path: &Path) -> Result<Vec<hauv_campaign::DriftSeries>, CliError> {
-    let d: Vec<hauv_campaign::DriftSeries> = hauv_model::from_json_file(path)?;
-    let bad = |what: String| CliError::Input(format!("{}: {what}", path.display()));
-    if d.len() > 16 {
-        return Err(bad(format!(
-            "expected at most 16 series, found {}",
-            d.len()
-        )));
-    }
-    for (k, s) in d.iter().enumerate() {
-        if s.beta_norm.len() > 100_000 {
-            return Err(bad(format!(
-                "[{k}].beta_norm: at most 100000 points, found {}",
-                s.beta_norm.len()
-            )));
-        }
-        for (j, (t, b)) in s.beta_norm.iter().enumerate() {
-            if !(t.is_finite() && (0.0..=86_400.0).contains(t)) {
-                return Err(bad(format!(
-                    "[{k}].beta_norm[{j}]: t = {} s is outside 0 … 86400 s",
-                    hauv_model::fmt_num(*t)
-                )));
-            }
-            if !(b.is_finite() && (0.0..=1e12).contains(b)) {
-                return Err(bad(format!(
-                    "[{k}].beta_norm[{j}]: ‖β‖ = {} is outside 0 … 1e12",
-                    hauv_model::fmt_num(*b)
-                )));
-            }
-        }
-        let e = s.max_position_error;
-        if !(e.is_finite() && (0.0..=1e12).contains(&e)) {
-            return Err(bad(format!(
-                "[{k}].max_position_error: {} is outside 0 … 1e12 m",
-                hauv_model::fmt_num(e)
-            )));
-        }
-    }
-    Ok(d)
-}
-
 fn merge(dirs: &[PathBuf], out: &Path, allow_incomplete: bool) -> Result<(), CliError> {
     // the same directory named twice (by any path) would count its runs twice
     let mut ids: Vec<(hauv_report::FileId, &PathBuf)> = Vec::new();
@@ -465,96 +378,13 @@ fn merge(dirs: &[PathBuf], out: &Path, allow_incomplete: bool) -> Result<(), Cli
             ids.push((id, d));
         }
     }
-    let mut spec: Option<CampaignSpec> = None;
-    let mut count: Option<u64> = None;
-    let mut shards: std::collections::BTreeMap<u64, &PathBuf> = Default::default();
-    let mut all: std::collections::BTreeMap<u64, RunResult> = Default::default();
-    let mut drift = Vec::new();
-    let mut unreadable = 0;
-    for d in dirs {
-        let r: Resolved = hauv_model::from_json_file(&d.join("spec.json"))?;
-        match &spec {
-            None => spec = Some(r.spec.clone()),
-            Some(s) if *s != r.spec => {
-                return Err(CliError::Input(format!(
-                    "{}: a different campaign spec than {}",
-                    d.display(),
-                    dirs[0].display()
-                )));
-            }
-            _ => {}
-        }
-        match count {
-            None => count = Some(r.shard.count),
-            Some(n) if n != r.shard.count => {
-                return Err(CliError::Input(format!(
-                    "{}: shard {}/{}, but {} is one of {n} shards: the shards of one campaign share N",
-                    d.display(),
-                    r.shard.k,
-                    r.shard.count,
-                    dirs[0].display()
-                )));
-            }
-            _ => {}
-        }
-        if let Some(first) = shards.insert(r.shard.k, d) {
-            return Err(CliError::Input(format!(
-                "{} and {} are both shard {}/{}",
-                first.display(),
-                d.display(),
-                r.shard.k,
-                r.shard.count
-            )));
-        }
-        let p = d.join("runs.jsonl");
-        let owner = Owner {
-            runs: r.spec.runs as u64,
-            shard: r.shard,
-        };
-        let read = read_runs_of(&p, Some(owner)).map_err(input_io(&p))?;
-        for e in &read.errors {
-            eprintln!(
-                "hauv: warning: {}: {e} (left out of the merge)",
-                p.display()
-            );
-        }
-        unreadable += read.bad_lines;
-        for r in read.runs {
-            // shards own disjoint runs, so no run comes twice
-            all.insert(r.index, r);
-        }
-        let dp = d.join("drift.json");
-        if r.shard.k == 0 && dp.exists() {
-            drift = read_drift(&dp)?;
-        }
-    }
-    let spec = spec.ok_or_else(|| CliError::Input("merge: no directory".into()))?;
-    let runs: Vec<RunResult> = all.into_values().collect();
-    let missing = missing_runs(&runs, spec.runs as u64, Shard::ALL);
-    if !missing.is_empty() {
-        let n = count.unwrap_or(1);
-        let absent: Vec<String> = (0..n)
-            .filter(|k| !shards.contains_key(k))
-            .map(|k| format!("{k}/{n}"))
-            .collect();
-        let first: Vec<String> = missing.iter().take(10).map(|i| i.to_string()).collect();
-        let what = format!(
-            "{} of {} runs missing (runs {}{}){}{}",
-            missing.len(),
-            spec.runs,
-            first.join(", "),
-            if missing.len() > 10 { ", …" } else { "" },
-            if absent.is_empty() {
-                String::new()
-            } else {
-                format!("; shards not given: {}", absent.join(", "))
-            },
-            if unreadable > 0 {
-                format!("; {unreadable} unreadable line(s)")
-            } else {
-                String::new()
-            }
-        );
+    let merged = store::merge_shards(dirs, &mut |p, e| {
+        eprintln!(
+            "hauv: warning: {}: {e} (left out of the merge)",
+            p.display()
+        )
+    })?;
+    if let Some(what) = merged.incomplete() {
         if !allow_incomplete {
             return Err(CliError::Input(format!(
                 "merge: the campaign is incomplete: {what} (finish the shards with --resume, or pass --allow-incomplete)"
@@ -563,28 +393,25 @@ fn merge(dirs: &[PathBuf], out: &Path, allow_incomplete: bool) -> Result<(), Cli
         eprintln!("hauv: warning: merge: {what}; listed in campaign.json's `missing`");
     }
     let mut dir = hauv_report::OutputDir::claim(out, false).map_err(report)?;
-    let resolved = Resolved {
-        spec: spec.clone(),
-        shard: Shard::ALL,
-    };
-    dir.put(
-        "spec.json",
-        &serde_json::to_string_pretty(&resolved).expect("serialisable"),
-    )?;
-    let lines: String = runs
-        .iter()
-        .map(|r| serde_json::to_string(r).expect("serialisable") + "\n")
-        .collect();
-    dir.put("runs.jsonl", &lines)?;
-    if !drift.is_empty() {
+    dir.put(store::SPEC_FILE, &merged.shard_spec().to_json())?;
+    dir.put(store::RUNS_FILE, &store::runs_jsonl(&merged.runs))?;
+    if !merged.drift.is_empty() {
         dir.put(
-            "drift.json",
-            &serde_json::to_string_pretty(&drift).expect("serialisable"),
+            store::DRIFT_FILE,
+            &serde_json::to_string_pretty(&merged.drift).expect("serialisable"),
         )?;
     }
     // campaigns fly the built-in Fòlaga (the replays are resolved on it)
     let params = hauv_model::ValidParams::folaga();
-    let summary = finish(&mut dir, &spec, runs, unreadable, missing, drift, &params)?;
+    let summary = finish(
+        &mut dir,
+        &merged.spec,
+        merged.runs,
+        merged.unreadable,
+        merged.missing,
+        merged.drift,
+        &params,
+    )?;
     dir.commit().map_err(report)?;
     super::print_stdout(&headline(&summary, out))
 }
