@@ -261,14 +261,22 @@ pub fn verify<'py>(
         samples,
         seed,
         search_steps,
+        ..Default::default()
     };
-    hauv_verify::limits::set_stop_flag(&VERIFY_STOP);
+    // a run of its own, stopped by the flag this thread raises on Ctrl-C
+    let ctx = std::sync::Arc::new(hauv_verify::limits::RunContext::new(
+        settings.max_work,
+        settings.max_run_work,
+        Some(&VERIFY_STOP),
+    ));
     VERIFY_STOP.store(false, Ordering::Relaxed);
     let mut interrupted: Option<PyErr> = None;
     // the checker runs on its own thread; this one polls for Ctrl-C and raises its stop flag
     let report = py.detach(|| {
         std::thread::scope(|s| {
-            let h = s.spawn(|| hauv_verify::run(&prog, &settings, &only));
+            let h = s.spawn(|| {
+                hauv_verify::limits::within(&ctx, || hauv_verify::run(&prog, &settings, &only))
+            });
             while !h.is_finished() {
                 std::thread::sleep(POLL / 5);
                 if let Err(e) = Python::attach(|py| py.check_signals()) {
@@ -288,7 +296,7 @@ pub fn verify<'py>(
             "the checker stopped on an internal error (a defect: please report it)",
         )
     })?;
-    if report.cut_short || hauv_verify::limits::run_over_budget() {
+    if report.cut_short {
         return Err(err_with_field::<crate::convert::InputError>(
             py,
             "the run exceeds the total work limit (check fewer samples)".into(),

@@ -77,6 +77,14 @@ pub struct Settings {
     pub seed: u64,
     /// Hill-climbing steps per start for inequalities.
     pub search_steps: usize,
+    /// Budget of one evaluation (the claims of one group at one sample), in elementary
+    /// operations ([`crate::limits::DEFAULT_MAX_WORK`]; `hauv verify --max-work`): past it the
+    /// evaluation is an error naming the place.
+    pub max_work: u64,
+    /// Budget of the whole run, every claim at every sample
+    /// ([`crate::limits::DEFAULT_MAX_RUN_WORK`]; `--max-total-work`): past it the run stops and
+    /// [`crate::report::Report::cut_short`] says so.
+    pub max_run_work: u64,
 }
 
 impl Default for Settings {
@@ -85,6 +93,8 @@ impl Default for Settings {
             samples: 2000,
             seed: 1,
             search_steps: 400,
+            max_work: crate::limits::DEFAULT_MAX_WORK,
+            max_run_work: crate::limits::DEFAULT_MAX_RUN_WORK,
         }
     }
 }
@@ -474,7 +484,7 @@ const CHUNKS: usize = 16;
 /// assert!(r.iter().all(|forms| forms[0].holds()));
 /// ```
 pub fn check_unit(unit: &Unit, claims: &[&Claim], set: &Settings) -> Vec<Vec<FloatResult>> {
-    crate::limits::on_eval_threads(|| check_unit_here(unit, claims, set))
+    crate::limits::within_settings(set, || check_unit_here(unit, claims, set))
 }
 
 /// The body of [`check_unit`], on the evaluation threads.

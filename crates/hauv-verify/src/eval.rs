@@ -104,6 +104,24 @@ impl<'a, M: Mat> Env<'a, M> {
         }
     }
 
+    /// The environment with an evaluation budget of `n` operations instead of the current
+    /// run's ([`crate::limits::max_work`]).
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_verify::{eval::Env, sample::{draw_sample, rng_for}, value::Value};
+    /// let unit = hauv_verify::load_text("t.hauv", "symbol x : vec3 in [-2, 2]\nclaim c \"twice\": x + x = 2 * x\n").unwrap();
+    /// let s = draw_sample(&mut rng_for(1, "e"), &unit.symbols);
+    /// let t = &unit.claims[0].printed.relation.terms[0];
+    /// // x, x and their sum: 9 operations
+    /// assert!(Env::<Value>::new(&s, &unit.lets).with_max_work(9).eval(t).is_ok());
+    /// assert!(Env::<Value>::new(&s, &unit.lets).with_max_work(8).eval(t).is_err());
+    /// ```
+    pub fn with_max_work(mut self, n: u64) -> Self {
+        self.budget = n;
+        self
+    }
+
     /// Operations charged so far (scalar jet operations of every evaluation in this
     /// environment).
     pub fn work(&self) -> u64 {

@@ -6,7 +6,8 @@
 //! hostile or mistaken file gets a clear error instead of a stack overflow, an allocation
 //! failure or a computation that does not end.
 
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 /// Deepest expression accepted: nested parentheses, unary signs and operator chains (`a + b +
 /// c` is two levels) each count. Parsing and evaluation recurse once per level.
@@ -27,96 +28,178 @@ pub const MAX_FILE_BYTES: u64 = hauv_model::MAX_INPUT_BYTES;
 /// thousand times the costliest evaluation of the transcription (fewer than 10⁴).
 pub const DEFAULT_MAX_WORK: u64 = 10_000_000;
 
-static MAX_WORK: AtomicU64 = AtomicU64::new(DEFAULT_MAX_WORK);
-
 /// Default budget of a whole run (every claim at every sample, float mode), in the same
 /// operations: 2·10¹⁰, about 100 s of jet arithmetic here; the built-in transcription at the
 /// report's 10⁴ samples uses under 10⁹. Past it the run stops and the command says so
 /// (`hauv verify --max-total-work`).
 pub const DEFAULT_MAX_RUN_WORK: u64 = 20_000_000_000;
 
-static MAX_RUN_WORK: AtomicU64 = AtomicU64::new(DEFAULT_MAX_RUN_WORK);
-static RUN_WORK: AtomicU64 = AtomicU64::new(0);
-static STOP: std::sync::OnceLock<&'static std::sync::atomic::AtomicBool> =
-    std::sync::OnceLock::new();
-
-/// Sets the work budget of a whole run ([`DEFAULT_MAX_RUN_WORK`]) for the process.
+/// The budgets of one run and what stops it: the evaluation budget each [`crate::eval::Env`]
+/// gets, the run's budget with the work charged to it so far, and a stop flag (raised by a
+/// signal handler). [`crate::Settings`] carries the two budgets; [`within`] makes a context
+/// the one its evaluation threads use, so that two runs in one process (two tests, two Python
+/// threads) never share a budget or a count.
 ///
 /// # Example
 /// ```
-/// let before = hauv_verify::limits::max_run_work();
-/// hauv_verify::limits::set_max_run_work(5);
-/// assert_eq!(hauv_verify::limits::max_run_work(), 5);
-/// hauv_verify::limits::set_max_run_work(before);
+/// use hauv_verify::limits::RunContext;
+/// use std::sync::atomic::AtomicBool;
+/// static STOP: AtomicBool = AtomicBool::new(false);
+/// let ctx = RunContext::new(1_000, 5, Some(&STOP));
+/// assert!(!ctx.should_stop());
+/// STOP.store(true, std::sync::atomic::Ordering::Relaxed);
+/// assert!(ctx.should_stop());
 /// ```
-pub fn set_max_run_work(n: u64) {
-    MAX_RUN_WORK.store(n.max(1), Ordering::Relaxed);
+#[derive(Debug)]
+pub struct RunContext {
+    max_work: u64,
+    max_run_work: u64,
+    stop: Option<&'static AtomicBool>,
+    used: AtomicU64,
 }
 
-/// The work budget of a whole run.
-pub fn max_run_work() -> u64 {
-    MAX_RUN_WORK.load(Ordering::Relaxed)
+impl RunContext {
+    /// A context with these budgets (each at least 1) and stop flag, nothing charged yet.
+    pub fn new(max_work: u64, max_run_work: u64, stop: Option<&'static AtomicBool>) -> Self {
+        RunContext {
+            max_work: max_work.max(1),
+            max_run_work: max_run_work.max(1),
+            stop,
+            used: AtomicU64::new(0),
+        }
+    }
+
+    /// The context of a run with `settings`' budgets and no stop flag.
+    pub fn for_settings(settings: &crate::Settings) -> Self {
+        RunContext::new(settings.max_work, settings.max_run_work, None)
+    }
+
+    /// The budget of one evaluation.
+    pub fn max_work(&self) -> u64 {
+        self.max_work
+    }
+
+    /// The budget of the whole run.
+    pub fn max_run_work(&self) -> u64 {
+        self.max_run_work
+    }
+
+    /// Work charged to the run so far.
+    pub fn used(&self) -> u64 {
+        self.used.load(Ordering::Relaxed)
+    }
+
+    /// Whether the run's work exceeds its budget.
+    pub fn over_budget(&self) -> bool {
+        self.used() > self.max_run_work
+    }
+
+    /// Whether the checker should stop at the next sample: the stop flag is raised, or the
+    /// run is over its budget.
+    pub fn should_stop(&self) -> bool {
+        self.stop.is_some_and(|f| f.load(Ordering::Relaxed)) || self.over_budget()
+    }
+
+    fn charge(&self, n: u64) {
+        self.used.fetch_add(n, Ordering::Relaxed);
+    }
+
+    /// Whether a run with `settings` can go on in this context (the same budgets): then a
+    /// nested check joins the run instead of starting another.
+    fn serves(&self, settings: &crate::Settings) -> bool {
+        self.max_work == settings.max_work && self.max_run_work == settings.max_run_work
+    }
 }
 
-/// Work done by the current run so far (reset by [`crate::report::run`]).
-pub fn run_work() -> u64 {
-    RUN_WORK.load(Ordering::Relaxed)
+thread_local! {
+    static CONTEXT: std::cell::RefCell<Option<Arc<RunContext>>> =
+        const { std::cell::RefCell::new(None) };
 }
 
-/// Starts counting a new run's work.
-pub fn reset_run_work() {
-    RUN_WORK.store(0, Ordering::Relaxed);
+fn current() -> Option<Arc<RunContext>> {
+    CONTEXT.with(|c| c.borrow().clone())
 }
 
-/// Adds one evaluation's work to the run's.
-pub fn charge_run(n: u64) {
-    RUN_WORK.fetch_add(n, Ordering::Relaxed);
-}
-
-/// A flag that, once set (by a signal handler), makes the checker stop at the next sample.
-/// Set once per process; later calls are ignored.
-pub fn set_stop_flag(flag: &'static std::sync::atomic::AtomicBool) {
-    let _ = STOP.set(flag);
-}
-
-/// Whether the checker should stop at the next sample: the stop flag is raised, or the run's
-/// work exceeds [`max_run_work`].
+/// The evaluation budget of the current thread's run ([`DEFAULT_MAX_WORK`] outside any).
 ///
 /// # Example
 /// ```
-/// hauv_verify::limits::reset_run_work();
-/// assert!(!hauv_verify::limits::should_stop());
-/// ```
-pub fn should_stop() -> bool {
-    STOP.get().is_some_and(|f| f.load(Ordering::Relaxed)) || run_over_budget()
-}
-
-/// Whether the run's work exceeds its budget.
-pub fn run_over_budget() -> bool {
-    run_work() > max_run_work()
-}
-
-/// The current work budget per evaluation (see [`set_max_work`]).
-///
-/// # Example
-/// ```
-/// assert!(hauv_verify::limits::max_work() > 0);
+/// use hauv_verify::limits::{DEFAULT_MAX_WORK, RunContext, max_work, within};
+/// assert_eq!(max_work(), DEFAULT_MAX_WORK);
+/// let ctx = std::sync::Arc::new(RunContext::new(1_000, 10, None));
+/// assert_eq!(within(&ctx, max_work), 1_000);
 /// ```
 pub fn max_work() -> u64 {
-    MAX_WORK.load(Ordering::Relaxed)
+    current().map_or(DEFAULT_MAX_WORK, |c| c.max_work)
 }
 
-/// Sets the work budget per evaluation for the whole process (`hauv verify --max-work`).
+/// Adds one evaluation's work to the current run's (nothing outside a run).
+pub(crate) fn charge_run(n: u64) {
+    if let Some(c) = current() {
+        c.charge(n);
+    }
+}
+
+/// Whether the current run should stop at the next sample ([`RunContext::should_stop`];
+/// never outside a run).
+pub(crate) fn should_stop() -> bool {
+    current().is_some_and(|c| c.should_stop())
+}
+
+/// Runs `f` with `ctx` as the run of every thread it evaluates on: on a pool of
+/// [`EVAL_STACK_BYTES`] threads as [`on_eval_threads`] builds, or directly when the current
+/// thread already runs `ctx`. Wrap loading and checking in it to give them a stop flag or
+/// budgets other than the [`crate::Settings`] ones; a check inside whose settings have the
+/// same budgets joins `ctx` (its work is charged there, its flag stops it).
 ///
 /// # Example
 /// ```
-/// let before = hauv_verify::limits::max_work();
-/// hauv_verify::limits::set_max_work(1_000);
-/// assert_eq!(hauv_verify::limits::max_work(), 1_000);
-/// hauv_verify::limits::set_max_work(before);
+/// use hauv_verify::limits::{RunContext, within};
+/// use std::sync::Arc;
+/// const SRC: &str = "symbol x : vec3 in [-2, 2]\nclaim c \"twice\": x + x = 2 * x\n";
+/// let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+/// let settings = hauv_verify::Settings { samples: 50, max_run_work: 100, ..Default::default() };
+/// let ctx = Arc::new(RunContext::for_settings(&settings));
+/// let report = within(&ctx, || hauv_verify::run(&prog, &settings, &[]));
+/// // 50 samples of 3-vector sums cost more than 100 operations: the run stops early
+/// assert!(report.cut_short && ctx.over_budget());
 /// ```
-pub fn set_max_work(n: u64) {
-    MAX_WORK.store(n.max(1), Ordering::Relaxed);
+pub fn within<R: Send>(ctx: &Arc<RunContext>, f: impl FnOnce() -> R + Send) -> R {
+    if current().is_some_and(|c| Arc::ptr_eq(&c, ctx)) {
+        return f();
+    }
+    let for_threads = ctx.clone();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(rayon::current_num_threads())
+        .stack_size(EVAL_STACK_BYTES)
+        .start_handler(move |_| {
+            ON_EVAL_THREAD.with(|c| c.set(true));
+            CONTEXT.with(|c| *c.borrow_mut() = Some(for_threads.clone()));
+        })
+        .build();
+    match pool {
+        Ok(pool) => pool.install(f),
+        // no threads to be had: evaluate here (the limits' depth then needs this thread's
+        // stack), in `ctx` until `f` returns
+        Err(_) => {
+            let before = CONTEXT.with(|c| c.replace(Some(ctx.clone())));
+            let r = f();
+            CONTEXT.with(|c| *c.borrow_mut() = before);
+            r
+        }
+    }
+}
+
+/// Runs `f` in the current run when it has `settings`' budgets, else in a new run of them
+/// ([`within`]): how [`crate::report::run`] and [`crate::check::check_unit`] start.
+pub(crate) fn within_settings<R: Send>(
+    settings: &crate::Settings,
+    f: impl FnOnce() -> R + Send,
+) -> R {
+    match current() {
+        Some(c) if c.serves(settings) => f(),
+        _ => within(&Arc::new(RunContext::for_settings(settings)), f),
+    }
 }
 
 /// Stack of each thread the checker evaluates on: [`MAX_EVAL_DEPTH`] nested evaluator frames
@@ -132,9 +215,12 @@ thread_local! {
 
 /// Runs `f` on a rayon pool of as many threads as the current one (so `--threads` and
 /// `RAYON_NUM_THREADS` still decide), each with an [`EVAL_STACK_BYTES`] stack; directly when
-/// already on such a thread. [`crate::report::run`], [`crate::check::check_unit`] and
-/// [`crate::exact::check_program`] / [`crate::exact::check_claim`] evaluate through it; call it around your own use of
-/// [`crate::eval::Env::eval`] on programs that nest deeply.
+/// already on such a thread (in that thread's run). Started here, the evaluations are a run of
+/// their own with the default budgets ([`RunContext`]; [`within`] gives others).
+/// [`crate::exact::check_program`] and [`crate::exact::check_claim`] evaluate through it
+/// ([`crate::report::run`] and [`crate::check::check_unit`] through [`within`], in a run of
+/// their settings' budgets); call it around your own use of [`crate::eval::Env::eval`] on
+/// programs that nest deeply.
 ///
 /// # Example
 /// ```
@@ -147,16 +233,9 @@ pub fn on_eval_threads<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     if ON_EVAL_THREAD.with(|c| c.get()) {
         return f();
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(rayon::current_num_threads())
-        .stack_size(EVAL_STACK_BYTES)
-        .start_handler(|_| ON_EVAL_THREAD.with(|c| c.set(true)))
-        .build();
-    match pool {
-        Ok(pool) => pool.install(f),
-        // no threads to be had: evaluate here (the limits' depth then needs this thread's stack)
-        Err(_) => f(),
-    }
+    // a run of its own, with the default budgets
+    let ctx = RunContext::new(DEFAULT_MAX_WORK, DEFAULT_MAX_RUN_WORK, None);
+    within(&Arc::new(ctx), f)
 }
 
 /// Runs `f` on one thread with an [`EVAL_STACK_BYTES`] stack (directly when already on one):
@@ -173,12 +252,14 @@ pub fn with_eval_stack<R: Send>(f: impl FnOnce() -> R + Send) -> R {
         return f();
     }
     let mut slot = Some(f);
+    let ctx = current();
     let ran = std::thread::scope(|s| {
         let slot = &mut slot;
         std::thread::Builder::new()
             .stack_size(EVAL_STACK_BYTES)
             .spawn_scoped(s, move || {
                 ON_EVAL_THREAD.with(|c| c.set(true));
+                CONTEXT.with(|c| *c.borrow_mut() = ctx);
                 slot.take().map(|f| f())
             })
             .ok()

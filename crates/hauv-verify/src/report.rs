@@ -273,13 +273,17 @@ pub struct Report {
     /// about the Fòlaga's model, not about the claims checked, so [`run`] leaves it out and
     /// [`Report::with_quasi_static_gap`] adds it (the CLI does for the built-in transcriptions).
     pub gap: Option<Vec<GapRow>>,
-    /// The run stopped before every sample was checked ([`crate::limits::should_stop`]: a
-    /// signal, or the run's work budget): its verdicts are not a report of the claims.
+    /// The run stopped before every sample was checked ([`crate::limits::RunContext::should_stop`]:
+    /// its stop flag, or its work budget, [`Settings::max_run_work`]): its verdicts are not a
+    /// report of the claims.
     pub cut_short: bool,
 }
 
 /// Checks every claim (or those whose ID is in `only`, or starts with an entry followed by a
-/// dot), in parallel; the result does not depend on the thread count.
+/// dot), in parallel; the result does not depend on the thread count. The run has the
+/// settings' budgets; to stop it from outside (a signal), run it
+/// [`within`](crate::limits::within) a [`RunContext`](crate::limits::RunContext) with a stop
+/// flag.
 ///
 /// # Example
 /// ```
@@ -302,8 +306,7 @@ pub struct Report {
 /// assert_eq!(only.claims.len(), 1);
 /// ```
 pub fn run(prog: &Program, settings: &Settings, only: &[String]) -> Report {
-    crate::limits::reset_run_work();
-    crate::limits::on_eval_threads(|| run_here(prog, settings, only))
+    crate::limits::within_settings(settings, || run_here(prog, settings, only))
 }
 
 /// The body of [`run`], on the evaluation threads.

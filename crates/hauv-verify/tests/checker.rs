@@ -88,6 +88,7 @@ fn check(body: &str, samples: usize, seed: u64) -> hauv_verify::ClaimReport {
             samples,
             seed,
             search_steps: 200,
+            ..Default::default()
         },
         &[],
     );

@@ -13,6 +13,7 @@ fn check(header: &str, claims: &str, samples: usize) -> Vec<hauv_verify::ClaimRe
         samples,
         seed: 5,
         search_steps: 200,
+        ..Default::default()
     };
     run(&Program { units: vec![unit] }, &settings, &[]).claims
 }

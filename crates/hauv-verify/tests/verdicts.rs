@@ -13,6 +13,7 @@ fn report(text: &str, samples: usize) -> hauv_verify::Report {
             samples,
             seed: 3,
             search_steps: 100,
+            ..Default::default()
         },
         &[],
     )

@@ -1,12 +1,13 @@
 //! The evaluator's work accounting, operation by operation: every node charges the size of
-//! its value, and a product of two non-scalars also charges rows × inner × columns. The
-//! budget is process-wide (`--max-work`), so this binary holds one test.
+//! its value, and a product of two non-scalars also charges rows × inner × columns; and the
+//! budgets belong to a run, not to the process: two runs side by side keep their own.
 
 use hauv_verify::eval::Env;
-use hauv_verify::limits::{max_work, set_max_work};
+use hauv_verify::limits::{DEFAULT_MAX_WORK, RunContext, max_work, within};
 use hauv_verify::load_text;
 use hauv_verify::sample::{draw_sample, rng_for};
 use hauv_verify::value::Value;
+use std::sync::Arc;
 
 #[test]
 fn work_is_charged_per_entry_and_per_product_and_the_budget_is_inclusive() {
@@ -31,22 +32,70 @@ claim m \"matrices\": A * B = A + B = 2 * A = A * 2
         (1, 2, 19),
         (1, 3, 19),
     ];
-    let before = max_work();
     for (c, t, work) in cases {
-        set_max_work(work);
-        let env: Env<'_, Value> = Env::new(&s, &unit.lets);
+        // the run's budget, as `--max-work` sets it
+        let ctx = Arc::new(RunContext::new(work, u64::MAX, None));
+        let env_ok = within(&ctx, || {
+            let env: Env<'_, Value> = Env::new(&s, &unit.lets);
+            env.eval(term(c, t)).is_ok()
+        });
+        assert!(
+            env_ok,
+            "term {}: {work} operations fit (the run's budget)",
+            t + 1
+        );
+        let env: Env<'_, Value> = Env::new(&s, &unit.lets).with_max_work(work);
         assert!(
             env.eval(term(c, t)).is_ok(),
             "term {}: {work} operations fit",
             t + 1
         );
-        set_max_work(work - 1);
-        let env: Env<'_, Value> = Env::new(&s, &unit.lets);
+        let env: Env<'_, Value> = Env::new(&s, &unit.lets).with_max_work(work - 1);
         let e = env.eval(term(c, t)).unwrap_err().to_string();
         assert!(
             e.contains(&format!("work limit of {} operations", work - 1)),
             "{e}"
         );
     }
-    set_max_work(before);
+    // outside a run, the default
+    assert_eq!(max_work(), DEFAULT_MAX_WORK);
+}
+
+/// Two runs at once, one with a total budget too small for it: it is cut short, the other
+/// is not (with one process-wide count, the first run's work would stop the second).
+#[test]
+fn two_runs_side_by_side_keep_their_own_budgets() {
+    const SRC: &str = "symbol x : vec3 in [-2, 2]
+claim c \"twice\": x + x = 2 * x
+";
+    let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    let small = hauv_verify::Settings {
+        samples: 400,
+        max_run_work: 1000,
+        ..Default::default()
+    };
+    let full = hauv_verify::Settings {
+        samples: 400,
+        ..Default::default()
+    };
+    let (a, b) = std::thread::scope(|sc| {
+        let a = sc.spawn(|| hauv_verify::run(&prog, &small, &[]));
+        let b = sc.spawn(|| hauv_verify::run(&prog, &full, &[]));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    assert!(a.cut_short, "400 samples of ≈ 20 operations exceed 1000");
+    assert!(!b.cut_short);
+    assert_eq!(b.claims[0].printed.float.evaluated, 400);
+    // the same settings again: a fresh count (the first run's work is not carried over)
+    assert!(!hauv_verify::run(&prog, &full, &[]).cut_short);
+    // a stop flag raised before the run stops it at its first sample
+    static STOP: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(true);
+    let ctx = Arc::new(RunContext::new(
+        full.max_work,
+        full.max_run_work,
+        Some(&STOP),
+    ));
+    let r = within(&ctx, || hauv_verify::run(&prog, &full, &[]));
+    assert!(r.cut_short && r.claims[0].printed.float.evaluated == 0);
+    assert_eq!(ctx.used(), 0);
 }

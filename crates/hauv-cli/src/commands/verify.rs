@@ -88,9 +88,16 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "--max-total-work: expected at least 1".into(),
         ));
     }
-    hauv_verify::limits::set_max_work(args.max_work);
-    hauv_verify::limits::set_max_run_work(args.max_total_work);
-    hauv_verify::limits::set_stop_flag(crate::signals::stop_flag());
+    // one run: the budgets of the flags, stopped by a signal; loading and checking share it
+    let ctx = std::sync::Arc::new(hauv_verify::limits::RunContext::new(
+        args.max_work,
+        args.max_total_work,
+        Some(crate::signals::stop_flag()),
+    ));
+    hauv_verify::limits::within(&ctx, || load_and_check(args))
+}
+
+fn load_and_check(args: &Args) -> Result<(), CliError> {
     let prog = if args.dirs.is_empty() {
         hauv_verify::builtin()
     } else {
@@ -113,6 +120,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         samples: args.samples,
         seed: args.seed,
         search_steps: args.search_steps,
+        max_work: args.max_work,
+        max_run_work: args.max_total_work,
     };
     let report = hauv_verify::run(&prog, &settings, &args.only);
     // the quasi-static gap is about the Fòlaga's model, so it joins the built-in report only
@@ -126,10 +135,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "interrupted: no verdict is written".into(),
         ));
     }
-    if report.cut_short || hauv_verify::limits::run_over_budget() {
+    if report.cut_short {
         return Err(CliError::Input(format!(
             "the run exceeds the total work limit of {} operations (every claim at every sample; raise it with --max-total-work, or check fewer --samples): no verdict is written",
-            hauv_verify::limits::max_run_work()
+            args.max_total_work
         )));
     }
     if let Some(p) = &args.json {
