@@ -279,7 +279,9 @@ impl Allocator {
         settings: AllocSettings,
         ts: f64,
     ) -> Result<Self, AllocError> {
-        settings.validate().map_err(AllocError::Settings)?;
+        settings
+            .validate()
+            .map_err(|e| AllocError::Settings(e.to_string()))?;
         if !(ts.is_finite() && ts > 0.0) {
             return Err(AllocError::Settings(format!(
                 "sample time: expected > 0, found {ts}"

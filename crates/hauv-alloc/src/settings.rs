@@ -1,5 +1,7 @@
 //! Weights, penalties, horizon and solver budget of the allocation.
 
+use hauv_model::FieldError;
+
 /// Settings of [`crate::Allocator`]; [`AllocSettings::default`] is what the `allocation`
 /// actuation mode uses, each number with its reason.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -81,20 +83,26 @@ impl AllocSettings {
     /// let mut s = hauv_alloc::AllocSettings::default();
     /// assert!(s.validate().is_ok());
     /// s.horizon = -1.0;
-    /// assert!(s.validate().unwrap_err().contains("horizon"));
+    /// assert_eq!(s.validate().unwrap_err().field, "horizon");
     /// ```
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         if let Some(i) = self
             .weights
             .iter()
             .position(|w| !(w.is_finite() && *w >= 0.0))
         {
-            return Err(format!("weights[{i}]: expected a finite weight ≥ 0"));
+            return Err(FieldError::new(
+                format!("weights[{i}]"),
+                "expected a finite weight ≥ 0",
+            ));
         }
         if let Some(i) = self.weights.iter().position(|w| *w > MAX_WEIGHT) {
-            return Err(format!(
-                "weights[{i}]: expected at most {MAX_WEIGHT:e} (a reach of 1 mN), found {}",
-                self.weights[i]
+            return Err(FieldError::new(
+                format!("weights[{i}]"),
+                format!(
+                    "expected at most {MAX_WEIGHT:e} (a reach of 1 mN), found {}",
+                    self.weights[i]
+                ),
             ));
         }
         for (name, v) in [
@@ -104,7 +112,10 @@ impl AllocSettings {
             ("filter_time", self.filter_time),
         ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!("{name}: expected a positive number, found {v}"));
+                return Err(FieldError::new(
+                    name,
+                    format!("expected a positive number, found {v}"),
+                ));
             }
         }
         for (name, v) in [
@@ -112,20 +123,26 @@ impl AllocSettings {
             ("eps_penalty", self.eps_penalty),
         ] {
             if !(MIN_PENALTY..=MAX_WEIGHT).contains(&v) {
-                return Err(format!(
-                    "{name}: expected {MIN_PENALTY:e} … {MAX_WEIGHT:e} (beyond, the QP's weights span more than clarabel's tolerances resolve), found {v}"
+                return Err(FieldError::new(
+                    name,
+                    format!(
+                        "expected {MIN_PENALTY:e} … {MAX_WEIGHT:e} (beyond, the QP's weights span more than clarabel's tolerances resolve), found {v}"
+                    ),
                 ));
             }
         }
         for (name, v) in [("horizon", self.horizon), ("filter_time", self.filter_time)] {
             if v > MAX_TIME {
-                return Err(format!(
-                    "{name}: expected at most {MAX_TIME} s (an hour: the slowest ε-actuator crosses its range in minutes), found {v}"
+                return Err(FieldError::new(
+                    name,
+                    format!(
+                        "expected at most {MAX_TIME} s (an hour: the slowest ε-actuator crosses its range in minutes), found {v}"
+                    ),
                 ));
             }
         }
         if self.max_iter == 0 || self.max_iter > 1000 {
-            return Err("max_iter: expected 1 … 1000".into());
+            return Err(FieldError::new("max_iter", "expected 1 … 1000"));
         }
         Ok(())
     }

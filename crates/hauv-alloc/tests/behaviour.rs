@@ -198,7 +198,7 @@ fn settings_are_validated_naming_the_field() {
         let mut s = AllocSettings::default();
         f(&mut s);
         let e = s.validate().unwrap_err();
-        assert!(e.starts_with(field), "{e}");
+        assert_eq!(e.field, field, "{e}");
         assert!(Allocator::new(&VehicleParams::folaga(), s, TS).is_err());
     };
     bad(&|s| s.weights[2] = -1.0, "weights[2]");

@@ -1,7 +1,7 @@
 //! Adaptive backstepping with Gaussian fuzzy compensation (Sec. IV, Eq. 8–16) and its
 //! Lyapunov bookkeeping.
 
-use hauv_model::fmt_num;
+use hauv_model::{FieldError, fmt_num};
 
 /// Most fuzzy rules per DOF accepted (the rule base is evaluated every sample; the paper uses 3).
 pub const MAX_RULES: usize = 64;
@@ -90,73 +90,81 @@ impl ControllerSettings {
     /// let mut s = hauv_control::ControllerSettings::default();
     /// assert!(s.validate().is_ok());
     /// s.k2[4] = 0.0;
-    /// assert_eq!(s.validate().unwrap_err(), "k2[4]: expected a positive gain, found 0");
+    /// let e = s.validate().unwrap_err();
+    /// assert_eq!((e.field.as_str(), e.reason.as_str()), ("k2[4]", "expected a positive gain, found 0"));
     /// ```
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         for (name, v) in [("k1", &self.k1), ("k2", &self.k2), ("kappa", &self.kappa)] {
             if let Some(i) = v.iter().position(|x| !(x.is_finite() && *x > 0.0)) {
-                return Err(format!(
-                    "{name}[{i}]: expected a positive gain, found {}",
-                    fmt_num(v[i])
+                return Err(FieldError::new(
+                    format!("{name}[{i}]"),
+                    format!("expected a positive gain, found {}", fmt_num(v[i])),
                 ));
             }
             // κ only shapes the integral action; K₁ and K₂ set ϱ, which needs the floor
             let lo = if name == "kappa" { 0.0 } else { MIN_GAIN };
             if let Some(i) = v.iter().position(|x| *x < lo || *x > MAX_GAIN) {
-                return Err(format!(
-                    "{name}[{i}]: expected a gain within [{}, {}] (a loop slower than days or faster than a microsecond), found {}",
-                    fmt_num(lo),
-                    fmt_num(MAX_GAIN),
-                    fmt_num(v[i])
+                return Err(FieldError::new(
+                    format!("{name}[{i}]"),
+                    format!(
+                        "expected a gain within [{}, {}] (a loop slower than days or faster than a microsecond), found {}",
+                        fmt_num(lo),
+                        fmt_num(MAX_GAIN),
+                        fmt_num(v[i])
+                    ),
                 ));
             }
         }
         if !(self.sample_time.is_finite() && self.sample_time > 0.0) {
-            return Err(format!(
-                "sample_time: expected > 0, found {}",
-                fmt_num(self.sample_time)
+            return Err(FieldError::new(
+                "sample_time",
+                format!("expected > 0, found {}", fmt_num(self.sample_time)),
             ));
         }
         let f = &self.fuzzy;
         if f.xi.len() > MAX_RULES {
-            return Err(format!(
-                "fuzzy.xi: at most {MAX_RULES} rules, found {} (the paper uses L = 3)",
-                f.xi.len()
+            return Err(FieldError::new(
+                "fuzzy.xi",
+                format!(
+                    "at most {MAX_RULES} rules, found {} (the paper uses L = 3)",
+                    f.xi.len()
+                ),
             ));
         }
         if f.xi.is_empty() || f.xi.len() != f.sigma.len() {
-            return Err(
-                "fuzzy.sigma: expected one width per centre in fuzzy.xi (at least one rule)".into(),
-            );
+            return Err(FieldError::new(
+                "fuzzy.sigma",
+                "expected one width per centre in fuzzy.xi (at least one rule)",
+            ));
         }
         if let Some(x) = f.xi.iter().find(|x| !x.is_finite()) {
-            return Err(format!(
-                "fuzzy.xi: expected finite centres, found {}",
-                fmt_num(*x)
+            return Err(FieldError::new(
+                "fuzzy.xi",
+                format!("expected finite centres, found {}", fmt_num(*x)),
             ));
         }
         if let Some(s) = f.sigma.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
-            return Err(format!(
-                "fuzzy.sigma: expected positive widths, found {}",
-                fmt_num(*s)
+            return Err(FieldError::new(
+                "fuzzy.sigma",
+                format!("expected positive widths, found {}", fmt_num(*s)),
             ));
         }
         if let Some(g) = f.gamma.iter().find(|g| !(g.is_finite() && **g >= 0.0)) {
-            return Err(format!(
-                "fuzzy.gamma: expected gains ≥ 0, found {}",
-                fmt_num(*g)
+            return Err(FieldError::new(
+                "fuzzy.gamma",
+                format!("expected gains ≥ 0, found {}", fmt_num(*g)),
             ));
         }
         if !(f.sigma_mod.is_finite() && f.sigma_mod >= 0.0) {
-            return Err(format!(
-                "fuzzy.sigma_mod: expected ≥ 0, found {}",
-                fmt_num(f.sigma_mod)
+            return Err(FieldError::new(
+                "fuzzy.sigma_mod",
+                format!("expected ≥ 0, found {}", fmt_num(f.sigma_mod)),
             ));
         }
         if let Some(b) = f.beta_box.filter(|b| !(b.is_finite() && *b > 0.0)) {
-            return Err(format!(
-                "fuzzy.beta_box: expected > 0, found {}",
-                fmt_num(b)
+            return Err(FieldError::new(
+                "fuzzy.beta_box",
+                format!("expected > 0, found {}", fmt_num(b)),
             ));
         }
         Ok(())

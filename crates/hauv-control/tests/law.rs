@@ -598,7 +598,7 @@ fn settings_are_validated_field_by_field() {
         let mut s = ok.clone();
         f(&mut s);
         let e = s.validate().expect_err(field);
-        assert!(e.contains(field), "{e} should name {field}");
+        assert_eq!(e.field, field, "{e} should name {field}");
     };
     let good = |f: &dyn Fn(&mut ControllerSettings)| {
         let mut s = ok.clone();

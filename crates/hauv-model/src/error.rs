@@ -97,6 +97,46 @@ impl InputError {
     }
 }
 
+/// A value that breaks a rule, named by the field that holds it: what the settings'
+/// `validate` methods return (`ControllerSettings`, `AllocSettings`), so that a caller that
+/// nests them — a mission's `controller` and `allocation` — names the field by its whole path
+/// ([`FieldError::within`]) without reading it back out of a message.
+///
+/// # Example
+/// ```
+/// use hauv_model::FieldError;
+/// let e = FieldError::new("k2[4]", "expected a positive gain, found 0");
+/// assert_eq!(e.to_string(), "k2[4]: expected a positive gain, found 0");
+/// assert_eq!(e.within("controller").field, "controller.k2[4]");
+/// ```
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("{field}: {reason}")]
+pub struct FieldError {
+    /// The field's name as it is spelled in the JSON file (e.g. `fuzzy.sigma`, `weights[2]`).
+    pub field: String,
+    /// What is wrong and what was expected.
+    pub reason: String,
+}
+
+impl FieldError {
+    /// The error of `field`.
+    pub fn new(field: impl Into<String>, reason: impl Into<String>) -> Self {
+        FieldError {
+            field: field.into(),
+            reason: reason.into(),
+        }
+    }
+
+    /// The same error seen from the settings that hold these: `field` becomes
+    /// `outer.field`.
+    pub fn within(self, outer: &str) -> Self {
+        FieldError {
+            field: format!("{outer}.{}", self.field),
+            reason: self.reason,
+        }
+    }
+}
+
 /// Defines the error type of one kind of input: a rule violated by a field (`Invalid`), or
 /// the file itself unreadable (`Input`). Used for [`ParamError`] and [`StateError`] here and
 /// for the mission and campaign-spec errors of `hauv-sim` and `hauv-campaign`.
@@ -123,6 +163,15 @@ macro_rules! input_error {
         }
 
         impl $name {
+            #[doc = concat!("The error of a field of the ", $what, " read from `source_name`.")]
+            pub fn invalid(source_name: &str, e: $crate::FieldError) -> Self {
+                $name::Invalid {
+                    source_name: source_name.into(),
+                    field: e.field,
+                    reason: e.reason,
+                }
+            }
+
             /// The field the error is about, if any.
             pub fn field(&self) -> Option<&str> {
                 match self {

@@ -68,7 +68,7 @@ pub use current::{
     SeaCurrent, current_force_body, current_velocity_body, current_wrench, wrench_at,
 };
 pub use envelope::{broadside_ascent_limit, heave_pitch_boundary, heave_pitch_growth};
-pub use error::{InputError, ModelError, ParamError, StateError};
+pub use error::{FieldError, InputError, ModelError, ParamError, StateError};
 pub use hydro::{
     coriolis_added_mass, coriolis_force, coriolis_from_mass, coriolis_jacobian, damping,
     damping_force, damping_jacobian, lamb_k_factors,

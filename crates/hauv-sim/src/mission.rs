@@ -442,17 +442,15 @@ impl Mission {
             }
         }
         check_current(src, &self.current)?;
-        self.allocation.validate().map_err(|e| {
-            let (field, why) = e.split_once(": ").unwrap_or(("allocation", &e));
-            bad(src, &format!("allocation.{field}"), why.into())
-        })?;
+        self.allocation
+            .validate()
+            .map_err(|e| MissionError::invalid(src, e.within("allocation")))?;
         if self.start[4].cos() < 0.5 {
             return Err(bad(src, "start", "pitch must be within ±60°".into()));
         }
-        self.controller.validate().map_err(|e| {
-            let (field, why) = e.split_once(": ").unwrap_or(("controller", &e));
-            bad(src, &format!("controller.{field}"), why.into())
-        })?;
+        self.controller
+            .validate()
+            .map_err(|e| MissionError::invalid(src, e.within("controller")))?;
         let s = &self.sim;
         let ts = self.controller.sample_time;
         if !(s.dt.is_finite() && s.dt > 0.0 && s.dt <= ts) {
