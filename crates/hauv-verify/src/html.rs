@@ -8,7 +8,7 @@ use crate::exact::ExactVerdict;
 use crate::mathml::{Names, relation_in, stands_for};
 use crate::program::{Program, Unit};
 use crate::report::{ClaimReport, Report};
-use crate::verdict::{Form, FormResult};
+use crate::verdict::{Form, FormResult, RuleText};
 use maud::{DOCTYPE, Markup, PreEscaped, html};
 
 const STYLE: &str = "
@@ -158,6 +158,7 @@ pub fn html(report: &Report, prog: &Program) -> String {
     let reading = count(&|c| c.holding_reading().is_some());
     let inconclusive = count(&|c| c.printed.float.outcome == Outcome::Inconclusive);
     let ast = |id: &str| prog.claims().find(|(_, c)| c.id == id);
+    let rule = RuleText::new();
     let page = html! {
         (DOCTYPE)
         html lang="en" {
@@ -187,10 +188,10 @@ pub fn html(report: &Report, prog: &Program) -> String {
                     h3 { "How to read it" }
                     p {
                         "Each claim is evaluated at random points with exact time derivatives (Taylor jets). "
-                        strong { "On float samples" } ": a sample fails beyond a relative residual of 1e-8; a claim "
+                        strong { "On float samples" } ": a sample fails beyond a relative residual of " (rule.fail) "; a claim "
                         em { "fails" } " if one does, is " em { "inconclusive" } " when too many samples were rejected, too few were valid, or a strict inequality tied within rounding, and "
                         em { "holds" } " otherwise. "
-                        strong { "Exact" } ": the claim is evaluated in prime fields GF(p), a fresh random prime p of [2⁶⁰, 2⁶¹) at every point, derivatives included; an identity that holds at every field point tried is "
+                        strong { "Exact" } ": the claim is evaluated in prime fields GF(p), a fresh random prime p of " (rule.primes) " at every point, derivatives included; an identity that holds at every field point tried is "
                         em { "certified" } " with a bound on the chance that a false one passes (Schwartz–Zippel, plus the chance that the prime divides the claim's integers); "
                         em { "refuted-exactly" } " when a point violates it; " em { "not-rational" } " when it uses an operation with no meaning in the field (named); "
                         em { "not-applicable" } " for inequalities; " em { "not-certifiable" } " when the claim's integers are too large for any bound. Names are set in the paper's symbols as each file declares them (" code { "display" } "); under a side that is only a name, ≔ shows what it stands for. Domains (balls, intervals, assumptions) do not apply in the field: a rational identity that holds on an open set holds everywhere."

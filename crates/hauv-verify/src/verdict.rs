@@ -135,3 +135,79 @@ impl fmt::Display for Verdict {
         }
     }
 }
+
+/// The verdict rule's numbers as the reports state them, generated from the constants that
+/// apply the rule, so that the text cannot drift from it: [`crate::FAIL`] (`1e-8`),
+/// [`crate::TOL`] in machine epsilons (`1024 ε`), [`crate::MAX_REJECTED`] as a percentage
+/// (`10 %`), [`crate::MIN_VALID`] (`50`) and the range of exact mode's primes,
+/// [`crate::exact::field::PRIME_RANGE`] (`[2⁶⁰, 2⁶¹)`).
+///
+/// # Example
+/// ```
+/// let r = hauv_verify::verdict::RuleText::new();
+/// assert_eq!((r.fail.as_str(), r.tol.as_str(), r.max_rejected.as_str()), ("1e-8", "1024 ε", "10 %"));
+/// assert_eq!((r.min_valid.as_str(), r.primes.as_str()), ("50", "[2⁶⁰, 2⁶¹)"));
+/// ```
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RuleText {
+    /// The failure threshold of a sample's residual.
+    pub fail: String,
+    /// The pass threshold, in machine epsilons.
+    pub tol: String,
+    /// The largest rejected fraction a verdict other than `fails` tolerates.
+    pub max_rejected: String,
+    /// The fewest valid samples for `holds`.
+    pub min_valid: String,
+    /// The half-open range exact mode draws its primes from, as powers of two.
+    pub primes: String,
+}
+
+impl RuleText {
+    /// The texts of the current constants.
+    pub fn new() -> Self {
+        use crate::check::{FAIL, MAX_REJECTED, MIN_VALID, TOL};
+        let (lo, hi) = crate::exact::field::PRIME_RANGE;
+        RuleText {
+            fail: format!("{FAIL:e}"),
+            tol: format!("{} ε", TOL / f64::EPSILON),
+            max_rejected: format!("{} %", MAX_REJECTED * 100.0),
+            min_valid: MIN_VALID.to_string(),
+            primes: format!("[{}, {})", power_of_two(lo), power_of_two(hi)),
+        }
+    }
+}
+
+impl Default for RuleText {
+    fn default() -> Self {
+        RuleText::new()
+    }
+}
+
+/// `n` as `2ᵏ` when it is a power of two, else its digits.
+fn power_of_two(n: u64) -> String {
+    if !n.is_power_of_two() {
+        return n.to_string();
+    }
+    const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let k: String = n
+        .trailing_zeros()
+        .to_string()
+        .chars()
+        .map(|d| SUP[d.to_digit(10).expect("a decimal digit") as usize])
+        .collect();
+    format!("2{k}")
+}
+
+#[cfg(test)]
+mod rule_tests {
+    use super::power_of_two;
+
+    #[test]
+    fn powers_of_two_are_written_with_superscripts_and_others_in_digits() {
+        assert_eq!(power_of_two(1), "2⁰");
+        assert_eq!(power_of_two(1 << 10), "2¹⁰");
+        assert_eq!(power_of_two(1 << 63), "2⁶³");
+        assert_eq!(power_of_two(12), "12");
+        assert_eq!(power_of_two(0), "0");
+    }
+}
