@@ -30,31 +30,22 @@ fn run_shard(dir: &Path, spec: &CampaignSpec, shard: Shard) {
     std::fs::write(dir.join(store::SPEC_FILE), s.to_json()).unwrap();
     let writer = Mutex::new(RunsWriter::open(&dir.join(store::RUNS_FILE)).unwrap());
     let todo: Vec<u64> = s.owned().collect();
-    run_indices(
-        spec,
-        spec.seed,
-        &todo,
-        &hauv_model::ValidParams::folaga(),
-        2,
-        &AtomicBool::new(false),
-        &|r, _| writer.lock().unwrap().append(&r).unwrap(),
-    )
-    .unwrap();
+    fly(spec, &todo, 2, &|r| {
+        writer.lock().unwrap().append(&r).unwrap()
+    });
+}
+
+/// Flies runs `todo` of `spec` on `threads` threads, handing each result to `done`.
+fn fly(spec: &CampaignSpec, todo: &[u64], threads: usize, done: &(dyn Fn(RunResult) + Sync)) {
+    let p = hauv_model::ValidParams::folaga();
+    let never = AtomicBool::new(false);
+    run_indices(spec, spec.seed, todo, &p, threads, &never, &|r, _| done(r)).unwrap();
 }
 
 fn whole(spec: &CampaignSpec) -> Vec<RunResult> {
     let all = Mutex::new(Vec::new());
     let todo: Vec<u64> = (0..spec.runs as u64).collect();
-    run_indices(
-        spec,
-        spec.seed,
-        &todo,
-        &hauv_model::ValidParams::folaga(),
-        1,
-        &AtomicBool::new(false),
-        &|r, _| all.lock().unwrap().push(r),
-    )
-    .unwrap();
+    fly(spec, &todo, 1, &|r| all.lock().unwrap().push(r));
     let mut v = all.into_inner().unwrap();
     v.sort_by_key(|r| r.index);
     v
@@ -166,31 +157,33 @@ fn shards_of_different_campaigns_are_refused_naming_both() {
         ..spec.clone()
     };
     let b = shard_dir(root.path(), "b", &other_seed, Shard { k: 1, count: 2 });
-    let e = input_error(merge_shards(&[a.clone(), b.clone()], &mut |_, _| {}));
-    assert_eq!(
-        e,
-        format!(
-            "{}: a different campaign spec than {}",
-            b.display(),
-            a.display()
-        )
-    );
     let c = shard_dir(root.path(), "c", &spec, Shard { k: 1, count: 3 });
-    let e = input_error(merge_shards(&[a.clone(), c.clone()], &mut |_, _| {}));
-    assert_eq!(
-        e,
-        format!(
-            "{}: shard 1/3, but {} is one of 2 shards: the shards of one campaign share N",
-            c.display(),
-            a.display()
-        )
-    );
     let d = shard_dir(root.path(), "d", &spec, Shard { k: 0, count: 2 });
-    let e = input_error(merge_shards(&[a.clone(), d.clone()], &mut |_, _| {}));
-    assert_eq!(
-        e,
-        format!("{} and {} are both shard 0/2", a.display(), d.display())
-    );
+    for (second, want) in [
+        (
+            &b,
+            format!(
+                "{}: a different campaign spec than {}",
+                b.display(),
+                a.display()
+            ),
+        ),
+        (
+            &c,
+            format!(
+                "{}: shard 1/3, but {} is one of 2 shards: the shards of one campaign share N",
+                c.display(),
+                a.display()
+            ),
+        ),
+        (
+            &d,
+            format!("{} and {} are both shard 0/2", a.display(), d.display()),
+        ),
+    ] {
+        let got = input_error(merge_shards(&[a.clone(), second.clone()], &mut |_, _| {}));
+        assert_eq!(got, want);
+    }
     assert_eq!(
         input_error(merge_shards(&[], &mut |_, _| {})),
         "merge: no directory"
