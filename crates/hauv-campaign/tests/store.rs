@@ -346,6 +346,15 @@ fn resume_rewrites_a_damaged_runs_file_once_and_keeps_every_good_run() {
     );
     let r = resume(&d, &s, &mut |_| panic!("reported twice")).unwrap();
     assert!(!r.compacted && r.read.bad_lines == 0);
+    // either kind of damage alone is rewritten too: a repeated run, then an unreadable line
+    let clean_text = store::runs_jsonl(&clean);
+    for (extra, counts) in [(format!("{first}\n"), (0, 1)), ("x\n".to_string(), (1, 0))] {
+        std::fs::write(&runs_path, format!("{clean_text}{extra}")).unwrap();
+        let r = resume(&d, &s, &mut |_| {}).unwrap();
+        assert_eq!((r.read.bad_lines, r.read.duplicates), counts);
+        assert!(r.compacted, "{extra}");
+        assert_eq!(std::fs::read_to_string(&runs_path).unwrap(), clean_text);
+    }
     // another shard is another campaign; a directory with no runs.jsonl yet has no runs
     let other = ShardSpec {
         shard: Shard { k: 0, count: 2 },
