@@ -35,6 +35,7 @@ claim m \"matrices\": A * B = A + B = 2 * A = A * 2
     for (c, t, work) in cases {
         // the run's budget, as `--max-work` sets it
         let ctx = Arc::new(RunContext::new(work, u64::MAX, None));
+        assert_eq!((ctx.max_work(), ctx.max_run_work()), (work, u64::MAX));
         let env_ok = within(&ctx, || {
             let env: Env<'_, Value> = Env::new(&s, &unit.lets);
             env.eval(term(c, t)).is_ok()
@@ -95,6 +96,13 @@ claim c \"twice\": x + x = 2 * x
         full.max_run_work,
         Some(&STOP),
     ));
+    assert_eq!(
+        ctx.max_run_work(),
+        hauv_verify::limits::DEFAULT_MAX_RUN_WORK
+    );
+    // budgets of 0 are raised to 1 (nothing can be done in no operations)
+    let zero = RunContext::new(0, 0, None);
+    assert_eq!((zero.max_work(), zero.max_run_work()), (1, 1));
     let r = within(&ctx, || hauv_verify::run(&prog, &full, &[]));
     assert!(r.cut_short && r.claims[0].printed.float.evaluated == 0);
     assert_eq!(ctx.used(), 0);

@@ -273,11 +273,20 @@ impl Series {
     pub fn trig(&self, t: Fp) -> Option<(Series, Series)> {
         let t2 = t * t;
         let inv = (Fp::ONE + t2).inv()?;
-        // (1 − t²)/(1 + t²) and 2t/(1 + t²): integer coefficients of 1-norm 2 over 2
-        let circle = |x: Fp| Series {
-            num: 2,
-            den: 2,
-            ..Series::rational(x * inv, Height::from_bits(1.0, 1.0))
+        // (1 − t²)/(1 + t²) and 2t/(1 + t²): integer coefficients of 1-norm 2 over 2. (The
+        // numerator's 2 is not what keeps the result's bound true: the circle's terms reach
+        // it only through c₀·cd ∓ s₀·sd, whose sum bound adds the other term's denominator,
+        // the same 1 + t², to each numerator — so a 0 here would still give true, tighter
+        // bounds over the shared denominator; the 2 states the circle's own degree.)
+        let circle = |x: Fp| {
+            let r = Series::rational(x * inv, Height::from_bits(1.0, 1.0));
+            Series {
+                c: r.c,
+                known: r.known,
+                num: 2,
+                den: 2,
+                height: r.height,
+            }
         };
         let (c0, s0) = (circle(Fp::ONE - t2), circle(Fp::new(2) * t));
         let mut d = *self;
