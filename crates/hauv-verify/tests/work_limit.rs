@@ -107,3 +107,60 @@ claim c \"twice\": x + x = 2 * x
     assert!(r.cut_short && r.claims[0].printed.float.evaluated == 0);
     assert_eq!(ctx.used(), 0);
 }
+
+/// The run's budget is inclusive: a run that uses exactly its budget is complete, one
+/// operation less cuts it short. The work is measured by a first run (the same seed draws
+/// the same samples, so the same work).
+#[test]
+fn the_run_budget_is_inclusive() {
+    const SRC: &str = "symbol x : vec3 in [-2, 2]
+symbol A : mat3 in [-1, 1]
+claim c \"a product\": A * x = A * x
+";
+    let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    let settings = hauv_verify::Settings {
+        samples: 60,
+        ..Default::default()
+    };
+    let ctx = Arc::new(RunContext::for_settings(&settings));
+    let r = within(&ctx, || hauv_verify::run(&prog, &settings, &[]));
+    assert!(!r.cut_short);
+    let used = ctx.used();
+    assert!(used > 0);
+    for (budget, cut) in [(used, false), (used - 1, true)] {
+        let s = hauv_verify::Settings {
+            max_run_work: budget,
+            ..settings
+        };
+        assert_eq!(
+            hauv_verify::run(&prog, &s, &[]).cut_short,
+            cut,
+            "{budget} of {used}"
+        );
+    }
+}
+
+/// A check whose settings have other budgets than the run it is called in starts a run of
+/// its own (a tiny outer budget does not stop it); with the same budgets it joins (its work
+/// is charged to the outer run).
+#[test]
+fn a_nested_run_joins_only_a_run_of_its_own_budgets() {
+    const SRC: &str = "symbol x : vec3 in [-2, 2]
+claim c \"twice\": x + x = 2 * x
+";
+    let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    let settings = hauv_verify::Settings {
+        samples: 100,
+        ..Default::default()
+    };
+    let tiny = Arc::new(RunContext::new(settings.max_work, 10, None));
+    let r = within(&tiny, || hauv_verify::run(&prog, &settings, &[]));
+    assert!(!r.cut_short, "its own run, with its own budget");
+    assert_eq!(tiny.used(), 0, "nothing charged to the outer run");
+    let same = Arc::new(RunContext::for_settings(&settings));
+    let r = within(&same, || hauv_verify::run(&prog, &settings, &[]));
+    assert!(
+        !r.cut_short && same.used() > 0,
+        "joined: its work is the outer run's"
+    );
+}
