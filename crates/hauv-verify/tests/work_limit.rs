@@ -62,14 +62,19 @@ claim m \"matrices\": A * B = A + B = 2 * A = A * 2
     assert_eq!(max_work(), DEFAULT_MAX_WORK);
 }
 
+/// One claim of 3-vector sums: a few operations a sample.
+fn twice() -> hauv_verify::Program {
+    const SRC: &str = "symbol x : vec3 in [-2, 2]
+claim c \"twice\": x + x = 2 * x
+";
+    hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap()
+}
+
 /// Two runs at once, one with a total budget too small for it: it is cut short, the other
 /// is not (with one process-wide count, the first run's work would stop the second).
 #[test]
 fn two_runs_side_by_side_keep_their_own_budgets() {
-    const SRC: &str = "symbol x : vec3 in [-2, 2]
-claim c \"twice\": x + x = 2 * x
-";
-    let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    let prog = twice();
     let small = hauv_verify::Settings {
         samples: 400,
         max_run_work: 1000,
@@ -145,10 +150,7 @@ claim c \"a product\": A * x = A * x
 /// is charged to the outer run).
 #[test]
 fn a_nested_run_joins_only_a_run_of_its_own_budgets() {
-    const SRC: &str = "symbol x : vec3 in [-2, 2]
-claim c \"twice\": x + x = 2 * x
-";
-    let prog = hauv_verify::load_texts(&[("t.hauv", SRC)]).unwrap();
+    let prog = twice();
     let settings = hauv_verify::Settings {
         samples: 100,
         ..Default::default()
