@@ -109,13 +109,18 @@ pub fn compact(path: &Path, runs: &[RunResult]) -> std::io::Result<()> {
         .suffix(".tmp")
         .tempfile_in(dir)?;
     for r in sorted {
-        let mut line = serde_json::to_string(r).map_err(std::io::Error::other)?;
-        line.push('\n');
-        tmp.write_all(line.as_bytes())?;
+        tmp.write_all(run_line(r)?.as_bytes())?;
     }
     tmp.as_file().sync_data()?;
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
+}
+
+/// A run's line of runs.jsonl: its JSON on one line, and the newline.
+pub(crate) fn run_line(r: &RunResult) -> std::io::Result<String> {
+    let mut line = serde_json::to_string(r).map_err(std::io::Error::other)?;
+    line.push('\n');
+    Ok(line)
 }
 
 /// [`read_runs_of`] with its run bound as a parameter (a test can reach it with a small file).
@@ -271,9 +276,7 @@ impl RunsWriter {
     /// assert_eq!((back, bad.len()), (vec![r], 0));
     /// ```
     pub fn append(&mut self, r: &RunResult) -> std::io::Result<()> {
-        let mut line = serde_json::to_string(r).map_err(std::io::Error::other)?;
-        line.push('\n');
-        self.file.write_all(line.as_bytes())?;
+        self.file.write_all(run_line(r)?.as_bytes())?;
         self.file.flush()?;
         self.file.sync_data()
     }

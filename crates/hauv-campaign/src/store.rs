@@ -424,7 +424,7 @@ pub fn merge_shards(
 /// The text of a runs.jsonl holding `runs`, one line each in the given order.
 pub fn runs_jsonl(runs: &[RunResult]) -> String {
     runs.iter()
-        .map(|r| serde_json::to_string(r).expect("a run serialises") + "\n")
+        .map(|r| crate::runs::run_line(r).expect("a run serialises"))
         .collect()
 }
 

@@ -23,6 +23,11 @@ fn both(src: &str) -> (String, ExactVerdict) {
     (c.verdict().to_string(), c.printed.exact.verdict)
 }
 
+/// [`both`] of the claim `claim` after the declarations `head`.
+fn both_in(head: &str, claim: &str) -> (String, ExactVerdict) {
+    both(&format!("{head}claim c \"t\": {claim}\n"))
+}
+
 /// The report of the first claim of `src`, checked at `samples` float samples.
 fn first_claim(src: &str, samples: usize) -> hauv_verify::ClaimReport {
     let prog = Program {
@@ -545,9 +550,9 @@ fn a_negated_literal_is_its_negative_where_a_number_is_read() {
     use hauv_verify::exact::FJet;
     assert_eq!(FJet::constant(2.0).negated().konst, Some(-2.0));
     let head = "symbol a : scalar varying in [1, 2]\n";
-    let one = both(&format!("{head}claim c \"t\": pow(a, -2) * a * a = 1\n"));
+    let one = both_in(head, "pow(a, -2) * a * a = 1");
     assert_eq!(one, ("holds".to_string(), ExactVerdict::Certified));
-    let sq = both(&format!("{head}claim c \"t\": pow(a, -2) = a * a\n"));
+    let sq = both_in(head, "pow(a, -2) = a * a");
     assert_eq!(sq, ("fails".to_string(), ExactVerdict::RefutedExactly));
 }
 
@@ -564,14 +569,14 @@ fn exponents_from_products_and_quotients_and_negative_angle_multiples_are_exact(
         "sin(-2 * a) = -2 * sin(a) * cos(a)",
         "cos(-3 * a) = cos(3 * a)",
     ] {
-        let got = both(&format!("{head}claim c \"t\": {claim}\n"));
+        let got = both_in(head, claim);
         assert_eq!(
             got,
             ("holds".to_string(), ExactVerdict::Certified),
             "{claim}"
         );
     }
-    let odd = both(&format!("{head}claim c \"t\": sin(-2 * a) = sin(2 * a)\n"));
+    let odd = both_in(head, "sin(-2 * a) = sin(2 * a)");
     assert_eq!(odd, ("fails".to_string(), ExactVerdict::RefutedExactly));
 }
 
@@ -624,14 +629,14 @@ fn uniform_field_elements_cover_the_field() {
 fn a_box_fixes_the_entry_whose_bounds_are_equal() {
     let head = "symbol x : vec3 in box([0, 1, 0], [1, 1, 1])\nsymbol y : vec3 in box([0, 0, 2], [1, 1, 2])\n";
     for claim in ["x[2] = 1", "y[3] = 2"] {
-        let got = both(&format!("{head}claim c \"t\": {claim}\n"));
+        let got = both_in(head, claim);
         assert_eq!(
             got,
             ("holds".to_string(), ExactVerdict::Certified),
             "{claim}"
         );
     }
-    let free = both(&format!("{head}claim c \"t\": x[1] = 0\n"));
+    let free = both_in(head, "x[1] = 0");
     assert_eq!(free, ("fails".to_string(), ExactVerdict::RefutedExactly));
 }
 
@@ -641,7 +646,7 @@ fn a_box_fixes_the_entry_whose_bounds_are_equal() {
 fn a_diag_domain_frees_the_diagonal_and_nothing_else() {
     let head = "symbol D : mat3 in diag(1, 2)\n";
     for k in 1..=3 {
-        let got = both(&format!("{head}claim c \"t\": D[{k},{k}] = 0\n"));
+        let got = both_in(head, &format!("D[{k},{k}] = 0"));
         assert_eq!(
             got,
             ("fails".to_string(), ExactVerdict::RefutedExactly),
