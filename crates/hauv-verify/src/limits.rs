@@ -120,6 +120,11 @@ fn current() -> Option<Arc<RunContext>> {
     CONTEXT.with(|c| c.borrow().clone())
 }
 
+/// `f` of the current thread's run, without taking a reference to it (what each sample asks).
+fn with_current<R>(f: impl FnOnce(Option<&RunContext>) -> R) -> R {
+    CONTEXT.with(|c| f(c.borrow().as_deref()))
+}
+
 /// The evaluation budget of the current thread's run ([`DEFAULT_MAX_WORK`] outside any).
 ///
 /// # Example
@@ -130,20 +135,22 @@ fn current() -> Option<Arc<RunContext>> {
 /// assert_eq!(within(&ctx, max_work), 1_000);
 /// ```
 pub fn max_work() -> u64 {
-    current().map_or(DEFAULT_MAX_WORK, |c| c.max_work)
+    with_current(|c| c.map_or(DEFAULT_MAX_WORK, |c| c.max_work))
 }
 
 /// Adds one evaluation's work to the current run's (nothing outside a run).
 pub(crate) fn charge_run(n: u64) {
-    if let Some(c) = current() {
-        c.charge(n);
-    }
+    with_current(|c| {
+        if let Some(c) = c {
+            c.charge(n);
+        }
+    })
 }
 
 /// Whether the current run should stop at the next sample ([`RunContext::should_stop`];
 /// never outside a run).
 pub(crate) fn should_stop() -> bool {
-    current().is_some_and(|c| c.should_stop())
+    with_current(|c| c.is_some_and(|c| c.should_stop()))
 }
 
 /// Runs `f` with `ctx` as the run of every thread it evaluates on: on a pool of
