@@ -16,7 +16,7 @@ fn committed_report_is_current() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/VERIFICATION.md");
     let committed = std::fs::read_to_string(path).unwrap();
     assert!(
-        committed == report.markdown(),
+        committed == hauv_report::verify::markdown(&report),
         "VERIFICATION.md is stale: review the change, then regenerate it with\n  cargo run --release -p hauv-cli -- verify --samples 10000 --report VERIFICATION.md"
     );
 }

@@ -241,7 +241,10 @@ fn same_seed_same_report_for_any_thread_count() {
         .unwrap()
         .install(|| report(150, 7));
     assert_eq!(one.json(), many.json());
-    assert_eq!(one.table(), many.table());
+    assert_eq!(
+        hauv_report::verify::table(&one),
+        hauv_report::verify::table(&many)
+    );
     // and another seed really samples other points
     let other = report(150, 8);
     assert_ne!(one.json(), other.json());
@@ -353,7 +356,7 @@ fn float_and_exact_verdicts_agree_over_the_whole_transcription() {
         .filter(|c| c.printed.exact.verdict == hauv_verify::exact::ExactVerdict::Certified)
         .count();
     // the reviewed count (VERIFICATION.md): a change that loses certificates is noticed
-    assert_eq!(certified, 29, "{}", r.summary());
+    assert_eq!(certified, 29, "{}", hauv_report::verify::summary(&r));
 }
 
 #[test]

@@ -305,6 +305,9 @@ pub fn verify<'py>(
     }
     let d = PyDict::new(py);
     d.set_item("claims", from_json(py, &report.json())?)?;
-    d.set_item("table", PyString::new(py, &report.table()))?;
+    d.set_item(
+        "table",
+        PyString::new(py, &hauv_report::verify::table(&report)),
+    )?;
     Ok(d)
 }

@@ -36,9 +36,10 @@ fn pts(
 ///
 /// # Example
 /// ```
-/// use hauv_campaign::{CampaignSpec, run_one, summarise};
-/// use std::sync::atomic::AtomicBool;
-/// let (r, _) = run_one(&CampaignSpec::default(), 1, 0, &hauv_model::ValidParams::folaga(), &AtomicBool::new(false));
+/// # let (m, p, run) = hauv_sim::doc_fixture::short_run(); // the sampling mission, 76 s
+/// use hauv_campaign::{analyse, summarise};
+/// let r = analyse(0, &run, &m, &p); // too short to settle: counted, with its reason
+/// assert!(r.analysis_error.is_some());
 /// let s = summarise(&[r.clone()], vec![]);
 /// let figs = hauv_report::campaign::campaign_figures(&[r], &s).unwrap();
 /// assert_eq!(figs.len(), 4);
@@ -290,6 +291,9 @@ fn list(ids: &[u64]) -> String {
     format!("{}{more}", shown.join(", "))
 }
 
+/// The campaign page's own rules, after [`crate::page::BASE_STYLE`].
+const STYLE: &str = "body{max-width:1100px}code{background:#f4f4f4;padding:0 3px}";
+
 /// report.html: the answers in words, with the numbers, and the figures.
 ///
 /// # Example
@@ -299,7 +303,7 @@ fn list(ids: &[u64]) -> String {
 /// assert!(html.starts_with("<!DOCTYPE html>") || html.starts_with("<!doctype html>"), "{}", &html[..40]);
 /// ```
 pub fn campaign_html(s: &CampaignSummary, figures: &[(&str, String)], seed: u64) -> String {
-    use maud::{DOCTYPE, PreEscaped, html};
+    use maud::{PreEscaped, html};
     let measured = s.measured.max(1) as f64;
     let dominant = s
         .dominant_dof
@@ -331,15 +335,7 @@ pub fn campaign_html(s: &CampaignSummary, figures: &[(&str, String)], seed: u64)
             .find(|(n, _)| n == name)
             .map_or(0, |x| x.1)
     };
-    let page = html! {
-        (DOCTYPE)
-        html {
-            head {
-                meta charset="utf-8";
-                title { "hauv — ultimate-bound campaign" }
-                style { (PreEscaped("body{font-family:sans-serif;max-width:1100px;margin:auto;padding:1em;line-height:1.45}h2{margin-top:1.6em}figure{margin:1em 0}figcaption{color:#555}code{background:#f4f4f4;padding:0 3px}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px;text-align:left}")) }
-            }
-            body {
+    let body = html! {
                 h1 { "How tight is the ultimate bound φ/ϱ of Sec. IV?" }
                 p id="headline" { strong { (s.headline()) } " (seed " (seed) "; per mode: "
                     (s.per_mode.iter().map(|(m, n)| format!("{m} {n}")).collect::<Vec<_>>().join(", ")) ")" }
@@ -412,8 +408,6 @@ pub fn campaign_html(s: &CampaignSummary, figures: &[(&str, String)], seed: u64)
                 }
                 h2 { "Figures" }
                 @for (n, svg) in figures { figure { figcaption { (n) } (PreEscaped(svg)) } }
-            }
-        }
     };
-    page.into_string()
+    crate::page::page("ultimate-bound campaign", STYLE, body)
 }

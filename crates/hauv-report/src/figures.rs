@@ -260,8 +260,7 @@ const ANG: [&str; 3] = ["φ (roll)", "θ (pitch)", "ψ (yaw)"];
 ///
 /// # Example
 /// ```
-/// let (m, p) = (hauv_sim::Mission::sampling(), hauv_model::ValidParams::folaga());
-/// let run = hauv_sim::simulate(&m, &p, &mut |_| {});
+/// # let (m, p, run) = hauv_sim::doc_fixture::short_run(); // the sampling mission, 76 s
 /// let figs = hauv_report::figures::all_figures(&run).unwrap();
 /// assert_eq!(figs.len(), 6);
 /// assert!(figs.iter().all(|(name, svg)| name.ends_with(".svg") && svg.starts_with("<svg")));

@@ -102,8 +102,7 @@ pub fn fmt_f64(x: f64) -> String {
 ///
 /// # Example
 /// ```
-/// let (m, p) = (hauv_sim::Mission::sampling(), hauv_model::ValidParams::folaga());
-/// let run = hauv_sim::simulate(&m, &p, &mut |_| {});
+/// # let (m, p, run) = hauv_sim::doc_fixture::short_run(); // the sampling mission, 76 s
 /// let csv = hauv_report::timeseries_csv(&run).unwrap();
 /// assert!(csv.starts_with("t,"));
 /// assert_eq!(csv.lines().count(), run.log.records.len() + 1); // header + one row per record
@@ -126,7 +125,9 @@ pub fn timeseries_csv(run: &Run) -> Result<String, ReportError> {
     Ok(String::from_utf8(w.into_inner().expect("in-memory")).expect("utf-8"))
 }
 
-const STYLE: &str = "body{font-family:sans-serif;max-width:1250px;margin:auto;padding:1em}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px;text-align:right}td:first-child{text-align:left}figure{margin:1em 0}figcaption{color:#555}.fail{color:#b00;font-weight:bold}";
+/// The mission page's own rules, after [`crate::page::BASE_STYLE`]: a wide page, numbers
+/// right-aligned in the tables.
+const STYLE: &str = "body{max-width:1250px}td,th{padding:4px 8px;text-align:right}td:first-child{text-align:left}.fail{color:#b00;font-weight:bold}";
 
 /// `x` with `d` decimals; the caller guarantees finiteness (checked before the page is built).
 fn f(x: f64, d: usize) -> String {
@@ -178,16 +179,8 @@ fn html(
     comparison: &[ModeComparison],
     envelope: &Envelope,
 ) -> String {
-    use maud::{DOCTYPE, PreEscaped, html};
-    let page = html! {
-        (DOCTYPE)
-        html {
-            head {
-                meta charset="utf-8";
-                title { "hauv — " (mission.name) }
-                style { (PreEscaped(STYLE)) }
-            }
-            body {
+    use maud::{PreEscaped, html};
+    let body = html! {
                 h1 { (mission.name) }
                 p {
                     "Caiti & Calabrò, Sec. V: the adaptive backstepping controller with fuzzy compensation against the complete vehicle dynamics. Status: "
@@ -306,10 +299,8 @@ fn html(
                 @for (n, svg) in figures {
                     figure { figcaption { (n) } (PreEscaped(svg)) }
                 }
-            }
-        }
     };
-    page.into_string()
+    crate::page::page(&mission.name, STYLE, body)
 }
 
 /// One actuation mode flown on the same mission, for the comparison table.
@@ -329,8 +320,7 @@ impl ModeComparison {
     ///
     /// # Example
     /// ```
-    /// let (m, p) = (hauv_sim::Mission::sampling(), hauv_model::ValidParams::folaga());
-    /// let run = hauv_sim::simulate(&m, &p, &mut |_| {});
+    /// # let (m, p, run) = hauv_sim::doc_fixture::short_run(); // the sampling mission, 76 s
     /// let c = hauv_report::ModeComparison::of(&run, &p);
     /// assert_eq!(c.actuation, m.actuation);
     /// assert!(c.failure.is_none() && !c.metrics.phases.is_empty());
@@ -351,8 +341,7 @@ impl ModeComparison {
 ///
 /// # Example
 /// ```
-/// let (m, p) = (hauv_sim::Mission::sampling(), hauv_model::ValidParams::folaga());
-/// let run = hauv_sim::simulate(&m, &p, &mut |_| {});
+/// # let (m, p, run) = hauv_sim::doc_fixture::short_run(); // the sampling mission, 76 s
 /// let dir = tempfile::tempdir().unwrap();
 /// let mut out = hauv_report::OutputDir::claim(&dir.path().join("run"), false).unwrap();
 /// hauv_report::write_run(&mut out, &run, &m, &p, 1, &[]).unwrap();

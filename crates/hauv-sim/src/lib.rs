@@ -9,6 +9,8 @@
 mod actuation;
 mod actuator;
 mod closed_loop;
+#[doc(hidden)]
+pub mod doc_fixture;
 pub mod integrators;
 mod limits;
 mod log;

@@ -253,7 +253,7 @@ impl Log {
     ///
     /// # Example
     /// ```
-    /// let run = hauv_sim::simulate(&hauv_sim::Mission::sampling(), &hauv_model::ValidParams::folaga(), &mut |_| {});
+    /// # let (m, p, run) = hauv_sim::doc_fixture::short_run(); // the sampling mission, 76 s
     /// let names = run.log.column_names();
     /// assert_eq!(names[0], "t");
     /// assert_eq!(names.len(), run.log.records[0].values().len());
@@ -296,7 +296,7 @@ impl Record {
     ///
     /// # Example
     /// ```
-    /// let run = hauv_sim::simulate(&hauv_sim::Mission::sampling(), &hauv_model::ValidParams::folaga(), &mut |_| {});
+    /// # let (m, p, run) = hauv_sim::doc_fixture::short_run(); // the sampling mission, 76 s
     /// let r = &run.log.records[1];
     /// assert_eq!(r.values()[0], r.t);
     /// ```

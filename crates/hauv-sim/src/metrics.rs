@@ -123,6 +123,11 @@ pub struct Metrics {
 ///                         &AtomicBool::new(false), &mut |_| {});
 /// let m = metrics(&run, &p); // a run that never started reached no phase
 /// assert!(m.phases.is_empty() && !m.phases_not_reached.is_empty());
+/// # let (mission, p, run) = hauv_sim::doc_fixture::short_run(); // the sampling mission, 76 s
+/// let m = metrics(&run, &p); // a completed run: each phase, in order
+/// let names: Vec<&str> = m.phases.iter().map(|ph| ph.name.as_str()).collect();
+/// assert_eq!(names, ["transit", "sampling", "resurface"]);
+/// assert!(m.phases.iter().all(|ph| ph.max_position_error >= ph.rms_position_error));
 /// ```
 pub fn metrics(run: &Run, params: &hauv_model::VehicleParams) -> Metrics {
     let (tau_max, g) = (&params.tau_max, params.g);

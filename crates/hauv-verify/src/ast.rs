@@ -193,7 +193,7 @@ pub enum Domain {
 pub struct Symbol {
     /// Name.
     pub name: String,
-    /// How the report writes it (`display "ε̇"`): see [`crate::mathml::DisplayForm`].
+    /// How the report writes it (`display "ε̇"`): see [`crate::display::DisplayForm`].
     pub display: Option<String>,
     /// Rows.
     pub rows: usize,
@@ -223,7 +223,7 @@ pub struct Let {
     /// Name.
     pub name: String,
     /// How the report writes it (`display "T_act^printed"`): see
-    /// [`crate::mathml::DisplayForm`].
+    /// [`crate::display::DisplayForm`].
     pub display: Option<String>,
     /// Parameters (empty for a plain definition).
     pub params: Vec<String>,

@@ -32,18 +32,21 @@
 //! `refuted_by id` (a certified witness that contradicts the claim: [`witness`]).
 //! Verdicts are `holds`, `fails` and `inconclusive` ([`check`] has the one rule).
 //! `display "FORM"` after a symbol's or a `let`'s name is how the HTML report writes it:
-//! `BASE`, `BASE_SUB`, `BASE^SUP` or `BASE_SUB^SUP` in plain Unicode ([`mathml::DisplayForm`];
+//! `BASE`, `BASE_SUB`, `BASE^SUP` or `BASE_SUB^SUP` in plain Unicode ([`display::DisplayForm`];
 //! `T_act^printed`, `F^*`, `ε̇`); without one a name is rendered by the conventions of
-//! [`mathml::ident`] (`eps_b` → ε_b), and a test checks that no name of the transcription
-//! comes out as a word.
+//! `hauv_report::verify::mathml::ident` (`eps_b` → ε_b), and a test there checks that no
+//! name of the transcription comes out as a word.
 //!
 //! **Exact mode** ([`exact`]): every claim is also evaluated in prime fields
 //! $\mathrm{GF}(p)$, a random prime $p \in [2^{60}, 2^{61})$ at every point — derivatives as
 //! exact Taylor series, angles as exact points of the unit circle, the model's own generic
 //! code on field elements — and a rational identity is `certified` with an error bound
 //! (Schwartz–Zippel, plus the chance that the prime divides the claim's integers), or
-//! `refuted-exactly`. [`html::html`] renders
-//! the report as one self-contained page with the equations in MathML ([`mathml`]).
+//! `refuted-exactly`.
+//!
+//! **Reports**: [`Report`] is data — the verdicts, [`Report::tally`]'s counts and
+//! [`Report::json`] (`--json`). Its text table, Markdown, and HTML page with the equations in
+//! MathML are rendered by `hauv_report::verify`, with the layout of the project's other pages.
 //!
 //! Sampling: each time-varying symbol gets a value in its domain and random first to third
 //! derivatives, i.e. a random smooth trajectory through that value; `ddt` is evaluated by
@@ -70,6 +73,7 @@ pub mod ast;
 pub mod builtins;
 pub mod check;
 mod ddt_order;
+pub mod display;
 #[doc(hidden)]
 pub mod doc_fixture;
 mod error;
@@ -77,16 +81,15 @@ pub mod eval;
 pub mod evidence;
 pub mod exact;
 pub mod gap;
-pub mod html;
 mod lexer;
 pub mod limits;
-pub mod mathml;
 pub mod matrix;
 mod parser;
 pub mod program;
 pub mod report;
 pub mod sample;
 mod search;
+pub mod tally;
 pub mod value;
 pub mod verdict;
 pub mod witness;
@@ -97,4 +100,5 @@ pub use lexer::{decimal_is_exact, decimal_parts};
 pub use parser::{parse_expr, parse_file};
 pub use program::{BUILTIN_FILES, Program, Unit, builtin, load_dirs, load_text, load_texts};
 pub use report::{ClaimReport, Report, run};
+pub use tally::Tally;
 pub use verdict::{Form, FormResult, Verdict};

@@ -377,7 +377,7 @@ impl Parser<'_> {
         self.bump()?;
         let pos = self.pos();
         let form = self.string()?;
-        crate::mathml::DisplayForm::parse(&form)
+        crate::display::DisplayForm::parse(&form)
             .map_err(|why| VerifyError::invalid(&pos, format!("display form {form:?}: {why}")))?;
         Ok(Some(form))
     }

@@ -1,4 +1,5 @@
-//! The verification report: per-claim verdicts, as a table, JSON and an errata section.
+//! The verification report: per-claim verdicts and their JSON (`--json`). The counts are
+//! [`crate::tally`]'s; the text, Markdown and HTML renderings are `hauv_report::verify`'s.
 
 use crate::check::{FloatResult, Outcome, Settings, check_unit};
 use crate::evidence::{Evidence, effective, lint};
@@ -397,31 +398,21 @@ fn run_here(prog: &Program, settings: &Settings, only: &[String]) -> Report {
 
 impl Report {
     /// The report with the quasi-static gap of Eq. 2–5 ([`crate::gap`]) at 400 random states
-    /// drawn from the report's seed: the last section of [`Report::markdown`].
+    /// drawn from the report's seed: the last section of the Markdown report
+    /// (`hauv_report::verify::markdown`).
     ///
     /// # Example
     /// ```
     /// let prog = hauv_verify::load_text("t.hauv", "symbol x : scalar\nclaim c \"x\": x = x").unwrap();
     /// let p = hauv_verify::Program { units: vec![prog] };
     /// let r = hauv_verify::run(&p, &hauv_verify::Settings { samples: 60, ..Default::default() }, &[]);
-    /// assert!(r.gap.is_none() && !r.markdown().contains("quasi-static gap"));
+    /// assert!(r.gap.is_none());
     /// let r = r.with_quasi_static_gap();
-    /// assert_eq!(r.gap.as_ref().map(Vec::len), Some(hauv_verify::gap::quasi_static_gap(1, 400).len()));
-    /// assert!(r.markdown().contains("## The quasi-static gap"));
+    /// assert_eq!(r.gap, Some(hauv_verify::gap::quasi_static_gap(1, 400)));
     /// ```
     pub fn with_quasi_static_gap(mut self) -> Self {
         self.gap = Some(quasi_static_gap(self.settings.seed, 400));
         self
-    }
-}
-
-/// A residual for the table: `-` when no sample was valid (residuals are finite otherwise:
-/// a non-finite score rejects its sample).
-fn sci(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.1e}")
-    } else {
-        "-".into()
     }
 }
 
@@ -471,151 +462,7 @@ fn exact_json(x: &ExactResult) -> Json {
     o
 }
 
-fn shorten(s: &str, n: usize) -> String {
-    if s.chars().count() <= n {
-        s.to_string()
-    } else {
-        format!("{}…", s.chars().take(n - 1).collect::<String>())
-    }
-}
-
 impl Report {
-    /// The table `hauv verify` prints.
-    ///
-    /// # Example
-    /// ```
-    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
-    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
-    /// let t = report.table();
-    /// assert!(t.contains("S.cross") && t.contains("jacobi"));
-    /// ```
-    pub fn table(&self) -> String {
-        let mut out = format!(
-            "{:<20} {:<16} {:<34} {:>9} {:>5}  {:<15}  {:<16} {:>8}  {:<12}  {}\n",
-            "claim",
-            "equation",
-            "as printed",
-            "residual",
-            "rej.",
-            "evidence",
-            "exact (printed)",
-            "bound",
-            "corrected",
-            "counterexample (printed form)"
-        );
-        for c in &self.claims {
-            out.push_str(&format!(
-                "{:<20} {:<16} {:<34} {:>9} {:>5}  {:<15}  {:<16} {:>8}  {:<12}  {}\n",
-                c.id,
-                shorten(&c.equation, 16),
-                shorten(&c.verdict().to_string(), 34),
-                sci(c.printed.float.residual),
-                c.printed.float.rejected,
-                c.evidence_name(),
-                c.printed.exact.verdict.name(),
-                c.printed.exact.bound_text(),
-                c.corrected_verdict().unwrap_or("-"),
-                shorten(
-                    &match &c.certificate {
-                        Some((w, Ok(_))) =>
-                            format!("certificate: {w} (exact null vector or identity)"),
-                        _ => c
-                            .printed
-                            .float
-                            .counterexample
-                            .clone()
-                            .or(c.printed.float.reason.clone())
-                            .unwrap_or_default(),
-                    },
-                    60
-                )
-            ));
-        }
-        out.push('\n');
-        out.push_str(&self.summary());
-        out
-    }
-
-    /// Counts of verdicts and of what is established by independent evidence.
-    ///
-    /// # Example
-    /// ```
-    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
-    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
-    /// assert!(report.summary().contains("2 claims"), "{}", report.summary());
-    /// assert!(report.summary().contains("200 samples each, seed 1"));
-    /// ```
-    pub fn summary(&self) -> String {
-        let n = self.claims.len();
-        let count = |f: &dyn Fn(&ClaimReport) -> bool| self.claims.iter().filter(|c| f(c)).count();
-        let holds = count(&|c| c.verdict() == Verdict::Holds);
-        let rests = count(&|c| c.printed.holds() && !c.rests_on_failing.is_empty());
-        let reading = count(&|c| c.holding_reading().is_some());
-        let fails = count(&|c| c.fails());
-        let inconclusive = count(&|c| {
-            c.printed.float.outcome == Outcome::Inconclusive && !c.refuted_by_certificate()
-        });
-        let fixed = count(&|c| c.fails() && c.corrected.as_ref().is_some_and(|v| v.holds()));
-        let indep = |f: &dyn Fn(&ClaimReport) -> bool| {
-            count(&|c| f(c) && c.evidence() == Some(Evidence::Independent))
-        };
-        let by_level: Vec<String> = Evidence::NAMES
-            .iter()
-            .map(|name| {
-                format!(
-                    "{} {name}",
-                    count(&|c| c.evidence().map(Evidence::name) == Some(*name))
-                )
-            })
-            .chain(std::iter::once(format!(
-                "{} undeclared",
-                count(&|c| c.evidence().is_none())
-            )))
-            .collect();
-        let lints = count(&|c| !c.lint.is_empty());
-        let exact = |v: ExactVerdict| count(&|c| c.printed.exact.verdict == v);
-        let worst = self
-            .claims
-            .iter()
-            .flat_map(|c| c.forms().map(|f| &f.exact))
-            .filter(|x| x.verdict == ExactVerdict::Certified)
-            .filter_map(|x| x.log2_error)
-            .fold(f64::NEG_INFINITY, f64::max);
-        let certified_forms = self
-            .claims
-            .iter()
-            .flat_map(|c| c.forms().map(|f| &f.exact))
-            .filter(|x| x.verdict == ExactVerdict::Certified)
-            .count();
-        let overall = if certified_forms == 0 || worst == f64::NEG_INFINITY {
-            "0".to_string()
-        } else {
-            // union bound over the certified forms
-            format!(
-                "≤ 2^{}",
-                (worst + (certified_forms as f64).log2()).ceil() as i64
-            )
-        };
-        let disagree = count(&|c| !c.disagreements().is_empty());
-        format!(
-            "{n} claims: {holds} hold as printed, {reading} hold under another reading, {rests} hold on the samples but rest on a failing step, {fails} fail as printed ({fixed} of those have a corrected form that holds), {inconclusive} inconclusive; {} samples each, seed {}\n\
-             evidence: {}; established by independent evidence: {} that hold, {} that fail; {lints} claim(s) flagged by the lint (sides identical after expanding lets)\n\
-             exact (random primes of [2^60, 2^61), printed forms): {} certified, {} refuted exactly, {} not rational, {} not applicable, {} undecided, {} inexact input, {} not certifiable; all {certified_forms} certified forms together wrongly certified with probability {overall}; float and exact verdicts disagree on {disagree} claim(s)\n",
-            self.settings.samples,
-            self.settings.seed,
-            by_level.join(", "),
-            indep(&|c| c.verdict() == Verdict::Holds),
-            indep(&|c| c.fails()),
-            exact(ExactVerdict::Certified),
-            exact(ExactVerdict::RefutedExactly),
-            exact(ExactVerdict::NotRational),
-            exact(ExactVerdict::NotApplicable),
-            exact(ExactVerdict::Undecided),
-            exact(ExactVerdict::InexactInput),
-            exact(ExactVerdict::NotCertifiable),
-        )
-    }
-
     /// The JSON array of `--json`.
     ///
     /// # Example
@@ -671,158 +518,4 @@ impl Report {
                 .collect(),
         )
     }
-
-    /// The errata section: every claim that fails as printed, with its counterexample and fix.
-    ///
-    /// # Example
-    /// ```
-    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
-    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
-    /// let e = report.errata();
-    /// assert!(e.contains("S.cross") && !e.contains("jacobi")); // only what fails as printed
-    /// ```
-    pub fn errata(&self) -> String {
-        let mut out = String::from(
-            "## Errata\n\nWhat fails as printed, found by the checker (`hauv verify`), and the form that holds.\n\n",
-        );
-        for c in self
-            .claims
-            .iter()
-            .filter(|c| !c.printed.holds() || !c.rests_on_failing.is_empty())
-        {
-            out.push_str(&format!(
-                "### `{}` — {}\n\n",
-                md_text(&c.id),
-                md_text(&c.equation)
-            ));
-            out.push_str(&format!(
-                "- Evidence: **{}**{}.\n",
-                c.evidence_name(),
-                c.declared
-                    .as_ref()
-                    .and_then(|d| d.1.as_ref())
-                    .map(|r| format!(" — {r}"))
-                    .unwrap_or_default()
-            ));
-            if let Some((w, Ok(why))) = &c.certificate {
-                out.push_str(&format!(
-                    "- As printed: **fails (refuted by certificate)** — by `{}`: {}. (On the float samples: {}{}.)\n",
-                    md_text(w),
-                    md_text(why),
-                    c.printed.float.outcome.name(),
-                    c.printed
-                        .float
-                        .reason
-                        .as_deref()
-                        .map(|r| format!(", {r}"))
-                        .unwrap_or_default()
-                ));
-            } else if c.printed.float.outcome == Outcome::Inconclusive {
-                out.push_str(&format!(
-                    "- As printed: **inconclusive** — {}.\n",
-                    c.printed.float.reason.as_deref().unwrap_or("?")
-                ));
-            } else if c.printed.holds() {
-                out.push_str(&format!(
-                    "- As printed: no sample violates it, but its argument uses {}, which fails as printed: not established.\n",
-                    c.rests_on_failing.join(", ")
-                ));
-            } else {
-                out.push_str(&format!(
-                    "- As printed: **fails** (relative residual {}{}), e.g. at {}.\n",
-                    sci(c.printed.float.residual),
-                    c.printed
-                        .float
-                        .link
-                        .map(|k| format!(", step {} of the chain", k + 1))
-                        .unwrap_or_default(),
-                    c.printed.float.counterexample.as_deref().unwrap_or("?")
-                ));
-            }
-            let x = &c.printed.exact;
-            if x.verdict.qualifies() {
-                out.push_str(&format!(
-                    "- Exact (random primes): **{}**{}.\n",
-                    x.verdict.name(),
-                    x.reason
-                        .as_ref()
-                        .map(|r| format!(" — {r}"))
-                        .unwrap_or_default()
-                ));
-            }
-            if let Some(r) = c.holding_reading() {
-                out.push_str(&format!(
-                    "- Holds under the reading *{}*.\n",
-                    md_text(&r.form.to_string())
-                ));
-            }
-            match (&c.corrected, &c.because) {
-                (Some(v), b) => out.push_str(&format!(
-                    "- Corrected form: **{}**{}{}.\n",
-                    v.float.outcome.name(),
-                    Some(&v.exact)
-                        .filter(|x| x.verdict == ExactVerdict::Certified)
-                        .map(|x| format!(", certified exactly (error bound {})", x.bound_text()))
-                        .unwrap_or_default(),
-                    b.as_ref()
-                        .map(|b| format!(" — {}", md_text(b)))
-                        .unwrap_or_default()
-                )),
-                (None, _) if c.holding_reading().is_none() => {
-                    out.push_str("- No corrected form recorded.\n")
-                }
-                _ => {}
-            }
-            out.push_str(&format!("- Transcribed at `{}`.\n\n", c.location));
-        }
-        out
-    }
-
-    /// A complete Markdown report: table, errata and the quasi-static gap.
-    ///
-    /// # Example
-    /// ```
-    /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
-    /// let (bad, good) = (&report.claims[0], &report.claims[1]);
-    /// assert!(report.markdown().starts_with('#'));
-    /// ```
-    pub fn markdown(&self) -> String {
-        let mut out = String::from(
-            "# Verification report — Caiti & Calabrò, *Control-oriented modelling of a hybrid AUV*\n\n",
-        );
-        let RuleText {
-            fail,
-            tol,
-            max_rejected,
-            min_valid,
-            primes,
-        } = RuleText::new();
-        out.push_str(&format!("Generated by `hauv verify`. Each claim is evaluated at random points with exact time derivatives (Taylor jets); `residual` is the largest relative residual |lhs − rhs| / (magnitude of the terms), or for an inequality the largest (lhs − rhs) / magnitude. A sample fails only beyond {fail}; at most {tol} it passes, in between it is marginal and counts as passing; a strict inequality within [−{tol}, {fail}] is a tie. A claim **fails** if a sample fails; it is **inconclusive** if no sample fails but more than {max_rejected} of the samples were rejected (evaluation error, NaN, overflow), fewer than {min_valid} were valid, or a strict inequality tied; otherwise it **holds**. `rej.` counts rejected samples (those outside an `assume` are excluded, not rejected). `evidence` says what a verdict rests on: *independent* (two different computations agree), *consistency* (a step against its own definition or a rule the jet arithmetic executes), *generic* (true for any model of that shape), *by-construction* (cannot fail; also forced when the lint finds both sides identical after expanding the lets). `exact` is the verdict of exact mode: the claim evaluated in prime fields GF(p), a fresh random prime p of {primes} at every point, with exact Taylor series for the derivatives and exact points of the unit circle for the angles; *certified* when it holds at every field point tried, with a bound on the probability that a false identity passes them all (`bound`: the Schwartz–Zippel bound from a degree bound the checker computes, plus the chance that the prime divides the difference's integers, from a bound on their size), *refuted-exactly* when a point violates it, *not-rational* when the evaluation uses an operation with no meaning in the field (a square root, exp, abs, a comparison, the sine of a value that is not a sampled angle, …), *not-applicable* for inequalities, equality assumptions and assumptions that no sample satisfies strictly (no interior), *inexact-input* when a violation rests on an entry fixed to a number the field cannot hold (√2, π), which refutes nothing, *not-certifiable* when the integers behind the difference are too large for a random prime to prove anything. Decimal literals are the numbers written (0.1 is 1/10, not its double); the points depend on the claim's text; a bound's exponent is rounded up, towards the weaker statement. Domains do not apply in the field: a rational identity that holds on an open set holds everywhere; symmetric, diagonal and fixed entries are kept.\n\n```\n"));
-        // the table verbatim, in a fence longer than any run of backticks a title holds
-        let table = self.table();
-        let longest = table.split(|ch| ch != '`').map(str::len).max().unwrap_or(0);
-        let fence = "`".repeat(longest.max(2) + 1);
-        out.truncate(out.len() - "```\n".len());
-        out.push_str(&format!("{fence}\n{table}{fence}\n\n"));
-        out.push_str(&self.errata());
-        let Some(gap) = &self.gap else {
-            return out;
-        };
-        out.push_str("## The quasi-static gap\n\nEq. 2–5 keep only the quasi-static ε̇ terms. Against the exact rigid body of hull + battery + ballast water (`hauv-model`'s corrected form, proven against the momentum rate), the ε̇-dependent force differs by the amounts below, at random states (|v| ≤ 2 m/s, |ω| ≤ 0.5 rad/s) and actuator rates as a fraction of Fòlaga's limits (0.0007 m/s, 0.020 kg/s):\n\n| rate / limit | max \\|ṙ_g\\| [m/s] | max \\|(T_printed − T_exact) ε̇\\| force [N] | moment [N·m] | max \\|T_exact ε̇\\| [N] |\n|---:|---:|---:|---:|---:|\n");
-        for r in gap {
-            out.push_str(&format!(
-                "| {} | {:.2e} | {:.2e} | {:.2e} | {:.2e} |\n",
-                r.fraction, r.rg_dot, r.gap_force, r.gap_moment, r.exact_force
-            ));
-        }
-        out
-    }
-}
-
-/// User text (a claim's title, reading, reason) for Markdown outside code: `&`, `<` and `>`
-/// as entities, so that a title cannot inject HTML into a rendered report.
-fn md_text(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }

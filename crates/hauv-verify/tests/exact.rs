@@ -152,11 +152,7 @@ fn the_float_path_cannot_see_what_exact_mode_refutes() {
     assert_eq!(c.verdict(), hauv_verify::Verdict::Holds);
     assert_eq!(c.printed.exact.verdict, ExactVerdict::RefutedExactly);
     assert_eq!(c.disagreements().len(), 1, "{:?}", c.disagreements());
-    assert!(
-        r.summary().contains("disagree on 1 claim"),
-        "{}",
-        r.summary()
-    );
+    assert_eq!(r.tally().disagree, 1);
 }
 
 #[test]

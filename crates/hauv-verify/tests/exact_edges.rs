@@ -468,7 +468,7 @@ claim g3 \"heave\": grest(e, ep, eb)[3] = par(rho) * par(g) * par(volume) - (par
 }
 
 #[test]
-fn heights_reach_the_json_and_the_summary() {
+fn heights_reach_the_json_and_the_tally() {
     // 1024x − 1024x: the bound is ‖1024x‖ + ‖1024x‖ = 2^11, printed rounded up to 0.01 bit;
     // a saturated height has no number (the key is absent) and is counted as not certifiable
     let mut t = format!("symbol x : scalar in [1, 2]\n{}", tower(3, 62));
@@ -490,11 +490,9 @@ fn heights_reach_the_json_and_the_summary() {
     assert_eq!(exact(0)["log2_height_bound"], 11.01, "{}", exact(0));
     assert_eq!(exact(1)["verdict"], "not-certifiable");
     assert!(exact(1).get("log2_height_bound").is_none(), "{}", exact(1));
-    assert!(
-        r.summary().contains("0 inexact input, 1 not certifiable;"),
-        "{}",
-        r.summary()
-    );
+    let t = r.tally();
+    assert_eq!(t.exact_count(ExactVerdict::InexactInput), 0);
+    assert_eq!(t.exact_count(ExactVerdict::NotCertifiable), 1);
 }
 
 #[test]

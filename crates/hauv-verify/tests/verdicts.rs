@@ -59,7 +59,7 @@ fn overflow_is_rejected_and_the_residual_stays_finite() {
     let j = r.json();
     assert!(!j.to_string().contains("null"), "{j}");
     assert!(j[0].get("residual").is_none(), "{j}");
-    assert!(r.table().contains("inconclusive"));
+    assert_eq!(r.claims[0].verdict(), hauv_verify::Verdict::Inconclusive);
 }
 
 #[test]
@@ -185,8 +185,9 @@ claim swapped \"not the same expression\": c = -f(b, a)
     assert!(r.claims[1].lint.is_empty());
     assert_eq!(r.claims[2].evidence(), Some(Evidence::Consistency));
     assert!(r.claims[2].lint.is_empty());
-    let table = r.table();
-    assert!(table.contains("by-construction") && table.contains("1 claim(s) flagged"));
+    let t = r.tally();
+    assert_eq!(t.linted, 1);
+    assert_eq!(t.by_evidence[3], ("by-construction", 1));
     let json = r.json();
     assert_eq!(json[0]["evidence"], "by-construction");
     assert_eq!(json[0]["declared_evidence"], "independent");
@@ -277,7 +278,19 @@ claim none \"t\": x = x
             .as_deref(),
         Some("doubled")
     );
-    assert!(r.summary().starts_with("5 claims: 1 hold as printed, 1 hold under another reading, 1 hold on the samples but rest on a failing step, 1 fail as printed (0 of those have a corrected form that holds), 1 inconclusive;"), "{}", r.summary());
+    let t = r.tally();
+    assert_eq!(
+        (
+            t.claims,
+            t.holds,
+            t.holds_under_reading,
+            t.rests_on_failing,
+            t.fails,
+            t.fails_with_holding_correction,
+            t.inconclusive
+        ),
+        (5, 1, 1, 1, 1, 0, 1)
+    );
 }
 
 /// A claim's note counts the samples above the rounding estimate but below the failure

@@ -149,10 +149,10 @@ fn load_and_check(args: &Args) -> Result<(), CliError> {
         )?;
     }
     if let Some(p) = &args.report {
-        write(p, &report.markdown())?;
+        write(p, &hauv_report::verify::markdown(&report))?;
     }
     if let Some(p) = &args.html {
-        write(p, &hauv_verify::html::html(&report, &prog))?;
+        write(p, &hauv_report::verify::html(&report, &prog))?;
     }
-    print_stdout(&report.table())
+    print_stdout(&hauv_report::verify::table(&report))
 }

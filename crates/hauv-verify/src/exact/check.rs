@@ -53,6 +53,16 @@ pub enum ExactVerdict {
 }
 
 impl ExactVerdict {
+    /// Every verdict, in the order the reports count them.
+    pub const ALL: [ExactVerdict; 7] = [
+        ExactVerdict::Certified,
+        ExactVerdict::RefutedExactly,
+        ExactVerdict::NotRational,
+        ExactVerdict::NotApplicable,
+        ExactVerdict::Undecided,
+        ExactVerdict::InexactInput,
+        ExactVerdict::NotCertifiable,
+    ];
     /// `certified`, `refuted-exactly`, `not-rational`, `not-applicable`, `undecided`,
     /// `inexact-input`, `not-certifiable`.
     ///

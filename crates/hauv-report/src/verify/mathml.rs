@@ -11,7 +11,9 @@
 //! ([`BUILTIN_FORMS`]); other builtins are function names, marked `data-fn`. So a word in an
 //! `<mi>` is always one someone chose ([`undeclared_words`] finds the others).
 
-use crate::ast::{Expr, Op, Rel, Relation};
+use hauv_verify::ast::{Expr, Let, Op, Rel, Relation};
+use hauv_verify::display::DisplayForm;
+use hauv_verify::program::Unit;
 use maud::{Markup, html};
 use std::collections::HashMap;
 
@@ -60,79 +62,29 @@ fn greek(s: &str) -> &str {
         .unwrap_or(s)
 }
 
-/// A declared display form: `BASE`, `BASE_SUB`, `BASE^SUP` or `BASE_SUB^SUP`, each part
-/// plain text (Unicode: `ε̇`, `F^*`, `M_RB`, `T_act^printed`). A part of more than one letter
-/// is set upright, as a label.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct DisplayForm {
-    /// The symbol.
-    pub base: String,
-    /// Its subscript.
-    pub sub: Option<String>,
-    /// Its superscript.
-    pub sup: Option<String>,
-}
-
-impl DisplayForm {
-    /// Parses a form, or says what is wrong with it.
-    ///
-    /// # Example
-    /// ```
-    /// use hauv_verify::mathml::DisplayForm;
-    /// let f = DisplayForm::parse("T_act^printed").unwrap();
-    /// assert_eq!((f.base.as_str(), f.sub.as_deref(), f.sup.as_deref()), ("T", Some("act"), Some("printed")));
-    /// assert!(DisplayForm::parse("_x").is_err() && DisplayForm::parse("a_b_c").is_err());
-    /// ```
-    pub fn parse(s: &str) -> Result<DisplayForm, String> {
-        const MAX: usize = 64;
-        if s.chars().count() > MAX {
-            return Err(format!("longer than {MAX} characters"));
-        }
-        let (head, sup) = match s.split_once('^') {
-            Some((h, t)) => (h, Some(t)),
-            None => (s, None),
-        };
-        let (base, sub) = match head.split_once('_') {
-            Some((b, t)) => (b, Some(t)),
-            None => (head, None),
-        };
-        let bad = |p: &str| p.is_empty() || p.contains(['_', '^']) || p.trim() != p;
-        if bad(base) || sub.is_some_and(bad) || sup.is_some_and(bad) {
-            return Err(
-                "expected BASE, BASE_SUB, BASE^SUP or BASE_SUB^SUP, each part non-empty text without spaces at its ends"
-                    .into(),
-            );
-        }
-        Ok(DisplayForm {
-            base: base.into(),
-            sub: sub.map(Into::into),
-            sup: sup.map(Into::into),
-        })
-    }
-
-    /// The form as MathML, inside `<mrow data-display="name">`.
-    ///
-    /// # Example
-    /// ```
-    /// use hauv_verify::mathml::DisplayForm;
-    /// let m = DisplayForm::parse("M_RB").unwrap().render("MRB").into_string();
-    /// assert!(m.starts_with("<mrow data-display=\"MRB\"><msub><mi>M</mi>"), "{m}");
-    /// assert!(m.contains("<mi mathvariant=\"normal\">RB</mi>"));
-    /// ```
-    pub fn render(&self, name: &str) -> Markup {
-        let part = |t: &str| {
-            let variant = (letters(t) > 1).then_some("normal");
-            html! { mi mathvariant=[variant] { (t) } }
-        };
-        let base = part(&self.base);
-        let inner = match (&self.sub, &self.sup) {
-            (None, None) => base,
-            (Some(b), None) => html! { msub { (base) (part(b)) } },
-            (None, Some(p)) => html! { msup { (base) (part(p)) } },
-            (Some(b), Some(p)) => html! { msubsup { (base) (part(b)) (part(p)) } },
-        };
-        html! { mrow data-display=(name) { (inner) } }
-    }
+/// A declared form as MathML, inside `<mrow data-display="name">`.
+///
+/// # Example
+/// ```
+/// use hauv_report::verify::mathml::display_form;
+/// use hauv_verify::display::DisplayForm;
+/// let m = display_form(&DisplayForm::parse("M_RB").unwrap(), "MRB").into_string();
+/// assert!(m.starts_with("<mrow data-display=\"MRB\"><msub><mi>M</mi>"), "{m}");
+/// assert!(m.contains("<mi mathvariant=\"normal\">RB</mi>"));
+/// ```
+pub fn display_form(form: &DisplayForm, name: &str) -> Markup {
+    let part = |t: &str| {
+        let variant = (letters(t) > 1).then_some("normal");
+        html! { mi mathvariant=[variant] { (t) } }
+    };
+    let base = part(&form.base);
+    let inner = match (&form.sub, &form.sup) {
+        (None, None) => base,
+        (Some(b), None) => html! { msub { (base) (part(b)) } },
+        (None, Some(p)) => html! { msup { (base) (part(p)) } },
+        (Some(b), Some(p)) => html! { msubsup { (base) (part(b)) (part(p)) } },
+    };
+    html! { mrow data-display=(name) { (inner) } }
 }
 
 /// Letters in a text (combining marks and digits are not letters).
@@ -164,12 +116,12 @@ pub const BUILTIN_FORMS: &[(&str, &str)] = &[
 #[derive(Debug, Clone, Default)]
 pub struct Names<'a> {
     forms: HashMap<&'a str, &'a str>,
-    lets: HashMap<&'a str, &'a crate::ast::Let>,
+    lets: HashMap<&'a str, &'a Let>,
 }
 
 impl<'a> Names<'a> {
     /// The declared forms of `unit`'s symbols and `let`s.
-    pub fn of(unit: &'a crate::program::Unit) -> Names<'a> {
+    pub fn of(unit: &'a Unit) -> Names<'a> {
         let mut forms = HashMap::new();
         for s in &unit.symbols {
             if let Some(d) = &s.display {
@@ -193,12 +145,12 @@ impl<'a> Names<'a> {
             .get(name)
             .and_then(|f| DisplayForm::parse(f).ok())
         {
-            Some(f) => f.render(name),
+            Some(f) => display_form(&f, name),
             None => ident(name),
         }
     }
     /// The definition `name` stands for, if it is a `let`.
-    pub fn definition(&self, name: &str) -> Option<&'a crate::ast::Let> {
+    pub fn definition(&self, name: &str) -> Option<&'a Let> {
         self.lets.get(name).copied()
     }
     /// A called function's name: a `let` function as a name, a model builtin in its form
@@ -217,7 +169,7 @@ impl<'a> Names<'a> {
                 if printed {
                     d.sup = Some("printed".into());
                 }
-                d.render(f)
+                display_form(&d, f)
             }
             None => html! { mi data-fn=(f) { (f) } },
         }
@@ -229,7 +181,7 @@ impl<'a> Names<'a> {
 ///
 /// # Example
 /// ```
-/// use hauv_verify::mathml::undeclared_words;
+/// use hauv_report::verify::mathml::undeclared_words;
 /// assert_eq!(undeclared_words("<mi>x</mi><mi mathvariant=\"normal\">Fstar</mi>"), vec!["Fstar"]);
 /// assert!(undeclared_words("<mrow data-display=\"F\"><mi>F</mi></mrow><mi data-fn=\"trace\">trace</mi>").is_empty());
 /// ```
@@ -264,7 +216,7 @@ pub fn undeclared_words(markup: &str) -> Vec<String> {
 ///
 /// # Example
 /// ```
-/// let m = hauv_verify::mathml::ident("eps_b").into_string();
+/// let m = hauv_report::verify::mathml::ident("eps_b").into_string();
 /// assert!(m.contains("<msub>") && m.contains("ε"), "{m}");
 /// ```
 pub fn ident(name: &str) -> Markup {
@@ -343,7 +295,7 @@ fn dotted(e: &Expr) -> Option<(usize, &str)> {
 ///   evidence independent \"(declared, but the sides are the same expression)\"
 /// ";
 /// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
-/// let m = hauv_verify::mathml::expr(&unit.claims[0].printed.relation.terms[0]).into_string();
+/// let m = hauv_report::verify::mathml::expr(&unit.claims[0].printed.relation.terms[0]).into_string();
 /// assert!(m.contains("∧"), "{m}"); // x ^ y is the cross product
 /// ```
 pub fn expr(e: &Expr) -> Markup {
@@ -464,7 +416,7 @@ fn rel(r: Rel) -> &'static str {
 ///   evidence independent \"(declared, but the sides are the same expression)\"
 /// ";
 /// let unit = hauv_verify::load_text("t.hauv", SRC).unwrap();
-/// let m = hauv_verify::mathml::relation(&unit.claims[0].printed.relation).into_string();
+/// let m = hauv_report::verify::mathml::relation(&unit.claims[0].printed.relation).into_string();
 /// assert!(m.starts_with("<math") && m.contains("<mo>=</mo>"));
 /// ```
 pub fn relation(r: &Relation) -> Markup {
@@ -530,7 +482,7 @@ mod tests {
     use super::*;
 
     fn render(src: &str) -> String {
-        expr(&crate::parse_expr("t.hauv", src).unwrap()).into_string()
+        expr(&hauv_verify::parse_expr("t.hauv", src).unwrap()).into_string()
     }
 
     #[test]
@@ -554,7 +506,7 @@ mod tests {
         for bad in [" a", "a ", "a_ b", "a^b ", "a^b^c", "a__b", "^a"] {
             assert!(DisplayForm::parse(bad).is_err(), "{bad:?}");
         }
-        let r = |f: &str| DisplayForm::parse(f).unwrap().render("n").into_string();
+        let r = |f: &str| display_form(&DisplayForm::parse(f).unwrap(), "n").into_string();
         assert_eq!(r("x"), "<mrow data-display=\"n\"><mi>x</mi></mrow>");
         assert_eq!(
             r("Ab"),
@@ -583,7 +535,7 @@ mod tests {
 
     #[test]
     fn names_use_declared_forms_and_builtins_theirs() {
-        let unit = crate::load_text(
+        let unit = hauv_verify::load_text(
             "n.hauv",
             "symbol q display \"q_0\" : vec3 in [-1, 1]\nlet Ab display \"A^b\" = q + q\nlet two(u) = u + u\nclaim c \"c\": Ab = Ab = two(q)\n",
         )

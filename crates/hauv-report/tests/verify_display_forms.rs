@@ -3,8 +3,9 @@
 //! a name that only stands for an expression shows that expression, and a malformed form is
 //! refused at its place.
 
-use hauv_verify::mathml::{DisplayForm, undeclared_words};
-use hauv_verify::{Settings, builtin, html, load_text, run};
+use hauv_report::verify::mathml::undeclared_words;
+use hauv_verify::display::DisplayForm;
+use hauv_verify::{Settings, builtin, load_text, run};
 
 /// The HTML page of `prog` (50 float samples a claim: the page, not the verdicts, is tested).
 fn page(prog: &hauv_verify::Program) -> String {
@@ -16,7 +17,7 @@ fn page(prog: &hauv_verify::Program) -> String {
         },
         &[],
     );
-    html::html(&report, prog)
+    hauv_report::verify::html(&report, prog)
 }
 
 #[test]
