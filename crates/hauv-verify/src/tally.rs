@@ -75,7 +75,18 @@ impl Report {
     /// # let (prog, report) = hauv_verify::doc_fixture::cross_and_jacobi();
     /// let t = report.tally();
     /// assert_eq!((t.claims, t.holds, t.fails, t.fails_with_holding_correction), (2, 1, 1, 1));
-    /// assert_eq!(t.independent_fails, 1); // S.cross declares independent evidence
+    /// assert_eq!(t.rests_on_failing, 0); // jacobi uses no other claim
+    /// // S.cross declares independent evidence and fails; jacobi, which holds, declares none
+    /// assert_eq!((t.independent_fails, t.independent_holds, t.undeclared), (1, 0, 1));
+    /// // certified: S.cross's corrected form and jacobi's printed one
+    /// assert_eq!(t.certified_forms, 2);
+    /// assert!(t.wrongly_certified_log2.is_some_and(|k| k <= -100));
+    /// assert_eq!(t.by_evidence[0], ("independent", 1));
+    /// // nothing certified (a square root has no meaning in GF(p)): nothing is claimed
+    /// let unit = hauv_verify::load_text("r.hauv", "symbol a : scalar in [1, 2]\nclaim r \"a root\": sqrt(a * a) = a").unwrap();
+    /// let prog = hauv_verify::Program { units: vec![unit] };
+    /// let t = hauv_verify::run(&prog, &hauv_verify::Settings { samples: 60, ..Default::default() }, &[]).tally();
+    /// assert_eq!((t.holds, t.certified_forms, t.wrongly_certified_log2), (1, 0, None));
     /// ```
     pub fn tally(&self) -> Tally {
         let count = |f: &dyn Fn(&ClaimReport) -> bool| self.claims.iter().filter(|c| f(c)).count();
