@@ -80,7 +80,14 @@ impl Report {
     /// assert_eq!((t.independent_fails, t.independent_holds, t.undeclared), (1, 0, 1));
     /// // certified: S.cross's corrected form and jacobi's printed one
     /// assert_eq!(t.certified_forms, 2);
-    /// assert!(t.wrongly_certified_log2.is_some_and(|k| k <= -100));
+    /// // the union bound: the worst form's bound doubled (two forms), its exponent rounded up
+    /// use hauv_verify::exact::ExactVerdict;
+    /// let worst = report.claims.iter().flat_map(|c| c.forms())
+    ///     .filter(|f| f.exact.verdict == ExactVerdict::Certified)
+    ///     .filter_map(|f| f.exact.log2_error)
+    ///     .fold(f64::NEG_INFINITY, f64::max);
+    /// assert!(worst <= -100.0);
+    /// assert_eq!(t.wrongly_certified_log2, Some((worst + 1.0).ceil() as i64));
     /// assert_eq!(t.by_evidence[0], ("independent", 1));
     /// // nothing certified (a square root has no meaning in GF(p)): nothing is claimed
     /// let unit = hauv_verify::load_text("r.hauv", "symbol a : scalar in [1, 2]\nclaim r \"a root\": sqrt(a * a) = a").unwrap();
@@ -132,7 +139,8 @@ impl Report {
                 .collect(),
             certified_forms,
             // the union bound over the certified forms
-            wrongly_certified_log2: (certified_forms > 0 && worst != f64::NEG_INFINITY)
+            // (no certified form with a bound leaves `worst` at −∞)
+            wrongly_certified_log2: (worst > f64::NEG_INFINITY)
                 .then(|| (worst + (certified_forms as f64).log2()).ceil() as i64),
             disagree: count(&|c| !c.disagreements().is_empty()),
         }
