@@ -117,3 +117,15 @@ fn the_table_cuts_long_titles_and_keeps_short_ones() {
     assert!(line("short").contains(" a sum "), "{}", line("short"));
     assert!(line("short").contains(" holds "), "{}", line("short"));
 }
+
+#[test]
+fn a_failure_saved_by_a_reading_names_it_and_asks_for_no_correction() {
+    let r = report(
+        "symbol a : scalar in [1, 2]\nclaim read \"a doubled\": a + a = 3 * a\n  reading \"two a\": a + a = 2 * a\n",
+    );
+    let e = errata(&r);
+    assert!(e.contains("### `read`"), "{e}");
+    assert!(e.contains("- Holds under the reading *two a*.\n"), "{e}");
+    // a reading that holds is the fix: no "no corrected form" complaint
+    assert!(!e.contains("No corrected form recorded"), "{e}");
+}
