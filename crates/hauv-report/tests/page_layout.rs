@@ -2,21 +2,15 @@
 //! layout (`hauv_report::page`): the same document head up to the title, the base stylesheet
 //! first in their style and not restated after it, and nothing fetched from elsewhere.
 
-use hauv_model::ValidParams;
+mod common;
+
 use hauv_report::page::BASE_STYLE;
-use hauv_sim::{Mission, simulate};
 
 /// What every page's head is, up to its title.
 const HEAD: &str = "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>hauv — ";
 
 fn mission_page() -> String {
-    let (m, p) = (Mission::sampling(), ValidParams::folaga());
-    let run = simulate(&m, &p, &mut |_| {});
-    let dir = tempfile::tempdir().unwrap();
-    let mut out = hauv_report::OutputDir::claim(&dir.path().join("run"), false).unwrap();
-    hauv_report::write_run(&mut out, &run, &m, &p, 1, &[]).unwrap();
-    out.commit().unwrap();
-    std::fs::read_to_string(dir.path().join("run/report.html")).unwrap()
+    common::run_page(&hauv_sim::doc_fixture::short_mission()).2
 }
 
 fn campaign_page() -> String {

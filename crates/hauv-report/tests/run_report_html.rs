@@ -2,18 +2,14 @@
 //! its summary table holds each phase's metrics to the decimals its header promises (the
 //! metrics computed here from the run, independently of the page).
 
-use hauv_model::ValidParams;
-use hauv_sim::{Mission, metrics, simulate};
+mod common;
+
+use hauv_sim::{Mission, metrics};
 
 #[test]
 fn the_run_page_holds_the_missions_metrics() {
-    let (m, p) = (Mission::sampling(), ValidParams::folaga());
-    let run = simulate(&m, &p, &mut |_| {});
-    let dir = tempfile::tempdir().unwrap();
-    let mut out = hauv_report::OutputDir::claim(&dir.path().join("run"), false).unwrap();
-    hauv_report::write_run(&mut out, &run, &m, &p, 1, &[]).unwrap();
-    out.commit().unwrap();
-    let page = std::fs::read_to_string(dir.path().join("run/report.html")).unwrap();
+    let m = Mission::sampling();
+    let (run, p, page) = common::run_page(&m);
     assert!(
         page.starts_with("<!DOCTYPE html>"),
         "{}",
