@@ -86,24 +86,17 @@ impl AllocSettings {
     /// assert_eq!(s.validate().unwrap_err().field, "horizon");
     /// ```
     pub fn validate(&self) -> Result<(), FieldError> {
-        if let Some(i) = self
-            .weights
-            .iter()
-            .position(|w| !(w.is_finite() && *w >= 0.0))
-        {
-            return Err(FieldError::new(
-                format!("weights[{i}]"),
-                "expected a finite weight ≥ 0",
-            ));
+        for (i, &w) in self.weights.iter().enumerate() {
+            let field = format!("weights[{i}]");
+            FieldError::check(w.is_finite() && w >= 0.0, field, "a finite weight ≥ 0", w)?;
         }
-        if let Some(i) = self.weights.iter().position(|w| *w > MAX_WEIGHT) {
-            return Err(FieldError::new(
+        for (i, &w) in self.weights.iter().enumerate() {
+            FieldError::check(
+                w <= MAX_WEIGHT,
                 format!("weights[{i}]"),
-                format!(
-                    "expected at most {MAX_WEIGHT:e} (a reach of 1 mN), found {}",
-                    self.weights[i]
-                ),
-            ));
+                format_args!("at most {MAX_WEIGHT:e} (a reach of 1 mN)"),
+                w,
+            )?;
         }
         for (name, v) in [
             ("thrust_penalty", self.thrust_penalty),
@@ -111,35 +104,30 @@ impl AllocSettings {
             ("horizon", self.horizon),
             ("filter_time", self.filter_time),
         ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(FieldError::new(
-                    name,
-                    format!("expected a positive number, found {v}"),
-                ));
-            }
+            FieldError::check(v.is_finite() && v > 0.0, name, "a positive number", v)?;
         }
         for (name, v) in [
             ("thrust_penalty", self.thrust_penalty),
             ("eps_penalty", self.eps_penalty),
         ] {
-            if !(MIN_PENALTY..=MAX_WEIGHT).contains(&v) {
-                return Err(FieldError::new(
-                    name,
-                    format!(
-                        "expected {MIN_PENALTY:e} … {MAX_WEIGHT:e} (beyond, the QP's weights span more than clarabel's tolerances resolve), found {v}"
-                    ),
-                ));
-            }
+            FieldError::check(
+                (MIN_PENALTY..=MAX_WEIGHT).contains(&v),
+                name,
+                format_args!(
+                    "{MIN_PENALTY:e} … {MAX_WEIGHT:e} (beyond, the QP's weights span more than clarabel's tolerances resolve)"
+                ),
+                v,
+            )?;
         }
         for (name, v) in [("horizon", self.horizon), ("filter_time", self.filter_time)] {
-            if v > MAX_TIME {
-                return Err(FieldError::new(
-                    name,
-                    format!(
-                        "expected at most {MAX_TIME} s (an hour: the slowest ε-actuator crosses its range in minutes), found {v}"
-                    ),
-                ));
-            }
+            FieldError::check(
+                v <= MAX_TIME,
+                name,
+                format_args!(
+                    "at most {MAX_TIME} s (an hour: the slowest ε-actuator crosses its range in minutes)"
+                ),
+                v,
+            )?;
         }
         if self.max_iter == 0 || self.max_iter > 1000 {
             return Err(FieldError::new("max_iter", "expected 1 … 1000"));

@@ -209,6 +209,24 @@ fn settings_are_validated_naming_the_field() {
     bad(&|s| s.thrust_penalty = -1e-3, "thrust_penalty");
     bad(&|s| s.max_iter = 0, "max_iter");
     bad(&|s| s.max_iter = 1001, "max_iter");
+    // each message says what was expected and what was found, the number as fmt_num writes it
+    let reason = |f: &dyn Fn(&mut AllocSettings)| {
+        let mut s = AllocSettings::default();
+        f(&mut s);
+        s.validate().unwrap_err().reason
+    };
+    assert_eq!(
+        reason(&|s| s.weights[2] = -1.0),
+        "expected a finite weight ≥ 0, found -1"
+    );
+    assert_eq!(
+        reason(&|s| s.horizon = 1e9),
+        "expected at most 3600 s (an hour: the slowest ε-actuator crosses its range in minutes), found 1e9"
+    );
+    assert_eq!(
+        reason(&|s| s.eps_penalty = 0.0),
+        "expected a positive number, found 0"
+    );
     let mut ok = AllocSettings {
         max_iter: 1000,
         ..Default::default()

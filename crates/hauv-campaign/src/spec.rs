@@ -1,5 +1,6 @@
 //! The campaign spec: what each run randomises, every range with its reason.
 
+use hauv_model::FieldError;
 use serde::{Deserialize, Serialize};
 
 /// A closed range `[min, max]` with the reason for it.
@@ -148,27 +149,21 @@ impl CampaignSpec {
                 format!("expected 1 … {MAX_RUNS}, found {}", self.runs),
             ));
         }
-        if !(0.0..=1.0).contains(&self.allocation_fraction) {
-            return Err(bad(
-                "allocation_fraction",
-                format!(
-                    "expected 0 … 1, found {}",
-                    hauv_model::fmt_num(self.allocation_fraction)
-                ),
-            ));
-        }
-        if !(self.drift_duration.is_finite()
-            && self.drift_duration > 0.0
-            && self.drift_duration <= 86_400.0)
-        {
-            return Err(bad(
-                "drift_duration",
-                format!(
-                    "expected 0 < s ≤ 86400, found {}",
-                    hauv_model::fmt_num(self.drift_duration)
-                ),
-            ));
-        }
+        let check = |r: Result<(), FieldError>| r.map_err(|e| SpecError::invalid(src, e));
+        let f = self.allocation_fraction;
+        check(FieldError::check(
+            (0.0..=1.0).contains(&f),
+            "allocation_fraction",
+            "0 … 1",
+            f,
+        ))?;
+        let d = self.drift_duration;
+        check(FieldError::check(
+            d.is_finite() && d > 0.0 && d <= 86_400.0,
+            "drift_duration",
+            "0 < s ≤ 86400",
+            d,
+        ))?;
         let ranges: [(&str, &Range, bool); 11] = [
             ("current_force", &self.current_force, false),
             ("current_direction", &self.current_direction, false),
@@ -232,18 +227,13 @@ impl CampaignSpec {
                 format!("at most 16 rates, found {}", self.controller_rates.len()),
             ));
         }
-        if let Some(r) = self
-            .controller_rates
-            .iter()
-            .find(|r| !(r.is_finite() && **r >= 1.0 && **r <= 1000.0))
-        {
-            return Err(bad(
+        for &r in &self.controller_rates {
+            check(FieldError::check(
+                r.is_finite() && (1.0..=1000.0).contains(&r),
                 "controller_rates",
-                format!(
-                    "expected rates within [1, 1000] Hz, found {}",
-                    hauv_model::fmt_num(*r)
-                ),
-            ));
+                "rates within [1, 1000] Hz",
+                r,
+            ))?;
         }
         if self.current_force.min < 0.0 || self.current_force.max > hauv_sim::MAX_CURRENT_FORCE {
             return Err(bad(

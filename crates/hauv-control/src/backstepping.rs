@@ -95,32 +95,31 @@ impl ControllerSettings {
     /// ```
     pub fn validate(&self) -> Result<(), FieldError> {
         for (name, v) in [("k1", &self.k1), ("k2", &self.k2), ("kappa", &self.kappa)] {
-            if let Some(i) = v.iter().position(|x| !(x.is_finite() && *x > 0.0)) {
-                return Err(FieldError::new(
+            for (i, &x) in v.iter().enumerate() {
+                FieldError::check(
+                    x.is_finite() && x > 0.0,
                     format!("{name}[{i}]"),
-                    format!("expected a positive gain, found {}", fmt_num(v[i])),
-                ));
+                    "a positive gain",
+                    x,
+                )?;
             }
             // κ only shapes the integral action; K₁ and K₂ set ϱ, which needs the floor
             let lo = if name == "kappa" { 0.0 } else { MIN_GAIN };
-            if let Some(i) = v.iter().position(|x| *x < lo || *x > MAX_GAIN) {
-                return Err(FieldError::new(
+            for (i, &x) in v.iter().enumerate() {
+                FieldError::check(
+                    x >= lo && x <= MAX_GAIN,
                     format!("{name}[{i}]"),
-                    format!(
-                        "expected a gain within [{}, {}] (a loop slower than days or faster than a microsecond), found {}",
+                    format_args!(
+                        "a gain within [{}, {}] (a loop slower than days or faster than a microsecond)",
                         fmt_num(lo),
-                        fmt_num(MAX_GAIN),
-                        fmt_num(v[i])
+                        fmt_num(MAX_GAIN)
                     ),
-                ));
+                    x,
+                )?;
             }
         }
-        if !(self.sample_time.is_finite() && self.sample_time > 0.0) {
-            return Err(FieldError::new(
-                "sample_time",
-                format!("expected > 0, found {}", fmt_num(self.sample_time)),
-            ));
-        }
+        let ts = self.sample_time;
+        FieldError::check(ts.is_finite() && ts > 0.0, "sample_time", "> 0", ts)?;
         let f = &self.fuzzy;
         if f.xi.len() > MAX_RULES {
             return Err(FieldError::new(
@@ -137,35 +136,24 @@ impl ControllerSettings {
                 "expected one width per centre in fuzzy.xi (at least one rule)",
             ));
         }
-        if let Some(x) = f.xi.iter().find(|x| !x.is_finite()) {
-            return Err(FieldError::new(
-                "fuzzy.xi",
-                format!("expected finite centres, found {}", fmt_num(*x)),
-            ));
+        for &x in &f.xi {
+            FieldError::check(x.is_finite(), "fuzzy.xi", "finite centres", x)?;
         }
-        if let Some(s) = f.sigma.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
-            return Err(FieldError::new(
+        for &s in &f.sigma {
+            FieldError::check(
+                s.is_finite() && s > 0.0,
                 "fuzzy.sigma",
-                format!("expected positive widths, found {}", fmt_num(*s)),
-            ));
+                "positive widths",
+                s,
+            )?;
         }
-        if let Some(g) = f.gamma.iter().find(|g| !(g.is_finite() && **g >= 0.0)) {
-            return Err(FieldError::new(
-                "fuzzy.gamma",
-                format!("expected gains ≥ 0, found {}", fmt_num(*g)),
-            ));
+        for &g in &f.gamma {
+            FieldError::check(g.is_finite() && g >= 0.0, "fuzzy.gamma", "gains ≥ 0", g)?;
         }
-        if !(f.sigma_mod.is_finite() && f.sigma_mod >= 0.0) {
-            return Err(FieldError::new(
-                "fuzzy.sigma_mod",
-                format!("expected ≥ 0, found {}", fmt_num(f.sigma_mod)),
-            ));
-        }
-        if let Some(b) = f.beta_box.filter(|b| !(b.is_finite() && *b > 0.0)) {
-            return Err(FieldError::new(
-                "fuzzy.beta_box",
-                format!("expected > 0, found {}", fmt_num(b)),
-            ));
+        let sm = f.sigma_mod;
+        FieldError::check(sm.is_finite() && sm >= 0.0, "fuzzy.sigma_mod", "≥ 0", sm)?;
+        if let Some(b) = f.beta_box {
+            FieldError::check(b.is_finite() && b > 0.0, "fuzzy.beta_box", "> 0", b)?;
         }
         Ok(())
     }

@@ -127,6 +127,36 @@ impl FieldError {
         }
     }
 
+    /// The one check of a number every validator makes — the parameters', a mission's, the
+    /// controller's and the allocation's settings, a campaign spec's: `Ok` when `ok` (the
+    /// field's rule holds), else the error of `field` saying "expected {expected}, found
+    /// {found}", the number written by [`crate::fmt_num`].
+    ///
+    /// # Example
+    /// ```
+    /// use hauv_model::FieldError;
+    /// let hold: f64 = -1.0;
+    /// let e = FieldError::check(hold.is_finite() && hold >= 0.0, "hold", "≥ 0", hold).unwrap_err();
+    /// assert_eq!(e.to_string(), "hold: expected ≥ 0, found -1");
+    /// assert!(FieldError::check(true, "hold", "≥ 0", 2.0).is_ok());
+    /// assert_eq!(FieldError::check(false, "x", "> 0", 1e-300).unwrap_err().reason, "expected > 0, found 1e-300");
+    /// ```
+    pub fn check(
+        ok: bool,
+        field: impl Into<String>,
+        expected: impl std::fmt::Display,
+        found: f64,
+    ) -> Result<(), FieldError> {
+        if ok {
+            Ok(())
+        } else {
+            Err(FieldError::new(
+                field,
+                format!("expected {expected}, found {}", crate::fmt_num(found)),
+            ))
+        }
+    }
+
     /// The same error seen from the settings that hold these: `field` becomes
     /// `outer.field`.
     pub fn within(self, outer: &str) -> Self {

@@ -2,7 +2,7 @@
 //! parameter estimates, the simulation settings. Loaded from JSON or built in (Sec. V).
 
 use hauv_control::{ControllerSettings, Reference, SigmoidLeg};
-use hauv_model::fmt_num;
+use hauv_model::{FieldError, fmt_num};
 use hauv_model::{
     MAX_ANGLE, MAX_ANGULAR_RATE, MAX_DEPTH, MAX_HORIZONTAL, MAX_SPEED, SeaCurrent, VehicleParams,
     from_json_file, from_json_str,
@@ -177,12 +177,9 @@ pub const PUBLISHED_TOP_SPEED: f64 = 2.0;
 
 /// A point of the mission `[x, y, z]` (NED) must be in the water and on a flat-Earth scale.
 fn check_point(src: &str, field: &str, p: &[f64]) -> Result<(), MissionError> {
-    if let Some(i) = p.iter().position(|x| !x.is_finite()) {
-        return Err(bad(
-            src,
-            &format!("{field}[{i}]"),
-            format!("expected a finite number, found {}", fmt_num(p[i])),
-        ));
+    for (i, &x) in p.iter().enumerate() {
+        FieldError::check(x.is_finite(), format!("{field}[{i}]"), "a finite number", x)
+            .map_err(|e| MissionError::invalid(src, e))?;
     }
     for (i, x) in p.iter().enumerate().take(2) {
         if x.abs() > MAX_HORIZONTAL {
@@ -213,18 +210,14 @@ fn check_current(src: &str, c: &SeaCurrent) -> Result<(), MissionError> {
     let (name, v, max, unit) = match c {
         SeaCurrent::None => return Ok(()),
         SeaCurrent::Force { f_w, angles_w } => {
-            if let Some(i) = angles_w
-                .iter()
-                .position(|a| !(a.is_finite() && a.abs() <= MAX_ANGLE))
-            {
-                return Err(bad(
-                    src,
-                    &format!("current.angles_w[{i}]"),
-                    format!(
-                        "expected an angle within ±{MAX_ANGLE:.0} rad, found {}",
-                        fmt_num(angles_w[i])
-                    ),
-                ));
+            for (i, &a) in angles_w.iter().enumerate() {
+                FieldError::check(
+                    a.is_finite() && a.abs() <= MAX_ANGLE,
+                    format!("current.angles_w[{i}]"),
+                    format_args!("an angle within ±{MAX_ANGLE:.0} rad"),
+                    a,
+                )
+                .map_err(|e| MissionError::invalid(src, e))?;
             }
             (
                 "current.f_w",
@@ -373,73 +366,57 @@ impl Mission {
     /// assert_eq!(e.field(), Some("phases[1].v_max"), "{e}");
     /// ```
     pub fn validated(self, src: &str) -> Result<Self, MissionError> {
+        let check = |r: Result<(), FieldError>| r.map_err(|e| MissionError::invalid(src, e));
         if self.phases.is_empty() {
             return Err(bad(src, "phases", "expected at least one phase".into()));
         }
         check_point(src, "start", &[self.start[0], self.start[1], self.start[2]])?;
         for (k, &a) in self.start[3..].iter().enumerate() {
-            if !(a.is_finite() && a.abs() <= MAX_ANGLE) {
-                return Err(bad(
-                    src,
-                    &format!("start[{}]", k + 3),
-                    format!(
-                        "expected an angle within ±{MAX_ANGLE:.0} rad, found {}",
-                        fmt_num(a)
-                    ),
-                ));
-            }
+            check(FieldError::check(
+                a.is_finite() && a.abs() <= MAX_ANGLE,
+                format!("start[{}]", k + 3),
+                format_args!("an angle within ±{MAX_ANGLE:.0} rad"),
+                a,
+            ))?;
         }
         for (i, p) in self.phases.iter().enumerate() {
             let f = |n: &str| format!("phases[{i}].{n}");
             check_point(src, &f("to"), &p.to[..3])?;
-            if !(p.to[3].is_finite() && p.to[3].abs() <= MAX_ANGLE) {
-                return Err(bad(
-                    src,
-                    &f("to[3]"),
-                    format!(
-                        "expected a heading within ±{MAX_ANGLE:.0} rad, found {}",
-                        fmt_num(p.to[3])
-                    ),
-                ));
-            }
-            if !(p.pitch.is_finite() && p.pitch.abs() <= MAX_PITCH_TARGET) {
-                return Err(bad(
-                    src,
-                    &f("pitch"),
-                    format!(
-                        "expected a pitch target within ±{} rad (45°), found {}",
-                        fmt_num(MAX_PITCH_TARGET),
-                        fmt_num(p.pitch)
-                    ),
-                ));
-            }
-            if !(p.v_max.is_finite() && p.v_max > 0.0 && p.v_max <= MAX_SPEED) {
-                return Err(bad(
-                    src,
-                    &f("v_max"),
-                    format!(
-                        "expected 0 < v_max ≤ {MAX_SPEED} m/s (ten times the Fòlaga's top speed), found {}",
-                        fmt_num(p.v_max)
-                    ),
-                ));
-            }
-            if !(p.w_max.is_finite() && p.w_max > 0.0 && p.w_max <= MAX_ANGULAR_RATE) {
-                return Err(bad(
-                    src,
-                    &f("w_max"),
-                    format!(
-                        "expected 0 < w_max ≤ {MAX_ANGULAR_RATE} rad/s, found {}",
-                        fmt_num(p.w_max)
-                    ),
-                ));
-            }
-            if !(p.hold.is_finite() && p.hold >= 0.0) {
-                return Err(bad(
-                    src,
-                    &f("hold"),
-                    format!("expected ≥ 0, found {}", fmt_num(p.hold)),
-                ));
-            }
+            let heading = p.to[3];
+            check(FieldError::check(
+                heading.is_finite() && heading.abs() <= MAX_ANGLE,
+                f("to[3]"),
+                format_args!("a heading within ±{MAX_ANGLE:.0} rad"),
+                heading,
+            ))?;
+            check(FieldError::check(
+                p.pitch.is_finite() && p.pitch.abs() <= MAX_PITCH_TARGET,
+                f("pitch"),
+                format_args!(
+                    "a pitch target within ±{} rad (45°)",
+                    fmt_num(MAX_PITCH_TARGET)
+                ),
+                p.pitch,
+            ))?;
+            check(FieldError::check(
+                p.v_max.is_finite() && p.v_max > 0.0 && p.v_max <= MAX_SPEED,
+                f("v_max"),
+                format_args!("0 < v_max ≤ {MAX_SPEED} m/s (ten times the Fòlaga's top speed)"),
+                p.v_max,
+            ))?;
+            check(FieldError::check(
+                p.w_max.is_finite() && p.w_max > 0.0 && p.w_max <= MAX_ANGULAR_RATE,
+                f("w_max"),
+                format_args!("0 < w_max ≤ {MAX_ANGULAR_RATE} rad/s"),
+                p.w_max,
+            ))?;
+            let hold = p.hold;
+            check(FieldError::check(
+                hold.is_finite() && hold >= 0.0,
+                f("hold"),
+                "≥ 0",
+                hold,
+            ))?;
         }
         check_current(src, &self.current)?;
         self.allocation
@@ -453,57 +430,39 @@ impl Mission {
             .map_err(|e| MissionError::invalid(src, e.within("controller")))?;
         let s = &self.sim;
         let ts = self.controller.sample_time;
-        if !(s.dt.is_finite() && s.dt > 0.0 && s.dt <= ts) {
-            return Err(bad(
-                src,
-                "sim.dt",
-                format!(
-                    "expected 0 < dt ≤ controller.sample_time = {ts}, found {}",
-                    fmt_num(s.dt)
-                ),
-            ));
-        }
+        check(FieldError::check(
+            s.dt.is_finite() && s.dt > 0.0 && s.dt <= ts,
+            "sim.dt",
+            format_args!("0 < dt ≤ controller.sample_time = {ts}"),
+            s.dt,
+        ))?;
         let n = ts / s.dt;
-        if (n - n.round()).abs() > 1e-9 * n {
-            return Err(bad(
-                src,
-                "sim.dt",
-                format!(
-                    "expected a divisor of controller.sample_time = {ts}, found {}",
-                    fmt_num(s.dt)
-                ),
-            ));
-        }
-        if s.rtol.is_nan() || s.rtol < 1e-14 {
-            return Err(bad(
-                src,
-                "sim.rtol",
-                format!(
-                    "expected ≥ 1e-14 (a relative tolerance below f64's precision cannot be met), found {}",
-                    fmt_num(s.rtol)
-                ),
-            ));
-        }
+        check(FieldError::check(
+            (n - n.round()).abs() <= 1e-9 * n,
+            "sim.dt",
+            format_args!("a divisor of controller.sample_time = {ts}"),
+            s.dt,
+        ))?;
+        check(FieldError::check(
+            s.rtol >= 1e-14,
+            "sim.rtol",
+            "≥ 1e-14 (a relative tolerance below f64's precision cannot be met)",
+            s.rtol,
+        ))?;
         for (name, v) in [
             ("sim.rtol", s.rtol),
             ("sim.atol", s.atol),
             ("sim.log_every", s.log_every),
         ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(bad(
-                    src,
-                    name,
-                    format!("expected > 0, found {}", fmt_num(v)),
-                ));
-            }
+            check(FieldError::check(v.is_finite() && v > 0.0, name, "> 0", v))?;
         }
-        if !(s.tail.is_finite() && s.tail >= 0.0) {
-            return Err(bad(
-                src,
-                "sim.tail",
-                format!("expected ≥ 0, found {}", fmt_num(s.tail)),
-            ));
-        }
+        let tail = s.tail;
+        check(FieldError::check(
+            tail.is_finite() && tail >= 0.0,
+            "sim.tail",
+            "≥ 0",
+            tail,
+        ))?;
         let c = &self.controller_params;
         for (name, v) in [
             ("m_s", c.m_s),
@@ -512,37 +471,29 @@ impl Mission {
             ("D_l", c.d_l),
             ("D_q", c.d_q),
         ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(bad(
-                    src,
-                    &format!("controller_params.{name}"),
-                    format!("expected a positive scale, found {}", fmt_num(v)),
-                ));
-            }
-            if !(MIN_MODEL_SCALE..=MAX_MODEL_SCALE).contains(&v) {
-                return Err(bad(
-                    src,
-                    &format!("controller_params.{name}"),
-                    format!(
-                        "expected a scale within [{MIN_MODEL_SCALE}, {MAX_MODEL_SCALE}] (a model a hundred times off is no estimate), found {}",
-                        fmt_num(v)
-                    ),
-                ));
-            }
-        }
-        if let Some(i) = c
-            .cog_offset
-            .iter()
-            .position(|x| !(x.is_finite() && x.abs() <= 0.05))
-        {
-            return Err(bad(
-                src,
-                &format!("controller_params.cog_offset[{i}]"),
-                format!(
-                    "expected |δ| ≤ 0.05 m (larger than the hull's BG of 0.02 m), found {}",
-                    fmt_num(c.cog_offset[i])
+            let field = format!("controller_params.{name}");
+            check(FieldError::check(
+                v.is_finite() && v > 0.0,
+                field.as_str(),
+                "a positive scale",
+                v,
+            ))?;
+            check(FieldError::check(
+                (MIN_MODEL_SCALE..=MAX_MODEL_SCALE).contains(&v),
+                field,
+                format_args!(
+                    "a scale within [{MIN_MODEL_SCALE}, {MAX_MODEL_SCALE}] (a model a hundred times off is no estimate)"
                 ),
-            ));
+                v,
+            ))?;
+        }
+        for (i, &x) in c.cog_offset.iter().enumerate() {
+            check(FieldError::check(
+                x.is_finite() && x.abs() <= 0.05,
+                format!("controller_params.cog_offset[{i}]"),
+                "|δ| ≤ 0.05 m (larger than the hull's BG of 0.02 m)",
+                x,
+            ))?;
         }
         Ok(self)
     }

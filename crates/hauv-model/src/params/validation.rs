@@ -1,7 +1,7 @@
 //! The validation rules of [`VehicleParams::validated`].
 
 use super::{FIELD_NAMES, VehicleParams};
-use crate::error::ParamError;
+use crate::error::{FieldError, ParamError};
 use crate::input::fmt_num;
 use crate::kinematics::skew;
 use nalgebra::{Matrix3, Vector3};
@@ -19,18 +19,9 @@ impl Check<'_> {
         }
     }
     fn finite(&self, field: &str, xs: &[f64]) -> Result<(), ParamError> {
-        for (i, x) in xs.iter().enumerate() {
-            if !x.is_finite() {
-                let name = if xs.len() == 1 {
-                    field.to_string()
-                } else {
-                    format!("{field}[{i}]")
-                };
-                return Err(self.fail(
-                    name,
-                    format!("expected a finite number, found {}", fmt_num(*x)),
-                ));
-            }
+        for (i, &x) in xs.iter().enumerate() {
+            FieldError::check(x.is_finite(), entry(field, xs, i), "a finite number", x)
+                .map_err(|e| ParamError::invalid(self.source, e))?;
         }
         Ok(())
     }
@@ -42,21 +33,26 @@ impl Check<'_> {
     }
     fn sign(&self, field: &str, xs: &[f64], strict: bool) -> Result<(), ParamError> {
         self.finite(field, xs)?;
+        let what = if strict {
+            "a number > 0"
+        } else {
+            "a number >= 0"
+        };
         for (i, &x) in xs.iter().enumerate() {
-            if (strict && x <= 0.0) || (!strict && x < 0.0) {
-                let name = if xs.len() == 1 {
-                    field.to_string()
-                } else {
-                    format!("{field}[{i}]")
-                };
-                let what = if strict { "> 0" } else { ">= 0" };
-                return Err(self.fail(
-                    name,
-                    format!("expected a number {what}, found {}", fmt_num(x)),
-                ));
-            }
+            let ok = if strict { x > 0.0 } else { x >= 0.0 };
+            FieldError::check(ok, entry(field, xs, i), what, x)
+                .map_err(|e| ParamError::invalid(self.source, e))?;
         }
         Ok(())
+    }
+}
+
+/// The name of entry `i` of `field`: the field itself when it holds one number.
+fn entry(field: &str, xs: &[f64], i: usize) -> String {
+    if xs.len() == 1 {
+        field.to_string()
+    } else {
+        format!("{field}[{i}]")
     }
 }
 
