@@ -269,3 +269,35 @@ fn the_controllers_estimates_are_the_plants_with_the_documented_errors() {
     };
     assert_eq!(m.controller_estimates(&plant), plant);
 }
+
+/// The refusal's reason for the mission `f` makes of the built-in one.
+fn reason(f: impl Fn(&mut Mission)) -> String {
+    let mut m = Mission::sampling();
+    f(&mut m);
+    match m.validated("t.json") {
+        Err(MissionError::Invalid { reason, .. }) => reason,
+        other => panic!("not refused for a field: {other:?}"),
+    }
+}
+
+#[test]
+fn each_rule_words_its_own_refusal() {
+    // a zero step breaks the step's own rule, not only the divisor one after it
+    assert_eq!(
+        reason(|m| m.sim.dt = 0.0),
+        "expected 0 < dt ≤ controller.sample_time = 0.02, found 0"
+    );
+    // a zero model scale is not positive, before it is out of range
+    assert_eq!(
+        reason(|m| m.controller_params.d_l = 0.0),
+        "expected a positive scale, found 0"
+    );
+    assert_eq!(
+        reason(|m| m.controller_params.d_l = 1e3),
+        "expected a scale within [0.01, 100] (a model a hundred times off is no estimate), found 1000"
+    );
+    assert_eq!(
+        reason(|m| m.phases[1].hold = -2.0),
+        "expected ≥ 0, found -2"
+    );
+}
