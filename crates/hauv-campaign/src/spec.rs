@@ -229,7 +229,8 @@ impl CampaignSpec {
         }
         for &r in &self.controller_rates {
             check(FieldError::check(
-                r.is_finite() && (1.0..=1000.0).contains(&r),
+                // the closed range holds no NaN and no infinity
+                (1.0..=1000.0).contains(&r),
                 "controller_rates",
                 "rates within [1, 1000] Hz",
                 r,

@@ -46,6 +46,17 @@ fn spec_bounds_are_inclusive_at_their_edges() {
     // a drift of no duration is no drift: the lower bound is exclusive
     assert_eq!(ok(&|s| s.drift_duration = 0.0), refused("drift_duration"));
     assert_eq!(ok(&|s| s.drift_duration = 1e-3), Ok(()));
+    // controller rates within [1, 1000] Hz, 1 included (the built-in missions take less than
+    // 1000: they log every controller sample within --max-log-rows up to ≈ 57 Hz, and their
+    // 10 ms plant step must divide the sample time; the corner check refuses the others)
+    assert_eq!(ok(&|s| s.controller_rates = vec![1.0, 50.0]), Ok(()));
+    for bad in [0.999, 1000.5, f64::INFINITY, f64::NAN] {
+        assert_eq!(
+            ok(&|s| s.controller_rates = vec![50.0, bad]),
+            refused("controller_rates"),
+            "{bad}"
+        );
+    }
     // a range may be a point; a scale must stay above 0, an offset may not
     assert_eq!(ok(&|s| s.mass_scale = point(1.0)), Ok(()));
     assert_eq!(ok(&|s| s.mass_scale.min = 0.0), refused("mass_scale"));
