@@ -4,6 +4,7 @@
 //! layout of [`crate::page`].
 
 use super::mathml::{Names, relation_in, stands_for};
+use super::text::sci;
 use hauv_verify::ast::Claim;
 use hauv_verify::check::Outcome;
 use hauv_verify::exact::ExactVerdict;
@@ -37,14 +38,6 @@ fn form_name(form: &Form) -> String {
     }
 }
 
-fn residual(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.1e}")
-    } else {
-        "-".into()
-    }
-}
-
 /// One claim's section: each form in the paper's symbols (the declared display forms of its
 /// file), and under a form whose side is only a name, what that name stands for.
 fn claim_section(c: &ClaimReport, ast: Option<(&Unit, &Claim)>) -> Markup {
@@ -71,7 +64,7 @@ fn claim_section(c: &ClaimReport, ast: Option<(&Unit, &Claim)>) -> Markup {
                     tr {
                         td { (form_name(form)) }
                         td { span class=(f.outcome.name()) { (f.outcome.name()) } }
-                        td { (residual(f.residual)) }
+                        td { (sci(f.residual)) }
                         td { (f.rejected) }
                         td { span class=(x.verdict.name()) { (x.verdict.name()) } }
                         td { (x.bound_text()) }
@@ -115,7 +108,7 @@ fn errata(report: &Report, prog: &Program) -> Markup {
                     li.erratum {
                         a href={ "#claim-" (c.id) } { code { (c.id) } } " — " (c.equation) ": "
                         span.fails { "fails" }
-                        " (residual " (residual(c.printed.float.residual)) ", exact: " (c.printed.exact.verdict.name()) ")"
+                        " (residual " (sci(c.printed.float.residual)) ", exact: " (c.printed.exact.verdict.name()) ")"
                         @if let Some(b) = &c.because { ". Fix: " (b) }
                         @if let (Some(v), Some((unit, cl))) = (&c.corrected, ast(&c.id)) {
                             @if let Some(cv) = &cl.corrected {
@@ -153,13 +146,17 @@ fn errata(report: &Report, prog: &Program) -> Markup {
 /// assert!(!page.contains("<script")); // self-contained, no script
 /// ```
 pub fn html(report: &Report, prog: &Program) -> String {
-    let count = |f: &dyn Fn(&ClaimReport) -> bool| report.claims.iter().filter(|c| f(c)).count();
-    let certified = count(&|c| c.printed.exact.verdict == ExactVerdict::Certified);
-    let refuted = count(&|c| c.printed.exact.verdict == ExactVerdict::RefutedExactly);
-    let holds = count(&|c| c.printed.float.outcome == Outcome::Holds);
-    let fails = count(&|c| c.fails());
-    let reading = count(&|c| c.holding_reading().is_some());
-    let inconclusive = count(&|c| c.printed.float.outcome == Outcome::Inconclusive);
+    let t = report.tally();
+    let certified = t.exact_count(ExactVerdict::Certified);
+    let refuted = t.exact_count(ExactVerdict::RefutedExactly);
+    let (fails, reading) = (t.fails, t.holds_under_reading);
+    // the page counts the printed form's float outcome alone (the tally's `holds` also
+    // excludes what rests on a failing step, its `inconclusive` what a certificate refutes)
+    let outcome = |o: Outcome| {
+        let printed = |c: &&ClaimReport| c.printed.float.outcome == o;
+        report.claims.iter().filter(printed).count()
+    };
+    let (holds, inconclusive) = (outcome(Outcome::Holds), outcome(Outcome::Inconclusive));
     let ast = |id: &str| prog.claims().find(|(_, c)| c.id == id);
     let rule = RuleText::new();
     let body = html! {
