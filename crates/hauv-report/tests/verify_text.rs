@@ -73,8 +73,16 @@ fn the_table_writes_residuals_and_the_summary_counts() {
     let line = |id: &str| t.lines().find(|l| l.starts_with(id)).unwrap().to_string();
     // 3a against 2a: residual 1/5 of |2a| + |3a| → "2.0e-1"; rounding only where it holds
     assert!(line("fixed").contains(" 2.0e-1 "), "{}", line("fixed"));
-    // every sample rejected: no residual at all
-    assert!(line("over").contains(" - "), "{}", line("over"));
+    // every sample rejected: no residual at all, "-" in the residual column (after the
+    // claim, equation and verdict columns of 20, 16 and 34 characters)
+    let residual_column = |id: &str| line(id).chars().skip(73).take(9).collect::<String>();
+    assert_eq!(residual_column("over").trim(), "-", "{}", line("over"));
+    assert_eq!(
+        residual_column("fixed").trim(),
+        "2.0e-1",
+        "{}",
+        line("fixed")
+    );
     assert!(t.ends_with(&summary(&r)));
     assert!(
         summary(&r).starts_with("4 claims: 1 hold as printed, 0 hold under another reading, 0 hold on the samples but rest on a failing step, 2 fail as printed (1 of those have a corrected form that holds), 1 inconclusive; 100 samples each, seed 1\n"),
