@@ -108,9 +108,8 @@ pub fn mass_distribution<T: Scalar>(
     let m = p.m_s() + eps.b;
     let first_moment = p.lambda() + upsilon(p, eps);
     let sp = skew(&eps.p);
-    let sb = skew(&p.r_b());
     let i_s = p.i_s();
-    let i_o = i_s - sp * sp * p.m_p() - sb * sb * eps.b;
+    let i_o = i_s - sp * sp * p.m_p() - p.skew_r_b_squared() * eps.b;
     MassDistribution {
         m,
         first_moment,

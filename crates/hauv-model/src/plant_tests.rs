@@ -138,7 +138,7 @@ fn cached_params_read_as_the_vehicle_params() {
             f(&cached).iter().map(|x| bits(*x)).collect::<Vec<_>>(),
         )
     };
-    let cases: [(&str, Read<'_>); 10] = [
+    let cases: [(&str, Read<'_>); 11] = [
         ("m_s", &|p| vec![p.m_s()]),
         ("m_p", &|p| vec![p.m_p()]),
         ("lambda", &|p| p.lambda().as_slice().to_vec()),
@@ -149,6 +149,9 @@ fn cached_params_read_as_the_vehicle_params() {
         ("m_a", &|p| p.m_a().as_slice().to_vec()),
         ("d_l", &|p| p.d_l().as_slice().to_vec()),
         ("d_q", &|p| p.d_q().as_slice().to_vec()),
+        ("skew_r_b_squared", &|p| {
+            p.skew_r_b_squared().as_slice().to_vec()
+        }),
     ];
     for (name, f) in cases {
         let (a, b) = p64(f);

@@ -7,6 +7,7 @@
 //! in `T`, so a dual number seeded in, say, $X_{\dot u}$ gives $\partial\dot\nu/\partial X_{\dot u}$
 //! through the *same* model code ([`crate::sensitivity`]).
 
+use crate::kinematics::skew;
 use crate::params::{ValidParams, VehicleParams};
 use crate::scalar::{Scalar, lift};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
@@ -37,6 +38,14 @@ pub trait PhysicalParams<T: Scalar> {
     fn d_l(&self) -> Vector6<T>;
     /// Quadratic damping coefficients $d_{q,i}$.
     fn d_q(&self) -> Vector6<T>;
+    /// $S(r_b)^2$, the tank's contribution to $I_o$ per kilogram of water (Eq. 3:
+    /// $I_o = I_s - m_p S(\epsilon_p)^2 - \epsilon_b S(r_b)^2$). Constant, so the `f64` path's
+    /// cache keeps it instead of multiplying it out at every evaluation.
+    #[inline]
+    fn skew_r_b_squared(&self) -> Matrix3<T> {
+        let sb = skew(&self.r_b());
+        sb * sb
+    }
 }
 
 impl<T: Scalar> PhysicalParams<T> for VehicleParams {
@@ -101,6 +110,7 @@ pub(crate) struct CachedParams {
     m_a: Matrix6<f64>,
     d_l: Vector6<f64>,
     d_q: Vector6<f64>,
+    skew_r_b_squared: Matrix3<f64>,
 }
 
 impl From<&VehicleParams> for CachedParams {
@@ -116,6 +126,7 @@ impl From<&VehicleParams> for CachedParams {
             m_a: PhysicalParams::<f64>::m_a(p),
             d_l: PhysicalParams::<f64>::d_l(p),
             d_q: PhysicalParams::<f64>::d_q(p),
+            skew_r_b_squared: PhysicalParams::<f64>::skew_r_b_squared(p),
         }
     }
 }
@@ -160,6 +171,10 @@ impl PhysicalParams<f64> for CachedParams {
     #[inline(always)]
     fn d_q(&self) -> Vector6<f64> {
         self.d_q
+    }
+    #[inline(always)]
+    fn skew_r_b_squared(&self) -> Matrix3<f64> {
+        self.skew_r_b_squared
     }
 }
 
