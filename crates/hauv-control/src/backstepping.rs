@@ -7,6 +7,7 @@ use hauv_model::{FieldError, fmt_num};
 pub const MAX_RULES: usize = 64;
 use crate::eps_loops::{EpsLoopSettings, PiLoop};
 use crate::fuzzy::FuzzySettings;
+use crate::model_force::ModelForce;
 use crate::reference::RefPoint;
 use crate::windup::{Held, adaptation_allowed, integral_increment};
 use hauv_model::mass_matrix_rate;
@@ -216,6 +217,9 @@ pub struct ControlOutput {
     pub rho: f64,
     /// Whether the ε-loops saturate (depth, pitch).
     pub eps_saturated: (bool, bool),
+    /// The controller's model at the sample ($M$, $C\nu$, $D\nu$, $g$, $T\dot\epsilon$): with
+    /// the plant's $\dot\nu$, [`ModelForce::at`] is [`Controller::model_force`].
+    pub model: ModelForce,
 }
 
 impl ControlOutput {
@@ -405,10 +409,27 @@ pub struct Law<T: Scalar> {
     pub alpha_dot: Vector6<T>,
     /// $\mathcal F$.
     pub fuzzy: Vector6<T>,
-    /// $M$ of the controller's model.
-    pub mass: Matrix6<T>,
+    /// The controller's model at the sample: $M$, $C\nu$, $D\nu$, $g$, $T\dot\epsilon$.
+    pub model: ModelForce<T>,
     /// $J(\eta)$.
     pub j: Matrix6<T>,
+}
+
+/// The terms of Eq. 6 that [`ModelForce`] keeps, from the model's terms at $(\nu, \dot\epsilon)$.
+/// `c` is $C(\nu)$ of the terms.
+fn model_force_of<T: Scalar>(
+    t: &ModelTerms<T>,
+    c: &Matrix6<T>,
+    nu: &Vector6<T>,
+    eps_dot: &Epsilon<T>,
+) -> ModelForce<T> {
+    ModelForce {
+        mass: t.mass_matrix(),
+        c_nu: c * nu,
+        d_nu: t.d * nu,
+        g: t.g,
+        t_eps_dot: t.rigid.t * eps_dot.stacked(),
+    }
 }
 
 impl Controller {
@@ -514,13 +535,13 @@ impl Controller {
                 .zip(&x.beta[i * l..(i + 1) * l])
                 .fold(lift::<T>(0.0), |acc, (a, b)| acc + *a * *b)
         });
-        let mm = terms.mass_matrix();
         let cc = terms.coriolis();
-        let mut tau = mm * alpha_dot - cc * z2
-            + cc * x.nu
-            + terms.d * x.nu
-            + terms.g
-            + terms.rigid.t * x.eps_dot.stacked()
+        let model = model_force_of(&terms, &cc, &x.nu, &x.eps_dot);
+        let mut tau = model.mass * alpha_dot - cc * z2
+            + model.c_nu
+            + model.d_nu
+            + model.g
+            + model.t_eps_dot
             + fuzzy
             - k2.component_mul(&z2)
             - j.transpose() * z1;
@@ -536,7 +557,7 @@ impl Controller {
             alpha,
             alpha_dot,
             fuzzy,
-            mass: mm,
+            model,
             j,
         })
     }
@@ -606,14 +627,15 @@ impl Controller {
             fuzzy: law.fuzzy,
             actuated: act,
             v1: 0.5 * z1a.dot(&z1a),
-            v2: 0.5 * (z2a.transpose() * law.mass * z2a)[0],
-            v_internal: 0.5 * z1p.dot(&z1p) + 0.5 * (z2p.transpose() * law.mass * z2p)[0],
+            v2: 0.5 * (z2a.transpose() * law.model.mass * z2a)[0],
+            v_internal: 0.5 * z1p.dot(&z1p) + 0.5 * (z2p.transpose() * law.model.mass * z2p)[0],
             rhs9: -z1a.dot(&k1.component_mul(&z1a)) + z1a.dot(&(j * z2a)),
             z1_k1_z1: z1a.dot(&k1.component_mul(&z1a)),
             z2_k2_z2: z2a.dot(&k2.component_mul(&z2a)),
             z1_j_z2: z1a.dot(&(j * z2a)),
             rho: s.rho(),
             eps_saturated: (sat_b, sat_p),
+            model: law.model,
         })
     }
 
@@ -659,11 +681,7 @@ impl Controller {
         nu_dot: &Vector6<f64>,
     ) -> Result<Vector6<f64>, ModelError> {
         let t = model_terms(&self.params, self.settings.form, &m.eta, &m.nu, &m.eps)?;
-        Ok(t.mass_matrix() * nu_dot
-            + t.coriolis() * m.nu
-            + t.d * m.nu
-            + t.g
-            + t.rigid.t * m.eps_dot.stacked())
+        Ok(model_force_of(&t, &t.coriolis(), &m.nu, &m.eps_dot).at(nu_dot))
     }
 
     /// Advances the state by one sample period after `out` was applied: the integral of

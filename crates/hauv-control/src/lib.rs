@@ -11,6 +11,7 @@ mod backstepping;
 pub mod doc_fixture;
 mod eps_loops;
 mod fuzzy;
+mod model_force;
 mod reference;
 pub mod windup;
 
@@ -20,5 +21,6 @@ pub use backstepping::{
 };
 pub use eps_loops::{EpsLoopSettings, PiLoop};
 pub use fuzzy::FuzzySettings;
+pub use model_force::ModelForce;
 pub use reference::{RefPoint, Reference, SigmoidLeg, TAIL};
 pub use windup::{Held, adaptation_allowed, integral_increment};

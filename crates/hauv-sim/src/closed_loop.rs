@@ -3,13 +3,15 @@
 
 use crate::actuation::Actuation;
 use crate::actuator::Actuator;
-use crate::integrators::{StepError, Tolerances, dopri, rk4_step};
+use crate::integrators::{StepError, Tolerances, dopri, rk4_step, rk4_step_from};
 use crate::limits::Limits;
 use crate::log::{Log, Record};
 use crate::mission::{Integrator, Mission, PhaseWindow};
 use hauv_alloc::{AllocStatus, Allocation};
 use hauv_control::{ControlOutput, Controller, Measurement, RefPoint, Reference};
-use hauv_model::{ModelError, Plant, PlantInput, PlantState, STATE_DIM, ValidParams};
+use hauv_model::{
+    ModelError, Plant, PlantDerivative, PlantInput, PlantState, STATE_DIM, ValidParams,
+};
 use nalgebra::SVector;
 use std::sync::atomic::{AtomicBool, Ordering};
 use thiserror::Error;
@@ -226,12 +228,19 @@ impl ClosedLoop {
         if let Some(al) = &alloc {
             self.tally(al.status);
         }
-        let mut record = if record {
-            Some(self.record(&r, &m, &out, &u, alloc.as_ref())?)
+        // a logged sample evaluates the plant at its start for the record: that is also the
+        // first stage of the integration, which then need not evaluate it again
+        let (mut record, k1) = if record {
+            let dx = self
+                .plant
+                .derivative(&self.state, &u)
+                .map_err(|e| self.fail(e))?;
+            let rec = self.record(&r, &out, &u, &dx, alloc.as_ref());
+            (Some(rec), Some(dx.to_vector()))
         } else {
-            None
+            (None, None)
         };
-        let x1 = self.integrate(&u)?;
+        let x1 = self.integrate(&u, k1)?;
         match &alloc {
             Some(al) => self.controller.advance_with(&out, &r, &m, &al.shortfall),
             None => self.controller.advance(&out, &r, &m),
@@ -255,25 +264,19 @@ impl ClosedLoop {
         }
     }
 
-    /// The record of the sample's start: the plant's derivative under the input, the
-    /// disturbance the controller's model sees, and what the allocation did.
+    /// The record of the sample's start from the plant's derivative `dx` there under the
+    /// input: the disturbance the controller's model sees, and what the allocation did.
     fn record(
         &self,
         r: &RefPoint,
-        m: &Measurement,
         out: &ControlOutput,
         u: &PlantInput,
+        dx: &PlantDerivative,
         alloc: Option<&Allocation>,
-    ) -> Result<Record, SimError> {
-        let dx = self
-            .plant
-            .derivative(&self.state, u)
-            .map_err(|e| self.fail(e))?;
-        let d_seen = out.tau
-            - self
-                .controller
-                .model_force(m, &dx.nu_dot)
-                .map_err(|e| self.fail(e))?;
+    ) -> Record {
+        // the controller's model force from the terms its law evaluated at this measurement
+        // (Controller::model_force would evaluate them again)
+        let d_seen = out.tau - out.model.at(&dx.nu_dot);
         let mut rec = Record::new(
             self.t,
             r,
@@ -293,12 +296,17 @@ impl ClosedLoop {
             rec.almost_solved = al.status == AllocStatus::AlmostSolved;
             rec.box_excess = al.box_excess;
         }
-        Ok(rec)
+        rec
     }
 
     /// The plant's state at the end of the sample, the input held: `n` RK4 steps of at most
     /// `sim.dt`, or the adaptive Dormand–Prince within the run's step budget.
-    fn integrate(&mut self, u: &PlantInput) -> Result<SVector<f64, STATE_DIM>, SimError> {
+    /// `k1`, when known, is the plant's derivative at the sample's start (the first RK4 stage).
+    fn integrate(
+        &mut self,
+        u: &PlantInput,
+        k1: Option<SVector<f64, STATE_DIM>>,
+    ) -> Result<SVector<f64, STATE_DIM>, SimError> {
         let (t, ts) = (self.t, self.controller.settings.sample_time);
         let plant = &self.plant;
         let f = |x: &SVector<f64, STATE_DIM>| plant.rhs(x, u);
@@ -308,8 +316,12 @@ impl ClosedLoop {
                 let n = (ts / self.mission.sim.dt).round() as usize;
                 let h = ts / n as f64;
                 let mut x = x0;
-                for _ in 0..n {
-                    x = rk4_step(&f, &x, h).map_err(|e| self.fail(e))?;
+                for i in 0..n {
+                    x = match k1.filter(|_| i == 0) {
+                        Some(k1) => rk4_step_from(&f, &x, &k1, h),
+                        None => rk4_step(&f, &x, h),
+                    }
+                    .map_err(|e| self.fail(e))?;
                 }
                 Ok(x)
             }
@@ -519,5 +531,43 @@ mod tests {
             ),
             (4, 2, 1)
         );
+    }
+
+    /// A logged sample reuses its record's plant derivative as the first RK4 stage and its
+    /// law's model terms for the disturbance: both must be what recomputing them gives, bit
+    /// for bit (the built-in missions' outputs were byte-identical before and after).
+    #[test]
+    fn a_logged_sample_advances_and_records_as_if_recomputed() {
+        let params = hauv_model::ValidParams::folaga();
+        for mission in [Mission::sampling(), Mission::sampling_real()] {
+            let (mut logged, mut quiet) = (
+                ClosedLoop::new(&mission, &params),
+                ClosedLoop::new(&mission, &params),
+            );
+            // 600 samples: through the dive's start, thrusters and ε-servos all moving
+            for k in 0..600 {
+                let (x, m) = (logged.state, logged.measurement());
+                let rec = logged.step(true).unwrap().expect("logged");
+                assert!(quiet.step(false).unwrap().is_none());
+                assert_eq!(logged.state, quiet.state, "sample {k}");
+                // the disturbance as Controller::model_force computes it from scratch
+                let dx = logged
+                    .plant
+                    .derivative(
+                        &x,
+                        &hauv_model::PlantInput {
+                            tau: rec.tau_applied,
+                            eps_cmd: hauv_model::EpsCommand {
+                                p_rate: rec.eps_cmd[0],
+                                b_rate: rec.eps_cmd[1],
+                            },
+                        },
+                    )
+                    .unwrap();
+                let model = logged.controller.model_force(&m, &dx.nu_dot).unwrap();
+                assert_eq!(rec.d, rec.tau - model, "sample {k}");
+            }
+            assert!(logged.state.nu.norm() > 0.0, "the vehicle moved");
+        }
     }
 }

@@ -18,7 +18,27 @@ pub fn rk4_step<const N: usize, E>(
     x: &SVector<f64, N>,
     h: f64,
 ) -> Result<SVector<f64, N>, E> {
-    let k1 = f(x)?;
+    rk4_step_from(f, x, &f(x)?, h)
+}
+
+/// [`rk4_step`] with its first stage $k_1 = f(x)$ already known (a caller that evaluated
+/// $f(x)$ for its own use): the same arithmetic, one evaluation fewer.
+///
+/// # Example
+/// ```
+/// use hauv_sim::integrators::{rk4_step, rk4_step_from};
+/// use nalgebra::SVector;
+/// let f = |x: &SVector<f64, 1>| Ok::<_, ()>(-x);
+/// let x = SVector::<f64, 1>::new(1.0);
+/// assert_eq!(rk4_step_from(&f, &x, &-x, 0.1), rk4_step(&f, &x, 0.1));
+/// ```
+pub fn rk4_step_from<const N: usize, E>(
+    f: &impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+    x: &SVector<f64, N>,
+    k1: &SVector<f64, N>,
+    h: f64,
+) -> Result<SVector<f64, N>, E> {
+    let k1 = *k1;
     let k2 = f(&(x + k1 * (h / 2.0)))?;
     let k3 = f(&(x + k2 * (h / 2.0)))?;
     let k4 = f(&(x + k3 * h))?;
