@@ -1,7 +1,7 @@
 //! One run's bound constants, measured (see the crate docs for the definitions).
 
 use crate::failure::SampledLoop;
-use crate::fit::{Samples, chebyshev, least_squares};
+use crate::fit::{Samples, chebyshev_and_least_squares};
 use hauv_model::{Epsilon, VehicleParams, model_terms};
 use hauv_sim::watch::Flag;
 use hauv_sim::{Actuation, Mission, PhaseWindow, Record, Run};
@@ -404,9 +404,10 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
             omega_adapted[i] = f64::max(omega_adapted[i], (r.fuzzy[i] - r.d[i]).abs());
         }
         let s = Samples { q: &q, d: &d, l };
-        let cheb = chebyshev(&s).map_err(|e| format!("the ω* LP of DOF {}: {e}", i + 1))?;
-        let ls = least_squares(&s)
-            .map_err(|e| format!("the least-squares fit of DOF {}: {e}", i + 1))?;
+        // both fits from one SVD of Q
+        let (cheb, ls) = chebyshev_and_least_squares(&s);
+        let cheb = cheb.map_err(|e| format!("the ω* LP of DOF {}: {e}", i + 1))?;
+        let ls = ls.map_err(|e| format!("the least-squares fit of DOF {}: {e}", i + 1))?;
         omega_star[i] = cheb.omega;
         omega_ls[i] = ls.omega;
         beta_star[i * l..(i + 1) * l].copy_from_slice(&cheb.beta);

@@ -66,27 +66,41 @@ fn firing(s: &Samples) -> (Vec<usize>, Vec<f64>) {
 }
 
 /// Runs `fit` on the firing rules only and puts the consequents back in place (0 elsewhere).
-fn on_firing(
+fn on_firing<R>(s: &Samples, fit: impl Fn(&Samples) -> R) -> (R, impl Fn(Fit) -> Fit) {
+    let (cols, q) = firing(s);
+    let all = cols.len() == s.l;
+    let r = if all {
+        fit(s)
+    } else {
+        fit(&Samples {
+            q: &q,
+            d: s.d,
+            l: cols.len(),
+        })
+    };
+    let put_back = move |sub: Fit| {
+        if all {
+            return sub;
+        }
+        let mut beta = vec![0.0; s.l];
+        for (c, b) in cols.iter().zip(sub.beta) {
+            beta[*c] = b;
+        }
+        Fit {
+            omega: s.max_error(&beta),
+            beta,
+        }
+    };
+    (r, put_back)
+}
+
+/// [`on_firing`] for one fit.
+fn one_on_firing(
     s: &Samples,
     fit: impl Fn(&Samples) -> Result<Fit, FitError>,
 ) -> Result<Fit, FitError> {
-    let (cols, q) = firing(s);
-    if cols.len() == s.l {
-        return fit(s);
-    }
-    let sub = fit(&Samples {
-        q: &q,
-        d: s.d,
-        l: cols.len(),
-    })?;
-    let mut beta = vec![0.0; s.l];
-    for (c, b) in cols.iter().zip(sub.beta) {
-        beta[*c] = b;
-    }
-    Ok(Fit {
-        omega: s.max_error(&beta),
-        beta,
-    })
+    let (r, put_back) = on_firing(s, fit);
+    r.map(put_back)
 }
 
 /// Why a fit failed.
@@ -118,7 +132,28 @@ pub enum FitError {
 /// assert!(f.omega < 1e-7 && (f.beta[0] - 2.0).abs() < 1e-6);
 /// ```
 pub fn chebyshev(s: &Samples) -> Result<Fit, FitError> {
-    on_firing(s, chebyshev_firing)
+    one_on_firing(s, chebyshev_firing)
+}
+
+/// [`chebyshev`] and [`least_squares`] of the same samples, each bit for bit what its own
+/// function returns, from one SVD of $Q$ (each function computes it): what a campaign run's
+/// analysis needs for every DOF.
+///
+/// # Example
+/// ```
+/// use hauv_campaign::fit::{Samples, chebyshev, chebyshev_and_least_squares, least_squares};
+/// let q = [1.0, 0.0, 0.0, 1.0, 0.5, 0.5, 0.2, 0.8];
+/// let d = [2.0, -1.0, 0.4, 0.1];
+/// let s = Samples { q: &q, d: &d, l: 2 };
+/// let (cheb, ls) = chebyshev_and_least_squares(&s);
+/// assert_eq!((cheb, ls), (chebyshev(&s), least_squares(&s)));
+/// ```
+pub fn chebyshev_and_least_squares(s: &Samples) -> (Result<Fit, FitError>, Result<Fit, FitError>) {
+    let ((cheb, ls), put_back) = on_firing(s, |s| match Basis::of(s) {
+        Ok(basis) => (chebyshev_of(&basis, s), least_squares_of(&basis, s)),
+        Err(e) => (Err(e.clone()), Err(e)),
+    });
+    (cheb.map(&put_back), ls.map(&put_back))
 }
 
 /// What constraint generation did: LPs solved and the rows of the last one.
@@ -210,7 +245,7 @@ fn generate(s: &Samples) -> Result<(Fit, Rounds), FitError> {
 /// assert!(f.omega < 1e-7);
 /// ```
 pub fn chebyshev_lp(s: &Samples) -> Result<Fit, FitError> {
-    on_firing(s, |s| in_basis(s, lp))
+    one_on_firing(s, |s| in_basis(s, lp))
 }
 
 /// The LP $\min w$ s.t. $-w \le Q\beta - d \le w$ over every sample, in clarabel's form
@@ -282,7 +317,7 @@ fn lp(s: &Samples) -> Result<Fit, FitError> {
 /// assert!((f.beta[1] + 1.0).abs() < 1e-12 && f.omega < 1e-12);
 /// ```
 pub fn least_squares(s: &Samples) -> Result<Fit, FitError> {
-    on_firing(s, least_squares_firing)
+    one_on_firing(s, least_squares_firing)
 }
 
 /// $Q = U\Sigma V^T$, faer's thin SVD, keeping the singular values above
@@ -370,7 +405,12 @@ impl Basis {
 /// attained error 0.2 % above the optimum (measured on run 0 of seed 1, sway). In $\gamma =
 /// \Sigma V^T\beta$ the columns are orthonormal and the LP is well scaled.
 fn chebyshev_firing(s: &Samples) -> Result<Fit, FitError> {
-    in_basis(s, |u| generate(u).map(|(f, _)| f))
+    chebyshev_of(&Basis::of(s)?, s)
+}
+
+/// [`chebyshev_firing`] from the basis of `s`.
+fn chebyshev_of(basis: &Basis, s: &Samples) -> Result<Fit, FitError> {
+    in_basis_of(basis, s, |u| generate(u).map(|(f, _)| f))
 }
 
 /// Solves a Chebyshev fit `solve` in the basis $U$ and maps its $\gamma$ back to β.
@@ -378,7 +418,15 @@ fn in_basis(
     s: &Samples,
     solve: impl Fn(&Samples) -> Result<Fit, FitError>,
 ) -> Result<Fit, FitError> {
-    let basis = Basis::of(s)?;
+    in_basis_of(&Basis::of(s)?, s, solve)
+}
+
+/// [`in_basis`] with the basis of `s` given.
+fn in_basis_of(
+    basis: &Basis,
+    s: &Samples,
+    solve: impl Fn(&Samples) -> Result<Fit, FitError>,
+) -> Result<Fit, FitError> {
     if basis.rank() == 0 {
         // Q = 0 to rounding: no rule can contribute
         let beta = vec![0.0; s.l];
@@ -403,7 +451,11 @@ fn in_basis(
 }
 
 fn least_squares_firing(s: &Samples) -> Result<Fit, FitError> {
-    let basis = Basis::of(s)?;
+    least_squares_of(&Basis::of(s)?, s)
+}
+
+/// The minimum-norm least-squares fit of `s` from its basis.
+fn least_squares_of(basis: &Basis, s: &Samples) -> Result<Fit, FitError> {
     let (n, r) = (s.n(), basis.rank());
     // β = Σ_j (u_jᵀd/σ_j) v_j: the minimum-norm solution
     let gamma: Vec<f64> = (0..r)

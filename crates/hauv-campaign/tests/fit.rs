@@ -2,7 +2,9 @@
 //! against the least-squares bound; constraint generation against the full LP; the spec's
 //! validation; the draw's determinism.
 
-use hauv_campaign::fit::{Samples, chebyshev, chebyshev_lp, least_squares};
+use hauv_campaign::fit::{
+    Samples, chebyshev, chebyshev_and_least_squares, chebyshev_lp, least_squares,
+};
 use hauv_campaign::{CampaignSpec, Range};
 use proptest::prelude::*;
 
@@ -68,6 +70,31 @@ proptest! {
         let a = chebyshev(&s).unwrap();
         let b = chebyshev_lp(&s).unwrap();
         prop_assert!((a.omega - b.omega).abs() <= 1e-6 * (1.0 + b.omega), "{} vs {}", a.omega, b.omega);
+    }
+
+    /// The two fits from one SVD are each function's own, bit for bit: short and long sample
+    /// sets (the direct LP and constraint generation), rules that never fire (z₂ kept on one
+    /// side), and z₂ at one value (rank 1).
+    #[test]
+    fn both_fits_from_one_svd_are_each_fit_alone(
+        zd in prop::collection::vec((-0.6f64..0.6, -2.0f64..2.0), 2..400),
+        shape in 0usize..3,
+    ) {
+        let (mut zs, ds): (Vec<f64>, Vec<f64>) = zd.into_iter().unzip();
+        match shape {
+            // the left rule never fires: its membership over the right one is e^{−10 z}
+            1 => zs.iter_mut().for_each(|z| *z = 1.5 + z.abs()),
+            2 => zs.iter_mut().for_each(|z| *z = 0.1), // every row the same
+            _ => {}
+        }
+        let (q, d) = samples(&zs, &ds);
+        let s = Samples { q: &q, d: &d, l: 3 };
+        if shape == 1 {
+            prop_assert!(zs.iter().all(|z| q_of(*z)[0] < hauv_campaign::fit::MIN_FIRING));
+        }
+        let (cheb, ls) = chebyshev_and_least_squares(&s);
+        prop_assert_eq!(cheb, chebyshev(&s));
+        prop_assert_eq!(ls, least_squares(&s));
     }
 }
 
