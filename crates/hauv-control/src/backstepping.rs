@@ -217,9 +217,6 @@ pub struct ControlOutput {
     pub rho: f64,
     /// Whether the ε-loops saturate (depth, pitch).
     pub eps_saturated: (bool, bool),
-    /// The controller's model at the sample ($M$, $C\nu$, $D\nu$, $g$, $T\dot\epsilon$): with
-    /// the plant's $\dot\nu$, [`ModelForce::at`] is [`Controller::model_force`].
-    pub model: ModelForce,
 }
 
 impl ControlOutput {
@@ -417,6 +414,7 @@ pub struct Law<T: Scalar> {
 
 /// The terms of Eq. 6 that [`ModelForce`] keeps, from the model's terms at $(\nu, \dot\epsilon)$.
 /// `c` is $C(\nu)$ of the terms.
+#[inline(always)]
 fn model_force_of<T: Scalar>(
     t: &ModelTerms<T>,
     c: &Matrix6<T>,
@@ -578,6 +576,48 @@ impl Controller {
     /// assert_eq!(out.eta_tilde[0], -1.0);
     /// ```
     pub fn compute(&self, r: &RefPoint, m: &Measurement) -> Result<ControlOutput, ModelError> {
+        self.output(r, m, None)
+    }
+
+    /// [`Controller::compute`] and the controller's model at the measurement, as its law
+    /// evaluated it: with the plant's $\dot\nu$, [`ModelForce::at`] is
+    /// [`Controller::model_force`] without evaluating the model again (a logged sample needs
+    /// both; the model is not carried in [`ControlOutput`], whose copies every sample pays for).
+    ///
+    /// # Example
+    /// ```
+    /// # let p = hauv_model::ValidParams::folaga();
+    /// # let (r, mut m) = hauv_control::doc_fixture::hold_at_5_m(&p);
+    /// use hauv_control::{Controller, ControllerSettings};
+    /// use nalgebra::Vector6;
+    /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone());
+    /// m.nu[0] = 0.5;
+    /// let (out, model) = ctl.compute_with_model(&r, &m).unwrap();
+    /// assert_eq!(out, ctl.compute(&r, &m).unwrap());
+    /// let nu_dot = Vector6::new(0.01, 0.0, 0.0, 0.0, 0.002, 0.0);
+    /// assert_eq!(model.at(&nu_dot), ctl.model_force(&m, &nu_dot).unwrap());
+    /// ```
+    pub fn compute_with_model(
+        &self,
+        r: &RefPoint,
+        m: &Measurement,
+    ) -> Result<(ControlOutput, ModelForce), ModelError> {
+        let mut model = None;
+        let out = self.output(r, m, Some(&mut model))?;
+        Ok((
+            out,
+            model.expect("output() writes the model it is asked for"),
+        ))
+    }
+
+    /// The body of [`Controller::compute`], writing the model into `model` when given (an
+    /// out-parameter: returned with the output, the model's copy cost every sample ≈ 2 %).
+    fn output(
+        &self,
+        r: &RefPoint,
+        m: &Measurement,
+        model: Option<&mut Option<ModelForce>>,
+    ) -> Result<ControlOutput, ModelError> {
         let s = &self.settings;
         let k1 = Vector6::from(s.k1);
         let k2 = Vector6::from(s.k2);
@@ -593,6 +633,9 @@ impl Controller {
             beta: &self.state.beta,
         })?;
         let (z1, z2, j) = (law.z1, law.z2, law.j);
+        if let Some(dst) = model {
+            *dst = Some(law.model);
+        }
         let p = &self.params;
         let e_depth = r.eta[2] - m.eta[2];
         let e_pitch = r.eta[4] - m.eta[4];
@@ -635,7 +678,6 @@ impl Controller {
             z1_j_z2: z1a.dot(&(j * z2a)),
             rho: s.rho(),
             eps_saturated: (sat_b, sat_p),
-            model: law.model,
         })
     }
 

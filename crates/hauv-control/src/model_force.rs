@@ -6,7 +6,8 @@ use nalgebra::{Matrix6, Vector6};
 
 /// The terms of Eq. 6 on the controller's model at one measurement, everything but the
 /// acceleration: $M$, $C\nu$, $D\nu$, $g$ and $T\dot\epsilon$. The law evaluates them
-/// ([`crate::Controller::law`]); with the plant's actual $\dot\nu$, [`ModelForce::at`] gives
+/// ([`crate::Controller::law`], [`crate::Controller::compute_with_model`]); with the plant's
+/// actual $\dot\nu$, [`ModelForce::at`] gives
 /// $M\dot\nu + C\nu + D\nu + g + T\dot\epsilon$, and $\tau$ minus it is the disturbance $d$ the
 /// controller sees: the simulation's log computes it so at every sample, without evaluating
 /// the model a second time. [`crate::Controller::model_force`] is the same sum from the
@@ -20,10 +21,10 @@ use nalgebra::{Matrix6, Vector6};
 /// use nalgebra::Vector6;
 /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone());
 /// m.nu[0] = 0.5; // moving: C ν and D ν are not zero
-/// let out = ctl.compute(&r, &m).unwrap();
+/// let (_, model) = ctl.compute_with_model(&r, &m).unwrap();
 /// let nu_dot = Vector6::new(0.01, 0.0, 0.0, 0.0, 0.002, 0.0);
 /// // the law's terms give the model force bit for bit
-/// assert_eq!(out.model.at(&nu_dot), ctl.model_force(&m, &nu_dot).unwrap());
+/// assert_eq!(model.at(&nu_dot), ctl.model_force(&m, &nu_dot).unwrap());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModelForce<T: Scalar = f64> {

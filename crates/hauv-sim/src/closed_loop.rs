@@ -3,12 +3,12 @@
 
 use crate::actuation::Actuation;
 use crate::actuator::Actuator;
-use crate::integrators::{StepError, Tolerances, dopri, rk4_step, rk4_step_from};
+use crate::integrators::{StepError, Tolerances, dopri, rk4_step_from};
 use crate::limits::Limits;
 use crate::log::{Log, Record};
 use crate::mission::{Integrator, Mission, PhaseWindow};
 use hauv_alloc::{AllocStatus, Allocation};
-use hauv_control::{ControlOutput, Controller, Measurement, RefPoint, Reference};
+use hauv_control::{ControlOutput, Controller, Measurement, ModelForce, RefPoint, Reference};
 use hauv_model::{
     ModelError, Plant, PlantDerivative, PlantInput, PlantState, STATE_DIM, ValidParams,
 };
@@ -222,7 +222,18 @@ impl ClosedLoop {
         let t = self.t;
         let r = self.reference.at(t);
         let m = self.measurement();
-        let out = self.controller.compute(&r, &m).map_err(|e| self.fail(e))?;
+        // a logged sample also keeps the controller's model at m, for the disturbance it sees
+        let mut model = None;
+        let out = if record {
+            let (out, mf) = self
+                .controller
+                .compute_with_model(&r, &m)
+                .map_err(|e| self.fail(e))?;
+            model = Some(mf);
+            out
+        } else {
+            self.controller.compute(&r, &m).map_err(|e| self.fail(e))?
+        };
         self.watch.observe(t, &out.z2, out.eta_tilde[5]);
         let (u, alloc) = self.actuator.actuate(&out, &m);
         if let Some(al) = &alloc {
@@ -230,12 +241,12 @@ impl ClosedLoop {
         }
         // a logged sample evaluates the plant at its start for the record: that is also the
         // first stage of the integration, which then need not evaluate it again
-        let (mut record, k1) = if record {
+        let (mut record, k1) = if let Some(model) = &model {
             let dx = self
                 .plant
                 .derivative(&self.state, &u)
                 .map_err(|e| self.fail(e))?;
-            let rec = self.record(&r, &out, &u, &dx, alloc.as_ref());
+            let rec = self.record(&r, &out, model, &u, &dx, alloc.as_ref());
             (Some(rec), Some(dx.to_vector()))
         } else {
             (None, None)
@@ -265,18 +276,20 @@ impl ClosedLoop {
     }
 
     /// The record of the sample's start from the plant's derivative `dx` there under the
-    /// input: the disturbance the controller's model sees, and what the allocation did.
+    /// input and the controller's `model` at the measurement: the disturbance the controller's
+    /// model sees, and what the allocation did.
     fn record(
         &self,
         r: &RefPoint,
         out: &ControlOutput,
+        model: &ModelForce,
         u: &PlantInput,
         dx: &PlantDerivative,
         alloc: Option<&Allocation>,
     ) -> Record {
         // the controller's model force from the terms its law evaluated at this measurement
         // (Controller::model_force would evaluate them again)
-        let d_seen = out.tau - out.model.at(&dx.nu_dot);
+        let d_seen = out.tau - model.at(&dx.nu_dot);
         let mut rec = Record::new(
             self.t,
             r,
@@ -316,12 +329,13 @@ impl ClosedLoop {
                 let n = (ts / self.mission.sim.dt).round() as usize;
                 let h = ts / n as f64;
                 let mut x = x0;
-                for i in 0..n {
-                    x = match k1.filter(|_| i == 0) {
-                        Some(k1) => rk4_step_from(&f, &x, &k1, h),
-                        None => rk4_step(&f, &x, h),
-                    }
-                    .map_err(|e| self.fail(e))?;
+                let mut known = k1;
+                for _ in 0..n {
+                    let k1 = match known.take() {
+                        Some(k1) => k1,
+                        None => f(&x).map_err(|e| self.fail(e))?,
+                    };
+                    x = rk4_step_from(&f, &x, &k1, h).map_err(|e| self.fail(e))?;
                 }
                 Ok(x)
             }
