@@ -65,7 +65,7 @@ fn firing(s: &Samples) -> (Vec<usize>, Vec<f64>) {
     (cols, q)
 }
 
-/// Runs `fit` on the firing rules only and puts the consequents back in place (0 elsewhere).
+/// Runs `fit` on the firing rules only; the function returned puts consequents back (0 elsewhere).
 fn on_firing<R>(s: &Samples, fit: impl Fn(&Samples) -> R) -> (R, impl Fn(Fit) -> Fit) {
     let (cols, q) = firing(s);
     let all = cols.len() == s.l;

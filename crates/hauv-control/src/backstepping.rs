@@ -611,7 +611,9 @@ impl Controller {
     }
 
     /// The body of [`Controller::compute`], writing the model into `model` when given (an
-    /// out-parameter: returned with the output, the model's copy cost every sample ≈ 2 %).
+    /// out-parameter: returned with the output, the model's copy cost every sample ≈ 2 %; a
+    /// generic `keep: FnOnce(ModelForce) -> K` returning `(ControlOutput, K)` cost 1.6 % of
+    /// `rk4_step`'s instructions, so the double `Option` stays).
     fn output(
         &self,
         r: &RefPoint,
