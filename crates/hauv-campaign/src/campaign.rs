@@ -5,7 +5,8 @@ use crate::analyse::{RunResult, analyse};
 use crate::draw::resolved_mission;
 use crate::spec::CampaignSpec;
 use hauv_model::ValidParams;
-use hauv_sim::{Limits, Mission, simulate_with};
+
+use hauv_sim::{Limits, Mission, Record, simulate_into, simulate_with};
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::AtomicBool;
 
@@ -79,10 +80,45 @@ pub fn run_one(
     params: &ValidParams,
     stop: &AtomicBool,
 ) -> (RunResult, Mission) {
+    run_one_reusing(spec, seed, index, params, stop, &mut Vec::new())
+}
+
+/// [`run_one`] logging into `buffer` ([`hauv_sim::simulate_into`]), which comes back holding
+/// no record and the capacity of the largest log it has held: a worker that passes the same
+/// buffer to each of its runs maps a run's log from the kernel once, not once a run.
+///
+/// # Example
+/// ```
+/// use hauv_campaign::{CampaignSpec, run_one, run_one_reusing};
+/// use std::sync::atomic::AtomicBool;
+/// let (spec, p, stop) = (CampaignSpec::default(), hauv_model::ValidParams::folaga(), AtomicBool::new(true));
+/// let mut buffer = Vec::with_capacity(8);
+/// let (r, _) = run_one_reusing(&spec, 1, 3, &p, &stop, &mut buffer);
+/// assert!(buffer.is_empty() && buffer.capacity() >= 8);
+/// assert_eq!(r, run_one(&spec, 1, 3, &p, &stop).0);
+/// ```
+pub fn run_one_reusing(
+    spec: &CampaignSpec,
+    seed: u64,
+    index: u64,
+    params: &ValidParams,
+    stop: &AtomicBool,
+    buffer: &mut Vec<Record>,
+) -> (RunResult, Mission) {
     let mission = resolved_mission(spec, seed, index, params);
-    let run = simulate_with(&mission, params, &Limits::default(), stop, &mut |_| {});
+    let limits = Limits::default();
+    let run = simulate_into(
+        &mission,
+        params,
+        &limits,
+        stop,
+        &mut |_| {},
+        std::mem::take(buffer),
+    );
     let mut r = analyse(index, &run, &mission, params);
     r.drawn = crate::draw::draw(spec, seed, index).1;
+    *buffer = run.log.records;
+    buffer.clear();
     (r, mission)
 }
 
@@ -115,11 +151,12 @@ pub fn run_indices(
         .build()
         .map_err(|e| e.to_string())?;
     pool.install(|| {
-        indices.par_iter().for_each(|&i| {
+        // each worker's runs share one log buffer (`for_each_init` makes one per rayon job)
+        indices.par_iter().for_each_init(Vec::new, |buffer, &i| {
             if stop.load(std::sync::atomic::Ordering::Relaxed) {
                 return;
             }
-            let (r, m) = run_one(spec, seed, i, params, stop);
+            let (r, m) = run_one_reusing(spec, seed, i, params, stop, buffer);
             // an interrupted run is not finished: it is not recorded (resume redoes it)
             if !matches!(&r.failure, Some(f) if f.contains("interrupted")) {
                 done(r, m);

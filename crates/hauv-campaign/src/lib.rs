@@ -52,7 +52,7 @@ pub mod store;
 pub mod summary;
 
 pub use analyse::{RunResult, RunStats, analyse, settling_time};
-pub use campaign::{DriftSeries, Shard, drift_runs, run_indices, run_one};
+pub use campaign::{DriftSeries, Shard, drift_runs, run_indices, run_one, run_one_reusing};
 pub use runs::{LineError, Owner, RunsRead, RunsWriter, read_runs, read_runs_of};
 pub use spec::{CampaignSpec, Range, SpecError};
 pub use summary::{CampaignSummary, Distribution, summarise};

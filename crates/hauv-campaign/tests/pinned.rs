@@ -4,7 +4,7 @@
 //! numbers are these runs' numbers. Floats agree to 1e-9 relative: the runs are deterministic
 //! for a given build; the margin allows a different compiler's contraction of a few products.
 
-use hauv_campaign::{CampaignSpec, run_one};
+use hauv_campaign::{CampaignSpec, run_one, run_one_reusing};
 use std::sync::atomic::AtomicBool;
 
 #[test]
@@ -82,8 +82,15 @@ fn the_first_runs_of_seed_1_are_pinned() {
         ),
     ];
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs();
+    // the runs share one log buffer, as a campaign's worker does: run 1 onwards logs into the
+    // capacity an earlier run left, and is what a fresh run gives, bit for bit
+    let mut buffer = Vec::new();
     for (i, pin) in pins.iter().enumerate() {
-        let (r, _) = run_one(&spec, 1, i as u64, &p, &never);
+        let (r, _) = run_one_reusing(&spec, 1, i as u64, &p, &never, &mut buffer);
+        assert!(buffer.is_empty() && buffer.capacity() > 0, "run {i}");
+        if i == 1 {
+            assert_eq!(r, run_one(&spec, 1, 1, &p, &never).0);
+        }
         let rate = r.drawn_value("controller_rate").unwrap();
         assert_eq!(rate, pin.0, "run {i}");
         assert_eq!(

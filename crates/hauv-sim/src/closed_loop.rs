@@ -447,11 +447,41 @@ pub fn simulate_with(
     stop: &AtomicBool,
     progress: &mut dyn FnMut(f64),
 ) -> Run {
+    simulate_into(mission, params, limits, stop, progress, Vec::new())
+}
+
+/// [`simulate_with`] logging into `buffer`, which is cleared first and whose capacity the
+/// run's [`Log`] keeps: a caller that flies many runs one after another (a campaign's worker)
+/// hands each run's records back as the next run's buffer. A campaign run logs every
+/// controller sample (≈ 10⁵ records, ≈ 0.1 GB): allocated afresh, the allocator maps it from
+/// the kernel and returns it at every run, and the page faults of touching it again cost
+/// ≈ 10 % of a campaign's time. The run is the same whatever the buffer held.
+///
+/// # Example
+/// ```
+/// use hauv_sim::{Limits, simulate_into};
+/// use std::sync::atomic::AtomicBool;
+/// let (m, p, first) = hauv_sim::doc_fixture::short_run();
+/// let (fresh, cap) = (first.log.records.clone(), first.log.records.capacity());
+/// let never = AtomicBool::new(false);
+/// let again = simulate_into(&m, &p, &Limits::default(), &never, &mut |_| {}, first.log.records);
+/// assert_eq!(again.log.records.capacity(), cap); // the buffer was reused, not reallocated
+/// assert_eq!(again.log.records, fresh); // and the run is the same
+/// ```
+pub fn simulate_into(
+    mission: &Mission,
+    params: &ValidParams,
+    limits: &Limits,
+    stop: &AtomicBool,
+    progress: &mut dyn FnMut(f64),
+    mut buffer: Vec<Record>,
+) -> Run {
+    buffer.clear();
     let mut cl = ClosedLoop::new(mission, params);
     cl.max_adaptive_steps = limits.max_steps.min(usize::MAX as f64) as usize;
     if let Err(e) = limits.check(mission, "mission") {
         return Run {
-            log: Log::default(),
+            log: Log { records: buffer },
             phases: cl.phases.clone(),
             final_state: cl.state,
             failure: Some(SimError::LimitExceeded(e.to_string())),
@@ -469,7 +499,7 @@ pub fn simulate_with(
     let t_end = mission.duration();
     let n = (t_end / ts).ceil() as usize;
     let every = ((mission.sim.log_every / ts).round() as usize).max(1);
-    let mut log = Log::default();
+    let mut log = Log { records: buffer };
     let mut failure = None;
     let mut last_pct = -1i64;
     for k in 0..n {

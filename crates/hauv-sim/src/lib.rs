@@ -20,7 +20,7 @@ pub mod watch;
 
 pub use actuation::Actuation;
 pub use actuator::Actuator;
-pub use closed_loop::{ClosedLoop, Run, SimError, simulate, simulate_with};
+pub use closed_loop::{ClosedLoop, Run, SimError, simulate, simulate_into, simulate_with};
 pub use limits::Limits;
 pub use log::{Log, Record};
 pub use metrics::{Metrics, PhaseMetrics, PhaseNotReached, metrics};
