@@ -169,7 +169,10 @@ const DIRECT_LP: usize = 256;
 /// Most constraint-generation rounds before the full LP is solved instead.
 const MAX_ROUNDS: usize = 100;
 
-/// [`chebyshev_firing`] with its [`Rounds`].
+/// [`chebyshev_firing`] with its [`Rounds`], on samples whose columns are orthonormal (the
+/// basis $U$ that [`chebyshev_of`] passes): the first subset is an even spread of 64 samples
+/// and the 64 worst of the start $\gamma_0 = U^Td$, which is the least-squares fit when
+/// $U^TU = I$ (on other columns only a start: the optimum does not depend on it).
 fn generate(s: &Samples) -> Result<(Fit, Rounds), FitError> {
     let n = s.n();
     if n == 0 {
@@ -179,20 +182,34 @@ fn generate(s: &Samples) -> Result<(Fit, Rounds), FitError> {
         return lp(s).map(|f| (f, Rounds { lps: 1, rows: n }));
     }
     let l = s.l;
-    let ls = least_squares_firing(s)?;
-    let resid = |beta: &[f64]| -> Vec<f64> {
-        (0..n)
-            .map(|k| {
-                let qb: f64 = (0..l).map(|j| s.q[k * l + j] * beta[j]).sum();
-                (qb - s.d[k]).abs()
-            })
-            .collect()
+    // |Qγ − d| at every sample into `r`, and its largest value
+    let resid = |gamma: &[f64], r: &mut Vec<f64>| -> f64 {
+        r.clear();
+        let mut worst = 0.0f64;
+        for (row, d) in s.q.chunks_exact(l).zip(s.d) {
+            let qg: f64 = row.iter().zip(gamma).map(|(q, g)| q * g).sum();
+            let e = (qg - d).abs();
+            worst = worst.max(e);
+            r.push(e);
+        }
+        worst
     };
+    // the `take` largest of `r` among `among`, appended to `active` (ties: the lower index)
+    let worst_of = |r: &[f64], mut among: Vec<usize>, take: usize, active: &mut Vec<usize>| {
+        let by_error = |a: &usize, b: &usize| r[*b].total_cmp(&r[*a]).then(a.cmp(b));
+        if among.len() > take {
+            among.select_nth_unstable_by(take, by_error);
+            among.truncate(take);
+        }
+        active.extend(among);
+    };
+    let gamma0: Vec<f64> = (0..l)
+        .map(|j| (0..n).map(|k| s.q[k * l + j] * s.d[k]).sum())
+        .collect();
+    let mut r = Vec::with_capacity(n);
+    resid(&gamma0, &mut r);
     let mut active: Vec<usize> = (0..n).step_by(n.div_ceil(64)).collect();
-    let r0 = resid(&ls.beta);
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by(|a, b| r0[*b].total_cmp(&r0[*a]));
-    active.extend(order.iter().take(64));
+    worst_of(&r, (0..n).collect(), 64, &mut active);
     for round in 1..=MAX_ROUNDS {
         active.sort_unstable();
         active.dedup();
@@ -202,8 +219,7 @@ fn generate(s: &Samples) -> Result<(Fit, Rounds), FitError> {
             .collect();
         let d: Vec<f64> = active.iter().map(|&k| s.d[k]).collect();
         let sub = lp(&Samples { q: &q, d: &d, l })?;
-        let r = resid(&sub.beta);
-        let worst = r.iter().copied().fold(0.0, f64::max);
+        let worst = resid(&sub.beta, &mut r);
         // the subset attains `sub.omega`; every sample within it (plus rounding) ⇒ optimal
         if worst <= sub.omega * (1.0 + 1e-12) + 1e-15 {
             let rounds = Rounds {
@@ -218,9 +234,8 @@ fn generate(s: &Samples) -> Result<(Fit, Rounds), FitError> {
                 rounds,
             ));
         }
-        let mut viol: Vec<usize> = (0..n).filter(|k| r[*k] > sub.omega).collect();
-        viol.sort_by(|a, b| r[*b].total_cmp(&r[*a]));
-        active.extend(viol.into_iter().take(32));
+        let viol: Vec<usize> = (0..n).filter(|k| r[*k] > sub.omega).collect();
+        worst_of(&r, viol, 32, &mut active);
     }
     lp(s).map(|f| {
         let rounds = Rounds {
