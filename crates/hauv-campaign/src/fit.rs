@@ -170,14 +170,69 @@ const DIRECT_LP: usize = 256;
 const MAX_ROUNDS: usize = 100;
 
 /// [`chebyshev_firing`] with its [`Rounds`], on samples whose columns are orthonormal (the
-/// basis $U$ that [`chebyshev_of`] passes): the first subset is an even spread of 64 samples
-/// and the 64 worst of the start $\gamma_0 = U^Td$, which is the least-squares fit when
-/// $U^TU = I$ (on other columns only a start: the optimum does not depend on it).
+/// basis $U$ that [`chebyshev_of`] passes), as the fit of what the start
+/// $\gamma_0 = U^Td$ — the least-squares fit when $U^TU = I$ — leaves: $\gamma = \gamma_0 +
+/// \sqrt n\,\bar\omega\,\delta$ with $\delta$ the Chebyshev fit of $(\sqrt n\,U,\;(d -
+/// U\gamma_0)/\bar\omega)$, $\bar\omega = \max|d - U\gamma_0| \ge \omega^*$.
+///
+/// Why: clarabel stops at a duality gap of 10⁻⁸ absolute or relative to max(1, |w|), and at
+/// residuals relative to max(1, ‖x‖ + …). On $U$ itself (entries ~ $1/\sqrt n$, γ ~ $\sqrt
+/// n\,|d|$) and $d$ (a roll ω* of 3·10⁻⁵ against |d| ~ 0.05) both are loose: on a fit whose
+/// optimum is 10⁻⁷ against |d| ~ 1 the attained error came out 9·10⁻⁵ of itself above it
+/// (`a_small_optimum_is_found_relative_to_itself`). Centred and scaled, the LP's entries, its
+/// data and its solution are of order 1, and the gap is 10⁻⁸ of ω̄. The optimum is the same
+/// LP's.
 fn generate(s: &Samples) -> Result<(Fit, Rounds), FitError> {
-    let n = s.n();
+    let (n, l) = (s.n(), s.l);
     if n == 0 {
         return Err(FitError::Empty);
     }
+    let gamma0: Vec<f64> = (0..l)
+        .map(|j| (0..n).map(|k| s.q[k * l + j] * s.d[k]).sum())
+        .collect();
+    let left: Vec<f64> =
+        s.q.chunks_exact(l)
+            .zip(s.d)
+            .map(|(row, d)| d - row.iter().zip(&gamma0).map(|(q, g)| q * g).sum::<f64>())
+            .collect();
+    let wbar = left.iter().fold(0.0f64, |m, e| m.max(e.abs()));
+    if !wbar.is_finite() {
+        return Err(FitError::Solver("Chebyshev fit: data not finite".into()));
+    }
+    if wbar == 0.0 {
+        // the start fits every sample exactly: no LP can do better
+        let rounds = Rounds { lps: 0, rows: 0 };
+        return Ok((
+            Fit {
+                omega: s.max_error(&gamma0),
+                beta: gamma0,
+            },
+            rounds,
+        ));
+    }
+    let c = (n as f64).sqrt();
+    let q: Vec<f64> = s.q.iter().map(|x| x * c).collect();
+    let d: Vec<f64> = left.iter().map(|e| e / wbar).collect();
+    let (delta, rounds) = generate_scaled(&Samples { q: &q, d: &d, l })?;
+    let beta: Vec<f64> = gamma0
+        .iter()
+        .zip(&delta.beta)
+        .map(|(g, e)| g + c * wbar * e)
+        .collect();
+    Ok((
+        Fit {
+            omega: s.max_error(&beta),
+            beta,
+        },
+        rounds,
+    ))
+}
+
+/// [`generate`]'s constraint generation on the centred, scaled samples: the first subset is an
+/// even spread of 64 samples and the 64 largest |d| (what least squares leaves), each later
+/// one adds the 32 worst violators of the last solution.
+fn generate_scaled(s: &Samples) -> Result<(Fit, Rounds), FitError> {
+    let n = s.n();
     if n <= DIRECT_LP {
         return lp(s).map(|f| (f, Rounds { lps: 1, rows: n }));
     }
@@ -203,11 +258,8 @@ fn generate(s: &Samples) -> Result<(Fit, Rounds), FitError> {
         }
         active.extend(among);
     };
-    let gamma0: Vec<f64> = (0..l)
-        .map(|j| (0..n).map(|k| s.q[k * l + j] * s.d[k]).sum())
-        .collect();
     let mut r = Vec::with_capacity(n);
-    resid(&gamma0, &mut r);
+    resid(&vec![0.0; l], &mut r);
     let mut active: Vec<usize> = (0..n).step_by(n.div_ceil(64)).collect();
     worst_of(&r, (0..n).collect(), 64, &mut active);
     for round in 1..=MAX_ROUNDS {
@@ -384,11 +436,20 @@ impl Basis {
         let smax = (0..size).map(|j| sv[j]).fold(0.0, f64::max);
         let tol = n.max(l) as f64 * f64::EPSILON * smax;
         let keep: Vec<usize> = (0..size).filter(|&j| sv[j] > tol).collect();
+        // U as Q V Σ⁻¹ from Q itself, not faer's U: then Uγ is Qβ for β = VΣ⁻¹γ to the
+        // rounding of the products, and an error the LP attains in U is the error β attains
+        // on Q. faer's U differs from QVΣ⁻¹ by its backward error, which |β| ~ 10³ turns
+        // into 1.6·10⁻⁴ of a roll ω* of 3·10⁻⁵ (run 0 of seed 1 from 600 s). Its columns stay
+        // orthonormal to ≈ (σmax/σmin)·ε.
+        let u: Vec<f64> = (0..n)
+            .flat_map(|k| keep.iter().map(move |&j| (k, j)))
+            .map(|(k, j)| {
+                let qv: f64 = (0..l).map(|i| s.q[k * l + i] * v[(i, j)]).sum();
+                qv / sv[j]
+            })
+            .collect();
         Ok(Basis {
-            u: (0..n)
-                .flat_map(|k| keep.iter().map(move |&j| (k, j)))
-                .map(|(k, j)| u[(k, j)])
-                .collect(),
+            u,
             sigma: keep.iter().map(|&j| sv[j]).collect(),
             v: (0..l)
                 .flat_map(|i| keep.iter().map(move |&j| (i, j)))

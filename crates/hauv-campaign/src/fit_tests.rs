@@ -16,8 +16,18 @@ fn rows(zs: &[f64]) -> Vec<f64> {
 }
 
 /// A deterministic, irregular run: z₂ sweeping ±0.5, d a smooth function of z₂ plus a
-/// bounded wiggle that no three rules can follow (the minimax fit has a real support).
+/// bounded wiggle that no three rules can follow (the minimax fit has a real support). The
+/// rows are in the orthonormal basis of Q's columns, as [`chebyshev_of`] hands them to
+/// [`generate`].
 fn run(n: usize) -> (Vec<f64>, Vec<f64>) {
+    let (q, d) = raw_run(n);
+    let basis = Basis::of(&Samples { q: &q, d: &d, l: 3 }).unwrap();
+    assert_eq!(basis.rank(), 3);
+    (basis.u, d)
+}
+
+/// [`run`] in the memberships themselves.
+fn raw_run(n: usize) -> (Vec<f64>, Vec<f64>) {
     let zs: Vec<f64> = (0..n)
         .map(|k| 0.5 * (0.013 * k as f64).sin() * (0.0021 * k as f64).cos())
         .collect();
@@ -92,15 +102,79 @@ fn violated_samples_join_the_next_lp() {
     assert!((fit.omega - lp(&s).unwrap().omega).abs() < 1e-6);
 }
 
-/// A run the rules fit exactly (d ≡ 0: β = 0, ω = 0): the first subset's solution satisfies
-/// every sample to within rounding, so one LP is enough — the stopping test's absolute
-/// allowance (1e-15) is what accepts an optimum of zero, where a relative one cannot.
+/// A run the rules fit exactly: with d ≡ 0 the least-squares start leaves nothing to fit
+/// (ω̄ = 0), so no LP is solved and ω = 0; with d in the rules' span (d = U·(1, −2, 3)) it
+/// leaves rounding, which the LPs fit to rounding.
 #[test]
-fn an_exact_fit_stops_after_one_lp() {
+fn an_exact_fit_needs_no_lp() {
     let (q, _) = run(1000);
     let d = vec![0.0; 1000];
     let s = Samples { q: &q, d: &d, l: 3 };
     let (fit, rounds) = generate(&s).unwrap();
-    assert_eq!(rounds.lps, 1, "{rounds:?}");
-    assert!(fit.omega < 1e-12, "{fit:?}");
+    assert_eq!(rounds, Rounds { lps: 0, rows: 0 });
+    assert_eq!(fit.omega, 0.0);
+    let d: Vec<f64> = q
+        .chunks_exact(3)
+        .map(|r| r[0] - 2.0 * r[1] + 3.0 * r[2])
+        .collect();
+    let s = Samples { q: &q, d: &d, l: 3 };
+    let (fit, _) = generate(&s).unwrap();
+    // |d| ≤ 6/√1000: the span's rounding, ε · |d| · a few
+    assert!(fit.omega < 1e-15, "{fit:?}");
+}
+
+/// Where z₂ barely moves, Q's columns are nearly collinear and β is large: the basis is
+/// $QV\Sigma^{-1}$ computed from Q, so $U\gamma$ and $Q\beta$ ($\beta = V\Sigma^{-1}\gamma$)
+/// agree to the rounding of the products, a few ε·|β|, and an error the LP attains in U is
+/// the error β attains on Q. (faer's own U differs from $QV\Sigma^{-1}$ by its backward error,
+/// which |β| amplified into 1.6·10⁻⁴ of a roll ω*.)
+#[test]
+fn the_basis_maps_errors_onto_q_to_rounding() {
+    let n = 5000;
+    let zs: Vec<f64> = (0..n).map(|k| 0.003 * (0.01 * k as f64).sin()).collect();
+    let q = rows(&zs);
+    let d = vec![0.0; n];
+    let b = Basis::of(&Samples { q: &q, d: &d, l: 3 }).unwrap();
+    let r = b.rank();
+    assert_eq!(r, 3);
+    // ill-conditioned for real: σmin/σmax below 10⁻⁴
+    assert!(b.sigma[2] / b.sigma[0] < 1e-4, "{:?}", b.sigma);
+    let gamma = [0.03, -0.02, 1.0];
+    let beta = b.beta(&gamma);
+    let big = beta.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(big > 1e2, "{beta:?} {:?}", b.sigma);
+    let worst = (0..n)
+        .map(|k| {
+            let ug: f64 = (0..r).map(|j| b.u[k * r + j] * gamma[j]).sum();
+            let qb: f64 = (0..3).map(|i| q[k * 3 + i] * beta[i]).sum();
+            (ug - qb).abs()
+        })
+        .fold(0.0f64, f64::max);
+    // six products and sums of terms up to |β|: 8 ε |β|
+    assert!(
+        worst <= 8.0 * f64::EPSILON * big,
+        "{worst:e} against |β| = {big:e}"
+    );
+}
+
+/// A fit whose optimum is far below its data, as a roll ω* (3·10⁻⁵ against |d| ≈ 0.05): d is
+/// in the rules' span up to ±η with signs that no correction can improve on (every direction
+/// meets a sample where it points against the sign), so ω* = η exactly. clarabel's gap is
+/// 10⁻⁸ absolute for |w| < 1: unscaled, that is 10 % of this η; centred on the least-squares
+/// fit and scaled by what it leaves, ω* comes out to 10⁻⁶ of itself.
+#[test]
+fn a_small_optimum_is_found_relative_to_itself() {
+    let (q, _) = run(3000);
+    let eta = 1e-7;
+    let d: Vec<f64> = q
+        .chunks_exact(3)
+        .enumerate()
+        .map(|(k, r)| {
+            let sign = if (k * 7919) % 13 < 6 { 1.0 } else { -1.0 };
+            40.0 * r[0] - 25.0 * r[1] + 30.0 * r[2] + sign * eta
+        })
+        .collect();
+    let s = Samples { q: &q, d: &d, l: 3 };
+    let (fit, _) = generate(&s).unwrap();
+    assert!((fit.omega - eta).abs() <= 1e-6 * eta, "{:e}", fit.omega);
 }

@@ -154,10 +154,11 @@ fn a_runs_measurements_are_recomputed_from_its_replay_timeseries() {
             .map(|r| get(r, &format!("d{}", i + 1)))
             .collect();
         *w = chebyshev(&q, &d);
-        // both LPs, well scaled, reach their optimum within the interior-point tolerance
-        // (1e-8 relative to the data); the errors their β attain agree to 1e-6
+        // both LPs, well scaled, stop at clarabel's duality gap: 10⁻⁸ absolute, or relative
+        // to max(1, |w|) — so 10⁻⁸ absolute for every ω* < 1 (a roll ω* of 6·10⁻⁵ is known
+        // to ≈ 10⁻⁴ of itself); the errors their β attain agree to a gap each, or 10⁻⁶
         assert!(
-            (*w - st.omega_star[i]).abs() <= 1e-6 * w.max(1e-3),
+            (*w - st.omega_star[i]).abs() <= 2e-8 + 1e-6 * *w,
             "DOF {i}: {w} vs {}",
             st.omega_star[i]
         );
