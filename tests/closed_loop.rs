@@ -118,9 +118,10 @@ fn fixed_step_is_converged() {
     adaptive.sim.rtol = 1e-10;
     adaptive.sim.atol = 1e-12;
     let reference = end_state(adaptive, n);
-    // RK4 at h = 10 ms: global error ~ C h⁴, measured ≈ 3e-12 m against both the half step
-    // and the adaptive 5(4) solution at 1e-10 relative tolerance; 1e-9 m leaves room for
-    // other machines' rounding and would still catch a first- or second-order slip.
+    // RK4 at h = 20 ms (one step a controller sample): global error ~ C h⁴, measured
+    // ≈ 6e-11 m against both the half step and the adaptive 5(4) solution at 1e-10 relative
+    // tolerance (3e-12 m at 10 ms: 20×, fourth order); 1e-9 m leaves room for other
+    // machines' rounding and would still catch a first- or second-order slip.
     let d_half = (coarse - fine).amax();
     let d_ref = (coarse - reference).amax();
     eprintln!("dt vs dt/2: {d_half:e}, RK4 vs DoPri: {d_ref:e}");

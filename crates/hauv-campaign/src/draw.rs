@@ -171,6 +171,25 @@ fn lengthen_station_hold(m: &mut Mission, extra: f64) {
     }
 }
 
+/// The plant step a run at sample time `ts` integrates with: the largest step no longer than
+/// the mission's `dt` that divides `ts` (a zero-order hold holds the control over whole
+/// steps), $ts / \lceil ts/dt \rceil$. At the built-in missions' 20 ms, a 50 Hz run takes one
+/// step a sample and a 20 Hz run three of 16.7 ms.
+///
+/// # Example
+/// ```
+/// use hauv_campaign::draw::plant_step;
+/// assert_eq!(plant_step(0.02, 0.02), 0.02); // one step a sample
+/// assert_eq!(plant_step(0.02, 0.05), 0.05 / 3.0); // 2.5 steps would not divide it: 3
+/// assert_eq!(plant_step(0.02, 0.01), 0.01); // a sample shorter than the step: one step
+/// ```
+pub fn plant_step(dt: f64, ts: f64) -> f64 {
+    // the quotient of two decimal values can land a rounding above an integer (0.06 / 0.02 =
+    // 3.0000000000000004): that is not a fourth step
+    let n = (ts / dt * (1.0 - 1e-12)).ceil().max(1.0);
+    ts / n
+}
+
 /// The names of the spec's ranges in the order a run draws them.
 pub const RANGE_FIELDS: [&str; 15] = [
     "current_force",
@@ -315,6 +334,7 @@ fn build(
     if !spec.controller_rates.is_empty() {
         let rate = pick.choice("controller_rates", &spec.controller_rates);
         m.controller.sample_time = 1.0 / rate;
+        m.sim.dt = plant_step(m.sim.dt, m.controller.sample_time);
         drawn.push(("controller_rate".into(), rate));
     }
     if let Some(r) = &spec.gamma_scale {

@@ -203,3 +203,28 @@ fn the_corner_check_covers_the_families_the_spec_flies() {
         assert_eq!(field, "station_offset", "{why}");
     }
 }
+
+/// A drawn controller rate keeps the plant step a divisor of its sample time (a zero-order
+/// hold holds the control over whole steps): the largest step no longer than the mission's
+/// 20 ms — one step a 50 Hz sample, three of 1/60 s a 20 Hz one — so that any rate is flown,
+/// 30 Hz (whose 33.3 ms sample 20 ms does not divide) included, with a valid mission.
+#[test]
+fn the_plant_step_divides_every_drawn_sample_time() {
+    let dt = Mission::sampling().sim.dt;
+    for (rate, steps) in [(50.0, 1), (20.0, 3), (30.0, 2), (1.0, 50), (1000.0, 1)] {
+        let spec = CampaignSpec {
+            controller_rates: vec![rate],
+            ..CampaignSpec::default()
+        };
+        for i in 0..8 {
+            let m = draw_mission(&spec, 1, i);
+            let ts = m.controller.sample_time;
+            assert_eq!(ts, 1.0 / rate);
+            assert!(m.sim.dt <= dt, "{rate} Hz: {}", m.sim.dt);
+            // a whole number of steps, to the rounding of one division
+            let n = ts / m.sim.dt;
+            assert!((n - steps as f64).abs() < 1e-12, "{rate} Hz: {n}");
+            assert!(m.validated("drawn").is_ok(), "{rate} Hz");
+        }
+    }
+}

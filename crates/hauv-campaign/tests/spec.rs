@@ -47,8 +47,8 @@ fn spec_bounds_are_inclusive_at_their_edges() {
     assert_eq!(ok(&|s| s.drift_duration = 0.0), refused("drift_duration"));
     assert_eq!(ok(&|s| s.drift_duration = 1e-3), Ok(()));
     // controller rates within [1, 1000] Hz, 1 included (the built-in missions take less than
-    // 1000: they log every controller sample within --max-log-rows up to ≈ 57 Hz, and their
-    // 10 ms plant step must divide the sample time; the corner check refuses the others)
+    // 1000: they log every controller sample within --max-log-rows up to ≈ 57 Hz, and the
+    // corner check refuses the others; the plant step is shortened to divide any sample time)
     assert_eq!(ok(&|s| s.controller_rates = vec![1.0, 50.0]), Ok(()));
     for bad in [0.999, 1000.5, f64::INFINITY, f64::NAN] {
         assert_eq!(
