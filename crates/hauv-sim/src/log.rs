@@ -329,6 +329,25 @@ impl Record {
 mod tests {
     use crate::{ClosedLoop, Mission};
 
+    /// A run keeps a record every `sim.log_every` seconds from t = 0 (every 25th controller
+    /// sample at 2 Hz and 50 Hz): the short mission's 74.8 s give 150 records 0.5 s apart.
+    #[test]
+    fn a_run_logs_every_log_every_seconds() {
+        let (m, _, run) = crate::doc_fixture::short_run();
+        let recs = &run.log.records;
+        assert_eq!(recs[0].t, 0.0);
+        let n = (run.t_end / m.sim.log_every).floor() as usize + 1;
+        assert_eq!(recs.len(), n, "t_end = {}", run.t_end);
+        for w in recs.windows(2) {
+            // t accumulates 25 sample times a record: rounding of a few ulps of 75 s
+            assert!(
+                (w[1].t - w[0].t - m.sim.log_every).abs() < 1e-9,
+                "{}",
+                w[1].t
+            );
+        }
+    }
+
     /// Each column of [`super::Log::column_names`] holds the field its name says (read here
     /// field by field, not through `values`), flags as 0/1, −0 as +0; the row is as long as
     /// the header for every record.
