@@ -252,10 +252,11 @@ fn generate_scaled(s: &Samples) -> Result<(Fit, Rounds), FitError> {
     // the `take` largest of `r` among `among`, appended to `active` (ties: the lower index)
     let worst_of = |r: &[f64], mut among: Vec<usize>, take: usize, active: &mut Vec<usize>| {
         let by_error = |a: &usize, b: &usize| r[*b].total_cmp(&r[*a]).then(a.cmp(b));
-        if among.len() > take {
-            among.select_nth_unstable_by(take, by_error);
-            among.truncate(take);
+        // the k-th largest to k − 1, the larger before it (k = 0: nothing to select)
+        if let Some(last) = take.min(among.len()).checked_sub(1) {
+            among.select_nth_unstable_by(last, by_error);
         }
+        among.truncate(take);
         active.extend(among);
     };
     let mut r = Vec::with_capacity(n);
