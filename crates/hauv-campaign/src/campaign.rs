@@ -5,7 +5,6 @@ use crate::analyse::{RunResult, analyse};
 use crate::draw::resolved_mission;
 use crate::spec::CampaignSpec;
 use hauv_model::ValidParams;
-
 use hauv_sim::{Limits, Mission, Record, simulate_into, simulate_with};
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::AtomicBool;

@@ -259,8 +259,8 @@ fn generate_scaled(s: &Samples) -> Result<(Fit, Rounds), FitError> {
         among.truncate(take);
         active.extend(among);
     };
-    let mut r = Vec::with_capacity(n);
-    resid(&vec![0.0; l], &mut r);
+    // the start γ = 0: what least squares left, |d|
+    let mut r: Vec<f64> = s.d.iter().map(|d| d.abs()).collect();
     let mut active: Vec<usize> = (0..n).step_by(n.div_ceil(64)).collect();
     worst_of(&r, (0..n).collect(), 64, &mut active);
     for round in 1..=MAX_ROUNDS {
@@ -410,16 +410,17 @@ impl Basis {
         // whose size (a campaign's --threads) would then change the rounding of every run's fit
         let par = faer::Par::Seq;
         let size = n.min(l);
-        let (mut u, mut v) = (
-            faer::Mat::<f64>::zeros(n, size),
-            faer::Mat::<f64>::zeros(l, size),
-        );
+        // V and σ only: U is formed from Q below
+        let mut v = faer::Mat::<f64>::zeros(l, size);
         let mut sv = faer::diag::Diag::<f64>::zeros(size);
-        let thin = faer::linalg::svd::ComputeSvdVectors::Thin;
+        let (no, thin) = (
+            faer::linalg::svd::ComputeSvdVectors::No,
+            faer::linalg::svd::ComputeSvdVectors::Thin,
+        );
         let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::svd::svd_scratch::<f64>(
             n,
             l,
-            thin,
+            no,
             thin,
             par,
             Default::default(),
@@ -427,7 +428,7 @@ impl Basis {
         faer::linalg::svd::svd(
             a.as_ref(),
             sv.as_mut(),
-            Some(u.as_mut()),
+            None,
             Some(v.as_mut()),
             par,
             faer::dyn_stack::MemStack::new(&mut mem),

@@ -160,8 +160,9 @@ fn the_basis_maps_errors_onto_q_to_rounding() {
 /// A fit whose optimum is far below its data, as a roll ω* (3·10⁻⁵ against |d| ≈ 0.05): d is
 /// in the rules' span up to ±η with signs that no correction can improve on (every direction
 /// meets a sample where it points against the sign), so ω* = η exactly. clarabel's gap is
-/// 10⁻⁸ absolute for |w| < 1: unscaled, that is 10 % of this η; centred on the least-squares
-/// fit and scaled by what it leaves, ω* comes out to 10⁻⁶ of itself.
+/// 10⁻⁸ absolute for |w| < 1: unscaled, that allows 10 % of this η (it came out 9·10⁻⁵
+/// above it); centred on the least-squares fit and scaled by what it leaves, ω* comes out to
+/// 10⁻⁶ of itself.
 #[test]
 fn a_small_optimum_is_found_relative_to_itself() {
     let (q, _) = run(3000);
