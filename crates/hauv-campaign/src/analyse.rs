@@ -351,9 +351,13 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
     let ts = 3.0 * tau_star;
     let recs = &run.log.records;
     let t_end = recs.last().map_or(0.0, |r| r.t);
-    let settled: Vec<(usize, &Record)> = recs
+    // ‖z‖ of every record, once (the windows, the sups and Eq. 16 read it)
+    let zn: Vec<f64> = recs.iter().map(znorm).collect();
+    // (phase, record index) of the settled samples
+    let settled: Vec<(usize, usize)> = recs
         .iter()
-        .filter_map(|r| in_settled(r, &run.phases, ts, t_end).map(|k| (k, r)))
+        .enumerate()
+        .filter_map(|(x, r)| in_settled(r, &run.phases, ts, t_end).map(|k| (k, x)))
         .collect();
     if settled.len() < 2 {
         return Err(format!(
@@ -367,8 +371,9 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
         .map(|&after| {
             let z: Vec<f64> = recs
                 .iter()
-                .filter(|r| in_hold_after(r, &run.phases, after * tau_star, t_end))
-                .map(znorm)
+                .zip(&zn)
+                .filter(|(r, _)| in_hold_after(r, &run.phases, after * tau_star, t_end))
+                .map(|(_, z)| *z)
                 .collect();
             Window {
                 after,
@@ -398,7 +403,8 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
     let act: [bool; 6] = std::array::from_fn(|i| run.services[i].is_actuated());
     let n_act = act.iter().filter(|a| **a).count();
     for i in (0..6).filter(|i| act[*i]) {
-        for (k, (_, r)) in settled.iter().enumerate() {
+        for (k, &(_, x)) in settled.iter().enumerate() {
+            let r = &recs[x];
             fz.q(r.z2[i], &mut q[k * l..(k + 1) * l]);
             d[k] = r.d[i];
             omega_adapted[i] = f64::max(omega_adapted[i], (r.fuzzy[i] - r.d[i]).abs());
@@ -469,19 +475,18 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
         .map(|j| tightness(empirical_component[j], level.component[j]))
         .try_fold(0.0f64, |m, t| t.map(|t| m.max(t)));
     let empirical = ultimate.sup;
-    let empirical_settled = settled.iter().map(|(_, r)| znorm(r)).fold(0.0, f64::max);
+    let empirical_settled = settled.iter().map(|(_, x)| zn[*x]).fold(0.0, f64::max);
+    // the sup of each phase's settled samples (NaN: none), in one pass
+    let mut per_phase = vec![f64::NAN; run.phases.len()];
+    for &(k, x) in &settled {
+        per_phase[k] = f64::max(per_phase[k], zn[x]);
+    }
     let empirical_per_phase = run
         .phases
         .iter()
-        .enumerate()
-        .filter_map(|(k, w)| {
-            let v = settled
-                .iter()
-                .filter(|(p, _)| *p == k)
-                .map(|(_, r)| znorm(r))
-                .fold(f64::NAN, f64::max);
-            v.is_finite().then(|| (w.name.clone(), v))
-        })
+        .zip(per_phase)
+        .filter(|(_, v)| v.is_finite())
+        .map(|(w, v)| (w.name.clone(), v))
         .collect();
     // Eq. 15 (unrelaxed, ω*) and Eq. 16 (printed φ) integrated between consecutive settled
     // samples, V = V₁ + V₂ + ½ β̃ᵀΓ⁻¹β̃ with β* the LP's minimiser
@@ -493,10 +498,7 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
             .sum();
         r.v1 + r.v2 + 0.5 * bt
     };
-    let rhs16 = |r: &Record| {
-        let z = znorm(r);
-        z * (phi_printed - rho * z)
-    };
+    let rhs16 = |z: f64| z * (phi_printed - rho * z);
     let rhs15 = |r: &Record| {
         (0..6)
             .filter(|i| act[*i])
@@ -509,26 +511,34 @@ fn stats(run: &Run, mission: &Mission, params: &VehicleParams) -> Result<RunStat
     let dt_log = mission.sim.log_every.max(c.sample_time);
     let mut pairs = 0;
     let (mut v15, mut v16) = (0, 0);
-    for w in settled.windows(2) {
-        let (a, b) = (w[0].1, w[1].1);
-        let dt = b.t - a.t;
+    // (t, V, Eq. 15's right side, Eq. 16's) of each settled sample, once
+    let at: Vec<[f64; 4]> = settled
+        .iter()
+        .map(|&(_, x)| {
+            let r = &recs[x];
+            [r.t, v_of(r), rhs15(r), rhs16(zn[x])]
+        })
+        .collect();
+    for w in at.windows(2) {
+        let ([ta, va, a15, a16], [tb, vb, b15, b16]) = (w[0], w[1]);
+        let dt = tb - ta;
         if dt > 1.5 * dt_log {
             continue; // a gap between windows
         }
         pairs += 1;
-        let dv = v_of(b) - v_of(a);
+        let dv = vb - va;
         // rounding of V (sums of ~20 terms): 1e-12 of its size
-        let tol = 1e-12 * (v_of(a).abs() + v_of(b).abs());
-        if dv > 0.5 * (rhs15(a) + rhs15(b)) * dt + tol {
+        let tol = 1e-12 * (va.abs() + vb.abs());
+        if dv > 0.5 * (a15 + b15) * dt + tol {
             v15 += 1;
         }
-        if dv > 0.5 * (rhs16(a) + rhs16(b)) * dt + tol {
+        if dv > 0.5 * (a16 + b16) * dt + tol {
             v16 += 1;
         }
     }
     let outside = settled
         .iter()
-        .filter(|(_, r)| znorm(r) > radii.printed)
+        .filter(|(_, x)| zn[*x] > radii.printed)
         .count();
     let beta_norm_max = recs
         .iter()

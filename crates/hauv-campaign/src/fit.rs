@@ -39,10 +39,13 @@ impl Samples<'_> {
     /// assert_eq!(s.max_error(&[1.0, 1.0]), 1.0); // |1 − 1|, |1 − 2|
     /// ```
     pub fn max_error(&self, beta: &[f64]) -> f64 {
-        (0..self.n())
-            .map(|k| {
-                let qb: f64 = (0..self.l).map(|j| self.q[k * self.l + j] * beta[j]).sum();
-                (qb - self.d[k]).abs()
+        assert_eq!(beta.len(), self.l, "β has one consequent per rule");
+        self.q
+            .chunks_exact(self.l)
+            .zip(self.d)
+            .map(|(row, d)| {
+                let qb: f64 = row.iter().zip(beta).map(|(q, b)| q * b).sum();
+                (qb - d).abs()
             })
             .fold(0.0, f64::max)
     }
@@ -53,15 +56,20 @@ impl Samples<'_> {
 /// is numerically meaningless (least squares puts 10⁴⁹ there) and both fits keep it at 0.
 pub const MIN_FIRING: f64 = 1e-6;
 
-/// The rules that fire on the samples, and the samples restricted to them.
+/// The rules that fire on the samples, and the samples restricted to them (empty when every
+/// rule fires: the samples are then used as they are).
 fn firing(s: &Samples) -> (Vec<usize>, Vec<f64>) {
     let n = s.n();
     let cols: Vec<usize> = (0..s.l)
         .filter(|j| (0..n).any(|k| s.q[k * s.l + j] >= MIN_FIRING))
         .collect();
-    let q = (0..n)
-        .flat_map(|k| cols.iter().map(move |j| s.q[k * s.l + j]))
-        .collect();
+    if cols.len() == s.l {
+        return (cols, Vec::new());
+    }
+    let q =
+        s.q.chunks_exact(s.l)
+            .flat_map(|row| cols.iter().map(move |j| row[*j]))
+            .collect();
     (cols, q)
 }
 
@@ -187,9 +195,7 @@ fn generate(s: &Samples) -> Result<(Fit, Rounds), FitError> {
     if n == 0 {
         return Err(FitError::Empty);
     }
-    let gamma0: Vec<f64> = (0..l)
-        .map(|j| (0..n).map(|k| s.q[k * l + j] * s.d[k]).sum())
-        .collect();
+    let gamma0 = project(s.q, s.d, l);
     let left: Vec<f64> =
         s.q.chunks_exact(l)
             .zip(s.d)
@@ -226,6 +232,19 @@ fn generate(s: &Samples) -> Result<(Fit, Rounds), FitError> {
         },
         rounds,
     ))
+}
+
+/// $U^Td$ for $U$ row-major `n × l`: one pass over the rows, each sum in the order of the rows
+/// (what `(0..n).map(|k| u[k·l + j]·d[k]).sum()` gives for every j).
+fn project(u: &[f64], d: &[f64], l: usize) -> Vec<f64> {
+    // -0.0: the start of `Iterator::sum` on floats (the sum of no terms, or of -0.0s, is -0.0)
+    let mut acc = vec![-0.0; l];
+    for (row, dk) in u.chunks_exact(l).zip(d) {
+        for (a, q) in acc.iter_mut().zip(row) {
+            *a += q * dk;
+        }
+    }
+    acc
 }
 
 /// [`generate`]'s constraint generation on the centred, scaled samples: the first subset is an
@@ -443,16 +462,23 @@ impl Basis {
         // on Q. faer's U differs from QVΣ⁻¹ by its backward error, which |β| ~ 10³ turns
         // into 1.6·10⁻⁴ of a roll ω* of 3·10⁻⁵ (run 0 of seed 1 from 600 s). Its columns stay
         // orthonormal to ≈ (σmax/σmin)·ε.
-        let u: Vec<f64> = (0..n)
-            .flat_map(|k| keep.iter().map(move |&j| (k, j)))
-            .map(|(k, j)| {
-                let qv: f64 = (0..l).map(|i| s.q[k * l + i] * v[(i, j)]).sum();
-                qv / sv[j]
-            })
+        // the kept columns of V, each contiguous, and their σ
+        let vt: Vec<f64> = keep
+            .iter()
+            .flat_map(|&j| (0..l).map(move |i| (i, j)))
+            .map(|(i, j)| v[(i, j)])
             .collect();
+        let kept: Vec<f64> = keep.iter().map(|&j| sv[j]).collect();
+        let mut u = Vec::with_capacity(n * keep.len());
+        for row in s.q.chunks_exact(l) {
+            for (vj, sj) in vt.chunks_exact(l).zip(&kept) {
+                let qv: f64 = row.iter().zip(vj).map(|(q, v)| q * v).sum();
+                u.push(qv / sj);
+            }
+        }
         Ok(Basis {
             u,
-            sigma: keep.iter().map(|&j| sv[j]).collect(),
+            sigma: kept,
             v: (0..l)
                 .flat_map(|i| keep.iter().map(move |&j| (i, j)))
                 .map(|(i, j)| v[(i, j)])
@@ -534,11 +560,13 @@ fn least_squares_firing(s: &Samples) -> Result<Fit, FitError> {
 
 /// The minimum-norm least-squares fit of `s` from its basis.
 fn least_squares_of(basis: &Basis, s: &Samples) -> Result<Fit, FitError> {
-    let (n, r) = (s.n(), basis.rank());
+    let r = basis.rank();
     // β = Σ_j (u_jᵀd/σ_j) v_j: the minimum-norm solution
-    let gamma: Vec<f64> = (0..r)
-        .map(|j| (0..n).map(|k| basis.u[k * r + j] * s.d[k]).sum::<f64>())
-        .collect();
+    let gamma = if r == 0 {
+        Vec::new()
+    } else {
+        project(&basis.u, s.d, r)
+    };
     let beta = if r == 0 {
         vec![0.0; s.l]
     } else {
