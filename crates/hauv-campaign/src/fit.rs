@@ -247,9 +247,23 @@ fn project(u: &[f64], d: &[f64], l: usize) -> Vec<f64> {
     acc
 }
 
+/// Samples in the first subset of constraint generation: an even spread of this many and as
+/// many of the largest |d|.
+const START: usize = 64;
+
+/// Violated samples that join each later subset: the worst this many. The worst violators come
+/// in runs of neighbouring, nearly equal samples, so a round adds fewer distinct constraints
+/// than samples; on the six fits of run 0 of seed 1 (10⁵ samples each) 64 took 28 LPs and 32
+/// took 35, and the fits 8 % fewer instructions. No sample leaves a subset: dropping those an
+/// LP leaves slack cut another 10 %, but the solver's optimum then moved along a flat optimal
+/// face and re-violated dropped samples, and 3 of 234 fits of 40 runs cycled to the round limit.
+const ADD: usize = 64;
+
 /// [`generate`]'s constraint generation on the centred, scaled samples: the first subset is an
-/// even spread of 64 samples and the 64 largest |d| (what least squares leaves), each later
-/// one adds the 32 worst violators of the last solution.
+/// even spread of [`START`] samples and the [`START`] largest |d| (what least squares leaves);
+/// each later one adds the [`ADD`] worst violators of the last solution. A subset's rows are
+/// never violators (its optimum is the error its solution attains on them, computed as the
+/// residuals here are), so every round grows the subset and the rounds end.
 fn generate_scaled(s: &Samples) -> Result<(Fit, Rounds), FitError> {
     let n = s.n();
     if n <= DIRECT_LP {
@@ -280,8 +294,8 @@ fn generate_scaled(s: &Samples) -> Result<(Fit, Rounds), FitError> {
     };
     // the start γ = 0: what least squares left, |d|
     let mut r: Vec<f64> = s.d.iter().map(|d| d.abs()).collect();
-    let mut active: Vec<usize> = (0..n).step_by(n.div_ceil(64)).collect();
-    worst_of(&r, (0..n).collect(), 64, &mut active);
+    let mut active: Vec<usize> = (0..n).step_by(n.div_ceil(START)).collect();
+    worst_of(&r, (0..n).collect(), START, &mut active);
     for round in 1..=MAX_ROUNDS {
         active.sort_unstable();
         active.dedup();
@@ -307,7 +321,7 @@ fn generate_scaled(s: &Samples) -> Result<(Fit, Rounds), FitError> {
             ));
         }
         let viol: Vec<usize> = (0..n).filter(|k| r[*k] > sub.omega).collect();
-        worst_of(&r, viol, 32, &mut active);
+        worst_of(&r, viol, ADD, &mut active);
     }
     lp(s).map(|f| {
         let rounds = Rounds {
@@ -369,6 +383,10 @@ fn lp(s: &Samples) -> Result<Fit, FitError> {
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .max_iter(200)
+        // the scaled LPs of `generate` are of order 1, where refining each KKT solve buys
+        // nothing: on run 0 of seed 1 every ω* is within 2·10⁻⁹ of itself solved at a 10⁻¹³
+        // gap, with and without it, and the fits take 23 % fewer instructions without
+        .iterative_refinement_enable(false)
         .build()
         .map_err(|e| FitError::Solver(format!("{e:?}")))?;
     let mut solver = DefaultSolver::new(&p, &q, &a, &b, &[NonnegativeConeT(2 * n)], settings)

@@ -58,7 +58,7 @@ fn the_direct_lp_stops_at_256_samples() {
 }
 
 /// On a long run constraint generation solves a few small LPs: the first on the seeds (an even
-/// spread of 64 and least squares' 64 worst), each later one with at most 32 more samples;
+/// spread of 64 and least squares' 64 worst), each later one with at most 64 more samples;
 /// MAX_ROUNDS (100) rounds would be the fallback to the full LP. The minimax optimum is
 /// supported on L + 1 = 4 samples, so the subset must keep at least that many.
 #[test]
@@ -76,7 +76,7 @@ fn constraint_generation_solves_few_small_lps() {
         assert_eq!(fit.omega, s.max_error(&fit.beta));
         assert!(rounds.lps <= 5, "{n}: {rounds:?}");
         assert!(
-            rounds.rows >= 4 && rounds.rows <= 64 + 64 + 32 * (rounds.lps - 1),
+            rounds.rows >= 4 && rounds.rows <= 2 * START + ADD * (rounds.lps - 1),
             "{n}: {rounds:?}"
         );
     }
