@@ -656,6 +656,8 @@ impl Controller {
         };
         let (z1a, z2a) = (mask(&z1, true), mask(&z2, true));
         let (z1p, z2p) = (mask(&z1, false), mask(&z2, false));
+        let z1_k1_z1 = z1a.dot(&k1.component_mul(&z1a));
+        let z1_j_z2 = z1a.dot(&(j * z2a));
         Ok(ControlOutput {
             tau: law.tau,
             // nose up needs the battery aft: the pitch loop's sign is negative
@@ -674,10 +676,10 @@ impl Controller {
             v1: 0.5 * z1a.dot(&z1a),
             v2: 0.5 * (z2a.transpose() * law.model.mass * z2a)[0],
             v_internal: 0.5 * z1p.dot(&z1p) + 0.5 * (z2p.transpose() * law.model.mass * z2p)[0],
-            rhs9: -z1a.dot(&k1.component_mul(&z1a)) + z1a.dot(&(j * z2a)),
-            z1_k1_z1: z1a.dot(&k1.component_mul(&z1a)),
+            rhs9: -z1_k1_z1 + z1_j_z2,
+            z1_k1_z1,
             z2_k2_z2: z2a.dot(&k2.component_mul(&z2a)),
-            z1_j_z2: z1a.dot(&(j * z2a)),
+            z1_j_z2,
             rho: s.rho(),
             eps_saturated: (sat_b, sat_p),
         })

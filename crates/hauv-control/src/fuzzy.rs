@@ -66,13 +66,19 @@ impl FuzzySettings {
             *qj = u * u;
         }
         // shift by the smallest exponent: same ratios, no underflow
-        let emin = q
-            .iter()
-            .skip(1)
-            .fold(q[0], |m, e| if *e < m { *e } else { m });
+        let (kmin, emin) =
+            q.iter().enumerate().skip(1).fold(
+                (0, q[0]),
+                |(k, m), (j, e)| if *e < m { (j, *e) } else { (k, m) },
+            );
         let mut sum = lift::<T>(0.0);
-        for qj in q.iter_mut() {
-            *qj = (-(*qj - emin)).exp();
+        for (j, qj) in q.iter_mut().enumerate() {
+            // the smallest is shifted to exp(−0) = 1 exactly: one exp fewer a call
+            *qj = if j == kmin {
+                lift::<T>(1.0)
+            } else {
+                (-(*qj - emin)).exp()
+            };
             sum += *qj;
         }
         for qj in q.iter_mut() {
