@@ -197,6 +197,9 @@ impl Record {
     /// assert!(!rec.is_finite());
     /// ```
     pub fn is_finite(&self) -> bool {
+        // 0·x is ±0 for a finite x and NaN for ±∞ and NaN: the record is finite when these
+        // products sum to 0. No branch per number (a record holds ~120 of them, checked at
+        // every logged sample), and the lanes of `acc` let the compiler pair them.
         let vecs = [
             &self.eta,
             &self.eta_d,
@@ -212,30 +215,35 @@ impl Record {
             &self.unmet,
             &self.shortfall,
         ];
-        vecs.iter().all(|v| v.iter().all(|x| x.is_finite()))
-            && self.beta.iter().all(|x| x.is_finite())
-            && self
-                .thrust
-                .iter()
-                .chain(&self.eps_cmd)
-                .all(|x| x.is_finite())
-            && [
-                self.t,
-                self.eps_p,
-                self.eps_b,
-                self.eps_p_dot,
-                self.eps_b_dot,
-                self.v1,
-                self.v2,
-                self.v_internal,
-                self.box_excess,
-                self.rhs9,
-                self.rhs12,
-                self.rhs15,
-                self.rhs16,
-            ]
+        let mut acc = [0.0f64; 6];
+        for v in vecs {
+            for (a, x) in acc.iter_mut().zip(v.iter()) {
+                *a += x * 0.0;
+            }
+        }
+        let scalars = [
+            self.t,
+            self.eps_p,
+            self.eps_b,
+            self.eps_p_dot,
+            self.eps_b_dot,
+            self.v1,
+            self.v2,
+            self.v_internal,
+            self.box_excess,
+            self.rhs9,
+            self.rhs12,
+            self.rhs15,
+            self.rhs16,
+        ];
+        let rest = self
+            .beta
             .iter()
-            .all(|x| x.is_finite())
+            .chain(&self.thrust)
+            .chain(&self.eps_cmd)
+            .chain(&scalars)
+            .fold(0.0, |a, x| a + x * 0.0);
+        acc.iter().sum::<f64>() + rest == 0.0
     }
 }
 
