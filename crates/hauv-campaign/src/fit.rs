@@ -2,6 +2,9 @@
 //! |Q(z_{2i}(t))^T\beta - d_i(t)|$, a Chebyshev fit solved exactly as a linear program
 //! (clarabel), with the least-squares fit (faer) as a cross-check and an upper bound.
 
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
@@ -259,6 +262,51 @@ const START: usize = 64;
 /// face and re-violated dropped samples, and 3 of 234 fits of 40 runs cycled to the round limit.
 const ADD: usize = 64;
 
+/// A sample's error and index, ordered from the least to the worst: a larger error, and among
+/// equal errors the lower index ([`f64::total_cmp`]: a total order).
+#[derive(Debug, Clone, Copy)]
+struct Worse(f64, usize);
+
+impl Ord for Worse {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0).then(other.1.cmp(&self.1))
+    }
+}
+
+impl PartialOrd for Worse {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl PartialEq for Worse {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other).is_eq()
+    }
+}
+
+impl Eq for Worse {}
+
+/// The indices of the `take` largest errors `r` above `above` (ties: the lower index), in no
+/// order: one pass keeping the worst so far in a heap whose top is the least of them, so that
+/// a sample costs one comparison once the heap is full (the early rounds of constraint
+/// generation have most of the 10⁵ samples above their optimum, which a list of them, then
+/// selected from, would first collect).
+fn worst_samples(r: &[f64], above: f64, take: usize) -> Vec<usize> {
+    let mut heap = BinaryHeap::with_capacity(take);
+    for (k, e) in r.iter().enumerate().filter(|(_, e)| **e > above) {
+        let w = Reverse(Worse(*e, k));
+        if heap.len() < take {
+            heap.push(w);
+        } else if let Some(mut least) = heap.peek_mut()
+            && w < *least
+        {
+            *least = w;
+        }
+    }
+    heap.into_iter().map(|Reverse(Worse(_, k))| k).collect()
+}
+
 /// [`generate`]'s constraint generation on the centred, scaled samples: the first subset is an
 /// even spread of [`START`] samples and the [`START`] largest |d| (what least squares leaves);
 /// each later one adds the [`ADD`] worst violators of the last solution. A subset's rows are
@@ -282,20 +330,10 @@ fn generate_scaled(s: &Samples) -> Result<(Fit, Rounds), FitError> {
         }
         worst
     };
-    // the `take` largest of `r` among `among`, appended to `active` (ties: the lower index)
-    let worst_of = |r: &[f64], mut among: Vec<usize>, take: usize, active: &mut Vec<usize>| {
-        let by_error = |a: &usize, b: &usize| r[*b].total_cmp(&r[*a]).then(a.cmp(b));
-        // the k-th largest to k − 1, the larger before it (k = 0: nothing to select)
-        if let Some(last) = take.min(among.len()).checked_sub(1) {
-            among.select_nth_unstable_by(last, by_error);
-        }
-        among.truncate(take);
-        active.extend(among);
-    };
-    // the start γ = 0: what least squares left, |d|
+    // the start γ = 0: what least squares left, |d| (finite: ω̄ is)
     let mut r: Vec<f64> = s.d.iter().map(|d| d.abs()).collect();
     let mut active: Vec<usize> = (0..n).step_by(n.div_ceil(START)).collect();
-    worst_of(&r, (0..n).collect(), START, &mut active);
+    active.extend(worst_samples(&r, f64::NEG_INFINITY, START));
     for round in 1..=MAX_ROUNDS {
         active.sort_unstable();
         active.dedup();
@@ -320,8 +358,7 @@ fn generate_scaled(s: &Samples) -> Result<(Fit, Rounds), FitError> {
                 rounds,
             ));
         }
-        let viol: Vec<usize> = (0..n).filter(|k| r[*k] > sub.omega).collect();
-        worst_of(&r, viol, ADD, &mut active);
+        active.extend(worst_samples(&r, sub.omega, ADD));
     }
     lp(s).map(|f| {
         let rounds = Rounds {

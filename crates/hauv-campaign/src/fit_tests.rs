@@ -179,3 +179,40 @@ fn a_small_optimum_is_found_relative_to_itself() {
     let (fit, _) = generate(&s).unwrap();
     assert!((fit.omega - eta).abs() <= 1e-6 * eta, "{:e}", fit.omega);
 }
+
+/// The worst samples are the `take` largest errors strictly above the threshold, the lower
+/// index first among equal errors, and all of them when fewer are above it; checked against a
+/// full sort of (error descending, index ascending).
+#[test]
+fn the_worst_samples_are_the_largest_errors_above_the_threshold() {
+    let r = [0.5, 2.0, 1.0, 2.0, 0.1, 3.0, 1.0, 2.0, 0.7];
+    let sorted = |mut v: Vec<usize>| {
+        v.sort_unstable();
+        v
+    };
+    // 3.0, then the three 2.0s by index: the first two of them
+    assert_eq!(sorted(worst_samples(&r, 0.0, 3)), vec![1, 3, 5]);
+    assert_eq!(sorted(worst_samples(&r, 0.0, 4)), vec![1, 3, 5, 7]);
+    // ties at the cut: of the 1.0s (indices 2 and 6), the lower
+    assert_eq!(sorted(worst_samples(&r, 0.0, 5)), vec![1, 2, 3, 5, 7]);
+    // the threshold is strict: 1.0 itself is not above 1.0
+    assert_eq!(sorted(worst_samples(&r, 1.0, 9)), vec![1, 3, 5, 7]);
+    assert_eq!(sorted(worst_samples(&r, 3.0, 9)), Vec::<usize>::new());
+    assert_eq!(worst_samples(&r, 0.0, 0), Vec::<usize>::new());
+    // every order of a random vector with ties, against the sort
+    let mut x = 12345u64;
+    for _ in 0..50 {
+        let v: Vec<f64> = (0..200)
+            .map(|_| {
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                ((x >> 33) % 17) as f64
+            })
+            .collect();
+        let mut by: Vec<usize> = (0..v.len()).filter(|k| v[*k] > 3.0).collect();
+        by.sort_by(|a, b| v[*b].total_cmp(&v[*a]).then(a.cmp(b)));
+        by.truncate(40);
+        assert_eq!(sorted(worst_samples(&v, 3.0, 40)), sorted(by));
+    }
+}
