@@ -235,7 +235,14 @@ pub fn check_corners(spec: &CampaignSpec) -> Result<(), (String, String)> {
             }
         })
         .collect();
-    let fields = RANGE_FIELDS.iter().map(|f| Some(*f)).chain([None]);
+    // the rates first: every other field's corner flies the list's first rate, so a rate
+    // that breaks a rule on its own would otherwise be blamed on the first range checked
+    let fields = RANGE_FIELDS
+        .iter()
+        .filter(|f| **f == "controller_rates")
+        .chain(RANGE_FIELDS.iter().filter(|f| **f != "controller_rates"))
+        .map(|f| Some(*f))
+        .chain([None]);
     for field in fields {
         for high in [false, true] {
             for &real in &families {

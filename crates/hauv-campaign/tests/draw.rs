@@ -228,3 +228,20 @@ fn the_plant_step_divides_every_drawn_sample_time() {
         }
     }
 }
+
+/// A rate that breaks a limit on its own is blamed on `controller_rates`, whatever the other
+/// ranges: the corner of every other field flies the list's first rate, so checked first a
+/// bad first rate was blamed on the first range, `current_force` (found at 1000 Hz, whose
+/// log has more rows than the default limit allows).
+#[test]
+fn a_rate_that_breaks_a_limit_is_blamed_on_the_rates() {
+    for rates in [vec![1000.0], vec![1000.0, 50.0], vec![50.0, 1000.0]] {
+        let spec = hauv_campaign::CampaignSpec {
+            controller_rates: rates.clone(),
+            ..Default::default()
+        };
+        let (field, why) = hauv_campaign::draw::check_corners(&spec).unwrap_err();
+        assert_eq!(field, "controller_rates", "{rates:?}: {why}");
+        assert!(why.contains("controller_rates at its"), "{rates:?}: {why}");
+    }
+}
