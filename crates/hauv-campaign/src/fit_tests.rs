@@ -216,3 +216,18 @@ fn the_worst_samples_are_the_largest_errors_above_the_threshold() {
         assert_eq!(sorted(worst_samples(&v, 3.0, 40)), sorted(by));
     }
 }
+
+/// A sample ranks above another by its larger error, and among equal errors by its lower
+/// index; equality agrees with that order (one error and one index).
+#[test]
+fn worse_ranks_the_larger_error_then_the_lower_index() {
+    use std::cmp::Ordering;
+    assert_eq!(Worse(2.0, 7).cmp(&Worse(1.0, 0)), Ordering::Greater);
+    assert_eq!(Worse(1.0, 3).cmp(&Worse(1.0, 4)), Ordering::Greater);
+    assert_eq!(
+        Worse(1.0, 4).partial_cmp(&Worse(1.0, 3)),
+        Some(Ordering::Less)
+    );
+    assert!(Worse(1.0, 4) == Worse(1.0, 4));
+    assert!(Worse(1.0, 4) != Worse(1.0, 5) && Worse(1.0, 4) != Worse(2.0, 4));
+}
