@@ -617,15 +617,10 @@ fn least_squares_firing(s: &Samples) -> Result<Fit, FitError> {
 fn least_squares_of(basis: &Basis, s: &Samples) -> Result<Fit, FitError> {
     let r = basis.rank();
     // β = Σ_j (u_jᵀd/σ_j) v_j: the minimum-norm solution
-    let gamma = if r == 0 {
-        Vec::new()
-    } else {
-        project(&basis.u, s.d, r)
-    };
     let beta = if r == 0 {
         vec![0.0; s.l]
     } else {
-        basis.beta(&gamma)
+        basis.beta(&project(&basis.u, s.d, r))
     };
     if !beta.iter().all(|b| b.is_finite()) {
         return Err(FitError::Solver("least squares: not finite".into()));

@@ -198,8 +198,8 @@ impl Record {
     /// ```
     pub fn is_finite(&self) -> bool {
         // 0·x is ±0 for a finite x and NaN for ±∞ and NaN: the record is finite when these
-        // products sum to 0. No branch per number (a record holds ~120 of them, checked at
-        // every logged sample), and the lanes of `acc` let the compiler pair them.
+        // products sum to 0, with no branch per number (~120, at every logged sample). `vecs`
+        // is an array of Vector6, so the six lanes of `acc` meet every element of each.
         let vecs = [
             &self.eta,
             &self.eta_d,
