@@ -5,7 +5,9 @@
 //! generic factorisation costs ~100 ns more (plant ≈ 320 ns with it, ≈ 225 ns with this).
 //! Written with constant trip counts (the triangle as a condition) the factorisation unrolls
 //! into straight-line code: 846 → 470 instructions a solve under callgrind (2026-12-22), the
-//! same operations in the same order, so the same bits. Tested against nalgebra's `Cholesky` in
+//! same operations in the same order, so the same bits; 470 → 363 with the pivot test as two
+//! comparisons (2026-12-25: `!dj.is_finite() || dj <= 0.0` took a mask and a branch more per
+//! pivot, and kept the unrolled code from being scheduled across them). Tested against nalgebra's `Cholesky` in
 //! `tests/structure.rs` (this crate's). Everywhere else the crate uses nalgebra.
 
 use nalgebra::{Matrix6, Vector6};
@@ -40,8 +42,9 @@ pub fn spd_solve6(m: &Matrix6<f64>, b: &Vector6<f64>) -> Option<Vector6<f64>> {
                 dj -= l[j][k] * l[j][k] * d[k];
             }
         }
-        // NaN fails `is_finite`; zero and negative pivots mean M is not positive definite
-        if !dj.is_finite() || dj <= 0.0 {
+        // zero and negative pivots mean M is not positive definite; NaN fails both
+        // comparisons and +∞ the second: the same test as `!dj.is_finite() || dj <= 0.0`
+        if !(dj > 0.0 && dj <= f64::MAX) {
             return None;
         }
         d[j] = dj;

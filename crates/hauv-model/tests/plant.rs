@@ -178,6 +178,51 @@ fn numerical_failures_are_errors_with_context() {
     );
 }
 
+/// Every number of the state and of the input is checked: NaN, +∞ or −∞ in any one of them
+/// is the error that names it, and nothing is computed from it.
+#[test]
+fn any_non_finite_number_of_the_state_or_the_input_is_refused() {
+    let p = hauv_model::ValidParams::folaga();
+    let plant = Plant::new(p.clone());
+    let rest = PlantState::at_rest(&p).to_vector();
+    let state_error = Err(ModelError::NonFinite {
+        what: "plant state",
+    });
+    let input_error = Err(ModelError::NonFinite {
+        what: "plant input",
+    });
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for k in 0..rest.len() {
+            let mut x = rest;
+            x[k] = bad;
+            let got = plant
+                .derivative(&PlantState::from_vector(&x), &PlantInput::default())
+                .map(|_| ());
+            assert_eq!(got, state_error, "state entry {k} = {bad}");
+        }
+        for k in 0..8 {
+            let mut u = PlantInput::default();
+            match k {
+                0..6 => u.tau[k] = bad,
+                6 => u.eps_cmd.p_rate = bad,
+                _ => u.eps_cmd.b_rate = bad,
+            }
+            let got = plant.derivative(&PlantState::at_rest(&p), &u).map(|_| ());
+            assert_eq!(got, input_error, "input entry {k} = {bad}");
+        }
+    }
+    // the largest finite numbers are numbers: the state check lets them through (what the
+    // dynamics then make of them is the overflow check's concern)
+    let mut x = rest;
+    x[0] = f64::MAX;
+    x[1] = -f64::MAX;
+    assert!(
+        plant
+            .derivative(&PlantState::from_vector(&x), &PlantInput::default())
+            .is_ok()
+    );
+}
+
 #[test]
 fn state_vector_round_trip() {
     let p = VehicleParams::folaga();

@@ -128,6 +128,26 @@ proptest! {
         prop_assert!(hauv_model::spd_solve6(&m, &Vector6::repeat(1.0)).is_none());
     }
 
+    /// The pivot test at its edges: a zero (either sign), an infinite or a NaN pivot is
+    /// refused; the largest finite one is a pivot like any other.
+    #[test]
+    fn spd_solve6_refuses_zero_and_non_finite_pivots(k in 0usize..6) {
+        for v in [0.0, -0.0, f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+            let mut m = Matrix6::<f64>::identity();
+            m[(k, k)] = v;
+            prop_assert!(hauv_model::spd_solve6(&m, &Vector6::repeat(1.0)).is_none(), "pivot {v}");
+        }
+        let mut m = Matrix6::<f64>::identity();
+        m[(k, k)] = f64::MAX;
+        let x = hauv_model::spd_solve6(&m, &Vector6::repeat(1.0));
+        prop_assert!(x.is_some(), "pivot f64::MAX refused");
+        let x = x.unwrap();
+        // the identity's other rows are solved exactly; row k is 1/MAX (subnormal-free)
+        for i in 0..6 {
+            prop_assert_eq!(x[i], if i == k { 1.0 / f64::MAX } else { 1.0 });
+        }
+    }
+
     #[test]
     fn actuation_force_is_t_times_eps_dot(p in common::params(), nu in common::nu(), sx in 0.0f64..1.0, sb in 0.0f64..1.0, ed in prop::array::uniform2(-0.02f64..0.02)) {
         let eps = common::eps_in(&p, sx, sb);
