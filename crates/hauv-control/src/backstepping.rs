@@ -217,6 +217,43 @@ pub struct ControlOutput {
     pub rho: f64,
     /// Whether the ε-loops saturate (depth, pitch).
     pub eps_saturated: (bool, bool),
+    /// The memberships the law computed, for [`Controller::advance`]'s adaptation step.
+    memberships: Memberships,
+}
+
+/// $Q(z_{2i})$ of every DOF as the law computed them, and the $z_2$ they are of: the
+/// adaptation step (Eq. 14) needs the same memberships at the same $z_2$, and evaluating them
+/// again (two exp and $L + 2$ divisions a DOF) was a sixth of a campaign sample's controller
+/// cost. A DOF whose [`ControlOutput::z2`] was changed after the law has its memberships
+/// evaluated again, so the step is always that of the output's own $z_2$.
+#[derive(Debug, Clone, PartialEq)]
+struct Memberships {
+    /// $z_2$ at which `q` was evaluated.
+    z2: Vector6<f64>,
+    /// $Q(z_{2i})$, `L` entries a DOF, DOF by DOF.
+    q: Vec<f64>,
+}
+
+impl Memberships {
+    /// $Q(z)$ of DOF `i`: the law's when `z` is the $z_{2i}$ they are of (bit for bit), else
+    /// evaluated at `z` into `scratch`.
+    fn of<'a>(
+        &'a self,
+        fuzzy: &FuzzySettings,
+        i: usize,
+        z: f64,
+        scratch: &'a mut Vec<f64>,
+    ) -> &'a [f64] {
+        let l = fuzzy.rules();
+        match self.q.get(i * l..(i + 1) * l) {
+            Some(row) if self.z2[i].to_bits() == z.to_bits() => row,
+            _ => {
+                scratch.resize(l, 0.0);
+                fuzzy.q(z, scratch);
+                scratch
+            }
+        }
+    }
 }
 
 impl ControlOutput {
@@ -502,6 +539,16 @@ impl Controller {
     /// assert!(law.tau.norm() < 1e-9 && law.z1.norm() == 0.0);
     /// ```
     pub fn law<T: Scalar>(&self, x: &LawInput<'_, T>) -> Result<Law<T>, ModelError> {
+        self.law_into(x, &mut Vec::new())
+    }
+
+    /// [`Controller::law`], leaving the memberships $Q(z_{2i})$ of $\mathcal F$ in
+    /// `memberships` (`L` a DOF, DOF by DOF) for the adaptation step.
+    fn law_into<T: Scalar>(
+        &self,
+        x: &LawInput<'_, T>,
+        memberships: &mut Vec<T>,
+    ) -> Result<Law<T>, ModelError> {
         let s = &self.settings;
         let l = s.fuzzy.rules();
         if x.beta.len() != 6 * l {
@@ -526,9 +573,11 @@ impl Controller {
             * (x.eta_d_ddot - k1.component_mul(&z1_dot) - kappa.component_mul(&et_dot))
             + j_inv_dot * inner;
         let z2 = x.nu - alpha;
-        let mut q = vec![lift::<T>(0.0); l];
+        memberships.clear();
+        memberships.resize(6 * l, lift::<T>(0.0));
         let fuzzy = Vector6::from_fn(|i, _| {
-            s.fuzzy.q(z2[i], &mut q);
+            let q = &mut memberships[i * l..(i + 1) * l];
+            s.fuzzy.q(z2[i], q);
             q.iter()
                 .zip(&x.beta[i * l..(i + 1) * l])
                 .fold(lift::<T>(0.0), |acc, (a, b)| acc + *a * *b)
@@ -623,17 +672,21 @@ impl Controller {
         let s = &self.settings;
         let k1 = Vector6::from(s.k1);
         let k2 = Vector6::from(s.k2);
-        let law = self.law(&LawInput {
-            eta_d: r.eta,
-            eta_d_dot: r.eta_dot,
-            eta_d_ddot: r.eta_ddot,
-            eta: m.eta,
-            nu: m.nu,
-            eps: m.eps,
-            eps_dot: m.eps_dot,
-            integral: self.state.integral,
-            beta: &self.state.beta,
-        })?;
+        let mut memberships = Vec::new();
+        let law = self.law_into(
+            &LawInput {
+                eta_d: r.eta,
+                eta_d_dot: r.eta_dot,
+                eta_d_ddot: r.eta_ddot,
+                eta: m.eta,
+                nu: m.nu,
+                eps: m.eps,
+                eps_dot: m.eps_dot,
+                integral: self.state.integral,
+                beta: &self.state.beta,
+            },
+            &mut memberships,
+        )?;
         let (z1, z2, j) = (law.z1, law.z2, law.j);
         if let Some(dst) = model {
             *dst = Some(law.model);
@@ -682,6 +735,7 @@ impl Controller {
             z1_j_z2,
             rho: s.rho(),
             eps_saturated: (sat_b, sat_p),
+            memberships: Memberships { z2, q: memberships },
         })
     }
 
@@ -816,7 +870,7 @@ impl Controller {
             adaptation_allowed(&self.services, shortfall, &out.z2)
         };
         let l = s.fuzzy.rules();
-        let mut q = vec![0.0; l];
+        let mut scratch = Vec::new();
         for (i, ok) in allowed.into_iter().enumerate() {
             if !ok {
                 held.beta[i] = true;
@@ -825,8 +879,8 @@ impl Controller {
                 }
                 continue;
             }
-            s.fuzzy.q(out.z2[i], &mut q);
-            for (b, qj) in self.state.beta[i * l..(i + 1) * l].iter_mut().zip(&q) {
+            let q = out.memberships.of(&s.fuzzy, i, out.z2[i], &mut scratch);
+            for (b, qj) in self.state.beta[i * l..(i + 1) * l].iter_mut().zip(q) {
                 *b -= dt * s.fuzzy.gamma[i] * (qj * out.z2[i] + s.fuzzy.sigma_mod * *b);
                 if let Some(bx) = s.fuzzy.beta_box {
                     *b = b.clamp(-bx, bx);

@@ -488,6 +488,57 @@ fn advance_is_one_euler_step_of_the_adaptation_law() {
     assert!(boxed.state.beta.iter().any(|b| b.abs() == 0.4));
 }
 
+/// `advance` steps β with the memberships at the output's own z₂ (those the law evaluated, which
+/// the output carries) on every DOF, and at a changed z₂ where the output was changed after
+/// the law: in both cases the Gaussians written out. A moving state, so that no z₂ is zero.
+#[test]
+fn advance_steps_beta_with_the_memberships_of_the_output_z2() {
+    let mut s = settings(false);
+    s.fuzzy.gamma = [1.0, 2.0, 0.5, 3.0, 0.25, 1.5];
+    s.sample_time = 0.1;
+    let (r, mut m) = rest_point();
+    m.eta = vec6([0.3, -0.2, 5.4, 0.05, -0.1, 0.2]);
+    m.nu = vec6([0.4, -0.1, 0.05, 0.02, -0.03, 0.04]);
+    let beta0: Vec<f64> = (0..18).map(|k| 0.05 * k as f64 - 0.4).collect();
+    let fresh = || {
+        let mut c = Controller::new(s.clone(), params());
+        c.state.beta = beta0.clone();
+        c
+    };
+    let step = |z2: &Vector6<f64>, beta: &[f64]| -> Vec<f64> {
+        let mut want = Vec::new();
+        for i in 0..6 {
+            let mu: Vec<f64> = (0..3)
+                .map(|j| (-((z2[i] - s.fuzzy.xi[j]) / s.fuzzy.sigma[j]).powi(2)).exp())
+                .collect();
+            let sum: f64 = mu.iter().sum();
+            for j in 0..3 {
+                want.push(beta[3 * i + j] - 0.1 * s.fuzzy.gamma[i] * (mu[j] / sum * z2[i]));
+            }
+        }
+        want
+    };
+    // 1e-15: the same Gaussians, shifted by the smallest exponent in the law (a few ulps of
+    // |β| < 1)
+    let agree = |got: &[f64], want: &[f64], what: &str| {
+        for (k, (g, w)) in got.iter().zip(want).enumerate() {
+            assert!((g - w).abs() < 1e-15, "{what}: β[{k}] = {g} (want {w})");
+        }
+    };
+    let mut ctl = fresh();
+    let out = ctl.compute(&r, &m).unwrap();
+    assert!(out.z2.iter().all(|z| z.abs() > 1e-4), "z₂ = {:?}", out.z2);
+    ctl.advance(&out, &r, &m);
+    agree(&ctl.state.beta, &step(&out.z2, &beta0), "the law's z₂");
+    // one DOF's z₂ changed after the law: that DOF at its new z₂, the others as before
+    let mut changed = out.clone();
+    changed.z2[1] += 0.25;
+    let mut ctl = fresh();
+    ctl.advance(&changed, &r, &m);
+    agree(&ctl.state.beta, &step(&changed.z2, &beta0), "a changed z₂");
+    assert_ne!(ctl.state.beta[3..6], step(&out.z2, &beta0)[3..6]);
+}
+
 /// The ε-loops inside `compute` and `advance`: depth error → ballast rate, pitch error →
 /// battery rate with the negative sign (nose up needs the battery aft), clamped to the servo
 /// limits of the controller's parameters; the PI integrals advance by the errors.
