@@ -414,6 +414,15 @@ fn a_beta_of_the_wrong_size_is_an_error() {
     assert_eq!(ctl.law(&input(&c)), Err(shape(19)));
 }
 
+/// The normalised Gaussian memberships written out: μⱼ = exp(−((z − ξⱼ)/σⱼ)²), Qⱼ = μⱼ/Σμ.
+fn gaussian_memberships(f: &FuzzySettings, z: f64) -> Vec<f64> {
+    let mu: Vec<f64> = (0..f.rules())
+        .map(|j| (-((z - f.xi[j]) / f.sigma[j]).powi(2)).exp())
+        .collect();
+    let sum: f64 = mu.iter().sum();
+    mu.iter().map(|m| m / sum).collect()
+}
+
 fn output_with(z2: Vector6<f64>, eta_tilde: Vector6<f64>) -> ControlOutput {
     let ctl = Controller::new(settings(false), params());
     let (r, m) = rest_point();
@@ -461,13 +470,10 @@ fn advance_is_one_euler_step_of_the_adaptation_law() {
     let want_int = vec6([0.1, 0.2, 0.3, 0.4, 0.5, 0.6]) + et * 0.1;
     assert!((ctl.state.integral - want_int).amax() < 1e-15);
     for i in 0..6 {
-        let mu: Vec<f64> = (0..3)
-            .map(|j| (-((z2[i] - s.fuzzy.xi[j]) / s.fuzzy.sigma[j]).powi(2)).exp())
-            .collect();
-        let sum: f64 = mu.iter().sum();
+        let q = gaussian_memberships(&s.fuzzy, z2[i]);
         for j in 0..3 {
             let b = beta0[3 * i + j];
-            let want = b - 0.1 * s.fuzzy.gamma[i] * (mu[j] / sum * z2[i] + 0.3 * b);
+            let want = b - 0.1 * s.fuzzy.gamma[i] * (q[j] * z2[i] + 0.3 * b);
             assert!(
                 (ctl.state.beta[3 * i + j] - want).abs() < 1e-15,
                 "β[{i}][{j}] = {} (want {want})",
@@ -508,12 +514,9 @@ fn advance_steps_beta_with_the_memberships_of_the_output_z2() {
     let step = |z2: &Vector6<f64>, beta: &[f64]| -> Vec<f64> {
         let mut want = Vec::new();
         for i in 0..6 {
-            let mu: Vec<f64> = (0..3)
-                .map(|j| (-((z2[i] - s.fuzzy.xi[j]) / s.fuzzy.sigma[j]).powi(2)).exp())
-                .collect();
-            let sum: f64 = mu.iter().sum();
+            let q = gaussian_memberships(&s.fuzzy, z2[i]);
             for j in 0..3 {
-                want.push(beta[3 * i + j] - 0.1 * s.fuzzy.gamma[i] * (mu[j] / sum * z2[i]));
+                want.push(beta[3 * i + j] - 0.1 * s.fuzzy.gamma[i] * (q[j] * z2[i]));
             }
         }
         want
