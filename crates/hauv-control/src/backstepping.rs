@@ -542,6 +542,34 @@ impl Controller {
         self.law_into(x, &mut Vec::new())
     }
 
+    /// The law's input at a sample: the reference point, the measurement and the controller's
+    /// own state ($\int\tilde\eta$, $\beta$) — what [`Controller::compute`] evaluates
+    /// [`Controller::law`] at.
+    ///
+    /// # Example
+    /// ```
+    /// # let p = hauv_model::ValidParams::folaga();
+    /// # let (r, mut m) = hauv_control::doc_fixture::hold_at_5_m(&p);
+    /// use hauv_control::{Controller, ControllerSettings};
+    /// let ctl = Controller::new(ControllerSettings::default(), (*p).clone());
+    /// m.eta[0] = -1.0;
+    /// let law = ctl.law(&ctl.law_input(&r, &m)).unwrap();
+    /// assert_eq!(law.tau, ctl.compute(&r, &m).unwrap().tau);
+    /// ```
+    pub fn law_input<'a>(&'a self, r: &RefPoint, m: &Measurement) -> LawInput<'a, f64> {
+        LawInput {
+            eta_d: r.eta,
+            eta_d_dot: r.eta_dot,
+            eta_d_ddot: r.eta_ddot,
+            eta: m.eta,
+            nu: m.nu,
+            eps: m.eps,
+            eps_dot: m.eps_dot,
+            integral: self.state.integral,
+            beta: &self.state.beta,
+        }
+    }
+
     /// [`Controller::law`], leaving the memberships $Q(z_{2i})$ of $\mathcal F$ in
     /// `memberships` (`L` a DOF, DOF by DOF) for the adaptation step.
     fn law_into<T: Scalar>(
@@ -673,20 +701,7 @@ impl Controller {
         let k1 = Vector6::from(s.k1);
         let k2 = Vector6::from(s.k2);
         let mut memberships = Vec::new();
-        let law = self.law_into(
-            &LawInput {
-                eta_d: r.eta,
-                eta_d_dot: r.eta_dot,
-                eta_d_ddot: r.eta_ddot,
-                eta: m.eta,
-                nu: m.nu,
-                eps: m.eps,
-                eps_dot: m.eps_dot,
-                integral: self.state.integral,
-                beta: &self.state.beta,
-            },
-            &mut memberships,
-        )?;
+        let law = self.law_into(&self.law_input(r, m), &mut memberships)?;
         let (z1, z2, j) = (law.z1, law.z2, law.j);
         if let Some(dst) = model {
             *dst = Some(law.model);

@@ -3,7 +3,7 @@
 //! into a DOF's shortfall, nothing integrates in a passive DOF, and with every DOF actuated and
 //! nothing short the paper's update is kept bit for bit.
 
-use hauv_control::{Controller, ControllerSettings, LawInput, Measurement, RefPoint};
+use hauv_control::{Controller, ControllerSettings, Measurement, RefPoint};
 use hauv_model::{Epsilon, IDEAL_SERVICES, Service, VehicleParams, dof_services};
 use nalgebra::Vector6;
 use proptest::prelude::*;
@@ -36,19 +36,7 @@ fn setup(
 
 /// τ of the law at the measurement with the controller's current state.
 fn tau(ctl: &Controller, r: &RefPoint, m: &Measurement) -> Vector6<f64> {
-    ctl.law(&LawInput {
-        eta_d: r.eta,
-        eta_d_dot: r.eta_dot,
-        eta_d_ddot: r.eta_ddot,
-        eta: m.eta,
-        nu: m.nu,
-        eps: m.eps,
-        eps_dot: m.eps_dot,
-        integral: ctl.state.integral,
-        beta: &ctl.state.beta,
-    })
-    .unwrap()
-    .tau
+    ctl.law(&ctl.law_input(r, m)).unwrap().tau
 }
 
 fn shortfall() -> impl Strategy<Value = [f64; 6]> {
