@@ -158,7 +158,10 @@ impl PlantDerivative {
 
 /// Whether every number of the slices is finite, without a branch per number: 0·x is ±0 for a
 /// finite x and NaN for ±∞ and NaN, so the products sum to ±0 exactly when all are finite (a
-/// chain of `is_finite` tests with early exits cost the plant ≈ 3 % of its instructions).
+/// chain of `is_finite` tests with early exits cost the plant ≈ 8 % of its instructions).
+/// `hauv_sim::Record::is_finite` is the same test written for its array of `Vector6`, with six
+/// accumulators: a slice form with six, shared by both, made that test 90 → 147 M instructions
+/// in a 2-run campaign (a chunk loop per slice), the campaign +0.6 %.
 #[inline(always)]
 fn all_finite(slices: &[&[f64]]) -> bool {
     let mut acc = 0.0f64;
