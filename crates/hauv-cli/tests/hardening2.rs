@@ -356,7 +356,15 @@ fn verify_stops_per_sample_and_bounds_a_runs_total_work() {
 #[test]
 fn a_signal_during_comparison_or_drift_runs_exits_130() {
     let dir = scratch("c6");
-    for (args, wait_ms) in [
+    // the campaign's drift runs start when its one run is in runs.jsonl (a complete line): the
+    // signal is sent 100 ms after that, well inside the drift runs (≈ 1 s in this build), not
+    // after a fixed delay, which a faster simulation outran (it finished first and exited 0)
+    let camp_runs = dir.join("camp/runs.jsonl");
+    let run_logged = move || std::fs::read_to_string(&camp_runs).is_ok_and(|t| t.ends_with('\n'));
+    let started = || true;
+    // the command, the delay after it is ready, and when it is ready
+    type Case<'a> = (Vec<String>, u64, &'a dyn Fn() -> bool);
+    let cases: [Case; 2] = [
         (
             vec![
                 "simulate".to_string(),
@@ -364,6 +372,7 @@ fn a_signal_during_comparison_or_drift_runs_exits_130() {
                 s(&dir.join("run")).into(),
             ],
             600u64,
+            &started,
         ),
         (
             vec![
@@ -373,15 +382,25 @@ fn a_signal_during_comparison_or_drift_runs_exits_130() {
                 "--out".into(),
                 s(&dir.join("camp")).into(),
             ],
-            2500,
+            100,
+            &run_logged,
         ),
-    ] {
+    ];
+    for (args, wait_ms, ready) in cases {
         let child = Command::new(env!("CARGO_BIN_EXE_hauv"))
             .args(&args)
             .stdout(Stdio::null())
             .stderr(Stdio::piped())
             .spawn()
             .unwrap();
+        let t = Instant::now();
+        while !ready() {
+            assert!(
+                t.elapsed() < Duration::from_secs(120),
+                "{args:?}: never ready"
+            );
+            std::thread::sleep(Duration::from_millis(5));
+        }
         std::thread::sleep(Duration::from_millis(wait_ms));
         kill(child.id(), "-INT");
         let out = child.wait_with_output().unwrap();
