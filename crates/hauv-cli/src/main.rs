@@ -16,8 +16,9 @@ struct Cli {
 
 const AFTER_HELP: &str = "\
 Exit codes: 0 success; 1 a run or computation failed (numerical failure, a result that is not
-finite; what was computed is still written); 2 bad input (file, field, line:column) or a limit
-exceeded; 3 an output could not be written; 130 interrupted (SIGINT/SIGTERM).
+finite; what was computed is still written); 2 bad input (file, field, line:column), a limit
+exceeded, or a CPU without the instruction set of the build (x86-64-v3); 3 an output could not
+be written; 130 interrupted (SIGINT/SIGTERM).
 
 Limits: input files at most 16 MiB; simulate: 24 h simulated, 2e7 plant steps, 2e5 logged
 samples (override with --max-sim-time, --max-steps, --max-log-rows); verify: expressions nest
@@ -41,6 +42,9 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // before anything else: a build for x86-64-v3 on an older CPU would stop at its first
+    // AVX2 instruction with SIGILL and no word of why
+    hauv_model::cpu::exit_unless_cpu_supports_build("hauv");
     let cli = Cli::parse();
     signals::install();
     let result = match cli.command {

@@ -37,6 +37,7 @@
 
 mod actuator;
 mod admissible;
+pub mod cpu;
 mod current;
 mod envelope;
 mod error;
