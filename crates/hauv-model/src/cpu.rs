@@ -4,10 +4,10 @@
 //! F16C, LZCNT, MOVBE — every x86-64 CPU since 2013–2015, the baseline of RHEL 10): the same
 //! IEEE operations in the same order, so every result is bit for bit the baseline build's, in
 //! fewer instructions. A binary so built stops with SIGILL on an older CPU (one copied to an
-//! older node of a cluster, say); the programs of the workspace call [`cpu_mismatch`] first and
-//! stop with a message that says what to do instead.
+//! older node of a cluster, say); the `hauv` CLI calls [`exit_unless_cpu_supports_build`] first
+//! and stops with a message that says what the CPU lacks and how to build for it instead.
 
-/// The features a build can be compiled for that [`missing_cpu_features`] checks: the
+/// The features a build can be compiled for that [`exit_unless_cpu_supports_build`] checks: the
 /// `x86-64-v2`, `-v3` and `-v4` levels, by the names of `target_feature` and
 /// [`std::arch::is_x86_feature_detected`].
 pub const CHECKED_FEATURES: [&str; 19] = [
@@ -135,39 +135,13 @@ impl Cpuid {
     }
 }
 
-/// The features of `compiled` that `has` says the CPU lacks, in their order.
-///
-/// # Example
-/// ```
-/// let lacking = hauv_model::cpu::missing_cpu_features(&["avx", "avx2", "fma"], |f| f == "avx");
-/// assert_eq!(lacking, ["avx2", "fma"]);
-/// ```
-pub fn missing_cpu_features(
-    compiled: &[&'static str],
-    has: impl Fn(&str) -> bool,
-) -> Vec<&'static str> {
-    compiled.iter().copied().filter(|f| !has(f)).collect()
-}
-
-/// `None` when the running CPU has every feature this build was compiled for; otherwise what
-/// a program should print before it stops: what is missing and how to build for this CPU.
-///
-/// # Example
-/// ```
-/// // on the machine that runs the tests, the build's own assumptions hold
-/// assert_eq!(hauv_model::cpu::cpu_mismatch(), None);
-/// ```
-pub fn cpu_mismatch() -> Option<String> {
-    let cpu = Cpuid::read();
-    mismatch_message(&missing_cpu_features(&compiled_features(), |f| cpu.has(f)))
-}
-
-/// Stops the process with exit code 2 and [`cpu_mismatch`]'s message on stderr (prefixed by
-/// `program`) when the CPU lacks a feature of the build; returns otherwise. What a program
-/// calls first: the test is a few integer comparisons (no vector register is touched before
-/// it has passed, which the general [`cpu_mismatch`] cannot promise — its lists are copied
-/// with AVX moves), and the CPU is known to have what the message is built with when it fails
-/// (`hauv-cli`'s test runs the CLI on emulated CPUs without AVX to check this).
+/// Stops the process with exit code 2 when the CPU lacks a feature of the build, with a message
+/// on stderr (prefixed by `program`) that names them and says how to build for this CPU;
+/// returns otherwise. What a program calls first: the test is a few integer comparisons, and
+/// the message is written in parts, without a list or a formatted string, whose copies the
+/// compiler makes with AVX moves (a first version built its list with one and died of SIGILL
+/// before printing). `hauv-cli`'s `cpu_check` runs the CLI on emulated CPUs without AVX and
+/// without AVX2 to check this.
 pub fn exit_unless_cpu_supports_build(program: &str) {
     if !lacks_a_compiled_feature() {
         return;
@@ -216,7 +190,8 @@ fn compiled(feature: &str) -> bool {
     )
 }
 
-/// [`cpu_mismatch`] is not `None`, tested feature by feature without building a list.
+/// Whether the CPU lacks a feature the build was compiled for, tested feature by feature
+/// without building a list.
 #[inline(never)]
 fn lacks_a_compiled_feature() -> bool {
     let (cpu, mut lacks) = (Cpuid::read(), false);
@@ -224,26 +199,6 @@ fn lacks_a_compiled_feature() -> bool {
         lacks |= compiled(f) && !cpu.has(f);
     }
     lacks
-}
-
-/// The message of [`cpu_mismatch`] for the features `missing`.
-///
-/// # Example
-/// ```
-/// let m = hauv_model::cpu::mismatch_message(&["avx2", "fma"]).unwrap();
-/// assert!(m.contains("avx2, fma") && m.contains("target-cpu=x86-64"));
-/// assert_eq!(hauv_model::cpu::mismatch_message(&[]), None);
-/// ```
-pub fn mismatch_message(missing: &[&str]) -> Option<String> {
-    if missing.is_empty() {
-        return None;
-    }
-    Some(format!(
-        "this build assumes CPU features this CPU lacks: {}; rebuild for any x86-64 CPU with \
-         RUSTFLAGS=\"-C target-cpu=x86-64\" (the same results, bit for bit), or for this one \
-         with RUSTFLAGS=\"-C target-cpu=native\"",
-        missing.join(", ")
-    ))
 }
 
 #[cfg(test)]
