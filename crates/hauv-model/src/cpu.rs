@@ -7,13 +7,29 @@
 //! older node of a cluster, say); the `hauv` CLI calls [`exit_unless_cpu_supports_build`] first
 //! and stops with a message that says what the CPU lacks and how to build for it instead.
 
-/// The features a build can be compiled for that [`exit_unless_cpu_supports_build`] checks: the
-/// `x86-64-v2`, `-v3` and `-v4` levels, by the names of `target_feature` and
-/// [`std::arch::is_x86_feature_detected`].
-pub const CHECKED_FEATURES: [&str; 19] = [
+/// [`CHECKED_FEATURES`] and [`compiled`] from one list, so that they cannot disagree
+/// (`cfg!` takes a literal, not a constant's element).
+macro_rules! checked_features {
+    ($($f:tt),* $(,)?) => {
+        /// The features a build can be compiled for that [`exit_unless_cpu_supports_build`]
+        /// checks: the `x86-64-v2`, `-v3` and `-v4` levels, by the names of `target_feature`
+        /// and [`std::arch::is_x86_feature_detected`].
+        pub const CHECKED_FEATURES: &[&str] = &[$($f),*];
+
+        /// Whether this build was compiled for `feature`.
+        fn compiled(feature: &str) -> bool {
+            match feature {
+                $($f => cfg!(all(target_arch = "x86_64", target_feature = $f)),)*
+                _ => false,
+            }
+        }
+    };
+}
+
+checked_features!(
     "sse3", "ssse3", "sse4.1", "sse4.2", "popcnt", "avx", "avx2", "bmi1", "bmi2", "f16c", "fma",
     "lzcnt", "movbe", "xsave", "avx512f", "avx512bw", "avx512cd", "avx512dq", "avx512vl",
-];
+);
 
 /// The features of [`CHECKED_FEATURES`] this build was compiled for (`-C target-cpu` or
 /// `-C target-feature`); none off x86-64.
@@ -26,7 +42,8 @@ pub const CHECKED_FEATURES: [&str; 19] = [
 /// ```
 pub fn compiled_features() -> Vec<&'static str> {
     CHECKED_FEATURES
-        .into_iter()
+        .iter()
+        .copied()
         .filter(|f| compiled(f))
         .collect()
 }
@@ -156,7 +173,7 @@ pub fn exit_unless_cpu_supports_build(program: &str) {
         let _ = err.write_all(part.as_bytes());
     }
     let (cpu, mut first) = (Cpuid::read(), true);
-    for f in CHECKED_FEATURES {
+    for &f in CHECKED_FEATURES {
         if compiled(f) && !cpu.has(f) {
             if !first {
                 let _ = err.write_all(b", ");
@@ -173,29 +190,12 @@ pub fn exit_unless_cpu_supports_build(program: &str) {
     std::process::exit(2);
 }
 
-/// Whether this build was compiled for `feature`.
-fn compiled(feature: &str) -> bool {
-    macro_rules! when_compiled {
-        ($($f:tt),*) => {
-            match feature {
-                $($f => cfg!(all(target_arch = "x86_64", target_feature = $f)),)*
-                _ => false,
-            }
-        };
-    }
-    when_compiled!(
-        "sse3", "ssse3", "sse4.1", "sse4.2", "popcnt", "avx", "avx2", "bmi1", "bmi2", "f16c",
-        "fma", "lzcnt", "movbe", "xsave", "avx512f", "avx512bw", "avx512cd", "avx512dq",
-        "avx512vl"
-    )
-}
-
 /// Whether the CPU lacks a feature the build was compiled for, tested feature by feature
 /// without building a list.
 #[inline(never)]
 fn lacks_a_compiled_feature() -> bool {
     let (cpu, mut lacks) = (Cpuid::read(), false);
-    for f in CHECKED_FEATURES {
+    for &f in CHECKED_FEATURES {
         lacks |= compiled(f) && !cpu.has(f);
     }
     lacks
