@@ -160,27 +160,24 @@ impl Cpuid {
 /// before printing). `hauv-cli`'s `cpu_check` runs the CLI on emulated CPUs without AVX and
 /// without AVX2 to check this.
 pub fn exit_unless_cpu_supports_build(program: &str) {
-    if !lacks_a_compiled_feature() {
-        return;
-    }
-    // only baseline x86-64 instructions are known to work here: write the parts one by one
+    // only baseline x86-64 instructions are known to work here: one pass over the features,
+    // the message written in parts as the missing ones are found
     use std::io::Write;
-    let mut err = std::io::stderr().lock();
-    for part in [
-        program,
-        ": error: this build assumes CPU features this CPU lacks: ",
-    ] {
-        let _ = err.write_all(part.as_bytes());
-    }
-    let (cpu, mut first) = (Cpuid::read(), true);
+    let (cpu, mut err, mut lacking) = (Cpuid::read(), std::io::stderr(), 0usize);
     for &f in CHECKED_FEATURES {
         if compiled(f) && !cpu.has(f) {
-            if !first {
+            if lacking == 0 {
+                let _ = err.write_all(program.as_bytes());
+                let _ = err.write_all(b": error: this build assumes CPU features this CPU lacks: ");
+            } else {
                 let _ = err.write_all(b", ");
             }
             let _ = err.write_all(f.as_bytes());
-            first = false;
+            lacking += 1;
         }
+    }
+    if lacking == 0 {
+        return;
     }
     let _ = err.write_all(
         b"; rebuild for any x86-64 CPU with RUSTFLAGS=\"-C target-cpu=x86-64\" (the same \
@@ -188,17 +185,6 @@ pub fn exit_unless_cpu_supports_build(program: &str) {
     );
     let _ = err.flush();
     std::process::exit(2);
-}
-
-/// Whether the CPU lacks a feature the build was compiled for, tested feature by feature
-/// without building a list.
-#[inline(never)]
-fn lacks_a_compiled_feature() -> bool {
-    let (cpu, mut lacks) = (Cpuid::read(), false);
-    for &f in CHECKED_FEATURES {
-        lacks |= compiled(f) && !cpu.has(f);
-    }
-    lacks
 }
 
 #[cfg(test)]
