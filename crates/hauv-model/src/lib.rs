@@ -79,15 +79,16 @@ pub use input::{
 };
 pub use jets::{ConfigMatrix, JetPump, N_JETS, configuration_matrix, folaga_jets};
 pub use kinematics::{
-    KinematicsWithRates, MIN_COS_PITCH, jacobian, jacobian_inverse, jacobian_inverse_rate,
-    kinematics_with_rates, rotation_and_jacobian, rotation_body_to_ned, skew, skew_as_printed,
+    KinematicsWithRates, MIN_COS_PITCH, block_diagonal_mul, jacobian, jacobian_inverse,
+    jacobian_inverse_rate, kinematics_with_rates, rotation_and_jacobian,
+    rotation_and_kinematics_with_rates, rotation_body_to_ned, skew, skew_as_printed,
 };
 pub use linalg::spd_solve6;
 pub use linearize::{InputSet, Linearization, STATE_NAMES, linearize, state_derivative_with};
 pub use mass::{
     Epsilon, MassDistribution, cog_acceleration, cog_rate, cog_rate_map, mass_distribution, upsilon,
 };
-pub use model::{ModelTerms, model_terms, solve_nu_dot};
+pub use model::{ModelTerms, TermsWithRates, model_terms, model_terms_with_rates, solve_nu_dot};
 pub use modes::{Mode, Modes, ModesError, modes};
 pub use params::{
     FIELD_NAMES, LiftedParams, MAX_HULL_LENGTH, MAX_JET_THRUST, Parameter, PhysicalParams,

@@ -2,13 +2,13 @@
 
 use crate::error::ModelError;
 use crate::hydro::{coriolis_added_mass, coriolis_from_mass, damping};
-use crate::kinematics::rotation_and_jacobian;
+use crate::kinematics::{rotation_and_jacobian, rotation_and_kinematics_with_rates};
 use crate::mass::{Epsilon, MassDistribution, mass_distribution};
 use crate::params::PhysicalParams;
 use crate::restoring::restoring_forces_from;
 use crate::rigid_body::{ModelForm, RigidBody, corrected, rigid_body};
 use crate::scalar::Scalar;
-use nalgebra::{Cholesky, Matrix6, Vector6};
+use nalgebra::{Cholesky, Matrix3, Matrix6, Vector6};
 
 /// Every term of Eq. 6–7 at one state:
 ///
@@ -124,6 +124,49 @@ pub fn model_terms<T: Scalar>(
     // R(η) with J(η), and the mass distribution, each computed once and shared by the terms
     // that read them (the same values `rigid_body` and `restoring_forces` compute on their own)
     let (r, j) = rotation_and_jacobian(eta)?;
+    Ok(terms_at(p, form, &r, j, nu, eps))
+}
+
+/// $(\text{terms}, J^{-1}, \frac{d}{dt}J^{-1})$, as returned by [`model_terms_with_rates`].
+pub type TermsWithRates<T> = (ModelTerms<T>, Matrix6<T>, Matrix6<T>);
+
+/// [`model_terms`] with $J^{-1}(\eta)$ and $\frac{d}{dt}J^{-1}$ along $\dot\eta = J\nu$, all
+/// from one evaluation of the sines and cosines
+/// ([`crate::rotation_and_kinematics_with_rates`]): what the backstepping law of Sec. IV reads
+/// at every sample. Bit for bit [`model_terms`] and [`crate::kinematics_with_rates`].
+///
+/// # Example
+/// ```
+/// use hauv_model::{Epsilon, ModelForm, ValidParams, kinematics_with_rates, model_terms, model_terms_with_rates};
+/// use nalgebra::{Vector3, Vector6};
+/// let p = ValidParams::folaga();
+/// let (eta, nu) = (Vector6::new(0.0, 0.0, 5.0, 0.1, -0.1, 0.5), Vector6::new(1.0, 0.1, 0.0, 0.0, 0.05, 0.1));
+/// let eps = Epsilon::new(Vector3::from(p.eps_p_mid), 0.5);
+/// let (t, j_inv, j_inv_dot) = model_terms_with_rates(&*p, ModelForm::Corrected, &eta, &nu, &eps).unwrap();
+/// assert_eq!(t, model_terms(&*p, ModelForm::Corrected, &eta, &nu, &eps).unwrap());
+/// assert_eq!((t.j, j_inv, j_inv_dot), kinematics_with_rates(&eta, &nu).unwrap());
+/// ```
+pub fn model_terms_with_rates<T: Scalar>(
+    p: &impl PhysicalParams<T>,
+    form: ModelForm,
+    eta: &Vector6<T>,
+    nu: &Vector6<T>,
+    eps: &Epsilon<T>,
+) -> Result<TermsWithRates<T>, ModelError> {
+    let (r, (j, j_inv, j_inv_dot)) = rotation_and_kinematics_with_rates(eta, nu)?;
+    Ok((terms_at(p, form, &r, j, nu, eps), j_inv, j_inv_dot))
+}
+
+/// The terms of [`model_terms`] at a given $R_b^n$ and $J(\eta)$.
+#[inline(always)]
+fn terms_at<T: Scalar>(
+    p: &impl PhysicalParams<T>,
+    form: ModelForm,
+    r: &Matrix3<T>,
+    j: Matrix6<T>,
+    nu: &Vector6<T>,
+    eps: &Epsilon<T>,
+) -> ModelTerms<T> {
     let mass = mass_distribution(p, eps);
     let rigid = match form {
         ModelForm::Corrected => {
@@ -137,15 +180,15 @@ pub fn model_terms<T: Scalar>(
         ModelForm::AsPrinted => rigid_body(p, form, nu, eps),
     };
     let m_a = p.m_a();
-    Ok(ModelTerms {
+    ModelTerms {
         rigid,
         c_a: coriolis_added_mass(&m_a, nu),
         m_a,
         d: damping(p, nu),
-        g: restoring_forces_from(p, &r, &mass),
+        g: restoring_forces_from(p, r, &mass),
         j,
         mass,
-    })
+    }
 }
 
 /// Solves Eq. 6 for $\dot\nu$ by a Cholesky factorisation of $M(\epsilon)$ (no inverse is formed):

@@ -4,7 +4,7 @@ use crate::actuator::{EpsCommand, servo_acceleration};
 use crate::current::{SeaCurrent, wrench_at};
 use crate::error::ModelError;
 use crate::hydro::{coriolis_force, damping_force};
-use crate::kinematics::rotation_and_jacobian;
+use crate::kinematics::{block_diagonal_mul, rotation_and_jacobian};
 use crate::linalg::spd_solve6;
 use crate::mass::{Epsilon, mass_distribution};
 use crate::model::not_positive_definite;
@@ -412,11 +412,9 @@ impl Plant {
         let eps_ddot = servo_acceleration(p, &x.eps, &x.eps_dot, &u.eps_cmd);
         let (nu_dot, d, j) =
             self.acceleration_with(&self.cached, x, &eps_ddot, &u.tau, spd_solve6)?;
-        // J(η) is block diagonal: the two 3×3 products, not the 6×6 one
-        let v = j.fixed_view::<3, 3>(0, 0) * x.nu.fixed_rows::<3>(0);
-        let w = j.fixed_view::<3, 3>(3, 3) * x.nu.fixed_rows::<3>(3);
         Ok(PlantDerivative {
-            eta_dot: Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z),
+            // J(η) is block diagonal: the two 3×3 products, not the 6×6 one
+            eta_dot: block_diagonal_mul(&j, &x.nu),
             nu_dot,
             eps_dot: x.eps_dot,
             eps_ddot,

@@ -142,3 +142,56 @@ proptest! {
         prop_assert!((j_inv_dot - exact).amax() <= 1e-13, "{:e}", (j_inv_dot - exact).amax());
     }
 }
+
+proptest! {
+    #[test]
+    fn one_trig_evaluation_gives_what_the_separate_functions_give(
+        p in common::params(),
+        eta in common::eta(),
+        nu in common::nu(),
+        sx in 0.0f64..1.0,
+        sb in 0.0f64..1.0,
+    ) {
+        // The law's one-call path (rotation_and_kinematics_with_rates, model_terms_with_rates)
+        // shares one set of sines and cosines between R, J, J⁻¹, d/dt J⁻¹ and the model's terms:
+        // bit for bit what the functions that compute their own give, in both forms.
+        use hauv_model::{ModelForm, kinematics_with_rates, model_terms, model_terms_with_rates,
+            rotation_and_kinematics_with_rates, rotation_body_to_ned};
+        let (r, k) = rotation_and_kinematics_with_rates(&eta, &nu).unwrap();
+        prop_assert_eq!(r, rotation_body_to_ned(&eta));
+        prop_assert_eq!(k, kinematics_with_rates(&eta, &nu).unwrap());
+        let eps = common::eps_in(&p, sx, sb);
+        for form in [ModelForm::Corrected, ModelForm::AsPrinted] {
+            let (t, j_inv, j_inv_dot) = model_terms_with_rates(&*p, form, &eta, &nu, &eps).unwrap();
+            prop_assert_eq!(t, model_terms(&*p, form, &eta, &nu, &eps).unwrap());
+            prop_assert_eq!((t.j, j_inv, j_inv_dot), k);
+        }
+    }
+
+    #[test]
+    fn block_diagonal_mul_is_the_full_product_on_block_diagonal_matrices(
+        eta in common::eta(),
+        nu in common::nu(),
+        v in prop::array::uniform6(-10.0f64..10.0),
+        junk in prop::array::uniform6(-1e3f64..1e3),
+    ) {
+        // J, J⁻¹, d/dt J⁻¹ and Jᵀ: the two 3×3 products give the 6×6 product's values exactly
+        // (the zero blocks add exact zeros); the off-diagonal blocks are never read, so junk
+        // written there changes nothing.
+        use hauv_model::{block_diagonal_mul, kinematics_with_rates};
+        let v = Vector6::from(v);
+        let (j, j_inv, j_inv_dot) = kinematics_with_rates(&eta, &nu).unwrap();
+        for m in [j, j_inv, j_inv_dot, j.transpose()] {
+            let full = m * v;
+            let block = block_diagonal_mul(&m, &v);
+            // equal as numbers (-0 == +0): the only difference an added zero can make
+            prop_assert_eq!(block, full);
+            let mut dirty = m;
+            for k in 0..3 {
+                dirty[(k, 3 + k)] = junk[k];
+                dirty[(3 + k, k)] = junk[3 + k];
+            }
+            prop_assert_eq!(block_diagonal_mul(&dirty, &v), block);
+        }
+    }
+}

@@ -213,6 +213,27 @@ pub fn kinematics_with_rates<T: Scalar>(
     eta: &Vector6<T>,
     nu: &Vector6<T>,
 ) -> Result<KinematicsWithRates<T>, ModelError> {
+    Ok(rotation_and_kinematics_with_rates(eta, nu)?.1)
+}
+
+/// $R_b^n$ with [`kinematics_with_rates`]' $(J, J^{-1}, \frac{d}{dt}J^{-1})$, from the same one
+/// evaluation of the sines and cosines: what the backstepping law reads (its model's restoring
+/// forces need $R_b^n$), bit for bit what [`rotation_body_to_ned`] and
+/// [`kinematics_with_rates`] return.
+///
+/// # Example
+/// ```
+/// use hauv_model::{kinematics_with_rates, rotation_and_kinematics_with_rates, rotation_body_to_ned};
+/// use nalgebra::Vector6;
+/// let (eta, nu) = (Vector6::new(0.0, 0.0, 5.0, 0.3, -0.4, 2.0), Vector6::new(1.0, 0.0, 0.0, 0.0, 0.1, 0.0));
+/// let (r, k) = rotation_and_kinematics_with_rates(&eta, &nu).unwrap();
+/// assert_eq!(r, rotation_body_to_ned(&eta));
+/// assert_eq!(k, kinematics_with_rates(&eta, &nu).unwrap());
+/// ```
+pub fn rotation_and_kinematics_with_rates<T: Scalar>(
+    eta: &Vector6<T>,
+    nu: &Vector6<T>,
+) -> Result<(Matrix3<T>, KinematicsWithRates<T>), ModelError> {
     let cth = check_pitch(eta)?;
     let (sphi, cphi) = eta[3].sin_cos();
     let sth = eta[4].sin();
@@ -242,9 +263,32 @@ pub fn kinematics_with_rates<T: Scalar>(
         m.fixed_view_mut::<3, 3>(3, 3).copy_from(b);
         m
     };
-    Ok((
+    let kinematics = (
         block(&r, &t_theta),
         block(&rt, &t_inv),
         block(&(-crate::kinematics::skew(&w) * rt), &t_inv_dot),
-    ))
+    );
+    Ok((r, kinematics))
+}
+
+/// $Mv$ for a block-diagonal $M = \mathrm{diag}(A, B)$ ($3\times3$ blocks: $J$, $J^{-1}$,
+/// $\frac{d}{dt}J^{-1}$, $J^T$): the two $3\times3$ products, half the multiplications of
+/// the $6\times6$ one. Each entry is the same sum in the same order as nalgebra's `M * v`
+/// without the terms of the zero blocks, so for finite $M$ and $v$ it is that product's value
+/// (an exact zero added changes no nonzero sum; it can only turn a $-0$ entry into $+0$).
+/// The off-diagonal blocks are not read.
+///
+/// # Example
+/// ```
+/// use hauv_model::{block_diagonal_mul, jacobian};
+/// use nalgebra::Vector6;
+/// let j = jacobian(&Vector6::new(0.0, 0.0, 5.0, 0.3, -0.4, 2.0)).unwrap();
+/// let nu = Vector6::new(1.0, 0.1, -0.2, 0.05, 0.1, -0.3);
+/// assert_eq!(block_diagonal_mul(&j, &nu), j * nu);
+/// ```
+#[inline(always)]
+pub fn block_diagonal_mul<T: Scalar>(m: &Matrix6<T>, v: &Vector6<T>) -> Vector6<T> {
+    let a = m.fixed_view::<3, 3>(0, 0) * v.fixed_rows::<3>(0);
+    let b = m.fixed_view::<3, 3>(3, 3) * v.fixed_rows::<3>(3);
+    Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
 }
