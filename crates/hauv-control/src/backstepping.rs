@@ -13,7 +13,8 @@ use crate::windup::{Held, adaptation_allowed, integral_increment};
 use hauv_model::mass_matrix_rate;
 use hauv_model::{
     EpsCommand, Epsilon, IDEAL_SERVICES, ModelError, ModelForm, ModelTerms, Scalar, Service,
-    VehicleParams, jacobian, jacobian_inverse, kinematics_with_rates, lift, model_terms,
+    VehicleParams, block_diagonal_mul, jacobian, jacobian_inverse, lift, model_terms,
+    model_terms_with_rates,
 };
 use nalgebra::{Matrix6, Vector6};
 use serde::{Deserialize, Serialize};
@@ -588,18 +589,22 @@ impl Controller {
         }
         let lift6 = |a: &[f64; 6]| Vector6::from_fn(|i, _| lift::<T>(a[i]));
         let (k1, k2, kappa) = (lift6(&s.k1), lift6(&s.k2), lift6(&s.kappa));
-        let terms: ModelTerms<T> = model_terms(&self.params, s.form, &x.eta, &x.nu, &x.eps)?;
-        let (j, j_inv, j_inv_dot) = kinematics_with_rates(&x.eta, &x.nu)?;
+        // the model's terms and the kinematics from one evaluation of the sines and cosines;
+        // J, J⁻¹ and d/dt J⁻¹ are block diagonal, so their products are the two 3×3 ones
+        let (terms, j_inv, j_inv_dot): (ModelTerms<T>, _, _) =
+            model_terms_with_rates(&self.params, s.form, &x.eta, &x.nu, &x.eps)?;
+        let j = terms.j;
         let mut et = x.eta - x.eta_d;
         et[5] = wrap(et[5]);
-        let et_dot = j * x.nu - x.eta_d_dot;
+        let et_dot = block_diagonal_mul(&j, &x.nu) - x.eta_d_dot;
         let z1 = et + kappa.component_mul(&x.integral);
         let z1_dot = et_dot + kappa.component_mul(&et);
         let inner = x.eta_d_dot - k1.component_mul(&z1) - kappa.component_mul(&et);
-        let alpha = j_inv * inner;
-        let alpha_dot = j_inv
-            * (x.eta_d_ddot - k1.component_mul(&z1_dot) - kappa.component_mul(&et_dot))
-            + j_inv_dot * inner;
+        let alpha = block_diagonal_mul(&j_inv, &inner);
+        let alpha_dot = block_diagonal_mul(
+            &j_inv,
+            &(x.eta_d_ddot - k1.component_mul(&z1_dot) - kappa.component_mul(&et_dot)),
+        ) + block_diagonal_mul(&j_inv_dot, &inner);
         let z2 = x.nu - alpha;
         memberships.clear();
         memberships.resize(6 * l, lift::<T>(0.0));
@@ -619,7 +624,7 @@ impl Controller {
             + model.t_eps_dot
             + fuzzy
             - k2.component_mul(&z2)
-            - j.transpose() * z1;
+            - block_diagonal_mul(&j.transpose(), &z1);
         if s.mdot_compensation {
             tau -= mass_matrix_rate(&self.params, s.form, &x.eps, &x.eps_dot) * z2 * lift::<T>(0.5);
         }
@@ -725,7 +730,7 @@ impl Controller {
         let (z1a, z2a) = (mask(&z1, true), mask(&z2, true));
         let (z1p, z2p) = (mask(&z1, false), mask(&z2, false));
         let z1_k1_z1 = z1a.dot(&k1.component_mul(&z1a));
-        let z1_j_z2 = z1a.dot(&(j * z2a));
+        let z1_j_z2 = z1a.dot(&block_diagonal_mul(&j, &z2a));
         Ok(ControlOutput {
             tau: law.tau,
             // nose up needs the battery aft: the pitch loop's sign is negative
