@@ -154,11 +154,16 @@ proptest! {
     ) {
         // The law's one-call path (rotation_and_kinematics_with_rates, model_terms_with_rates)
         // shares one set of sines and cosines between R, J, J⁻¹, d/dt J⁻¹ and the model's terms:
-        // bit for bit what the functions that compute their own give, in both forms.
+        // bit for bit what the functions that evaluate their own give (rotation_body_to_ned,
+        // jacobian, model_terms), in both forms. J⁻¹ and d/dt J⁻¹ themselves are checked
+        // against jacobian_inverse and dual numbers above; that the law gets the same triple as
+        // kinematics_with_rates holds by construction (that function returns this one's) and
+        // is checked only as consistency.
         use hauv_model::{ModelForm, kinematics_with_rates, model_terms, model_terms_with_rates,
             rotation_and_kinematics_with_rates, rotation_body_to_ned};
         let (r, k) = rotation_and_kinematics_with_rates(&eta, &nu).unwrap();
         prop_assert_eq!(r, rotation_body_to_ned(&eta));
+        prop_assert_eq!(k.0, jacobian(&eta).unwrap());
         prop_assert_eq!(k, kinematics_with_rates(&eta, &nu).unwrap());
         let eps = common::eps_in(&p, sx, sb);
         for form in [ModelForm::Corrected, ModelForm::AsPrinted] {

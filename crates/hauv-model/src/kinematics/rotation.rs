@@ -223,12 +223,13 @@ pub fn kinematics_with_rates<T: Scalar>(
 ///
 /// # Example
 /// ```
-/// use hauv_model::{kinematics_with_rates, rotation_and_kinematics_with_rates, rotation_body_to_ned};
+/// use hauv_model::{jacobian, rotation_and_kinematics_with_rates, rotation_body_to_ned};
 /// use nalgebra::Vector6;
 /// let (eta, nu) = (Vector6::new(0.0, 0.0, 5.0, 0.3, -0.4, 2.0), Vector6::new(1.0, 0.0, 0.0, 0.0, 0.1, 0.0));
-/// let (r, k) = rotation_and_kinematics_with_rates(&eta, &nu).unwrap();
+/// let (r, (j, _, _)) = rotation_and_kinematics_with_rates(&eta, &nu).unwrap();
+/// // each against a function that evaluates its own sines and cosines
 /// assert_eq!(r, rotation_body_to_ned(&eta));
-/// assert_eq!(k, kinematics_with_rates(&eta, &nu).unwrap());
+/// assert_eq!(j, jacobian(&eta).unwrap());
 /// ```
 pub fn rotation_and_kinematics_with_rates<T: Scalar>(
     eta: &Vector6<T>,
